@@ -1,0 +1,24 @@
+#pragma once
+/// Small file helpers: atomic text writes (temporary name, then rename) and wall-clock timing.
+
+#include <chrono>
+#include <string>
+
+namespace splat {
+
+/// Writes `content` to `path` through a temporary file in the same folder; an InputError names
+/// the path if it cannot.
+void write_file_atomic(const std::string& path, const std::string& content);
+
+class Stopwatch {
+ public:
+  Stopwatch() : m_start(std::chrono::steady_clock::now()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point m_start;
+};
+
+}  // namespace splat

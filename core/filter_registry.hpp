@@ -1,0 +1,19 @@
+#pragma once
+/// The one registry of filters (STYLE.md 2), read by `--filter`, `--list-filters`, the scene
+/// parser, the studies and the tests. Entries tagged "forward" are texture-space kernels that the
+/// forward renderer can also splat.
+
+#include <memory>
+#include <string>
+
+#include "filter.hpp"
+#include "registry.hpp"
+
+namespace splat {
+
+const Registry<Filter>& filter_registry();
+
+/// Parses a SPEC such as "jsinc:radius=3,window=lanczos" and creates the filter.
+std::unique_ptr<Filter> make_filter(const std::string& spec, const std::string& where);
+
+}  // namespace splat

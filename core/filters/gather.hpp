@@ -1,0 +1,101 @@
+#pragma once
+/// The backward gather (DESIGN section 4): color = sum_k c_k rho(u_k - u) / sum_k rho(u_k - u)
+/// over the texels k whose centers u_k = (i + 1/2, j + 1/2) lie inside the kernel's support box.
+/// A template over the kernel, so the per-texel work inlines (STYLE.md 5). Separable kernels
+/// weigh each row and column once: (n_s + n_t) kernel evaluations instead of n_s n_t.
+/// Texels outside the level under `border` addressing are black and still carry weight, so an
+/// image fades to black at its edge exactly as if it were padded with zeros.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "../simd.hpp"
+#include "../texture.hpp"
+
+namespace splat {
+
+struct GatherScratch {
+  std::vector<float> ws, wt;
+  std::vector<int> column;
+};
+
+/// Guards the division by the weight sum (sinc weights can cancel).
+constexpr float kMinWeightSum = 1e-6f;
+
+template <class K>
+Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel& level, Address address,
+            double us, double ut, GatherScratch& scratch, uint64_t& texels) {
+  Vec2 h = kernel.half_extent(fp);
+  // A footprint wider than the whole level (only at the coarsest level, or a degenerate map)
+  // is cut to twice the level, where every addressing mode has long since repeated itself.
+  h.x() = std::min(h.x(), 2.0 * level.width + 8.0);
+  h.y() = std::min(h.y(), 2.0 * level.height + 8.0);
+  const int i0 = static_cast<int>(std::ceil(us - 0.5 - h.x())), i1 = static_cast<int>(std::floor(us - 0.5 + h.x()));
+  const int j0 = static_cast<int>(std::ceil(ut - 0.5 - h.y())), j1 = static_cast<int>(std::floor(ut - 0.5 + h.y()));
+  if (i1 < i0 || j1 < j0) return {};
+  const int ni = i1 - i0 + 1, nj = j1 - j0 + 1;
+  const bool inside = i0 >= 0 && i1 < level.width && j0 >= 0 && j1 < level.height;
+  // Under `border` the texels outside the level are black: they add weight, not color, so the
+  // color loops run over the part of the box inside the level only (a contiguous block).
+  const bool clipped = inside || address == Address::border;
+  const int ci0 = std::max(i0, 0), ci1 = std::min(i1, level.width - 1);
+  const int cj0 = std::max(j0, 0), cj1 = std::min(j1, level.height - 1);
+  if (clipped && (ci1 < ci0 || cj1 < cj0)) return {};  // the support lies wholly outside
+  if (!clipped) {
+    scratch.column.resize(ni);
+    for (int i = 0; i < ni; ++i) scratch.column[i] = resolve_index(i0 + i, level.width, address);
+  }
+
+  V4 acc = V4::zero();
+  float weight_sum = 0;
+  if constexpr (K::separable) {
+    scratch.ws.resize(ni);
+    scratch.wt.resize(nj);
+    float* ws = scratch.ws.data();
+    float* wt = scratch.wt.data();
+    float sum_s = 0, sum_t = 0;
+    for (int i = 0; i < ni; ++i) sum_s += ws[i] = kernel.weight_s(fp, static_cast<float>(i0 + i + 0.5 - us));
+    for (int j = 0; j < nj; ++j) sum_t += wt[j] = kernel.weight_t(fp, static_cast<float>(j0 + j + 0.5 - ut));
+    weight_sum = sum_s * sum_t;
+    if (clipped) {
+      texels += static_cast<uint64_t>(ci1 - ci0 + 1) * (cj1 - cj0 + 1);
+      for (int j = cj0; j <= cj1; ++j) {
+        const float w = wt[j - j0];
+        if (w == 0.0f) continue;
+        acc = acc + V4::splat(w) * weighted_row_sum(ws + (ci0 - i0), &level.at(ci0, j), ci1 - ci0 + 1);
+      }
+    } else {
+      texels += static_cast<uint64_t>(ni) * nj;
+      const int* column = scratch.column.data();
+      for (int j = 0; j < nj; ++j) {
+        if (wt[j] == 0.0f) continue;
+        const Rgba* row = &level.at(0, resolve_index(j0 + j, level.height, address));
+        V4 racc = V4::zero();
+        for (int i = 0; i < ni; ++i) racc = racc + V4::splat(ws[i]) * V4::load(row[column[i]]);
+        acc = acc + V4::splat(wt[j]) * racc;
+      }
+    }
+  } else {
+    texels += static_cast<uint64_t>(ni) * nj;
+    for (int j = 0; j < nj; ++j) {
+      const float dt = static_cast<float>(j0 + j + 0.5 - ut);
+      const int row_index = clipped ? (j0 + j >= cj0 && j0 + j <= cj1 ? j0 + j : -1)
+                                    : resolve_index(j0 + j, level.height, address);
+      const Rgba* row = row_index < 0 ? nullptr : &level.at(0, row_index);
+      for (int i = 0; i < ni; ++i) {
+        const float w = kernel.weight(fp, static_cast<float>(i0 + i + 0.5 - us), dt);
+        if (w == 0.0f) continue;
+        weight_sum += w;
+        const int col = clipped ? (i0 + i >= ci0 && i0 + i <= ci1 ? i0 + i : -1) : scratch.column[i];
+        if (!row || col < 0) continue;
+        acc = acc + V4::splat(w) * V4::load(row[col]);
+      }
+    }
+  }
+  if (!(std::abs(weight_sum) >= kMinWeightSum)) return {};
+  return (acc * V4::splat(1.0f / weight_sum)).store();
+}
+
+}  // namespace splat

@@ -1,0 +1,78 @@
+#pragma once
+/// `ewa`: the elliptical weighted average resampling filter (Greene and Heckbert 1986; Zwicker et
+/// al. 2001). Gaussians of std 1/2 in pixel and in texel units (the paper's Fig. 1 Gaussian
+/// exp(-2 r^2)) combined by adding covariances in texture space, V = (J J^T + I) / 4:
+///   rho(du) = exp(-du^T V^-1 du / 2) / (2 pi sqrt(det V) (1 - exp(-R_g^2 / 2))),
+/// cut where du^T V^-1 du > R_g^2 (default R_g = 2, as Heckbert and pbrt). The last factor is the
+/// mass of a 2D Gaussian inside Mahalanobis radius R_g, so the truncated kernel integrates to 1.
+/// `max_aniso` > 0 clamps the ratio of the ellipse's axes by growing the minor one (off: 0).
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "../footprint.hpp"
+
+namespace splat {
+
+/// exp(-q / 2) for q in [0, R_g^2], tabulated (linear interpolation, 256 samples per unit of q).
+class GaussianTable {
+ public:
+  explicit GaussianTable(double cutoff) : m_q_end(static_cast<float>(cutoff * cutoff)) {
+    int n = static_cast<int>(std::ceil(m_q_end * kPerUnit)) + 2;
+    m_table.resize(n);
+    for (int i = 0; i < n; ++i) m_table[i] = static_cast<float>(std::exp(-0.5 * i / kPerUnit));
+  }
+  float operator()(float q) const {
+    if (!(q < m_q_end)) return 0.0f;
+    float x = q * kPerUnit;
+    int i = static_cast<int>(x);
+    float f = x - static_cast<float>(i);
+    return m_table[i] + f * (m_table[i + 1] - m_table[i]);
+  }
+  float q_end() const { return m_q_end; }
+
+ private:
+  static constexpr float kPerUnit = 256.0f;
+  float m_q_end;
+  std::vector<float> m_table;
+};
+
+struct EwaKernel {
+  std::shared_ptr<const GaussianTable> g;
+  double cutoff = 2;     ///< R_g, in standard deviations
+  double max_aniso = 0;  ///< 0: no clamp
+
+  struct Footprint {
+    float q11, q12, q22;  ///< the conic V^-1
+    float norm;
+    double v11, v22;      ///< diagonal of V, for the bounding box
+    double extent;        ///< largest singular value of J (texels per pixel, widest axis)
+  };
+  static constexpr bool separable = false;
+
+  Footprint footprint(const Mat2& jacobian) const {
+    Mat2 v = ewa_covariance(jacobian);
+    if (max_aniso > 0) {
+      // Grow the minor axis so that sqrt(lambda1 / lambda2) <= max_aniso.
+      PrincipalFootprint p = principal_footprint(jacobian * jacobian.transpose() + Mat2::Identity());
+      double l1 = p.s1 / 4, l2 = std::max(p.s2 / 4, l1 / (max_aniso * max_aniso));
+      v = l1 * p.e1 * p.e1.transpose() + l2 * p.e2 * p.e2.transpose();
+    }
+    const double det = v.determinant();
+    const Mat2 q = v.inverse();
+    const double mass = 1 - std::exp(-0.5 * cutoff * cutoff);
+    return {static_cast<float>(q(0, 0)), static_cast<float>(q(0, 1)), static_cast<float>(q(1, 1)),
+            static_cast<float>(1 / (2 * M_PI * std::sqrt(det) * mass)), v(0, 0), v(1, 1),
+            principal_footprint(jacobian).s1};
+  }
+  double extent(const Footprint& f) const { return f.extent; }
+  /// The ellipse du^T V^-1 du = R_g^2 lies within |ds| <= R_g sqrt(V11), |dt| <= R_g sqrt(V22).
+  Vec2 half_extent(const Footprint& f) const { return {cutoff * std::sqrt(f.v11), cutoff * std::sqrt(f.v22)}; }
+  float weight(const Footprint& f, float ds, float dt) const {
+    float q = f.q11 * ds * ds + 2 * f.q12 * ds * dt + f.q22 * dt * dt;
+    return (*g)(q) * f.norm;
+  }
+};
+
+}  // namespace splat

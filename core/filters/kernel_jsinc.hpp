@@ -1,0 +1,37 @@
+#pragma once
+/// `jsinc`, the paper's filter (Eq. 3, consistent reading; DESIGN section 3):
+///   rho(ds, dt; J) = k(ds / sigma_s) k(dt / sigma_t) / (sigma_s sigma_t),
+/// with k a windowed sinc of `radius` lobes and sigma = max(footprint extent, 1) along each
+/// texture axis. The reconstruction sinc (passband 1/2 cycle per texel) convolved with the pixel
+/// prefilter mapped into texture space (passband 1/(2 sigma)) is the sinc of the narrower band,
+/// hence sinc(d / max(sigma, 1)). Separable along s and t.
+
+#include <memory>
+
+#include "../footprint.hpp"
+#include "../kernel1d.hpp"
+
+namespace splat {
+
+struct JsincKernel {
+  std::shared_ptr<const WindowedSinc> k;
+  FootprintRule rule = FootprintRule::rows;
+
+  struct Footprint {
+    float inv_s, inv_t;      ///< 1 / sigma
+    double sigma_s, sigma_t;
+  };
+  static constexpr bool separable = true;
+
+  Footprint footprint(const Mat2& jacobian) const {
+    AxisFootprint a = axis_footprint(jacobian, rule);
+    return {static_cast<float>(1 / a.sigma_s), static_cast<float>(1 / a.sigma_t), a.sigma_s, a.sigma_t};
+  }
+  double extent(const Footprint& f) const { return std::max(f.sigma_s, f.sigma_t); }
+  Vec2 half_extent(const Footprint& f) const { return {k->radius() * f.sigma_s, k->radius() * f.sigma_t}; }
+  float weight_s(const Footprint& f, float ds) const { return (*k)(ds * f.inv_s) * f.inv_s; }
+  float weight_t(const Footprint& f, float dt) const { return (*k)(dt * f.inv_t) * f.inv_t; }
+  float weight(const Footprint& f, float ds, float dt) const { return weight_s(f, ds) * weight_t(f, dt); }
+};
+
+}  // namespace splat

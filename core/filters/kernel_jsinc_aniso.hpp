@@ -1,0 +1,46 @@
+#pragma once
+/// `jsinc-aniso` (beyond the paper; DESIGN section 3): the sinc of Eq. 3 turned to the
+/// footprint's principal axes. With J = U S V^T and e1, e2 the columns of U,
+///   rho = k(e1.du / max(S1, 1)) k(e2.du / max(S2, 1)) / (max(S1, 1) max(S2, 1)).
+/// Equal to `jsinc` for axis-aligned J; where `jsinc` blurs the bounding box of a diagonal
+/// footprint, this one prefilters only along the direction that is minified.
+
+#include <algorithm>
+#include <memory>
+
+#include "../footprint.hpp"
+#include "../kernel1d.hpp"
+
+namespace splat {
+
+struct JsincAnisoKernel {
+  std::shared_ptr<const WindowedSinc> k;
+
+  struct Footprint {
+    float e1s, e1t, e2s, e2t;  ///< principal texture-space directions
+    float inv1, inv2;          ///< 1 / max(S_i, 1)
+    float norm;                ///< 1 / (max(S1,1) max(S2,1)): integral 1
+    double a1, a2;             ///< max(S_i, 1)
+  };
+  static constexpr bool separable = false;
+
+  Footprint footprint(const Mat2& jacobian) const {
+    PrincipalFootprint p = principal_footprint(jacobian);
+    double a1 = std::max(p.s1, 1.0), a2 = std::max(p.s2, 1.0);
+    return {static_cast<float>(p.e1.x()), static_cast<float>(p.e1.y()), static_cast<float>(p.e2.x()),
+            static_cast<float>(p.e2.y()), static_cast<float>(1 / a1),     static_cast<float>(1 / a2),
+            static_cast<float>(1 / (a1 * a2)), a1, a2};
+  }
+  double extent(const Footprint& f) const { return std::max(f.a1, f.a2); }
+  /// Bounding box of the rotated rectangle |e1.du| < R a1, |e2.du| < R a2.
+  Vec2 half_extent(const Footprint& f) const {
+    const double r = k->radius();
+    return {r * (f.a1 * std::abs(f.e1s) + f.a2 * std::abs(f.e2s)),
+            r * (f.a1 * std::abs(f.e1t) + f.a2 * std::abs(f.e2t))};
+  }
+  float weight(const Footprint& f, float ds, float dt) const {
+    return (*k)((f.e1s * ds + f.e1t * dt) * f.inv1) * (*k)((f.e2s * ds + f.e2t * dt) * f.inv2) * f.norm;
+  }
+};
+
+}  // namespace splat

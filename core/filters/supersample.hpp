@@ -1,0 +1,43 @@
+#pragma once
+/// `supersample`, the reference (DESIGN section 7): n x n stratified samples per pixel area
+/// through the exact map, the texture reconstructed at each sample by Catmull-Rom bicubic or
+/// Lanczos-4, and reduced by a stated pixel filter: `gaussian` (sigma 1/2 px, radius 3 sigma,
+/// less its value at the radius as in pbrt, so it reaches 0 there), `lanczos3`, or `box` (the
+/// pixel's own area; it keeps energy above Nyquist, so never rank filters on it alone).
+/// Samples are splatted to every pixel whose filter covers them, so each is reconstructed once
+/// per tile. Jitter comes from a hash of the pixel and stratum: identical for any thread count.
+/// A pixel whose footprint holds more texels per axis than n is counted as undersampled.
+
+#include <memory>
+#include <string>
+
+#include "../filter.hpp"
+#include "../kernel1d.hpp"
+
+namespace splat {
+
+enum class PixelFilter { gaussian, lanczos3, box };
+enum class Reconstruction { catmull_rom, lanczos4 };
+
+class SupersampleFilter : public Filter {
+ public:
+  SupersampleFilter(int n, PixelFilter pixel, Reconstruction reconstruction, bool jitter);
+  std::string to_string() const override;
+  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+              FilterStats& stats) const override;
+
+  /// The pixel filter's value at offset d (pixels) along one axis, and its radius.
+  double pixel_weight(double d) const;
+  double pixel_radius() const;
+  /// The texture reconstructed at u (level 0, with the texture's addressing).
+  Rgba reconstruct(const Texture& texture, const Vec2& u) const;
+
+ private:
+  int m_n;
+  PixelFilter m_pixel;
+  Reconstruction m_reconstruction;
+  bool m_jitter;
+  std::shared_ptr<const WindowedSinc> m_lanczos3, m_lanczos4;
+};
+
+}  // namespace splat

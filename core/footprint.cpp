@@ -1,0 +1,44 @@
+#include "footprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "error.hpp"
+
+namespace splat {
+
+FootprintRule parse_footprint_rule(const std::string& name, const std::string& where) {
+  if (name == "rows") return FootprintRule::rows;
+  if (name == "columns") return FootprintRule::columns;
+  usage_error(where, "unknown footprint rule '{}' (valid: rows, columns)", name);
+}
+
+AxisFootprint axis_footprint(const Mat2& j, FootprintRule rule) {
+  AxisFootprint f;
+  if (rule == FootprintRule::rows) {
+    f.sigma_s = std::abs(j(0, 0)) + std::abs(j(0, 1));
+    f.sigma_t = std::abs(j(1, 0)) + std::abs(j(1, 1));
+  } else {
+    f.sigma_s = std::abs(j(0, 0)) + std::abs(j(1, 0));
+    f.sigma_t = std::abs(j(0, 1)) + std::abs(j(1, 1));
+  }
+  f.sigma_s = std::max(f.sigma_s, 1.0);
+  f.sigma_t = std::max(f.sigma_t, 1.0);
+  return f;
+}
+
+PrincipalFootprint principal_footprint(const Mat2& j) {
+  const Mat2 m = j * j.transpose();
+  const double a = m(0, 0), b = m(0, 1), c = m(1, 1);
+  const double mean = 0.5 * (a + c);
+  const double d = std::sqrt(std::max(0.0, 0.25 * (a - c) * (a - c) + b * b));
+  PrincipalFootprint f;
+  f.s1 = std::sqrt(std::max(0.0, mean + d));
+  f.s2 = std::sqrt(std::max(0.0, mean - d));
+  const double theta = 0.5 * std::atan2(2 * b, a - c);
+  f.e1 = Vec2(std::cos(theta), std::sin(theta));
+  f.e2 = Vec2(-f.e1.y(), f.e1.x());
+  return f;
+}
+
+}  // namespace splat

@@ -1,0 +1,179 @@
+#include "image_io.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <memory>
+
+#include <OpenImageIO/imageio.h>
+#include <tbb/parallel_for.h>
+#include <unistd.h>
+
+#include "color.hpp"
+#include "error.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+namespace OIIO = OIIO_NAMESPACE;
+
+ColorSpace parse_colorspace(const std::string& name, const std::string& where) {
+  if (name == "auto") return ColorSpace::automatic;
+  if (name == "linear") return ColorSpace::linear;
+  if (name == "srgb") return ColorSpace::srgb;
+  usage_error(where, "unknown colorspace '{}' (valid: auto, linear, srgb)", name);
+}
+
+LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
+  if (!fs::exists(path)) input_error(path, "no such file");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) input_error(path, "cannot read image: {}", OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  int nc = spec.nchannels;
+  if (spec.width <= 0 || spec.height <= 0 || nc <= 0) input_error(path, "image has no pixels");
+  if (static_cast<double>(spec.width) * spec.height > 1 << 28)
+    input_error(path, "image of {}x{} is larger than the 268M-pixel budget", spec.width, spec.height);
+  bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF ||
+                  spec.format.basetype == OIIO::TypeDesc::DOUBLE;
+  std::string declared = spec.get_string_attribute("oiio:ColorSpace");
+  bool decode = colorspace == ColorSpace::srgb ||
+                (colorspace == ColorSpace::automatic && !is_float && declared != "Linear" && declared != "linear");
+
+  LoadedImage out;
+  out.channels = std::min(nc, 4);
+  out.decoded_srgb = decode;
+  out.image = Image(spec.width, spec.height);
+  // Only the first 4 channels are used; extra channels are ignored.
+  auto convert = [&](const auto* raw, auto dec, auto alpha) {
+    tbb::parallel_for(size_t(0), out.image.pixel_count(), [&](size_t i) {
+      const auto* p = &raw[i * nc];
+      Rgba& c = out.image.data()[i];
+      if (nc <= 2) {
+        c.r = c.g = c.b = dec(p[0]);
+        c.a = nc == 2 ? alpha(p[1]) : 1.0f;
+      } else {
+        c.r = dec(p[0]), c.g = dec(p[1]), c.b = dec(p[2]);
+        c.a = nc >= 4 ? alpha(p[3]) : 1.0f;
+      }
+    });
+  };
+  const size_t values = static_cast<size_t>(spec.width) * spec.height * nc;
+  if (spec.format.basetype == OIIO::TypeDesc::UINT8) {
+    // 8-bit: decode through a table of the 256 codes (exact, and 30x faster than pow).
+    std::vector<unsigned char, HugePageAllocator<unsigned char>> raw(values);
+    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, raw.data()))
+      input_error(path, "cannot read image: {}", in->geterror());
+    const float* table = srgb8_to_linear_table();
+    convert(
+        raw.data(), [&](unsigned char v) { return decode ? table[v] : v / 255.0f; },
+        [](unsigned char v) { return v / 255.0f; });
+  } else {
+    std::vector<float> raw(values);
+    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data()))
+      input_error(path, "cannot read image: {}", in->geterror());
+    convert(
+        raw.data(), [&](float v) { return decode ? srgb_to_linear(v) : v; }, [](float v) { return v; });
+  }
+  return out;
+}
+
+bool is_float_format(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".pfm";
+}
+
+namespace {
+
+// A temporary name beside the destination that keeps its extension (OIIO picks the format by it).
+std::string temporary_name(const fs::path& dest) {
+  static std::atomic<int> counter{0};
+  fs::path dir = dest.parent_path();
+  std::string name = "." + dest.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                     std::to_string(counter++) + dest.extension().string();
+  return (dir / name).string();
+}
+
+}  // namespace
+
+void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
+  const fs::path dest(path);
+  if (!dest.parent_path().empty() && !fs::is_directory(dest.parent_path()))
+    input_error(path, "folder '{}' does not exist", dest.parent_path().string());
+  const bool float_format = is_float_format(path);
+  if (!options.extra.empty() && !float_format)
+    throw std::logic_error("extra channels need a float format: " + path);
+  const bool encode = options.colorspace == ColorSpace::srgb ||
+                      (options.colorspace == ColorSpace::automatic && !float_format);
+  const int color_channels = std::clamp(options.channels, 1, 4);
+  const int nc = color_channels + static_cast<int>(options.extra.size());
+  const int w = image.width(), h = image.height();
+
+  // Float formats get floats; integer formats get 8-bit codes, encoded here (exactly) so that
+  // OIIO does no conversion of its own.
+  auto fill = [&](auto* raw, auto enc, auto plain) {
+    tbb::parallel_for(size_t(0), image.pixel_count(), [&](size_t i) {
+      const Rgba& c = image.data()[i];
+      auto* p = &raw[i * nc];
+      if (color_channels <= 2) {
+        p[0] = enc(c.r);
+        if (color_channels == 2) p[1] = plain(c.a);
+      } else {
+        p[0] = enc(c.r), p[1] = enc(c.g), p[2] = enc(c.b);
+        if (color_channels == 4) p[3] = plain(c.a);
+      }
+      for (size_t e = 0; e < options.extra.size(); ++e) p[color_channels + e] = plain(options.extra[e].values[i]);
+    });
+  };
+  const size_t values = static_cast<size_t>(w) * h * nc;
+  std::vector<float> raw_float;
+  std::vector<unsigned char, HugePageAllocator<unsigned char>> raw_8;
+  if (float_format) {
+    raw_float.resize(values);
+    fill(
+        raw_float.data(), [&](float v) { return encode ? linear_to_srgb(v) : v; }, [](float v) { return v; });
+  } else {
+    raw_8.resize(values);
+    fill(
+        raw_8.data(), [&](float v) { return encode ? linear_to_srgb8(v) : quantize8(v); },
+        [](float v) { return quantize8(v); });
+  }
+
+  OIIO::TypeDesc format = float_format ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+  OIIO::ImageSpec spec(w, h, nc, format);
+  static const char* names[4][4] = {{"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
+  spec.channelnames.clear();
+  for (int c = 0; c < color_channels; ++c) spec.channelnames.push_back(names[color_channels - 1][c]);
+  for (const auto& e : options.extra) spec.channelnames.push_back(e.name);
+  spec.alpha_channel = color_channels == 2 ? 1 : color_channels == 4 ? 3 : -1;
+  spec.attribute("oiio:ColorSpace", encode ? "sRGB" : "Linear");
+  if (float_format) spec.attribute("compression", "zip");
+  // zlib level 3 instead of OIIO's 6: a 2048^2 PNG is written 2.5x faster, about 2% larger.
+  spec.attribute("png:compressionLevel", 3);
+  for (const auto& [k, v] : options.metadata) spec.attribute(k, v);
+  // OIIO's OpenEXR writer stamps the time of writing unless a DateTime is given; a fixed one
+  // keeps output byte-identical across runs and thread counts (the render is what differs).
+  if (float_format && spec.find_attribute("DateTime") == nullptr) spec.attribute("DateTime", "1970:01:01 00:00:00");
+
+  const std::string tmp = temporary_name(dest);
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) input_error(path, "cannot write this format: {}", OIIO::geterror());
+  bool ok = out->open(tmp, spec) &&
+            (float_format ? out->write_image(OIIO::TypeDesc::FLOAT, raw_float.data())
+                          : out->write_image(OIIO::TypeDesc::UINT8, raw_8.data())) &&
+            out->close();
+  if (!ok) {
+    std::string err = out->geterror();
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    input_error(path, "cannot write image: {}", err);
+  }
+  std::error_code ec;
+  fs::rename(tmp, dest, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    input_error(path, "cannot move the finished image into place: {}", ec.message());
+  }
+}
+
+}  // namespace splat

@@ -1,0 +1,46 @@
+#pragma once
+/// Image files through OpenImageIO (PNG, EXR, TIFF, JPEG and whatever else OIIO reads).
+///
+/// Color: `auto` decodes integer-format files (8- and 16-bit PNG, JPEG, TIFF) from sRGB to linear
+/// on load and encodes integer-format output back; float formats (EXR, float TIFF) are linear.
+/// `linear` takes stored values as they are; `srgb` forces decoding and encoding.
+/// Writing goes to a temporary file in the destination folder, renamed into place on success,
+/// so no half-written file is ever left behind.
+
+#include <string>
+#include <vector>
+
+#include "image.hpp"
+
+namespace splat {
+
+enum class ColorSpace { automatic, linear, srgb };
+ColorSpace parse_colorspace(const std::string& name, const std::string& where);
+
+struct LoadedImage {
+  Image image;        ///< linear RGBA (gray is replicated to RGB; missing alpha is 1)
+  int channels = 4;   ///< channels stored in the file (1 gray, 2 gray+alpha, 3 RGB, 4 RGBA)
+  bool decoded_srgb = false;
+};
+
+LoadedImage read_image(const std::string& path, ColorSpace colorspace);
+
+/// An extra float channel (an AOV) for EXR output, e.g. "weight" or "N.X".
+struct NamedChannel {
+  std::string name;
+  std::vector<float> values;  ///< width * height values
+};
+
+struct WriteOptions {
+  int channels = 4;  ///< 1..4 channels of the RGBA image to write (1 = gray from R)
+  ColorSpace colorspace = ColorSpace::automatic;
+  std::vector<NamedChannel> extra;  ///< only float formats (EXR) can hold these
+  std::vector<std::pair<std::string, std::string>> metadata;
+};
+
+/// True if the format chosen by the file name stores floats (no sRGB encoding under `auto`).
+bool is_float_format(const std::string& path);
+
+void write_image(const std::string& path, const Image& image, const WriteOptions& options);
+
+}  // namespace splat

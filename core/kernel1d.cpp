@@ -1,0 +1,80 @@
+#include "kernel1d.hpp"
+
+#include <fmt/format.h>
+
+#include "error.hpp"
+
+namespace splat {
+
+Window parse_window(const std::string& name, const std::string& where) {
+  if (name == "lanczos") return Window::lanczos;
+  if (name == "hann") return Window::hann;
+  if (name == "kaiser") return Window::kaiser;
+  if (name == "none") return Window::none;
+  usage_error(where, "unknown window '{}' (valid: lanczos, hann, kaiser, none)", name);
+}
+
+std::string to_string(Window w) {
+  switch (w) {
+    case Window::lanczos: return "lanczos";
+    case Window::hann: return "hann";
+    case Window::kaiser: return "kaiser";
+    case Window::none: return "none";
+  }
+  return "?";
+}
+
+namespace {
+
+// Modified Bessel function of the first kind, order 0 (power series; converges fast for beta < 30).
+double bessel_i0(double x) {
+  double sum = 1, term = 1, q = x * x / 4;
+  for (int k = 1; k < 60; ++k) {
+    term *= q / (static_cast<double>(k) * k);
+    sum += term;
+    if (term < 1e-17 * sum) break;
+  }
+  return sum;
+}
+
+}  // namespace
+
+double WindowedSinc::shape(double x) const {
+  double r = std::abs(x) / m_radius;
+  if (r >= 1) return 0;
+  double w = 1;
+  switch (m_window) {
+    case Window::lanczos: w = sinc(r); break;
+    case Window::hann: w = 0.5 + 0.5 * std::cos(M_PI * r); break;
+    case Window::kaiser: w = bessel_i0(m_beta * std::sqrt(1 - r * r)) / bessel_i0(m_beta); break;
+    case Window::none: w = 1; break;
+  }
+  // sin(pi n) is not exactly 0 in floating point: keep sinc's zeros exact.
+  if (x == std::round(x) && x != 0) return 0;
+  return sinc(x) * w;
+}
+
+WindowedSinc::WindowedSinc(double radius, Window window, double kaiser_beta)
+    : m_radius(radius), m_window(window), m_beta(kaiser_beta) {
+  // Composite Simpson over [-R, R] with 2^16 intervals: error far below float precision.
+  const int n = 1 << 16;
+  const double h = 2 * radius / n;
+  double sum = shape(-radius) + shape(radius);
+  for (int i = 1; i < n; ++i) sum += shape(-radius + i * h) * (i % 2 ? 4 : 2);
+  m_integral = sum * h / 3;
+
+  const int samples = static_cast<int>(std::ceil(radius * kSamplesPerUnit));
+  m_table.resize(samples + 2);
+  for (int i = 0; i <= samples + 1; ++i)
+    m_table[i] = static_cast<float>(shape(static_cast<double>(i) / kSamplesPerUnit) / m_integral);
+  m_table_end = static_cast<float>(radius * kSamplesPerUnit);
+}
+
+double WindowedSinc::exact(double x) const { return shape(x) / m_integral; }
+
+std::string WindowedSinc::to_string() const {
+  return fmt::format("WindowedSinc(radius={}, window={}{})", m_radius, splat::to_string(m_window),
+                     m_window == Window::kaiser ? fmt::format(", beta={}", m_beta) : "");
+}
+
+}  // namespace splat

@@ -1,0 +1,77 @@
+#pragma once
+/// One-dimensional kernels, in units of their own argument.
+///
+/// `WindowedSinc` is k(x) = sinc(x) w(x / R) for |x| < R, scaled so that its integral is 1
+/// (DESIGN section 3: every kernel integrates to 1). It is read through a lookup table with
+/// linear interpolation (4096 samples per unit: interpolation error below 1e-7); `exact()` is
+/// the direct formula, for tests. Integer arguments hit table samples exactly, so sinc's zeros
+/// stay zeros and an interpolating kernel stays interpolating.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace splat {
+
+enum class Window { lanczos, hann, kaiser, none };
+Window parse_window(const std::string& name, const std::string& where);
+std::string to_string(Window w);
+
+inline double sinc(double x) {
+  if (std::abs(x) < 1e-12) return 1.0;
+  double px = M_PI * x;
+  return std::sin(px) / px;
+}
+
+class WindowedSinc {
+ public:
+  WindowedSinc(double radius, Window window, double kaiser_beta = 6.0);
+
+  double radius() const { return m_radius; }
+  /// Table lookup; zero for |x| >= radius.
+  float operator()(float x) const {
+    float ax = std::abs(x) * kSamplesPerUnit;
+    if (ax >= m_table_end) return 0.0f;
+    int i = static_cast<int>(ax);
+    float f = ax - static_cast<float>(i);
+    return m_table[i] + f * (m_table[i + 1] - m_table[i]);
+  }
+  /// The direct formula (same normalization).
+  double exact(double x) const;
+  /// Integral of the unnormalized sinc(x) w(x/R), the normalization divisor.
+  double unnormalized_integral() const { return m_integral; }
+  std::string to_string() const;
+
+ private:
+  double shape(double x) const;  // sinc(x) w(x/R), unnormalized
+
+  static constexpr int kSamplesPerUnit = 4096;
+  double m_radius;
+  Window m_window;
+  double m_beta;
+  double m_integral = 1;
+  float m_table_end = 0;
+  std::vector<float> m_table;
+};
+
+/// Gaussian of standard deviation `sigma`, unnormalized: exp(-x^2 / (2 sigma^2)).
+inline double gaussian(double x, double sigma) { return std::exp(-x * x / (2 * sigma * sigma)); }
+
+/// The tent (linear B-spline), support (-1, 1), integral 1.
+inline float tent(float x) {
+  float a = 1.0f - std::abs(x);
+  return a > 0.0f ? a : 0.0f;
+}
+
+/// The box of width 1 on [-1/2, 1/2): half-open, so lattice points are never counted twice.
+inline float box(float x) { return (x >= -0.5f && x < 0.5f) ? 1.0f : 0.0f; }
+
+/// Catmull-Rom cubic (B = 0, C = 1/2), support (-2, 2), interpolating, integral 1.
+inline double catmull_rom(double x) {
+  double a = std::abs(x);
+  if (a < 1) return 1.5 * a * a * a - 2.5 * a * a + 1;
+  if (a < 2) return -0.5 * a * a * a + 2.5 * a * a - 4 * a + 2;
+  return 0;
+}
+
+}  // namespace splat

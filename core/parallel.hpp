@@ -1,0 +1,41 @@
+#pragma once
+/// Tile-parallel execution on a fixed number of threads (TBB). Each tile's work is independent
+/// and its result lands in its own pixels, so output is identical for any thread count.
+
+#include <algorithm>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "filter.hpp"
+
+namespace splat {
+
+/// Tiles of `tile_size` covering width x height, in row-major order.
+inline std::vector<Tile> make_tiles(int width, int height, int tile_size) {
+  std::vector<Tile> tiles;
+  for (int y = 0; y < height; y += tile_size)
+    for (int x = 0; x < width; x += tile_size)
+      tiles.push_back({x, y, std::min(x + tile_size, width), std::min(y + tile_size, height)});
+  return tiles;
+}
+
+/// 0 threads means all hardware threads.
+inline int resolve_threads(int threads) {
+  return threads > 0 ? threads : std::max(1, tbb::this_task_arena::max_concurrency());
+}
+
+/// Calls f(tile_index) for every tile on `threads` threads; f must only write its own tile.
+template <class F>
+void parallel_for_tiles(size_t tile_count, int threads, F&& f) {
+  tbb::task_arena arena(resolve_threads(threads));
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i != r.end(); ++i) f(i);
+    });
+  });
+}
+
+}  // namespace splat

@@ -1,0 +1,69 @@
+#pragma once
+/// A texture: an RGBA image with an addressing mode and a box-filtered MIP pyramid.
+///
+/// Texture space is in texel units of level 0: texel (i, j) has its center at (i + 1/2, j + 1/2).
+/// Level L has its own texel grid; `Level::scale_s` (= width0 / widthL) converts level-0 texel
+/// units to level-L units (u_L = u / scale), so a footprint J becomes J scaled row by row.
+
+#include <string>
+#include <vector>
+
+#include "image.hpp"
+
+namespace splat {
+
+/// What a texel index outside [0, size) reads (DESIGN section 3).
+enum class Address { border, clamp, wrap };
+Address parse_address(const std::string& name, const std::string& where);
+std::string to_string(Address a);
+
+/// Resolves an index against a size: the in-range index, or -1 for `border` outside.
+inline int resolve_index(int i, int n, Address a) {
+  if (i >= 0 && i < n) return i;
+  switch (a) {
+    case Address::border: return -1;
+    case Address::clamp: return i < 0 ? 0 : n - 1;
+    case Address::wrap: {
+      int m = i % n;
+      return m < 0 ? m + n : m;
+    }
+  }
+  return -1;
+}
+
+struct TextureLevel {
+  int width = 0, height = 0;
+  double scale_s = 1, scale_t = 1;  ///< level-0 texels per level-L texel, per axis
+  PixelBuffer texels;
+
+  const Rgba& at(int i, int j) const { return texels[static_cast<size_t>(j) * width + i]; }
+  /// Texel with addressing; `border` reads transparent black.
+  Rgba fetch(int i, int j, Address a) const {
+    int ri = resolve_index(i, width, a), rj = resolve_index(j, height, a);
+    if (ri < 0 || rj < 0) return {};
+    return at(ri, rj);
+  }
+};
+
+class Texture {
+ public:
+  Texture() = default;
+  /// Builds the pyramid (each level a 2x2 box average of the one below, down to 1x1).
+  Texture(Image image, Address address);
+
+  int width() const { return m_levels[0].width; }
+  int height() const { return m_levels[0].height; }
+  Address address() const { return m_address; }
+  int level_count() const { return static_cast<int>(m_levels.size()); }
+  const TextureLevel& level(int l) const { return m_levels[l]; }
+  /// The level-0 image (for filters that build their own structures, e.g. OIIO's).
+  Image level0_image() const;
+
+  std::string to_string() const;
+
+ private:
+  std::vector<TextureLevel> m_levels;
+  Address m_address = Address::border;
+};
+
+}  // namespace splat

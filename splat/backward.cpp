@@ -1,0 +1,24 @@
+#include "backward.hpp"
+
+#include "parallel.hpp"
+
+namespace splat {
+
+namespace {
+// 32 x 32 pixels: small enough to balance two cores near a horizon, where cost per pixel varies
+// by orders of magnitude, large enough that per-tile overhead (the supersampler's apron) is small.
+constexpr int kTileSize = 32;
+}  // namespace
+
+BackwardResult render_backward(const Texture& texture, const ScreenMap& map, const Filter& filter, int width,
+                               int height, int threads) {
+  BackwardResult result{Image(width, height), {}};
+  const std::vector<Tile> tiles = make_tiles(width, height, kTileSize);
+  std::vector<FilterStats> tile_stats(tiles.size());
+  parallel_for_tiles(tiles.size(), threads,
+                     [&](size_t i) { filter.render(texture, map, tiles[i], result.image, tile_stats[i]); });
+  for (const FilterStats& s : tile_stats) result.stats.merge(s);
+  return result;
+}
+
+}  // namespace splat

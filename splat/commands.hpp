@@ -1,0 +1,20 @@
+#pragma once
+/// The tool's subcommands. Each `add_*` registers its options on the app and returns the function
+/// that runs it once the command line has been parsed; that function returns the exit code.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace splat {
+
+using Command = std::function<int()>;
+
+Command add_warp_command(CLI::App& app);
+Command add_texture_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
+
+/// "WxH" with each side in [1, 16384].
+std::pair<int, int> parse_size(const std::string& text, const std::string& where);
+
+}  // namespace splat

@@ -1,0 +1,76 @@
+#include "helpers.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace splat::test {
+
+Image noise_image(int width, int height, uint32_t seed) {
+  Image img(width, height);
+  uint32_t state = seed * 747796405u + 2891336453u;
+  auto next = [&] {
+    state = state * 747796405u + 2891336453u;
+    uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return static_cast<float>(((word >> 22u) ^ word) >> 8) / 16777216.0f;
+  };
+  for (size_t i = 0; i < img.pixel_count(); ++i) img.data()[i] = {next(), next(), next(), next()};
+  return img;
+}
+
+Image impulse_image(int width, int height, int i, int j) {
+  Image img(width, height);
+  img.at(i, j) = {1, 1, 1, 1};
+  return img;
+}
+
+Homography affine(const Mat2& m, const Vec2& b) {
+  Mat3 h = Mat3::Identity();
+  h.block<2, 2>(0, 0) = m;
+  h.block<2, 1>(0, 2) = b;
+  return Homography(h);
+}
+
+Image warp(const Image& image, const Homography& h, const std::string& spec, int width, int height,
+           Address address, int threads) {
+  Texture texture(image, address);
+  auto filter = make_filter(spec, "test");
+  filter->prepare(texture);
+  return render_backward(texture, HomographyMap(h), *filter, width, height, threads).image;
+}
+
+double max_abs_diff(const Image& a, const Image& b) {
+  double m = 0;
+  for (size_t i = 0; i < a.pixel_count(); ++i)
+    for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(static_cast<double>(a.data()[i][c]) - b.data()[i][c]));
+  return m;
+}
+
+RunResult run_tool(const std::string& args) {
+  const std::string err_file = temp_folder("run") + "/stderr.txt";
+  const std::string cmd = std::string(SPLAT_EXE) + " " + args + " 2>" + err_file + " >/dev/null";
+  int status = std::system(cmd.c_str());
+  RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), ""};
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+std::string temp_folder(const std::string& name) {
+  static int counter = 0;
+  auto dir = std::filesystem::temp_directory_path() /
+             ("splat-test-" + std::to_string(::getpid()) + "-" + name + "-" + std::to_string(counter++));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace splat::test

@@ -1,0 +1,40 @@
+#pragma once
+/// Shared test helpers: small textures, warps through the same code path as `splat warp`, and
+/// the grating measurement of DESIGN section 7.
+
+#include <string>
+
+#include "backward.hpp"
+#include "filter_registry.hpp"
+#include "homography.hpp"
+#include "homography_map.hpp"
+#include "texture.hpp"
+
+namespace splat::test {
+
+/// A texture of deterministic pseudo-random values in [0, 1] (all four channels).
+Image noise_image(int width, int height, uint32_t seed = 1);
+/// One texel (i, j) of value 1 in all channels, the rest 0: the impulse.
+Image impulse_image(int width, int height, int i, int j);
+
+/// The affine homography u = m x + b.
+Homography affine(const Mat2& m, const Vec2& b);
+
+/// Backward warp of `image` by `h` with the filter `spec` into width x height.
+Image warp(const Image& image, const Homography& h, const std::string& spec, int width, int height,
+           Address address = Address::border, int threads = 2);
+
+/// Largest absolute difference over all channels.
+double max_abs_diff(const Image& a, const Image& b);
+
+/// Result of running the tool: exit code, stderr.
+struct RunResult {
+  int exit_code;
+  std::string err;
+};
+RunResult run_tool(const std::string& args);
+
+/// A fresh empty folder under the system's temporary folder.
+std::string temp_folder(const std::string& name);
+
+}  // namespace splat::test

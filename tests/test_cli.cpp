@@ -1,0 +1,108 @@
+/// The built tool, run as a user would: exit codes, one-line errors, no half-written files.
+
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "helpers.hpp"
+
+using namespace splat;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int count_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+size_t files_in(const std::string& dir) {
+  return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+}  // namespace
+
+TEST_CASE("bad input gives one line on stderr, exit 1 or 2, and writes nothing") {
+  const std::string d = test::temp_folder("cli");
+  REQUIRE(test::run_tool("texture checker:size=[64,64] -o " + d + "/in.png").exit_code == 0);
+  const std::string in = d + "/in.png", out = d + "/out.png";
+  const std::string id = " --homography \"1 0 0 0 1 0 0 0 1\"";
+  struct Case {
+    std::string args;
+    int code;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"warp " + d + "/missing.png " + out + id, 1, "missing.png: no such file"},
+      {"warp " + in + " " + out + " --filter jsincc" + id, 2, "unknown filter 'jsincc'"},
+      {"warp " + in + " " + out + " --filter jsinc:raduis=2" + id, 2, "unknown parameter 'raduis'"},
+      {"warp " + in + " " + out + " --filter jsinc:radius=-1" + id, 2, "out of range"},
+      {"warp " + in + " " + out + " --homography \"1 2 3 2 4 6 0 0 1\"", 2, "singular"},
+      {"warp " + in + " " + out + " --homography \"1 0 0\"", 2, "takes 9 numbers"},
+      {"warp " + in + " " + out, 2, "exactly one of --homography and --corners"},
+      {"warp " + in + " " + out + " --corners \"0,0 1,1 2,2 3,3\"", 2, "do not determine a homography"},
+      {"warp " + in + " " + out + " --size 0x10" + id, 2, "size 0x10"},
+      {"warp " + in + " " + out + " --address mirror" + id, 2, "unknown address mode"},
+      {"warp " + in + " " + out + " --colorspace rgb" + id, 2, "unknown colorspace"},
+      {"warp " + in + " " + d + "/out.xyz" + id, 2, "no image format"},
+      {"warp " + in + " " + d + "/no/dir/out.png" + id, 1, "does not exist"},
+      {"warp " + in + " " + out + " --mapping sideways" + id, 2, "unknown mapping"},
+      {"warp " + in + " " + out + " --bogus" + id, 2, "--bogus"},
+      {"texture checker:checks=0 -o " + out, 2, "out of range"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.args);
+    const test::RunResult r = test::run_tool(c.args);
+    CHECK(r.exit_code == c.code);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find(c.says) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+  CHECK(files_in(d) == 1);  // in.png alone: no output, no temporary file
+}
+
+TEST_CASE("warp output is byte-identical for --threads 1 and 2, in PNG and EXR") {
+  const std::string d = test::temp_folder("threads");
+  REQUIRE(test::run_tool("texture zoneplate:size=[256,256] -o " + d + "/in.png").exit_code == 0);
+  const std::string corners = " --corners \"60,0 196,0 300,256 -44,256\"";
+  for (const std::string filter : {"jsinc", "ewa", "trilinear"}) {
+    for (const std::string ext : {"png", "exr"}) {
+      CAPTURE(filter);
+      const std::string a = d + "/a." + ext, b = d + "/b." + ext;
+      REQUIRE(test::run_tool("warp " + d + "/in.png " + a + corners + " --filter " + filter + " --threads 1").exit_code == 0);
+      REQUIRE(test::run_tool("warp " + d + "/in.png " + b + corners + " --filter " + filter + " --threads 2").exit_code == 0);
+      CHECK(read_file(a) == read_file(b));
+    }
+  }
+}
+
+TEST_CASE("--stats-json reports the stages, the counters and the filter") {
+  const std::string d = test::temp_folder("stats");
+  REQUIRE(test::run_tool("texture checker:size=[128,128] -o " + d + "/in.png").exit_code == 0);
+  // A map whose horizon crosses the output: rows with w <= 0 are counted.
+  REQUIRE(test::run_tool("warp " + d + "/in.png " + d + "/out.png --size 64x64 --homography \"1 0 0 0 1 0 0 0.05 -1\""
+                         " --stats-json " + d + "/s.json").exit_code == 0);
+  const auto s = nlohmann::json::parse(read_file(d + "/s.json"));
+  CHECK(s["pixels"] == 64 * 64);
+  CHECK(s["beyond_horizon"] == 64 * 20);  // w = 0.05 (y + 1/2) - 1 <= 0 for y < 20
+  CHECK(s["filter"].get<std::string>().rfind("jsinc:radius=3", 0) == 0);
+  for (const char* stage : {"load", "filter", "write", "total"}) CHECK(s["seconds"][stage].get<double>() >= 0);
+  CHECK(s["filter_stats"]["texels_read"].get<uint64_t>() > 0);
+}
+
+TEST_CASE("--list-filters lists every registry entry with its parameters") {
+  const std::string d = test::temp_folder("list");
+  const std::string cmd = std::string(SPLAT_EXE) + " --list-filters > " + d + "/list.txt";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string list = read_file(d + "/list.txt");
+  for (const auto& e : filter_registry().entries()) CHECK(list.find(e.name + " ") != std::string::npos);
+  CHECK(list.find("max_footprint") != std::string::npos);
+}

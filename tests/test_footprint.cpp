@@ -1,0 +1,58 @@
+#include <doctest/doctest.h>
+
+#include <Eigen/SVD>
+#include <Eigen/Cholesky>
+
+#include "footprint.hpp"
+
+using namespace splat;
+
+TEST_CASE("Eq. 3 extents: rows of |J| by default, columns as printed, never below 1 texel") {
+  Mat2 j;
+  j << 3, -1, 0.5, 2;
+  AxisFootprint r = axis_footprint(j, FootprintRule::rows);
+  CHECK(r.sigma_s == doctest::Approx(4.0));
+  CHECK(r.sigma_t == doctest::Approx(2.5));
+  AxisFootprint c = axis_footprint(j, FootprintRule::columns);
+  CHECK(c.sigma_s == doctest::Approx(3.5));
+  CHECK(c.sigma_t == doctest::Approx(3.0));
+  AxisFootprint small = axis_footprint(Mat2::Identity() * 0.25, FootprintRule::rows);
+  CHECK(small.sigma_s == 1.0);
+  CHECK(small.sigma_t == 1.0);
+  // For an axis-aligned (diagonal) J the two readings agree.
+  Mat2 d = Vec2(2.5, 0.7).asDiagonal();
+  CHECK(axis_footprint(d, FootprintRule::rows).sigma_s == axis_footprint(d, FootprintRule::columns).sigma_s);
+}
+
+TEST_CASE("principal footprint equals Eigen's SVD: singular values and left singular vectors") {
+  for (double angle : {0.0, 0.3, 1.1, 2.5}) {
+    for (Vec2 s : {Vec2(4, 1), Vec2(1, 1), Vec2(0.5, 3), Vec2(7, 0.2)}) {
+      const double c = std::cos(angle), sn = std::sin(angle);
+      Mat2 rot;
+      rot << c, -sn, sn, c;
+      Mat2 other;
+      other << 0.8, -0.6, 0.6, 0.8;
+      const Mat2 j = rot * s.asDiagonal() * other;
+      PrincipalFootprint p = principal_footprint(j);
+      Eigen::JacobiSVD<Mat2> svd(j, Eigen::ComputeFullU);
+      CHECK(p.s1 == doctest::Approx(svd.singularValues()(0)).epsilon(1e-9));
+      CHECK(p.s2 == doctest::Approx(svd.singularValues()(1)).epsilon(1e-9));
+      if (std::abs(p.s1 - p.s2) > 1e-6) {
+        CHECK(std::abs(p.e1.dot(svd.matrixU().col(0))) == doctest::Approx(1.0).epsilon(1e-9));
+      }
+      CHECK(p.e1.dot(p.e2) == doctest::Approx(0.0));
+    }
+  }
+}
+
+TEST_CASE("EWA covariance is (J J^T + I) / 4") {
+  Mat2 j;
+  j << 2, 1, -0.5, 3;
+  Mat2 v = ewa_covariance(j);
+  CHECK(v(0, 0) == doctest::Approx((4 + 1 + 1) / 4.0));
+  CHECK(v(0, 1) == doctest::Approx((2 * -0.5 + 1 * 3) / 4.0));
+  CHECK(v(1, 0) == doctest::Approx(v(0, 1)));
+  CHECK(v(1, 1) == doctest::Approx((0.25 + 9 + 1) / 4.0));
+  // The identity map: a Gaussian of variance 1/4 (pixel) plus 1/4 (texel).
+  CHECK(ewa_covariance(Mat2::Identity()).isApprox(Mat2::Identity() * 0.5));
+}

@@ -1,0 +1,125 @@
+/// Property tests of the texture-space kernels rho(du; J) themselves (DESIGN section 3), as in
+/// pbrt's filters_test: integral 1, zero past the support, reductions and rotation behaviour.
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Cholesky>
+
+#include "filters/kernel_ewa.hpp"
+#include "filters/kernel_jsinc.hpp"
+#include "filters/kernel_jsinc_aniso.hpp"
+#include "filters/kernel_tent_box.hpp"
+
+using namespace splat;
+
+namespace {
+
+Mat2 rotation(double a) {
+  Mat2 r;
+  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  return r;
+}
+
+std::vector<Mat2> jacobians() {
+  Mat2 shear;
+  shear << 2.0, 1.5, -0.3, 1.2;
+  return {Mat2::Identity(), Mat2::Identity() * 0.5, Vec2(3.0, 1.0).asDiagonal(),
+          rotation(0.6) * Vec2(4.0, 1.0).asDiagonal() * rotation(-0.6), shear};
+}
+
+// Integral of rho over its bounding box (midpoint rule, h = 1/32 texel); also checks that
+// rho is zero on a ring just outside the box.
+template <class K>
+std::pair<double, double> integral_and_outside(const K& k, const Mat2& j) {
+  const auto fp = k.footprint(j);
+  const Vec2 half = k.half_extent(fp);
+  const double h = 1.0 / 32;
+  double sum = 0;
+  for (double s = -half.x() + h / 2; s < half.x(); s += h)
+    for (double t = -half.y() + h / 2; t < half.y(); t += h)
+      sum += k.weight(fp, static_cast<float>(s), static_cast<float>(t));
+  double outside = 0;
+  for (int a = 0; a < 360; ++a) {
+    const double ang = a * M_PI / 180;
+    const double s = 1.01 * half.x() * std::cos(ang) / std::max(std::abs(std::cos(ang)), std::abs(std::sin(ang)));
+    const double t = 1.01 * half.y() * std::sin(ang) / std::max(std::abs(std::cos(ang)), std::abs(std::sin(ang)));
+    outside = std::max(outside, std::abs(static_cast<double>(k.weight(fp, static_cast<float>(s), static_cast<float>(t)))));
+  }
+  return {sum * h * h, outside};
+}
+
+auto sinc3 = std::make_shared<WindowedSinc>(3, Window::lanczos);
+
+}  // namespace
+
+TEST_CASE_TEMPLATE_DEFINE("every kernel integrates to 1 and is zero past its support", K, kernel_properties) {
+  K kernel{};
+  if constexpr (std::is_same_v<K, JsincKernel>) kernel = JsincKernel{sinc3, FootprintRule::rows};
+  if constexpr (std::is_same_v<K, JsincAnisoKernel>) kernel = JsincAnisoKernel{sinc3};
+  if constexpr (std::is_same_v<K, EwaKernel>) kernel = EwaKernel{std::make_shared<GaussianTable>(2.0), 2.0, 0.0};
+  for (const Mat2& j : jacobians()) {
+    CAPTURE(to_string(j));
+    auto [integral, outside] = integral_and_outside(kernel, j);
+    // Tolerance: the midpoint rule on kernels with kinks (tent, box edges, the EWA cut) at h = 1/32.
+    CHECK(integral == doctest::Approx(1.0).epsilon(2e-3));
+    CHECK(outside == 0.0);
+  }
+}
+TEST_CASE_TEMPLATE_INVOKE(kernel_properties, JsincKernel, JsincAnisoKernel, EwaKernel, TentKernel, BoxKernel);
+
+TEST_CASE("jsinc equals jsinc-aniso for axis-aligned J") {
+  JsincKernel js{sinc3, FootprintRule::rows};
+  JsincAnisoKernel ja{sinc3};
+  for (Mat2 j : {Mat2(Vec2(3.0, 1.5).asDiagonal()), Mat2(Vec2(0.5, 2.0).asDiagonal()), Mat2(Vec2(-2.0, 4.0).asDiagonal())}) {
+    const auto fs = js.footprint(j);
+    const auto fa = ja.footprint(j);
+    double worst = 0;
+    for (double s = -8; s <= 8; s += 0.37)
+      for (double t = -8; t <= 8; t += 0.41)
+        worst = std::max(worst, std::abs(static_cast<double>(js.weight(fs, static_cast<float>(s), static_cast<float>(t)) -
+                                                             ja.weight(fa, static_cast<float>(s), static_cast<float>(t)))));
+    CHECK(worst < 1e-6);
+  }
+}
+
+TEST_CASE("jsinc-aniso turns with a rotated J, jsinc does not") {
+  // J' = R J rotates the footprint in texture space: a kernel that follows the footprint
+  // satisfies rho(R du; R J) = rho(du; J).
+  JsincKernel js{sinc3, FootprintRule::rows};
+  JsincAnisoKernel ja{sinc3};
+  const Mat2 j = Vec2(4.0, 1.0).asDiagonal();
+  const Mat2 r = rotation(M_PI / 4);
+  const auto fa0 = ja.footprint(j), fa1 = ja.footprint(r * j);
+  const auto fs0 = js.footprint(j), fs1 = js.footprint(r * j);
+  double aniso_worst = 0, jsinc_worst = 0;
+  for (double s = -6; s <= 6; s += 0.25)
+    for (double t = -6; t <= 6; t += 0.25) {
+      const Vec2 du(s, t), rdu = r * du;
+      const float fx = static_cast<float>(rdu.x()), fy = static_cast<float>(rdu.y());
+      aniso_worst = std::max(aniso_worst, std::abs(static_cast<double>(ja.weight(fa1, fx, fy) -
+                                                                       ja.weight(fa0, static_cast<float>(s), static_cast<float>(t)))));
+      jsinc_worst = std::max(jsinc_worst, std::abs(static_cast<double>(js.weight(fs1, fx, fy) -
+                                                                       js.weight(fs0, static_cast<float>(s), static_cast<float>(t)))));
+    }
+  const double peak = ja.weight(fa0, 0, 0);
+  CHECK(aniso_worst < 1e-4 * peak);
+  CHECK(jsinc_worst > 0.2 * peak);  // jsinc blurs the rotated footprint's bounding box instead
+  // And jsinc's rotated footprint is the bounding box: sigma = (4 + 1)/sqrt 2 on both axes.
+  CHECK(fs1.sigma_s == doctest::Approx(5 / std::sqrt(2.0)));
+  CHECK(fs1.sigma_t == doctest::Approx(5 / std::sqrt(2.0)));
+}
+
+TEST_CASE("EWA weight is the normalized Gaussian of covariance (J J^T + I)/4") {
+  EwaKernel k{std::make_shared<GaussianTable>(2.0), 2.0, 0.0};
+  Mat2 j;
+  j << 2, 0.5, 0, 1;
+  const auto fp = k.footprint(j);
+  const Mat2 v = ewa_covariance(j);
+  const Vec2 du(0.7, -0.4);
+  const double q = du.dot(v.inverse() * du);
+  const double expected = std::exp(-q / 2) / (2 * M_PI * std::sqrt(v.determinant()) * (1 - std::exp(-2.0)));
+  CHECK(k.weight(fp, 0.7f, -0.4f) == doctest::Approx(expected).epsilon(1e-4));
+  // Cut at Mahalanobis radius 2.
+  const Vec2 e = v.llt().matrixL() * Vec2(2.01, 0);
+  CHECK(k.weight(fp, static_cast<float>(e.x()), static_cast<float>(e.y())) == 0.0f);
+}
