@@ -148,8 +148,11 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
   spec.alpha_channel = color_channels == 2 ? 1 : color_channels == 4 ? 3 : -1;
   spec.attribute("oiio:ColorSpace", encode ? "sRGB" : "Linear");
   if (float_format) spec.attribute("compression", "zip");
-  // zlib level 3 instead of OIIO's 6: a 2048^2 PNG is written 2.5x faster, about 2% larger.
-  spec.attribute("png:compressionLevel", 3);
+  // zlib level 1 with libpng's Up row filter instead of level 6 with adaptive filtering (which
+  // tries all five filters on every row): a 2048^2 PNG is written about 3x faster and comes out
+  // within 2% of the default's size on the warp benchmark.
+  spec.attribute("png:compressionLevel", 1);
+  spec.attribute("png:filter", 0x20);  // PNG_FILTER_UP
   for (const auto& [k, v] : options.metadata) spec.attribute(k, v);
   // OIIO's OpenEXR writer stamps the time of writing unless a DateTime is given; a fixed one
   // keeps output byte-identical across runs and thread counts (the render is what differs).
