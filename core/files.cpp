@@ -15,7 +15,8 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   const fs::path dest(path);
   if (!dest.parent_path().empty() && !fs::is_directory(dest.parent_path()))
     input_error(path, "folder '{}' does not exist", dest.parent_path().string());
-  const fs::path tmp = dest.parent_path() / ("." + dest.filename().string() + ".tmp" + std::to_string(::getpid()));
+  const fs::path tmp =
+      dest.parent_path() / ("." + dest.filename().string() + ".tmp" + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary);
     out << content;

@@ -20,8 +20,10 @@ std::vector<ParamInfo> sinc_params(bool with_rule) {
       {"window", "lanczos", "window of k: lanczos, hann, kaiser, none"},
       {"beta", 6.0, "Kaiser window shape (window=kaiser only)"},
   };
-  if (with_rule) p.push_back({"footprint", "rows", "sigma from rows of |J| (consistent) or columns (Eq. 3 as printed)"});
-  p.push_back({"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"});
+  if (with_rule)
+    p.push_back({"footprint", "rows", "sigma from rows of |J| (consistent) or columns (Eq. 3 as printed)"});
+  p.push_back(
+      {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"});
   return p;
 }
 
@@ -31,68 +33,81 @@ std::shared_ptr<const WindowedSinc> make_sinc(const Params& p) {
   return std::make_shared<WindowedSinc>(radius, window, p.number_in("beta", 0, 40));
 }
 
-double max_footprint(const Params& p) { return p.number_in("max_footprint", 1, 1e6); }
+double max_footprint(const Params& p) {
+  return p.number_in("max_footprint", 1, 1e6);
+}
 
 std::vector<RegistryEntry<Filter>> entries() {
   std::vector<RegistryEntry<Filter>> e;
-  e.push_back({"jsinc", "the paper's Jacobian-scaled sinc, Eq. 3 (separable along the texture axes)",
+  e.push_back({"jsinc",
+               "the paper's Jacobian-scaled sinc, Eq. 3 (separable along the texture axes)",
                sinc_params(true),
                [](const Params& p) -> std::unique_ptr<Filter> {
                  JsincKernel k{make_sinc(p),
                                parse_footprint_rule(p.choice("footprint", {"rows", "columns"}), p.where())};
-                 std::string d = fmt::format("jsinc:radius={},window={},footprint={},max_footprint={}",
-                                             k.k->radius(), p.text("window"), p.text("footprint"), max_footprint(p));
+                 std::string d =
+                     fmt::format("jsinc:radius={},window={},footprint={},max_footprint={}", k.k->radius(),
+                                 p.text("window"), p.text("footprint"), max_footprint(p));
                  return std::make_unique<KernelFilter<JsincKernel>>(d, k, max_footprint(p));
                },
                {"forward"}});
-  e.push_back({"jsinc-aniso", "the sinc of Eq. 3 turned to the footprint's principal axes (SVD of J)",
+  e.push_back({"jsinc-aniso",
+               "the sinc of Eq. 3 turned to the footprint's principal axes (SVD of J)",
                sinc_params(false),
                [](const Params& p) -> std::unique_ptr<Filter> {
                  JsincAnisoKernel k{make_sinc(p)};
-                 std::string d = fmt::format("jsinc-aniso:radius={},window={},max_footprint={}", k.k->radius(),
-                                             p.text("window"), max_footprint(p));
+                 std::string d = fmt::format("jsinc-aniso:radius={},window={},max_footprint={}",
+                                             k.k->radius(), p.text("window"), max_footprint(p));
                  return std::make_unique<KernelFilter<JsincAnisoKernel>>(d, k, max_footprint(p));
                },
                {"forward"}});
-  e.push_back({"ewa", "elliptical weighted average Gaussian, V = (J J^T + I)/4 (Heckbert; Zwicker et al.)",
-               {{"cutoff", 2.0, "cut at this many standard deviations (Mahalanobis radius R_g)"},
-                {"max_aniso", 0.0, "clamp the ellipse's axis ratio to this (0: no clamp)"},
-                {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
-               [](const Params& p) -> std::unique_ptr<Filter> {
-                 const double cutoff = p.number_in("cutoff", 0.5, 6);
-                 EwaKernel k{std::make_shared<GaussianTable>(cutoff), cutoff, p.number_in("max_aniso", 0, 1e6)};
-                 std::string d = fmt::format("ewa:cutoff={},max_aniso={},max_footprint={}", cutoff, k.max_aniso,
-                                             max_footprint(p));
-                 return std::make_unique<KernelFilter<EwaKernel>>(d, k, max_footprint(p));
-               },
-               {"forward"}});
-  e.push_back({"tent", "bilinear reconstruction, no prefilter (an aliasing baseline)",
+  e.push_back(
+      {"ewa",
+       "elliptical weighted average Gaussian, V = (J J^T + I)/4 (Heckbert; Zwicker et al.)",
+       {{"cutoff", 2.0, "cut at this many standard deviations (Mahalanobis radius R_g)"},
+        {"max_aniso", 0.0, "clamp the ellipse's axis ratio to this (0: no clamp)"},
+        {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
+       [](const Params& p) -> std::unique_ptr<Filter> {
+         const double cutoff = p.number_in("cutoff", 0.5, 6);
+         EwaKernel k{std::make_shared<GaussianTable>(cutoff), cutoff, p.number_in("max_aniso", 0, 1e6)};
+         std::string d = fmt::format("ewa:cutoff={},max_aniso={},max_footprint={}", cutoff, k.max_aniso,
+                                     max_footprint(p));
+         return std::make_unique<KernelFilter<EwaKernel>>(d, k, max_footprint(p));
+       },
+       {"forward"}});
+  e.push_back({"tent",
+               "bilinear reconstruction, no prefilter (an aliasing baseline)",
                {},
                [](const Params&) -> std::unique_ptr<Filter> {
                  return std::make_unique<KernelFilter<TentKernel>>("tent", TentKernel{}, 1e30);
                },
                {"forward"}});
-  e.push_back({"box", "nearest texel, no prefilter (an aliasing baseline)",
+  e.push_back({"box",
+               "nearest texel, no prefilter (an aliasing baseline)",
                {},
                [](const Params&) -> std::unique_ptr<Filter> {
                  return std::make_unique<KernelFilter<BoxKernel>>("box", BoxKernel{}, 1e30);
                },
                {"forward"}});
-  e.push_back({"trilinear", "OpenGL MIP-map: bilinear in the two nearest levels, linear between (backward only)",
+  e.push_back({"trilinear",
+               "OpenGL MIP-map: bilinear in the two nearest levels, linear between (backward only)",
                {},
                [](const Params&) -> std::unique_ptr<Filter> { return std::make_unique<TrilinearFilter>(); },
                {}});
-  e.push_back({"oiio", "OpenImageIO's TextureSystem fed the same derivatives (backward only)",
+  e.push_back({"oiio",
+               "OpenImageIO's TextureSystem fed the same derivatives (backward only)",
                {{"mip", "aniso", "MIP mode: aniso or trilinear"},
                 {"interp", "smartbicubic", "interpolation: bilinear, bicubic, smartbicubic"},
                 {"anisotropic", 32, "maximum anisotropy (probes along the major axis)"}},
                [](const Params& p) -> std::unique_ptr<Filter> {
-                 return std::make_unique<OiioTextureFilter>(p.choice("mip", {"aniso", "trilinear"}),
-                                                            p.choice("interp", {"bilinear", "bicubic", "smartbicubic"}),
-                                                            p.integer_in("anisotropic", 1, 1024));
+                 return std::make_unique<OiioTextureFilter>(
+                     p.choice("mip", {"aniso", "trilinear"}),
+                     p.choice("interp", {"bilinear", "bicubic", "smartbicubic"}),
+                     p.integer_in("anisotropic", 1, 1024));
                },
                {}});
-  e.push_back({"supersample", "the reference: n x n stratified samples per pixel through the exact map",
+  e.push_back({"supersample",
+               "the reference: n x n stratified samples per pixel through the exact map",
                {{"n", 16, "samples per pixel along each axis"},
                 {"pixel", "gaussian", "pixel filter: gaussian (sigma 1/2 px), lanczos3, box"},
                 {"recon", "catmull-rom", "texture reconstruction: catmull-rom, lanczos4"},
@@ -102,10 +117,11 @@ std::vector<RegistryEntry<Filter>> entries() {
                  const std::string recon = p.choice("recon", {"catmull-rom", "lanczos4"});
                  return std::make_unique<SupersampleFilter>(
                      p.integer_in("n", 1, 64),
-                     pixel == "gaussian" ? PixelFilter::gaussian
+                     pixel == "gaussian"   ? PixelFilter::gaussian
                      : pixel == "lanczos3" ? PixelFilter::lanczos3
                                            : PixelFilter::box,
-                     recon == "catmull-rom" ? Reconstruction::catmull_rom : Reconstruction::lanczos4, p.flag("jitter"));
+                     recon == "catmull-rom" ? Reconstruction::catmull_rom : Reconstruction::lanczos4,
+                     p.flag("jitter"));
                },
                {}});
   return e;

@@ -21,7 +21,9 @@ struct GratingFit {
 GratingFit fit_grating(const Image& image, const Vec2& frequency, const Tile& window);
 
 /// For a grating of amplitude A: gain = amplitude / A; residual = rms / (A / sqrt 2).
-inline double passband_gain(const GratingFit& fit, double input_amplitude) { return fit.amplitude / input_amplitude; }
+inline double passband_gain(const GratingFit& fit, double input_amplitude) {
+  return fit.amplitude / input_amplitude;
+}
 inline double aliasing_residual(const GratingFit& fit, double input_amplitude) {
   return fit.rms / (input_amplitude / std::sqrt(2.0));
 }

@@ -2,9 +2,9 @@
 
 #include <sstream>
 
+#include <fmt/format.h>
 #include <Eigen/LU>
 #include <Eigen/SVD>
-#include <fmt/format.h>
 
 #include "error.hpp"
 
@@ -58,8 +58,10 @@ Homography Homography::fit(const std::array<Vec2, 4>& from, const std::array<Vec
   }
   Eigen::JacobiSVD<Eigen::Matrix<double, 8, 9>> svd(a, Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();
-  if (sv(7) < 1e-10 * sv(0)) usage_error(where, "the four point pairs do not determine a homography "
-                                                 "(three points are collinear or two coincide)");
+  if (sv(7) < 1e-10 * sv(0))
+    usage_error(where,
+                "the four point pairs do not determine a homography "
+                "(three points are collinear or two coincide)");
   Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
   Mat3 m;
   m << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);

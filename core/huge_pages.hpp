@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <utility>
 
 #include <sys/mman.h>
 
@@ -41,8 +42,20 @@ struct HugePageAllocator {
     else
       std::free(p);
   }
+  /// Default-initialization: trivial types (pixels, bytes) are left unset, not zeroed. Copies
+  /// and fills go through the second overload.
   template <class U>
-  bool operator==(const HugePageAllocator<U>&) const { return true; }
+  void construct(U* p) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
 };
 
 }  // namespace splat

@@ -11,8 +11,10 @@
 namespace splat {
 
 /// One RGBA value. 16 bytes, so that texel loops vectorize to one SSE register per texel.
+/// Trivial (no member initializers), so big buffers need not be zeroed before they are written:
+/// `Rgba{}` is zero, `Rgba c;` is not.
 struct alignas(16) Rgba {
-  float r = 0, g = 0, b = 0, a = 0;
+  float r, g, b, a;
 
   Rgba& operator+=(const Rgba& o) {
     r += o.r, g += o.g, b += o.b, a += o.a;
@@ -29,7 +31,11 @@ using PixelBuffer = std::vector<Rgba, HugePageAllocator<Rgba>>;
 class Image {
  public:
   Image() = default;
-  Image(int width, int height, Rgba fill = {});
+  Image(int width, int height, Rgba fill = Rgba{});
+  /// Pixels left unset, for a caller that writes every one of them (in parallel: each thread
+  /// then faults in, and the kernel clears, its own pages).
+  struct Uninitialized {};
+  Image(int width, int height, Uninitialized);
 
   int width() const { return m_width; }
   int height() const { return m_height; }
@@ -53,6 +59,8 @@ class Image {
 };
 
 /// Luminance (Rec. 709 weights) of a linear color.
-inline float luminance(const Rgba& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+inline float luminance(const Rgba& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 }  // namespace splat

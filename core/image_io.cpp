@@ -33,16 +33,17 @@ LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
   if (spec.width <= 0 || spec.height <= 0 || nc <= 0) input_error(path, "image has no pixels");
   if (static_cast<double>(spec.width) * spec.height > 1 << 28)
     input_error(path, "image of {}x{} is larger than the 268M-pixel budget", spec.width, spec.height);
-  bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF ||
+  bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
+                  spec.format.basetype == OIIO::TypeDesc::HALF ||
                   spec.format.basetype == OIIO::TypeDesc::DOUBLE;
   std::string declared = spec.get_string_attribute("oiio:ColorSpace");
-  bool decode = colorspace == ColorSpace::srgb ||
-                (colorspace == ColorSpace::automatic && !is_float && declared != "Linear" && declared != "linear");
+  bool decode = colorspace == ColorSpace::srgb || (colorspace == ColorSpace::automatic && !is_float &&
+                                                   declared != "Linear" && declared != "linear");
 
   LoadedImage out;
   out.channels = std::min(nc, 4);
   out.decoded_srgb = decode;
-  out.image = Image(spec.width, spec.height);
+  out.image = Image(spec.width, spec.height, Image::Uninitialized{});
   // Only the first 4 channels are used; extra channels are ignored.
   auto convert = [&](const auto* raw, auto dec, auto alpha) {
     tbb::parallel_for(size_t(0), out.image.pixel_count(), [&](size_t i) {
@@ -122,7 +123,8 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
         p[0] = enc(c.r), p[1] = enc(c.g), p[2] = enc(c.b);
         if (color_channels == 4) p[3] = plain(c.a);
       }
-      for (size_t e = 0; e < options.extra.size(); ++e) p[color_channels + e] = plain(options.extra[e].values[i]);
+      for (size_t e = 0; e < options.extra.size(); ++e)
+        p[color_channels + e] = plain(options.extra[e].values[i]);
     });
   };
   const size_t values = static_cast<size_t>(w) * h * nc;
@@ -156,7 +158,8 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
   for (const auto& [k, v] : options.metadata) spec.attribute(k, v);
   // OIIO's OpenEXR writer stamps the time of writing unless a DateTime is given; a fixed one
   // keeps output byte-identical across runs and thread counts (the render is what differs).
-  if (float_format && spec.find_attribute("DateTime") == nullptr) spec.attribute("DateTime", "1970:01:01 00:00:00");
+  if (float_format && spec.find_attribute("DateTime") == nullptr)
+    spec.attribute("DateTime", "1970:01:01 00:00:00");
 
   const std::string tmp = temporary_name(dest);
   auto out = OIIO::ImageOutput::create(path);

@@ -18,8 +18,8 @@ enum class ColorSpace { automatic, linear, srgb };
 ColorSpace parse_colorspace(const std::string& name, const std::string& where);
 
 struct LoadedImage {
-  Image image;        ///< linear RGBA (gray is replicated to RGB; missing alpha is 1)
-  int channels = 4;   ///< channels stored in the file (1 gray, 2 gray+alpha, 3 RGB, 4 RGBA)
+  Image image;       ///< linear RGBA (gray is replicated to RGB; missing alpha is 1)
+  int channels = 4;  ///< channels stored in the file (1 gray, 2 gray+alpha, 3 RGB, 4 RGBA)
   bool decoded_srgb = false;
 };
 

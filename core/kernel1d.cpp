@@ -16,10 +16,14 @@ Window parse_window(const std::string& name, const std::string& where) {
 
 std::string to_string(Window w) {
   switch (w) {
-    case Window::lanczos: return "lanczos";
-    case Window::hann: return "hann";
-    case Window::kaiser: return "kaiser";
-    case Window::none: return "none";
+    case Window::lanczos:
+      return "lanczos";
+    case Window::hann:
+      return "hann";
+    case Window::kaiser:
+      return "kaiser";
+    case Window::none:
+      return "none";
   }
   return "?";
 }
@@ -44,10 +48,18 @@ double WindowedSinc::shape(double x) const {
   if (r >= 1) return 0;
   double w = 1;
   switch (m_window) {
-    case Window::lanczos: w = sinc(r); break;
-    case Window::hann: w = 0.5 + 0.5 * std::cos(M_PI * r); break;
-    case Window::kaiser: w = bessel_i0(m_beta * std::sqrt(1 - r * r)) / bessel_i0(m_beta); break;
-    case Window::none: w = 1; break;
+    case Window::lanczos:
+      w = sinc(r);
+      break;
+    case Window::hann:
+      w = 0.5 + 0.5 * std::cos(M_PI * r);
+      break;
+    case Window::kaiser:
+      w = bessel_i0(m_beta * std::sqrt(1 - r * r)) / bessel_i0(m_beta);
+      break;
+    case Window::none:
+      w = 1;
+      break;
   }
   // sin(pi n) is not exactly 0 in floating point: keep sinc's zeros exact.
   if (x == std::round(x) && x != 0) return 0;
@@ -70,7 +82,9 @@ WindowedSinc::WindowedSinc(double radius, Window window, double kaiser_beta)
   m_table_end = static_cast<float>(radius * kSamplesPerUnit);
 }
 
-double WindowedSinc::exact(double x) const { return shape(x) / m_integral; }
+double WindowedSinc::exact(double x) const {
+  return shape(x) / m_integral;
+}
 
 std::string WindowedSinc::to_string() const {
   return fmt::format("WindowedSinc(radius={}, window={}{})", m_radius, splat::to_string(m_window),

@@ -55,7 +55,9 @@ class WindowedSinc {
 };
 
 /// Gaussian of standard deviation `sigma`, unnormalized: exp(-x^2 / (2 sigma^2)).
-inline double gaussian(double x, double sigma) { return std::exp(-x * x / (2 * sigma * sigma)); }
+inline double gaussian(double x, double sigma) {
+  return std::exp(-x * x / (2 * sigma * sigma));
+}
 
 /// The tent (linear B-spline), support (-1, 1), integral 1.
 inline float tent(float x) {
@@ -64,7 +66,9 @@ inline float tent(float x) {
 }
 
 /// The box of width 1 on [-1/2, 1/2): half-open, so lattice points are never counted twice.
-inline float box(float x) { return (x >= -0.5f && x < 0.5f) ? 1.0f : 0.0f; }
+inline float box(float x) {
+  return (x >= -0.5f && x < 0.5f) ? 1.0f : 0.0f;
+}
 
 /// Catmull-Rom cubic (B = 0, C = 1/2), support (-2, 2), interpolating, integral 1.
 inline double catmull_rom(double x) {

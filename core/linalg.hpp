@@ -18,6 +18,8 @@ using Mat3 = Eigen::Matrix3d;
 inline std::string to_string(const Mat2& m) {
   return fmt::format("[[{:.6g}, {:.6g}], [{:.6g}, {:.6g}]]", m(0, 0), m(0, 1), m(1, 0), m(1, 1));
 }
-inline std::string to_string(const Vec2& v) { return fmt::format("({:.6g}, {:.6g})", v.x(), v.y()); }
+inline std::string to_string(const Vec2& v) {
+  return fmt::format("({:.6g}, {:.6g})", v.x(), v.y());
+}
 
 }  // namespace splat

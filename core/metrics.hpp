@@ -9,6 +9,8 @@ namespace splat {
 double mse(const Image& a, const Image& b);
 /// Infinite for identical images.
 double psnr_from_mse(double mse);
-inline double psnr(const Image& a, const Image& b) { return psnr_from_mse(mse(a, b)); }
+inline double psnr(const Image& a, const Image& b) {
+  return psnr_from_mse(mse(a, b));
+}
 
 }  // namespace splat

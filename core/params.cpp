@@ -82,7 +82,8 @@ Params::Params(const Spec& spec, const std::vector<ParamInfo>& declared)
     : m_where(spec.where), m_name(spec.name) {
   for (const ParamInfo& p : declared) m_values[p.name] = p.default_value;
   for (const auto& [key, v] : spec.values) {
-    auto it = std::find_if(declared.begin(), declared.end(), [&](const ParamInfo& p) { return p.name == key; });
+    auto it =
+        std::find_if(declared.begin(), declared.end(), [&](const ParamInfo& p) { return p.name == key; });
     if (it == declared.end()) {
       std::string valid;
       for (const ParamInfo& p : declared) valid += (valid.empty() ? "" : ", ") + p.name;
@@ -99,7 +100,9 @@ const Json& Params::value(const std::string& key) const {
   return it->second;
 }
 
-std::string Params::place(const std::string& key) const { return fmt::format("'{}' of '{}'", key, m_name); }
+std::string Params::place(const std::string& key) const {
+  return fmt::format("'{}' of '{}'", key, m_name);
+}
 
 double Params::number(const std::string& key) const {
   const Json& v = value(key);

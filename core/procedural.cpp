@@ -23,7 +23,8 @@ Size texture_size(const Params& p) {
   std::vector<double> s = p.numbers("size", 2);
   for (double d : s)
     if (d < 1 || d > kMaxTextureSide || d != std::floor(d))
-      usage_error(p.where(), "texture size must be whole numbers in [1, {}], got {}x{}", kMaxTextureSide, s[0], s[1]);
+      usage_error(p.where(), "texture size must be whole numbers in [1, {}], got {}x{}", kMaxTextureSide,
+                  s[0], s[1]);
   return {static_cast<int>(s[0]), static_cast<int>(s[1])};
 }
 
@@ -32,7 +33,9 @@ Rgba color(const Params& p, const std::string& key) {
   return {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), 1.0f};
 }
 
-ParamInfo size_param(int w, int h) { return {"size", Json::array({w, h}), "texture size [width, height] in texels"}; }
+ParamInfo size_param(int w, int h) {
+  return {"size", Json::array({w, h}), "texture size [width, height] in texels"};
+}
 
 // A procedural texture given by a function of the texel center.
 template <class F>
@@ -72,8 +75,10 @@ class TextTexture : public Procedural {
     int font_size = static_cast<int>(m_font_size);
     if (font_size <= 0) {
       OIIO::ROI probe = OIIO::ImageBufAlgo::text_size(m_text, 100, "DejaVuSans");
-      if (!probe.defined() || probe.width() <= 0) input_error("text texture", "cannot render text: font DejaVuSans not found "
-                                                                              "(install fonts-dejavu-core)");
+      if (!probe.defined() || probe.width() <= 0)
+        input_error("text texture",
+                    "cannot render text: font DejaVuSans not found "
+                    "(install fonts-dejavu-core)");
       font_size = std::max(4, static_cast<int>(100.0 * 0.9 * m_size.width / probe.width()));
     }
     OIIO::ROI box = OIIO::ImageBufAlgo::text_size(m_text, font_size, "DejaVuSans");
@@ -83,13 +88,14 @@ class TextTexture : public Procedural {
     const int lines = std::max(1, m_size.height / line);
     const int top = (m_size.height - lines * line) / 2 + line / 2;
     for (int k = 0; k < lines; ++k)
-      OIIO::ImageBufAlgo::render_text(buf, m_size.width / 2, top + k * line, m_text, font_size, "DejaVuSans", ink,
-                                      OIIO::ImageBufAlgo::TextAlignX::Center,
+      OIIO::ImageBufAlgo::render_text(buf, m_size.width / 2, top + k * line, m_text, font_size, "DejaVuSans",
+                                      ink, OIIO::ImageBufAlgo::TextAlignX::Center,
                                       OIIO::ImageBufAlgo::TextAlignY::Center);
     Image img(m_size.width, m_size.height);
     std::vector<float> px(static_cast<size_t>(m_size.width) * m_size.height * 3);
     buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, px.data());
-    for (size_t i = 0; i < img.pixel_count(); ++i) img.data()[i] = {px[3 * i], px[3 * i + 1], px[3 * i + 2], 1.0f};
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+      img.data()[i] = {px[3 * i], px[3 * i + 1], px[3 * i + 2], 1.0f};
     return img;
   }
   std::string to_string() const override { return "text:" + m_text; }
@@ -103,7 +109,8 @@ class TextTexture : public Procedural {
 
 std::vector<RegistryEntry<Procedural>> entries() {
   std::vector<RegistryEntry<Procedural>> e;
-  e.push_back({"checker", "a checkerboard",
+  e.push_back({"checker",
+               "a checkerboard",
                {size_param(512, 512),
                 {"checks", 8, "squares along each axis"},
                 {"a", Json::array({1, 1, 1}), "color of the first square (linear RGB)"},
@@ -118,17 +125,20 @@ std::vector<RegistryEntry<Procedural>> entries() {
                    return ((i + j) & 1) ? b : a;
                  });
                }});
-  e.push_back({"zoneplate", "0.5 + 0.5 cos(pi r^2 / width): every frequency up to Nyquist",
+  e.push_back({"zoneplate",
+               "0.5 + 0.5 cos(pi r^2 / width): every frequency up to Nyquist",
                {size_param(512, 512)},
                [](const Params& p) {
                  const Size size = texture_size(p);
                  return function_texture("zoneplate", size, [=](double s, double t) {
                    const double ds = s - 0.5 * size.width, dt = t - 0.5 * size.height;
-                   const float v = static_cast<float>(0.5 + 0.5 * std::cos(M_PI * (ds * ds + dt * dt) / size.width));
+                   const float v =
+                       static_cast<float>(0.5 + 0.5 * std::cos(M_PI * (ds * ds + dt * dt) / size.width));
                    return Rgba{v, v, v, 1};
                  });
                }});
-  e.push_back({"grating", "a sinusoidal grating: mean + amplitude cos(2 pi frequency d.u + phase)",
+  e.push_back({"grating",
+               "a sinusoidal grating: mean + amplitude cos(2 pi frequency d.u + phase)",
                {size_param(512, 512),
                 {"frequency", 0.1, "cycles per texel"},
                 {"angle", 0.0, "direction of d in degrees from the s axis"},
@@ -137,15 +147,18 @@ std::vector<RegistryEntry<Procedural>> entries() {
                 {"phase", 0.0, "phase in radians"}},
                [](const Params& p) {
                  const Size size = texture_size(p);
-                 const double f = p.number_in("frequency", 0, 0.5), a = p.number("amplitude"), m = p.number("mean");
+                 const double f = p.number_in("frequency", 0, 0.5), a = p.number("amplitude"),
+                              m = p.number("mean");
                  const double angle = p.number("angle") * M_PI / 180, phase = p.number("phase");
                  const double ds = std::cos(angle), dt = std::sin(angle);
                  return function_texture("grating", size, [=](double s, double t) {
-                   const float v = static_cast<float>(m + a * std::cos(2 * M_PI * f * (ds * s + dt * t) + phase));
+                   const float v =
+                       static_cast<float>(m + a * std::cos(2 * M_PI * f * (ds * s + dt * t) + phase));
                    return Rgba{v, v, v, 1};
                  });
                }});
-  e.push_back({"text", "lines of text in DejaVuSans, dark on light (the paper's Fig. 2 texture)",
+  e.push_back({"text",
+               "lines of text in DejaVuSans, dark on light (the paper's Fig. 2 texture)",
                {size_param(1024, 1024),
                 {"text", "Pacific Graphics 2002", "the text"},
                 {"font_size", 0.0, "font size in texels (0: the text spans 90% of the width)"},
@@ -157,7 +170,8 @@ std::vector<RegistryEntry<Procedural>> entries() {
                  return std::make_unique<TextTexture>(texture_size(p), text, p.number_in("font_size", 0, 1e5),
                                                       color(p, "color"), color(p, "background"));
                }});
-  e.push_back({"constant", "one color everywhere",
+  e.push_back({"constant",
+               "one color everywhere",
                {size_param(64, 64), {"color", Json::array({0.5, 0.5, 0.5}), "the color (linear RGB)"}},
                [](const Params& p) {
                  const Rgba c = color(p, "color");

@@ -30,8 +30,12 @@ struct V4 {
   static V4 zero() { return {{0, 0, 0, 0}}; }
   static V4 load(const Rgba& c) { return {{c.r, c.g, c.b, c.a}}; }
   static V4 splat(float w) { return {{w, w, w, w}}; }
-  friend V4 operator+(V4 a, V4 b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}}; }
-  friend V4 operator*(V4 a, V4 b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}}; }
+  friend V4 operator+(V4 a, V4 b) {
+    return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}};
+  }
+  friend V4 operator*(V4 a, V4 b) {
+    return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}};
+  }
   Rgba store() const { return {v[0], v[1], v[2], v[3]}; }
 };
 #endif

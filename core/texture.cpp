@@ -18,9 +18,12 @@ Address parse_address(const std::string& name, const std::string& where) {
 
 std::string to_string(Address a) {
   switch (a) {
-    case Address::border: return "border";
-    case Address::clamp: return "clamp";
-    case Address::wrap: return "wrap";
+    case Address::border:
+      return "border";
+    case Address::clamp:
+      return "clamp";
+    case Address::wrap:
+      return "wrap";
   }
   return "?";
 }

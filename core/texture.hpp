@@ -21,8 +21,10 @@ std::string to_string(Address a);
 inline int resolve_index(int i, int n, Address a) {
   if (i >= 0 && i < n) return i;
   switch (a) {
-    case Address::border: return -1;
-    case Address::clamp: return i < 0 ? 0 : n - 1;
+    case Address::border:
+      return -1;
+    case Address::clamp:
+      return i < 0 ? 0 : n - 1;
     case Address::wrap: {
       int m = i % n;
       return m < 0 ? m + n : m;

@@ -12,7 +12,8 @@ constexpr int kTileSize = 32;
 
 BackwardResult render_backward(const Texture& texture, const ScreenMap& map, const Filter& filter, int width,
                                int height, int threads) {
-  BackwardResult result{Image(width, height), {}};
+  // Every filter writes every pixel of its tile, so the image starts unset.
+  BackwardResult result{Image(width, height, Image::Uninitialized{}), {}};
   const std::vector<Tile> tiles = make_tiles(width, height, kTileSize);
   std::vector<FilterStats> tile_stats(tiles.size());
   parallel_for_tiles(tiles.size(), threads,

@@ -36,8 +36,10 @@ int run_texture(const TextureOptions& o) {
 
 Command add_texture_command(CLI::App& app) {
   auto o = std::make_shared<TextureOptions>();
-  CLI::App* sub = app.add_subcommand("texture", "write a procedural texture, e.g. 'zoneplate:size=[1024,1024]'");
-  sub->add_option("spec", o->spec, "procedural SPEC: checker, zoneplate, grating, text, constant (see --list)");
+  CLI::App* sub =
+      app.add_subcommand("texture", "write a procedural texture, e.g. 'zoneplate:size=[1024,1024]'");
+  sub->add_option("spec", o->spec,
+                  "procedural SPEC: checker, zoneplate, grating, text, constant (see --list)");
   sub->add_option("-o,--output", o->output, "output image");
   sub->add_option("--colorspace", o->colorspace, "auto (PNG gets sRGB-encoded values), linear, srgb");
   sub->add_flag("--list", o->list, "list the procedural textures and their parameters");

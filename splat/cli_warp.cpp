@@ -39,7 +39,8 @@ std::array<Vec2, 4> parse_corners(const std::string& text) {
   double d;
   while (in >> d) v.push_back(d);
   if (!in.eof() || v.size() != 8)
-    usage_error("--corners", "expected 4 points 'x,y x,y x,y x,y' (top-left, top-right, bottom-right, bottom-left)");
+    usage_error("--corners",
+                "expected 4 points 'x,y x,y x,y x,y' (top-left, top-right, bottom-right, bottom-left)");
   return {Vec2(v[0], v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[5]), Vec2(v[6], v[7])};
 }
 
@@ -50,9 +51,12 @@ void check_writable_format(const std::string& path, const std::string& where) {
 int run_warp(const WarpOptions& o) {
   Stopwatch total;
   if (o.mapping == "forward")
-    usage_error("--mapping", "forward warping comes with the forward renderer; use --mapping backward for now");
-  if (o.mapping != "backward") usage_error("--mapping", "unknown mapping '{}' (valid: backward, forward)", o.mapping);
-  if (o.homography.empty() == o.corners.empty()) usage_error("warp", "give exactly one of --homography and --corners");
+    usage_error("--mapping",
+                "forward warping comes with the forward renderer; use --mapping backward for now");
+  if (o.mapping != "backward")
+    usage_error("--mapping", "unknown mapping '{}' (valid: backward, forward)", o.mapping);
+  if (o.homography.empty() == o.corners.empty())
+    usage_error("warp", "give exactly one of --homography and --corners");
   const Address address = parse_address(o.address, "--address");
   const ColorSpace colorspace = parse_colorspace(o.colorspace, "--colorspace");
   std::unique_ptr<Filter> filter = make_filter(o.filter, "--filter");
@@ -64,10 +68,11 @@ int run_warp(const WarpOptions& o) {
   LoadedImage in = read_image(o.input, colorspace);
   const int in_w = in.image.width(), in_h = in.image.height();
   auto [out_w, out_h] = o.size.empty() ? std::pair<int, int>{in_w, in_h} : parse_size(o.size, "--size");
-  Homography h = o.homography.empty()
-                     ? Homography::fit(parse_corners(o.corners),
-                                       {Vec2(0, 0), Vec2(in_w, 0), Vec2(in_w, in_h), Vec2(0, in_h)}, "--corners")
-                     : Homography::parse(o.homography, "--homography");
+  Homography h =
+      o.homography.empty()
+          ? Homography::fit(parse_corners(o.corners),
+                            {Vec2(0, 0), Vec2(in_w, 0), Vec2(in_w, in_h), Vec2(0, in_h)}, "--corners")
+          : Homography::parse(o.homography, "--homography");
   Texture texture(std::move(in.image), address);
   filter->prepare(texture);
   const double load_seconds = load.seconds();
@@ -97,10 +102,11 @@ int run_warp(const WarpOptions& o) {
                             {"pixels", static_cast<uint64_t>(out_w) * out_h},
                             {"beyond_horizon", result.stats.invalid},
                             {"filter_stats", result.stats.to_json()},
-                            {"seconds", {{"load", load_seconds},
-                                         {"filter", filter_seconds},
-                                         {"write", write_seconds},
-                                         {"total", total.seconds()}}}};
+                            {"seconds",
+                             {{"load", load_seconds},
+                              {"filter", filter_seconds},
+                              {"write", write_seconds},
+                              {"total", total.seconds()}}}};
     write_file_atomic(o.stats_json, stats.dump(2) + "\n");
   }
   return 0;
@@ -124,12 +130,14 @@ Command add_warp_command(CLI::App& app) {
   sub->add_option("input", o->input, "input image")->required();
   sub->add_option("output", o->output, "output image (PNG, EXR, TIFF, JPEG)")->required();
   sub->add_option("--homography", o->homography, "\"h11 h12 h13 h21 h22 h23 h31 h32 h33\": output -> input");
-  sub->add_option("--corners", o->corners, "\"x,y x,y x,y x,y\": output positions of the input's TL, TR, BR, BL corners");
+  sub->add_option("--corners", o->corners,
+                  "\"x,y x,y x,y x,y\": output positions of the input's TL, TR, BR, BL corners");
   sub->add_option("--size", o->size, "output size WxH (default: the input's)");
   sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
   sub->add_option("--filter", o->filter, "filter SPEC, e.g. jsinc:radius=3 (see --list-filters)");
   sub->add_option("--address", o->address, "outside the input: border (black), clamp, wrap");
-  sub->add_option("--colorspace", o->colorspace, "auto (decode 8-bit sRGB, encode output alike), linear, srgb");
+  sub->add_option("--colorspace", o->colorspace,
+                  "auto (decode 8-bit sRGB, encode output alike), linear, srgb");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
   return [o] { return run_warp(*o); };

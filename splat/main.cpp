@@ -12,7 +12,8 @@
 #include "filter_registry.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"splat: texture mapping by forward splatting and backward resampling with Jacobian-scaled filters"};
+  CLI::App app{
+      "splat: texture mapping by forward splatting and backward resampling with Jacobian-scaled filters"};
   app.require_subcommand(0, 1);
   bool list_filters = false;
   app.add_flag("--list-filters", list_filters, "list the filters with their parameters and defaults");

@@ -29,8 +29,8 @@ GratingMeasure measure_grating(const std::string& spec, const Mat2& m, const Vec
   const int size = static_cast<int>(std::ceil((hi - lo).maxCoeff() + 2 * pad));
   const Vec2 b = Vec2(pad, pad) - lo;
   const Image texture = make_procedural(
-      fmt::format("grating:size=[{},{}],frequency={:.17g},angle={:.17g},amplitude={},mean=0.5", size, size, f_in.norm(),
-                  std::atan2(f_in.y(), f_in.x()) * 180 / M_PI, kAmplitude),
+      fmt::format("grating:size=[{},{}],frequency={:.17g},angle={:.17g},amplitude={},mean=0.5", size, size,
+                  f_in.norm(), std::atan2(f_in.y(), f_in.x()) * 180 / M_PI, kAmplitude),
       "test");
   const Image out = warp(texture, affine(m, b), spec, kOut, kOut, Address::clamp);
   const GratingFit fit = fit_grating(out, f_out, Tile{kMargin, kMargin, kOut - kMargin, kOut - kMargin});

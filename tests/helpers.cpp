@@ -48,7 +48,8 @@ Image warp(const Image& image, const Homography& h, const std::string& spec, int
 double max_abs_diff(const Image& a, const Image& b) {
   double m = 0;
   for (size_t i = 0; i < a.pixel_count(); ++i)
-    for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(static_cast<double>(a.data()[i][c]) - b.data()[i][c]));
+    for (int c = 0; c < 4; ++c)
+      m = std::max(m, std::abs(static_cast<double>(a.data()[i][c]) - b.data()[i][c]));
   return m;
 }
 

@@ -22,7 +22,9 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
-int count_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+int count_lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 size_t files_in(const std::string& dir) {
   return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
@@ -77,8 +79,10 @@ TEST_CASE("warp output is byte-identical for --threads 1 and 2, in PNG and EXR")
     for (const std::string ext : {"png", "exr"}) {
       CAPTURE(filter);
       const std::string a = d + "/a." + ext, b = d + "/b." + ext;
-      REQUIRE(test::run_tool("warp " + d + "/in.png " + a + corners + " --filter " + filter + " --threads 1").exit_code == 0);
-      REQUIRE(test::run_tool("warp " + d + "/in.png " + b + corners + " --filter " + filter + " --threads 2").exit_code == 0);
+      REQUIRE(test::run_tool("warp " + d + "/in.png " + a + corners + " --filter " + filter + " --threads 1")
+                  .exit_code == 0);
+      REQUIRE(test::run_tool("warp " + d + "/in.png " + b + corners + " --filter " + filter + " --threads 2")
+                  .exit_code == 0);
       CHECK(read_file(a) == read_file(b));
     }
   }
@@ -88,13 +92,17 @@ TEST_CASE("--stats-json reports the stages, the counters and the filter") {
   const std::string d = test::temp_folder("stats");
   REQUIRE(test::run_tool("texture checker:size=[128,128] -o " + d + "/in.png").exit_code == 0);
   // A map whose horizon crosses the output: rows with w <= 0 are counted.
-  REQUIRE(test::run_tool("warp " + d + "/in.png " + d + "/out.png --size 64x64 --homography \"1 0 0 0 1 0 0 0.05 -1\""
-                         " --stats-json " + d + "/s.json").exit_code == 0);
+  REQUIRE(test::run_tool("warp " + d + "/in.png " + d +
+                         "/out.png --size 64x64 --homography \"1 0 0 0 1 0 0 0.05 -1\""
+                         " --stats-json " +
+                         d + "/s.json")
+              .exit_code == 0);
   const auto s = nlohmann::json::parse(read_file(d + "/s.json"));
   CHECK(s["pixels"] == 64 * 64);
   CHECK(s["beyond_horizon"] == 64 * 20);  // w = 0.05 (y + 1/2) - 1 <= 0 for y < 20
   CHECK(s["filter"].get<std::string>().rfind("jsinc:radius=3", 0) == 0);
-  for (const char* stage : {"load", "filter", "write", "total"}) CHECK(s["seconds"][stage].get<double>() >= 0);
+  for (const char* stage : {"load", "filter", "write", "total"})
+    CHECK(s["seconds"][stage].get<double>() >= 0);
   CHECK(s["filter_stats"]["texels_read"].get<uint64_t>() > 0);
 }
 

@@ -47,7 +47,8 @@ TEST_CASE("every filter: the impulse response is zero past the support and integ
       const double h = 0.25, span = 14;
       double integral = 0;
       for (double s = -span + h / 2; s < span; s += h)
-        for (double t = -span + h / 2; t < span; t += h) integral += filter->lookup(impulse, center + Vec2(s, t), j).r;
+        for (double t = -span + h / 2; t < span; t += h)
+          integral += filter->lookup(impulse, center + Vec2(s, t), j).r;
       CHECK(integral * h * h == doctest::Approx(1.0).epsilon(0.02));
     }
   }
@@ -88,7 +89,8 @@ TEST_CASE("identity warps reproduce the input (>= 60 dB) and whole-pixel shifts 
     double worst = 0;
     for (int y = 2; y < 48; ++y)
       for (int x = 0; x < 63; ++x)
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(double(shifted.at(x, y)[c]) - in.at(x + 1, y - 2)[c]));
+        for (int c = 0; c < 4; ++c)
+          worst = std::max(worst, std::abs(double(shifted.at(x, y)[c]) - in.at(x + 1, y - 2)[c]));
     CHECK(worst < 1e-5);
   }
 }
@@ -123,10 +125,10 @@ TEST_CASE("max_footprint moves wide footprints to a pyramid level, and the stats
   Texture texture(test::noise_image(256, 256), Address::wrap);
   auto filter = make_filter("jsinc:max_footprint=4", "test");
   // Minification 10: above the budget of 4 texels per axis.
-  BackwardResult r = render_backward(texture, HomographyMap(test::affine(Mat2::Identity() * 10, Vec2(0, 0))), *filter,
-                                     16, 16, 1);
+  BackwardResult r = render_backward(texture, HomographyMap(test::affine(Mat2::Identity() * 10, Vec2(0, 0))),
+                                     *filter, 16, 16, 1);
   CHECK(r.stats.footprint_caps == 256);
-  BackwardResult exact = render_backward(texture, HomographyMap(test::affine(Mat2::Identity() * 3, Vec2(0, 0))),
-                                         *filter, 16, 16, 1);
+  BackwardResult exact = render_backward(
+      texture, HomographyMap(test::affine(Mat2::Identity() * 3, Vec2(0, 0))), *filter, 16, 16, 1);
   CHECK(exact.stats.footprint_caps == 0);
 }

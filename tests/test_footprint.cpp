@@ -1,7 +1,7 @@
 #include <doctest/doctest.h>
 
-#include <Eigen/SVD>
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 
 #include "footprint.hpp"
 

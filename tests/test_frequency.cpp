@@ -38,8 +38,9 @@ TEST_CASE("jsinc under uniform minification keeps the passband and cuts aliasing
       const double gain = measure_grating("jsinc", m, 0.35 * dir).gain;
       const double residual06 = measure_grating("jsinc", m, 0.6 * dir).residual;
       const double residual075 = measure_grating("jsinc", m, 0.75 * dir).residual;
-      MESSAGE(fmt::format("jsinc minification {}: gain(0.35) {:.3f}, residual(0.6) {:.3f}, residual(0.75) {:.3f}",
-                          minification, gain, residual06, residual075));
+      MESSAGE(
+          fmt::format("jsinc minification {}: gain(0.35) {:.3f}, residual(0.6) {:.3f}, residual(0.75) {:.3f}",
+                      minification, gain, residual06, residual075));
       CHECK(gain >= 0.92);
       CHECK(gain <= 1.02);
       CHECK(residual06 <= 0.20);
@@ -58,8 +59,10 @@ TEST_CASE("jsinc-aniso under a rotated 4:1 minification: sharp across, clean alo
     const double g35 = measure_grating("jsinc-aniso", m, 0.35 * across).gain;
     const double r60 = measure_grating("jsinc-aniso", m, 0.6 * along).residual;
     const double r75 = measure_grating("jsinc-aniso", m, 0.75 * along).residual;
-    MESSAGE(fmt::format("jsinc-aniso 4:1 at {} deg: gain(0.25) {:.3f}, gain(0.35) {:.3f}, residual(0.6) {:.3f}, "
-                        "residual(0.75) {:.3f}", angle, g25, g35, r60, r75));
+    MESSAGE(
+        fmt::format("jsinc-aniso 4:1 at {} deg: gain(0.25) {:.3f}, gain(0.35) {:.3f}, residual(0.6) {:.3f}, "
+                    "residual(0.75) {:.3f}",
+                    angle, g25, g35, r60, r75));
     CHECK(g25 >= 0.90);
     CHECK(g35 >= 0.85);
     CHECK(r60 <= 0.30);
@@ -81,9 +84,10 @@ TEST_CASE("the frequency table of the other filters (printed: the paper's 'sinc 
     const double ga = measure_grating(spec, aniso, 0.35 * across).gain;
     const double ra = measure_grating(spec, aniso, 0.75 * along).residual;
     const double g15 = measure_grating(spec, uniform, Vec2(0.15, 0)).gain;
-    MESSAGE(fmt::format("{:<12} uniform 3.3: gain(0.35) {:.3f} residual(0.6) {:.3f} | 4:1 at 30 deg: "
-                        "gain across(0.35) {:.3f} residual along(0.75) {:.3f}",
-                        spec, g, r, ga, ra));
+    MESSAGE(
+        fmt::format("{:<12} uniform 3.3: gain(0.35) {:.3f} residual(0.6) {:.3f} | 4:1 at 30 deg: "
+                    "gain across(0.35) {:.3f} residual along(0.75) {:.3f}",
+                    spec, g, r, ga, ra));
     if (spec == "tent") CHECK(r > 0.5);
     if (spec != "tent") CHECK(g15 > 0.6);
   }

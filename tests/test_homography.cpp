@@ -42,11 +42,12 @@ TEST_CASE("the 4-point fit reproduces a known homography") {
 
 TEST_CASE("singular and malformed homographies are usage errors") {
   CHECK_THROWS_WITH_AS(Homography::parse("1 2 3 2 4 6 0 0 1", "--homography"),
-                       "--homography: homography is singular (it maps the plane onto a line or a point)", UsageError);
+                       "--homography: homography is singular (it maps the plane onto a line or a point)",
+                       UsageError);
   CHECK_THROWS_WITH_AS(Homography::parse("1 0 0 0 1 0 0 0", "--homography"),
                        "--homography: a homography takes 9 numbers, got 8", UsageError);
-  CHECK_THROWS_WITH_AS(Homography::parse("1 0 0 0 x 0 0 0 1", "--homography"), "--homography: 'x' is not a number",
-                       UsageError);
+  CHECK_THROWS_WITH_AS(Homography::parse("1 0 0 0 x 0 0 0 1", "--homography"),
+                       "--homography: 'x' is not a number", UsageError);
   CHECK_THROWS_AS(Homography::parse("1 0 0 0 1 0 0 0 nan", "--homography"), UsageError);
   std::array<Vec2, 4> collinear = {Vec2(0, 0), Vec2(1, 1), Vec2(2, 2), Vec2(3, 3)};
   std::array<Vec2, 4> square = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)};

@@ -19,7 +19,8 @@ TEST_CASE("8-bit sRGB tables are exact: decode is the formula, encode rounds in 
   for (int i = 0; i <= 100000; ++i) {
     const float c = i / 100000.0f;
     const int expected = static_cast<int>(std::lround(linear_to_srgb(c) * 255.0));
-    if (std::abs(linear_to_srgb(c) * 255.0 - std::floor(linear_to_srgb(c) * 255.0) - 0.5) < 1e-4) continue;  // ties
+    if (std::abs(linear_to_srgb(c) * 255.0 - std::floor(linear_to_srgb(c) * 255.0) - 0.5) < 1e-4)
+      continue;  // ties
     REQUIRE(linear_to_srgb8(c) == expected);
   }
   CHECK(linear_to_srgb8(-1.0f) == 0);
@@ -62,8 +63,8 @@ TEST_CASE("EXR keeps linear floats and named extra channels") {
 
 TEST_CASE("missing and unreadable files are input errors naming the file") {
   const std::string dir = test::temp_folder("bad");
-  CHECK_THROWS_WITH_AS(read_image(dir + "/none.png", ColorSpace::automatic), (dir + "/none.png: no such file").c_str(),
-                       InputError);
+  CHECK_THROWS_WITH_AS(read_image(dir + "/none.png", ColorSpace::automatic),
+                       (dir + "/none.png: no such file").c_str(), InputError);
   std::FILE* f = std::fopen((dir + "/junk.png").c_str(), "w");
   std::fputs("not a png", f);
   std::fclose(f);

@@ -13,7 +13,8 @@ TEST_CASE("windowed sincs integrate to 1, vanish past the radius and at the inte
       // Midpoint rule on the lookup table: integral 1 to 1e-5.
       const int n = 200000;
       double sum = 0;
-      for (int i = 0; i < n; ++i) sum += k(static_cast<float>(-radius - 1 + (i + 0.5) * (2 * radius + 2) / n));
+      for (int i = 0; i < n; ++i)
+        sum += k(static_cast<float>(-radius - 1 + (i + 0.5) * (2 * radius + 2) / n));
       CHECK(sum * (2 * radius + 2) / n == doctest::Approx(1.0).epsilon(1e-5));
       CHECK(k(static_cast<float>(radius)) == 0.0f);
       CHECK(k(static_cast<float>(radius + 0.01)) == 0.0f);

@@ -41,9 +41,12 @@ std::pair<double, double> integral_and_outside(const K& k, const Mat2& j) {
   double outside = 0;
   for (int a = 0; a < 360; ++a) {
     const double ang = a * M_PI / 180;
-    const double s = 1.01 * half.x() * std::cos(ang) / std::max(std::abs(std::cos(ang)), std::abs(std::sin(ang)));
-    const double t = 1.01 * half.y() * std::sin(ang) / std::max(std::abs(std::cos(ang)), std::abs(std::sin(ang)));
-    outside = std::max(outside, std::abs(static_cast<double>(k.weight(fp, static_cast<float>(s), static_cast<float>(t)))));
+    const double s =
+        1.01 * half.x() * std::cos(ang) / std::max(std::abs(std::cos(ang)), std::abs(std::sin(ang)));
+    const double t =
+        1.01 * half.y() * std::sin(ang) / std::max(std::abs(std::cos(ang)), std::abs(std::sin(ang)));
+    outside = std::max(
+        outside, std::abs(static_cast<double>(k.weight(fp, static_cast<float>(s), static_cast<float>(t)))));
   }
   return {sum * h * h, outside};
 }
@@ -56,7 +59,8 @@ TEST_CASE_TEMPLATE_DEFINE("every kernel integrates to 1 and is zero past its sup
   K kernel{};
   if constexpr (std::is_same_v<K, JsincKernel>) kernel = JsincKernel{sinc3, FootprintRule::rows};
   if constexpr (std::is_same_v<K, JsincAnisoKernel>) kernel = JsincAnisoKernel{sinc3};
-  if constexpr (std::is_same_v<K, EwaKernel>) kernel = EwaKernel{std::make_shared<GaussianTable>(2.0), 2.0, 0.0};
+  if constexpr (std::is_same_v<K, EwaKernel>)
+    kernel = EwaKernel{std::make_shared<GaussianTable>(2.0), 2.0, 0.0};
   for (const Mat2& j : jacobians()) {
     CAPTURE(to_string(j));
     auto [integral, outside] = integral_and_outside(kernel, j);
@@ -70,14 +74,17 @@ TEST_CASE_TEMPLATE_INVOKE(kernel_properties, JsincKernel, JsincAnisoKernel, EwaK
 TEST_CASE("jsinc equals jsinc-aniso for axis-aligned J") {
   JsincKernel js{sinc3, FootprintRule::rows};
   JsincAnisoKernel ja{sinc3};
-  for (Mat2 j : {Mat2(Vec2(3.0, 1.5).asDiagonal()), Mat2(Vec2(0.5, 2.0).asDiagonal()), Mat2(Vec2(-2.0, 4.0).asDiagonal())}) {
+  for (Mat2 j : {Mat2(Vec2(3.0, 1.5).asDiagonal()), Mat2(Vec2(0.5, 2.0).asDiagonal()),
+                 Mat2(Vec2(-2.0, 4.0).asDiagonal())}) {
     const auto fs = js.footprint(j);
     const auto fa = ja.footprint(j);
     double worst = 0;
     for (double s = -8; s <= 8; s += 0.37)
       for (double t = -8; t <= 8; t += 0.41)
-        worst = std::max(worst, std::abs(static_cast<double>(js.weight(fs, static_cast<float>(s), static_cast<float>(t)) -
-                                                             ja.weight(fa, static_cast<float>(s), static_cast<float>(t)))));
+        worst = std::max(
+            worst,
+            std::abs(static_cast<double>(js.weight(fs, static_cast<float>(s), static_cast<float>(t)) -
+                                         ja.weight(fa, static_cast<float>(s), static_cast<float>(t)))));
     CHECK(worst < 1e-6);
   }
 }
@@ -96,10 +103,14 @@ TEST_CASE("jsinc-aniso turns with a rotated J, jsinc does not") {
     for (double t = -6; t <= 6; t += 0.25) {
       const Vec2 du(s, t), rdu = r * du;
       const float fx = static_cast<float>(rdu.x()), fy = static_cast<float>(rdu.y());
-      aniso_worst = std::max(aniso_worst, std::abs(static_cast<double>(ja.weight(fa1, fx, fy) -
-                                                                       ja.weight(fa0, static_cast<float>(s), static_cast<float>(t)))));
-      jsinc_worst = std::max(jsinc_worst, std::abs(static_cast<double>(js.weight(fs1, fx, fy) -
-                                                                       js.weight(fs0, static_cast<float>(s), static_cast<float>(t)))));
+      aniso_worst =
+          std::max(aniso_worst,
+                   std::abs(static_cast<double>(ja.weight(fa1, fx, fy) - ja.weight(fa0, static_cast<float>(s),
+                                                                                   static_cast<float>(t)))));
+      jsinc_worst =
+          std::max(jsinc_worst,
+                   std::abs(static_cast<double>(js.weight(fs1, fx, fy) - js.weight(fs0, static_cast<float>(s),
+                                                                                   static_cast<float>(t)))));
     }
   const double peak = ja.weight(fa0, 0, 0);
   CHECK(aniso_worst < 1e-4 * peak);

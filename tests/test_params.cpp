@@ -26,10 +26,12 @@ TEST_CASE("bad SPEC strings are usage errors that name the place and list the va
     }
     return "no error";
   };
-  CHECK(message("jsincc") == "--filter: unknown filter 'jsincc' (valid: jsinc, jsinc-aniso, ewa, tent, box, trilinear, "
-                             "oiio, supersample)");
+  CHECK(message("jsincc") ==
+        "--filter: unknown filter 'jsincc' (valid: jsinc, jsinc-aniso, ewa, tent, box, trilinear, "
+        "oiio, supersample)");
   CHECK(message("jsinc:raduis=3") ==
-        "--filter: unknown parameter 'raduis' for 'jsinc' (valid: radius, window, beta, footprint, max_footprint)");
+        "--filter: unknown parameter 'raduis' for 'jsinc' (valid: radius, window, beta, footprint, "
+        "max_footprint)");
   CHECK(message("jsinc:radius=0") == "--filter: 'radius' of 'jsinc' = 0 is out of range [0.5, 16]");
   CHECK(message("jsinc:radius=abc") == "--filter: 'radius' of 'jsinc' must be a number, got \"abc\"");
   CHECK(message("jsinc:window=gauss") ==

@@ -46,8 +46,8 @@ struct EwaKernel {
   struct Footprint {
     float q11, q12, q22;  ///< the conic V^-1
     float norm;
-    double v11, v22;      ///< diagonal of V, for the bounding box
-    double extent;        ///< largest singular value of J (texels per pixel, widest axis)
+    double v11, v22;  ///< diagonal of V, for the bounding box
+    double extent;    ///< largest singular value of J (texels per pixel, widest axis)
   };
   static constexpr bool separable = false;
 
@@ -62,16 +62,22 @@ struct EwaKernel {
     const double det = v.determinant();
     const Mat2 q = v.inverse();
     const double mass = 1 - std::exp(-0.5 * cutoff * cutoff);
-    return {static_cast<float>(q(0, 0)), static_cast<float>(q(0, 1)), static_cast<float>(q(1, 1)),
-            static_cast<float>(1 / (2 * M_PI * std::sqrt(det) * mass)), v(0, 0), v(1, 1),
+    return {static_cast<float>(q(0, 0)),
+            static_cast<float>(q(0, 1)),
+            static_cast<float>(q(1, 1)),
+            static_cast<float>(1 / (2 * M_PI * std::sqrt(det) * mass)),
+            v(0, 0),
+            v(1, 1),
             principal_footprint(jacobian).s1};
   }
   double extent(const Footprint& f) const { return f.extent; }
   /// The ellipse du^T V^-1 du = R_g^2 lies within |ds| <= R_g sqrt(V11), |dt| <= R_g sqrt(V22).
-  Vec2 half_extent(const Footprint& f) const { return {cutoff * std::sqrt(f.v11), cutoff * std::sqrt(f.v22)}; }
+  Vec2 half_extent(const Footprint& f) const {
+    return {cutoff * std::sqrt(f.v11), cutoff * std::sqrt(f.v22)};
+  }
   float weight(const Footprint& f, float ds, float dt) const {
     float q = f.q11 * ds * ds + 2 * f.q12 * ds * dt + f.q22 * dt * dt;
-    return (*g)(q) * f.norm;
+    return (*g)(q)*f.norm;
   }
 };
 

@@ -48,8 +48,8 @@ class KernelFilter : public Filter {
     const double extent = m_kernel.extent(fp);
     if (extent > m_max_footprint && texture.level_count() > 1) {
       // The coarsest level L with extent / 2^L <= max_footprint.
-      const int level_index =
-          std::min(static_cast<int>(std::ceil(std::log2(extent / m_max_footprint))), texture.level_count() - 1);
+      const int level_index = std::min(static_cast<int>(std::ceil(std::log2(extent / m_max_footprint))),
+                                       texture.level_count() - 1);
       const TextureLevel& level = texture.level(level_index);
       Mat2 j = jacobian;
       j.row(0) /= level.scale_s;

@@ -18,7 +18,7 @@ struct JsincKernel {
   FootprintRule rule = FootprintRule::rows;
 
   struct Footprint {
-    float inv_s, inv_t;      ///< 1 / sigma
+    float inv_s, inv_t;  ///< 1 / sigma
     double sigma_s, sigma_t;
   };
   static constexpr bool separable = true;

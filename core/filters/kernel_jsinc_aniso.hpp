@@ -27,9 +27,15 @@ struct JsincAnisoKernel {
   Footprint footprint(const Mat2& jacobian) const {
     PrincipalFootprint p = principal_footprint(jacobian);
     double a1 = std::max(p.s1, 1.0), a2 = std::max(p.s2, 1.0);
-    return {static_cast<float>(p.e1.x()), static_cast<float>(p.e1.y()), static_cast<float>(p.e2.x()),
-            static_cast<float>(p.e2.y()), static_cast<float>(1 / a1),     static_cast<float>(1 / a2),
-            static_cast<float>(1 / (a1 * a2)), a1, a2};
+    return {static_cast<float>(p.e1.x()),
+            static_cast<float>(p.e1.y()),
+            static_cast<float>(p.e2.x()),
+            static_cast<float>(p.e2.y()),
+            static_cast<float>(1 / a1),
+            static_cast<float>(1 / a2),
+            static_cast<float>(1 / (a1 * a2)),
+            a1,
+            a2};
   }
   double extent(const Footprint& f) const { return std::max(f.a1, f.a2); }
   /// Bounding box of the rotated rectangle |e1.du| < R a1, |e2.du| < R a2.

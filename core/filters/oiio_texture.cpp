@@ -50,8 +50,8 @@ void OiioTextureFilter::prepare(const Texture& texture) {
   state->width = texture.width();
   state->height = texture.height();
   state->address = texture.address();
-  state->path = (fs::temp_directory_path() /
-                 fmt::format("splat-oiio-{}-{}.exr", ::getpid(), counter++)).string();
+  state->path =
+      (fs::temp_directory_path() / fmt::format("splat-oiio-{}-{}.exr", ::getpid(), counter++)).string();
 
   const Image img = texture.level0_image();
   OIIO::ImageSpec spec(img.width(), img.height(), 4, OIIO::TypeDesc::FLOAT);
@@ -70,7 +70,8 @@ void OiioTextureFilter::prepare(const Texture& texture) {
   state->system->attribute("autotile", 0);
   state->name = OIIO::ustring(state->path);
   state->handle = state->system->get_texture_handle(state->name);
-  if (!state->handle) input_error(state->path, "OpenImageIO cannot open its texture: {}", state->system->geterror());
+  if (!state->handle)
+    input_error(state->path, "OpenImageIO cannot open its texture: {}", state->system->geterror());
   m_state = std::move(state);
 }
 
@@ -103,8 +104,9 @@ void OiioTextureFilter::render(const Texture&, const ScreenMap& map, const Tile&
         const Mat2& j = q.jacobian;
         float result[4] = {0, 0, 0, 0};
         ts.texture(m_state->handle, thread_info, opt, static_cast<float>(q.u.x() / w),
-                   static_cast<float>(q.u.y() / h), static_cast<float>(j(0, 0) / w), static_cast<float>(j(1, 0) / h),
-                   static_cast<float>(j(0, 1) / w), static_cast<float>(j(1, 1) / h), 4, result);
+                   static_cast<float>(q.u.y() / h), static_cast<float>(j(0, 0) / w),
+                   static_cast<float>(j(1, 0) / h), static_cast<float>(j(0, 1) / w),
+                   static_cast<float>(j(1, 1) / h), 4, result);
         c = {result[0], result[1], result[2], result[3]};
       }
       out.at(x, y) = c;

@@ -21,8 +21,9 @@ uint32_t hash32(uint32_t x) {
 }
 
 double unit_jitter(int px, int py, int k) {
-  uint32_t h = hash32(static_cast<uint32_t>(px) * 0x9e3779b1U ^ hash32(static_cast<uint32_t>(py) + 0x632be5abU) ^
-                      hash32(static_cast<uint32_t>(k) * 0x85ebca6bU));
+  uint32_t h =
+      hash32(static_cast<uint32_t>(px) * 0x9e3779b1U ^ hash32(static_cast<uint32_t>(py) + 0x632be5abU) ^
+             hash32(static_cast<uint32_t>(k) * 0x85ebca6bU));
   return (h >> 8) * (1.0 / 16777216.0);
 }
 
@@ -47,9 +48,12 @@ std::string SupersampleFilter::to_string() const {
 
 double SupersampleFilter::pixel_radius() const {
   switch (m_pixel) {
-    case PixelFilter::gaussian: return kGaussianRadius;
-    case PixelFilter::lanczos3: return 3;
-    case PixelFilter::box: return 0.5;
+    case PixelFilter::gaussian:
+      return kGaussianRadius;
+    case PixelFilter::lanczos3:
+      return 3;
+    case PixelFilter::box:
+      return 0.5;
   }
   return 0.5;
 }
@@ -58,8 +62,10 @@ double SupersampleFilter::pixel_weight(double d) const {
   switch (m_pixel) {
     case PixelFilter::gaussian:
       return std::max(0.0, gaussian(d, kGaussianSigma) - gaussian(kGaussianRadius, kGaussianSigma));
-    case PixelFilter::lanczos3: return m_lanczos3->exact(d);
-    case PixelFilter::box: return box(static_cast<float>(d));
+    case PixelFilter::lanczos3:
+      return m_lanczos3->exact(d);
+    case PixelFilter::box:
+      return box(static_cast<float>(d));
   }
   return 0;
 }
@@ -86,8 +92,8 @@ Rgba SupersampleFilter::reconstruct(const Texture& texture, const Vec2& u) const
     for (int ch = 0; ch < 4; ++ch) acc[ch] += wt[b] * racc[ch];
   }
   const double inv = 1 / (sum_s * sum_t);  // Lanczos-4 taps sum to about, not exactly, 1
-  return {static_cast<float>(acc[0] * inv), static_cast<float>(acc[1] * inv), static_cast<float>(acc[2] * inv),
-          static_cast<float>(acc[3] * inv)};
+  return {static_cast<float>(acc[0] * inv), static_cast<float>(acc[1] * inv),
+          static_cast<float>(acc[2] * inv), static_cast<float>(acc[3] * inv)};
 }
 
 void SupersampleFilter::render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
