@@ -1,5 +1,6 @@
 #include "files.hpp"
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 
@@ -11,12 +12,27 @@ namespace splat {
 
 namespace fs = std::filesystem;
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const fs::path dest(path);
+std::string temporary_path_beside(const std::string& dest_path) {
+  static std::atomic<int> counter{0};
+  const fs::path dest(dest_path);
   if (!dest.parent_path().empty() && !fs::is_directory(dest.parent_path()))
-    input_error(path, "folder '{}' does not exist", dest.parent_path().string());
-  const fs::path tmp =
-      dest.parent_path() / ("." + dest.filename().string() + ".tmp" + std::to_string(::getpid()));
+    input_error(dest_path, "folder '{}' does not exist", dest.parent_path().string());
+  const std::string name = "." + dest.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                           std::to_string(counter++) + dest.extension().string();
+  return (dest.parent_path() / name).string();
+}
+
+void move_into_place(const std::string& tmp, const std::string& dest) {
+  std::error_code ec;
+  fs::rename(tmp, dest, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    input_error(dest, "cannot move the finished file into place: {}", ec.message());
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = temporary_path_beside(path);
   {
     std::ofstream out(tmp, std::ios::binary);
     out << content;
@@ -27,12 +43,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
       input_error(path, "cannot write file");
     }
   }
-  std::error_code ec;
-  fs::rename(tmp, dest, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    input_error(path, "cannot move the finished file into place: {}", ec.message());
-  }
+  move_into_place(tmp, path);
 }
 
 }  // namespace splat

@@ -6,6 +6,13 @@
 
 namespace splat {
 
+/// A unique temporary name in the folder of `dest` that keeps its extension (OIIO picks a format
+/// by it): "dir/.name.tmpPID-N.ext". An InputError if the folder does not exist.
+std::string temporary_path_beside(const std::string& dest);
+
+/// Renames `tmp` to `dest`; on failure removes `tmp` and throws an InputError naming `dest`.
+void move_into_place(const std::string& tmp, const std::string& dest);
+
 /// Writes `content` to `path` through a temporary file in the same folder; an InputError names
 /// the path if it cannot.
 void write_file_atomic(const std::string& path, const std::string& content);

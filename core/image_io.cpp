@@ -1,16 +1,15 @@
 #include "image_io.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <memory>
 
 #include <OpenImageIO/imageio.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include "color.hpp"
 #include "error.hpp"
+#include "files.hpp"
 
 namespace splat {
 
@@ -84,23 +83,8 @@ bool is_float_format(const std::string& path) {
   return ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".pfm";
 }
 
-namespace {
-
-// A temporary name beside the destination that keeps its extension (OIIO picks the format by it).
-std::string temporary_name(const fs::path& dest) {
-  static std::atomic<int> counter{0};
-  fs::path dir = dest.parent_path();
-  std::string name = "." + dest.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                     std::to_string(counter++) + dest.extension().string();
-  return (dir / name).string();
-}
-
-}  // namespace
-
 void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
-  const fs::path dest(path);
-  if (!dest.parent_path().empty() && !fs::is_directory(dest.parent_path()))
-    input_error(path, "folder '{}' does not exist", dest.parent_path().string());
+  const std::string tmp = temporary_path_beside(path);
   const bool float_format = is_float_format(path);
   if (!options.extra.empty() && !float_format)
     throw std::logic_error("extra channels need a float format: " + path);
@@ -161,7 +145,6 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
   if (float_format && spec.find_attribute("DateTime") == nullptr)
     spec.attribute("DateTime", "1970:01:01 00:00:00");
 
-  const std::string tmp = temporary_name(dest);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) input_error(path, "cannot write this format: {}", OIIO::geterror());
   bool ok = out->open(tmp, spec) &&
@@ -174,12 +157,7 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
     fs::remove(tmp, ec);
     input_error(path, "cannot write image: {}", err);
   }
-  std::error_code ec;
-  fs::rename(tmp, dest, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    input_error(path, "cannot move the finished image into place: {}", ec.message());
-  }
+  move_into_place(tmp, path);
 }
 
 }  // namespace splat
