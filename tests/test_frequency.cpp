@@ -78,7 +78,8 @@ TEST_CASE("the frequency table of the other filters (printed: the paper's 'sinc 
   const Mat2 aniso = anisotropic_map(4, 1, 30);
   const double a = M_PI / 6;
   const Vec2 along(std::cos(a), std::sin(a)), across(-std::sin(a), std::cos(a));
-  for (const std::string spec : {"jsinc", "jsinc-aniso", "ewa", "tent", "trilinear", "oiio"}) {
+  for (const std::string spec :
+       {"jsinc", "jsinc-aniso", "ewa", "tent", "trilinear", "oiio", "oiio:mip=trilinear,interp=bilinear"}) {
     const double g = measure_grating(spec, uniform, Vec2(0.35, 0)).gain;
     const double r = measure_grating(spec, uniform, Vec2(0.6, 0)).residual;
     const double ga = measure_grating(spec, aniso, 0.35 * across).gain;
