@@ -85,7 +85,9 @@ int run_warp(const WarpOptions& o) {
   Stopwatch writing;
   WriteOptions wo;
   wo.channels = in.channels;
-  wo.colorspace = colorspace;  // auto: integer formats get sRGB, float formats stay linear
+  // auto: the output is encoded the way the input was decoded (DESIGN section 9), so an input
+  // that declares itself linear stays linear; float formats (EXR) are linear in any case.
+  wo.colorspace = colorspace == ColorSpace::automatic && !in.decoded_srgb ? ColorSpace::linear : colorspace;
   wo.metadata = {{"splat:filter", filter->to_string()}, {"splat:homography", h.to_string()}};
   write_image(o.output, result.image, wo);
   const double write_seconds = writing.seconds();
