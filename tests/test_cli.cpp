@@ -116,16 +116,19 @@ TEST_CASE("--list-filters lists every registry entry with its parameters") {
   CHECK(list.find("max_footprint") != std::string::npos);
 }
 
-TEST_CASE("--colorspace auto encodes the output the way the input was decoded: identity warps keep the codes") {
+TEST_CASE(
+    "--colorspace auto encodes the output the way the input was decoded: identity warps keep the codes") {
   const std::string d = test::temp_folder("colorspace");
   const std::string id = " --homography \"1 0 0 0 1 0 0 0 1\"";
   // An sRGB PNG (decoded, filtered in linear light, encoded) and one that declares itself linear
   // (gAMA 1: neither decoded nor encoded) both come back with their own 8-bit codes.
   REQUIRE(test::run_tool("texture zoneplate:size=[64,64] -o " + d + "/srgb.png").exit_code == 0);
-  REQUIRE(test::run_tool("texture zoneplate:size=[64,64] --colorspace linear -o " + d + "/linear.png").exit_code == 0);
+  REQUIRE(test::run_tool("texture zoneplate:size=[64,64] --colorspace linear -o " + d + "/linear.png")
+              .exit_code == 0);
   for (const std::string name : {"srgb", "linear"}) {
     CAPTURE(name);
-    REQUIRE(test::run_tool("warp " + d + "/" + name + ".png " + d + "/" + name + "-out.png" + id).exit_code == 0);
+    REQUIRE(test::run_tool("warp " + d + "/" + name + ".png " + d + "/" + name + "-out.png" + id).exit_code ==
+            0);
     const Image in = read_image(d + "/" + name + ".png", ColorSpace::linear).image;
     const Image out = read_image(d + "/" + name + "-out.png", ColorSpace::linear).image;
     CHECK(test::max_abs_diff(in, out) < 0.5 / 255);
