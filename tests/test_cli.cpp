@@ -134,3 +134,21 @@ TEST_CASE(
     CHECK(test::max_abs_diff(in, out) < 0.5 / 255);
   }
 }
+
+TEST_CASE("bench warp runs end to end on a small size and reports every contender") {
+  // A smoke test of the benchmark's plumbing (not its timings): splat only, 64x64, n = 2.
+  const std::string d = test::temp_folder("bench");
+  const test::RunResult r = test::run_tool(
+      "bench warp --size 64 --runs 1 --no-peers --reference-n 2 --filters jsinc,ewa"
+      " --dir " +
+      d + " --json " + d + "/bench.json");
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(read_file(d + "/bench.json"));
+  REQUIRE(j["results"].size() == 2);
+  for (const auto& row : j["results"]) {
+    CHECK(row["seconds"].size() == 1);
+    CHECK(row["psnr"].get<double>() > 15.0);  // a sane warp of a zone plate, not noise
+    CHECK(row["psnr"].get<double>() < 80.0);  // and not the reference itself
+  }
+  CHECK(fs::exists(d + "/reference.exr"));
+}
