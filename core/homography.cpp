@@ -70,8 +70,7 @@ Homography Homography::fit(const std::array<Vec2, 4>& from, const std::array<Vec
   return Homography(m);
 }
 
-Mat2 Homography::jacobian(const Vec2& x) const {
-  const Mapped p = map(x);
+Mat2 Homography::jacobian(const Mapped& p) const {
   const double s = p.u.x(), t = p.u.y(), w = p.w;
   Mat2 j;
   j << (m_h(0, 0) - s * m_h(2, 0)) / w, (m_h(0, 1) - s * m_h(2, 1)) / w,  //

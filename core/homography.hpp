@@ -32,7 +32,9 @@ class Homography {
 
   /// Eq. 2, analytic: with w = h31 x + h32 y + h33 and (s, t) = map(x),
   /// J11 = (h11 - s h31)/w, J12 = (h12 - s h32)/w, J21 = (h21 - t h31)/w, J22 = (h22 - t h32)/w.
-  Mat2 jacobian(const Vec2& x) const;
+  Mat2 jacobian(const Vec2& x) const { return jacobian(map(x)); }
+  /// The same from an already mapped point (saves mapping x twice on the per-pixel path).
+  Mat2 jacobian(const Mapped& mapped) const;
 
   Homography inverse() const;
   const Mat3& matrix() const { return m_h; }

@@ -20,7 +20,7 @@ class HomographyMap : public ScreenMap {
       q.valid = m.w > 0 && m.u.allFinite();
       if (!q.valid) continue;
       q.u = m.u;
-      q.jacobian = m_h.jacobian(p);
+      q.jacobian = m_h.jacobian(m);
       q.valid = q.jacobian.allFinite();
     }
   }
