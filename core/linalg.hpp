@@ -3,6 +3,7 @@
 /// Texture space u = (s, t) is in texel units; screen space x = (x, y) in pixel units, y down.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <string>
 

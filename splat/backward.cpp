@@ -1,6 +1,7 @@
 #include "backward.hpp"
 
 #include "parallel.hpp"
+#include "progress.hpp"
 
 namespace splat {
 
@@ -11,13 +12,15 @@ constexpr int kTileSize = 32;
 }  // namespace
 
 BackwardResult render_backward(const Texture& texture, const ScreenMap& map, const Filter& filter, int width,
-                               int height, int threads) {
+                               int height, int threads, Progress* progress) {
   // Every filter writes every pixel of its tile, so the image starts unset.
   BackwardResult result{Image(width, height, Image::Uninitialized{}), {}};
   const std::vector<Tile> tiles = make_tiles(width, height, kTileSize);
   std::vector<FilterStats> tile_stats(tiles.size());
-  parallel_for_tiles(tiles.size(), threads,
-                     [&](size_t i) { filter.render(texture, map, tiles[i], result.image, tile_stats[i]); });
+  parallel_for_tiles(tiles.size(), threads, [&](size_t i) {
+    filter.render(texture, map, tiles[i], result.image, tile_stats[i]);
+    if (progress) progress->tick();
+  });
   for (const FilterStats& s : tile_stats) result.stats.merge(s);
   return result;
 }

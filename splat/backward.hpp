@@ -13,7 +13,10 @@ struct BackwardResult {
   FilterStats stats;
 };
 
+class Progress;
+
+/// `progress`, if given, is ticked once per finished tile.
 BackwardResult render_backward(const Texture& texture, const ScreenMap& map, const Filter& filter, int width,
-                               int height, int threads);
+                               int height, int threads, Progress* progress = nullptr);
 
 }  // namespace splat

@@ -13,6 +13,7 @@ using Command = std::function<int()>;
 Command add_warp_command(CLI::App& app);
 Command add_texture_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
 
 /// "WxH" with each side in [1, 16384].
 std::pair<int, int> parse_size(const std::string& text, const std::string& where);

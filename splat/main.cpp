@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     splat::Command run = adder(app);
     commands.emplace_back(app.get_subcommands({})[before], std::move(run));
   };
+  add(splat::add_render_command);
   add(splat::add_warp_command);
   add(splat::add_texture_command);
   add(splat::add_bench_command);

@@ -1,0 +1,42 @@
+#include "camera.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "error.hpp"
+
+namespace splat {
+
+Camera::Camera(const CameraSpec& spec, const std::string& where) : m_spec(spec) {
+  const Vec3 forward = spec.target - spec.eye;
+  if (!(forward.norm() > 1e-12)) input_error(where, "camera eye and target coincide");
+  const Vec3 back = -forward.normalized();
+  const Vec3 right = spec.up.cross(back);
+  if (!(right.norm() > 1e-9 * spec.up.norm()) || !(spec.up.norm() > 0))
+    input_error(where, "camera up is parallel to the view direction (or zero)");
+  if (!(spec.fov_y_deg > 0 && spec.fov_y_deg < 180))
+    input_error(where, "camera fov_y_deg must be in (0, 180)");
+  if (!(spec.near > 0)) input_error(where, "camera near must be positive");
+  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384)
+    input_error(where, "camera size {}x{} is outside 1x1 .. 16384x16384", spec.width, spec.height);
+  const Vec3 r = right.normalized(), u = back.cross(r);
+  m_rotation.row(0) = r;
+  m_rotation.row(1) = u;
+  m_rotation.row(2) = back;
+  m_focal = 0.5 * spec.height / std::tan(0.5 * spec.fov_y_deg * M_PI / 180);
+  const double cx = 0.5 * spec.width, cy = 0.5 * spec.height;
+  // (x d, y d, d) with d = -Z: f X + cx d, -f Y + cy d, d.
+  m_k << m_focal, 0, -cx, 0, -m_focal, -cy, 0, 0, -1;
+}
+
+Eigen::Matrix<double, 2, 3> Camera::projection_jacobian(const Vec3& world) const {
+  const Vec3 p = to_camera(world);
+  const double d = -p.z();
+  // x = cx + f X / d, y = cy - f Y / d, d = -Z: derivatives in camera space, then by rotation.
+  Eigen::Matrix<double, 2, 3> j;
+  j << m_focal / d, 0, m_focal * p.x() / (d * d), 0, -m_focal / d, -m_focal * p.y() / (d * d);
+  return j * m_rotation;
+}
+
+}  // namespace splat

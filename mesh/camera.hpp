@@ -1,0 +1,45 @@
+#pragma once
+/// A look-at pinhole camera. Camera space: x right, y up, looking down -z; the depth of a point
+/// is d = -z. Screen: pixel units, y down, x = cx + f X / d, y = cy - f Y / d with
+/// f = (height / 2) / tan(fov_y / 2) and (cx, cy) the image center. In homogeneous form
+/// (x d, y d, d) = K P for camera-space P, with K below, so a plane maps by a homography.
+
+#include <string>
+
+#include "linalg.hpp"
+
+namespace splat {
+
+struct CameraSpec {
+  Vec3 eye{0, 0.4, 2.2}, target{0, 0.1, 0}, up{0, 1, 0};
+  double fov_y_deg = 40;
+  int width = 512, height = 512;
+  double near = 0.01;
+};
+
+class Camera {
+ public:
+  /// Checks the spec (eye != target, up not parallel to the view, 0 < fov < 180, near > 0);
+  /// errors name `where`.
+  Camera(const CameraSpec& spec, const std::string& where);
+
+  const CameraSpec& spec() const { return m_spec; }
+  int width() const { return m_spec.width; }
+  int height() const { return m_spec.height; }
+  double focal() const { return m_focal; }
+
+  Vec3 to_camera(const Vec3& world) const { return m_rotation * (world - m_spec.eye); }
+  /// Homogeneous screen coordinates (x d, y d, d) of a camera-space point.
+  Vec3 homogeneous(const Vec3& camera_point) const { return m_k * camera_point; }
+  /// D pi: the 2x3 Jacobian of the screen position with respect to the world position.
+  Eigen::Matrix<double, 2, 3> projection_jacobian(const Vec3& world) const;
+  const Mat3& k() const { return m_k; }
+
+ private:
+  CameraSpec m_spec;
+  Mat3 m_rotation;  ///< world -> camera
+  Mat3 m_k;
+  double m_focal;
+};
+
+}  // namespace splat

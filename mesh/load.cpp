@@ -1,0 +1,79 @@
+#include "load.hpp"
+
+#include <filesystem>
+
+// MeshIO must come before the mesh type (OpenMesh's readers register through it).
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include "error.hpp"
+
+namespace splat {
+
+namespace {
+
+struct Traits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  using TexCoord2D = OpenMesh::Vec2d;
+};
+using OpenTriMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
+  if (!std::filesystem::exists(path)) input_error(path, "no such file");
+  // OpenMesh writes its own warnings to stderr; errors here are one line of ours.
+  omerr().disable();
+  omlog().disable();
+  OpenTriMesh m;
+  m.request_halfedge_texcoords2D();
+  m.request_vertex_texcoords2D();
+  m.request_vertex_normals();
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::FaceTexCoord |
+                                  OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::VertexNormal;
+  if (!OpenMesh::IO::read_mesh(m, path, options))
+    input_error(path, "cannot read mesh (not a valid OBJ, PLY, OFF or STL file)");
+  if (m.n_faces() == 0) input_error(path, "mesh has no faces");
+
+  TriangleMesh mesh;
+  mesh.positions.reserve(m.n_vertices());
+  for (auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    mesh.positions.emplace_back(p[0], p[1], p[2]);
+  }
+  const bool face_uv = options.face_has_texcoord(), vertex_uv = options.vertex_has_texcoord();
+  const bool vertex_normals = options.vertex_has_normal();
+  for (auto f : m.faces()) {
+    std::array<int, 3> idx{};
+    std::array<Vec2, 3> uv{};
+    std::array<Vec3, 3> n{};
+    int k = 0;
+    for (auto h : m.fh_range(f)) {
+      if (k == 3) break;
+      const auto v = m.to_vertex_handle(h);
+      idx[k] = v.idx();
+      const auto& t = face_uv ? m.texcoord2D(h) : m.texcoord2D(v);
+      uv[k] = Vec2(t[0], t[1]);
+      const auto& vn = m.normal(v);
+      n[k] = Vec3(vn[0], vn[1], vn[2]);
+      ++k;
+    }
+    if (k != 3) continue;
+    mesh.faces.push_back(idx);
+    if (face_uv || vertex_uv) mesh.uvs.push_back(uv);
+    if (vertex_normals) mesh.normals.push_back(n);
+  }
+  MeshReport r = validate(mesh);
+  if (mesh.faces.empty())
+    input_error(path, "mesh has no valid faces ({} read, all degenerate or non-finite)", r.faces_read);
+  if (!vertex_normals) compute_normals(mesh);
+  for (auto& corners : mesh.normals)
+    for (Vec3& nn : corners)
+      if (nn.norm() > 0) nn.normalize();
+  if (report) *report = r;
+  return mesh;
+}
+
+}  // namespace splat

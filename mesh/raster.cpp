@@ -1,0 +1,148 @@
+#include "raster.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+
+namespace splat {
+
+namespace {
+
+constexpr double kSubpixel = 256.0;  // fixed-point steps per pixel
+constexpr double kGuard = 1 << 20;   // guard band beyond the image, in pixels
+
+using Polygon = std::vector<Vec3>;  // camera space, or (x, y, unused) on screen
+
+// Sutherland-Hodgman against d >= near (d = -z).
+Polygon clip_near(const Polygon& in, double near) {
+  Polygon out;
+  for (size_t i = 0; i < in.size(); ++i) {
+    const Vec3& a = in[i];
+    const Vec3& b = in[(i + 1) % in.size()];
+    const double da = -a.z() - near, db = -b.z() - near;
+    if (da >= 0) out.push_back(a);
+    if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
+// Clips a screen polygon against one axis-aligned line: keep coordinate[axis] * sign <= limit.
+Polygon clip_2d(const Polygon& in, int axis, double sign, double limit) {
+  Polygon out;
+  for (size_t i = 0; i < in.size(); ++i) {
+    const Vec3& a = in[i];
+    const Vec3& b = in[(i + 1) % in.size()];
+    const double fa = limit - sign * a[axis], fb = limit - sign * b[axis];
+    if (fa >= 0) out.push_back(a);
+    if ((fa >= 0) != (fb >= 0)) out.push_back(a + (b - a) * (fa / (fa - fb)));
+  }
+  return out;
+}
+
+struct Fixed {
+  int64_t x, y;
+};
+
+int64_t edge(const Fixed& a, const Fixed& b, int64_t px, int64_t py) {
+  return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+}
+
+// Top-left rule for a positively oriented triangle in y-down screen space: a pixel center on an
+// edge belongs to the triangle if the edge is a top edge (horizontal, dx > 0) or a left edge
+// (dy < 0). For the reversed edge of a neighbour the test is the complement, so a shared edge's
+// pixels go to exactly one side.
+bool owns_edge(const Fixed& a, const Fixed& b) {
+  const int64_t dx = b.x - a.x, dy = b.y - a.y;
+  return dy < 0 || (dy == 0 && dx > 0);
+}
+
+template <class Visit>
+void fill_triangle(Fixed a, Fixed b, Fixed c, int width, int height, Visit&& visit) {
+  int64_t area = edge(a, b, c.x, c.y);
+  if (area == 0) return;
+  if (area < 0) std::swap(b, c);
+  const int64_t x_lo = std::min({a.x, b.x, c.x}), x_hi = std::max({a.x, b.x, c.x});
+  const int64_t y_lo = std::min({a.y, b.y, c.y}), y_hi = std::max({a.y, b.y, c.y});
+  const int s = static_cast<int>(kSubpixel);
+  // Pixels whose centers (px + 1/2) * s may lie inside.
+  const int px0 = std::max<int64_t>(0, (x_lo - s / 2 + s - 1) / s - 1),
+            px1 = std::min<int64_t>(width - 1, (x_hi - s / 2) / s + 1);
+  const int py0 = std::max<int64_t>(0, (y_lo - s / 2 + s - 1) / s - 1),
+            py1 = std::min<int64_t>(height - 1, (y_hi - s / 2) / s + 1);
+  const bool own_ab = owns_edge(a, b), own_bc = owns_edge(b, c), own_ca = owns_edge(c, a);
+  for (int py = py0; py <= py1; ++py) {
+    const int64_t cy = static_cast<int64_t>(py) * s + s / 2;
+    for (int px = px0; px <= px1; ++px) {
+      const int64_t cx = static_cast<int64_t>(px) * s + s / 2;
+      const int64_t e0 = edge(a, b, cx, cy), e1 = edge(b, c, cx, cy), e2 = edge(c, a, cx, cy);
+      if ((e0 > 0 || (e0 == 0 && own_ab)) && (e1 > 0 || (e1 == 0 && own_bc)) &&
+          (e2 > 0 || (e2 == 0 && own_ca)))
+        visit(px, py);
+    }
+  }
+}
+
+}  // namespace
+
+GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats) {
+  GBuffer g;
+  g.width = camera.width();
+  g.height = camera.height();
+  g.face.assign(static_cast<size_t>(g.width) * g.height, -1);
+  g.depth.assign(g.face.size(), std::numeric_limits<float>::infinity());
+  const double near = camera.spec().near;
+  for (size_t o = 0; o < objects.size(); ++o) {
+    const TriangleMesh& mesh = *objects[o];
+    for (size_t f = 0; f < mesh.face_count(); ++f) {
+      ++stats.faces;
+      Polygon poly = {camera.to_camera(mesh.corner(f, 0)), camera.to_camera(mesh.corner(f, 1)),
+                      camera.to_camera(mesh.corner(f, 2))};
+      Mat3 m;
+      for (int k = 0; k < 3; ++k) m.col(k) = camera.homogeneous(poly[k]);
+      const double scale = m.cwiseAbs().maxCoeff();
+      if (!(std::abs((m / scale).determinant()) > 1e-14)) {
+        ++stats.edge_on;
+        continue;
+      }
+      poly = clip_near(poly, near);
+      if (poly.size() < 3) {
+        ++stats.behind;
+        continue;
+      }
+      for (Vec3& p : poly) {
+        const Vec3 h = camera.homogeneous(p);
+        p = Vec3(h.x() / h.z(), h.y() / h.z(), 0);
+      }
+      poly = clip_2d(poly, 0, 1, g.width + kGuard);
+      poly = clip_2d(poly, 0, -1, kGuard);
+      poly = clip_2d(poly, 1, 1, g.height + kGuard);
+      poly = clip_2d(poly, 1, -1, kGuard);
+      if (poly.size() < 3) continue;
+      const int32_t id = static_cast<int32_t>(g.faces.size());
+      g.faces.push_back({static_cast<int>(o), static_cast<int>(f), m.inverse()});
+      const Mat3& inv = g.faces.back().screen_to_bary;
+      std::vector<Fixed> fixed;
+      for (const Vec3& p : poly)
+        fixed.push_back({static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
+                         static_cast<int64_t>(std::llround(p.y() * kSubpixel))});
+      for (size_t k = 1; k + 1 < fixed.size(); ++k)
+        fill_triangle(fixed[0], fixed[k], fixed[k + 1], g.width, g.height, [&](int px, int py) {
+          const Vec3 mu = inv * Vec3(px + 0.5, py + 0.5, 1);
+          const double sum = mu.sum();
+          if (!(sum > 0)) return;
+          const float d = static_cast<float>(1 / sum);
+          const size_t i = static_cast<size_t>(py) * g.width + px;
+          if (d < g.depth[i]) {
+            g.depth[i] = d;
+            g.face[i] = id;
+          }
+        });
+    }
+  }
+  for (int32_t f : g.face) stats.pixels += f >= 0;
+  return g;
+}
+
+}  // namespace splat

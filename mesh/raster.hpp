@@ -1,0 +1,50 @@
+#pragma once
+/// The screen-space rasterizer: z-buffer, face id per pixel, near-plane clipping, the top-left
+/// fill rule, perspective-correct barycentrics.
+///
+/// For a triangle with camera-space corners P_i, the columns of M = K [P0 P1 P2] are its
+/// homogeneous screen corners; for a pixel x, mu = M^-1 (x, y, 1) are barycentrics up to a
+/// factor, lambda = mu / sum(mu), and the depth is d = 1 / sum(mu) (K P = d (x, y, 1) with
+/// P = sum lambda_i P_i). So M^-1 is all a pixel needs of its face, and the map from screen to
+/// texture is the homography [U; 1] M^-1 (paper Eq. 1). Edges are evaluated in 64-bit fixed
+/// point (1/256 pixel), so a shared edge is tested identically from both sides and the top-left
+/// rule gives each pixel to exactly one of two triangles that share an edge.
+
+#include <cstdint>
+#include <vector>
+
+#include "camera.hpp"
+#include "triangle_mesh.hpp"
+
+namespace splat {
+
+struct ScreenFace {
+  int object = 0, face = 0;
+  Mat3 screen_to_bary;  ///< M^-1
+};
+
+struct GBuffer {
+  int width = 0, height = 0;
+  std::vector<int32_t> face;  ///< index into the faces list, -1 where nothing is seen
+  std::vector<float> depth;   ///< d = -z in camera space; +inf where nothing is seen
+  std::vector<ScreenFace> faces;
+
+  int32_t face_at(int x, int y) const { return face[static_cast<size_t>(y) * width + x]; }
+  /// Perspective-correct barycentrics of pixel position x on face `f`.
+  Vec3 barycentrics(int32_t f, const Vec2& x) const {
+    const Vec3 mu = faces[f].screen_to_bary * Vec3(x.x(), x.y(), 1);
+    return mu / mu.sum();
+  }
+};
+
+struct RasterStats {
+  uint64_t faces = 0;
+  uint64_t behind = 0;   ///< wholly behind the near plane
+  uint64_t edge_on = 0;  ///< seen edge-on (plane through the eye): no area on screen
+  uint64_t pixels = 0;   ///< pixels covered at the end
+};
+
+/// Rasterizes every face of every object (in world space) in order; ties keep the first.
+GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats);
+
+}  // namespace splat

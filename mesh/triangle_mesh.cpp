@@ -1,0 +1,98 @@
+#include "triangle_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+#include <Eigen/Geometry>
+
+namespace splat {
+
+std::string TriangleMesh::to_string() const {
+  return fmt::format("TriangleMesh({} vertices, {} faces, {})", positions.size(), faces.size(),
+                     has_uvs() ? "UVs" : "no UVs");
+}
+
+MeshReport validate(TriangleMesh& mesh) {
+  MeshReport r;
+  r.faces_read = mesh.faces.size();
+  std::set<std::array<int, 3>> seen;
+  size_t out = 0;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& idx = mesh.faces[f];
+    bool finite = true;
+    for (int k = 0; k < 3; ++k) {
+      finite &= idx[k] >= 0 && idx[k] < static_cast<int>(mesh.positions.size()) &&
+                mesh.positions[idx[k]].allFinite();
+      if (mesh.has_uvs()) finite &= mesh.uvs[f][k].allFinite();
+      if (!mesh.normals.empty()) finite &= mesh.normals[f][k].allFinite();
+    }
+    if (!finite) {
+      ++r.non_finite;
+      continue;
+    }
+    const Vec3 a = mesh.positions[idx[0]], b = mesh.positions[idx[1]], c = mesh.positions[idx[2]];
+    const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2] ||
+        (b - a).cross(c - a).squaredNorm() <= 1e-24 * scale * scale || scale == 0) {
+      ++r.degenerate;
+      continue;
+    }
+    std::array<int, 3> key = idx;
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) {
+      ++r.duplicate;
+      continue;
+    }
+    mesh.faces[out] = mesh.faces[f];
+    if (mesh.has_uvs()) mesh.uvs[out] = mesh.uvs[f];
+    if (!mesh.normals.empty()) mesh.normals[out] = mesh.normals[f];
+    ++out;
+  }
+  mesh.faces.resize(out);
+  if (mesh.has_uvs()) mesh.uvs.resize(out);
+  if (!mesh.normals.empty()) mesh.normals.resize(out);
+  return r;
+}
+
+void compute_normals(TriangleMesh& mesh) {
+  std::vector<Vec3> vn(mesh.positions.size(), Vec3::Zero());
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Vec3 n = (mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0));
+    for (int k = 0; k < 3; ++k) vn[mesh.faces[f][k]] += n;  // |n| = 2 area: area weighting
+  }
+  mesh.normals.resize(mesh.faces.size());
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& n = vn[mesh.faces[f][k]];
+      mesh.normals[f][k] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(0, 1, 0);
+    }
+}
+
+void transform(TriangleMesh& mesh, double scale, const Vec3& rotate_deg, const Vec3& translate) {
+  const Vec3 rad = rotate_deg * M_PI / 180;
+  const Mat3 r = (Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rad.y(), Vec3::UnitY()) *
+                  Eigen::AngleAxisd(rad.x(), Vec3::UnitX()))
+                     .toRotationMatrix();
+  for (Vec3& p : mesh.positions) p = r * (p * scale) + translate;
+  for (auto& corners : mesh.normals)
+    for (Vec3& n : corners) n = (r * n).normalized();
+  if (scale < 0)
+    for (auto& corners : mesh.normals)
+      for (Vec3& n : corners) n = -n;
+}
+
+Eigen::Matrix<double, 3, 2> tangent_frame(const TriangleMesh& mesh, size_t f, int w, int h) {
+  // p(u) = p0 + T (u - u0) on the face: T [u1-u0, u2-u0] = [p1-p0, p2-p0].
+  const Vec2 u0 = uv_to_texel(mesh.uvs[f][0], w, h), u1 = uv_to_texel(mesh.uvs[f][1], w, h),
+             u2 = uv_to_texel(mesh.uvs[f][2], w, h);
+  Mat2 du;
+  du << u1 - u0, u2 - u0;
+  Eigen::Matrix<double, 3, 2> dp;
+  dp << mesh.corner(f, 1) - mesh.corner(f, 0), mesh.corner(f, 2) - mesh.corner(f, 0);
+  if (std::abs(du.determinant()) < 1e-12) return Eigen::Matrix<double, 3, 2>::Zero();
+  return dp * du.inverse();
+}
+
+}  // namespace splat

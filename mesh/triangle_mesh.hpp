@@ -1,0 +1,55 @@
+#pragma once
+/// A triangle mesh as the renderers use it: vertex positions, and per corner (halfedge) a UV and
+/// a normal, so that a UV seam or a crease is just two corners that differ. UVs are in [0,1]
+/// units (v up, as in OBJ); a texture of W x H texels maps them to texel units as
+/// s = u W, t = (1 - v) H (DESIGN section 2).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "linalg.hpp"
+
+namespace splat {
+
+struct TriangleMesh {
+  std::vector<Vec3> positions;
+  std::vector<std::array<int, 3>> faces;
+  std::vector<std::array<Vec2, 3>> uvs;      ///< per corner; empty if the mesh has none
+  std::vector<std::array<Vec3, 3>> normals;  ///< per corner; filled by compute_normals if absent
+
+  size_t face_count() const { return faces.size(); }
+  bool has_uvs() const { return !uvs.empty(); }
+  Vec3 corner(size_t f, int k) const { return positions[faces[f][k]]; }
+  std::string to_string() const;
+};
+
+/// What validation removed, by cause (each such face is dropped and counted, never fatal).
+struct MeshReport {
+  size_t faces_read = 0;
+  size_t degenerate = 0;  ///< zero area, or an index repeated
+  size_t non_finite = 0;  ///< a NaN or infinite position, UV or normal
+  size_t duplicate = 0;   ///< the same three vertices as an earlier face
+  size_t kept() const { return faces_read - degenerate - non_finite - duplicate; }
+};
+
+/// Drops degenerate, non-finite and duplicate faces; returns the counts.
+MeshReport validate(TriangleMesh& mesh);
+
+/// Area-weighted vertex normals written to every corner (for meshes without normals).
+void compute_normals(TriangleMesh& mesh);
+
+/// p' = R p s + t, with R = Rz Ry Rx (rotate about x, then y, then z; degrees); normals by R.
+void transform(TriangleMesh& mesh, double scale, const Vec3& rotate_deg, const Vec3& translate);
+
+/// Per-face tangent frame T = dp/du (3x2, world units per texel) for a texture of the given
+/// size; zero where the face's UVs are degenerate.
+Eigen::Matrix<double, 3, 2> tangent_frame(const TriangleMesh& mesh, size_t face, int tex_width,
+                                          int tex_height);
+
+/// UV (v up) to texel units (t down).
+inline Vec2 uv_to_texel(const Vec2& uv, int width, int height) {
+  return {uv.x() * width, (1.0 - uv.y()) * height};
+}
+
+}  // namespace splat

@@ -1,0 +1,154 @@
+/// `splat render SCENE.json`: renders a scene (DESIGN section 9). EXR output is linear float with
+/// R, G, B, A (coverage) and the requested AOVs as channels Z and N.X, N.Y, N.Z; PNG output is
+/// the sRGB color, and each requested AOV also goes to OUT.<aov>.png in false color with its value
+/// range in the file's metadata ("splat:range").
+
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "error.hpp"
+#include "files.hpp"
+#include "image_io.hpp"
+#include "scene.hpp"
+#include "scene_render.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RenderCliOptions {
+  std::string scene, output = "render.png", mapping, filter, aov, stats_json;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+};
+
+std::vector<std::string> parse_aovs(const std::string& text) {
+  std::vector<std::string> aovs;
+  std::stringstream ss(text);
+  for (std::string a; std::getline(ss, a, ',');) {
+    if (a.empty()) continue;
+    if (a == "weight" || a == "leakage" || a == "count")
+      usage_error("--aov", "'{}' is an AOV of forward mapping, which is not available yet", a);
+    if (a != "depth" && a != "normal" && a != "alpha")
+      usage_error(
+          "--aov",
+          "unknown AOV '{}' (valid: depth, normal, alpha; forward mapping adds weight, leakage, count)", a);
+    aovs.push_back(a);
+  }
+  return aovs;
+}
+
+// False color for a PNG beside the color image; linear values so the codes are the picture.
+void write_false_color(const std::string& path, const SceneRender& r, const std::string& aov) {
+  const int w = r.color.width(), h = r.color.height();
+  Image img(w, h, Rgba{0, 0, 0, 1});
+  std::string range;
+  if (aov == "depth") {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (float d : r.depth)
+      if (std::isfinite(d)) lo = std::min(lo, d), hi = std::max(hi, d);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+      if (std::isfinite(r.depth[i])) {
+        const float v =
+            hi > lo ? 1.0f - 0.85f * (r.depth[i] - lo) / (hi - lo) : 1.0f;  // near white, far dark
+        img.data()[i] = {v, v, v, 1};
+      }
+    range = fmt::format("{} {} (depth: white near, dark far)", lo, hi);
+  } else if (aov == "normal") {
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+      const Vec3& n = r.normal[i];
+      if (n.squaredNorm() > 0)
+        img.data()[i] = {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
+                         static_cast<float>(0.5 * (n.z() + 1)), 1};
+    }
+    range = "-1 1 (world normal: RGB = (N + 1) / 2)";
+  } else {
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+      const float a = r.color.data()[i].a;
+      img.data()[i] = {a, a, a, 1};
+    }
+    range = "0 1 (coverage)";
+  }
+  WriteOptions wo;
+  wo.channels = 3;
+  wo.colorspace = ColorSpace::linear;
+  wo.metadata = {{"splat:aov", aov}, {"splat:range", range}};
+  write_image(path, img, wo);
+}
+
+int run_render(const RenderCliOptions& o) {
+  const std::vector<std::string> aovs = parse_aovs(o.aov);
+  if (!OIIO::ImageOutput::create(o.output)) usage_error("-o", "no image format for '{}'", o.output);
+  if (!o.mapping.empty() && o.mapping != "backward" && o.mapping != "forward")
+    usage_error("--mapping", "unknown mapping '{}' (valid: backward, forward)", o.mapping);
+  Scene scene = load_scene(o.scene, o.sets);
+  if (!o.mapping.empty()) scene.render.mapping = o.mapping;
+  if (scene.render.mapping == "forward")
+    usage_error(o.mapping.empty() ? o.scene + ":/render/mapping" : "--mapping",
+                "forward mapping comes with the forward renderer; use --mapping backward for now");
+
+  SceneRenderOptions ro;
+  ro.filter_spec = o.filter;
+  ro.filter_where = "--filter";
+  ro.threads = o.threads;
+  ro.quiet = o.quiet;
+  SceneRender r = render_scene_backward(scene, ro);
+
+  Stopwatch writing;
+  WriteOptions wo;
+  wo.metadata = {{"splat:scene", o.scene}, {"splat:filter", r.stats["filter"].get<std::string>()}};
+  const bool exr = is_float_format(o.output);
+  if (exr) {
+    wo.channels = 4;
+    for (const std::string& a : aovs) {
+      if (a == "depth") wo.extra.push_back({"Z", r.depth});
+      if (a == "normal")
+        for (int c = 0; c < 3; ++c) {
+          std::vector<float> v(r.normal.size());
+          for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(r.normal[i][c]);
+          wo.extra.push_back({std::string("N.") + "XYZ"[c], std::move(v)});
+        }
+    }
+  } else {
+    wo.channels = 3;
+  }
+  write_image(o.output, r.color, wo);
+  if (!exr) {
+    const fs::path out(o.output);
+    for (const std::string& a : aovs)
+      write_false_color((out.parent_path() / (out.stem().string() + "." + a + ".png")).string(), r, a);
+  }
+  r.stats["seconds"]["write"] = writing.seconds();
+  r.stats["scene"] = o.scene;
+  r.stats["output"] = o.output;
+  if (!o.stats_json.empty()) write_file_atomic(o.stats_json, r.stats.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderCliOptions>();
+  CLI::App* sub = app.add_subcommand("render", "render a scene file (backward mapping)");
+  sub->add_option("scene", o->scene, "scene file (JSON, version 1)")->required();
+  sub->add_option("-o,--output", o->output,
+                  "output image: PNG (color, AOVs beside it) or EXR (all channels)");
+  sub->add_option("--mapping", o->mapping, "backward (forward comes with the forward renderer)");
+  sub->add_option("--filter", o->filter, "filter SPEC, overriding the scene's render.filter");
+  sub->add_option("--set", o->sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
+  sub->add_option("--aov", o->aov, "extra outputs: depth,normal,alpha");
+  sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
+  sub->add_flag("--quiet", o->quiet, "no progress line");
+  return [o] { return run_render(*o); };
+}
+
+}  // namespace splat

@@ -1,0 +1,194 @@
+#include "scene.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "error.hpp"
+#include "json_reader.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+void apply_override(nlohmann::json& scene, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) usage_error("--set", "'{}' is not PATH=VALUE", assignment);
+  std::string pointer;
+  std::stringstream path(assignment.substr(0, eq));
+  for (std::string part; std::getline(path, part, '.');) {
+    if (part.empty()) usage_error("--set", "empty component in '{}'", assignment.substr(0, eq));
+    pointer += "/" + part;
+  }
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded()) value = text;
+  try {
+    const nlohmann::json::json_pointer ptr(pointer);
+    if (!scene.contains(ptr.parent_pointer()) && !ptr.parent_pointer().empty())
+      usage_error("--set", "'{}': '{}' does not exist in the scene", assignment,
+                  ptr.parent_pointer().to_string());
+    scene[ptr] = value;
+  } catch (const nlohmann::json::exception& e) {
+    usage_error("--set", "'{}': {}", assignment, e.what());
+  }
+}
+
+namespace {
+
+std::string resolve(const std::string& file, const std::string& scene_file) {
+  fs::path p(file);
+  if (p.is_absolute()) return p.string();
+  return (fs::path(scene_file).parent_path() / p).lexically_normal().string();
+}
+
+// A registry SPEC from an object of the form {"<kind>": name, params...}.
+Spec spec_from(JsonReader& r, const std::string& kind) {
+  Spec s;
+  s.name = r.text(kind, "");
+  s.where = r.where();
+  for (const auto& [key, v] : r.value().items()) {
+    if (key == kind) continue;
+    r.mark(key);
+    s.values[key] = v;
+  }
+  return s;
+}
+
+ObjectDesc parse_object(JsonReader r, const std::string& file) {
+  ObjectDesc o;
+  o.where = r.where();
+  {
+    JsonReader m = r.child("mesh");
+    r.mark("mesh");
+    o.mesh.where = m.where();
+    if (m.has("file") == m.has("shape")) input_error(m.where(), "give exactly one of \"file\" and \"shape\"");
+    if (m.has("file")) {
+      o.mesh.is_file = true;
+      o.mesh.file = resolve(m.text("file", ""), file);
+    } else {
+      o.mesh.shape = spec_from(m, "shape");
+    }
+    m.finish();
+  }
+  if (r.has("transform")) {
+    JsonReader t = r.child("transform");
+    r.mark("transform");
+    o.scale = t.number("scale", 1);
+    if (o.scale == 0) input_error(t.where("scale"), "scale must not be 0");
+    o.rotate_deg = t.vec3("rotate_deg", Vec3::Zero());
+    o.translate = t.vec3("translate", Vec3::Zero());
+    t.finish();
+  }
+  if (r.has("uv")) {
+    JsonReader u = r.child("uv");
+    r.mark("uv");
+    const std::string source = u.choice("source", "file", {"file", "planar", "spherical", "cylindrical"});
+    o.uv.source = source == "planar"        ? UvSource::planar
+                  : source == "spherical"   ? UvSource::spherical
+                  : source == "cylindrical" ? UvSource::cylindrical
+                                            : UvSource::file;
+    const std::string axis = u.choice("axis", "y", {"x", "y", "z"});
+    o.uv.axis = axis == "x" ? 0 : axis == "y" ? 1 : 2;
+    o.uv.scale = u.vec2("scale", Vec2(1, 1));
+    o.uv.offset = u.vec2("offset", Vec2(0, 0));
+    u.finish();
+  }
+  {
+    JsonReader t = r.child("texture");
+    r.mark("texture");
+    o.texture.where = t.where();
+    if (t.has("file") == t.has("procedural"))
+      input_error(t.where(), "give exactly one of \"file\" and \"procedural\"");
+    if (t.has("file")) {
+      o.texture.is_file = true;
+      o.texture.file = resolve(t.text("file", ""), file);
+      o.texture.colorspace =
+          parse_colorspace(t.choice("colorspace", "auto", {"auto", "linear", "srgb"}), t.where());
+      t.finish();
+    } else {
+      o.texture.procedural = spec_from(t, "procedural");  // its parameters are checked by the registry
+    }
+  }
+  o.address = parse_address(r.choice("address", "wrap", {"border", "clamp", "wrap"}), r.where("address"));
+  r.finish();
+  return o;
+}
+
+}  // namespace
+
+Scene parse_scene(const nlohmann::json& json, const std::string& file) {
+  Scene s;
+  s.file = file;
+  JsonReader root(json, file, "");
+  if (root.integer("version", 1, 0, 1000) != 1) input_error(root.where("version"), "only version 1 is known");
+  if (root.has("camera")) {
+    JsonReader c = root.child("camera");
+    root.mark("camera");
+    CameraSpec& cam = s.camera;
+    cam.eye = c.vec3("eye", cam.eye);
+    cam.target = c.vec3("target", cam.target);
+    cam.up = c.vec3("up", cam.up);
+    cam.fov_y_deg = c.number("fov_y_deg", cam.fov_y_deg);
+    cam.width = c.integer("width", cam.width, 1, 16384);
+    cam.height = c.integer("height", cam.height, 1, 16384);
+    cam.near = c.number("near", cam.near);
+    c.finish();
+    Camera(cam, c.where());  // validates
+  }
+  s.background = root.vec3("background", s.background);
+  if (root.has("shading")) {
+    JsonReader sh = root.child("shading");
+    root.mark("shading");
+    s.shading.model = sh.choice("model", s.shading.model, {"none", "lambert", "phong"});
+    s.shading.light_dir = sh.vec3("light_dir", s.shading.light_dir);
+    if (!(s.shading.light_dir.norm() > 0)) input_error(sh.where("light_dir"), "must not be zero");
+    s.shading.ambient = sh.number("ambient", s.shading.ambient);
+    s.shading.specular = sh.number("specular", s.shading.specular);
+    s.shading.shininess = sh.number("shininess", s.shading.shininess);
+    sh.finish();
+  }
+  if (root.has("render")) {
+    JsonReader re = root.child("render");
+    root.mark("render");
+    s.render.mapping = re.choice("mapping", s.render.mapping, {"forward", "backward"});
+    s.render.filter = re.text("filter", s.render.filter);
+    s.render.filter_where = re.where("filter");
+    s.render.visibility = re.choice("visibility", s.render.visibility, {"mesh-depth", "fuzzy", "none"});
+    s.render.normalization =
+        re.choice("normalization", s.render.normalization, {"normalize", "none", "alpha"});
+    re.finish();
+  }
+  if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";
+  for (JsonReader& o : root.array_of_objects("objects")) s.objects.push_back(parse_object(o, file));
+  root.mark("objects");
+  if (s.objects.empty()) input_error(root.where("objects"), "a scene needs at least one object");
+  root.finish();
+  return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  if (!fs::exists(path)) input_error(path, "no such file");
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is the offset of the error: report it as line and column.
+    const std::string text = ss.str();
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n')
+        ++line, col = 1;
+      else
+        ++col;
+    }
+    input_error(fmt::format("{}:{}:{}", path, line, col), "malformed JSON");
+  }
+  for (const std::string& o : overrides) apply_override(json, o);
+  return parse_scene(json, path);
+}
+
+}  // namespace splat

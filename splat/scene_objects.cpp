@@ -1,0 +1,34 @@
+#include "scene_objects.hpp"
+
+#include "error.hpp"
+#include "load.hpp"
+#include "procedural.hpp"
+#include "shapes.hpp"
+
+namespace splat {
+
+std::vector<SceneObject> build_objects(const Scene& scene) {
+  std::vector<SceneObject> objects;
+  for (const ObjectDesc& d : scene.objects) {
+    SceneObject o;
+    o.where = d.where;
+    if (d.mesh.is_file) {
+      o.mesh = load_mesh(d.mesh.file, &o.report);
+    } else {
+      o.mesh = std::move(*shape_registry().create(d.mesh.shape));
+      o.report.faces_read = o.mesh.face_count();
+    }
+    if (d.uv.source == UvSource::file && !o.mesh.has_uvs())
+      input_error(d.where + "/uv/source",
+                  "the mesh has no UVs of its own: use planar, spherical or cylindrical");
+    transform(o.mesh, d.scale, d.rotate_deg, d.translate);
+    generate_uvs(o.mesh, d.uv);
+    Image image = d.texture.is_file ? read_image(d.texture.file, d.texture.colorspace).image
+                                    : procedural_registry().create(d.texture.procedural)->generate();
+    o.texture = Texture(std::move(image), d.address);
+    objects.push_back(std::move(o));
+  }
+  return objects;
+}
+
+}  // namespace splat

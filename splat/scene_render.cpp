@@ -1,0 +1,130 @@
+#include "scene_render.hpp"
+
+#include <limits>
+
+#include <tbb/parallel_for.h>
+
+#include "backward.hpp"
+#include "files.hpp"
+#include "filter_registry.hpp"
+#include "mesh_map.hpp"
+#include "parallel.hpp"
+#include "progress.hpp"
+#include "raster.hpp"
+#include "scene_objects.hpp"
+#include "shading.hpp"
+
+namespace splat {
+
+SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options) {
+  Stopwatch total;
+  const Camera camera(scene.camera, scene.file + ":/camera");
+  const std::string spec = options.filter_spec.empty() ? scene.render.filter : options.filter_spec;
+  const std::string spec_where =
+      options.filter_spec.empty() ? scene.render.filter_where : options.filter_where;
+  make_filter(spec, spec_where);  // a bad SPEC fails before any loading
+
+  Stopwatch setup;
+  std::vector<SceneObject> objects = build_objects(scene);
+  std::vector<const TriangleMesh*> meshes;
+  std::vector<std::pair<int, int>> sizes;
+  for (const SceneObject& o : objects) {
+    meshes.push_back(&o.mesh);
+    sizes.emplace_back(o.texture.width(), o.texture.height());
+  }
+  const double setup_seconds = setup.seconds();
+
+  Stopwatch raster_clock;
+  RasterStats raster_stats;
+  const GBuffer g = rasterize(camera, meshes, raster_stats);
+  const std::vector<Homography> maps = face_homographies(g, meshes, sizes);
+  const double raster_seconds = raster_clock.seconds();
+
+  const int w = camera.width(), h = camera.height();
+  const int threads = resolve_threads(options.threads);
+  Stopwatch filter_clock;
+  std::vector<Image> albedo;
+  FilterStats filter_stats;
+  {
+    Progress progress("render", objects.size() * make_tiles(w, h, 32).size(), options.quiet);
+    for (size_t o = 0; o < objects.size(); ++o) {
+      auto filter = make_filter(spec, spec_where);
+      filter->prepare(objects[o].texture);
+      BackwardResult r = render_backward(objects[o].texture, MeshScreenMap(g, maps, static_cast<int>(o)),
+                                         *filter, w, h, threads, &progress);
+      r.stats.invalid = 0;  // pixels of other objects or of the background: not a property of the map
+      filter_stats.merge(r.stats);
+      albedo.push_back(std::move(r.image));
+    }
+  }
+  const double filter_seconds = filter_clock.seconds();
+
+  Stopwatch shade_clock;
+  SceneRender out;
+  out.color = Image(w, h, Image::Uninitialized{});
+  out.depth.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
+  out.normal.assign(static_cast<size_t>(w) * h, Vec3::Zero());
+  const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
+                        static_cast<float>(scene.background.z()), 0.0f};
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(0, h, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        const int32_t f = g.face[i];
+        if (f < 0) {
+          out.color.at(x, y) = background;
+          continue;
+        }
+        const ScreenFace& sf = g.faces[f];
+        const TriangleMesh& mesh = *meshes[sf.object];
+        const Vec3 lambda = g.barycentrics(f, Vec2(x + 0.5, y + 0.5));
+        Vec3 n = Vec3::Zero(), p = Vec3::Zero();
+        for (int k = 0; k < 3; ++k) {
+          n += lambda[k] * mesh.normals[sf.face][k];
+          p += lambda[k] * mesh.corner(sf.face, k);
+        }
+        n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(0, 1, 0);
+        const Vec3 to_viewer = (scene.camera.eye - p).normalized();
+        if (n.dot(to_viewer) < 0) n = -n;
+        Rgba c = shade(albedo[sf.object].at(x, y), n, to_viewer, scene.shading);
+        c.a = 1.0f;
+        out.color.at(x, y) = c;
+        out.depth[i] = g.depth[i];
+        out.normal[i] = n;
+      }
+    });
+  });
+  const double shade_seconds = shade_clock.seconds();
+
+  nlohmann::json per_object = nlohmann::json::array();
+  for (const SceneObject& o : objects)
+    per_object.push_back({{"where", o.where},
+                          {"mesh", o.mesh.to_string()},
+                          {"faces_read", o.report.faces_read},
+                          {"faces_dropped",
+                           {{"degenerate", o.report.degenerate},
+                            {"non_finite", o.report.non_finite},
+                            {"duplicate", o.report.duplicate}}},
+                          {"texture", o.texture.to_string()}});
+  out.stats = {
+      {"mapping", "backward"},
+      {"filter", make_filter(spec, spec_where)->to_string()},
+      {"size", {w, h}},
+      {"threads", threads},
+      {"pixels", static_cast<uint64_t>(w) * h},
+      {"pixels_covered", raster_stats.pixels},
+      {"faces", raster_stats.faces},
+      {"faces_culled", {{"behind_near_plane", raster_stats.behind}, {"edge_on", raster_stats.edge_on}}},
+      {"objects", per_object},
+      {"filter_stats", filter_stats.to_json()},
+      {"seconds",
+       {{"setup", setup_seconds},
+        {"raster", raster_seconds},
+        {"filter", filter_seconds},
+        {"shade", shade_seconds},
+        {"total", total.seconds()}}}};
+  return out;
+}
+
+}  // namespace splat

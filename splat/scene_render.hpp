@@ -1,0 +1,32 @@
+#pragma once
+/// Renders a scene by backward mapping (DESIGN section 4): rasterize every object into one
+/// G-buffer, filter each object's texture through its faces' homographies with the chosen
+/// filter, shade per pixel, composite over the background.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "image.hpp"
+#include "scene.hpp"
+
+namespace splat {
+
+struct SceneRenderOptions {
+  std::string filter_spec;   ///< overrides the scene's render.filter when not empty
+  std::string filter_where;  ///< where the spec came from
+  int threads = 0;
+  bool quiet = false;
+};
+
+struct SceneRender {
+  Image color;               ///< shaded, over the background; alpha = coverage
+  std::vector<float> depth;  ///< camera depth d per pixel; +inf where nothing is seen
+  std::vector<Vec3> normal;  ///< world-space shading normal; 0 where nothing is seen
+  nlohmann::json stats;
+};
+
+SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options);
+
+}  // namespace splat
