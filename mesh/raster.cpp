@@ -86,6 +86,15 @@ void fill_triangle(Fixed a, Fixed b, Fixed c, int width, int height, Visit&& vis
 
 }  // namespace
 
+void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int width, int height,
+                            const std::function<void(int, int)>& visit) {
+  auto fix = [](const Vec2& p) {
+    return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
+                 static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
+  };
+  fill_triangle(fix(a), fix(b), fix(c), width, height, visit);
+}
+
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats) {
   GBuffer g;
   g.width = camera.width();

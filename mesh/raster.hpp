@@ -11,6 +11,7 @@
 /// rule gives each pixel to exactly one of two triangles that share an edge.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "camera.hpp"
@@ -43,6 +44,11 @@ struct RasterStats {
   uint64_t edge_on = 0;  ///< seen edge-on (plane through the eye): no area on screen
   uint64_t pixels = 0;   ///< pixels covered at the end
 };
+
+/// Calls visit(px, py) for every pixel whose center the triangle covers under the top-left rule,
+/// in the same fixed-point arithmetic as `rasterize` (screen coordinates, pixels).
+void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int width, int height,
+                            const std::function<void(int, int)>& visit);
 
 /// Rasterizes every face of every object (in world space) in order; ties keep the first.
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats);

@@ -17,7 +17,9 @@ std::string TriangleMesh::to_string() const {
 MeshReport validate(TriangleMesh& mesh) {
   MeshReport r;
   r.faces_read = mesh.faces.size();
-  std::set<std::array<int, 3>> seen;
+  // Duplicates by position, not index: readers (OpenMesh among them) re-add a face that would
+  // make an edge non-manifold with fresh copies of its vertices.
+  std::set<std::array<double, 9>> seen;
   size_t out = 0;
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& idx = mesh.faces[f];
@@ -39,8 +41,13 @@ MeshReport validate(TriangleMesh& mesh) {
       ++r.degenerate;
       continue;
     }
-    std::array<int, 3> key = idx;
-    std::sort(key.begin(), key.end());
+    std::array<Vec3, 3> sorted = {a, b, c};
+    std::sort(sorted.begin(), sorted.end(), [](const Vec3& p, const Vec3& q) {
+      return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
+    });
+    std::array<double, 9> key;
+    for (int k = 0; k < 3; ++k)
+      for (int c3 = 0; c3 < 3; ++c3) key[3 * k + c3] = sorted[k][c3];
     if (!seen.insert(key).second) {
       ++r.duplicate;
       continue;

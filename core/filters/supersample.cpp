@@ -133,12 +133,12 @@ void SupersampleFilter::render(const Texture& texture, const ScreenMap& map, con
           const int qy0 = std::max(tile.y0, static_cast<int>(std::ceil(p.y() - 0.5 - r)));
           const int qy1 = std::min(tile.y1 - 1, static_cast<int>(std::floor(p.y() - 0.5 + r)));
           if (qx1 < qx0 || qy1 < qy0) continue;
+          // A sample that maps nowhere (beyond the horizon, another surface) carries no weight:
+          // the reference is the color of what the map covers; coverage is alpha's business.
           Vec2 u;
-          Rgba c{};
-          if (map.map_point(p, &u)) {
-            c = reconstruct(texture, u);
-            stats.texels += m_reconstruction == Reconstruction::catmull_rom ? 16 : 64;
-          }
+          if (!map.map_point(p, &u)) continue;
+          const Rgba c = reconstruct(texture, u);
+          stats.texels += m_reconstruction == Reconstruction::catmull_rom ? 16 : 64;
           for (int qx = qx0; qx <= qx1; ++qx) wx[qx - qx0] = pixel_weight(qx + 0.5 - p.x());
           for (int qy = qy0; qy <= qy1; ++qy) wy[qy - qy0] = pixel_weight(qy + 0.5 - p.y());
           for (int qy = qy0; qy <= qy1; ++qy) {

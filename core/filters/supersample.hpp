@@ -6,6 +6,7 @@
 /// pixel's own area; it keeps energy above Nyquist, so never rank filters on it alone).
 /// Samples are splatted to every pixel whose filter covers them, so each is reconstructed once
 /// per tile. Jitter comes from a hash of the pixel and stratum: identical for any thread count.
+/// Samples that map nowhere carry no weight; a pixel none of whose samples maps anywhere is zero.
 /// A pixel whose footprint holds more texels per axis than n is counted as undersampled.
 
 #include <memory>

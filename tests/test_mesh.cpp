@@ -1,0 +1,117 @@
+/// mesh/: shapes, UVs, loading, validation.
+
+#include <doctest/doctest.h>
+
+#include <fstream>
+
+#include "error.hpp"
+#include "helpers.hpp"
+#include "load.hpp"
+#include "shapes.hpp"
+#include "uv.hpp"
+
+using namespace splat;
+
+namespace {
+TriangleMesh shape(const std::string& spec) {
+  return std::move(*shape_registry().create(spec, "test"));
+}
+}  // namespace
+
+TEST_CASE("the plane lies in x-z with normal +y, u along +x and v along +z over [0, 1]") {
+  TriangleMesh p = shape("plane:size=[4,2],segments=[2,1]");
+  CHECK(p.face_count() == 4);
+  for (size_t f = 0; f < p.face_count(); ++f) {
+    const Vec3 g = (p.corner(f, 1) - p.corner(f, 0)).cross(p.corner(f, 2) - p.corner(f, 0));
+    CHECK(g.normalized().y() == doctest::Approx(1.0));
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 pos = p.corner(f, k);
+      CHECK(p.uvs[f][k].x() == doctest::Approx(pos.x() / 4 + 0.5));
+      CHECK(p.uvs[f][k].y() == doctest::Approx(pos.z() / 2 + 0.5));
+      CHECK(pos.y() == 0.0);
+    }
+  }
+}
+
+TEST_CASE("every shape is closed where it should be and wound outwards") {
+  for (const std::string name : {"sphere", "torus", "cylinder", "cube"}) {
+    CAPTURE(name);
+    TriangleMesh m = shape(name);
+    CHECK(m.face_count() > 10);
+    double signed_volume = 0;
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      const Vec3 a = m.corner(f, 0), b = m.corner(f, 1), c = m.corner(f, 2);
+      signed_volume += a.dot(b.cross(c)) / 6;
+      // Corner normals agree with the winding.
+      CHECK((b - a).cross(c - a).dot(m.normals[f][0] + m.normals[f][1] + m.normals[f][2]) > 0);
+    }
+    if (name == "sphere") CHECK(signed_volume == doctest::Approx(4.0 / 3 * M_PI).epsilon(0.01));
+    if (name == "cube") CHECK(signed_volume == doctest::Approx(8.0).epsilon(1e-9));
+    if (name == "torus")
+      CHECK(signed_volume == doctest::Approx(2 * M_PI * M_PI * 1 * 0.35 * 0.35).epsilon(0.01));
+  }
+}
+
+TEST_CASE("spherical and cylindrical UVs: no triangle spans more than half the texture across the seam") {
+  for (UvSource source : {UvSource::spherical, UvSource::cylindrical}) {
+    TriangleMesh m = shape("sphere:segments=[48,24]");
+    generate_uvs(m, UvSpec{source, 1, Vec2(1, 1), Vec2(0, 0)});
+    size_t straddling = 0;
+    for (const auto& uv : m.uvs) {
+      const double lo = std::min({uv[0].x(), uv[1].x(), uv[2].x()}),
+                   hi = std::max({uv[0].x(), uv[1].x(), uv[2].x()});
+      CHECK(hi - lo <= 0.5);
+      straddling += hi >= 1.0;  // moved up by 1: the seam's triangles
+    }
+    CHECK(straddling >= 24);  // a whole column of triangles crosses the seam
+  }
+}
+
+TEST_CASE("planar UVs project along the axis onto the bounding box, then scale and offset") {
+  TriangleMesh m = shape("cube");
+  generate_uvs(m, UvSpec{UvSource::planar, 1, Vec2(2, 1), Vec2(0.5, 0)});
+  for (size_t f = 0; f < m.face_count(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = m.corner(f, k);
+      CHECK(m.uvs[f][k].x() == doctest::Approx((p.x() + 1) / 2 * 2 + 0.5));
+      CHECK(m.uvs[f][k].y() == doctest::Approx((p.z() + 1) / 2));
+    }
+}
+
+TEST_CASE("an OBJ with per-corner UVs round-trips through OpenMesh; validation counts bad faces") {
+  const std::string d = test::temp_folder("obj");
+  {
+    std::ofstream obj(d + "/quad.obj");
+    obj << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 2 2\n"
+           "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+           "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"
+           "f 1/5 2/5 1/5\n"   // an index repeated: degenerate
+           "f 2/2 3/3 1/1\n";  // the first face again: duplicate
+  }
+  MeshReport report;
+  TriangleMesh m = load_mesh(d + "/quad.obj", &report);
+  CHECK(report.faces_read >= 3);
+  CHECK(report.duplicate == 1);
+  REQUIRE(m.face_count() == 2);
+  REQUIRE(m.has_uvs());
+  for (size_t f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = m.corner(f, k);
+      CHECK(m.uvs[f][k].x() == doctest::Approx(p.x()));  // vt i matches v i here
+      CHECK(m.uvs[f][k].y() == doctest::Approx(p.y()));
+      CHECK(m.normals[f][k].z() == doctest::Approx(1.0).epsilon(1e-9));  // computed: no vn in the file
+    }
+  CHECK_THROWS_WITH_AS(load_mesh(d + "/none.obj"), (d + "/none.obj: no such file").c_str(), InputError);
+  { std::ofstream(d + "/empty.obj") << "v 0 0 0\n"; }
+  CHECK_THROWS_AS(load_mesh(d + "/empty.obj"), InputError);
+}
+
+TEST_CASE("validation drops non-finite and zero-area faces") {
+  TriangleMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(2, 0, 0), Vec3(NAN, 0, 0)};
+  m.faces = {{0, 1, 2}, {0, 1, 3}, {0, 1, 4}};
+  MeshReport r = validate(m);
+  CHECK(r.degenerate == 1);
+  CHECK(r.non_finite == 1);
+  CHECK(m.face_count() == 1);
+}

@@ -1,0 +1,163 @@
+/// The rasterizer and the mesh ScreenMap: coverage, exact Jacobians, equivalence with the warp.
+
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "helpers.hpp"
+#include "mesh_map.hpp"
+#include "procedural.hpp"
+#include "raster.hpp"
+#include "scene.hpp"
+#include "scene_objects.hpp"
+#include "scene_render.hpp"
+#include "shapes.hpp"
+
+using namespace splat;
+
+TEST_CASE("triangles sharing edges cover every pixel of their union exactly once") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> coord(-5.0, 69.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    // A fan of 5 triangles around a center point: a star-shaped union with shared spokes.
+    const Vec2 center(32 + coord(rng) / 10, 32 + coord(rng) / 10);
+    std::vector<Vec2> rim;
+    for (int k = 0; k < 5; ++k) {
+      const double a = 2 * M_PI * (k + std::uniform_real_distribution<double>(0.1, 0.9)(rng)) / 5;
+      const double r = std::uniform_real_distribution<double>(10, 40)(rng);
+      rim.push_back(center + r * Vec2(std::cos(a), std::sin(a)));
+    }
+    // Sometimes on exact pixel centers, where the fill rule decides.
+    if (trial % 3 == 0)
+      for (Vec2& p : rim) p = (p.array() - 0.5).round() + 0.5;
+    std::vector<int> count(64 * 64, 0);
+    for (int k = 0; k < 5; ++k)
+      for_each_covered_pixel(center, rim[k], rim[(k + 1) % 5], 64, 64,
+                             [&](int x, int y) { ++count[y * 64 + x]; });
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        REQUIRE(count[y * 64 + x] <= 1);
+        // Pixel centers strictly inside a fan triangle (away from every edge) are covered.
+        const Vec2 p(x + 0.5, y + 0.5);
+        for (int k = 0; k < 5; ++k) {
+          const Vec2 a = center, b = rim[k], c = rim[(k + 1) % 5];
+          auto e = [](const Vec2& u, const Vec2& v, const Vec2& q) {
+            return ((v - u).x() * (q - u).y() - (v - u).y() * (q - u).x()) / (v - u).norm();
+          };
+          const double s = e(a, b, c) > 0 ? 1 : -1;
+          if (s * e(a, b, p) > 0.01 && s * e(b, c, p) > 0.01 && s * e(c, a, p) > 0.01)
+            REQUIRE(count[y * 64 + x] == 1);
+        }
+      }
+  }
+}
+
+namespace {
+
+Scene scene_from(const std::string& json) {
+  return parse_scene(nlohmann::json::parse(json), "test.json");
+}
+
+const char* kSphereScene = R"({
+  "camera": {"eye": [0.3, 0.5, 3.0], "target": [0, 0, 0], "fov_y_deg": 40, "width": 160, "height": 160},
+  "shading": {"model": "none"},
+  "objects": [{"mesh": {"shape": "sphere", "segments": [24, 12]},
+               "texture": {"procedural": "checker", "size": [256, 128]}}]
+})";
+
+}  // namespace
+
+TEST_CASE("per-pixel J equals central differences of u across neighbouring pixels on the same face") {
+  const Scene scene = scene_from(kSphereScene);
+  const Camera camera(scene.camera, "test");
+  std::vector<SceneObject> objects = build_objects(scene);
+  RasterStats stats;
+  const GBuffer g = rasterize(camera, {&objects[0].mesh}, stats);
+  const auto maps = face_homographies(g, {&objects[0].mesh}, {{256, 128}});
+  const MeshScreenMap map(g, maps, 0);
+  std::vector<TexelQuery> row(160), up(160), down(160);
+  int checked = 0;
+  for (int y = 1; y < 159; ++y) {
+    map.map_span(y, 0, 160, row.data());
+    map.map_span(y - 1, 0, 160, up.data());
+    map.map_span(y + 1, 0, 160, down.data());
+    for (int x = 1; x < 159; ++x) {
+      const int32_t f = g.face_at(x, y);
+      if (f < 0 || g.face_at(x - 1, y) != f || g.face_at(x + 1, y) != f || g.face_at(x, y - 1) != f ||
+          g.face_at(x, y + 1) != f)
+        continue;
+      Mat2 fd;
+      fd.col(0) = (row[x + 1].u - row[x - 1].u) / 2;
+      fd.col(1) = (down[x].u - up[x].u) / 2;
+      REQUIRE((fd - row[x].jacobian).norm() <= 0.01 * row[x].jacobian.norm());
+      ++checked;
+    }
+  }
+  CHECK(checked > 1000);
+  CHECK(stats.pixels > 5000);
+}
+
+TEST_CASE("a plane rendered backward equals splat warp of its texture by the equivalent homography") {
+  const Scene scene = scene_from(R"({
+    "camera": {"eye": [0.2, 1.1, 2.2], "target": [0, 0, -0.3], "fov_y_deg": 45, "width": 200, "height": 150},
+    "shading": {"model": "none"},
+    "objects": [{"mesh": {"shape": "plane", "size": [3, 2]},
+                 "texture": {"procedural": "zoneplate", "size": [300, 200]}, "address": "clamp"}]
+  })");
+  // The analytic map: texel (s, t) -> plane point -> screen, inverted. With s = u W, t = (1 - v) H
+  // and the plane's x = (u - 1/2) 3, z = (v - 1/2) 2: P = A (s, t, 1).
+  const Camera camera(scene.camera, "test");
+  const double w = 300, h = 200;
+  const Vec3 a0(3 / w, 0, 0), a1(0, 0, -2 / h), a2(-1.5, 0, 1.0);
+  Mat3 forward;
+  forward.col(0) = camera.k() * (camera.to_camera(a0 + scene.camera.eye));  // R a0
+  forward.col(1) = camera.k() * (camera.to_camera(a1 + scene.camera.eye));
+  forward.col(2) = camera.k() * camera.to_camera(a2);  // R (a2 - eye)
+  const Homography screen_to_texel(forward.inverse());
+  const Image texture = make_procedural("zoneplate:size=[300,200]", "test");
+  for (const std::string spec : {"jsinc", "ewa", "trilinear"}) {
+    CAPTURE(spec);
+    SceneRenderOptions ro;
+    ro.filter_spec = spec;
+    ro.quiet = true;
+    const SceneRender r = render_scene_backward(scene, ro);
+    const Image warped = test::warp(texture, screen_to_texel, spec, 200, 150, Address::clamp);
+    double worst = 0;
+    int covered = 0;
+    for (int y = 0; y < 150; ++y)
+      for (int x = 0; x < 200; ++x) {
+        if (r.color.at(x, y).a == 0) continue;
+        ++covered;
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(double(r.color.at(x, y)[c]) - warped.at(x, y)[c]));
+      }
+    CHECK(covered > 10000);
+    CHECK(worst <= 1e-4);
+  }
+}
+
+TEST_CASE("a constant texture renders as that constant on every covered pixel, for every filter") {
+  Scene scene = scene_from(R"({
+    "camera": {"eye": [0, 2.0, 2.6], "target": [0, 0, 0], "fov_y_deg": 40, "width": 96, "height": 96},
+    "shading": {"model": "none"},
+    "objects": [{"mesh": {"shape": "torus", "segments": [48, 16]},
+                 "texture": {"procedural": "constant", "color": [0.2, 0.5, 0.7], "size": [64, 32]}}]
+  })");
+  for (const auto& entry : filter_registry().entries()) {
+    CAPTURE(entry.name);
+    SceneRenderOptions ro;
+    ro.filter_spec = entry.name == "supersample" ? "supersample:n=2" : entry.name;
+    ro.quiet = true;
+    const SceneRender r = render_scene_backward(scene, ro);
+    int covered = 0;
+    for (size_t i = 0; i < r.color.pixel_count(); ++i) {
+      const Rgba& c = r.color.data()[i];
+      if (c.a == 0) continue;
+      ++covered;
+      REQUIRE(c.r == doctest::Approx(0.2).epsilon(1e-4));
+      REQUIRE(c.g == doctest::Approx(0.5).epsilon(1e-4));
+      REQUIRE(c.b == doctest::Approx(0.7).epsilon(1e-4));
+    }
+    CHECK(covered > 2000);
+  }
+}
