@@ -115,3 +115,31 @@ TEST_CASE("validation drops non-finite and zero-area faces") {
   CHECK(r.non_finite == 1);
   CHECK(m.face_count() == 1);
 }
+
+TEST_CASE("OFF, STL and PLY files load through OpenMesh") {
+  const std::string d = test::temp_folder("formats");
+  std::ofstream(d + "/t.off") << "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+  std::ofstream(d + "/t.stl")
+      << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\n"
+         "endloop\nendfacet\nendsolid t\n";
+  std::ofstream(d + "/t.ply")
+      << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float u\nproperty float v\nelement face 1\n"
+         "property list uchar int vertex_indices\nend_header\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n";
+  CHECK(load_mesh(d + "/t.off").face_count() == 2);
+  CHECK(load_mesh(d + "/t.stl").face_count() == 1);
+  const TriangleMesh ply = load_mesh(d + "/t.ply");
+  CHECK(ply.face_count() == 1);
+  std::ofstream(d + "/bad.off") << "OFF\n4 2 0\n0 0 0\n";
+  CHECK_THROWS_AS(load_mesh(d + "/bad.off"), InputError);
+}
+
+TEST_CASE("transforms apply scale, then rotations about x, y, z in that order, then translation") {
+  TriangleMesh m;
+  m.positions = {Vec3(0, 1, 0)};
+  m.normals = {{Vec3(0, 1, 0), Vec3(0, 1, 0), Vec3(0, 1, 0)}};
+  transform(m, 2.0, Vec3(90, 90, 0), Vec3(1, 2, 3));
+  // Rx(90): (0, 2, 0) -> (0, 0, 2); then Ry(90): (0, 0, 2) -> (2, 0, 0); then + (1, 2, 3).
+  CHECK((m.positions[0] - Vec3(3, 2, 3)).norm() < 1e-12);
+  CHECK((m.normals[0][0] - Vec3(1, 0, 0)).norm() < 1e-12);
+}
