@@ -24,28 +24,25 @@ double azimuth(const Vec3& d) {
 }
 
 void fix_seam(std::array<Vec2, 3>& uv, const std::array<bool, 3>& on_axis) {
-  // Poles first: a corner on the axis has no angle of its own.
-  for (int k = 0; k < 3; ++k) {
-    if (!on_axis[k]) continue;
-    double sum = 0;
-    int n = 0;
-    for (int o = 0; o < 3; ++o)
-      if (!on_axis[o]) sum += uv[o].x(), ++n;
-    if (n) uv[k].x() = sum / n;
-  }
-  double lo = std::min({uv[0].x(), uv[1].x(), uv[2].x()}), hi = std::max({uv[0].x(), uv[1].x(), uv[2].x()});
+  // A corner on the axis (a pole) has no angle of its own: it takes the mean u of the others,
+  // before the span test (so it cannot fake a span) and again after the shift (to follow them).
+  auto place_poles = [&] {
+    for (int k = 0; k < 3; ++k) {
+      if (!on_axis[k]) continue;
+      double sum = 0;
+      int n = 0;
+      for (int o = 0; o < 3; ++o)
+        if (!on_axis[o]) sum += uv[o].x(), ++n;
+      if (n) uv[k].x() = sum / n;
+    }
+  };
+  place_poles();
+  const double lo = std::min({uv[0].x(), uv[1].x(), uv[2].x()}),
+               hi = std::max({uv[0].x(), uv[1].x(), uv[2].x()});
   if (hi - lo > 0.5)
     for (auto& t : uv)
       if (t.x() < 0.5) t.x() += 1;
-  // A pole corner placed before the seam fix follows the others.
-  for (int k = 0; k < 3; ++k) {
-    if (!on_axis[k]) continue;
-    double sum = 0;
-    int n = 0;
-    for (int o = 0; o < 3; ++o)
-      if (!on_axis[o]) sum += uv[o].x(), ++n;
-    if (n) uv[k].x() = sum / n;
-  }
+  place_poles();
 }
 
 }  // namespace
