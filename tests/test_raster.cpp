@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include <fmt/format.h>
+
 #include "helpers.hpp"
 #include "mesh_map.hpp"
 #include "procedural.hpp"
@@ -77,6 +79,7 @@ TEST_CASE("per-pixel J equals central differences of u across neighbouring pixel
   const MeshScreenMap map(g, maps, 0);
   std::vector<TexelQuery> row(160), up(160), down(160);
   int checked = 0;
+  double worst_relative = 0;
   for (int y = 1; y < 159; ++y) {
     map.map_span(y, 0, 160, row.data());
     map.map_span(y - 1, 0, 160, up.data());
@@ -89,10 +92,13 @@ TEST_CASE("per-pixel J equals central differences of u across neighbouring pixel
       Mat2 fd;
       fd.col(0) = (row[x + 1].u - row[x - 1].u) / 2;
       fd.col(1) = (down[x].u - up[x].u) / 2;
+      worst_relative = std::max(worst_relative, (fd - row[x].jacobian).norm() / row[x].jacobian.norm());
       REQUIRE((fd - row[x].jacobian).norm() <= 0.01 * row[x].jacobian.norm());
       ++checked;
     }
   }
+  MESSAGE(fmt::format("J vs central differences: worst relative difference {:.2e} over {} pixels",
+                      worst_relative, checked));
   CHECK(checked > 1000);
   CHECK(stats.pixels > 5000);
 }
@@ -131,6 +137,9 @@ TEST_CASE("a plane rendered backward equals splat warp of its texture by the equ
         for (int c = 0; c < 3; ++c)
           worst = std::max(worst, std::abs(double(r.color.at(x, y)[c]) - warped.at(x, y)[c]));
       }
+    MESSAGE(
+        fmt::format("{}: plane render vs warp by the analytic homography: max difference {:.2e} over {} px",
+                    spec, worst, covered));
     CHECK(covered > 10000);
     CHECK(worst <= 1e-4);
   }
