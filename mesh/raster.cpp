@@ -59,18 +59,19 @@ bool owns_edge(const Fixed& a, const Fixed& b) {
 }
 
 template <class Visit>
-void fill_triangle(Fixed a, Fixed b, Fixed c, int width, int height, Visit&& visit) {
+void fill_triangle(Fixed a, Fixed b, Fixed c, int x_min, int y_min, int x_max, int y_max, Visit&& visit) {
   int64_t area = edge(a, b, c.x, c.y);
   if (area == 0) return;
   if (area < 0) std::swap(b, c);
   const int64_t x_lo = std::min({a.x, b.x, c.x}), x_hi = std::max({a.x, b.x, c.x});
   const int64_t y_lo = std::min({a.y, b.y, c.y}), y_hi = std::max({a.y, b.y, c.y});
   const int s = static_cast<int>(kSubpixel);
-  // Pixels whose centers (px + 1/2) * s may lie inside.
-  const int px0 = std::max<int64_t>(0, (x_lo - s / 2 + s - 1) / s - 1),
-            px1 = std::min<int64_t>(width - 1, (x_hi - s / 2) / s + 1);
-  const int py0 = std::max<int64_t>(0, (y_lo - s / 2 + s - 1) / s - 1),
-            py1 = std::min<int64_t>(height - 1, (y_hi - s / 2) / s + 1);
+  // Cells whose centers (px + 1/2) * s may lie inside (floor division: coordinates may be negative).
+  auto floor_div = [](int64_t v, int64_t d) { return v >= 0 ? v / d : -((-v + d - 1) / d); };
+  const int px0 = static_cast<int>(std::max<int64_t>(x_min, floor_div(x_lo, s) - 1));
+  const int px1 = static_cast<int>(std::min<int64_t>(x_max - 1, floor_div(x_hi, s) + 1));
+  const int py0 = static_cast<int>(std::max<int64_t>(y_min, floor_div(y_lo, s) - 1));
+  const int py1 = static_cast<int>(std::min<int64_t>(y_max - 1, floor_div(y_hi, s) + 1));
   const bool own_ab = owns_edge(a, b), own_bc = owns_edge(b, c), own_ca = owns_edge(c, a);
   for (int py = py0; py <= py1; ++py) {
     const int64_t cy = static_cast<int64_t>(py) * s + s / 2;
@@ -92,7 +93,16 @@ void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int wid
     return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
                  static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
   };
-  fill_triangle(fix(a), fix(b), fix(c), width, height, visit);
+  fill_triangle(fix(a), fix(b), fix(c), 0, 0, width, height, visit);
+}
+
+void for_each_covered_pixel_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
+                               int y_max, const std::function<void(int, int)>& visit) {
+  auto fix = [](const Vec2& p) {
+    return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
+                 static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
+  };
+  fill_triangle(fix(a), fix(b), fix(c), x_min, y_min, x_max, y_max, visit);
 }
 
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats) {
@@ -137,7 +147,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
         fixed.push_back({static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
                          static_cast<int64_t>(std::llround(p.y() * kSubpixel))});
       for (size_t k = 1; k + 1 < fixed.size(); ++k)
-        fill_triangle(fixed[0], fixed[k], fixed[k + 1], g.width, g.height, [&](int px, int py) {
+        fill_triangle(fixed[0], fixed[k], fixed[k + 1], 0, 0, g.width, g.height, [&](int px, int py) {
           const Vec3 mu = inv * Vec3(px + 0.5, py + 0.5, 1);
           const double sum = mu.sum();
           if (!(sum > 0)) return;

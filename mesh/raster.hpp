@@ -50,6 +50,11 @@ struct RasterStats {
 void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int width, int height,
                             const std::function<void(int, int)>& visit);
 
+/// The same over the lattice cells [x_min, x_max) x [y_min, y_max), which may be negative or
+/// beyond any image: texel lattices of UV triangles outside [0, 1] (wrap addressing).
+void for_each_covered_pixel_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
+                               int y_max, const std::function<void(int, int)>& visit);
+
 /// Rasterizes every face of every object (in world space) in order; ties keep the first.
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats);
 
