@@ -1,5 +1,6 @@
 #include "load.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 // MeshIO must come before the mesh type (OpenMesh's readers register through it).
@@ -43,8 +44,20 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
     const auto& p = m.point(v);
     mesh.positions.emplace_back(p[0], p[1], p[2]);
   }
-  const bool face_uv = options.face_has_texcoord(), vertex_uv = options.vertex_has_texcoord();
-  const bool vertex_normals = options.vertex_has_normal();
+  // OpenMesh's STL reader leaves the requested options set without filling them: STL has
+  // neither UVs nor vertex normals, whatever the flags say.
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const bool stl = ext == ".stl" || ext == ".stla" || ext == ".stlb";
+  const bool face_uv = !stl && options.face_has_texcoord(), vertex_uv = !stl && options.vertex_has_texcoord();
+  // Some readers (STL) flag vertex normals they leave unset: use the file's only if all are real.
+  bool vertex_normals = !stl && options.vertex_has_normal();
+  for (auto v : m.vertices()) {
+    if (!vertex_normals) break;
+    const auto& vn = m.normal(v);
+    const Vec3 n(vn[0], vn[1], vn[2]);
+    vertex_normals = n.allFinite() && n.norm() > 0;
+  }
   for (auto f : m.faces()) {
     std::array<int, 3> idx{};
     std::array<Vec2, 3> uv{};

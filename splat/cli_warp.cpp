@@ -14,6 +14,7 @@
 #include "error.hpp"
 #include "files.hpp"
 #include "filter_registry.hpp"
+#include "forward_warp.hpp"
 #include "homography_map.hpp"
 #include "image_io.hpp"
 #include "parallel.hpp"
@@ -26,6 +27,7 @@ struct WarpOptions {
   std::string input, output;
   std::string homography, corners, size;
   std::string mapping = "backward", filter = "jsinc", address = "border", colorspace = "auto";
+  std::string normalization = "normalize";
   int threads = 0;
   std::string stats_json;
 };
@@ -50,16 +52,21 @@ void check_writable_format(const std::string& path, const std::string& where) {
 
 int run_warp(const WarpOptions& o) {
   Stopwatch total;
-  if (o.mapping == "forward")
-    usage_error("--mapping",
-                "forward warping comes with the forward renderer; use --mapping backward for now");
-  if (o.mapping != "backward")
+  if (o.mapping != "backward" && o.mapping != "forward")
     usage_error("--mapping", "unknown mapping '{}' (valid: backward, forward)", o.mapping);
+  const bool forward = o.mapping == "forward";
+  if (o.normalization != "normalize" && o.normalization != "none" && o.normalization != "alpha")
+    usage_error("--normalization", "unknown normalization '{}' (valid: normalize, none, alpha)",
+                o.normalization);
   if (o.homography.empty() == o.corners.empty())
     usage_error("warp", "give exactly one of --homography and --corners");
   const Address address = parse_address(o.address, "--address");
   const ColorSpace colorspace = parse_colorspace(o.colorspace, "--colorspace");
   std::unique_ptr<Filter> filter = make_filter(o.filter, "--filter");
+  if (forward && !is_splattable(*filter))
+    usage_error("--filter",
+                "'{}' is backward only; forward mapping splats jsinc, jsinc-aniso, ewa, tent or box",
+                o.filter);
   check_writable_format(o.output, o.output);
   if (!o.stats_json.empty() && std::filesystem::path(o.stats_json).extension() != ".json")
     usage_error("--stats-json", "'{}' should end in .json", o.stats_json);
@@ -79,7 +86,25 @@ int run_warp(const WarpOptions& o) {
 
   Stopwatch filtering;
   const int threads = resolve_threads(o.threads);
-  BackwardResult result = render_backward(texture, HomographyMap(h), *filter, out_w, out_h, threads);
+  BackwardResult result;
+  nlohmann::json forward_stats;
+  if (forward) {
+    SplatOptions so;
+    so.normalization = o.normalization == "none"    ? Normalization::none
+                       : o.normalization == "alpha" ? Normalization::alpha
+                                                    : Normalization::normalize;
+    so.threads = threads;
+    ForwardWarpResult fw = forward_warp(texture, h, *filter, out_w, out_h, so);
+    result.image = std::move(fw.splats.color);
+    result.stats.lookups = static_cast<uint64_t>(out_w) * out_h;
+    forward_stats = {
+        {"samples", fw.samples},
+        {"culled", {{"beyond_horizon", fw.beyond_horizon}, {"out_of_view", fw.splats.out_of_view}}},
+        {"kernel_evaluations", fw.splats.kernel_evaluations},
+        {"guarded_pixels", fw.splats.guarded}};
+  } else {
+    result = render_backward(texture, HomographyMap(h), *filter, out_w, out_h, threads);
+  }
   const double filter_seconds = filtering.seconds();
 
   Stopwatch writing;
@@ -103,7 +128,9 @@ int run_warp(const WarpOptions& o) {
                             {"threads", threads},
                             {"pixels", static_cast<uint64_t>(out_w) * out_h},
                             {"beyond_horizon", result.stats.invalid},
+                            {"mapping", o.mapping},
                             {"filter_stats", result.stats.to_json()},
+                            {"forward", forward_stats},
                             {"seconds",
                              {{"load", load_seconds},
                               {"filter", filter_seconds},
@@ -136,6 +163,7 @@ Command add_warp_command(CLI::App& app) {
                   "\"x,y x,y x,y x,y\": output positions of the input's TL, TR, BR, BL corners");
   sub->add_option("--size", o->size, "output size WxH (default: the input's)");
   sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
+  sub->add_option("--normalization", o->normalization, "forward: normalize (sum w c / sum w), none, alpha");
   sub->add_option("--filter", o->filter, "filter SPEC, e.g. jsinc:radius=3 (see --list-filters)");
   sub->add_option("--address", o->address, "outside the input: border (black), clamp, wrap");
   sub->add_option("--colorspace", o->colorspace,

@@ -121,7 +121,7 @@ TEST_CASE("jsinc-aniso turns with a rotated J, jsinc does not") {
 }
 
 TEST_CASE("EWA weight is the normalized Gaussian of covariance (J J^T + I)/4") {
-  EwaKernel k{std::make_shared<GaussianTable>(2.0), 2.0, 0.0};
+  EwaKernel k{std::make_shared<GaussianTable>(2.0), 2.0, 0.0, false};
   Mat2 j;
   j << 2, 0.5, 0, 1;
   const auto fp = k.footprint(j);
@@ -133,4 +133,10 @@ TEST_CASE("EWA weight is the normalized Gaussian of covariance (J J^T + I)/4") {
   // Cut at Mahalanobis radius 2.
   const Vec2 e = v.llt().matrixL() * Vec2(2.01, 0);
   CHECK(k.weight(fp, static_cast<float>(e.x()), static_cast<float>(e.y())) == 0.0f);
+  // Tapered (the default): the value at the cut subtracted, renormalized by the exact mass.
+  EwaKernel t{std::make_shared<GaussianTable>(2.0), 2.0, 0.0, true};
+  const auto ft = t.footprint(j);
+  const double tapered = (std::exp(-q / 2) - std::exp(-2.0)) /
+                         (2 * M_PI * std::sqrt(v.determinant()) * (1 - 3 * std::exp(-2.0)));
+  CHECK(t.weight(ft, 0.7f, -0.4f) == doctest::Approx(tapered).epsilon(1e-3));
 }

@@ -5,6 +5,11 @@
 ///   rho(du) = exp(-du^T V^-1 du / 2) / (2 pi sqrt(det V) (1 - exp(-R_g^2 / 2))),
 /// cut where du^T V^-1 du > R_g^2 (default R_g = 2, as Heckbert and pbrt). The last factor is the
 /// mass of a 2D Gaussian inside Mahalanobis radius R_g, so the truncated kernel integrates to 1.
+/// `taper` (default) subtracts the value at the cut, as pbrt's Gaussian filter does, so the
+/// kernel reaches 0 continuously; its mass is then 1 - (1 + R_g^2/2) exp(-R_g^2/2). The plain
+/// cut leaves a step of exp(-R_g^2/2) = 13.5% of the peak at R_g = 2: splatted on a texel
+/// lattice, the weight sum then jumps between 0.91 and 1.11 as lattice points cross the cut
+/// (at J = I the diagonal neighbours sit exactly on it), which the forward weight AOV shows.
 /// `max_aniso` > 0 clamps the ratio of the ellipse's axes by growing the minor one (off: 0).
 
 #include <cmath>
@@ -42,10 +47,12 @@ struct EwaKernel {
   std::shared_ptr<const GaussianTable> g;
   double cutoff = 2;     ///< R_g, in standard deviations
   double max_aniso = 0;  ///< 0: no clamp
+  bool taper = true;     ///< subtract the value at the cut
 
   struct Footprint {
     float q11, q12, q22;  ///< the conic V^-1
     float norm;
+    float floor;      ///< exp(-R_g^2/2) with taper, else 0
     double v11, v22;  ///< diagonal of V, for the bounding box
     double extent;    ///< largest singular value of J (texels per pixel, widest axis)
   };
@@ -61,14 +68,16 @@ struct EwaKernel {
     }
     const double det = v.determinant();
     const Mat2 q = v.inverse();
-    const double mass = 1 - std::exp(-0.5 * cutoff * cutoff);
-    return {static_cast<float>(q(0, 0)),
-            static_cast<float>(q(0, 1)),
-            static_cast<float>(q(1, 1)),
-            static_cast<float>(1 / (2 * M_PI * std::sqrt(det) * mass)),
-            v(0, 0),
-            v(1, 1),
-            principal_footprint(jacobian).s1};
+    const double edge = std::exp(-0.5 * cutoff * cutoff);
+    const double mass = taper ? 1 - (1 + 0.5 * cutoff * cutoff) * edge : 1 - edge;
+    Footprint f;
+    f.q11 = static_cast<float>(q(0, 0)), f.q12 = static_cast<float>(q(0, 1)),
+    f.q22 = static_cast<float>(q(1, 1));
+    f.norm = static_cast<float>(1 / (2 * M_PI * std::sqrt(det) * mass));
+    f.floor = static_cast<float>(taper ? edge : 0.0);
+    f.v11 = v(0, 0), f.v22 = v(1, 1);
+    f.extent = principal_footprint(jacobian).s1;
+    return f;
   }
   double extent(const Footprint& f) const { return f.extent; }
   /// The ellipse du^T V^-1 du = R_g^2 lies within |ds| <= R_g sqrt(V11), |dt| <= R_g sqrt(V22).
@@ -77,7 +86,8 @@ struct EwaKernel {
   }
   float weight(const Footprint& f, float ds, float dt) const {
     float q = f.q11 * ds * ds + 2 * f.q12 * ds * dt + f.q22 * dt * dt;
-    return (*g)(q)*f.norm;
+    const float e = (*g)(q);
+    return e > 0.0f ? (e - f.floor) * f.norm : 0.0f;
   }
 };
 
