@@ -41,4 +41,14 @@ PrincipalFootprint principal_footprint(const Mat2& j) {
   return f;
 }
 
+Mat2 clamp_footprint(const Mat2& j, double max_extent, bool* clamped) {
+  const PrincipalFootprint p = principal_footprint(j);
+  if (clamped) *clamped = p.s1 > max_extent;
+  if (!(p.s1 > max_extent)) return j;
+  // J = U S V^T, so U diag(c_i / s_i) U^T J = U diag(c_i) V^T.
+  const double c1 = max_extent / p.s1, c2 = p.s2 > max_extent ? max_extent / p.s2 : 1.0;
+  const Mat2 scale = c1 * p.e1 * p.e1.transpose() + c2 * p.e2 * p.e2.transpose();
+  return scale * j;
+}
+
 }  // namespace splat

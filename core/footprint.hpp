@@ -29,6 +29,11 @@ struct PrincipalFootprint {
 /// Closed form from the eigen decomposition of J J^T (2x2 symmetric), no iteration.
 PrincipalFootprint principal_footprint(const Mat2& jacobian);
 
+/// J with its singular values clamped to `max_extent` texels per pixel (J = U S V^T ->
+/// U min(S, max) V^T): the forward renderer's footprint budget, the counterpart of the backward
+/// pyramid level. Returns J unchanged when it fits.
+Mat2 clamp_footprint(const Mat2& jacobian, double max_extent, bool* clamped = nullptr);
+
 /// EWA resampling filter's covariance in texture space: a Gaussian of std 1/2 pixel mapped by J
 /// plus one of std 1/2 texel, V = (J J^T + I) / 4 (Zwicker et al. 2001, Heckbert 1989).
 inline Mat2 ewa_covariance(const Mat2& jacobian) {

@@ -30,20 +30,27 @@ struct RenderCliOptions {
   bool quiet = false;
 };
 
-std::vector<std::string> parse_aovs(const std::string& text) {
+std::vector<std::string> parse_aovs(const std::string& text, bool forward) {
   std::vector<std::string> aovs;
   std::stringstream ss(text);
   for (std::string a; std::getline(ss, a, ',');) {
     if (a.empty()) continue;
-    if (a == "weight" || a == "leakage" || a == "count")
-      usage_error("--aov", "'{}' is an AOV of forward mapping, which is not available yet", a);
-    if (a != "depth" && a != "normal" && a != "alpha")
-      usage_error(
-          "--aov",
-          "unknown AOV '{}' (valid: depth, normal, alpha; forward mapping adds weight, leakage, count)", a);
+    const bool forward_only = a == "weight" || a == "leakage" || a == "count";
+    if (forward_only && !forward)
+      usage_error("--aov", "'{}' is an AOV of forward mapping (--mapping forward)", a);
+    if (!forward_only && a != "depth" && a != "normal" && a != "alpha")
+      usage_error("--aov",
+                  "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count)", a);
     aovs.push_back(a);
   }
   return aovs;
+}
+
+// Diverging false color around `center`: blue below, white at it, red above (by `span`).
+Rgba diverging(double v, double center, double span) {
+  const double t = std::clamp((v - center) / span, -1.0, 1.0);
+  const float a = static_cast<float>(1 - std::abs(t));
+  return t < 0 ? Rgba{a, a, 1, 1} : Rgba{1, a, a, 1};
 }
 
 // False color for a PNG beside the color image; linear values so the codes are the picture.
@@ -70,6 +77,20 @@ void write_false_color(const std::string& path, const SceneRender& r, const std:
                          static_cast<float>(0.5 * (n.z() + 1)), 1};
     }
     range = "-1 1 (world normal: RGB = (N + 1) / 2)";
+  } else if (aov == "weight" || aov == "leakage") {
+    // Centered on weight 1 (leakage 0): blue where weight is missing, red where it is in excess.
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+      if (r.count[i] > 0) img.data()[i] = diverging(r.weight[i], 1.0, 0.5);
+    range = aov == "weight" ? "0.5 1.5 (weight: blue 0.5, white 1, red 1.5; black: no splat)"
+                            : "-0.5 0.5 (leakage = 1 - weight: red -0.5, white 0, blue 0.5; black: no splat)";
+  } else if (aov == "count") {
+    uint32_t hi = 1;
+    for (uint32_t c : r.count) hi = std::max(hi, c);
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+      const float v = static_cast<float>(r.count[i]) / hi;
+      img.data()[i] = {v, v, v, 1};
+    }
+    range = fmt::format("0 {} (splats per pixel)", hi);
   } else {
     for (size_t i = 0; i < img.pixel_count(); ++i) {
       const float a = r.color.data()[i].a;
@@ -85,22 +106,20 @@ void write_false_color(const std::string& path, const SceneRender& r, const std:
 }
 
 int run_render(const RenderCliOptions& o) {
-  const std::vector<std::string> aovs = parse_aovs(o.aov);
   if (!OIIO::ImageOutput::create(o.output)) usage_error("-o", "no image format for '{}'", o.output);
   if (!o.mapping.empty() && o.mapping != "backward" && o.mapping != "forward")
     usage_error("--mapping", "unknown mapping '{}' (valid: backward, forward)", o.mapping);
   Scene scene = load_scene(o.scene, o.sets);
   if (!o.mapping.empty()) scene.render.mapping = o.mapping;
-  if (scene.render.mapping == "forward")
-    usage_error(o.mapping.empty() ? o.scene + ":/render/mapping" : "--mapping",
-                "forward mapping comes with the forward renderer; use --mapping backward for now");
+  const bool forward = scene.render.mapping == "forward";
+  const std::vector<std::string> aovs = parse_aovs(o.aov, forward);
 
   SceneRenderOptions ro;
   ro.filter_spec = o.filter;
   ro.filter_where = "--filter";
   ro.threads = o.threads;
   ro.quiet = o.quiet;
-  SceneRender r = render_scene_backward(scene, ro);
+  SceneRender r = forward ? render_scene_forward(scene, ro) : render_scene_backward(scene, ro);
 
   Stopwatch writing;
   WriteOptions wo;
@@ -110,6 +129,13 @@ int run_render(const RenderCliOptions& o) {
     wo.channels = 4;
     for (const std::string& a : aovs) {
       if (a == "depth") wo.extra.push_back({"Z", r.depth});
+      if (a == "weight") wo.extra.push_back({"weight", r.weight});
+      if (a == "leakage") {
+        std::vector<float> leak(r.weight.size());
+        for (size_t i = 0; i < leak.size(); ++i) leak[i] = 1.0f - r.weight[i];
+        wo.extra.push_back({"leakage", std::move(leak)});
+      }
+      if (a == "count") wo.extra.push_back({"count", std::vector<float>(r.count.begin(), r.count.end())});
       if (a == "normal")
         for (int c = 0; c < 3; ++c) {
           std::vector<float> v(r.normal.size());
@@ -137,14 +163,14 @@ int run_render(const RenderCliOptions& o) {
 
 Command add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderCliOptions>();
-  CLI::App* sub = app.add_subcommand("render", "render a scene file (backward mapping)");
+  CLI::App* sub = app.add_subcommand("render", "render a scene file (backward or forward mapping)");
   sub->add_option("scene", o->scene, "scene file (JSON, version 1)")->required();
   sub->add_option("-o,--output", o->output,
                   "output image: PNG (color, AOVs beside it) or EXR (all channels)");
-  sub->add_option("--mapping", o->mapping, "backward (forward comes with the forward renderer)");
+  sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
   sub->add_option("--filter", o->filter, "filter SPEC, overriding the scene's render.filter");
   sub->add_option("--set", o->sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
-  sub->add_option("--aov", o->aov, "extra outputs: depth,normal,alpha");
+  sub->add_option("--aov", o->aov, "extra outputs: depth,normal,alpha; forward also weight,leakage,count");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
   sub->add_flag("--quiet", o->quiet, "no progress line");

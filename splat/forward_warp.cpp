@@ -1,11 +1,14 @@
 #include "forward_warp.hpp"
 
+#include "footprint.hpp"
+
 namespace splat {
 
 ForwardWarpResult forward_warp(const Texture& texture, const Homography& h, const Filter& kernel, int width,
                                int height, const SplatOptions& options) {
   ForwardWarpResult r;
   const Homography inverse = h.inverse();
+  const double max_footprint = splat_max_footprint(kernel);
   const TextureLevel& level = texture.level(0);
   std::vector<Splat> splats;
   splats.reserve(static_cast<size_t>(level.width) * level.height);
@@ -17,7 +20,7 @@ ForwardWarpResult forward_warp(const Texture& texture, const Homography& h, cons
         ++r.beyond_horizon;
         continue;
       }
-      const Mat2 jac = h.jacobian(m.u);
+      const Mat2 jac = clamp_footprint(h.jacobian(m.u), max_footprint);
       if (!jac.allFinite() || !(std::abs(jac.determinant()) > 1e-12)) {
         ++r.beyond_horizon;
         continue;

@@ -49,6 +49,7 @@ struct ShadingDesc {
 struct RenderDesc {
   std::string mapping = "backward", filter = "jsinc", visibility = "mesh-depth", normalization = "normalize";
   std::string filter_where;
+  double depth_tolerance = 0.02;  ///< mesh-depth and fuzzy: relative depth difference still visible
 };
 
 struct Scene {

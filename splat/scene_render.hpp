@@ -21,12 +21,17 @@ struct SceneRenderOptions {
 };
 
 struct SceneRender {
-  Image color;               ///< shaded, over the background; alpha = coverage
-  std::vector<float> depth;  ///< camera depth d per pixel; +inf where nothing is seen
-  std::vector<Vec3> normal;  ///< world-space shading normal; 0 where nothing is seen
+  Image color;                  ///< shaded, over the background; alpha = coverage
+  std::vector<float> depth;     ///< camera depth d per pixel; +inf where nothing is seen
+  std::vector<Vec3> normal;     ///< world-space shading normal; 0 where nothing is seen
+  std::vector<float> weight;    ///< forward only: sum w (leakage = 1 - weight)
+  std::vector<uint32_t> count;  ///< forward only: splats per pixel
   nlohmann::json stats;
 };
 
 SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options);
+
+/// Forward mapping (DESIGN section 5): texels to surface samples, projected and splatted.
+SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options);
 
 }  // namespace splat

@@ -112,6 +112,15 @@ bool is_splattable(const Filter& f) {
          dynamic_cast<const KernelFilter<BoxKernel>*>(&f);
 }
 
+double splat_max_footprint(const Filter& f) {
+  double m = 0;
+  with_kernel(f, [&](const auto&) {});  // checks it is splattable
+  if (auto* k = dynamic_cast<const KernelFilter<JsincKernel>*>(&f)) m = k->max_footprint();
+  if (auto* k = dynamic_cast<const KernelFilter<JsincAnisoKernel>*>(&f)) m = k->max_footprint();
+  if (auto* k = dynamic_cast<const KernelFilter<EwaKernel>*>(&f)) m = k->max_footprint();
+  return m > 0 && m < 1e29 ? m : 1e29;
+}
+
 SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
                       const std::vector<DepthPlane>& planes, const std::vector<float>& visible_depth,
                       int width, int height, const Rgba& background, const SplatOptions& o) {

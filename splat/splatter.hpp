@@ -58,4 +58,8 @@ SplatResult splat_all(const Filter& kernel_filter, const std::vector<Splat>& spl
 /// True if the filter is one of the splattable kernels (tag "forward").
 bool is_splattable(const Filter& filter);
 
+/// The filter's max_footprint (texels per pixel along the widest axis): forward mapping clamps
+/// J to it (clamp_footprint), as backward mapping moves to a pyramid level.
+double splat_max_footprint(const Filter& filter);
+
 }  // namespace splat
