@@ -35,12 +35,13 @@ std::vector<std::string> parse_aovs(const std::string& text, bool forward) {
   std::stringstream ss(text);
   for (std::string a; std::getline(ss, a, ',');) {
     if (a.empty()) continue;
-    const bool forward_only = a == "weight" || a == "leakage" || a == "count";
+    const bool forward_only = a == "weight" || a == "leakage" || a == "count" || a == "guarded";
     if (forward_only && !forward)
       usage_error("--aov", "'{}' is an AOV of forward mapping (--mapping forward)", a);
     if (!forward_only && a != "depth" && a != "normal" && a != "alpha")
-      usage_error("--aov",
-                  "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count)", a);
+      usage_error(
+          "--aov",
+          "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count, guarded)", a);
     aovs.push_back(a);
   }
   return aovs;
@@ -83,6 +84,10 @@ void write_false_color(const std::string& path, const SceneRender& r, const std:
       if (r.count[i] > 0) img.data()[i] = diverging(r.weight[i], 1.0, 0.5);
     range = aov == "weight" ? "0.5 1.5 (weight: blue 0.5, white 1, red 1.5; black: no splat)"
                             : "-0.5 0.5 (leakage = 1 - weight: red -0.5, white 0, blue 0.5; black: no splat)";
+  } else if (aov == "guarded") {
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+      if (r.guarded[i]) img.data()[i] = {1, 0, 1, 1};
+    range = "0 1 (magenta: splats landed but |sum w| was too small to divide)";
   } else if (aov == "count") {
     uint32_t hi = 1;
     for (uint32_t c : r.count) hi = std::max(hi, c);
@@ -136,6 +141,8 @@ int run_render(const RenderCliOptions& o) {
         wo.extra.push_back({"leakage", std::move(leak)});
       }
       if (a == "count") wo.extra.push_back({"count", std::vector<float>(r.count.begin(), r.count.end())});
+      if (a == "guarded")
+        wo.extra.push_back({"guarded", std::vector<float>(r.guarded.begin(), r.guarded.end())});
       if (a == "normal")
         for (int c = 0; c < 3; ++c) {
           std::vector<float> v(r.normal.size());
@@ -170,7 +177,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
   sub->add_option("--filter", o->filter, "filter SPEC, overriding the scene's render.filter");
   sub->add_option("--set", o->sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
-  sub->add_option("--aov", o->aov, "extra outputs: depth,normal,alpha; forward also weight,leakage,count");
+  sub->add_option("--aov", o->aov,
+                  "extra outputs: depth,normal,alpha; forward also weight,leakage,count,guarded");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
   sub->add_flag("--quiet", o->quiet, "no progress line");

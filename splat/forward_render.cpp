@@ -53,6 +53,23 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const double raster_seconds = raster_clock.seconds();
 
   const double max_footprint = splat_max_footprint(*filter);
+  // The memory budget: every texel of every chart becomes a sample (56 bytes each). The UV
+  // area in texels, counted before anything is made, says how many there will be.
+  constexpr double kMaxSamples = 64e6;
+  double expected = 0;
+  for (const SceneObject& o : objects)
+    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
+      const Vec2 a = uv_to_texel(o.mesh.uvs[f][0], o.texture.width(), o.texture.height());
+      const Vec2 b = uv_to_texel(o.mesh.uvs[f][1], o.texture.width(), o.texture.height());
+      const Vec2 c = uv_to_texel(o.mesh.uvs[f][2], o.texture.width(), o.texture.height());
+      expected += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    }
+  if (expected > kMaxSamples)
+    input_error(
+        scene.file,
+        "forward mapping would make {:.0f}M surface samples (one per texel of every chart), more than the "
+        "budget of {:.0f}M: lower the texture size or the uv scale",
+        expected / 1e6, kMaxSamples / 1e6);
   Stopwatch sample_clock;
   std::vector<Splat> splats;
   std::vector<DepthPlane> planes;
@@ -155,6 +172,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   out.normal = sr.normal;
   out.weight = std::move(sr.weight);
   out.count = std::move(sr.count);
+  out.guarded = std::move(sr.guarded_mask);
   const Mat3 k_inv = k.inverse();
   Mat3 to_world;  // camera -> world rotation, from the camera's own map
   for (int c = 0; c < 3; ++c) to_world.col(c) = camera.to_camera(scene.camera.eye + Vec3::Unit(c));

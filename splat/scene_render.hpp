@@ -21,11 +21,12 @@ struct SceneRenderOptions {
 };
 
 struct SceneRender {
-  Image color;                  ///< shaded, over the background; alpha = coverage
-  std::vector<float> depth;     ///< camera depth d per pixel; +inf where nothing is seen
-  std::vector<Vec3> normal;     ///< world-space shading normal; 0 where nothing is seen
-  std::vector<float> weight;    ///< forward only: sum w (leakage = 1 - weight)
-  std::vector<uint32_t> count;  ///< forward only: splats per pixel
+  Image color;                   ///< shaded, over the background; alpha = coverage
+  std::vector<float> depth;      ///< camera depth d per pixel; +inf where nothing is seen
+  std::vector<Vec3> normal;      ///< world-space shading normal; 0 where nothing is seen
+  std::vector<float> weight;     ///< forward only: sum w (leakage = 1 - weight)
+  std::vector<uint32_t> count;   ///< forward only: splats per pixel
+  std::vector<uint8_t> guarded;  ///< forward only: 1 where |sum w| was too small to divide
   nlohmann::json stats;
 };
 

@@ -149,6 +149,7 @@ SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
     r.weight.assign(static_cast<size_t>(width) * height, 0.0f);
     r.count.assign(r.weight.size(), 0);
     r.normal.assign(r.weight.size(), Vec3::Zero());
+    r.guarded_mask.assign(r.weight.size(), 0);
     std::vector<uint64_t> evaluations(tiles.size(), 0), guarded(tiles.size(), 0);
     parallel_for_tiles(tiles.size(), o.threads, [&](size_t t) {
       const Tile& tile = tiles[t];
@@ -166,7 +167,7 @@ SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
           c.a = 0;
           if (a.count > 0) {
             const bool divide = std::abs(a.w) >= o.min_weight;
-            if (!divide) ++guarded[t];
+            if (!divide) ++guarded[t], r.guarded_mask[i] = 1;
             Rgba normalized{};
             if (divide) normalized = {a.wc[0] / a.w, a.wc[1] / a.w, a.wc[2] / a.w, 1.0f};
             switch (o.normalization) {
