@@ -15,7 +15,9 @@ using namespace splat;
 
 namespace {
 
-Scene scene_from(const std::string& json) { return parse_scene(nlohmann::json::parse(json), "test.json"); }
+Scene scene_from(const std::string& json) {
+  return parse_scene(nlohmann::json::parse(json), "test.json");
+}
 
 const char* kPlane = R"({
   "camera": {"eye": [0.1, 1.6, 1.6], "target": [0, 0, -0.2], "fov_y_deg": 45, "width": 160, "height": 120},
@@ -88,9 +90,10 @@ TEST_CASE("forward and backward agree in the interior, where the weight sum is a
       }
       REQUIRE(n > 2000);
       const double p = psnr_from_mse(se / (3.0 * n)), share = double(near_one) / n;
-      MESSAGE(fmt::format("{} {}: forward vs backward interior PSNR {:.1f} dB over {} px; weight within 0.05 of 1: "
-                          "{:.2f}%",
-                          json == kPlane ? "plane" : "torus", filter, p, n, 100 * share));
+      MESSAGE(fmt::format(
+          "{} {}: forward vs backward interior PSNR {:.1f} dB over {} px; weight within 0.05 of 1: "
+          "{:.2f}%",
+          json == kPlane ? "plane" : "torus", filter, p, n, 100 * share));
       CHECK(p >= 35.0);
       CHECK(share >= 0.99);
     }
@@ -107,7 +110,8 @@ TEST_CASE("at a silhouette normalize paints the spill at full strength, alpha gi
   size_t spill = 0;
   double normalized_alpha = 0, alpha_alpha = 0;
   for (size_t i = 0; i < b.color.pixel_count(); ++i) {
-    if (b.color.data()[i].a > 0 || normalized.count[i] == 0 || std::abs(normalized.weight[i]) < 1e-3f) continue;
+    if (b.color.data()[i].a > 0 || normalized.count[i] == 0 || std::abs(normalized.weight[i]) < 1e-3f)
+      continue;
     ++spill;  // outside the backward coverage, reached by splats
     normalized_alpha += normalized.color.data()[i].a;
     alpha_alpha += alpha.color.data()[i].a;
@@ -136,7 +140,8 @@ TEST_CASE("forward: a constant texture gives the constant on every pixel with we
 TEST_CASE("splat render --mapping forward is byte-identical for 1 and 2 threads") {
   const std::string d = test::temp_folder("fwd-threads");
   const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/occlusion.json";
-  const std::string common = "render " + scene + " --mapping forward --set camera.width=96 --set camera.height=96 "
+  const std::string common = "render " + scene +
+                             " --mapping forward --set camera.width=96 --set camera.height=96 "
                              "--quiet --aov weight,count";
   REQUIRE(test::run_tool(common + " --threads 1 -o " + d + "/a.exr").exit_code == 0);
   REQUIRE(test::run_tool(common + " --threads 2 -o " + d + "/b.exr").exit_code == 0);
