@@ -31,28 +31,17 @@ struct SampleCounts {
 
 SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
-  const Camera camera(scene.camera, scene.file + ":/camera");
-  const std::string spec = options.filter_spec.empty() ? scene.render.filter : options.filter_spec;
-  const std::string spec_where =
-      options.filter_spec.empty() ? scene.render.filter_where : options.filter_where;
-  const auto filter = make_filter(spec, spec_where);
-  if (!is_splattable(*filter))
-    usage_error(spec_where,
-                "'{}' is backward only; forward mapping splats jsinc, jsinc-aniso, ewa, tent or box", spec);
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where);
+  const Camera& camera = prepared.camera;
+  const Filter& filter = *prepared.filter;
+  if (!is_splattable(filter))
+    usage_error(prepared.filter_where,
+                "'{}' is backward only; forward mapping splats jsinc, jsinc-aniso, ewa, tent or box",
+                prepared.filter_spec);
+  const std::vector<SceneObject>& objects = prepared.objects;
+  const GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
 
-  Stopwatch setup;
-  std::vector<SceneObject> objects = build_objects(scene);
-  std::vector<const TriangleMesh*> meshes;
-  for (const SceneObject& o : objects) meshes.push_back(&o.mesh);
-  const double setup_seconds = setup.seconds();
-
-  // The depth pass (mesh-depth visibility; also the coverage the study compares against).
-  Stopwatch raster_clock;
-  RasterStats raster_stats;
-  const GBuffer g = rasterize(camera, meshes, raster_stats);
-  const double raster_seconds = raster_clock.seconds();
-
-  const double max_footprint = splat_max_footprint(*filter);
+  const double max_footprint = splat_max_footprint(filter);
   // The memory budget: every texel of every chart becomes a sample (56 bytes each). The UV
   // area in texels, counted before anything is made, says how many there will be.
   constexpr double kMaxSamples = 64e6;
@@ -161,7 +150,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
   Stopwatch splat_clock;
-  SplatResult sr = splat_all(*filter, splats, planes, g.depth, w, h, background, so);
+  SplatResult sr = splat_all(filter, splats, planes, g.depth, w, h, background, so);
   const double splat_seconds = splat_clock.seconds();
 
   // Deferred shading with the splatted normals, identical to the backward renderer's.
@@ -211,29 +200,28 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   for (size_t o = 0; o < objects.size(); ++o) {
     const SampleCounts& c = counts[o];
     made += c.made;
-    per_object.push_back({{"where", objects[o].where},
-                          {"mesh", objects[o].mesh.to_string()},
-                          {"samples", c.made},
-                          {"culled",
-                           {{"outside_texture", c.outside_texture},
-                            {"behind_near_plane", c.behind},
-                            {"back_facing", c.back_facing},
-                            {"degenerate_jacobian", c.degenerate}}},
-                          {"footprint_caps", c.footprint_caps}});
+    nlohmann::json stats = object_stats(objects[o]);
+    stats["samples"] = c.made;
+    stats["culled"] = {{"outside_texture", c.outside_texture},
+                       {"behind_near_plane", c.behind},
+                       {"back_facing", c.back_facing},
+                       {"degenerate_jacobian", c.degenerate}};
+    stats["footprint_caps"] = c.footprint_caps;
+    per_object.push_back(std::move(stats));
   }
   double weight_sum = 0;
   uint64_t weighted = 0;
   for (size_t i = 0; i < out.weight.size(); ++i)
     if (out.count[i] > 0) weight_sum += out.weight[i], ++weighted;
   out.stats = {{"mapping", "forward"},
-               {"filter", filter->to_string()},
+               {"filter", filter.to_string()},
                {"visibility", scene.render.visibility},
                {"normalization", scene.render.normalization},
                {"depth_tolerance", scene.render.depth_tolerance},
                {"size", {w, h}},
                {"threads", so.threads},
                {"pixels", static_cast<uint64_t>(w) * h},
-               {"pixels_covered", raster_stats.pixels},
+               {"pixels_covered", prepared.raster_stats.pixels},
                {"pixels_with_weight", weighted},
                {"mean_weight", weighted ? weight_sum / weighted : 0.0},
                {"samples", made},
@@ -243,8 +231,8 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"guarded_pixels", sr.guarded},
                {"objects", per_object},
                {"seconds",
-                {{"setup", setup_seconds},
-                 {"raster", raster_seconds},
+                {{"setup", prepared.setup_seconds},
+                 {"raster", prepared.raster_seconds},
                  {"samples", sample_seconds},
                  {"splat", splat_seconds},
                  {"shade", shade_seconds},

@@ -1,6 +1,8 @@
 #include "scene_objects.hpp"
 
 #include "error.hpp"
+#include "files.hpp"
+#include "filter_registry.hpp"
 #include "load.hpp"
 #include "procedural.hpp"
 #include "shapes.hpp"
@@ -29,6 +31,32 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
     objects.push_back(std::move(o));
   }
   return objects;
+}
+
+PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
+                             const std::string& override_where)
+    : camera(scene.camera, scene.file + ":/camera"),
+      filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
+      filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
+      filter(make_filter(filter_spec, filter_where)) {
+  Stopwatch setup;
+  objects = build_objects(scene);
+  for (const SceneObject& o : objects) meshes.push_back(&o.mesh);
+  setup_seconds = setup.seconds();
+  Stopwatch raster;
+  gbuffer = rasterize(camera, meshes, raster_stats);
+  raster_seconds = raster.seconds();
+}
+
+nlohmann::json object_stats(const SceneObject& o) {
+  return {{"where", o.where},
+          {"mesh", o.mesh.to_string()},
+          {"faces_read", o.report.faces_read},
+          {"faces_dropped",
+           {{"degenerate", o.report.degenerate},
+            {"non_finite", o.report.non_finite},
+            {"duplicate", o.report.duplicate}}},
+          {"texture", o.texture.to_string()}};
 }
 
 }  // namespace splat

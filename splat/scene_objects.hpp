@@ -3,8 +3,15 @@
 /// space, with its UVs) and the texture (loaded or procedural, with its addressing). Shared by
 /// the backward and (later) the forward renderer.
 
+#include <memory>
+#include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "camera.hpp"
+#include "filter.hpp"
+#include "raster.hpp"
 #include "scene.hpp"
 #include "triangle_mesh.hpp"
 
@@ -18,5 +25,24 @@ struct SceneObject {
 };
 
 std::vector<SceneObject> build_objects(const Scene& scene);
+
+/// What both mappings start from: the camera, the filter SPEC in force (the override if given,
+/// else the scene's render.filter), the objects, and the mesh's depth pass, with their times.
+struct PreparedScene {
+  PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where);
+
+  Camera camera;
+  std::string filter_spec, filter_where;
+  std::unique_ptr<Filter> filter;  ///< made first, so a bad SPEC fails before anything loads
+  std::vector<SceneObject> objects;
+  std::vector<const TriangleMesh*> meshes;  ///< into objects
+  RasterStats raster_stats;
+  GBuffer gbuffer;
+  double setup_seconds = 0, raster_seconds = 0;
+};
+
+/// The part of an object's stats both mappings report: where it came from, its mesh, what
+/// validation dropped, its texture.
+nlohmann::json object_stats(const SceneObject& object);
 
 }  // namespace splat

@@ -18,27 +18,16 @@ namespace splat {
 
 SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
-  const Camera camera(scene.camera, scene.file + ":/camera");
-  const std::string spec = options.filter_spec.empty() ? scene.render.filter : options.filter_spec;
-  const std::string spec_where =
-      options.filter_spec.empty() ? scene.render.filter_where : options.filter_where;
-  make_filter(spec, spec_where);  // a bad SPEC fails before any loading
-
-  Stopwatch setup;
-  std::vector<SceneObject> objects = build_objects(scene);
-  std::vector<const TriangleMesh*> meshes;
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where);
+  const Camera& camera = prepared.camera;
+  const std::vector<SceneObject>& objects = prepared.objects;
+  const std::vector<const TriangleMesh*>& meshes = prepared.meshes;
+  const GBuffer& g = prepared.gbuffer;
   std::vector<std::pair<int, int>> sizes;
-  for (const SceneObject& o : objects) {
-    meshes.push_back(&o.mesh);
-    sizes.emplace_back(o.texture.width(), o.texture.height());
-  }
-  const double setup_seconds = setup.seconds();
-
-  Stopwatch raster_clock;
-  RasterStats raster_stats;
-  const GBuffer g = rasterize(camera, meshes, raster_stats);
+  for (const SceneObject& o : objects) sizes.emplace_back(o.texture.width(), o.texture.height());
+  Stopwatch maps_clock;
   const std::vector<Homography> maps = face_homographies(g, meshes, sizes);
-  const double raster_seconds = raster_clock.seconds();
+  const double raster_seconds = prepared.raster_seconds + maps_clock.seconds();
 
   const int w = camera.width(), h = camera.height();
   const int threads = resolve_threads(options.threads);
@@ -48,7 +37,8 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   {
     Progress progress("render", objects.size() * make_tiles(w, h, 32).size(), options.quiet);
     for (size_t o = 0; o < objects.size(); ++o) {
-      auto filter = make_filter(spec, spec_where);
+      // One filter per object: prepare() builds per-texture state (OIIO's texture file).
+      auto filter = make_filter(prepared.filter_spec, prepared.filter_where);
       filter->prepare(objects[o].texture);
       BackwardResult r = render_backward(objects[o].texture, MeshScreenMap(g, maps, static_cast<int>(o)),
                                          *filter, w, h, threads, &progress);
@@ -98,28 +88,21 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   const double shade_seconds = shade_clock.seconds();
 
   nlohmann::json per_object = nlohmann::json::array();
-  for (const SceneObject& o : objects)
-    per_object.push_back({{"where", o.where},
-                          {"mesh", o.mesh.to_string()},
-                          {"faces_read", o.report.faces_read},
-                          {"faces_dropped",
-                           {{"degenerate", o.report.degenerate},
-                            {"non_finite", o.report.non_finite},
-                            {"duplicate", o.report.duplicate}}},
-                          {"texture", o.texture.to_string()}});
+  for (const SceneObject& o : objects) per_object.push_back(object_stats(o));
   out.stats = {
       {"mapping", "backward"},
-      {"filter", make_filter(spec, spec_where)->to_string()},
+      {"filter", prepared.filter->to_string()},
       {"size", {w, h}},
       {"threads", threads},
       {"pixels", static_cast<uint64_t>(w) * h},
-      {"pixels_covered", raster_stats.pixels},
-      {"faces", raster_stats.faces},
-      {"faces_culled", {{"behind_near_plane", raster_stats.behind}, {"edge_on", raster_stats.edge_on}}},
+      {"pixels_covered", prepared.raster_stats.pixels},
+      {"faces", prepared.raster_stats.faces},
+      {"faces_culled",
+       {{"behind_near_plane", prepared.raster_stats.behind}, {"edge_on", prepared.raster_stats.edge_on}}},
       {"objects", per_object},
       {"filter_stats", filter_stats.to_json()},
       {"seconds",
-       {{"setup", setup_seconds},
+       {{"setup", prepared.setup_seconds},
         {"raster", raster_seconds},
         {"filter", filter_seconds},
         {"shade", shade_seconds},

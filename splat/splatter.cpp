@@ -92,33 +92,36 @@ void splat_tile(const K& kernel, const std::vector<Splat>& splats, const std::ve
   }
 }
 
+// The one list of splattable kernels: calls visit(kernel_filter) with the concrete
+// KernelFilter<K> and returns true, or returns false if `f` is none of them.
+template <class F>
+bool visit_kernel_filter(const Filter& f, F&& visit) {
+  if (auto* k = dynamic_cast<const KernelFilter<JsincKernel>*>(&f)) return visit(*k), true;
+  if (auto* k = dynamic_cast<const KernelFilter<JsincAnisoKernel>*>(&f)) return visit(*k), true;
+  if (auto* k = dynamic_cast<const KernelFilter<EwaKernel>*>(&f)) return visit(*k), true;
+  if (auto* k = dynamic_cast<const KernelFilter<TentKernel>*>(&f)) return visit(*k), true;
+  if (auto* k = dynamic_cast<const KernelFilter<BoxKernel>*>(&f)) return visit(*k), true;
+  return false;
+}
+
+// Calls run(kernel) with the concrete kernel, so the splatting loops are templates over it.
 template <class F>
 void with_kernel(const Filter& f, F&& run) {
-  if (auto* k = dynamic_cast<const KernelFilter<JsincKernel>*>(&f)) return run(k->kernel());
-  if (auto* k = dynamic_cast<const KernelFilter<JsincAnisoKernel>*>(&f)) return run(k->kernel());
-  if (auto* k = dynamic_cast<const KernelFilter<EwaKernel>*>(&f)) return run(k->kernel());
-  if (auto* k = dynamic_cast<const KernelFilter<TentKernel>*>(&f)) return run(k->kernel());
-  if (auto* k = dynamic_cast<const KernelFilter<BoxKernel>*>(&f)) return run(k->kernel());
-  throw std::logic_error("not a splattable filter: " + f.to_string());
+  if (!visit_kernel_filter(f, [&](const auto& kf) { run(kf.kernel()); }))
+    throw std::logic_error("not a splattable filter: " + f.to_string());
 }
 
 }  // namespace
 
 bool is_splattable(const Filter& f) {
-  return dynamic_cast<const KernelFilter<JsincKernel>*>(&f) ||
-         dynamic_cast<const KernelFilter<JsincAnisoKernel>*>(&f) ||
-         dynamic_cast<const KernelFilter<EwaKernel>*>(&f) ||
-         dynamic_cast<const KernelFilter<TentKernel>*>(&f) ||
-         dynamic_cast<const KernelFilter<BoxKernel>*>(&f);
+  return visit_kernel_filter(f, [](const auto&) {});
 }
 
 double splat_max_footprint(const Filter& f) {
   double m = 0;
-  with_kernel(f, [&](const auto&) {});  // checks it is splattable
-  if (auto* k = dynamic_cast<const KernelFilter<JsincKernel>*>(&f)) m = k->max_footprint();
-  if (auto* k = dynamic_cast<const KernelFilter<JsincAnisoKernel>*>(&f)) m = k->max_footprint();
-  if (auto* k = dynamic_cast<const KernelFilter<EwaKernel>*>(&f)) m = k->max_footprint();
-  return m > 0 && m < 1e29 ? m : 1e29;
+  if (!visit_kernel_filter(f, [&](const auto& kf) { m = kf.max_footprint(); }))
+    throw std::logic_error("not a splattable filter: " + f.to_string());
+  return m > 0 && m < 1e29 ? m : 1e29;  // tent and box have no budget (1e30)
 }
 
 SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
