@@ -87,6 +87,28 @@ void fill_triangle(Fixed a, Fixed b, Fixed c, int x_min, int y_min, int x_max, i
 
 }  // namespace
 
+LatticeTriangle::LatticeTriangle(const Vec2& pa, const Vec2& pb, const Vec2& pc) {
+  auto fix = [](const Vec2& p) {
+    return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
+                 static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
+  };
+  Fixed a = fix(pa), b = fix(pb), c = fix(pc);
+  m_area = edge(a, b, c.x, c.y);
+  if (m_area < 0) std::swap(b, c), m_area = -m_area;
+  m_ax = a.x, m_ay = a.y, m_bx = b.x, m_by = b.y, m_cx = c.x, m_cy = c.y;
+  m_own_ab = owns_edge(a, b), m_own_bc = owns_edge(b, c), m_own_ca = owns_edge(c, a);
+}
+
+bool LatticeTriangle::covers(int i, int j) const {
+  if (m_area == 0) return false;
+  const int s = static_cast<int>(kSubpixel);
+  const int64_t cx = static_cast<int64_t>(i) * s + s / 2, cy = static_cast<int64_t>(j) * s + s / 2;
+  const Fixed a{m_ax, m_ay}, b{m_bx, m_by}, c{m_cx, m_cy};
+  const int64_t e0 = edge(a, b, cx, cy), e1 = edge(b, c, cx, cy), e2 = edge(c, a, cx, cy);
+  return (e0 > 0 || (e0 == 0 && m_own_ab)) && (e1 > 0 || (e1 == 0 && m_own_bc)) &&
+         (e2 > 0 || (e2 == 0 && m_own_ca));
+}
+
 void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int width, int height,
                             const std::function<void(int, int)>& visit) {
   auto fix = [](const Vec2& p) {

@@ -55,6 +55,20 @@ void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int wid
 void for_each_covered_pixel_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
                                int y_max, const std::function<void(int, int)>& visit);
 
+/// One triangle on a lattice (pixels, or texels of one pyramid level), in the same fixed-point
+/// arithmetic and top-left rule as the functions above: covers(i, j) says whether the center
+/// (i + 1/2, j + 1/2) belongs to it. For point queries, e.g. a quadtree over texture levels.
+class LatticeTriangle {
+ public:
+  LatticeTriangle(const Vec2& a, const Vec2& b, const Vec2& c);
+  bool empty() const { return m_area == 0; }
+  bool covers(int i, int j) const;
+
+ private:
+  int64_t m_ax, m_ay, m_bx, m_by, m_cx, m_cy, m_area;
+  bool m_own_ab, m_own_bc, m_own_ca;
+};
+
 /// Rasterizes every face of every object (in world space) in order; ties keep the first.
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats);
 

@@ -1,4 +1,4 @@
-add_library(splat_render backward.cpp json_reader.cpp scene.cpp scene_objects.cpp mesh_map.cpp scene_render.cpp splatter.cpp forward_warp.cpp forward_render.cpp)
+add_library(splat_render backward.cpp json_reader.cpp scene.cpp scene_objects.cpp mesh_map.cpp scene_render.cpp splatter.cpp forward_warp.cpp forward_render.cpp surface_samples.cpp)
 target_include_directories(splat_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splat_render PUBLIC splat_mesh splat_core)
 

@@ -28,6 +28,7 @@ struct WarpOptions {
   std::string homography, corners, size;
   std::string mapping = "backward", filter = "jsinc", address = "border", colorspace = "auto";
   std::string normalization = "normalize";
+  std::string splat_support = "footprint";
   int threads = 0;
   std::string stats_json;
 };
@@ -94,6 +95,7 @@ int run_warp(const WarpOptions& o) {
                        : o.normalization == "alpha" ? Normalization::alpha
                                                     : Normalization::normalize;
     so.threads = threads;
+    so.support = o.splat_support == "kernel" ? SplatSupport::kernel : SplatSupport::footprint;
     ForwardWarpResult fw = forward_warp(texture, h, *filter, out_w, out_h, so);
     result.image = std::move(fw.splats.color);
     result.stats.lookups = static_cast<uint64_t>(out_w) * out_h;
@@ -164,6 +166,9 @@ Command add_warp_command(CLI::App& app) {
   sub->add_option("--size", o->size, "output size WxH (default: the input's)");
   sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
   sub->add_option("--normalization", o->normalization, "forward: normalize (sum w c / sum w), none, alpha");
+  sub->add_option("--splat-support", o->splat_support,
+                  "forward: footprint (jsinc clipped to the principal box) or kernel (its whole support)")
+      ->check(CLI::IsMember({"footprint", "kernel"}));
   sub->add_option("--filter", o->filter, "filter SPEC, e.g. jsinc:radius=3 (see --list-filters)");
   sub->add_option("--address", o->address, "outside the input: border (black), clamp, wrap");
   sub->add_option("--colorspace", o->colorspace,

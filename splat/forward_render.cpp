@@ -18,16 +18,9 @@
 #include "scene_render.hpp"
 #include "shading.hpp"
 #include "splatter.hpp"
+#include "surface_samples.hpp"
 
 namespace splat {
-
-namespace {
-
-struct SampleCounts {
-  uint64_t made = 0, behind = 0, back_facing = 0, degenerate = 0, outside_texture = 0, footprint_caps = 0;
-};
-
-}  // namespace
 
 SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
@@ -41,100 +34,17 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const std::vector<SceneObject>& objects = prepared.objects;
   const GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
 
-  const double max_footprint = splat_max_footprint(filter);
-  // The memory budget: every texel of every chart becomes a sample (56 bytes each). The UV
-  // area in texels, counted before anything is made, says how many there will be.
-  constexpr double kMaxSamples = 64e6;
-  double expected = 0;
-  for (const SceneObject& o : objects)
-    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
-      const Vec2 a = uv_to_texel(o.mesh.uvs[f][0], o.texture.width(), o.texture.height());
-      const Vec2 b = uv_to_texel(o.mesh.uvs[f][1], o.texture.width(), o.texture.height());
-      const Vec2 c = uv_to_texel(o.mesh.uvs[f][2], o.texture.width(), o.texture.height());
-      expected += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-    }
-  if (expected > kMaxSamples)
-    input_error(
-        scene.file,
-        "forward mapping would make {:.0f}M surface samples (one per texel of every chart), more than the "
-        "budget of {:.0f}M: lower the texture size or the uv scale",
-        expected / 1e6, kMaxSamples / 1e6);
   Stopwatch sample_clock;
-  std::vector<Splat> splats;
-  std::vector<DepthPlane> planes;
-  std::vector<SampleCounts> counts(objects.size());
+  SampleOptions sample_options;
+  sample_options.max_footprint = splat_max_footprint(filter);
+  sample_options.pyramid = scene.render.forward_levels == "pyramid" ||
+                           (scene.render.forward_levels == "auto" &&
+                            level0_sample_count(objects) > static_cast<double>(sample_options.budget));
+  sample_options.where = scene.file;
+  SurfaceSamples samples = make_surface_samples(objects, camera, sample_options, options.threads);
+  const std::vector<Splat>& splats = samples.splats;
+  const std::vector<SampleCounts>& counts = samples.counts;
   const Mat3 k = camera.k();
-  for (size_t o = 0; o < objects.size(); ++o) {
-    const TriangleMesh& mesh = objects[o].mesh;
-    const Texture& texture = objects[o].texture;
-    const TextureLevel& level = texture.level(0);
-    const int tw = texture.width(), th = texture.height();
-    SampleCounts& c = counts[o];
-    for (size_t f = 0; f < mesh.face_count(); ++f) {
-      const Vec3 p0 = mesh.corner(f, 0), p1 = mesh.corner(f, 1), p2 = mesh.corner(f, 2);
-      const Vec2 u0 = uv_to_texel(mesh.uvs[f][0], tw, th), u1 = uv_to_texel(mesh.uvs[f][1], tw, th),
-                 u2 = uv_to_texel(mesh.uvs[f][2], tw, th);
-      Mat2 du;
-      du << u1 - u0, u2 - u0;
-      if (!(std::abs(du.determinant()) > 1e-12)) continue;  // no texels: a degenerate chart triangle
-      const Mat2 du_inv = du.inverse();
-      const Eigen::Matrix<double, 3, 2> tangent = tangent_frame(mesh, f, tw, th);
-      // Inverse depth on screen: 1/d = 1^T M^-1 (x, y, 1), M = K [P0 P1 P2] (camera space).
-      Mat3 m;
-      m << k * camera.to_camera(p0), k * camera.to_camera(p1), k * camera.to_camera(p2);
-      const bool plane_ok = std::abs((m / m.cwiseAbs().maxCoeff()).determinant()) > 1e-14;
-      const Vec3 inv_depth = plane_ok ? Vec3(Vec3::Ones().transpose() * m.inverse()) : Vec3::Zero();
-      const int32_t plane_index = static_cast<int32_t>(planes.size());
-      planes.push_back({static_cast<float>(inv_depth.x()), static_cast<float>(inv_depth.y()),
-                        static_cast<float>(inv_depth.z())});
-      const Vec3 face_normal = (p1 - p0).cross(p2 - p0);
-      const int i_lo = static_cast<int>(std::floor(std::min({u0.x(), u1.x(), u2.x()}))) - 1;
-      const int i_hi = static_cast<int>(std::ceil(std::max({u0.x(), u1.x(), u2.x()}))) + 1;
-      const int j_lo = static_cast<int>(std::floor(std::min({u0.y(), u1.y(), u2.y()}))) - 1;
-      const int j_hi = static_cast<int>(std::ceil(std::max({u0.y(), u1.y(), u2.y()}))) + 1;
-      for_each_covered_pixel_in(u0, u1, u2, i_lo, j_lo, i_hi, j_hi, [&](int i, int j) {
-        ++c.made;
-        const Vec2 uk(i + 0.5, j + 0.5);
-        const int ri = resolve_index(i, tw, texture.address()), rj = resolve_index(j, th, texture.address());
-        if (ri < 0 || rj < 0) {  // border addressing: there is no texel here
-          ++c.outside_texture;
-          return;
-        }
-        const Vec2 ab = du_inv * (uk - u0);  // barycentrics (1 - a - b, a, b), affine in texture space
-        const Vec3 lambda(1 - ab.x() - ab.y(), ab.x(), ab.y());
-        const Vec3 p = lambda[0] * p0 + lambda[1] * p1 + lambda[2] * p2;
-        const Vec3 pc = camera.to_camera(p);
-        if (-pc.z() < camera.spec().near) {
-          ++c.behind;
-          return;
-        }
-        if (face_normal.dot(scene.camera.eye - p) <= 0) {
-          ++c.back_facing;
-          return;
-        }
-        const Mat2 a = camera.projection_jacobian(p) * tangent;  // A = D pi T: pixels per texel
-        if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
-          ++c.degenerate;
-          return;
-        }
-        bool clamped = false;
-        const Mat2 jac = clamp_footprint(a.inverse(), max_footprint, &clamped);
-        c.footprint_caps += clamped;
-        const Vec3 h = k * pc;
-        Vec3 n =
-            lambda[0] * mesh.normals[f][0] + lambda[1] * mesh.normals[f][1] + lambda[2] * mesh.normals[f][2];
-        n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(face_normal.normalized());
-        Splat s{};
-        s.x = static_cast<float>(h.x() / h.z()), s.y = static_cast<float>(h.y() / h.z());
-        s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
-        s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
-        s.color = level.at(ri, rj);
-        s.nx = static_cast<float>(n.x()), s.ny = static_cast<float>(n.y()), s.nz = static_cast<float>(n.z());
-        s.face = plane_ok ? plane_index : -1;
-        splats.push_back(s);
-      });
-    }
-  }
   const double sample_seconds = sample_clock.seconds();
 
   const int w = camera.width(), h = camera.height();
@@ -146,18 +56,20 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                      : scene.render.normalization == "alpha" ? Normalization::alpha
                                                              : Normalization::normalize;
   so.depth_tolerance = scene.render.depth_tolerance;
+  so.min_weight = static_cast<float>(scene.render.min_weight);
+  so.support = scene.render.splat_support == "kernel" ? SplatSupport::kernel : SplatSupport::footprint;
   so.threads = resolve_threads(options.threads);
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
   Stopwatch splat_clock;
-  SplatResult sr = splat_all(filter, splats, planes, g.depth, w, h, background, so);
+  SplatResult sr = splat_all(filter, splats, samples.maps, g.depth, w, h, background, so);
   const double splat_seconds = splat_clock.seconds();
 
   // Deferred shading with the splatted normals, identical to the backward renderer's.
   Stopwatch shade_clock;
   SceneRender out;
   out.color = std::move(sr.color);
-  out.depth = g.depth;
+  out.depth = std::move(sr.depth);  // sum w d / sum w: where the splats put the surface
   out.normal = sr.normal;
   out.weight = std::move(sr.weight);
   out.count = std::move(sr.count);
@@ -207,6 +119,9 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                        {"back_facing", c.back_facing},
                        {"degenerate_jacobian", c.degenerate}};
     stats["footprint_caps"] = c.footprint_caps;
+    stats["pyramid_skipped"] = {{"behind_near_plane", c.skipped_behind},
+                                {"off_screen", c.skipped_off_screen}};
+    stats["samples_by_level"] = c.by_level;
     per_object.push_back(std::move(stats));
   }
   double weight_sum = 0;
@@ -218,6 +133,11 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"visibility", scene.render.visibility},
                {"normalization", scene.render.normalization},
                {"depth_tolerance", scene.render.depth_tolerance},
+               {"min_weight", scene.render.min_weight},
+               {"splat_support", scene.render.splat_support},
+               {"forward_levels", scene.render.forward_levels},
+               {"forward_pyramid_used", sample_options.pyramid},
+               {"splats_clipped", sr.clipped},
                {"size", {w, h}},
                {"threads", so.threads},
                {"pixels", static_cast<uint64_t>(w) * h},

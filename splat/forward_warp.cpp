@@ -30,12 +30,17 @@ ForwardWarpResult forward_warp(const Texture& texture, const Homography& h, cons
       s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
       s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
       s.color = level.at(i, j);
-      s.face = -1;
+      s.face = 0;
+      s.u = static_cast<float>(i + 0.5), s.v = static_cast<float>(j + 0.5), s.texel = 1;
       splats.push_back(s);
     }
   SplatOptions o = options;
   o.visibility = Visibility::none;  // a plane: nothing hides anything
-  r.splats = splat_all(kernel, splats, {}, {}, width, height, Rgba{}, o);
+  FaceMap map;                      // the warp's own: screen to texture is h, and there is no depth
+  map.to_texture = h.matrix();
+  map.to_screen = inverse.matrix();
+  map.has_depth = false;
+  r.splats = splat_all(kernel, splats, {map}, {}, width, height, Rgba{}, o);
   return r;
 }
 

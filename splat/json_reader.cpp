@@ -72,6 +72,13 @@ std::string JsonReader::text(const std::string& key, const std::string& fallback
   return v.get<std::string>();
 }
 
+bool JsonReader::boolean(const std::string& key, bool fallback) {
+  if (!has(key)) return fallback;
+  const auto& v = get(key);
+  if (!v.is_boolean()) input_error(where(key), "expected true or false, got {}", v.dump());
+  return v.get<bool>();
+}
+
 std::string JsonReader::choice(const std::string& key, const std::string& fallback,
                                const std::vector<std::string>& choices) {
   const std::string s = text(key, fallback);

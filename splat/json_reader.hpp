@@ -24,6 +24,7 @@ class JsonReader {
   double number(const std::string& key, double fallback);
   int integer(const std::string& key, int fallback, int lo, int hi);
   std::string text(const std::string& key, const std::string& fallback);
+  bool boolean(const std::string& key, bool fallback);
   std::string choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& choices);
   Vec3 vec3(const std::string& key, const Vec3& fallback);

@@ -25,9 +25,14 @@ void apply_override(nlohmann::json& scene, const std::string& assignment) {
   if (value.is_discarded()) value = text;
   try {
     const nlohmann::json::json_pointer ptr(pointer);
-    if (!scene.contains(ptr.parent_pointer()) && !ptr.parent_pointer().empty())
-      usage_error("--set", "'{}': '{}' does not exist in the scene", assignment,
-                  ptr.parent_pointer().to_string());
+    // Missing objects on the way are made (a misspelt key still fails at parse: nothing reads
+    // it); a missing array element, or an index into something missing, is an error.
+    for (auto parent = ptr.parent_pointer(); !parent.empty() && !scene.contains(parent);
+         parent = parent.parent_pointer()) {
+      const std::string key = parent.back();
+      if (!key.empty() && std::all_of(key.begin(), key.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        usage_error("--set", "'{}': '{}' does not exist in the scene", assignment, parent.to_string());
+    }
     scene[ptr] = value;
   } catch (const nlohmann::json::exception& e) {
     usage_error("--set", "'{}': {}", assignment, e.what());
@@ -157,6 +162,15 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     s.render.visibility = re.choice("visibility", s.render.visibility, {"mesh-depth", "fuzzy", "none"});
     s.render.normalization =
         re.choice("normalization", s.render.normalization, {"normalize", "none", "alpha"});
+    s.render.depth_tolerance = re.number("depth_tolerance", s.render.depth_tolerance);
+    if (!(s.render.depth_tolerance >= 0 && s.render.depth_tolerance < 1))
+      input_error(re.where("depth_tolerance"), "must be in [0, 1), got {}", s.render.depth_tolerance);
+    s.render.min_weight = re.number("min_weight", s.render.min_weight);
+    if (!(s.render.min_weight > 0 && s.render.min_weight < 1))
+      input_error(re.where("min_weight"), "must be in (0, 1), got {}", s.render.min_weight);
+    s.render.splat_support = re.choice("splat_support", s.render.splat_support, {"footprint", "kernel"});
+    s.render.forward_levels =
+        re.choice("forward_levels", s.render.forward_levels, {"auto", "level0", "pyramid"});
     re.finish();
   }
   if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";

@@ -49,7 +49,12 @@ struct ShadingDesc {
 struct RenderDesc {
   std::string mapping = "backward", filter = "jsinc", visibility = "mesh-depth", normalization = "normalize";
   std::string filter_where;
-  double depth_tolerance = 0.02;  ///< mesh-depth and fuzzy: relative depth difference still visible
+  double depth_tolerance = 0.02;            ///< mesh-depth and fuzzy: relative depth difference still visible
+  double min_weight = 1e-3;                 ///< |sum w| below this is guarded, not divided by
+  std::string splat_support = "footprint";  ///< footprint: jsinc's support clipped to the principal box
+  /// level0: one sample per texel; pyramid: coarser levels where footprints pass max_footprint;
+  /// auto: level0 unless that passes the sample budget.
+  std::string forward_levels = "auto";
 };
 
 struct Scene {

@@ -3,12 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "filters/kernel_ewa.hpp"
 #include "filters/kernel_filter.hpp"
 #include "filters/kernel_jsinc.hpp"
 #include "filters/kernel_jsinc_aniso.hpp"
 #include "filters/kernel_tent_box.hpp"
+#include "footprint.hpp"
 #include "parallel.hpp"
 
 namespace splat {
@@ -21,6 +27,7 @@ struct Accumulator {
   float wc[4] = {0, 0, 0, 0};
   float w = 0;
   float wn[3] = {0, 0, 0};
+  float wd = 0;  ///< sum w d
   uint32_t count = 0;
   float z = std::numeric_limits<float>::infinity();  ///< fuzzy: depth of the surface kept
 };
@@ -29,63 +36,176 @@ struct Box {
   int x0, y0, x1, y1;  ///< pixels [x0, x1) x [y0, y1)
 };
 
-// Screen bounding box of the support: the texture-space box |ds| <= hs, |dt| <= ht mapped by
-// A = J^-1, around x_k.
+// What a splat needs in every tile it reaches, computed once.
 template <class K>
-Box support_box(const K& kernel, const typename K::Footprint& fp, const Splat& s, const Mat2& a) {
-  const Vec2 h = kernel.half_extent(fp);
-  const double ex = std::abs(a(0, 0)) * h.x() + std::abs(a(0, 1)) * h.y();
-  const double ey = std::abs(a(1, 0)) * h.x() + std::abs(a(1, 1)) * h.y();
-  auto lo = [](double v) { return static_cast<int>(std::max(-1e9, std::ceil(v - 0.5))); };
-  auto hi = [](double v) { return static_cast<int>(std::min(1e9, std::floor(v - 0.5))) + 1; };
-  return {lo(s.x - ex), lo(s.y - ey), hi(s.x + ex), hi(s.y + ey)};
+struct Prepared {
+  typename K::Footprint fp;
+  Box box;
+  bool exact = false;         ///< u(x) - u_k = (rs . x, rt . x) / (rw . x), else J (x - x_k)
+  bool depth = false;         ///< rw . x is the inverse depth
+  float rs[3], rt[3], rw[3];  ///< the face map in the sample's level, about x_k, minus u_k
+  bool clip = false;          ///< the support is cut to |du . e2| <= h2
+  float e2x = 0, e2y = 1;     ///< minor singular direction of J, texture space
+  float h2 = 0;               ///< half width kept across the major axis, texels
+  float scale = 1;            ///< 1 / the clipped support's mass
+};
+
+// The texture offset du = u(x) - u_k of pixel center (xc, yc), its inverse depth (0 if none),
+// or false where the pixel's ray misses the face's plane in front of the camera.
+template <class K>
+inline bool offset_at(const Prepared<K>& p, const Splat& s, float xc, float yc, float& ds, float& dt,
+                      float& inverse_depth) {
+  if (!p.exact) {
+    const float dx = xc - s.x, dy = yc - s.y;
+    ds = s.j11 * dx + s.j12 * dy, dt = s.j21 * dx + s.j22 * dy;
+    inverse_depth = 0;
+    return true;
+  }
+  const float dx = xc - s.x, dy = yc - s.y;
+  const float w = p.rw[0] * dx + p.rw[1] * dy + p.rw[2];
+  if (!(w > 0)) return false;
+  const float iw = 1 / w;
+  ds = (p.rs[0] * dx + p.rs[1] * dy + p.rs[2]) * iw;
+  dt = (p.rt[0] * dx + p.rt[1] * dy + p.rt[2]) * iw;
+  inverse_depth = p.depth ? w : 0;
+  return true;
 }
 
 template <class K>
-void splat_tile(const K& kernel, const std::vector<Splat>& splats, const std::vector<uint32_t>& list,
-                const std::vector<DepthPlane>& planes, const std::vector<float>& visible_depth, int width,
+inline bool inside_clip(const Prepared<K>& p, float ds, float dt) {
+  return !p.clip || std::abs(ds * p.e2x + dt * p.e2y) <= p.h2;
+}
+
+template <class K>
+Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support) {
+  Prepared<K> p;
+  Mat2 j;
+  j << s.j11, s.j12, s.j21, s.j22;
+  p.fp = kernel.footprint(j);
+  const Vec2 h = kernel.half_extent(p.fp);
+  // The texture-space support around u_k: the kernel's box, for jsinc perhaps cut below.
+  std::vector<Vec2> poly = {{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+  if constexpr (std::is_same_v<K, JsincKernel>) {
+    if (support == SplatSupport::footprint) {
+      const PrincipalFootprint pf = principal_footprint(j);
+      // Across the major axis, keep the footprint's own aspect: the box's reach along e1 times
+      // max(s2, 1) / max(s1, 1). An isotropic or axis-aligned footprint is left whole.
+      const double reach1 = std::abs(h.x() * pf.e1.x()) + std::abs(h.y() * pf.e1.y());
+      const double reach2 = std::abs(h.x() * pf.e2.x()) + std::abs(h.y() * pf.e2.y());
+      const double h2 = std::sqrt(2.0) * reach1 * std::max(pf.s2, 1.0) / std::max(pf.s1, 1.0);
+      if (reach2 > h2 * (1 + 1e-6)) {
+        p.clip = true;
+        p.e2x = static_cast<float>(pf.e2.x()), p.e2y = static_cast<float>(pf.e2.y());
+        p.h2 = static_cast<float>(h2);
+        for (double side : {1.0, -1.0}) {  // Sutherland-Hodgman against side (du . e2) <= h2
+          std::vector<Vec2> cut;
+          for (size_t i = 0; i < poly.size(); ++i) {
+            const Vec2 &u0 = poly[i], &u1 = poly[(i + 1) % poly.size()];
+            const double f0 = h2 - side * u0.dot(pf.e2), f1 = h2 - side * u1.dot(pf.e2);
+            if (f0 >= 0) cut.push_back(u0);
+            if ((f0 >= 0) != (f1 >= 0)) cut.push_back(u0 + (u1 - u0) * (f0 / (f0 - f1)));
+          }
+          poly = std::move(cut);
+        }
+      }
+    }
+  }
+  // The screen bounding box of the support: exactly through the face map where the whole
+  // support lies in front of the camera, else through A = J^-1 (first order).
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  bool mapped = s.face >= 0;
+  if (mapped) {
+    const FaceMap& m = maps[s.face];
+    for (const Vec2& du : poly) {
+      const Vec3 x = m.to_screen * Vec3((s.u + du.x()) * s.texel, (s.v + du.y()) * s.texel, 1.0);
+      if (!(x.z() > 0)) {
+        mapped = false;
+        break;
+      }
+      x0 = std::min(x0, x.x() / x.z()), x1 = std::max(x1, x.x() / x.z());
+      y0 = std::min(y0, x.y() / x.z()), y1 = std::max(y1, x.y() / x.z());
+    }
+    // The face map, in this level's texels and offset by u_k: rows (S / texel - u_k W, ...).
+    // Taken about x_k, so near the splat the numerators are small and floats keep them exact.
+    Mat3 r;
+    r.row(0) = m.to_texture.row(0) / s.texel - s.u * m.to_texture.row(2);
+    r.row(1) = m.to_texture.row(1) / s.texel - s.v * m.to_texture.row(2);
+    r.row(2) = m.to_texture.row(2);
+    Mat3 shift = Mat3::Identity();
+    shift(0, 2) = s.x, shift(1, 2) = s.y;
+    r = r * shift;
+    for (int c = 0; c < 3; ++c)
+      p.rs[c] = static_cast<float>(r(0, c)), p.rt[c] = static_cast<float>(r(1, c)),
+      p.rw[c] = static_cast<float>(r(2, c));
+    p.exact = true;
+    p.depth = m.has_depth;
+  }
+  if (!mapped) {
+    const Mat2 a = j.inverse();
+    x0 = y0 = 1e300, x1 = y1 = -1e300;
+    for (const Vec2& du : poly) {
+      const Vec2 x = Vec2(s.x, s.y) + a * du;
+      x0 = std::min(x0, x.x()), x1 = std::max(x1, x.x()), y0 = std::min(y0, x.y()), y1 = std::max(y1, x.y());
+    }
+  }
+  auto lo = [](double v) { return static_cast<int>(std::clamp(std::ceil(v - 0.5), -1e9, 1e9)); };
+  auto hi = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 0.5), -1e9, 1e9)) + 1; };
+  p.box = {lo(x0), lo(y0), hi(x1), hi(y1)};
+  if (p.clip) {
+    // The clipped kernel's mass, |det J| sum_x w(x) over the pixel lattice the splat lands on
+    // (the lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1.
+    double sum = 0;
+    for (int py = p.box.y0; py < p.box.y1; ++py)
+      for (int px = p.box.x0; px < p.box.x1; ++px) {
+        float ds, dt, inverse_depth;
+        if (offset_at(p, s, px + 0.5f, py + 0.5f, ds, dt, inverse_depth) && inside_clip(p, ds, dt))
+          sum += kernel.weight(p.fp, ds, dt);
+      }
+    const double mass = sum * std::abs(j.determinant());
+    p.scale = static_cast<float>(1 / std::max(mass, 0.05));
+  }
+  return p;
+}
+
+template <class K>
+void splat_tile(const K& kernel, const std::vector<Splat>& splats, const std::vector<Prepared<K>>& prepared,
+                const std::vector<uint32_t>& list, const std::vector<float>& visible_depth, int width,
                 const Tile& tile, const SplatOptions& o, std::vector<Accumulator>& acc,
                 uint64_t& evaluations) {
   const int tw = tile.width();
+  const float tol = static_cast<float>(o.depth_tolerance);
   for (uint32_t index : list) {
     const Splat& s = splats[index];
-    Mat2 j;
-    j << s.j11, s.j12, s.j21, s.j22;
-    const auto fp = kernel.footprint(j);
-    const Box b = support_box(kernel, fp, s, j.inverse());
-    const int x0 = std::max(b.x0, tile.x0), x1 = std::min(b.x1, tile.x1);
-    const int y0 = std::max(b.y0, tile.y0), y1 = std::min(b.y1, tile.y1);
+    const Prepared<K>& p = prepared[index];
+    const int x0 = std::max(p.box.x0, tile.x0), x1 = std::min(p.box.x1, tile.x1);
+    const int y0 = std::max(p.box.y0, tile.y0), y1 = std::min(p.box.y1, tile.y1);
     for (int py = y0; py < y1; ++py) {
-      const float dy = py + 0.5f - s.y;
       for (int px = x0; px < x1; ++px) {
-        const float dx = px + 0.5f - s.x;
-        // du = J (x - x_k)
-        const float ds = s.j11 * dx + s.j12 * dy, dt = s.j21 * dx + s.j22 * dy;
-        const float w = kernel.weight(fp, ds, dt);
+        float ds, dt, inverse_depth;
         ++evaluations;
+        if (!offset_at(p, s, px + 0.5f, py + 0.5f, ds, dt, inverse_depth) || !inside_clip(p, ds, dt))
+          continue;
+        const float w = kernel.weight(p.fp, ds, dt) * p.scale;
         if (w == 0.0f) continue;
         Accumulator& a = acc[static_cast<size_t>(py - tile.y0) * tw + (px - tile.x0)];
-        if (o.visibility != Visibility::none && s.face >= 0) {
-          const DepthPlane& p = planes[s.face];
-          const float inv = p.a * (px + 0.5f) + p.b * (py + 0.5f) + p.c;
-          const float d = inv > 0 ? 1.0f / inv : std::numeric_limits<float>::infinity();
-          const float tol = static_cast<float>(o.depth_tolerance);
-          if (o.visibility == Visibility::mesh_depth) {
-            const float visible = visible_depth[static_cast<size_t>(py) * width + px];
-            if (std::isfinite(visible) && std::abs(d - visible) > tol * visible) continue;
-          } else {  // fuzzy: an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
-            if (d < a.z * (1 - tol)) {
-              a = Accumulator{};
-              a.z = d;
-            } else if (d > a.z * (1 + tol)) {
-              continue;
-            }
-            a.z = std::min(a.z, d);
+        const float d = inverse_depth > 0 ? 1 / inverse_depth : 0;
+        if (d > 0 && o.visibility == Visibility::mesh_depth) {
+          const float visible = visible_depth[static_cast<size_t>(py) * width + px];
+          if (std::isfinite(visible) && std::abs(d - visible) > tol * visible) continue;
+        } else if (d > 0 && o.visibility == Visibility::fuzzy) {
+          // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
+          if (d < a.z * (1 - tol)) {
+            a = Accumulator{};
+            a.z = d;
+          } else if (d > a.z * (1 + tol)) {
+            continue;
           }
+          a.z = std::min(a.z, d);
         }
         for (int c = 0; c < 4; ++c) a.wc[c] += w * s.color[c];
         a.w += w;
         a.wn[0] += w * s.nx, a.wn[1] += w * s.ny, a.wn[2] += w * s.nz;
+        a.wd += w * d;
         ++a.count;
       }
     }
@@ -125,19 +245,28 @@ double splat_max_footprint(const Filter& f) {
 }
 
 SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
-                      const std::vector<DepthPlane>& planes, const std::vector<float>& visible_depth,
-                      int width, int height, const Rgba& background, const SplatOptions& o) {
+                      const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth, int width,
+                      int height, const Rgba& background, const SplatOptions& o) {
   SplatResult r;
   const std::vector<Tile> tiles = make_tiles(width, height, kTile);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   std::vector<std::vector<uint32_t>> bins(tiles.size());
   with_kernel(filter, [&](const auto& kernel) {
+    using K = std::decay_t<decltype(kernel)>;
+    std::vector<Prepared<K>> prepared(splats.size());
+    {
+      tbb::task_arena arena(resolve_threads(o.threads));
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, splats.size(), 4096), [&](const auto& range) {
+          for (size_t i = range.begin(); i != range.end(); ++i)
+            prepared[i] = prepare(kernel, splats[i], maps, o.support);
+        });
+      });
+    }
     // Binning, serial and in splat order: each tile's list is in global order.
     for (uint32_t i = 0; i < splats.size(); ++i) {
-      const Splat& s = splats[i];
-      Mat2 j;
-      j << s.j11, s.j12, s.j21, s.j22;
-      const Box b = support_box(kernel, kernel.footprint(j), s, j.inverse());
+      const Box& b = prepared[i].box;
+      r.clipped += prepared[i].clip;
       const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
                 y1 = std::min(b.y1, height);
       if (x1 <= x0 || y1 <= y0) {
@@ -152,12 +281,13 @@ SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
     r.weight.assign(static_cast<size_t>(width) * height, 0.0f);
     r.count.assign(r.weight.size(), 0);
     r.normal.assign(r.weight.size(), Vec3::Zero());
+    r.depth.assign(r.weight.size(), std::numeric_limits<float>::infinity());
     r.guarded_mask.assign(r.weight.size(), 0);
     std::vector<uint64_t> evaluations(tiles.size(), 0), guarded(tiles.size(), 0);
     parallel_for_tiles(tiles.size(), o.threads, [&](size_t t) {
       const Tile& tile = tiles[t];
       std::vector<Accumulator> acc(static_cast<size_t>(tile.width()) * tile.height());
-      splat_tile(kernel, splats, bins[t], planes, visible_depth, width, tile, o, acc, evaluations[t]);
+      splat_tile(kernel, splats, prepared, bins[t], visible_depth, width, tile, o, acc, evaluations[t]);
       for (int y = tile.y0; y < tile.y1; ++y)
         for (int x = tile.x0; x < tile.x1; ++x) {
           const Accumulator& a = acc[static_cast<size_t>(y - tile.y0) * tile.width() + (x - tile.x0)];
@@ -166,6 +296,7 @@ SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
           r.count[i] = a.count;
           const Vec3 n(a.wn[0], a.wn[1], a.wn[2]);
           r.normal[i] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+          if (a.w > 0 && a.wd > 0) r.depth[i] = a.wd / a.w;
           Rgba c = background;
           c.a = 0;
           if (a.count > 0) {

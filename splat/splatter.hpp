@@ -4,6 +4,9 @@
 /// bounding box of its support: sum w c, sum w, sum w n, and a count. rho is the registry's
 /// texture-space kernel, normalized to integrate to 1 over texture space, so inside a surface
 /// the weights of the texel lattice sum to about 1 at every pixel (EWA splatting's 1/|J^-1|).
+/// The kernel is evaluated at u(x) - u_k with the face's exact map u(x), not at J (x - x_k): the
+/// two agree to first order, but only the exact one keeps a texel just in front of the camera
+/// (where a texel spans millions of pixels to first order) from painting the whole view.
 /// Splats are binned into screen tiles; each tile accumulates its splats in their global order,
 /// so the result is bitwise identical for any thread count.
 
@@ -20,25 +23,41 @@ namespace splat {
 
 struct Splat {
   float x, y;                ///< screen position, pixels
-  float j11, j12, j21, j22;  ///< J = du/dx, texels per pixel
+  float j11, j12, j21, j22;  ///< J = du/dx, texels (of the sample's level) per pixel
   Rgba color;
   float nx, ny, nz;  ///< world normal of the sample
-  int32_t face;      ///< index into the depth planes, -1: no depth test
+  int32_t face;      ///< index into the face maps, -1: none (the local affine map, no depth)
+  float u, v;        ///< the texel center, in texels of the sample's level
+  float texel;       ///< the level's texel size in level-0 texels (2^L)
 };
 
-/// 1/d is affine in (x, y, 1) on a planar face: inverse_depth = a . (x, y, 1).
-struct DepthPlane {
-  float a, b, c;
+/// The exact map of a face (or of a warp) from the screen to level-0 texels: (s, t, w) =
+/// to_texture (x, y, 1), u = (s, t) / w. For a mesh face (Eq. 1, M^-1 with the corners' UVs)
+/// w = 1 / depth, affine on screen.
+struct FaceMap {
+  Mat3 to_texture, to_screen;  ///< to_screen = to_texture^-1
+  bool has_depth = true;
 };
 
 enum class Visibility { mesh_depth, fuzzy, none };
 enum class Normalization { normalize, none, alpha };
+
+/// Which screen pixels a splat reaches. `kernel`: the kernel's whole texture-space support. For
+/// `jsinc` that is an axis-aligned box sized by the footprint's bounding box (Eq. 3), which for
+/// a rotated anisotropic footprint reaches far along the magnified direction: each texel paints
+/// a long streak, and at a silhouette the streaks leak far into the background. `footprint`
+/// (default) clips jsinc's support across the footprint's major axis e1 to the footprint's own
+/// aspect, |du . e2| <= sqrt(2) reach_e1 max(s2, 1) / max(s1, 1), and rescales the splat so its
+/// weights still sum to 1 / |det J| over the pixel lattice. Isotropic and axis-aligned
+/// footprints are left whole, so there the two agree.
+enum class SplatSupport { footprint, kernel };
 
 struct SplatOptions {
   Visibility visibility = Visibility::mesh_depth;
   Normalization normalization = Normalization::normalize;
   double depth_tolerance = 0.02;  ///< relative: |d_splat - d_visible| <= tol d_visible
   float min_weight = 1e-3f;       ///< |sum w| below this is not divided by (guarded)
+  SplatSupport support = SplatSupport::footprint;
   int threads = 0;
 };
 
@@ -47,14 +66,16 @@ struct SplatResult {
   std::vector<float> weight;          ///< sum w
   std::vector<uint32_t> count;        ///< splats that contributed
   std::vector<Vec3> normal;           ///< normalized sum w n (0 where nothing landed)
+  std::vector<float> depth;           ///< sum w d / sum w over splats with a depth plane; +inf elsewhere
   std::vector<uint8_t> guarded_mask;  ///< 1 where splats landed but |sum w| was too small to divide
   uint64_t kernel_evaluations = 0, guarded = 0, out_of_view = 0;
+  uint64_t clipped = 0;  ///< splats whose support `footprint` clipped
 };
 
 /// `visible_depth` (the mesh's depth pass, +inf where nothing is seen) is used by mesh-depth.
 SplatResult splat_all(const Filter& kernel_filter, const std::vector<Splat>& splats,
-                      const std::vector<DepthPlane>& planes, const std::vector<float>& visible_depth,
-                      int width, int height, const Rgba& background, const SplatOptions& options);
+                      const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth, int width,
+                      int height, const Rgba& background, const SplatOptions& options);
 
 /// True if the filter is one of the splattable kernels (tag "forward").
 bool is_splattable(const Filter& filter);

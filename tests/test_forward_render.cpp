@@ -150,3 +150,147 @@ TEST_CASE("splat render --mapping forward is byte-identical for 1 and 2 threads"
   CHECK(sa.size() > 1000);
   CHECK(sa == sb);
 }
+
+namespace {
+
+// Distance in pixels (Chebyshev, capped at `cap`) from each pixel to the nearest edge of the
+// backward render: a change of coverage, or of depth by more than 5%.
+std::vector<int> distance_to_edges(const SceneRender& b, int cap) {
+  const int w = b.color.width(), h = b.color.height();
+  auto at = [&](int x, int y) { return b.depth[static_cast<size_t>(y) * w + x]; };
+  std::vector<bool> edge(static_cast<size_t>(w) * h, false);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (auto [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        if (x + dx >= w || y + dy >= h) continue;
+        const float a = at(x, y), c = at(x + dx, y + dy);
+        if (std::isfinite(a) != std::isfinite(c) || (std::isfinite(a) && std::abs(a - c) > 0.05f * a))
+          edge[static_cast<size_t>(y) * w + x] = edge[static_cast<size_t>(y + dy) * w + x + dx] = true;
+      }
+  std::vector<int> d(edge.size(), cap);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int r = 0; r < cap && d[static_cast<size_t>(y) * w + x] == cap; ++r)
+        for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx)
+            if (edge[static_cast<size_t>(yy) * w + xx]) d[static_cast<size_t>(y) * w + x] = r;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("leakage lies along silhouettes, occlusion edges and borders, nowhere else") {
+  // occlusion: a sphere over a plane (silhouette over a surface, the plane's far border);
+  // border: an open cylinder under border addressing (rims, the chart's own seam).
+  for (const char* name : {"occlusion", "border"}) {
+    CAPTURE(name);
+    std::vector<std::string> sets = {"camera.width=160", "camera.height=160"};
+    const Scene s = load_scene(std::string(SPLAT_SOURCE_DIR) + "/scenes/" + name + ".json", sets);
+    const SceneRender f = render(s, "jsinc", true), b = render(s, "jsinc", false);
+    const std::vector<int> d = distance_to_edges(b, 12);
+    size_t leaking = 0, far = 0, covered_far = 0;
+    int farthest = 0;
+    for (size_t i = 0; i < d.size(); ++i) {
+      const bool leaks = f.count[i] > 0 && std::abs(1 - f.weight[i]) > 0.05f;
+      if (!leaks) {
+        covered_far += d[i] >= 12 && f.count[i] > 0;
+        continue;
+      }
+      ++leaking;
+      farthest = std::max(farthest, d[i]);
+      far += d[i] > 6;
+    }
+    MESSAGE(
+        fmt::format("{}: {} pixels leak by more than 0.05; {} of them farther than 6 px from an edge "
+                    "(farthest {} px); {} pixels >= 12 px inside do not leak",
+                    name, leaking, far, farthest, covered_far));
+    CHECK(leaking > 50);                           // the edges do leak
+    CHECK(double(far) <= 0.01 * double(leaking));  // and only the edges
+  }
+}
+
+TEST_CASE("forward depth is the splats' weighted depth and agrees with the depth pass inside") {
+  const Scene s = scene_from(kTorus);
+  const SceneRender f = render(s, "jsinc", true), b = render(s, "jsinc", false);
+  const std::vector<bool> inside = interior_mask(b, 4);
+  double worst = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < inside.size(); ++i) {
+    if (!inside[i]) continue;
+    ++n;
+    worst = std::max(worst, std::abs(double(f.depth[i]) - b.depth[i]) / b.depth[i]);
+  }
+  MESSAGE(fmt::format("forward depth within {:.2e} (relative) of the depth pass on {} interior pixels", worst,
+                      n));
+  REQUIRE(n > 2000);
+  CHECK(worst < 2e-3);
+}
+
+TEST_CASE("a plane to the horizon samples from the pyramid: bounded samples, no spill into the sky") {
+  // 200 x 200 with the checker repeated 50 times: one sample per texel would be 655M.
+  Scene s = load_scene(std::string(SPLAT_SOURCE_DIR) + "/scenes/plane-checker.json",
+                       {"camera.width=160", "camera.height=120", "objects.0.texture.size=[128,128]",
+                        "render.forward_levels=\"pyramid\""});
+  const SceneRender f = render(s, "jsinc", true), b = render(s, "jsinc", false);
+  CHECK(f.stats["forward_pyramid_used"] == true);
+  const uint64_t samples = f.stats["samples"];
+  const auto levels = f.stats["objects"][0]["samples_by_level"];
+  MESSAGE(fmt::format("{} samples over levels {}", samples, levels.dump()));
+  CHECK(samples < 2'000'000);
+  CHECK(levels.at(3).get<uint64_t>() > 0);
+  // The sky (no backward coverage, more than 4 px above the horizon) keeps the background.
+  const int w = b.color.width();
+  size_t sky = 0, painted = 0;
+  for (size_t i = 0; i < b.color.pixel_count(); ++i) {
+    const int y = static_cast<int>(i / w), x = static_cast<int>(i % w);
+    bool clear = y + 4 < b.color.height();
+    for (int dy = 0; clear && dy <= 4; ++dy) clear = !std::isfinite(b.depth[(y + dy) * w + x]);
+    if (!clear) continue;
+    ++sky;
+    painted += f.count[i] > 0;
+  }
+  MESSAGE(fmt::format("{} sky pixels, {} reached by splats", sky, painted));
+  CHECK(sky > 3000);
+  CHECK(painted == 0);
+  // Near the camera, level 0: forward and backward agree there.
+  double se = 0;
+  size_t n = 0;
+  for (int y = 100; y < 120; ++y)
+    for (int x = 20; x < 140; ++x)
+      for (int c = 0; c < 3; ++c, ++n) {
+        const double e = double(f.color.at(x, y)[c]) - b.color.at(x, y)[c];
+        se += e * e;
+      }
+  const double p = psnr_from_mse(se / n);
+  MESSAGE(fmt::format("near the camera: forward vs backward {:.1f} dB", p));
+  CHECK(p > 30);
+}
+
+TEST_CASE("the footprint support clips jsinc across a rotated anisotropic footprint, keeping weight 1") {
+  // A plane seen at a grazing angle and rotated 30 degrees in the texture: footprints minified
+  // along one diagonal of texture space.
+  Scene s = scene_from(kPlane);
+  s.objects[0].rotate_deg = Vec3(0, 30, 0);
+  s.shading.model = "none";
+  const SceneRender b = render(s, "jsinc", false);
+  s.render.splat_support = "kernel";
+  const SceneRender whole = render(s, "jsinc", true);
+  s.render.splat_support = "footprint";
+  const SceneRender clipped = render(s, "jsinc", true);
+  CHECK(clipped.stats["splats_clipped"].get<uint64_t>() > 1000);
+  CHECK(whole.stats["splats_clipped"] == 0);
+  const std::vector<bool> inside = interior_mask(b, 8);
+  size_t n = 0, near_one = 0, reach_whole = 0, reach_clipped = 0;
+  for (size_t i = 0; i < inside.size(); ++i) {
+    reach_whole += whole.count[i] > 0, reach_clipped += clipped.count[i] > 0;
+    if (!inside[i]) continue;
+    ++n;
+    near_one += std::abs(clipped.weight[i] - 1) <= 0.05f;
+  }
+  MESSAGE(
+      fmt::format("clipped: weight within 0.05 of 1 on {:.2f}% of {} interior pixels; pixels reached "
+                  "{} (whole kernel {})",
+                  100.0 * near_one / n, n, reach_clipped, reach_whole));
+  CHECK(double(near_one) / n >= 0.99);
+  CHECK(reach_clipped <= reach_whole);
+}

@@ -1,0 +1,297 @@
+#include "surface_samples.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "error.hpp"
+#include "footprint.hpp"
+#include "parallel.hpp"
+#include "raster.hpp"
+
+namespace splat {
+
+namespace {
+
+// One face of one object: its corners in world space and in level-0 texels, the affine map
+// p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
+struct FaceSampler {
+  const Camera& camera;
+  const Texture& texture;
+  const TriangleMesh& mesh;
+  const SampleOptions& options;
+  size_t face;
+  int32_t plane;  ///< face map index, -1: none
+  Vec3 p[3], face_normal;
+  Vec2 u[3], u_min, u_max;
+  Mat2 du_inv;
+  Eigen::Matrix<double, 3, 2> tangent;
+  std::vector<LatticeTriangle> lattice;  ///< per level
+  Mat3 k;
+  std::vector<Splat>& out;
+  SampleCounts& counts;
+
+  enum class Place { behind, off_screen, straddles_near, in_view };
+
+  // Where the texel square of size `texel` (level-0 units) at (i, j) lies: wholly behind the
+  // near plane, wholly off screen by more than any splat of it could reach, across the near
+  // plane, or possibly in view. Decided from its four corners on the face's plane.
+  Place place(int i, int j, double texel) const {
+    int behind = 0;
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (int c = 0; c < 4; ++c) {
+      const Vec2 uc((i + (c & 1)) * texel, (j + (c >> 1)) * texel);
+      const Vec3 pc = camera.to_camera(p[0] + tangent * (uc - u[0]));
+      if (!(-pc.z() >= camera.spec().near)) {
+        ++behind;
+        continue;
+      }
+      const Vec3 h = k * pc;
+      x0 = std::min(x0, h.x() / h.z()), x1 = std::max(x1, h.x() / h.z());
+      y0 = std::min(y0, h.y() / h.z()), y1 = std::max(y1, h.y() / h.z());
+    }
+    if (behind == 4) return Place::behind;
+    if (behind > 0) return Place::straddles_near;
+    const double reach = options.kernel_reach * std::max({x1 - x0, y1 - y0, 1.0}) + 2;
+    if (x1 < -reach || y1 < -reach || x0 > camera.width() + reach || y0 > camera.height() + reach)
+      return Place::off_screen;
+    return Place::in_view;
+  }
+
+  // s1 of the level-0 footprint J = (D pi T)^-1 at texture point uc (in front of the camera).
+  double minification_at(const Vec2& uc) const {
+    const Vec3 pw = p[0] + tangent * (uc - u[0]);
+    const Mat2 a = camera.projection_jacobian(pw) * tangent;
+    if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) return 1e30;
+    return principal_footprint(a.inverse()).s1;
+  }
+
+  // True if the texel square [i, i+1) x [j, j+1) of size `texel` (level-0 units) may hold
+  // covered centers: it meets the triangle's bounding box and no edge separates it.
+  bool may_overlap(int i, int j, double texel) const {
+    const double x0 = i * texel, y0 = j * texel, x1 = x0 + texel, y1 = y0 + texel;
+    if (x1 < u_min.x() || y1 < u_min.y() || x0 > u_max.x() || y0 > u_max.y()) return false;
+    const double orientation = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 a = u[e], b = u[(e + 1) % 3];
+      auto side = [&](double x, double y) {
+        return ((b - a).x() * (y - a.y()) - (b - a).y() * (x - a.x())) * orientation;
+      };
+      if (side(x0, y0) < 0 && side(x1, y0) < 0 && side(x0, y1) < 0 && side(x1, y1) < 0) return false;
+    }
+    return true;
+  }
+
+  void visit(int level, int i, int j) {
+    const double texel = std::ldexp(1.0, level);
+    const Place where = place(i, j, texel);
+    if (where == Place::behind || where == Place::off_screen) {
+      ++(where == Place::behind ? counts.skipped_behind : counts.skipped_off_screen);
+      return;
+    }
+    const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
+    // Refine while the next level would still fit the budget, and across the near plane.
+    if (level > 0 &&
+        (where == Place::straddles_near || minification_at(center) / texel < options.max_footprint / 2)) {
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di)
+          if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) visit(level - 1, 2 * i + di, 2 * j + dj);
+      return;
+    }
+    if (lattice[level].covers(i, j)) emit(level, i, j, center, texel);
+  }
+
+  void emit(int level, int i, int j, const Vec2& center, double texel) {
+    ++counts.made;
+    ++counts.by_level[level];
+    const TextureLevel& tl = texture.level(level);
+    const int ri = resolve_index(i, tl.width, texture.address()),
+              rj = resolve_index(j, tl.height, texture.address());
+    if (ri < 0 || rj < 0) {  // border addressing: there is no texel here
+      ++counts.outside_texture;
+      return;
+    }
+    const Vec2 ab = du_inv * (center - u[0]);  // barycentrics (1 - a - b, a, b), affine in texture space
+    const Vec3 lambda(1 - ab.x() - ab.y(), ab.x(), ab.y());
+    const Vec3 pw = lambda[0] * p[0] + lambda[1] * p[1] + lambda[2] * p[2];
+    const Vec3 pc = camera.to_camera(pw);
+    if (-pc.z() < camera.spec().near) {
+      ++counts.behind;
+      return;
+    }
+    if (face_normal.dot(camera.spec().eye - pw) <= 0) {
+      ++counts.back_facing;
+      return;
+    }
+    const Mat2 a = camera.projection_jacobian(pw) * tangent * texel;  // A = D pi T: pixels per texel
+    if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
+      ++counts.degenerate;
+      return;
+    }
+    bool clamped = false;
+    const Mat2 jac = clamp_footprint(a.inverse(), options.max_footprint, &clamped);
+    counts.footprint_caps += clamped;
+    const Vec3 h = k * pc;
+    Vec3 n = lambda[0] * mesh.normals[face][0] + lambda[1] * mesh.normals[face][1] +
+             lambda[2] * mesh.normals[face][2];
+    n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(face_normal.normalized());
+    Splat s{};
+    s.x = static_cast<float>(h.x() / h.z()), s.y = static_cast<float>(h.y() / h.z());
+    s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
+    s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
+    s.color = tl.at(ri, rj);
+    s.nx = static_cast<float>(n.x()), s.ny = static_cast<float>(n.y()), s.nz = static_cast<float>(n.z());
+    s.face = plane;
+    s.u = static_cast<float>(i + 0.5), s.v = static_cast<float>(j + 0.5);
+    s.texel = static_cast<float>(texel);
+    out.push_back(s);
+  }
+
+  void run(int levels) {
+    if (levels == 0) {  // one sample per covered texel, rasterized by scanlines
+      const int i0 = static_cast<int>(std::floor(u_min.x())) - 1,
+                i1 = static_cast<int>(std::ceil(u_max.x())) + 1;
+      const int j0 = static_cast<int>(std::floor(u_min.y())) - 1,
+                j1 = static_cast<int>(std::ceil(u_max.y())) + 1;
+      for_each_covered_pixel_in(u[0], u[1], u[2], i0, j0, i1, j1,
+                                [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
+      return;
+    }
+    const double top = std::ldexp(1.0, levels);
+    const int i0 = static_cast<int>(std::floor(u_min.x() / top)),
+              i1 = static_cast<int>(std::floor(u_max.x() / top));
+    const int j0 = static_cast<int>(std::floor(u_min.y() / top)),
+              j1 = static_cast<int>(std::floor(u_max.y() / top));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (may_overlap(i, j, top)) visit(levels, i, j);
+  }
+};
+
+// The face's exact map (Eq. 1): with M = K [P0 P1 P2] (camera space) and U its corners' texels,
+// (s w, t w, w) = [U; 1] M^-1 (x, y, 1), and w = 1 / depth.
+bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], FaceMap& map) {
+  Mat3 m, uv;
+  for (int c = 0; c < 3; ++c) {
+    m.col(c) = camera.k() * camera.to_camera(p[c]);
+    uv.col(c) = Vec3(u[c].x(), u[c].y(), 1);
+  }
+  if (!(std::abs((m / m.cwiseAbs().maxCoeff()).determinant()) > 1e-14)) return false;
+  map.to_texture = uv * m.inverse();
+  if (!(std::abs((uv / uv.cwiseAbs().maxCoeff()).determinant()) > 1e-14)) return false;
+  map.to_screen = map.to_texture.inverse();
+  map.has_depth = true;
+  return map.to_texture.allFinite() && map.to_screen.allFinite();
+}
+
+}  // namespace
+
+double level0_sample_count(const std::vector<SceneObject>& objects) {
+  double area = 0;
+  for (const SceneObject& o : objects)
+    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
+      const int w = o.texture.width(), h = o.texture.height();
+      const Vec2 a = uv_to_texel(o.mesh.uvs[f][0], w, h), b = uv_to_texel(o.mesh.uvs[f][1], w, h),
+                 c = uv_to_texel(o.mesh.uvs[f][2], w, h);
+      area += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    }
+  return area;
+}
+
+int quadtree_levels(const Texture& texture) {
+  int levels = 0;
+  while (levels + 1 < texture.level_count() && texture.width() % (2 << levels) == 0 &&
+         texture.height() % (2 << levels) == 0)
+    ++levels;
+  return levels;
+}
+
+SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                                    const SampleOptions& options, int threads) {
+  struct Job {
+    size_t object, first_face, end_face;
+  };
+  std::vector<Job> jobs;
+  std::vector<size_t> map_base;
+  size_t face_total = 0;
+  constexpr size_t kFacesPerJob = 256;
+  for (size_t o = 0; o < objects.size(); ++o) {
+    map_base.push_back(face_total);
+    const size_t n = objects[o].mesh.face_count();
+    for (size_t f = 0; f < n; f += kFacesPerJob) jobs.push_back({o, f, std::min(n, f + kFacesPerJob)});
+    face_total += n;
+  }
+  SurfaceSamples r;
+  r.maps.resize(face_total);
+  std::vector<std::vector<Splat>> job_splats(jobs.size());
+  std::vector<std::vector<SampleCounts>> job_counts(jobs.size());
+  std::atomic<uint64_t> made{0};
+  const Mat3 k = camera.k();
+  tbb::task_arena arena(resolve_threads(threads));
+  arena.execute([&] {
+    tbb::parallel_for(size_t{0}, jobs.size(), [&](size_t ji) {
+      const Job& job = jobs[ji];
+      const SceneObject& object = objects[job.object];
+      const TriangleMesh& mesh = object.mesh;
+      const Texture& texture = object.texture;
+      const int levels = options.pyramid ? quadtree_levels(texture) : 0;
+      SampleCounts counts;
+      counts.by_level.assign(levels + 1, 0);
+      std::vector<Splat>& out = job_splats[ji];
+      const int tw = texture.width(), th = texture.height();
+      for (size_t f = job.first_face; f < job.end_face; ++f) {
+        const size_t before = counts.made;
+        FaceSampler s{camera, texture, mesh, options, f, -1, {}, {}, {}, {}, {}, {}, {}, {}, k, out, counts};
+        for (int c = 0; c < 3; ++c) {
+          s.p[c] = mesh.corner(f, c);
+          s.u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
+        }
+        Mat2 du;
+        du << s.u[1] - s.u[0], s.u[2] - s.u[0];
+        if (!(std::abs(du.determinant()) > 1e-12)) continue;  // no texels: a degenerate chart triangle
+        s.du_inv = du.inverse();
+        s.face_normal = (s.p[1] - s.p[0]).cross(s.p[2] - s.p[0]);
+        s.u_min = s.u[0].cwiseMin(s.u[1]).cwiseMin(s.u[2]);
+        s.u_max = s.u[0].cwiseMax(s.u[1]).cwiseMax(s.u[2]);
+        s.tangent = tangent_frame(mesh, f, tw, th);
+        for (int l = 0; l <= levels; ++l) {
+          const double scale = std::ldexp(1.0, -l);
+          s.lattice.emplace_back(s.u[0] * scale, s.u[1] * scale, s.u[2] * scale);
+        }
+        const size_t map_index = map_base[job.object] + f;
+        if (face_map(camera, s.p, s.u, r.maps[map_index])) s.plane = static_cast<int32_t>(map_index);
+        s.run(levels);
+        if ((made += counts.made - before) > options.budget)
+          input_error(
+              options.where,
+              "forward mapping would make more than {}M surface samples, the budget: lower the texture "
+              "size, the uv scale or the filter's max_footprint",
+              options.budget / 1'000'000);
+      }
+      job_counts[ji].assign(objects.size(), SampleCounts{});
+      job_counts[ji][job.object] = std::move(counts);
+    });
+  });
+  r.counts.resize(objects.size());
+  size_t total = 0;
+  for (const auto& v : job_splats) total += v.size();
+  r.splats.reserve(total);
+  for (size_t ji = 0; ji < jobs.size(); ++ji) {
+    r.splats.insert(r.splats.end(), job_splats[ji].begin(), job_splats[ji].end());
+    std::vector<Splat>().swap(job_splats[ji]);
+    SampleCounts& to = r.counts[jobs[ji].object];
+    const SampleCounts& from = job_counts[ji][jobs[ji].object];
+    to.made += from.made, to.behind += from.behind, to.back_facing += from.back_facing;
+    to.degenerate += from.degenerate, to.outside_texture += from.outside_texture;
+    to.footprint_caps += from.footprint_caps;
+    to.skipped_behind += from.skipped_behind, to.skipped_off_screen += from.skipped_off_screen;
+    if (to.by_level.size() < from.by_level.size()) to.by_level.resize(from.by_level.size(), 0);
+    for (size_t l = 0; l < from.by_level.size(); ++l) to.by_level[l] += from.by_level[l];
+  }
+  return r;
+}
+
+}  // namespace splat
