@@ -42,6 +42,13 @@ PrincipalFootprint principal_footprint(const Mat2& j) {
 }
 
 Mat2 clamp_footprint(const Mat2& j, double max_extent, bool* clamped) {
+  // s1 from the invariants of J J^T first: most footprints fit, and need no angle.
+  const double a = j.row(0).squaredNorm(), b = j.row(0).dot(j.row(1)), c = j.row(1).squaredNorm();
+  const double s1_squared = 0.5 * (a + c) + std::sqrt(std::max(0.0, 0.25 * (a - c) * (a - c) + b * b));
+  if (!(s1_squared > max_extent * max_extent)) {
+    if (clamped) *clamped = false;
+    return j;
+  }
   const PrincipalFootprint p = principal_footprint(j);
   if (clamped) *clamped = p.s1 > max_extent;
   if (!(p.s1 > max_extent)) return j;

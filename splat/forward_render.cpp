@@ -42,7 +42,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                             level0_sample_count(objects) > static_cast<double>(sample_options.budget));
   sample_options.where = scene.file;
   SurfaceSamples samples = make_surface_samples(objects, camera, sample_options, options.threads);
-  const std::vector<Splat>& splats = samples.splats;
+  const SplatList& splats = samples.splats;
   const std::vector<SampleCounts>& counts = samples.counts;
   const Mat3 k = camera.k();
   const double sample_seconds = sample_clock.seconds();

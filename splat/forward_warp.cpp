@@ -10,7 +10,7 @@ ForwardWarpResult forward_warp(const Texture& texture, const Homography& h, cons
   const Homography inverse = h.inverse();
   const double max_footprint = splat_max_footprint(kernel);
   const TextureLevel& level = texture.level(0);
-  std::vector<Splat> splats;
+  SplatList splats;
   splats.reserve(static_cast<size_t>(level.width) * level.height);
   for (int j = 0; j < level.height; ++j)
     for (int i = 0; i < level.width; ++i) {

@@ -76,6 +76,13 @@ inline bool inside_clip(const Prepared<K>& p, float ds, float dt) {
   return !p.clip || std::abs(ds * p.e2x + dt * p.e2y) <= p.h2;
 }
 
+// A convex polygon of at most 8 corners: a box cut by two lines has at most 6.
+struct Polygon {
+  Vec2 v[8];
+  int n = 0;
+  void push(const Vec2& p) { v[n++] = p; }
+};
+
 template <class K>
 Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support) {
   Prepared<K> p;
@@ -84,7 +91,9 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   p.fp = kernel.footprint(j);
   const Vec2 h = kernel.half_extent(p.fp);
   // The texture-space support around u_k: the kernel's box, for jsinc perhaps cut below.
-  std::vector<Vec2> poly = {{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+  Polygon poly;
+  poly.push({-h.x(), -h.y()}), poly.push({h.x(), -h.y()}), poly.push({h.x(), h.y()}),
+      poly.push({-h.x(), h.y()});
   if constexpr (std::is_same_v<K, JsincKernel>) {
     if (support == SplatSupport::footprint) {
       const PrincipalFootprint pf = principal_footprint(j);
@@ -98,14 +107,14 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
         p.e2x = static_cast<float>(pf.e2.x()), p.e2y = static_cast<float>(pf.e2.y());
         p.h2 = static_cast<float>(h2);
         for (double side : {1.0, -1.0}) {  // Sutherland-Hodgman against side (du . e2) <= h2
-          std::vector<Vec2> cut;
-          for (size_t i = 0; i < poly.size(); ++i) {
-            const Vec2 &u0 = poly[i], &u1 = poly[(i + 1) % poly.size()];
+          Polygon cut;
+          for (int i = 0; i < poly.n; ++i) {
+            const Vec2 &u0 = poly.v[i], &u1 = poly.v[(i + 1) % poly.n];
             const double f0 = h2 - side * u0.dot(pf.e2), f1 = h2 - side * u1.dot(pf.e2);
-            if (f0 >= 0) cut.push_back(u0);
-            if ((f0 >= 0) != (f1 >= 0)) cut.push_back(u0 + (u1 - u0) * (f0 / (f0 - f1)));
+            if (f0 >= 0) cut.push(u0);
+            if ((f0 >= 0) != (f1 >= 0)) cut.push(u0 + (u1 - u0) * (f0 / (f0 - f1)));
           }
-          poly = std::move(cut);
+          poly = cut;
         }
       }
     }
@@ -116,7 +125,8 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   bool mapped = s.face >= 0;
   if (mapped) {
     const FaceMap& m = maps[s.face];
-    for (const Vec2& du : poly) {
+    for (int vi = 0; vi < poly.n; ++vi) {
+      const Vec2& du = poly.v[vi];
       const Vec3 x = m.to_screen * Vec3((s.u + du.x()) * s.texel, (s.v + du.y()) * s.texel, 1.0);
       if (!(x.z() > 0)) {
         mapped = false;
@@ -143,7 +153,8 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   if (!mapped) {
     const Mat2 a = j.inverse();
     x0 = y0 = 1e300, x1 = y1 = -1e300;
-    for (const Vec2& du : poly) {
+    for (int vi = 0; vi < poly.n; ++vi) {
+      const Vec2& du = poly.v[vi];
       const Vec2 x = Vec2(s.x, s.y) + a * du;
       x0 = std::min(x0, x.x()), x1 = std::max(x1, x.x()), y0 = std::min(y0, x.y()), y1 = std::max(y1, x.y());
     }
@@ -168,13 +179,13 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
 }
 
 template <class K>
-void splat_tile(const K& kernel, const std::vector<Splat>& splats, const std::vector<Prepared<K>>& prepared,
-                const std::vector<uint32_t>& list, const std::vector<float>& visible_depth, int width,
-                const Tile& tile, const SplatOptions& o, std::vector<Accumulator>& acc,
-                uint64_t& evaluations) {
+void splat_tile(const K& kernel, const SplatList& splats, const Prepared<K>* prepared, const uint32_t* first,
+                const uint32_t* last, const std::vector<float>& visible_depth, int width, const Tile& tile,
+                const SplatOptions& o, std::vector<Accumulator>& acc, uint64_t& evaluations) {
   const int tw = tile.width();
   const float tol = static_cast<float>(o.depth_tolerance);
-  for (uint32_t index : list) {
+  for (const uint32_t* it = first; it != last; ++it) {
+    const uint32_t index = *it;
     const Splat& s = splats[index];
     const Prepared<K>& p = prepared[index];
     const int x0 = std::max(p.box.x0, tile.x0), x1 = std::min(p.box.x1, tile.x1);
@@ -244,16 +255,15 @@ double splat_max_footprint(const Filter& f) {
   return m > 0 && m < 1e29 ? m : 1e29;  // tent and box have no budget (1e30)
 }
 
-SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
-                      const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth, int width,
-                      int height, const Rgba& background, const SplatOptions& o) {
+SplatResult splat_all(const Filter& filter, const SplatList& splats, const std::vector<FaceMap>& maps,
+                      const std::vector<float>& visible_depth, int width, int height, const Rgba& background,
+                      const SplatOptions& o) {
   SplatResult r;
   const std::vector<Tile> tiles = make_tiles(width, height, kTile);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  std::vector<std::vector<uint32_t>> bins(tiles.size());
   with_kernel(filter, [&](const auto& kernel) {
     using K = std::decay_t<decltype(kernel)>;
-    std::vector<Prepared<K>> prepared(splats.size());
+    std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared(splats.size());
     {
       tbb::task_arena arena(resolve_threads(o.threads));
       arena.execute([&] {
@@ -263,19 +273,27 @@ SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
         });
       });
     }
-    // Binning, serial and in splat order: each tile's list is in global order.
-    for (uint32_t i = 0; i < splats.size(); ++i) {
-      const Box& b = prepared[i].box;
-      r.clipped += prepared[i].clip;
+    // Binning in splat order, so each tile's list is in global order: count, then fill one
+    // flat array (tile t's splats are bin_index[bin_start[t] .. bin_start[t + 1])).
+    std::vector<uint32_t> bin_start(tiles.size() + 1, 0);
+    auto for_each_tile = [&](const Box& b, auto&& f) {
       const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
                 y1 = std::min(b.y1, height);
-      if (x1 <= x0 || y1 <= y0) {
-        ++r.out_of_view;
-        continue;
-      }
+      if (x1 <= x0 || y1 <= y0) return false;
       for (int ty = y0 / kTile; ty <= (y1 - 1) / kTile && ty < tiles_y; ++ty)
-        for (int tx = x0 / kTile; tx <= (x1 - 1) / kTile && tx < tiles_x; ++tx)
-          bins[ty * tiles_x + tx].push_back(i);
+        for (int tx = x0 / kTile; tx <= (x1 - 1) / kTile && tx < tiles_x; ++tx) f(ty * tiles_x + tx);
+      return true;
+    };
+    for (uint32_t i = 0; i < splats.size(); ++i) {
+      r.clipped += prepared[i].clip;
+      if (!for_each_tile(prepared[i].box, [&](int t) { ++bin_start[t + 1]; })) ++r.out_of_view;
+    }
+    for (size_t t = 0; t < tiles.size(); ++t) bin_start[t + 1] += bin_start[t];
+    std::vector<uint32_t, HugePageAllocator<uint32_t>> bin_index(bin_start.back());
+    {
+      std::vector<uint32_t> fill(bin_start.begin(), bin_start.end() - 1);
+      for (uint32_t i = 0; i < splats.size(); ++i)
+        for_each_tile(prepared[i].box, [&](int t) { bin_index[fill[t]++] = i; });
     }
     r.color = Image(width, height, Image::Uninitialized{});
     r.weight.assign(static_cast<size_t>(width) * height, 0.0f);
@@ -287,7 +305,8 @@ SplatResult splat_all(const Filter& filter, const std::vector<Splat>& splats,
     parallel_for_tiles(tiles.size(), o.threads, [&](size_t t) {
       const Tile& tile = tiles[t];
       std::vector<Accumulator> acc(static_cast<size_t>(tile.width()) * tile.height());
-      splat_tile(kernel, splats, prepared, bins[t], visible_depth, width, tile, o, acc, evaluations[t]);
+      splat_tile(kernel, splats, prepared.data(), bin_index.data() + bin_start[t],
+                 bin_index.data() + bin_start[t + 1], visible_depth, width, tile, o, acc, evaluations[t]);
       for (int y = tile.y0; y < tile.y1; ++y)
         for (int x = tile.x0; x < tile.x1; ++x) {
           const Accumulator& a = acc[static_cast<size_t>(y - tile.y0) * tile.width() + (x - tile.x0)];

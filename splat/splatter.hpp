@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "filter.hpp"
+#include "huge_pages.hpp"
 #include "image.hpp"
 
 namespace splat {
@@ -30,6 +31,10 @@ struct Splat {
   float u, v;        ///< the texel center, in texels of the sample's level
   float texel;       ///< the level's texel size in level-0 texels (2^L)
 };
+
+/// Splats live in huge pages: millions of them, written once (page faults were a fifth of the
+/// forward render with plain vectors).
+using SplatList = std::vector<Splat, HugePageAllocator<Splat>>;
 
 /// The exact map of a face (or of a warp) from the screen to level-0 texels: (s, t, w) =
 /// to_texture (x, y, 1), u = (s, t) / w. For a mesh face (Eq. 1, M^-1 with the corners' UVs)
@@ -73,9 +78,9 @@ struct SplatResult {
 };
 
 /// `visible_depth` (the mesh's depth pass, +inf where nothing is seen) is used by mesh-depth.
-SplatResult splat_all(const Filter& kernel_filter, const std::vector<Splat>& splats,
-                      const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth, int width,
-                      int height, const Rgba& background, const SplatOptions& options);
+SplatResult splat_all(const Filter& kernel_filter, const SplatList& splats, const std::vector<FaceMap>& maps,
+                      const std::vector<float>& visible_depth, int width, int height, const Rgba& background,
+                      const SplatOptions& options);
 
 /// True if the filter is one of the splattable kernels (tag "forward").
 bool is_splattable(const Filter& filter);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -31,7 +32,7 @@ struct FaceSampler {
   Eigen::Matrix<double, 3, 2> tangent;
   std::vector<LatticeTriangle> lattice;  ///< per level
   Mat3 k;
-  std::vector<Splat>& out;
+  SplatList& out;
   SampleCounts& counts;
 
   enum class Place { behind, off_screen, straddles_near, in_view };
@@ -150,12 +151,13 @@ struct FaceSampler {
     out.push_back(s);
   }
 
-  void run(int levels) {
+  // Top-level rows [row0, row1) of the face (texel rows at level 0): a band of it.
+  void run(int levels, int row0, int row1) {
     if (levels == 0) {  // one sample per covered texel, rasterized by scanlines
       const int i0 = static_cast<int>(std::floor(u_min.x())) - 1,
                 i1 = static_cast<int>(std::ceil(u_max.x())) + 1;
-      const int j0 = static_cast<int>(std::floor(u_min.y())) - 1,
-                j1 = static_cast<int>(std::ceil(u_max.y())) + 1;
+      const int j0 = std::max(row0, static_cast<int>(std::floor(u_min.y())) - 1),
+                j1 = std::min(row1, static_cast<int>(std::ceil(u_max.y())) + 1);
       for_each_covered_pixel_in(u[0], u[1], u[2], i0, j0, i1, j1,
                                 [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
       return;
@@ -163,8 +165,8 @@ struct FaceSampler {
     const double top = std::ldexp(1.0, levels);
     const int i0 = static_cast<int>(std::floor(u_min.x() / top)),
               i1 = static_cast<int>(std::floor(u_max.x() / top));
-    const int j0 = static_cast<int>(std::floor(u_min.y() / top)),
-              j1 = static_cast<int>(std::floor(u_max.y() / top));
+    const int j0 = std::max(row0, static_cast<int>(std::floor(u_min.y() / top))),
+              j1 = std::min(row1 - 1, static_cast<int>(std::floor(u_max.y() / top)));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i)
         if (may_overlap(i, j, top)) visit(levels, i, j);
@@ -211,8 +213,12 @@ int quadtree_levels(const Texture& texture) {
 
 SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                                     const SampleOptions& options, int threads) {
+  // Jobs in output order: runs of up to 256 small faces, or one band of rows of a large face
+  // (a plane of two triangles is otherwise one job on one thread).
   struct Job {
     size_t object, first_face, end_face;
+    int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
+    bool first_band = true;              ///< the band that stores the face's map
   };
   std::vector<Job> jobs;
   std::vector<size_t> map_base;
@@ -220,13 +226,39 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
   constexpr size_t kFacesPerJob = 256;
   for (size_t o = 0; o < objects.size(); ++o) {
     map_base.push_back(face_total);
-    const size_t n = objects[o].mesh.face_count();
-    for (size_t f = 0; f < n; f += kFacesPerJob) jobs.push_back({o, f, std::min(n, f + kFacesPerJob)});
+    const TriangleMesh& mesh = objects[o].mesh;
+    const Texture& texture = objects[o].texture;
+    const int levels = options.pyramid ? quadtree_levels(texture) : 0;
+    const int band = levels == 0 ? 64 : 2;  // rows per band at the top level
+    const double top = std::ldexp(1.0, levels);
+    const size_t n = mesh.face_count();
+    size_t run_start = 0;
+    for (size_t f = 0; f <= n; ++f) {
+      int r0 = 0, r1 = 0;
+      if (f < n) {
+        double lo = 1e300, hi = -1e300;
+        for (int c = 0; c < 3; ++c) {
+          const double t = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height()).y() / top;
+          lo = std::min(lo, t), hi = std::max(hi, t);
+        }
+        r0 = static_cast<int>(std::max(-1e9, std::floor(lo))) - 1;
+        r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
+      }
+      const bool large = f < n && r1 - r0 > 2 * band;
+      if (f == n || large || f - run_start == kFacesPerJob) {
+        if (f > run_start) jobs.push_back({o, run_start, f});
+        run_start = f;
+      }
+      if (large) {
+        for (int r = r0; r < r1; r += band) jobs.push_back({o, f, f + 1, r, std::min(r1, r + band), r == r0});
+        run_start = f + 1;
+      }
+    }
     face_total += n;
   }
   SurfaceSamples r;
   r.maps.resize(face_total);
-  std::vector<std::vector<Splat>> job_splats(jobs.size());
+  std::vector<SplatList> job_splats(jobs.size());
   std::vector<std::vector<SampleCounts>> job_counts(jobs.size());
   std::atomic<uint64_t> made{0};
   const Mat3 k = camera.k();
@@ -240,7 +272,7 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
       const int levels = options.pyramid ? quadtree_levels(texture) : 0;
       SampleCounts counts;
       counts.by_level.assign(levels + 1, 0);
-      std::vector<Splat>& out = job_splats[ji];
+      SplatList& out = job_splats[ji];
       const int tw = texture.width(), th = texture.height();
       for (size_t f = job.first_face; f < job.end_face; ++f) {
         const size_t before = counts.made;
@@ -262,8 +294,12 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
           s.lattice.emplace_back(s.u[0] * scale, s.u[1] * scale, s.u[2] * scale);
         }
         const size_t map_index = map_base[job.object] + f;
-        if (face_map(camera, s.p, s.u, r.maps[map_index])) s.plane = static_cast<int32_t>(map_index);
-        s.run(levels);
+        FaceMap map;
+        if (face_map(camera, s.p, s.u, map)) {
+          s.plane = static_cast<int32_t>(map_index);
+          if (job.first_band) r.maps[map_index] = map;
+        }
+        s.run(levels, job.row0, job.row1);
         if ((made += counts.made - before) > options.budget)
           input_error(
               options.where,
@@ -281,7 +317,7 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
   r.splats.reserve(total);
   for (size_t ji = 0; ji < jobs.size(); ++ji) {
     r.splats.insert(r.splats.end(), job_splats[ji].begin(), job_splats[ji].end());
-    std::vector<Splat>().swap(job_splats[ji]);
+    SplatList().swap(job_splats[ji]);
     SampleCounts& to = r.counts[jobs[ji].object];
     const SampleCounts& from = job_counts[ji][jobs[ji].object];
     to.made += from.made, to.behind += from.behind, to.back_facing += from.back_facing;

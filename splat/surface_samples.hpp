@@ -40,7 +40,7 @@ struct SampleOptions {
 };
 
 struct SurfaceSamples {
-  std::vector<Splat> splats;
+  SplatList splats;
   std::vector<FaceMap> maps;         ///< one per face of every object, in order
   std::vector<SampleCounts> counts;  ///< per object
 };
