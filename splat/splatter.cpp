@@ -150,14 +150,21 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
     p.exact = true;
     p.depth = m.has_depth;
   }
-  if (!mapped) {
+  {
+    // The first-order box bounds it too: beyond the face, a grazing face's plane runs on towards
+    // its horizon, where u(x) creeps so slowly that the exact map would paint long streaks from
+    // a plane the surface has already left. Near the sample the two boxes agree.
     const Mat2 a = j.inverse();
-    x0 = y0 = 1e300, x1 = y1 = -1e300;
+    double lx0 = 1e300, ly0 = 1e300, lx1 = -1e300, ly1 = -1e300;
     for (int vi = 0; vi < poly.n; ++vi) {
-      const Vec2& du = poly.v[vi];
-      const Vec2 x = Vec2(s.x, s.y) + a * du;
-      x0 = std::min(x0, x.x()), x1 = std::max(x1, x.x()), y0 = std::min(y0, x.y()), y1 = std::max(y1, x.y());
+      const Vec2 x = Vec2(s.x, s.y) + a * poly.v[vi];
+      lx0 = std::min(lx0, x.x()), lx1 = std::max(lx1, x.x()), ly0 = std::min(ly0, x.y()),
+      ly1 = std::max(ly1, x.y());
     }
+    if (mapped)
+      x0 = std::max(x0, lx0), x1 = std::min(x1, lx1), y0 = std::max(y0, ly0), y1 = std::min(y1, ly1);
+    else
+      x0 = lx0, x1 = lx1, y0 = ly0, y1 = ly1;
   }
   auto lo = [](double v) { return static_cast<int>(std::clamp(std::ceil(v - 0.5), -1e9, 1e9)); };
   auto hi = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 0.5), -1e9, 1e9)) + 1; };
