@@ -166,8 +166,9 @@ Command add_warp_command(CLI::App& app) {
   sub->add_option("--size", o->size, "output size WxH (default: the input's)");
   sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
   sub->add_option("--normalization", o->normalization, "forward: normalize (sum w c / sum w), none, alpha");
-  sub->add_option("--splat-support", o->splat_support,
-                  "forward jsinc: footprint (support cut across anisotropic footprints) or kernel (the whole box)")
+  sub->add_option(
+         "--splat-support", o->splat_support,
+         "forward jsinc: footprint (support cut across anisotropic footprints) or kernel (the whole box)")
       ->check(CLI::IsMember({"footprint", "kernel"}));
   sub->add_option("--filter", o->filter, "filter SPEC, e.g. jsinc:radius=3 (see --list-filters)");
   sub->add_option("--address", o->address, "outside the input: border (black), clamp, wrap");
