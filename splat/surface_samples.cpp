@@ -29,6 +29,7 @@ struct FaceSampler {
   Vec3 p[3], face_normal;
   Vec2 u[3], u_min, u_max;
   Mat2 du_inv;
+  double orientation = 0;  ///< det [u1 - u0, u2 - u0]: which side of each edge is inside
   Eigen::Matrix<double, 3, 2> tangent;
   std::vector<LatticeTriangle> lattice;  ///< per level
   Mat3 k;
@@ -75,7 +76,6 @@ struct FaceSampler {
   bool may_overlap(int i, int j, double texel) const {
     const double x0 = i * texel, y0 = j * texel, x1 = x0 + texel, y1 = y0 + texel;
     if (x1 < u_min.x() || y1 < u_min.y() || x0 > u_max.x() || y0 > u_max.y()) return false;
-    const double orientation = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
     for (int e = 0; e < 3; ++e) {
       const Vec2 a = u[e], b = u[(e + 1) % 3];
       auto side = [&](double x, double y) {
@@ -276,7 +276,8 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
       const int tw = texture.width(), th = texture.height();
       for (size_t f = job.first_face; f < job.end_face; ++f) {
         const size_t before = counts.made;
-        FaceSampler s{camera, texture, mesh, options, f, -1, {}, {}, {}, {}, {}, {}, {}, {}, k, out, counts};
+        FaceSampler s{camera, texture, mesh, options, f,  -1, {}, {},  {},
+                      {},     {},      {},   0.0,     {}, {}, k,  out, counts};
         for (int c = 0; c < 3; ++c) {
           s.p[c] = mesh.corner(f, c);
           s.u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
@@ -285,6 +286,7 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
         du << s.u[1] - s.u[0], s.u[2] - s.u[0];
         if (!(std::abs(du.determinant()) > 1e-12)) continue;  // no texels: a degenerate chart triangle
         s.du_inv = du.inverse();
+        s.orientation = du.determinant();
         s.face_normal = (s.p[1] - s.p[0]).cross(s.p[2] - s.p[0]);
         s.u_min = s.u[0].cwiseMin(s.u[1]).cwiseMin(s.u[2]);
         s.u_max = s.u[0].cwiseMax(s.u[1]).cwiseMax(s.u[2]);
