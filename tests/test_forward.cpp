@@ -53,7 +53,7 @@ TEST_CASE("forward warp by the identity reproduces the input (jsinc) to 1e-4") {
   CHECK(r.samples == 48 * 40);
 }
 
-TEST_CASE("forward and backward agree in the interior; the weight sum is about 1 there") {
+TEST_CASE("forward and backward agree in the interior, and the weight sum is about 1 there") {
   const Image in = make_procedural("zoneplate:size=[320,320]", "test");
   const Homography h = perspective();
   for (const std::string spec : {"jsinc", "ewa"}) {
@@ -83,7 +83,7 @@ TEST_CASE("forward and backward agree in the interior; the weight sum is about 1
   }
 }
 
-TEST_CASE("forward: a constant gives the constant on every pixel with weight; none shows the weight") {
+TEST_CASE("forward: a constant gives the constant on every pixel with weight, and none shows the weight") {
   const Image in(64, 64, {0.4f, 0.4f, 0.4f, 1.0f});
   const Homography h = perspective();
   const ForwardWarpResult r = forward(in, h, "jsinc", 60, 50);

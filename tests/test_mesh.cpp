@@ -78,7 +78,7 @@ TEST_CASE("planar UVs project along the axis onto the bounding box, then scale a
     }
 }
 
-TEST_CASE("an OBJ with per-corner UVs round-trips through OpenMesh; validation counts bad faces") {
+TEST_CASE("an OBJ with per-corner UVs round-trips through OpenMesh, and validation counts bad faces") {
   const std::string d = test::temp_folder("obj");
   {
     std::ofstream obj(d + "/quad.obj");
