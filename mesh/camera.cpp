@@ -39,4 +39,12 @@ Eigen::Matrix<double, 2, 3> Camera::projection_jacobian(const Vec3& world) const
   return j * m_rotation;
 }
 
+Camera Camera::shifted(const Vec2& offset) const {
+  Camera c = *this;
+  // x = cx + f X / d: the principal point moves by -offset (K holds -cx, -cy).
+  c.m_k(0, 2) += offset.x();
+  c.m_k(1, 2) += offset.y();
+  return c;
+}
+
 }  // namespace splat

@@ -34,6 +34,10 @@ class Camera {
   /// D pi: the 2x3 Jacobian of the screen position with respect to the world position.
   Eigen::Matrix<double, 2, 3> projection_jacobian(const Vec3& world) const;
   const Mat3& k() const { return m_k; }
+  /// The same camera with its image moved by `offset` pixels: pixel center (x + 1/2, y + 1/2) of
+  /// the result sees what position (x + 1/2 + offset.x, y + 1/2 + offset.y) of this one sees.
+  /// The reference's stratified passes (DESIGN section 7) rasterize through these.
+  Camera shifted(const Vec2& offset) const;
 
  private:
   CameraSpec m_spec;

@@ -18,20 +18,11 @@
 #include "homography_map.hpp"
 #include "image_io.hpp"
 #include "parallel.hpp"
+#include "warp_options.hpp"
 
 namespace splat {
 
 namespace {
-
-struct WarpOptions {
-  std::string input, output;
-  std::string homography, corners, size;
-  std::string mapping = "backward", filter = "jsinc", address = "border", colorspace = "auto";
-  std::string normalization = "normalize";
-  std::string splat_support = "footprint";
-  int threads = 0;
-  std::string stats_json;
-};
 
 std::array<Vec2, 4> parse_corners(const std::string& text) {
   std::string s = text;
@@ -50,6 +41,8 @@ std::array<Vec2, 4> parse_corners(const std::string& text) {
 void check_writable_format(const std::string& path, const std::string& where) {
   if (!OIIO::ImageOutput::create(path)) usage_error(where, "no image format for '{}'", path);
 }
+
+}  // namespace
 
 int run_warp(const WarpOptions& o) {
   Stopwatch total;
@@ -142,8 +135,6 @@ int run_warp(const WarpOptions& o) {
   }
   return 0;
 }
-
-}  // namespace
 
 std::pair<int, int> parse_size(const std::string& text, const std::string& where) {
   int w = 0, h = 0;

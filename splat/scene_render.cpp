@@ -13,6 +13,7 @@
 #include "raster.hpp"
 #include "scene_objects.hpp"
 #include "shading.hpp"
+#include "surface_point.hpp"
 
 namespace splat {
 
@@ -68,15 +69,10 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         }
         const ScreenFace& sf = g.faces[f];
         const TriangleMesh& mesh = *meshes[sf.object];
-        const Vec3 lambda = g.barycentrics(f, Vec2(x + 0.5, y + 0.5));
-        Vec3 n = Vec3::Zero(), p = Vec3::Zero();
-        for (int k = 0; k < 3; ++k) {
-          n += lambda[k] * mesh.normals[sf.face][k];
-          p += lambda[k] * mesh.corner(sf.face, k);
-        }
-        n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(0, 1, 0);
-        const Vec3 to_viewer = (scene.camera.eye - p).normalized();
-        if (n.dot(to_viewer) < 0) n = -n;
+        const SurfacePoint sp =
+            surface_point(mesh, sf.face, g.barycentrics(f, Vec2(x + 0.5, y + 0.5)), scene.camera.eye);
+        const Vec3& n = sp.normal;
+        const Vec3& to_viewer = sp.to_viewer;
         Rgba c = shade(albedo[sf.object].at(x, y), n, to_viewer, scene.shading);
         c.a = 1.0f;
         out.color.at(x, y) = c;
