@@ -14,6 +14,9 @@ Command add_warp_command(CLI::App& app);
 Command add_texture_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_reference_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
+Command add_study_command(CLI::App& app);
 
 /// "WxH" with each side in [1, 16384].
 std::pair<int, int> parse_size(const std::string& text, const std::string& where);

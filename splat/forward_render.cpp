@@ -49,9 +49,10 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
 
   const int w = camera.width(), h = camera.height();
   SplatOptions so;
-  so.visibility = scene.render.visibility == "fuzzy"  ? Visibility::fuzzy
-                  : scene.render.visibility == "none" ? Visibility::none
-                                                      : Visibility::mesh_depth;
+  so.visibility = scene.render.visibility == "fuzzy"      ? Visibility::fuzzy
+                  : scene.render.visibility == "none"     ? Visibility::none
+                  : scene.render.visibility == "coverage" ? Visibility::coverage
+                                                          : Visibility::mesh_depth;
   so.normalization = scene.render.normalization == "none"    ? Normalization::none
                      : scene.render.normalization == "alpha" ? Normalization::alpha
                                                              : Normalization::normalize;

@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   add(splat::add_render_command);
   add(splat::add_warp_command);
   add(splat::add_texture_command);
+  add(splat::add_reference_command);
+  add(splat::add_compare_command);
+  add(splat::add_study_command);
   add(splat::add_bench_command);
 
   try {

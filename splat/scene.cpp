@@ -159,7 +159,8 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     s.render.mapping = re.choice("mapping", s.render.mapping, {"forward", "backward"});
     s.render.filter = re.text("filter", s.render.filter);
     s.render.filter_where = re.where("filter");
-    s.render.visibility = re.choice("visibility", s.render.visibility, {"mesh-depth", "fuzzy", "none"});
+    s.render.visibility =
+        re.choice("visibility", s.render.visibility, {"mesh-depth", "coverage", "fuzzy", "none"});
     s.render.normalization =
         re.choice("normalization", s.render.normalization, {"normalize", "none", "alpha"});
     s.render.depth_tolerance = re.number("depth_tolerance", s.render.depth_tolerance);

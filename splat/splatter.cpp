@@ -207,9 +207,11 @@ void splat_tile(const K& kernel, const SplatList& splats, const Prepared<K>* pre
         if (w == 0.0f) continue;
         Accumulator& a = acc[static_cast<size_t>(py - tile.y0) * tw + (px - tile.x0)];
         const float d = inverse_depth > 0 ? 1 / inverse_depth : 0;
-        if (d > 0 && o.visibility == Visibility::mesh_depth) {
+        if (d > 0 && (o.visibility == Visibility::mesh_depth || o.visibility == Visibility::coverage)) {
           const float visible = visible_depth[static_cast<size_t>(py) * width + px];
-          if (std::isfinite(visible) && std::abs(d - visible) > tol * visible) continue;
+          if (!std::isfinite(visible) ? o.visibility == Visibility::coverage
+                                      : std::abs(d - visible) > tol * visible)
+            continue;
         } else if (d > 0 && o.visibility == Visibility::fuzzy) {
           // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
           if (d < a.z * (1 - tol)) {

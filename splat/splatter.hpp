@@ -44,7 +44,10 @@ struct FaceMap {
   bool has_depth = true;
 };
 
-enum class Visibility { mesh_depth, fuzzy, none };
+/// mesh_depth: a splat counts at a pixel within depth_tolerance of the depth pass there, or where
+/// nothing is seen (spill past silhouettes: the paper's leakage). coverage: the same, but never
+/// where nothing is seen, i.e. splats clipped to the mesh's coverage (a remedy beyond the paper).
+enum class Visibility { mesh_depth, coverage, fuzzy, none };
 enum class Normalization { normalize, none, alpha };
 
 /// Which screen pixels a splat reaches. `kernel`: the kernel's whole texture-space support. For

@@ -54,14 +54,17 @@ double max_abs_diff(const Image& a, const Image& b) {
 }
 
 RunResult run_tool(const std::string& args) {
-  const std::string err_file = temp_folder("run") + "/stderr.txt";
-  const std::string cmd = std::string(SPLAT_EXE) + " " + args + " 2>" + err_file + " >/dev/null";
+  const std::string dir = temp_folder("run");
+  const std::string cmd =
+      std::string(SPLAT_EXE) + " " + args + " 2>" + dir + "/stderr.txt >" + dir + "/stdout.txt";
   int status = std::system(cmd.c_str());
-  RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), ""};
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
+  RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), "", ""};
+  for (auto [name, text] : {std::pair{"/stderr.txt", &r.err}, std::pair{"/stdout.txt", &r.out}}) {
+    std::ifstream in(dir + name);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *text = ss.str();
+  }
   return r;
 }
 

@@ -27,10 +27,10 @@ Image warp(const Image& image, const Homography& h, const std::string& spec, int
 /// Largest absolute difference over all channels.
 double max_abs_diff(const Image& a, const Image& b);
 
-/// Result of running the tool: exit code, stderr.
+/// Result of running the tool: exit code, stderr, stdout.
 struct RunResult {
   int exit_code;
-  std::string err;
+  std::string err, out;
 };
 RunResult run_tool(const std::string& args);
 

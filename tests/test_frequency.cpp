@@ -7,12 +7,10 @@
 #include <fmt/format.h>
 
 #include "grating.hpp"
-#include "grating_case.hpp"
+#include "grating_measure.hpp"
 #include "helpers.hpp"
 
 using namespace splat;
-using test::anisotropic_map;
-using test::measure_grating;
 
 TEST_CASE("the grating fit recovers a known synthetic amplitude, mean and RMS") {
   Image img(100, 80);
