@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -100,6 +101,32 @@ Eigen::Matrix<double, 3, 2> tangent_frame(const TriangleMesh& mesh, size_t f, in
   dp << mesh.corner(f, 1) - mesh.corner(f, 0), mesh.corner(f, 2) - mesh.corner(f, 0);
   if (std::abs(du.determinant()) < 1e-12) return Eigen::Matrix<double, 3, 2>::Zero();
   return dp * du.inverse();
+}
+
+bool is_closed(const TriangleMesh& mesh) {
+  // Positions to ids, so split seam vertices are one (quantized to 1e-9 of the mesh's size:
+  // a seam's two copies come from sin and cos of 0 and 2 pi, equal only to rounding); then count
+  // every undirected edge.
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double quantum = std::max(1e-300, 1e-9 * (hi - lo).norm());
+  std::map<std::array<long long, 3>, int> ids;
+  std::vector<int> id(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Vec3 q = (mesh.positions[v] - lo) / quantum;
+    const std::array<long long, 3> key = {std::llround(q.x()), std::llround(q.y()), std::llround(q.z())};
+    id[v] = ids.try_emplace(key, static_cast<int>(ids.size())).first->second;
+  }
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = id[f[k]], b = id[f[(k + 1) % 3]];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  if (edges.empty()) return false;
+  for (const auto& [edge, count] : edges)
+    if (count != 2) return false;
+  return true;
 }
 
 }  // namespace splat

@@ -36,6 +36,11 @@ struct MeshReport {
 /// Drops degenerate, non-finite and duplicate faces; returns the counts.
 MeshReport validate(TriangleMesh& mesh);
 
+/// True if every edge, matched by its corners' positions (so UV seams, where vertices are split,
+/// do not open it), is shared by exactly two faces: a closed surface, whose back faces are never
+/// seen from outside it.
+bool is_closed(const TriangleMesh& mesh);
+
 /// Area-weighted vertex normals written to every corner (for meshes without normals).
 void compute_normals(TriangleMesh& mesh);
 

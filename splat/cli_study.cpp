@@ -40,6 +40,18 @@ void add_common(CLI::App* sub, StudyOptions& o, std::string& out, std::string& p
   sub->add_flag("--quiet", o.quiet, "no progress line, no summary on stdout");
 }
 
+// The options every scene study shares, from the parsed command line.
+template <class T>
+void take_common(const StudyOptions& from, const std::string& pixel, const std::string& out, T& to) {
+  to.out_dir = out;
+  to.sets = from.sets;
+  to.spp = from.spp;
+  to.pixel = parse_pixel_filter(pixel, "--pixel");
+  to.band = from.band;
+  to.threads = from.threads;
+  to.quiet = from.quiet;
+}
+
 }  // namespace
 
 Command add_study_command(CLI::App& app) {
@@ -94,8 +106,7 @@ Command add_study_command(CLI::App& app) {
 
   return [a, b, k, s, f] {
     if (b->parsed()) {
-      a->boundary.out_dir = a->boundary_out;
-      a->boundary.pixel = parse_pixel_filter(a->pixel[0], "--pixel");
+      take_common(a->boundary, a->pixel[0], a->boundary_out, a->boundary);
       study_boundary(a->boundary_scene, a->boundary);
     } else if (k->parsed()) {
       a->kernels.out_dir = a->kernels_out;
@@ -104,7 +115,7 @@ Command add_study_command(CLI::App& app) {
       study_kernels(a->kernels);
     } else if (s->parsed()) {
       SweepOptions& o = a->sweep;
-      o.out_dir = a->sweep_out;
+      take_common(a->sweep_common, a->pixel[1], a->sweep_out, o);
       o.scenes = split_list(a->sweep_scenes);
       o.filters = split_list(a->sweep_filters);
       o.mappings = split_list(a->sweep_mappings);
@@ -112,23 +123,10 @@ Command add_study_command(CLI::App& app) {
         if (m != "backward" && m != "forward")
           usage_error("--mappings", "unknown mapping '{}' (valid: backward, forward)", m);
       std::tie(o.shard, o.shards) = parse_shard(a->sweep_shard);
-      o.sets = a->sweep_common.sets;
-      o.spp = a->sweep_common.spp;
-      o.pixel = parse_pixel_filter(a->pixel[1], "--pixel");
-      o.band = a->sweep_common.band;
-      o.threads = a->sweep_common.threads;
-      o.quiet = a->sweep_common.quiet;
       study_sweep(o);
     } else if (f->parsed()) {
-      Figure2Options& o = a->figure2;
-      o.out_dir = a->figure2_out;
-      o.sets = a->figure2_common.sets;
-      o.spp = a->figure2_common.spp;
-      o.pixel = parse_pixel_filter(a->pixel[2], "--pixel");
-      o.band = a->figure2_common.band;
-      o.threads = a->figure2_common.threads;
-      o.quiet = a->figure2_common.quiet;
-      study_figure2(o);
+      take_common(a->figure2_common, a->pixel[2], a->figure2_out, a->figure2);
+      study_figure2(a->figure2);
     }
     return 0;
   };

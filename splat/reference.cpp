@@ -8,6 +8,7 @@
 
 #include "error.hpp"
 #include "files.hpp"
+#include "hash.hpp"
 #include "mesh_map.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
@@ -20,14 +21,9 @@ namespace splat {
 
 namespace {
 
-// Deterministic jitter of stratum k inside its cell (lowbias32, as the supersample filter).
+// Deterministic jitter of stratum k inside its cell.
 double stratum_jitter(uint32_t k) {
-  k ^= k >> 16;
-  k *= 0x7feb352dU;
-  k ^= k >> 15;
-  k *= 0x846ca68bU;
-  k ^= k >> 16;
-  return (k >> 8) * (1.0 / 16777216.0);
+  return unit_from_hash(hash32(k));
 }
 
 const char* pixel_name(PixelFilter p) {

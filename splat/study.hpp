@@ -17,6 +17,7 @@
 #include "comparison.hpp"
 #include "filters/supersample.hpp"
 #include "image.hpp"
+#include "reference.hpp"
 #include "scene.hpp"
 
 namespace splat {
@@ -69,6 +70,16 @@ struct Figure2Options {
 nlohmann::json study_figure2(const Figure2Options& options);
 
 // Shared by the studies.
+
+/// A scene's reference and what scoring against it needs: its sRGB values, its boundary pixels
+/// (coverage and depth edges of the center pass) and the distance to them.
+struct StudyReference {
+  ReferenceRender render;
+  Image display;
+  std::vector<uint8_t> seeds;
+  std::vector<float> distance;
+};
+StudyReference study_reference(const Scene& scene, int spp, PixelFilter pixel, int threads, bool quiet);
 
 /// sRGB-encoded copy, clamped to [0, 1]: the values a PNG of the image holds.
 Image display_values(const Image& linear);

@@ -62,23 +62,19 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
                 filter);
   fs::create_directories(o.out_dir);
 
-  ReferenceOptions ro;
-  ro.spp = o.spp;
-  ro.pixel = o.pixel;
-  ro.threads = o.threads;
-  ro.quiet = o.quiet;
-  const ReferenceRender ref = render_reference(scene, ro);
+  const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+  const ReferenceRender& ref = reference.render;
   const int w = ref.color.width(), h = ref.color.height();
   write_png(o.out_dir / "reference.png", ref.color);
-  const std::vector<uint8_t> seeds = boundary_pixels(ref.covered, ref.depth, w, h);
-  const std::vector<float> distance = distance_transform(seeds, w, h);
+  const std::vector<uint8_t>& seeds = reference.seeds;
+  const std::vector<float>& distance = reference.distance;
   {
     Image band(w, h, Rgba{0, 0, 0, 1});
     for (size_t i = 0; i < band.pixel_count(); ++i)
       if (distance[i] <= o.band) band.data()[i] = seeds[i] ? Rgba{1, 1, 0, 1} : Rgba{0.2f, 0.4f, 1, 1};
     write_png(o.out_dir / "band.png", band);
   }
-  const Image ref_display = display_values(ref.color);
+  const Image& ref_display = reference.display;
 
   nlohmann::json rows = nlohmann::json::array();
   std::vector<Comparison> scores;

@@ -3,12 +3,29 @@
 
 #include <fmt/format.h>
 
+#include "boundary.hpp"
 #include "color.hpp"
+#include "distance.hpp"
 #include "false_color.hpp"
 #include "image_io.hpp"
 #include "study.hpp"
 
 namespace splat {
+
+StudyReference study_reference(const Scene& scene, int spp, PixelFilter pixel, int threads, bool quiet) {
+  ReferenceOptions ro;
+  ro.spp = spp;
+  ro.pixel = pixel;
+  ro.threads = threads;
+  ro.quiet = quiet;
+  StudyReference r;
+  r.render = render_reference(scene, ro);
+  const int w = r.render.color.width(), h = r.render.color.height();
+  r.display = display_values(r.render.color);
+  r.seeds = boundary_pixels(r.render.covered, r.render.depth, w, h);
+  r.distance = distance_transform(r.seeds, w, h);
+  return r;
+}
 
 Image display_values(const Image& linear) {
   Image out = linear;

@@ -58,15 +58,11 @@ Tile detail_window(const Image& ref, const std::vector<uint8_t>& covered, int si
 nlohmann::json study_figure2(const Figure2Options& o) {
   const Scene scene = load_scene(o.scene, o.sets);
   fs::create_directories(o.out_dir);
-  ReferenceOptions ro;
-  ro.spp = o.spp;
-  ro.pixel = o.pixel;
-  ro.threads = o.threads;
-  ro.quiet = o.quiet;
-  const ReferenceRender ref = render_reference(scene, ro);
-  const int w = ref.color.width(), h = ref.color.height();
-  const std::vector<float> distance = distance_transform(boundary_pixels(ref.covered, ref.depth, w, h), w, h);
-  const Image ref_display = display_values(ref.color);
+  const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+  const ReferenceRender& ref = reference.render;
+  const int w = ref.color.width();
+  const std::vector<float>& distance = reference.distance;
+  const Image& ref_display = reference.display;
   const Tile inset = detail_window(ref.color, ref.covered, std::max(16, w / 10));
   const int zoom = std::max(2, (w / 3) / std::max(1, inset.width()));
 

@@ -165,24 +165,14 @@ nlohmann::json study_sweep(const SweepOptions& o) {
 
   std::string csv = kHeader;
   std::string current_scene;
-  ReferenceRender ref;
-  Image ref_display;
-  std::vector<float> distance;
+  StudyReference ref;
   for (const Cell& c : cells) {
     if (c.index % o.shards != static_cast<size_t>(o.shard)) continue;
     const Scene scene = load_scene(c.scene, o.sets);
     if (c.scene != current_scene) {
-      ReferenceOptions ro;
-      ro.spp = o.spp;
-      ro.pixel = o.pixel;
-      ro.threads = o.threads;
-      ro.quiet = o.quiet;
-      ref = render_reference(scene, ro);
-      ref_display = display_values(ref.color);
-      const int w = ref.color.width(), h = ref.color.height();
-      distance = distance_transform(boundary_pixels(ref.covered, ref.depth, w, h), w, h);
+      ref = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
       write_png(o.out_dir / "cells" / (slug(fs::path(c.scene).stem().string()) + "-reference.png"),
-                ref.color);
+                ref.render.color);
       current_scene = c.scene;
     }
     Stopwatch clock;
@@ -196,7 +186,8 @@ nlohmann::json study_sweep(const SweepOptions& o) {
     const SceneRender r = c.mapping == "forward" ? render_scene_forward(s, so) : render_scene_backward(s, so);
     const double seconds = clock.seconds();
     write_png(o.out_dir / cell_image(c), r.color);
-    const Comparison k = compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709);
+    const Comparison k =
+        compare_images(display_values(r.color), ref.display, ref.distance, o.band, Luma::rec709);
     csv += fmt::format("{},\"{}\",\"{}\",{},{:.3f},{:.5f},{:.3f},{:.5f},{:.3f},{:.5f},{:.6g},{},{:.3f},{}\n",
                        c.index, c.scene, c.filter, c.mapping, k.all.psnr, k.all.ssim, k.interior.psnr,
                        k.interior.ssim, k.boundary.psnr, k.boundary.ssim, k.all.mse, k.boundary.pixels,

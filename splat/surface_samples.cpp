@@ -35,6 +35,7 @@ struct FaceSampler {
   Mat3 k;
   SplatList& out;
   SampleCounts& counts;
+  bool cull_back_faces = true;  ///< only on closed meshes: an open one shows its back (inside)
 
   enum class Place { behind, off_screen, straddles_near, in_view };
 
@@ -123,7 +124,7 @@ struct FaceSampler {
       ++counts.behind;
       return;
     }
-    if (face_normal.dot(camera.spec().eye - pw) <= 0) {
+    if (cull_back_faces && face_normal.dot(camera.spec().eye - pw) <= 0) {
       ++counts.back_facing;
       return;
     }
@@ -256,6 +257,8 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
     }
     face_total += n;
   }
+  std::vector<char> closed;
+  for (const SceneObject& o : objects) closed.push_back(is_closed(o.mesh));
   SurfaceSamples r;
   r.maps.resize(face_total);
   std::vector<SplatList> job_splats(jobs.size());
@@ -276,8 +279,25 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
       const int tw = texture.width(), th = texture.height();
       for (size_t f = job.first_face; f < job.end_face; ++f) {
         const size_t before = counts.made;
-        FaceSampler s{camera, texture, mesh, options, f,  -1, {}, {},  {},
-                      {},     {},      {},   0.0,     {}, {}, k,  out, counts};
+        FaceSampler s{camera,
+                      texture,
+                      mesh,
+                      options,
+                      f,
+                      -1,
+                      {},
+                      {},
+                      {},
+                      {},
+                      {},
+                      {},
+                      0.0,
+                      {},
+                      {},
+                      k,
+                      out,
+                      counts,
+                      closed[job.object] != 0};
         for (int c = 0; c < 3; ++c) {
           s.p[c] = mesh.corner(f, c);
           s.u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);

@@ -294,3 +294,27 @@ TEST_CASE("the footprint support clips jsinc across a rotated anisotropic footpr
   CHECK(double(near_one) / n >= 0.99);
   CHECK(reach_clipped <= reach_whole);
 }
+
+TEST_CASE("forward mapping shows the inside of an open surface: the border cylinder's far wall") {
+  // Back faces are culled only on closed meshes; the open cylinder's inner wall is seen through
+  // its rim and must be splatted like the outside (before, it was a hole of weight 0).
+  const std::vector<std::string> sets = {"camera.width=128", "camera.height=128"};
+  const Scene s = load_scene(std::string(SPLAT_SOURCE_DIR) + "/scenes/border.json", sets);
+  SceneRenderOptions o;
+  o.quiet = true;
+  const SceneRender back = render_scene_backward(s, o);
+  const SceneRender fwd = render_scene_forward(s, o);
+  int covered = 0, holes = 0;
+  for (int y = 2; y < 126; ++y)
+    for (int x = 2; x < 126; ++x) {
+      // well inside the backward coverage: a 5 x 5 neighbourhood all covered
+      bool inside = true;
+      for (int j = -2; j <= 2; ++j)
+        for (int i = -2; i <= 2; ++i) inside = inside && back.color.at(x + i, y + j).a > 0;
+      if (!inside) continue;
+      ++covered;
+      if (fwd.weight[static_cast<size_t>(y) * 128 + x] < 0.5f) ++holes;
+    }
+  CHECK(covered > 3000);
+  CHECK(holes < covered / 100);
+}

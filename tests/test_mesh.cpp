@@ -143,3 +143,16 @@ TEST_CASE("transforms apply scale, then rotations about x, y, z in that order, t
   CHECK((m.positions[0] - Vec3(3, 2, 3)).norm() < 1e-12);
   CHECK((m.normals[0][0] - Vec3(1, 0, 0)).norm() < 1e-12);
 }
+
+TEST_CASE("closed meshes are told from open ones, across UV seams") {
+  // The sphere's and torus's seams split vertices (one copy per side, at positions equal only
+  // to rounding): they are closed all the same. A cylinder without caps and a plane are open.
+  CHECK(is_closed(shape("sphere")));
+  CHECK(is_closed(shape("torus")));
+  CHECK(is_closed(shape("cube")));
+  CHECK_FALSE(is_closed(shape("cylinder")));
+  CHECK_FALSE(is_closed(shape("plane")));
+  TriangleMesh t = shape("sphere");
+  t.faces.pop_back();  // a hole
+  CHECK_FALSE(is_closed(t));
+}

@@ -6,25 +6,17 @@
 
 #include <fmt/format.h>
 
+#include "../hash.hpp"
+
 namespace splat {
 
 namespace {
-
-// A 32-bit integer hash (Chris Wellons' lowbias32) for deterministic jitter.
-uint32_t hash32(uint32_t x) {
-  x ^= x >> 16;
-  x *= 0x7feb352dU;
-  x ^= x >> 15;
-  x *= 0x846ca68bU;
-  x ^= x >> 16;
-  return x;
-}
 
 double unit_jitter(int px, int py, int k) {
   uint32_t h =
       hash32(static_cast<uint32_t>(px) * 0x9e3779b1U ^ hash32(static_cast<uint32_t>(py) + 0x632be5abU) ^
              hash32(static_cast<uint32_t>(k) * 0x85ebca6bU));
-  return (h >> 8) * (1.0 / 16777216.0);
+  return unit_from_hash(h);
 }
 
 constexpr double kGaussianSigma = 0.5;
