@@ -17,6 +17,15 @@ void frame(Image& img, int x0, int y0, int x1, int y1, const Rgba& c) {
   for (int y = y0; y < y1; ++y) img.at(x0, y) = img.at(x1 - 1, y) = c;
 }
 
+// The largest font size up to `size` at which `text` fits in `width` pixels (at least 8).
+int fitting_size(const std::string& text, int size, int width) {
+  for (; size > 8; --size) {
+    const OIIO::ROI box = OIIO::ImageBufAlgo::text_size(text, size, "DejaVuSans");
+    if (!box.defined() || box.width() <= width) break;
+  }
+  return size;
+}
+
 }  // namespace
 
 void add_inset(Image& image, const Tile& region, int factor) {
@@ -55,11 +64,13 @@ Image make_montage(const std::vector<Panel>& panels, int columns) {
         buf.setpixel(x0 + x, y0 + y, &c.r, 4);
       }
     const float white[4] = {1, 1, 1, 1}, gray[4] = {0.6f, 0.6f, 0.6f, 1};
+    // Shrunk to the cell's width, so labels of narrow panels do not run into their neighbours.
     OIIO::ImageBufAlgo::render_text(buf, x0 + 4, y0 + img.height() + 4 + kTitleSize, panels[k].title,
-                                    kTitleSize, "DejaVuSans", white);
+                                    fitting_size(panels[k].title, kTitleSize, cw - 8), "DejaVuSans", white);
     if (!panels[k].caption.empty())
       OIIO::ImageBufAlgo::render_text(buf, x0 + 4, y0 + img.height() + 8 + kTitleSize + kCaptionSize,
-                                      panels[k].caption, kCaptionSize, "DejaVuSans", gray);
+                                      panels[k].caption, fitting_size(panels[k].caption, kCaptionSize, cw - 8),
+                                      "DejaVuSans", gray);
   }
   Image out(w, h, Image::Uninitialized{});
   buf.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::FLOAT, out.data());
