@@ -54,12 +54,18 @@ double squared_error(const RegionScore& s) {
 
 nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions& o) {
   Scene scene = load_scene(scene_path, o.sets);
-  const std::string filter = o.filter.empty() ? scene.render.filter : o.filter;
-  if (!is_splattable(*make_filter(filter, o.filter.empty() ? scene.render.filter_where : "--filter")))
-    usage_error("--filter",
-                "'{}' is backward only; the boundary study splats it too (jsinc, jsinc-aniso, ewa, "
-                "tent, box)",
-                filter);
+  std::string filter = o.filter.empty() ? scene.render.filter : o.filter;
+  std::string filter_note;
+  if (!is_splattable(*make_filter(filter, o.filter.empty() ? scene.render.filter_where : "--filter"))) {
+    if (!o.filter.empty())
+      usage_error("--filter",
+                  "'{}' is backward only; the boundary study splats it too (jsinc, jsinc-aniso, ewa, "
+                  "tent, box)",
+                  filter);
+    // The scene's own filter cannot be splatted: both mappings use the paper's sinc instead.
+    filter_note = fmt::format(" (the scene's `{}` is backward only)", filter);
+    filter = "jsinc";
+  }
   fs::create_directories(o.out_dir);
 
   const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
@@ -129,12 +135,12 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
   // Summary: where the error lives.
   const Comparison& back = scores[0];
   std::string md = fmt::format(
-      "# Boundary study: {}\n\nFilter `{}`; reference {}; band: within {} px of a coverage or depth edge "
+      "# Boundary study: {}\n\nFilter `{}`{}; reference {}; band: within {} px of a coverage or depth edge "
       "({} of {} pixels). Scores on sRGB values against the reference; PSNR in dB.\n\n"
       "| variant | all PSNR | all SSIM | interior PSNR | band PSNR | band SSIM | error in band | excess in "
       "band | "
       "leaking px (band / interior) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-      scene_path, filter, ref.description, o.band, back.boundary.pixels, back.all.pixels);
+      scene_path, filter, filter_note, ref.description, o.band, back.boundary.pixels, back.all.pixels);
   for (size_t k = 0; k < variants().size(); ++k) {
     const Variant& v = variants()[k];
     const Comparison& c = scores[k];
