@@ -16,6 +16,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "bench_render.hpp"
 #include "commands.hpp"
 #include "error.hpp"
 #include "files.hpp"
@@ -199,7 +200,8 @@ Command add_bench_command(CLI::App& app) {
   warp->add_option("--filters", o->filters, "splat filters to time")->delimiter(',');
   warp->add_option("--json", o->json, "also write the results to this JSON file");
   warp->add_flag("!--no-peers", o->peers, "time splat only");
-  return [o] { return run_bench(*o); };
+  auto render = add_bench_render(bench);
+  return [o, warp, render] { return warp->parsed() ? run_bench(*o) : render(); };
 }
 
 }  // namespace splat

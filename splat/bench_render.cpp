@@ -1,0 +1,252 @@
+#include "bench_render.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <nlohmann/json.hpp>
+
+#include "error.hpp"
+#include "files.hpp"
+
+extern char** environ;
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BenchRenderOptions {
+  std::string dir = "out/bench-render", json;
+  int runs = 3;
+  bool quick = false;
+};
+
+struct Run {
+  nlohmann::json stats;
+  double wall = 0;
+  long max_rss_kb = 0;
+};
+
+std::string self_path() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("splat") : p.string();
+}
+
+// Runs `splat ARGS --stats-json FILE --quiet` as a child, with its wall time and peak RSS.
+Run run_splat(const std::vector<std::string>& args, const std::string& dir, const std::string& log) {
+  static int counter = 0;
+  const std::string stats = fmt::format("{}/stats-{}.json", dir, counter++);
+  std::vector<std::string> argv = {self_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (const char* a : {"--stats-json", stats.c_str(), "--quiet"}) argv.push_back(a);
+  std::vector<char*> cargv;
+  for (std::string& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  Stopwatch clock;
+  pid_t pid = 0;
+  if (posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), environ) != 0)
+    input_error(log, "cannot start {}", argv[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  Run r;
+  r.wall = clock.seconds();
+  posix_spawn_file_actions_destroy(&fa);
+  std::string cmd;
+  for (const std::string& a : argv) cmd += a + " ";
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) input_error(log, "benchmark command failed: {}", cmd);
+  r.max_rss_kb = usage.ru_maxrss;
+  std::ifstream in(stats);
+  r.stats = nlohmann::json::parse(in);
+  return r;
+}
+
+// The run with the median of `key` (a seconds entry) over `runs` runs.
+Run median_run(const std::vector<std::string>& args, const std::string& key, int runs, const std::string& dir,
+               const std::string& log) {
+  std::vector<Run> all;
+  for (int i = 0; i < runs; ++i) all.push_back(run_splat(args, dir, log));
+  std::sort(all.begin(), all.end(), [&](const Run& a, const Run& b) {
+    return a.stats["seconds"][key].get<double>() < b.stats["seconds"][key].get<double>();
+  });
+  return all[all.size() / 2];
+}
+
+double seconds(const Run& r, const std::string& key) {
+  return r.stats["seconds"][key].get<double>();
+}
+
+// Least-squares slope of log(y) against log(x).
+double exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) mx += std::log(x[i]), my += std::log(y[i]);
+  mx /= x.size(), my /= y.size();
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double dx = std::log(x[i]) - mx;
+    sxy += dx * (std::log(y[i]) - my), sxx += dx * dx;
+  }
+  return sxy / sxx;
+}
+
+int run_bench_render(const BenchRenderOptions& o) {
+  fs::create_directories(o.dir);
+  const std::string dir = fs::absolute(o.dir).string(), log = dir + "/bench.log";
+  fs::remove(log);
+  const std::string scenes = fs::absolute("scenes").string();
+  if (!fs::exists(scenes + "/bunny-text.json"))
+    input_error(scenes, "has no bunny-text.json: run `splat bench render` from the repository's folder");
+  const int runs = o.quick ? 1 : o.runs;
+  const int big = o.quick ? 256 : 1024;
+  auto render = [&](const std::string& scene, int size, const std::string& mapping, const std::string& filter,
+                    int threads, std::vector<std::string> sets = {}) {
+    std::vector<std::string> a = {"render",    scenes + "/" + scene + ".json",
+                                  "-o",        dir + "/out.png",
+                                  "--mapping", mapping,
+                                  "--filter",  filter,
+                                  "--threads", std::to_string(threads),
+                                  "--set",     fmt::format("camera.width={}", size),
+                                  "--set",     fmt::format("camera.height={}", size)};
+    for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
+    return a;
+  };
+  nlohmann::json out;
+  std::cerr << fmt::format("bench render: {} run(s) per case, medians; log: {}\n", runs, log);
+
+  // 1. Backward lookups per second per thread, one thread, on the same scene and pixels.
+  std::cout << "| backward, 1 thread, plane-zoneplate " << big << "^2 | lookups/s | vs OIIO (same mode) |\n"
+            << "|---|---:|---:|\n";
+  double oiio_aniso = 0, oiio_tri = 0;
+  nlohmann::json lookups;
+  for (const std::string f : {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc", "trilinear", "ewa"}) {
+    const Run r = median_run(render("plane-zoneplate", big, "backward", f, 1), "filter", runs, dir, log);
+    const double n =
+        r.stats["filter_stats"]["lookups"].get<double>() - r.stats["filter_stats"]["invalid"].get<double>();
+    const double rate = n / seconds(r, "filter");
+    if (f == "oiio") oiio_aniso = rate;
+    if (f.rfind("oiio:", 0) == 0) oiio_tri = rate;
+    const double peer = f == "trilinear" ? oiio_tri : f.rfind("oiio", 0) == 0 ? rate : oiio_aniso;
+    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x |\n", f, rate, rate / peer);
+    lookups.push_back({{"filter", f}, {"lookups_per_second", rate}, {"vs_oiio", rate / peer}});
+  }
+  out["backward_lookups"] = lookups;
+
+  // 2. Forward splats per second, 2 threads, radius-2 jsinc footprints on a minified plane.
+  {
+    const Run r = median_run(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2), "splat",
+                             runs, dir, log);
+    const double splats = r.stats["splats"].get<double>();
+    const double rate = splats / seconds(r, "splat"),
+                 with_sampling = splats / (seconds(r, "splat") + seconds(r, "samples"));
+    std::cout << fmt::format(
+        "\nforward, 2 threads, plane-zoneplate {}^2, jsinc:radius=2: {:.3g} splats in {:.3f} s: "
+        "{:.3g} splats/s ({:.3g}/s with sampling)\n",
+        big / 2, splats, seconds(r, "splat"), rate, with_sampling);
+    out["forward_splats_per_second"] = rate;
+    out["forward_splats_per_second_with_sampling"] = with_sampling;
+  }
+
+  // 3. Forward against backward on bunny-text, the same kernel; 4. 2 threads against 1.
+  nlohmann::json bunny;
+  std::cout << fmt::format(
+      "\n| bunny-text {}^2, jsinc:radius=3 | 1 thread (s) | 2 threads (s) | speed-up | peak RSS (MB) |\n"
+      "|---|---:|---:|---:|---:|\n",
+      big);
+  double t2[2] = {0, 0};
+  for (int m = 0; m < 2; ++m) {
+    const std::string mapping = m ? "forward" : "backward";
+    const Run one =
+        median_run(render("bunny-text", big, mapping, "jsinc:radius=3", 1), "total", runs, dir, log);
+    const Run two =
+        median_run(render("bunny-text", big, mapping, "jsinc:radius=3", 2), "total", runs, dir, log);
+    const double s1 = seconds(one, "total") - seconds(one, "setup"),
+                 s2 = seconds(two, "total") - seconds(two, "setup");
+    t2[m] = seconds(two, "total");
+    std::cout << fmt::format("| {} (less setup) | {:.3f} | {:.3f} | {:.2f}x | {:.0f} |\n", mapping, s1, s2,
+                             s1 / s2, two.max_rss_kb / 1024.0);
+    bunny[mapping] = {{"seconds_1_thread", s1},
+                      {"seconds_2_threads", s2},
+                      {"speedup", s1 / s2},
+                      {"total_2_threads", t2[m]},
+                      {"peak_rss_bytes", two.max_rss_kb * 1024.0}};
+  }
+  std::cout << fmt::format("forward / backward (2 threads, whole render): {:.2f}x\n", t2[1] / t2[0]);
+  bunny["forward_over_backward"] = t2[1] / t2[0];
+  out["bunny"] = bunny;
+
+  // 5. Growth: backward time against pixels, forward time against texels, three sizes each.
+  std::vector<double> px, tb, tx, tf;
+  for (int s : {big / 4, big / 2, big}) {
+    const Run r = median_run(render("plane-zoneplate", s, "backward", "jsinc", 2), "filter", runs, dir, log);
+    px.push_back(double(s) * s);
+    tb.push_back(seconds(r, "filter"));
+  }
+  for (int t : {big / 2, big, 2 * big}) {
+    const Run r = median_run(render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
+                                    {fmt::format("objects.0.texture.size=[{},{}]", t, t)}),
+                             "splat", runs, dir, log);
+    tx.push_back(double(t) * t);
+    tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
+  }
+  const double e_pixels = exponent(px, tb), e_texels = exponent(tx, tf);
+  std::cout << fmt::format(
+      "\ntime ~ pixels^{:.2f} (backward jsinc, plane-zoneplate {}..{}^2); time ~ texels^{:.2f} "
+      "(forward jsinc:radius=2, torus-checker, textures {}..{}^2)\n",
+      e_pixels, big / 4, big, e_texels, big / 2, 2 * big);
+  out["exponent_pixels"] = e_pixels;
+  out["exponent_texels"] = e_texels;
+
+  // 6. Peak memory beyond the texture pyramid, per pixel (less the tool's own baseline: the
+  //    libraries, measured on a 16 x 16 render of the same scene with a 16 x 16 texture).
+  {
+    const Run base = run_splat(
+        render("plane-zoneplate", 16, "backward", "jsinc", 2, {"objects.0.texture.size=[16,16]"}), dir, log);
+    nlohmann::json mem;
+    for (const std::string mapping : {"backward", "forward"}) {
+      const Run r = run_splat(render("plane-zoneplate", big, mapping, "jsinc", 2), dir, log);
+      const double pyramid =
+          1024.0 * 1024 * 16 * 4 / 3;  // the scene's 1024^2 RGBA float texture and its levels
+      const double per_pixel = (r.max_rss_kb - base.max_rss_kb) * 1024.0 - pyramid;
+      std::cout << fmt::format(
+          "peak RSS {} {}^2: {:.0f} MB; beyond the baseline ({:.0f} MB) and the pyramid ({:.0f} MB): "
+          "{:.1f} bytes per pixel\n",
+          mapping, big, r.max_rss_kb / 1024.0, base.max_rss_kb / 1024.0, pyramid / 1048576,
+          per_pixel / (double(big) * big));
+      mem[mapping] = {{"peak_rss_bytes", r.max_rss_kb * 1024.0},
+                      {"bytes_per_pixel", per_pixel / (double(big) * big)}};
+    }
+    out["memory"] = mem;
+  }
+  out["cores"] = std::thread::hardware_concurrency();
+  if (!o.json.empty()) write_file_atomic(o.json, out.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_bench_render(CLI::App* bench) {
+  auto o = std::make_shared<BenchRenderOptions>();
+  CLI::App* sub = bench->add_subcommand(
+      "render", "renderer goals: lookups/s vs OIIO, splats/s, forward vs backward, scaling, growth, memory");
+  sub->add_option("--dir", o->dir, "folder for outputs, stats and the log");
+  sub->add_option("--runs", o->runs, "runs of each case (median reported)")->check(CLI::Range(1, 50));
+  sub->add_option("--json", o->json, "also write the results to this JSON file");
+  sub->add_flag("--quick", o->quick, "one run per case at a quarter of the sizes (a smoke test)");
+  return [o, sub] { return sub->parsed() ? run_bench_render(*o) : -1; };
+}
+
+}  // namespace splat
