@@ -46,4 +46,12 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   move_into_place(tmp, path);
 }
 
+void require_readable_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) input_error(path, "no such file");
+  if (std::filesystem::is_directory(status)) input_error(path, "is a folder, not a file");
+  if (::access(path.c_str(), R_OK) != 0) input_error(path, "cannot be read (permission denied)");
+}
+
 }  // namespace splat

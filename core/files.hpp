@@ -6,6 +6,10 @@
 
 namespace splat {
 
+/// An InputError naming `path` unless it is a readable regular file: "no such file", "is a
+/// folder, not a file", "cannot be read".
+void require_readable_file(const std::string& path);
+
 /// A unique temporary name in the folder of `dest` that keeps its extension (OIIO picks a format
 /// by it): "dir/.name.tmpPID-N.ext". An InputError if the folder does not exist.
 std::string temporary_path_beside(const std::string& dest);

@@ -23,10 +23,19 @@ ColorSpace parse_colorspace(const std::string& name, const std::string& where) {
   usage_error(where, "unknown colorspace '{}' (valid: auto, linear, srgb)", name);
 }
 
+namespace {
+
+// OIIO's message, or a plain one where it gives none (a truncated file, say).
+std::string reason(const std::string& oiio_error) {
+  return oiio_error.empty() ? "truncated or not an image of a known format" : oiio_error;
+}
+
+}  // namespace
+
 LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
-  if (!fs::exists(path)) input_error(path, "no such file");
+  require_readable_file(path);
   auto in = OIIO::ImageInput::open(path);
-  if (!in) input_error(path, "cannot read image: {}", OIIO::geterror());
+  if (!in) input_error(path, "cannot read image: {}", reason(OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   int nc = spec.nchannels;
   if (spec.width <= 0 || spec.height <= 0 || nc <= 0) input_error(path, "image has no pixels");
@@ -62,7 +71,7 @@ LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
     // 8-bit: decode through a table of the 256 codes (exact, and 30x faster than pow).
     std::vector<unsigned char, HugePageAllocator<unsigned char>> raw(values);
     if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, raw.data()))
-      input_error(path, "cannot read image: {}", in->geterror());
+      input_error(path, "cannot read image: {}", reason(in->geterror()));
     const float* table = srgb8_to_linear_table();
     convert(
         raw.data(), [&](unsigned char v) { return decode ? table[v] : v / 255.0f; },
@@ -70,7 +79,7 @@ LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
   } else {
     std::vector<float> raw(values);
     if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data()))
-      input_error(path, "cannot read image: {}", in->geterror());
+      input_error(path, "cannot read image: {}", reason(in->geterror()));
     convert(
         raw.data(), [&](float v) { return decode ? srgb_to_linear(v) : v; }, [](float v) { return v; });
   }

@@ -9,6 +9,7 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include "error.hpp"
+#include "files.hpp"
 
 namespace splat {
 
@@ -24,7 +25,7 @@ using OpenTriMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
-  if (!std::filesystem::exists(path)) input_error(path, "no such file");
+  require_readable_file(path);
   // OpenMesh writes its own warnings to stderr; errors here are one line of ours.
   omerr().disable();
   omlog().disable();

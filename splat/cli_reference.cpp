@@ -108,6 +108,8 @@ Command add_reference_command(CLI::App& app) {
   sub->add_option("--size", o->warp.size, "warp: output size WxH (default: the input's)");
   sub->add_option("--address", o->warp.address, "warp: outside the input: border, clamp, wrap");
   sub->add_option("--colorspace", o->warp.colorspace, "warp: auto, linear, srgb");
+  sub->add_flag("--allow-horizon", o->warp.allow_horizon,
+                "warp: render a map whose horizon crosses the output");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
   sub->add_flag("--quiet", o->quiet, "no progress line");

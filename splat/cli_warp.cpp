@@ -74,6 +74,22 @@ int run_warp(const WarpOptions& o) {
           ? Homography::fit(parse_corners(o.corners),
                             {Vec2(0, 0), Vec2(in_w, 0), Vec2(in_w, in_h), Vec2(0, in_h)}, "--corners")
           : Homography::parse(o.homography, "--homography");
+  // w = h31 x + h32 y + h33 is affine on the output, so its sign changes inside the output
+  // rectangle iff it differs at the corners: the map's horizon crosses the output, and the far
+  // side maps to points behind the viewer. Usually a mistake (a homography the wrong way round);
+  // --allow-horizon renders it, the far side as border and counted.
+  if (!o.allow_horizon) {
+    const Mat3& m = h.matrix();
+    int positive = 0;
+    for (const Vec2& c : {Vec2(0, 0), Vec2(out_w, 0), Vec2(0, out_h), Vec2(out_w, out_h)})
+      positive += m(2, 0) * c.x() + m(2, 1) * c.y() + m(2, 2) > 0;
+    if (positive != 4)
+      usage_error(o.homography.empty() ? "--corners" : "--homography",
+                  "{}; pass --allow-horizon to render {}",
+                  positive == 0 ? "every output pixel maps behind the viewer (w <= 0 everywhere)"
+                                : "the homography's horizon (w = 0) crosses the output",
+                  positive == 0 ? "it all as border" : "the far side as border");
+  }
   Texture texture(std::move(in.image), address);
   filter->prepare(texture);
   const double load_seconds = load.seconds();
@@ -167,6 +183,8 @@ Command add_warp_command(CLI::App& app) {
                   "auto (decode 8-bit sRGB, encode output alike), linear, srgb");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
+  sub->add_flag("--allow-horizon", o->allow_horizon,
+                "render a homography whose horizon crosses the output (the far side as border, counted)");
   return [o] { return run_warp(*o); };
 }
 

@@ -9,6 +9,7 @@
 #include "error.hpp"
 #include "files.hpp"
 #include "hash.hpp"
+#include "memory_budget.hpp"
 #include "mesh_map.hpp"
 #include "parallel.hpp"
 #include "progress.hpp"
@@ -47,6 +48,11 @@ Reconstruction parse_reconstruction(const std::string& name, const std::string& 
 
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
   Stopwatch total;
+  // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
+  // samples and G-buffer (24), the center pass and the outputs (about 40).
+  check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height * 144.0,
+                      scene.file + ":/camera",
+                      fmt::format("a {}x{} reference", scene.camera.width, scene.camera.height));
   PreparedScene prepared(scene, "", "");
   const int w = prepared.camera.width(), h = prepared.camera.height();
   const int n = o.spp, threads = resolve_threads(o.threads);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "error.hpp"
+#include "files.hpp"
 #include "json_reader.hpp"
 
 namespace splat {
@@ -183,7 +184,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  if (!fs::exists(path)) input_error(path, "no such file");
+  require_readable_file(path);
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();

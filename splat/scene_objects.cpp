@@ -4,6 +4,7 @@
 #include "files.hpp"
 #include "filter_registry.hpp"
 #include "load.hpp"
+#include "memory_budget.hpp"
 #include "procedural.hpp"
 #include "shapes.hpp"
 
@@ -39,6 +40,13 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
       filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
       filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
       filter(make_filter(filter_spec, filter_where)) {
+  // Per pixel, at most: the G-buffer (8 bytes), the color and one albedo image per object (16
+  // each), depth and normal AOVs (28), the output's conversion buffer (4), and forward
+  // mapping's accumulators and AOVs (about 48).
+  check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height *
+                          (104.0 + 16.0 * static_cast<double>(scene.objects.size())),
+                      scene.file + ":/camera",
+                      fmt::format("a {}x{} render", scene.camera.width, scene.camera.height));
   Stopwatch setup;
   objects = build_objects(scene);
   for (const SceneObject& o : objects) meshes.push_back(&o.mesh);

@@ -14,6 +14,7 @@ struct WarpOptions {
   std::string splat_support = "footprint";
   int threads = 0;
   std::string stats_json;
+  bool allow_horizon = false;  ///< render a map whose w changes sign inside the output
 };
 
 /// Runs the warp; returns the exit code. Errors are thrown (InputError, UsageError).

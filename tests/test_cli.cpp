@@ -94,7 +94,7 @@ TEST_CASE("--stats-json reports the stages, the counters and the filter") {
   REQUIRE(test::run_tool("texture checker:size=[128,128] -o " + d + "/in.png").exit_code == 0);
   // A map whose horizon crosses the output: rows with w <= 0 are counted.
   REQUIRE(test::run_tool("warp " + d + "/in.png " + d +
-                         "/out.png --size 64x64 --homography \"1 0 0 0 1 0 0 0.05 -1\""
+                         "/out.png --size 64x64 --homography \"1 0 0 0 1 0 0 0.05 -1\" --allow-horizon"
                          " --stats-json " +
                          d + "/s.json")
               .exit_code == 0);

@@ -1,0 +1,169 @@
+/// The bad-input matrix of the robustness issue, run against the built tool: each case exits 1
+/// (bad input) or 2 (bad usage) with one line on stderr naming the file and place, and leaves no
+/// file behind. Extreme but valid inputs render.
+
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "helpers.hpp"
+
+namespace fs = std::filesystem;
+namespace test = splat::test;
+
+namespace {
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::set<std::string> files_of(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+// A scene whose one object has the given mesh (and texture), with a 32 x 32 camera and the extra
+// camera or object keys.
+std::string scene(const std::string& mesh, const std::string& camera_extra = "",
+                  const std::string& texture = R"({"procedural": "checker", "size": [32, 32]})") {
+  return fmt::format(
+      R"({{"camera": {{"eye": [0, 0.4, 2.2], "target": [0, 0, 0], "width": 32, "height": 32{}}},
+                         "objects": [{{"mesh": {}, "texture": {}}}]}})",
+      camera_extra, mesh, texture);
+}
+
+struct Case {
+  std::string name;  ///< the file written for the case (scene or mesh), or empty
+  std::string content;
+  std::string args;  ///< with {d} for the folder
+  int code;
+  std::string says;
+};
+
+}  // namespace
+
+TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing written") {
+  const std::string d = test::temp_folder("bad-input");
+  write_text(d + "/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+  write_text(d + "/good.json", scene(R"({"file": "tri.obj"})"));
+  const std::vector<Case> cases = {
+      // files
+      {"", "", "render {d}/none.json -o {d}/o.png", 1, "none.json: no such file"},
+      {"", "", "render {d} -o {d}/o.png", 1, "is a folder"},
+      {"s1.json", scene(R"({"file": "missing.obj"})"), "render {d}/s1.json -o {d}/o.png", 1,
+       "missing.obj: no such file"},
+      {"m2.obj", std::string("\x00\x01garbage\xff", 11), "render {d}/s2.json -o {d}/o.png", 1, "m2.obj"},
+      {"m3.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n0\n",
+       "render {d}/s3.json -o {d}/o.png", 1, "m3.ply"},
+      {"m4.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "render {d}/s4.json -o {d}/o.png", 1, "m4.off"},
+      {"m5.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n", "render {d}/s5.json -o {d}/o.png",
+       1, "m5.stl"},
+      {"m6.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "render {d}/s6.json -o {d}/o.png", 1,
+       "m6.obj: mesh has no faces"},
+      {"m7.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv inf 1 1\nf 1 2 3\nf 2 3 4\n",
+       "render {d}/s7.json -o {d}/o.png", 1, "m7.obj"},
+      {"m8.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "render {d}/s8.json -o {d}/o.png", 1, "m8.obj"},
+      {"s9.json", scene(R"({"file": "tri.obj"})", "", R"({"file": "tri.obj"})"),
+       "render {d}/s9.json -o {d}/o.png", 1, "tri.obj: cannot read image"},
+      // JSON
+      {"j1.json", "", "render {d}/j1.json -o {d}/o.png", 1, "j1.json:1:1: malformed JSON"},
+      {"j2.json", R"({"camera": )", "render {d}/j2.json -o {d}/o.png", 1, "j2.json:1:"},
+      {"j3.json", R"({"camera": {"width": "wide"}, "objects": []})", "render {d}/j3.json -o {d}/o.png", 1,
+       "j3.json:/camera/width"},
+      {"j4.json", scene(R"({"shape": "plane"})").replace(0, 1, R"({"bogus": 1, )"),
+       "render {d}/j4.json -o {d}/o.png", 1, "bogus"},
+      {"j5.json", R"({"objects": [{"texture": {"procedural": "checker"}}]})",
+       "render {d}/j5.json -o {d}/o.png", 1, "j5.json:/objects/0/mesh"},
+      {"j6.json", "[1, 2]", "render {d}/j6.json -o {d}/o.png", 1, "j6.json:/"},
+      // filters and values
+      {"", "", "render {d}/good.json -o {d}/o.png --filter nosuch", 2, "unknown filter 'nosuch'"},
+      {"", "", "render {d}/good.json -o {d}/o.png --filter jsinc:radius=0", 2, "out of range"},
+      {"", "", "render {d}/good.json -o {d}/o.png --filter ewa:cuttoff=2", 2, "unknown parameter"},
+      {"", "", "reference {d}/good.json --spp 0 -o {d}/o.png", 2, "--spp"},
+      {"", "", "render {d}/good.json -o {d}/o.png --set camera.width=-4", 1, "/camera/width"},
+      {"t1.json", scene(R"({"shape": "plane"})", "", R"({"procedural": "checker", "size": [0, 8]})"),
+       "render {d}/t1.json -o {d}/o.png", 2, "t1.json:/objects/0/texture"},
+      {"t2.json", scene(R"({"shape": "plane"})", "", R"({"procedural": "checker", "size": [1e9, 1e9]})"),
+       "render {d}/t2.json -o {d}/o.png", 2, "t2.json:/objects/0/texture"},
+      {"t3.json", scene(R"({"shape": "sphere", "segments": [0, 0]})"), "render {d}/t3.json -o {d}/o.png", 2,
+       "t3.json:/objects/0/mesh"},
+      // camera
+      {"c1.json", scene(R"({"shape": "plane"})").replace(0, 0, ""),
+       "render {d}/c1.json -o {d}/o.png --set "
+       "camera.target=[0,0.4,2.2]",
+       1, "c1.json:/camera"},
+      {"c2.json", scene(R"({"shape": "plane"})", R"(, "up": [0, -0.4, -2.2])"),
+       "render {d}/c2.json -o {d}/o.png", 1, "c2.json:/camera"},
+      {"c3.json", scene(R"({"shape": "plane"})", R"(, "fov_y_deg": 0)"), "render {d}/c3.json -o {d}/o.png", 1,
+       "c3.json:/camera"},
+      {"c4.json", scene(R"({"shape": "plane"})", R"(, "fov_y_deg": 180)"), "render {d}/c4.json -o {d}/o.png",
+       1, "c4.json:/camera"},
+      // sizes: too large for the memory budget, refused before anything is allocated
+      {"", "", "render {d}/good.json -o {d}/o.png --set camera.width=16384 --set camera.height=16384", 1,
+       "memory budget"},
+      {"", "", "reference {d}/good.json -o {d}/o.png --set camera.width=16384 --set camera.height=16384", 1,
+       "memory budget"},
+      // homographies
+      {"", "", "warp {d}/tex.png {d}/o.png --homography \"0 0 0 0 0 0 0 0 0\"", 2, "singular"},
+      {"", "", "warp {d}/tex.png {d}/o.png --homography \"1 0 0 0 1 0 0 0.05 -1\"", 2, "horizon"},
+      {"", "", "warp {d}/tex.png {d}/o.png --homography \"1 0 0 0 1 0 0 0 -1\"", 2, "behind the viewer"},
+      {"", "", "warp {d}/tri.obj {d}/o.png --homography \"1 0 0 0 1 0 0 0 1\"", 1,
+       "tri.obj: cannot read image"},
+      // outputs and other commands
+      {"", "", "render {d}/good.json -o {d}/nowhere/o.png", 1, "does not exist"},
+      {"", "", "render {d}/good.json -o {d}/o.xyz", 2, "no image format"},
+      {"", "", "compare {d}/tex.png {d}/none.png", 1, "none.png: no such file"},
+      {"", "", "study boundary {d}/good.json -o {d}/o --filter trilinear", 2, "backward only"},
+  };
+  REQUIRE(test::run_tool(fmt::format("texture checker:size=[32,32] -o {}/tex.png", d)).exit_code == 0);
+  for (const Case& c : cases)
+    if (!c.name.empty()) {
+      write_text(d + "/" + c.name, c.content);
+      if (c.name[0] == 'm')  // a mesh: a scene that loads it
+        write_text(d + "/s" + c.name.substr(1, c.name.find('.') - 1) + ".json",
+                   scene(fmt::format(R"({{"file": "{}"}})", c.name)));
+    }
+  const std::set<std::string> before = files_of(d);
+  for (const Case& c : cases) {
+    std::string args = c.args;
+    for (size_t p; (p = args.find("{d}")) != std::string::npos;) args.replace(p, 3, d);
+    CAPTURE(args);
+    const test::RunResult r = test::run_tool(args);
+    CHECK(r.exit_code == c.code);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_MESSAGE(r.err.find(c.says) != std::string::npos, r.err);
+  }
+  CHECK(files_of(d) == before);  // no output, no temporary file
+}
+
+TEST_CASE("extreme but valid input renders: grazing, inside a mesh, a 1 x 1 texture, one triangle") {
+  const std::string d = test::temp_folder("extreme");
+  write_text(d + "/tri.obj", "v -1 0 -1\nv 1 0 -1\nv 0 1 -1\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+  const std::vector<std::pair<std::string, std::string>> scenes = {
+      {"grazing", R"({"camera": {"eye": [0, 0.001, 3], "target": [0, 0, 0], "width": 48, "height": 32},
+                    "objects": [{"mesh": {"shape": "plane", "size": [100, 100]},
+                                 "texture": {"procedural": "checker", "size": [4096, 4096]}}]})"},
+      {"inside", R"({"camera": {"eye": [0, 0, 0.2], "target": [0, 0, -1], "width": 32, "height": 32},
+                   "objects": [{"mesh": {"shape": "sphere"}, "texture": {"procedural": "zoneplate", "size": [64, 64]}}]})"},
+      {"one-texel", R"({"camera": {"width": 32, "height": 32},
+                      "objects": [{"mesh": {"shape": "torus"}, "texture": {"procedural": "checker", "size": [1, 1]}}]})"},
+      {"one-triangle", R"({"camera": {"eye": [0, 0.3, 2], "target": [0, 0.3, 0], "width": 32, "height": 32},
+                         "objects": [{"mesh": {"file": "tri.obj"}, "texture": {"procedural": "checker", "size": [16, 16]}}]})"},
+  };
+  for (const auto& [name, json] : scenes) {
+    write_text(d + "/" + name + ".json", json);
+    for (const char* mapping : {"backward", "forward"}) {
+      CAPTURE(name);
+      CAPTURE(mapping);
+      const test::RunResult r = test::run_tool(
+          fmt::format("render {0}/{1}.json --mapping {2} -o {0}/{1}-{2}.png --quiet", d, name, mapping));
+      CHECK_MESSAGE(r.exit_code == 0, r.err);
+      CHECK(fs::exists(fmt::format("{}/{}-{}.png", d, name, mapping)));
+    }
+  }
+}
