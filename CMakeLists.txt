@@ -12,6 +12,21 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # -Wno-restrict: GCC 12 false positives inside std::string (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-deprecated-declarations -Wno-missing-field-initializers -Wno-restrict)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything (.ci/sanitize): every
+# finding is fatal, so a test that trips one fails.
+option(SPLAT_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(SPLAT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer targets (.ci/fuzz; clang only): everything instrumented for coverage, ASan and UBSan.
+option(SPLAT_FUZZ "build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(SPLAT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenImageIO CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
@@ -36,6 +51,8 @@ add_subdirectory(mesh)
 add_subdirectory(splat)
 
 include(CTest)
-if(BUILD_TESTING)
+if(SPLAT_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

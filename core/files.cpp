@@ -1,6 +1,8 @@
 #include "files.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +14,40 @@ namespace splat {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The temporary files made so far, for the signal handler: fixed storage, since a handler may
+// not allocate. A slot is written before its file exists and not cleared when the file is
+// renamed or removed (unlinking a name that is gone is harmless).
+constexpr int kSlots = 256, kPathMax = 4096;
+char g_temporaries[kSlots][kPathMax];
+std::atomic<bool> g_ready[kSlots];  // set once a slot's path is whole (threads claim slots at once)
+std::atomic<int> g_temporary_count{0};
+
+void remember_temporary(const std::string& path) {
+  // A ring: the files in flight are the newest, and a slot is reused only 256 files later.
+  const int slot = g_temporary_count.fetch_add(1) % kSlots;
+  g_ready[slot].store(false);
+  if (path.size() >= kPathMax) return;
+  std::copy(path.begin(), path.end(), g_temporaries[slot]);
+  g_temporaries[slot][path.size()] = '\0';
+  g_ready[slot].store(true);
+}
+
+extern "C" void remove_temporaries_and_reraise(int signal_number) {
+  const int n = std::min(g_temporary_count.load(), kSlots);  // slots in use
+  for (int i = 0; i < n; ++i)
+    if (g_ready[i].load()) ::unlink(g_temporaries[i]);
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+}  // namespace
+
+void remove_temporaries_on_signals() {
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, remove_temporaries_and_reraise);
+}
+
 std::string temporary_path_beside(const std::string& dest_path) {
   static std::atomic<int> counter{0};
   const fs::path dest(dest_path);
@@ -19,7 +55,9 @@ std::string temporary_path_beside(const std::string& dest_path) {
     input_error(dest_path, "folder '{}' does not exist", dest.parent_path().string());
   const std::string name = "." + dest.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
                            std::to_string(counter++) + dest.extension().string();
-  return (dest.parent_path() / name).string();
+  const std::string path = (dest.parent_path() / name).string();
+  remember_temporary(path);
+  return path;
 }
 
 void move_into_place(const std::string& tmp, const std::string& dest) {

@@ -14,6 +14,11 @@ void require_readable_file(const std::string& path);
 /// by it): "dir/.name.tmpPID-N.ext". An InputError if the folder does not exist.
 std::string temporary_path_beside(const std::string& dest);
 
+/// On SIGINT, SIGTERM or SIGHUP, removes every temporary file made by temporary_path_beside
+/// before the process ends as the signal would end it: a render stopped midway leaves nothing.
+/// (SIGKILL cannot be caught; its leftovers are hidden dot files, never a half-written output.)
+void remove_temporaries_on_signals();
+
 /// Renames `tmp` to `dest`; on failure removes `tmp` and throws an InputError naming `dest`.
 void move_into_place(const std::string& tmp, const std::string& dest);
 

@@ -9,9 +9,11 @@
 
 #include "commands.hpp"
 #include "error.hpp"
+#include "files.hpp"
 #include "filter_registry.hpp"
 
 int main(int argc, char** argv) {
+  splat::remove_temporaries_on_signals();
   CLI::App app{
       "splat: texture mapping by forward splatting and backward resampling with Jacobian-scaled filters"};
   app.require_subcommand(0, 1);

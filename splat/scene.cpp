@@ -183,17 +183,13 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
   return s;
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  require_readable_file(path);
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
+Scene parse_scene_text(const std::string& text, const std::string& path,
+                       const std::vector<std::string>& overrides) {
   nlohmann::json json;
   try {
-    json = nlohmann::json::parse(ss.str());
+    json = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the offset of the error: report it as line and column.
-    const std::string text = ss.str();
     size_t line = 1, col = 1;
     for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
       if (text[i] == '\n')
@@ -205,6 +201,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   }
   for (const std::string& o : overrides) apply_override(json, o);
   return parse_scene(json, path);
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  require_readable_file(path);
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scene_text(ss.str(), path, overrides);
 }
 
 }  // namespace splat

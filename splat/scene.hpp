@@ -72,5 +72,8 @@ void apply_override(nlohmann::json& scene, const std::string& assignment);
 /// Reads, applies the overrides, parses. InputError with file and JSON pointer on bad input.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene parse_scene(const nlohmann::json& json, const std::string& file);
+/// The same from the file's text (JSON errors as file:line:col), for callers that hold it.
+Scene parse_scene_text(const std::string& text, const std::string& file,
+                       const std::vector<std::string>& overrides = {});
 
 }  // namespace splat
