@@ -10,7 +10,10 @@ endif()
 # -O3 in Release; no -march so the binary runs on any x86-64 machine CI may get.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # -Wno-restrict: GCC 12 false positives inside std::string (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-deprecated-declarations -Wno-missing-field-initializers -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wno-deprecated-declarations -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything (.ci/sanitize): every
 # finding is fatal, so a test that trips one fails.

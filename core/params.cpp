@@ -72,7 +72,9 @@ std::string Spec::to_string() const {
   std::string s = name;
   char sep = ':';
   for (const auto& [k, v] : values) {
-    s += sep + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+    s += sep + k + "=" +
+         (v.is_string() ? v.get<std::string>()
+                        : v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     sep = ',';
   }
   return s;
@@ -81,7 +83,9 @@ std::string Spec::to_string() const {
 Params::Params(const Spec& spec, const std::vector<ParamInfo>& declared)
     : m_where(spec.where), m_name(spec.name) {
   for (const ParamInfo& p : declared) m_values[p.name] = p.default_value;
-  for (const auto& [key, v] : spec.values) {
+  for (const auto& [spec_key, v] : spec.values) {
+    const std::string& key =
+        spec_key;  // a plain reference: lambdas may not capture a structured binding in clang 14
     auto it =
         std::find_if(declared.begin(), declared.end(), [&](const ParamInfo& p) { return p.name == key; });
     if (it == declared.end()) {
@@ -106,7 +110,9 @@ std::string Params::place(const std::string& key) const {
 
 double Params::number(const std::string& key) const {
   const Json& v = value(key);
-  if (!v.is_number()) usage_error(m_where, "{} must be a number, got {}", place(key), v.dump());
+  if (!v.is_number())
+    usage_error(m_where, "{} must be a number, got {}", place(key),
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   double d = v.get<double>();
   if (!std::isfinite(d)) usage_error(m_where, "{} must be finite", place(key));
   return d;
@@ -121,7 +127,8 @@ double Params::number_in(const std::string& key, double lo, double hi) const {
 int Params::integer_in(const std::string& key, int lo, int hi) const {
   const Json& v = value(key);
   if (!v.is_number_integer() && !(v.is_number() && std::floor(v.get<double>()) == v.get<double>()))
-    usage_error(m_where, "{} must be a whole number, got {}", place(key), v.dump());
+    usage_error(m_where, "{} must be a whole number, got {}", place(key),
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   double d = v.get<double>();
   if (d < lo || d > hi) usage_error(m_where, "{} = {} is out of range [{}, {}]", place(key), d, lo, hi);
   return static_cast<int>(d);
@@ -131,13 +138,14 @@ bool Params::flag(const std::string& key) const {
   const Json& v = value(key);
   if (v.is_boolean()) return v.get<bool>();
   if (v.is_number_integer() && (v.get<int>() == 0 || v.get<int>() == 1)) return v.get<int>() == 1;
-  usage_error(m_where, "{} must be true or false, got {}", place(key), v.dump());
+  usage_error(m_where, "{} must be true or false, got {}", place(key),
+              v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
 std::string Params::text(const std::string& key) const {
   const Json& v = value(key);
   if (v.is_string()) return v.get<std::string>();
-  return v.dump();
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string Params::choice(const std::string& key, const std::vector<std::string>& choices) const {
@@ -156,7 +164,8 @@ std::vector<double> Params::numbers(const std::string& key, size_t n) const {
              std::all_of(v.begin(), v.end(), [](const Json& e) { return e.is_number(); })) {
     for (const Json& e : v) out.push_back(e.get<double>());
   } else {
-    usage_error(m_where, "{} must be a number or a list of {} numbers, got {}", place(key), n, v.dump());
+    usage_error(m_where, "{} must be a number or a list of {} numbers, got {}", place(key), n,
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
   for (double d : out)
     if (!std::isfinite(d)) usage_error(m_where, "{} must be finite", place(key));

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
 
 // MeshIO must come before the mesh type (OpenMesh's readers register through it).
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -22,6 +27,60 @@ struct Traits : OpenMesh::DefaultTraits {
 };
 using OpenTriMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
 
+// OpenMesh 9's PLY reader walks off its element list on some malformed headers (a `property`
+// before any `element`, found by fuzzing: a crash). So a PLY header is checked here first,
+// line by line, and refused with its line number: the magic line, a format line, elements with
+// counts, properties of known types under an element, comments, end_header.
+void check_ply_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  static const std::set<std::string> types = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                              "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                              "int32", "uint32", "float32", "float64"};
+  std::string line;
+  bool format = false, element = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string where = fmt::format("{}:{}", path, n);
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (n == 1) {
+      if (line != "ply") input_error(where, "not a PLY file (its first line is not 'ply')");
+      continue;
+    }
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "end_header") {
+      if (!format || !element)
+        input_error(where, "malformed PLY header: no format or no element before end_header");
+      return;
+    }
+    if (key == "format") {
+      std::string kind, version;
+      words >> kind >> version;
+      if (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian")
+        input_error(where, "malformed PLY header: unknown format '{}'", kind);
+      format = true;
+    } else if (key == "element") {
+      std::string name;
+      long long count = -1;
+      if (!format || !(words >> name >> count) || count < 0 || count > (1ll << 31))
+        input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
+      element = true;
+    } else if (key == "property") {
+      std::string type, a, b;
+      words >> type;
+      const bool list = type == "list";
+      if (list) words >> a >> b;
+      if (!element || !(list ? types.count(a) && types.count(b) : types.count(type) > 0))
+        input_error(where, "malformed PLY header: a property of an unknown type, or before any element");
+    } else {
+      input_error(where, "malformed PLY header: unknown keyword '{}'", key);
+    }
+    if (n > 100000) break;
+  }
+  input_error(path, "malformed PLY header: no end_header");
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
@@ -29,6 +88,9 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   // OpenMesh writes its own warnings to stderr; errors here are one line of ours.
   omerr().disable();
   omlog().disable();
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  if (extension == ".ply") check_ply_header(path);
   OpenTriMesh m;
   m.request_halfedge_texcoords2D();
   m.request_vertex_texcoords2D();

@@ -232,7 +232,8 @@ int run_bench_render(const BenchRenderOptions& o) {
     out["memory"] = mem;
   }
   out["cores"] = std::thread::hardware_concurrency();
-  if (!o.json.empty()) write_file_atomic(o.json, out.dump(2) + "\n");
+  if (!o.json.empty())
+    write_file_atomic(o.json, out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   return 0;
 }
 

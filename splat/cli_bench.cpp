@@ -178,7 +178,7 @@ int run_bench(const BenchOptions& o) {
                         {"reference_seconds", ref_seconds},
                         {"corners", corners},
                         {"results", rows}};
-    write_file_atomic(o.json, j.dump(2) + "\n");
+    write_file_atomic(o.json, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
   return 0;
 }

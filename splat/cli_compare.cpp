@@ -126,7 +126,7 @@ int run_compare(const CompareOptions& o) {
   j["boundary_source"] = source;
   if (!o.heatmap.empty()) j["heatmap"] = {{"file", o.heatmap}, {"max", heat_max}};
   if (o.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else if (o.mask != "all") {
     const RegionScore& s = o.mask == "interior" ? c.interior : c.boundary;
     std::cout << fmt::format("{}: MSE {:.6e}  PSNR {:.3f} dB  SSIM {:.5f}  ({} px)\n", o.mask, s.mse, s.psnr,

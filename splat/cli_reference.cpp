@@ -82,7 +82,9 @@ int run_reference(ReferenceCliOptions o) {
   }
   r.stats["scene"] = o.input;
   r.stats["output"] = o.output;
-  if (!o.stats_json.empty()) write_file_atomic(o.stats_json, r.stats.dump(2) + "\n");
+  if (!o.stats_json.empty())
+    write_file_atomic(o.stats_json,
+                      r.stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   if (!o.quiet && r.undersampled_pixels > 0)
     std::cerr << fmt::format(
         "splat: reference: {} covered pixels hold more than {} texels per pixel along an axis "

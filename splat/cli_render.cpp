@@ -100,7 +100,9 @@ int run_render(const RenderCliOptions& o) {
   r.stats["seconds"]["write"] = writing.seconds();
   r.stats["scene"] = o.scene;
   r.stats["output"] = o.output;
-  if (!o.stats_json.empty()) write_file_atomic(o.stats_json, r.stats.dump(2) + "\n");
+  if (!o.stats_json.empty())
+    write_file_atomic(o.stats_json,
+                      r.stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   return 0;
 }
 

@@ -147,7 +147,8 @@ int run_warp(const WarpOptions& o) {
                               {"filter", filter_seconds},
                               {"write", write_seconds},
                               {"total", total.seconds()}}}};
-    write_file_atomic(o.stats_json, stats.dump(2) + "\n");
+    write_file_atomic(o.stats_json,
+                      stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
   return 0;
 }

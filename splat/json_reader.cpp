@@ -49,7 +49,9 @@ std::vector<JsonReader> JsonReader::array_of_objects(const std::string& key) con
 double JsonReader::number(const std::string& key, double fallback) {
   if (!has(key)) return fallback;
   const auto& v = get(key);
-  if (!v.is_number()) input_error(where(key), "expected a number, got {}", v.dump());
+  if (!v.is_number())
+    input_error(where(key), "expected a number, got {}",
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   const double d = v.get<double>();
   if (!std::isfinite(d)) input_error(where(key), "must be finite");
   return d;
@@ -59,7 +61,8 @@ int JsonReader::integer(const std::string& key, int fallback, int lo, int hi) {
   if (!has(key)) return fallback;
   const auto& v = get(key);
   if (!v.is_number() || v.get<double>() != std::floor(v.get<double>()))
-    input_error(where(key), "expected a whole number, got {}", v.dump());
+    input_error(where(key), "expected a whole number, got {}",
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   const double d = v.get<double>();
   if (d < lo || d > hi) input_error(where(key), "{} is outside [{}, {}]", d, lo, hi);
   return static_cast<int>(d);
@@ -68,14 +71,18 @@ int JsonReader::integer(const std::string& key, int fallback, int lo, int hi) {
 std::string JsonReader::text(const std::string& key, const std::string& fallback) {
   if (!has(key)) return fallback;
   const auto& v = get(key);
-  if (!v.is_string()) input_error(where(key), "expected a string, got {}", v.dump());
+  if (!v.is_string())
+    input_error(where(key), "expected a string, got {}",
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   return v.get<std::string>();
 }
 
 bool JsonReader::boolean(const std::string& key, bool fallback) {
   if (!has(key)) return fallback;
   const auto& v = get(key);
-  if (!v.is_boolean()) input_error(where(key), "expected true or false, got {}", v.dump());
+  if (!v.is_boolean())
+    input_error(where(key), "expected true or false, got {}",
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   return v.get<bool>();
 }
 
@@ -92,7 +99,8 @@ Vec3 JsonReader::vec3(const std::string& key, const Vec3& fallback) {
   const auto& v = get(key);
   if (!v.is_array() || v.size() != 3 ||
       !std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); }))
-    input_error(where(key), "expected 3 numbers, got {}", v.dump());
+    input_error(where(key), "expected 3 numbers, got {}",
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   Vec3 r(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
   if (!r.allFinite()) input_error(where(key), "must be finite");
   return r;
@@ -104,7 +112,8 @@ Vec2 JsonReader::vec2(const std::string& key, const Vec2& fallback) {
   if (v.is_number()) return Vec2(v.get<double>(), v.get<double>());
   if (!v.is_array() || v.size() != 2 ||
       !std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); }))
-    input_error(where(key), "expected 2 numbers, got {}", v.dump());
+    input_error(where(key), "expected 2 numbers, got {}",
+                v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   Vec2 r(v[0].get<double>(), v[1].get<double>());
   if (!r.allFinite()) input_error(where(key), "must be finite");
   return r;

@@ -63,5 +63,10 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "splat: out of memory\n");
     return 1;
+  } catch (const std::exception& e) {
+    // Nothing should reach here (bad input is an InputError where it is found); if something
+    // does, it is still one line and exit 1, never a crash.
+    std::fprintf(stderr, "splat: %s\n", e.what());
+    return 1;
   }
 }

@@ -68,9 +68,9 @@ Image make_montage(const std::vector<Panel>& panels, int columns) {
     OIIO::ImageBufAlgo::render_text(buf, x0 + 4, y0 + img.height() + 4 + kTitleSize, panels[k].title,
                                     fitting_size(panels[k].title, kTitleSize, cw - 8), "DejaVuSans", white);
     if (!panels[k].caption.empty())
-      OIIO::ImageBufAlgo::render_text(buf, x0 + 4, y0 + img.height() + 8 + kTitleSize + kCaptionSize,
-                                      panels[k].caption, fitting_size(panels[k].caption, kCaptionSize, cw - 8),
-                                      "DejaVuSans", gray);
+      OIIO::ImageBufAlgo::render_text(
+          buf, x0 + 4, y0 + img.height() + 8 + kTitleSize + kCaptionSize, panels[k].caption,
+          fitting_size(panels[k].caption, kCaptionSize, cw - 8), "DejaVuSans", gray);
   }
   Image out(w, h, Image::Uninitialized{});
   buf.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::FLOAT, out.data());

@@ -188,6 +188,9 @@ Scene parse_scene_text(const std::string& text, const std::string& path,
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range&) {
+    // A number too large for a double (406): the parser gives no offset.
+    input_error(path, "malformed JSON: a number is out of range");
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the offset of the error: report it as line and column.
     size_t line = 1, col = 1;

@@ -210,7 +210,8 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
                             {"heat_max", heat_max},
                             {"variants", rows}};
   write_file_atomic((o.out_dir / "summary.md").string(), md);
-  write_file_atomic((o.out_dir / "summary.json").string(), summary.dump(2) + "\n");
+  write_file_atomic((o.out_dir / "summary.json").string(),
+                    summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   if (!o.quiet) std::cout << md;
   return summary;
 }

@@ -126,7 +126,8 @@ nlohmann::json study_figure2(const Figure2Options& o) {
                             {"reference", ref.description},
                             {"inset", {inset.x0, inset.y0, inset.x1, inset.y1}},
                             {"panels", rows}};
-  write_file_atomic((o.out_dir / "summary.json").string(), summary.dump(2) + "\n");
+  write_file_atomic((o.out_dir / "summary.json").string(),
+                    summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   if (!o.quiet) std::cout << md;
   return summary;
 }

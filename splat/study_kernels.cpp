@@ -269,7 +269,8 @@ nlohmann::json study_kernels(const KernelStudyOptions& o) {
       "`frequency_response_m{1,2,4}.png` (each with its `.gp` and `.csv`).\n";
   write_file_atomic((o.out_dir / "grating_table.md").string(), md);
   nlohmann::json summary = {{"filters", filters}, {"cases", rows}};
-  write_file_atomic((o.out_dir / "summary.json").string(), summary.dump(1) + "\n");
+  write_file_atomic((o.out_dir / "summary.json").string(),
+                    summary.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   std::cout << md;
   return summary;
 }

@@ -68,6 +68,9 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"m7.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv inf 1 1\nf 1 2 3\nf 2 3 4\n",
        "render {d}/s7.json -o {d}/o.png", 1, "m7.obj"},
       {"m8.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "render {d}/s8.json -o {d}/o.png", 1, "m8.obj"},
+      // found by fuzzing: OpenMesh's PLY reader crashed on a property before any element
+      {"m9.ply", "ply\nformat ascii 1.0\nproperty float v\nelement face 1\nend_header\n",
+       "render {d}/s9b.json -o {d}/o.png", 1, "m9.ply:3: malformed PLY header"},
       {"s9.json", scene(R"({"file": "tri.obj"})", "", R"({"file": "tri.obj"})"),
        "render {d}/s9.json -o {d}/o.png", 1, "tri.obj: cannot read image"},
       // JSON
@@ -80,6 +83,9 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"j5.json", R"({"objects": [{"texture": {"procedural": "checker"}}]})",
        "render {d}/j5.json -o {d}/o.png", 1, "j5.json:/objects/0/mesh"},
       {"j6.json", "[1, 2]", "render {d}/j6.json -o {d}/o.png", 1, "j6.json:/"},
+      // found by fuzzing: a number past double's range, and bytes that are not UTF-8 in a message
+      {"j7.json", R"({"camera": {"width": 1e99999}})", "render {d}/j7.json -o {d}/o.png", 1, "out of range"},
+      {"", "", "render {d}/good.json -o {d}/o.png --filter 'supersample:n=\xff'", 2, "whole number"},
       // filters and values
       {"", "", "render {d}/good.json -o {d}/o.png --filter nosuch", 2, "unknown filter 'nosuch'"},
       {"", "", "render {d}/good.json -o {d}/o.png --filter jsinc:radius=0", 2, "out of range"},
@@ -125,8 +131,9 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
     if (!c.name.empty()) {
       write_text(d + "/" + c.name, c.content);
       if (c.name[0] == 'm')  // a mesh: a scene that loads it
-        write_text(d + "/s" + c.name.substr(1, c.name.find('.') - 1) + ".json",
-                   scene(fmt::format(R"({{"file": "{}"}})", c.name)));
+        write_text(
+            d + "/s" + c.name.substr(1, c.name.find('.') - 1) + (c.name == "m9.ply" ? "b" : "") + ".json",
+            scene(fmt::format(R"({{"file": "{}"}})", c.name)));
     }
   const std::set<std::string> before = files_of(d);
   for (const Case& c : cases) {
