@@ -81,6 +81,45 @@ void check_ply_header(const std::string& path) {
   input_error(path, "malformed PLY header: no end_header");
 }
 
+// OpenMesh 9's OBJ reader indexes its vertex and texture coordinate lists with a face's numbers
+// unchecked (found by fuzzing: a face before any vertex is a crash). So every face's indices are
+// checked first against the vertices, UVs and normals defined before it (the OBJ rule; negative
+// indices count back from the last).
+void check_obj_indices(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  long long counts[3] = {0, 0, 0};  // v, vt, vn
+  std::string line;
+  for (long long n = 1; std::getline(in, line); ++n) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "v")
+      ++counts[0];
+    else if (key == "vt")
+      ++counts[1];
+    else if (key == "vn")
+      ++counts[2];
+    if (key != "f" && key != "l" && key != "p") continue;
+    for (std::string corner; words >> corner;) {
+      int slot = 0;
+      std::string number;
+      std::istringstream fields(corner);
+      for (; std::getline(fields, number, '/') && slot < 3; ++slot) {
+        if (number.empty()) continue;  // "1//3": no UV
+        char* end = nullptr;
+        const long long i = std::strtoll(number.c_str(), &end, 10);
+        if (*end != '\0' || i == 0 || (i > 0 ? i > counts[slot] : -i > counts[slot]))
+          input_error(fmt::format("{}:{}", path, n),
+                      "face corner '{}' refers to {} {} of the {} defined before it", corner,
+                      slot == 0   ? "vertex"
+                      : slot == 1 ? "texture coordinate"
+                                  : "normal",
+                      number, counts[slot]);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
@@ -91,6 +130,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".ply") check_ply_header(path);
+  if (extension == ".obj") check_obj_indices(path);
   OpenTriMesh m;
   m.request_halfedge_texcoords2D();
   m.request_vertex_texcoords2D();

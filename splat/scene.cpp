@@ -16,10 +16,31 @@ void apply_override(nlohmann::json& scene, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) usage_error("--set", "'{}' is not PATH=VALUE", assignment);
   std::string pointer;
+  std::vector<std::string> parts;
   std::stringstream path(assignment.substr(0, eq));
   for (std::string part; std::getline(path, part, '.');) {
     if (part.empty()) usage_error("--set", "empty component in '{}'", assignment.substr(0, eq));
+    if (part.find_first_of("/~") != std::string::npos)
+      usage_error("--set", "'{}': a path component may not hold '/' or '~'", assignment.substr(0, eq));
     pointer += "/" + part;
+    parts.push_back(part);
+  }
+  // Into an array, only an element that exists: nlohmann would grow the array to any index
+  // (found by fuzzing: `objects.2666666644=1` asked for 100 GB).
+  const nlohmann::json* node = &scene;
+  for (const std::string& part : parts) {
+    if (node->is_array()) {
+      const bool digits = part.size() <= 9 &&
+                          std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits || std::stoul(part) >= node->size())
+        usage_error("--set", "'{}': '{}' is not an element of an array of {}", assignment, part,
+                    node->size());
+      node = &(*node)[std::stoul(part)];
+    } else if (node->is_object() && node->contains(part)) {
+      node = &(*node)[part];
+    } else {
+      break;  // made below, or a type error there
+    }
   }
   const std::string text = assignment.substr(eq + 1);
   nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
