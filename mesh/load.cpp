@@ -93,12 +93,12 @@ void check_obj_indices(const std::string& path) {
     std::istringstream words(line);
     std::string key;
     words >> key;
-    if (key == "v")
-      ++counts[0];
-    else if (key == "vt")
-      ++counts[1];
-    else if (key == "vn")
-      ++counts[2];
+    // Counted as OpenMesh's reader counts them: only lines whose numbers stream in (a vertex of
+    // "nan" or of stray bytes is dropped there, and the faces after it would index past the list).
+    double x = 0, y = 0, z = 0;
+    if (key == "v" && (words >> x >> y >> z)) ++counts[0];
+    if (key == "vt" && (words >> x >> y)) ++counts[1];
+    if (key == "vn" && (words >> x >> y >> z)) ++counts[2];
     if (key != "f" && key != "l" && key != "p") continue;
     for (std::string corner; words >> corner;) {
       int slot = 0;

@@ -39,7 +39,12 @@ void apply_override(nlohmann::json& scene, const std::string& assignment) {
     } else if (node->is_object() && node->contains(part)) {
       node = &(*node)[part];
     } else {
-      break;  // made below, or a type error there
+      // Made below; but a number below a missing key would make an array of that size.
+      const size_t k = static_cast<size_t>(&part - parts.data());
+      for (size_t j = k; j < parts.size(); ++j)
+        if (std::all_of(parts[j].begin(), parts[j].end(), [](char c) { return c >= '0' && c <= '9'; }))
+          usage_error("--set", "'{}': '{}' indexes an array that does not exist", assignment, parts[j]);
+      break;
     }
   }
   const std::string text = assignment.substr(eq + 1);

@@ -73,6 +73,8 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
        "render {d}/s9b.json -o {d}/o.png", 1, "m9.ply:3: malformed PLY header"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex
       {"mA.obj", "vt 1 1\nf 1/1 2/1 3/1\n", "render {d}/sA.json -o {d}/o.png", 1, "mA.obj:2: face corner"},
+      {"mB.obj", "v 0 0 0\nv 1 0 0\nv \xca 1 0\nvt 0 0\nf 1/1 2/1 3/1\n", "render {d}/sB.json -o {d}/o.png",
+       1, "mB.obj:5: face corner"},
       {"s9.json", scene(R"({"file": "tri.obj"})", "", R"({"file": "tri.obj"})"),
        "render {d}/s9.json -o {d}/o.png", 1, "tri.obj: cannot read image"},
       // JSON
@@ -89,6 +91,7 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"j7.json", R"({"camera": {"width": 1e99999}})", "render {d}/j7.json -o {d}/o.png", 1, "out of range"},
       {"", "", "render {d}/good.json -o {d}/o.png --filter 'supersample:n=\xff'", 2, "whole number"},
       {"", "", "render {d}/good.json -o {d}/o.png --set objects.2666666644=1", 2, "not an element"},
+      {"", "", "render {d}/good.json -o {d}/o.png --set x.6666666644=1", 2, "does not exist"},
       // filters and values
       {"", "", "render {d}/good.json -o {d}/o.png --filter nosuch", 2, "unknown filter 'nosuch'"},
       {"", "", "render {d}/good.json -o {d}/o.png --filter jsinc:radius=0", 2, "out of range"},
