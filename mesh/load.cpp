@@ -63,7 +63,8 @@ void check_ply_header(const std::string& path) {
     } else if (key == "element") {
       std::string name;
       long long count = -1;
-      if (!format || !(words >> name >> count) || count < 0 || count > (1ll << 31))
+      if (!format || !(words >> name >> count) || count < 0 ||
+          count > static_cast<long long>(std::filesystem::file_size(path)))  // each takes a byte at least
         input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
       element = true;
     } else if (key == "property") {
@@ -120,6 +121,28 @@ void check_obj_indices(const std::string& path) {
   }
 }
 
+// OpenMesh 9's OFF reader reserves whatever its header counts say (found by fuzzing: a header of
+// "OFF 0 ]]]" asked for 4.6 GB). So an ASCII OFF header must hold three whole counts, and the
+// vertices and faces they promise must fit in the file (each takes at least 2 bytes).
+void check_off_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic;
+  in >> magic;
+  if (magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0) return;  // OpenMesh decides
+  std::string next;
+  in >> std::ws;
+  if (in.peek() == 'B') return;  // "OFF BINARY": counts are binary, the reader checks them
+  long long counts[3] = {-1, -1, -1};
+  for (long long& c : counts) {
+    while (in >> std::ws && in.peek() == '#') std::getline(in, next);
+    if (!(in >> c) || c < 0) input_error(path, "malformed OFF header: expected vertex, face and edge counts");
+  }
+  const auto size = static_cast<long long>(std::filesystem::file_size(path));
+  if (counts[0] + counts[1] > size / 2)
+    input_error(path, "OFF header promises {} vertices and {} faces, more than a file of {} bytes can hold",
+                counts[0], counts[1], size);
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
@@ -131,6 +154,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".ply") check_ply_header(path);
   if (extension == ".obj") check_obj_indices(path);
+  if (extension == ".off") check_off_header(path);
   OpenTriMesh m;
   m.request_halfedge_texcoords2D();
   m.request_vertex_texcoords2D();
