@@ -62,8 +62,9 @@ class Registry {
       s += fmt::format("{:<12} {}\n", e.name, e.help);
       for (const auto& p : e.params)
         s += fmt::format("    {:<14} = {:<10} {}\n", p.name,
-                         p.default_value.is_string() ? p.default_value.template get<std::string>()
-                                                     : p.default_value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                         p.default_value.is_string()
+                             ? p.default_value.template get<std::string>()
+                             : p.default_value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                          p.help);
     }
     return s;
