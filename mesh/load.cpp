@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -128,16 +129,33 @@ void check_off_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string magic;
   in >> magic;
-  if (magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0) return;  // OpenMesh decides
-  std::string next;
-  in >> std::ws;
-  if (in.peek() == 'B') return;  // "OFF BINARY": counts are binary, the reader checks them
-  long long counts[3] = {-1, -1, -1};
-  for (long long& c : counts) {
-    while (in >> std::ws && in.peek() == '#') std::getline(in, next);
-    if (!(in >> c) || c < 0) input_error(path, "malformed OFF header: expected vertex, face and edge counts");
-  }
+  // [ST][C][N][4][n]OFF, as OpenMesh reads it; anything else is not an OFF file.
+  static const std::regex off_magic("^(ST)?C?N?4?n?OFF$");
+  if (!std::regex_match(magic, off_magic)) input_error(path, "not an OFF file (its first word is not OFF)");
   const auto size = static_cast<long long>(std::filesystem::file_size(path));
+  long long counts[3] = {-1, -1, -1};
+  in >> std::ws;
+  if (in.peek() == 'B') {
+    // "OFF BINARY": three 32-bit counts of either byte order; the smaller reading is the bound.
+    std::string binary;
+    in >> binary;
+    in.get();
+    for (long long& c : counts) {
+      unsigned char b[4] = {0, 0, 0, 0};
+      in.read(reinterpret_cast<char*>(b), 4);
+      const long long little = b[0] | b[1] << 8 | b[2] << 16 | static_cast<long long>(b[3]) << 24;
+      const long long big = b[3] | b[2] << 8 | b[1] << 16 | static_cast<long long>(b[0]) << 24;
+      c = std::min(little, big);
+    }
+    if (!in) input_error(path, "malformed OFF header: the binary counts are cut short");
+  } else {
+    std::string comment;
+    for (long long& c : counts) {
+      while (in >> std::ws && in.peek() == '#') std::getline(in, comment);
+      if (!(in >> c) || c < 0)
+        input_error(path, "malformed OFF header: expected vertex, face and edge counts");
+    }
+  }
   if (counts[0] + counts[1] > size / 2)
     input_error(path, "OFF header promises {} vertices and {} faces, more than a file of {} bytes can hold",
                 counts[0], counts[1], size);
