@@ -60,6 +60,9 @@ void check_ply_header(const std::string& path) {
       words >> kind >> version;
       if (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian")
         input_error(where, "malformed PLY header: unknown format '{}'", kind);
+      // Another version made OpenMesh's reader loop without end (found by fuzzing).
+      if (version != "1.0")
+        input_error(where, "malformed PLY header: version '{}' (only 1.0 exists)", version);
       format = true;
     } else if (key == "element") {
       std::string name;
