@@ -105,7 +105,12 @@ void check_obj_indices(const std::string& path) {
     if (key == "vt" && (words >> x >> y)) ++counts[1];
     if (key == "vn" && (words >> x >> y >> z)) ++counts[2];
     if (key != "f" && key != "l" && key != "p") continue;
-    for (std::string corner; words >> corner;) {
+    int corners = 0;
+    for (std::string corner; words >> corner; ++corners) {
+      // An empty vertex number ("/1") or a face of no corners trips an assertion in Debian's
+      // OpenMesh build (found by fuzzing): an abort.
+      if (corner.front() == '/')
+        input_error(fmt::format("{}:{}", path, n), "face corner '{}' has no vertex number", corner);
       int slot = 0;
       std::string number;
       std::istringstream fields(corner);
@@ -122,6 +127,8 @@ void check_obj_indices(const std::string& path) {
                       number, counts[slot]);
       }
     }
+    if (corners < (key == "f" ? 3 : 1))
+      input_error(fmt::format("{}:{}", path, n), "'{}' with {} corners", key, corners);
   }
 }
 
