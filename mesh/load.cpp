@@ -144,12 +144,17 @@ void check_off_header(const std::string& path) {
   if (!std::regex_match(magic, off_magic)) input_error(path, "not an OFF file (its first word is not OFF)");
   const auto size = static_cast<long long>(std::filesystem::file_size(path));
   long long counts[3] = {-1, -1, -1};
-  in >> std::ws;
-  if (in.peek() == 'B') {
+  // OpenMesh takes the counts from the line after the magic word, whatever follows it on its
+  // own line (found by fuzzing: "OFF 0 3 0" then garbage reserved 4.6 GB). So that line must
+  // hold nothing else, or "BINARY".
+  std::string rest;
+  std::getline(in, rest);
+  rest.erase(0, rest.find_first_not_of(" \t\r"));
+  rest.erase(rest.find_last_not_of(" \t\r") + 1);
+  if (!rest.empty() && rest != "BINARY")
+    input_error(path, "malformed OFF header: '{}' after {} (the counts go on the next line)", rest, magic);
+  if (rest == "BINARY") {
     // "OFF BINARY": three 32-bit counts of either byte order; the smaller reading is the bound.
-    std::string binary;
-    in >> binary;
-    in.get();
     for (long long& c : counts) {
       unsigned char b[4] = {0, 0, 0, 0};
       in.read(reinterpret_cast<char*>(b), 4);

@@ -62,7 +62,9 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
        "render {d}/s3.json -o {d}/o.png", 1, "m3.ply"},
       {"m4.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "render {d}/s4.json -o {d}/o.png", 1, "m4.off"},
       // found by fuzzing: OpenMesh reserved what a garbled OFF header said (GBs)
-      {"mC.off", "OFF 0 ]]]]\n", "render {d}/sC.json -o {d}/o.png", 1, "mC.off: malformed OFF header"},
+      {"mC.off", "OFF\n0 ]]]]\n", "render {d}/sC.json -o {d}/o.png", 1, "mC.off: malformed OFF header"},
+      {"mI.off", "OFF 0 3 0\n\xf5\xcc\n", "render {d}/sI.json -o {d}/o.png", 1,
+       "the counts go on the next line"},
       {"mD.off", "OFF\n900000000 900000000 0\n0 0 0\n", "render {d}/sD.json -o {d}/o.png", 1,
        "more than a file"},
       {"m5.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n", "render {d}/s5.json -o {d}/o.png",
