@@ -174,6 +174,24 @@ void check_off_header(const std::string& path) {
   if (counts[0] + counts[1] > size / 2)
     input_error(path, "OFF header promises {} vertices and {} faces, more than a file of {} bytes can hold",
                 counts[0], counts[1], size);
+  if (rest == "BINARY") return;
+  // The faces: a negative corner count made OpenMesh's reader loop without end (found by
+  // fuzzing). Each face is a corner count of at least 3 and that many vertex numbers in range.
+  std::string vertex_line;
+  std::getline(in, vertex_line);  // the end of the counts line
+  for (long long v = 0; v < counts[0] && std::getline(in, vertex_line);)
+    if (vertex_line.find_first_not_of(" \t\r") != std::string::npos && vertex_line[0] != '#') ++v;
+  for (long long f = 0; f < counts[1]; ++f) {
+    long long corners = 0;
+    if (!(in >> corners) || corners < 3 || corners > 1000)
+      input_error(path, "malformed OFF face {}: a corner count of at least 3 is needed", f);
+    for (long long c = 0; c < corners; ++c) {
+      long long index = -1;
+      if (!(in >> index) || index < 0 || index >= counts[0])
+        input_error(path, "OFF face {} refers to a vertex outside 0 .. {}", f, counts[0] - 1);
+    }
+    std::getline(in, vertex_line);  // colors may follow
+  }
 }
 
 }  // namespace
