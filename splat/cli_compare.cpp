@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 
 #include "boundary.hpp"
-#include "color.hpp"
 #include "commands.hpp"
 #include "comparison.hpp"
 #include "distance.hpp"
@@ -41,18 +40,13 @@ struct Side {
   bool is_float = false;
 };
 
-void encode_srgb(Image& image) {
-  for (size_t i = 0; i < image.pixel_count(); ++i)
-    for (int ch = 0; ch < 3; ++ch) image.data()[i][ch] = std::min(1.0f, linear_to_srgb(image.data()[i][ch]));
-}
-
 Side load_side(const std::string& path, const std::string& space, bool other_float) {
   Side s;
   s.is_float = is_float_format(path);
   const bool decode = space == "linear" && !s.is_float;
   s.loaded = read_image(path, decode ? ColorSpace::srgb : ColorSpace::linear);
   const bool encode = s.is_float && (space == "srgb" || (space == "stored" && !other_float));
-  if (encode) encode_srgb(s.loaded.image);
+  if (encode) s.loaded.image = display_values(s.loaded.image);
   return s;
 }
 
