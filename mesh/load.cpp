@@ -72,12 +72,15 @@ void check_ply_header(const std::string& path) {
         input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
       element = true;
     } else if (key == "property") {
-      std::string type, a, b;
+      std::string type, a, b, name, rest;
       words >> type;
       const bool list = type == "list";
       if (list) words >> a >> b;
       if (!element || !(list ? types.count(a) && types.count(b) : types.count(type) > 0))
         input_error(where, "malformed PLY header: a property of an unknown type, or before any element");
+      // A property without a name made OpenMesh's reader loop without end (found by fuzzing).
+      if (!(words >> name) || words >> rest)
+        input_error(where, "malformed PLY header: expected 'property TYPE NAME'");
     } else {
       input_error(where, "malformed PLY header: unknown keyword '{}'", key);
     }

@@ -79,6 +79,9 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       // found by fuzzing: OpenMesh's PLY reader crashed on a property before any element
       {"m9.ply", "ply\nformat ascii 1.0\nproperty float v\nelement face 1\nend_header\n",
        "render {d}/s9b.json -o {d}/o.png", 1, "m9.ply:3: malformed PLY header"},
+      // found by fuzzing: OpenMesh's PLY reader looped without end on a property without a name
+      {"mK.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float \nend_header\n0\n",
+       "render {d}/sK.json -o {d}/o.png", 1, "mK.ply:5: malformed PLY header"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex
       {"mA.obj", "vt 1 1\nf 1/1 2/1 3/1\n", "render {d}/sA.json -o {d}/o.png", 1, "mA.obj:2: face corner"},
       {"mB.obj", "v 0 0 0\nv 1 0 0\nv \xca 1 0\nvt 0 0\nf 1/1 2/1 3/1\n", "render {d}/sB.json -o {d}/o.png",
