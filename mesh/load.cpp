@@ -178,12 +178,22 @@ void check_off_header(const std::string& path) {
     input_error(path, "OFF header promises {} vertices and {} faces, more than a file of {} bytes can hold",
                 counts[0], counts[1], size);
   if (rest == "BINARY") return;
-  // The faces: a negative corner count made OpenMesh's reader loop without end (found by
-  // fuzzing). Each face is a corner count of at least 3 and that many vertex numbers in range.
-  std::string vertex_line;
-  std::getline(in, vertex_line);  // the end of the counts line
-  for (long long v = 0; v < counts[0] && std::getline(in, vertex_line);)
-    if (vertex_line.find_first_not_of(" \t\r") != std::string::npos && vertex_line[0] != '#') ++v;
+  // The body, read as OpenMesh reads it (so the two cannot drift apart): per vertex three
+  // numbers (six with N) from the stream and then the rest of its line; per face a corner count
+  // and that many vertex numbers from the stream, and with C the rest of its line. A negative
+  // corner count looped without end, and a vertex line short of numbers shifted every later
+  // read until a face count of 4444... overflowed into 4 billion corners (found by fuzzing).
+  // Each face must be a corner count of at least 3 and that many vertex numbers in range.
+  const bool normals = magic.find('N') != std::string::npos;
+  const bool face_colors = magic.find('C') != std::string::npos;
+  std::string line;
+  std::getline(in, line);  // the end of the counts line
+  for (long long v = 0; v < counts[0]; ++v) {
+    double x = 0;
+    for (int c = 0; c < (normals ? 6 : 3); ++c)
+      if (!(in >> x)) input_error(path, "malformed OFF vertex {}: expected {} numbers", v, normals ? 6 : 3);
+    std::getline(in, line);  // colors and texture coordinates may follow
+  }
   for (long long f = 0; f < counts[1]; ++f) {
     long long corners = 0;
     if (!(in >> corners) || corners < 3 || corners > 1000)
@@ -193,7 +203,7 @@ void check_off_header(const std::string& path) {
       if (!(in >> index) || index < 0 || index >= counts[0])
         input_error(path, "OFF face {} refers to a vertex outside 0 .. {}", f, counts[0] - 1);
     }
-    std::getline(in, vertex_line);  // colors may follow
+    if (face_colors) std::getline(in, line);
   }
 }
 

@@ -65,6 +65,8 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"mC.off", "OFF\n0 ]]]]\n", "render {d}/sC.json -o {d}/o.png", 1, "mC.off: malformed OFF header"},
       {"mJ.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n-3 0 1 2\n3 1 3 2\n",
        "render {d}/sJ.json -o {d}/o.png", 1, "malformed OFF face 0"},
+      {"mL.off", "OFF\n4 2 0\n0 0 0\n1 00\n0 x\n1 1 0\n3 0 1 2\n3 1 3 2\n4444444444444444444444\n",
+       "render {d}/sL.json -o {d}/o.png", 1, "mL.off: malformed OFF"},
       {"mI.off", "OFF 0 3 0\n\xf5\xcc\n", "render {d}/sI.json -o {d}/o.png", 1,
        "the counts go on the next line"},
       {"mD.off", "OFF\n900000000 900000000 0\n0 0 0\n", "render {d}/sD.json -o {d}/o.png", 1,
