@@ -101,12 +101,18 @@ void check_obj_indices(const std::string& path) {
     std::istringstream words(line);
     std::string key;
     words >> key;
-    // Counted as OpenMesh's reader counts them: only lines whose numbers stream in (a vertex of
-    // "nan" or of stray bytes is dropped there, and the faces after it would index past the list).
+    // OpenMesh's reader keeps only the v, vt and vn lines whose numbers stream in, but resolves
+    // a negative index against all the v lines so far (found by fuzzing: a vertex of stray
+    // bytes, then "f -2/2 ..." wrote past the vertex list). So such a line is refused here, and
+    // the two counts agree.
     double x = 0, y = 0, z = 0;
-    if (key == "v" && (words >> x >> y >> z)) ++counts[0];
-    if (key == "vt" && (words >> x >> y)) ++counts[1];
-    if (key == "vn" && (words >> x >> y >> z)) ++counts[2];
+    const int slot = key == "v" ? 0 : key == "vt" ? 1 : key == "vn" ? 2 : -1;
+    if (slot >= 0) {
+      if (!(words >> x >> y) || (slot != 1 && !(words >> z)))
+        input_error(fmt::format("{}:{}", path, n), "malformed '{}' line: expected {} numbers", key,
+                    slot == 1 ? 2 : 3);
+      ++counts[slot];
+    }
     if (key != "f" && key != "l" && key != "p") continue;
     int corners = 0;
     for (std::string corner; words >> corner; ++corners) {

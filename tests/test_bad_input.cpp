@@ -84,10 +84,11 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       // found by fuzzing: OpenMesh's PLY reader looped without end on a property without a name
       {"mK.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float \nend_header\n0\n",
        "render {d}/sK.json -o {d}/o.png", 1, "mK.ply:5: malformed PLY header"},
-      // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex
+      // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex, and on a
+      // vertex of stray bytes (dropped, but counted by negative indices)
       {"mA.obj", "vt 1 1\nf 1/1 2/1 3/1\n", "render {d}/sA.json -o {d}/o.png", 1, "mA.obj:2: face corner"},
       {"mB.obj", "v 0 0 0\nv 1 0 0\nv \xca 1 0\nvt 0 0\nf 1/1 2/1 3/1\n", "render {d}/sB.json -o {d}/o.png",
-       1, "mB.obj:5: face corner"},
+       1, "mB.obj:3: malformed 'v' line"},
       {"s9.json", scene(R"({"file": "tri.obj"})", "", R"({"file": "tri.obj"})"),
        "render {d}/s9.json -o {d}/o.png", 1, "tri.obj: cannot read image"},
       // JSON
