@@ -35,8 +35,14 @@ PrincipalFootprint principal_footprint(const Mat2& j) {
   PrincipalFootprint f;
   f.s1 = std::sqrt(std::max(0.0, mean + d));
   f.s2 = std::sqrt(std::max(0.0, mean - d));
-  const double theta = 0.5 * std::atan2(2 * b, a - c);
-  f.e1 = Vec2(std::cos(theta), std::sin(theta));
+  // e1: the eigenvector of s1^2 (the angle 0.5 atan2(2b, a - c), without the trigonometry),
+  // from whichever row of J J^T - s1^2 I is the larger, with e1.x >= 0 as atan2 would give.
+  const double l = mean + d;
+  Vec2 v = a >= c ? Vec2(l - c, b) : Vec2(b, l - a);
+  const double norm = v.norm();
+  v = norm > 0 ? Vec2(v / norm) : Vec2(1, 0);
+  if (v.x() < 0 || (v.x() == 0 && v.y() < 0)) v = -v;
+  f.e1 = v;
   f.e2 = Vec2(-f.e1.y(), f.e1.x());
   return f;
 }

@@ -34,19 +34,6 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const std::vector<SceneObject>& objects = prepared.objects;
   const GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
 
-  Stopwatch sample_clock;
-  SampleOptions sample_options;
-  sample_options.max_footprint = splat_max_footprint(filter);
-  sample_options.pyramid = scene.render.forward_levels == "pyramid" ||
-                           (scene.render.forward_levels == "auto" &&
-                            level0_sample_count(objects) > static_cast<double>(sample_options.budget));
-  sample_options.where = scene.file;
-  SurfaceSamples samples = make_surface_samples(objects, camera, sample_options, options.threads);
-  const SplatList& splats = samples.splats;
-  const std::vector<SampleCounts>& counts = samples.counts;
-  const Mat3 k = camera.k();
-  const double sample_seconds = sample_clock.seconds();
-
   const int w = camera.width(), h = camera.height();
   SplatOptions so;
   so.visibility = scene.render.visibility == "fuzzy"      ? Visibility::fuzzy
@@ -62,9 +49,33 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   so.threads = resolve_threads(options.threads);
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
-  Stopwatch splat_clock;
-  SplatResult sr = splat_all(filter, splats, samples.maps, g.depth, w, h, background, so);
-  const double splat_seconds = splat_clock.seconds();
+
+  // Samples stream through the splatter wave by wave (DESIGN section 5, steps 1-5), so they are
+  // never all held: the render keeps one set of per-pixel sums and one wave of samples.
+  Stopwatch sample_clock;
+  SampleOptions sample_options;
+  sample_options.max_footprint = splat_max_footprint(filter);
+  sample_options.pyramid = scene.render.forward_levels == "pyramid" ||
+                           (scene.render.forward_levels == "auto" &&
+                            level0_sample_count(objects) > static_cast<double>(sample_options.budget));
+  sample_options.where = scene.file;
+  SurfaceSamples samples;  // its maps are filled before each wave is splatted
+  Splatter splatter(filter, samples.maps, g.depth, w, h, so);
+  double splat_seconds = 0;
+  uint64_t splat_count = 0;
+  stream_surface_samples(
+      objects, camera, sample_options, options.threads, samples, [&](std::span<const std::span<const Splat>> parts) {
+        Stopwatch clock;
+        for (const auto& part : parts) splat_count += part.size();
+        splatter.add(parts);
+        splat_seconds += clock.seconds();
+      });
+  const std::vector<SampleCounts>& counts = samples.counts;
+  const Mat3 k = camera.k();
+  Stopwatch finish_clock;
+  SplatResult sr = splatter.finish(background);
+  splat_seconds += finish_clock.seconds();
+  const double sample_seconds = sample_clock.seconds() - splat_seconds;
 
   // Deferred shading with the splatted normals, identical to the backward renderer's.
   Stopwatch shade_clock;
@@ -146,7 +157,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"pixels_with_weight", weighted},
                {"mean_weight", weighted ? weight_sum / weighted : 0.0},
                {"samples", made},
-               {"splats", splats.size()},
+               {"splats", splat_count},
                {"splats_out_of_view", sr.out_of_view},
                {"kernel_evaluations", sr.kernel_evaluations},
                {"guarded_pixels", sr.guarded},

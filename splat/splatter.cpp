@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include "filters/kernel_ewa.hpp"
 #include "filters/kernel_filter.hpp"
@@ -39,6 +40,7 @@ struct Box {
 // What a splat needs in every tile it reaches, computed once.
 template <class K>
 struct Prepared {
+  const Splat* splat = nullptr;
   typename K::Footprint fp;
   Box box;
   bool exact = false;         ///< u(x) - u_k = (rs . x, rt . x) / (rw . x), else J (x - x_k)
@@ -47,8 +49,43 @@ struct Prepared {
   bool clip = false;          ///< the support is cut to |du . e2| <= h2
   float e2x = 0, e2y = 1;     ///< minor singular direction of J, texture space
   float h2 = 0;               ///< half width kept across the major axis, texels
-  float scale = 1;            ///< 1 / the clipped support's mass
+  float scale = 1;            ///< 1 / the clipped support's mass; 0: measured where splatted
+  double det = 1;             ///< |det J|
+  int n = 0;                  ///< corners of the support's screen polygon; 0: none, use the box
+  float qx[8], qy[8];         ///< the polygon, convex (a projective map keeps lines straight)
+  float qs[8];                ///< dx/dy of its edge into corner i (0 for a level edge)
 };
+
+// Calls f(py, xa, xb) for the pixels [xa, xb) of every row py in [y0, y1) that the support may
+// reach within [x0, x1): those whose centers lie within kSpanMargin of its screen polygon, or
+// the whole rows without one. Outside it every weight is zero, so only zeros are skipped: on a
+// rotated, anisotropic footprint the bounding box is several times the polygon.
+constexpr float kSpanMargin = 0.05f;
+
+template <class K, class F>
+inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, F&& f) {
+  for (int py = y0; py < y1; ++py) {
+    int xa = x0, xb = x1;
+    if (p.n > 0) {
+      // The polygon's x-extent over the band of rows within the margin of this row's centers.
+      const float ya = py + 0.5f - kSpanMargin, yb = py + 0.5f + kSpanMargin;
+      float xl = std::numeric_limits<float>::infinity(), xr = -xl;
+      for (int i = 0, j = p.n - 1; i < p.n; j = i++) {
+        const float ax = p.qx[j], ay = p.qy[j], bx = p.qx[i], by = p.qy[i];
+        const float lo = std::max(std::min(ay, by), ya), hi = std::min(std::max(ay, by), yb);
+        if (lo > hi) continue;
+        float xlo = ax, xhi = bx;
+        if (ay != by) xlo = ax + (lo - ay) * p.qs[i], xhi = ax + (hi - ay) * p.qs[i];
+        xl = std::min({xl, xlo, xhi}), xr = std::max({xr, xlo, xhi});
+      }
+      if (!(xl <= xr)) continue;
+      // centers px + 0.5 in [xl - margin, xr + margin]
+      xa = std::max(x0, static_cast<int>(std::ceil(xl - kSpanMargin - 0.5f)));
+      xb = std::min(x1, static_cast<int>(std::floor(xr + kSpanMargin - 0.5f)) + 1);
+    }
+    if (xa < xb) f(py, xa, xb);
+  }
+}
 
 // The texture offset du = u(x) - u_k of pixel center (xc, yc), its inverse depth (0 if none),
 // or false where the pixel's ray misses the face's plane in front of the camera.
@@ -76,6 +113,38 @@ inline bool inside_clip(const Prepared<K>& p, float ds, float dt) {
   return !p.clip || std::abs(ds * p.e2x + dt * p.e2y) <= p.h2;
 }
 
+// offset_at and inside_clip for the n pixels of row py from xa, with the same arithmetic, and
+// the depth 1 / w (0 if none): a pixel off the support gets the offset kFar, where every kernel
+// is zero.
+constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero there
+
+template <class K>
+inline void row_offsets(const Prepared<K>& p, const Splat& s, int xa, int py, int n, float* ds, float* dt,
+                        float* depth) {
+  const float dy = py + 0.5f - s.y;
+  const float h2 = p.clip ? p.h2 : std::numeric_limits<float>::infinity();
+  if (p.exact) {
+    for (int m = 0; m < n; ++m) {
+      const float dx = static_cast<float>(xa + m) + 0.5f - s.x;
+      const float w = p.rw[0] * dx + p.rw[1] * dy + p.rw[2];
+      const float iw = 1 / w;
+      const float a = (p.rs[0] * dx + p.rs[1] * dy + p.rs[2]) * iw;
+      const float b = (p.rt[0] * dx + p.rt[1] * dy + p.rt[2]) * iw;
+      const bool in = w > 0 && std::abs(a * p.e2x + b * p.e2y) <= h2;
+      ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
+      depth[m] = p.depth && w > 0 ? 1 / w : 0;
+    }
+  } else {
+    for (int m = 0; m < n; ++m) {
+      const float dx = static_cast<float>(xa + m) + 0.5f - s.x;
+      const float a = s.j11 * dx + s.j12 * dy, b = s.j21 * dx + s.j22 * dy;
+      const bool in = std::abs(a * p.e2x + b * p.e2y) <= h2;
+      ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
+      depth[m] = 0;
+    }
+  }
+}
+
 // A convex polygon of at most 8 corners: a box cut by two lines has at most 6.
 struct Polygon {
   Vec2 v[8];
@@ -83,9 +152,16 @@ struct Polygon {
   void push(const Vec2& p) { v[n++] = p; }
 };
 
+// 1 / the clipped splat's mass |det J| sum w, bounded where the clip leaves little.
+inline float clip_scale(double sum, double det) {
+  return static_cast<float>(1 / std::max(sum * det, 0.05));
+}
+
 template <class K>
-Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support) {
+Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
+                    int width, int height) {
   Prepared<K> p;
+  p.splat = &s;
   Mat2 j;
   j << s.j11, s.j12, s.j21, s.j22;
   p.fp = kernel.footprint(j);
@@ -134,7 +210,10 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
       }
       x0 = std::min(x0, x.x() / x.z()), x1 = std::max(x1, x.x() / x.z());
       y0 = std::min(y0, x.y() / x.z()), y1 = std::max(y1, x.y() / x.z());
+      p.qx[vi] = static_cast<float>(x.x() / x.z()), p.qy[vi] = static_cast<float>(x.y() / x.z());
     }
+    // Exact weights past a corner behind the camera may lie outside the first-order polygon.
+    p.n = mapped ? poly.n : 0;
     // The face map, in this level's texels and offset by u_k: rows (S / texel - u_k W, ...).
     // Taken about x_k, so near the splat the numerators are small and floats keep them exact.
     Mat3 r;
@@ -160,7 +239,9 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
       const Vec2 x = Vec2(s.x, s.y) + a * poly.v[vi];
       lx0 = std::min(lx0, x.x()), lx1 = std::max(lx1, x.x()), ly0 = std::min(ly0, x.y()),
       ly1 = std::max(ly1, x.y());
+      if (!p.exact) p.qx[vi] = static_cast<float>(x.x()), p.qy[vi] = static_cast<float>(x.y());
     }
+    if (!p.exact) p.n = poly.n;
     if (mapped)
       x0 = std::max(x0, lx0), x1 = std::min(x1, lx1), y0 = std::max(y0, ly0), y1 = std::min(y1, ly1);
     else
@@ -169,64 +250,115 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   auto lo = [](double v) { return static_cast<int>(std::clamp(std::ceil(v - 0.5), -1e9, 1e9)); };
   auto hi = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 0.5), -1e9, 1e9)) + 1; };
   p.box = {lo(x0), lo(y0), hi(x1), hi(y1)};
+  if (p.n > 0) {
+    // The spans pay where the polygon fills less than 3/4 of its box (a rotated footprint).
+    double area = 0;
+    for (int i = 0, j = p.n - 1; i < p.n; j = i++) {
+      area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
+      p.qs[i] = p.qy[i] != p.qy[j] ? (p.qx[i] - p.qx[j]) / (p.qy[i] - p.qy[j]) : 0.0f;
+    }
+    if (!(std::abs(area) / 2 < 0.75 * (x1 - x0) * (y1 - y0))) p.n = 0;
+  }
+  p.det = std::abs(j.determinant());
   if (p.clip) {
     // The clipped kernel's mass, |det J| sum_x w(x) over the pixel lattice the splat lands on
     // (the lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1.
-    double sum = 0;
-    for (int py = p.box.y0; py < p.box.y1; ++py)
-      for (int px = p.box.x0; px < p.box.x1; ++px) {
-        float ds, dt, inverse_depth;
-        if (offset_at(p, s, px + 0.5f, py + 0.5f, ds, dt, inverse_depth) && inside_clip(p, ds, dt))
-          sum += kernel.weight(p.fp, ds, dt);
-      }
-    const double mass = sum * std::abs(j.determinant());
-    p.scale = static_cast<float>(1 / std::max(mass, 0.05));
+    // A box inside one tile is measured there, from the weights it splats (clip_mass).
+    const Box& b = p.box;
+    if (b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height && b.x0 / kTile == (b.x1 - 1) / kTile &&
+        b.y0 / kTile == (b.y1 - 1) / kTile) {
+      p.scale = 0;
+    } else {
+      double sum = 0;
+      for_each_span(p, p.box.x0, p.box.x1, p.box.y0, p.box.y1, [&](int py, int xa, int xb) {
+        for (int px = xa; px < xb; ++px) {
+          float ds, dt, inverse_depth;
+          if (offset_at(p, s, px + 0.5f, py + 0.5f, ds, dt, inverse_depth) && inside_clip(p, ds, dt))
+            sum += kernel.weight(p.fp, ds, dt);
+        }
+      });
+      p.scale = clip_scale(sum, p.det);
+    }
   }
   return p;
 }
 
+// The sums of every pixel while splats come in, in the result's own arrays (row-major), so a
+// render holds one set of per-pixel buffers: color = sum w c, weight = sum w, normal = sum w n,
+// depth = sum w d until finish() divides.
+struct Sums {
+  Rgba* wc;
+  float* w;
+  uint32_t* count;
+  Vec3* wn;
+  float* wd;
+  float* z;  ///< fuzzy: the depth of the surface kept; else null
+  const float* visible;
+  int width;
+};
+
 template <class K>
-void splat_tile(const K& kernel, const SplatList& splats, const Prepared<K>* prepared, const uint32_t* first,
-                const uint32_t* last, const std::vector<float>& visible_depth, int width, const Tile& tile,
-                const SplatOptions& o, std::vector<Accumulator>& acc, uint64_t& evaluations) {
-  const int tw = tile.width();
+void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* first, const uint32_t* last,
+                const Sums& sums, const Tile& tile, const SplatOptions& o, uint64_t& evaluations) {
   const float tol = static_cast<float>(o.depth_tolerance);
+  const bool depth_test = o.visibility == Visibility::mesh_depth || o.visibility == Visibility::coverage;
   for (const uint32_t* it = first; it != last; ++it) {
-    const uint32_t index = *it;
-    const Splat& s = splats[index];
-    const Prepared<K>& p = prepared[index];
+    const Prepared<K>& p = prepared[*it];
+    const Splat& s = *p.splat;
     const int x0 = std::max(p.box.x0, tile.x0), x1 = std::min(p.box.x1, tile.x1);
     const int y0 = std::max(p.box.y0, tile.y0), y1 = std::min(p.box.y1, tile.y1);
+    const int bw = x1 - x0, bh = y1 - y0;
+    if (bw <= 0 || bh <= 0) continue;
+    // Pass 1: the weights (and inverse depths) of the support's part in this tile, row by row:
+    // first the offsets, in a loop the compiler vectorizes (an offset off the support is made
+    // far, where every kernel is zero), then the kernel's table lookups.
+    float weight[kTile * kTile], depth[kTile * kTile], ds[kTile], dt[kTile];
+    int16_t row_a[kTile], row_b[kTile];
+    int k = 0;
+    for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
+    for_each_span(p, x0, x1, y0, y1, [&](int py, int xa, int xb) {
+      row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
+      const int n = xb - xa;
+      row_offsets(p, s, xa, py, n, ds, dt, depth + k);
+      for (int m = 0; m < n; ++m) weight[k + m] = kernel.weight(p.fp, ds[m], dt[m]);
+      k += n;
+    });
+    evaluations += k;
+    double sum = 0;
+    if (!(p.scale > 0))
+      for (int m = 0; m < k; ++m) sum += weight[m];
+    const float scale = p.scale > 0 ? p.scale : clip_scale(sum, p.det);
+    // Pass 2: the sums.
+    k = 0;
     for (int py = y0; py < y1; ++py) {
-      for (int px = x0; px < x1; ++px) {
-        float ds, dt, inverse_depth;
-        ++evaluations;
-        if (!offset_at(p, s, px + 0.5f, py + 0.5f, ds, dt, inverse_depth) || !inside_clip(p, ds, dt))
-          continue;
-        const float w = kernel.weight(p.fp, ds, dt) * p.scale;
+      for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {
+        const float w = weight[k] * scale;
         if (w == 0.0f) continue;
-        Accumulator& a = acc[static_cast<size_t>(py - tile.y0) * tw + (px - tile.x0)];
-        const float d = inverse_depth > 0 ? 1 / inverse_depth : 0;
-        if (d > 0 && (o.visibility == Visibility::mesh_depth || o.visibility == Visibility::coverage)) {
-          const float visible = visible_depth[static_cast<size_t>(py) * width + px];
+        const size_t i = static_cast<size_t>(py) * sums.width + px;
+        const float d = depth[k];
+        if (d > 0 && depth_test) {
+          const float visible = sums.visible[i];
           if (!std::isfinite(visible) ? o.visibility == Visibility::coverage
                                       : std::abs(d - visible) > tol * visible)
             continue;
-        } else if (d > 0 && o.visibility == Visibility::fuzzy) {
+        } else if (d > 0 && sums.z) {
           // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
-          if (d < a.z * (1 - tol)) {
-            a = Accumulator{};
-            a.z = d;
-          } else if (d > a.z * (1 + tol)) {
+          float& z = sums.z[i];
+          if (d < z * (1 - tol)) {
+            sums.wc[i] = Rgba{}, sums.w[i] = 0, sums.count[i] = 0, sums.wn[i] = Vec3::Zero(), sums.wd[i] = 0;
+            z = d;
+          } else if (d > z * (1 + tol)) {
             continue;
           }
-          a.z = std::min(a.z, d);
+          z = std::min(z, d);
         }
-        for (int c = 0; c < 4; ++c) a.wc[c] += w * s.color[c];
-        a.w += w;
-        a.wn[0] += w * s.nx, a.wn[1] += w * s.ny, a.wn[2] += w * s.nz;
-        a.wd += w * d;
-        ++a.count;
+        Rgba& wc = sums.wc[i];
+        wc.r += w * s.color.r, wc.g += w * s.color.g, wc.b += w * s.color.b, wc.a += w * s.color.a;
+        sums.w[i] += w;
+        Vec3& wn = sums.wn[i];
+        wn.x() += w * s.nx, wn.y() += w * s.ny, wn.z() += w * s.nz;
+        sums.wd[i] += w * d;
+        ++sums.count[i];
       }
     }
   }
@@ -244,13 +376,6 @@ bool visit_kernel_filter(const Filter& f, F&& visit) {
   return false;
 }
 
-// Calls run(kernel) with the concrete kernel, so the splatting loops are templates over it.
-template <class F>
-void with_kernel(const Filter& f, F&& run) {
-  if (!visit_kernel_filter(f, [&](const auto& kf) { run(kf.kernel()); }))
-    throw std::logic_error("not a splattable filter: " + f.to_string());
-}
-
 }  // namespace
 
 bool is_splattable(const Filter& f) {
@@ -264,97 +389,200 @@ double splat_max_footprint(const Filter& f) {
   return m > 0 && m < 1e29 ? m : 1e29;  // tent and box have no budget (1e30)
 }
 
+struct Splatter::Impl {
+  virtual ~Impl() = default;
+  virtual void add(std::span<const std::span<const Splat>> parts) = 0;
+
+  Impl(const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth, int width, int height,
+       const SplatOptions& o)
+      : maps(maps), visible_depth(visible_depth), width(width), height(height), o(o),
+        arena(resolve_threads(o.threads)), tiles(make_tiles(width, height, kTile)),
+        tiles_x((width + kTile - 1) / kTile), tiles_y((height + kTile - 1) / kTile),
+        evaluations(tiles.size(), 0) {
+    r.color = Image(width, height);
+    const size_t n = static_cast<size_t>(width) * height;
+    r.weight.assign(n, 0.0f);
+    r.count.assign(n, 0);
+    r.normal.assign(n, Vec3::Zero());
+    r.depth.assign(n, 0.0f);
+    if (o.visibility == Visibility::fuzzy) z.assign(n, std::numeric_limits<float>::infinity());
+  }
+
+  Sums sums() {
+    return {r.color.data(),  r.weight.data(), r.count.data(),        r.normal.data(),
+            r.depth.data(), z.empty() ? nullptr : z.data(), visible_depth.data(), width};
+  }
+
+  // Calls f(t) for every tile the pixel box meets; false if it meets none (out of view).
+  template <class F>
+  bool for_each_tile(const Box& b, F&& f) const {
+    const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
+              y1 = std::min(b.y1, height);
+    if (x1 <= x0 || y1 <= y0) return false;
+    for (int ty = y0 / kTile; ty <= (y1 - 1) / kTile && ty < tiles_y; ++ty)
+      for (int tx = x0 / kTile; tx <= (x1 - 1) / kTile && tx < tiles_x; ++tx) f(ty * tiles_x + tx);
+    return true;
+  }
+
+  // Binning in splat order, so each tile's list is in global order: count, then fill one flat
+  // array (tile t's splats are bin_index[bin_start[t] .. bin_start[t + 1])). Returns the tiles
+  // that got any.
+  template <class P>
+  void bin(const P& prepared) {
+    bin_start.assign(tiles.size() + 1, 0);
+    for (const auto& p : prepared) {
+      r.clipped += p.clip;
+      if (!for_each_tile(p.box, [&](int t) { ++bin_start[t + 1]; })) ++r.out_of_view;
+    }
+    active.clear();
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      if (bin_start[t + 1] > 0) active.push_back(static_cast<uint32_t>(t));
+      bin_start[t + 1] += bin_start[t];
+    }
+    bin_index.resize(bin_start.back());
+    fill.assign(bin_start.begin(), bin_start.end() - 1);
+    for (uint32_t i = 0; i < prepared.size(); ++i)
+      for_each_tile(prepared[i].box, [&](int t) { bin_index[fill[t]++] = i; });
+  }
+
+  SplatResult finish(const Rgba& background);
+
+  const std::vector<FaceMap>& maps;
+  const std::vector<float>& visible_depth;
+  const int width, height;
+  const SplatOptions o;
+  tbb::task_arena arena;
+  const std::vector<Tile> tiles;
+  const int tiles_x, tiles_y;
+  SplatResult r;
+  std::vector<float> z;
+  std::vector<uint64_t> evaluations;
+  // Reused from one add() to the next, so their pages are touched once.
+  std::vector<uint32_t> bin_start, fill, active;
+  std::vector<uint32_t, HugePageAllocator<uint32_t>> bin_index;
+};
+
+namespace {
+
+template <class K>
+struct KernelSplatter final : Splatter::Impl {
+  KernelSplatter(const K& kernel, const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth,
+                 int width, int height, const SplatOptions& o)
+      : Impl(maps, visible_depth, width, height, o), kernel(kernel) {}
+
+  void add(std::span<const std::span<const Splat>> parts) override {
+    size_t n = 0;
+    for (const auto& part : parts) n += part.size();
+    if (n == 0) return;
+    prepared.resize(n);
+    arena.execute([&] {
+      size_t base = 0;
+      tbb::task_group g;
+      for (const auto& part : parts) {
+        g.run([&, part, base] {
+          tbb::parallel_for(tbb::blocked_range<size_t>(0, part.size(), 2048), [&](const auto& range) {
+            for (size_t i = range.begin(); i != range.end(); ++i)
+              prepared[base + i] = prepare(kernel, part[i], maps, o.support, width, height);
+          });
+        });
+        base += part.size();
+      }
+      g.wait();
+    });
+    bin(prepared);
+    const Sums s = sums();
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1), [&](const auto& range) {
+        for (size_t a = range.begin(); a != range.end(); ++a) {
+          const uint32_t t = active[a];
+          splat_tile(kernel, prepared.data(), bin_index.data() + bin_start[t], bin_index.data() + bin_start[t + 1],
+                     s, tiles[t], o, evaluations[t]);
+        }
+      });
+    });
+  }
+
+  const K kernel;
+  std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared;
+};
+
+}  // namespace
+
+SplatResult Splatter::Impl::finish(const Rgba& background) {
+  std::vector<uint64_t> guarded(height, 0);
+  r.guarded_mask.assign(static_cast<size_t>(width) * height, 0);
+  arena.execute([&] {
+    tbb::parallel_for(0, height, [&](int y) {
+      for (int x = 0; x < width; ++x) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        const Rgba wc = r.color.at(x, y);
+        const float w = r.weight[i];
+        Vec3& n = r.normal[i];
+        n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+        r.depth[i] = w > 0 && r.depth[i] > 0 ? r.depth[i] / w : std::numeric_limits<float>::infinity();
+        Rgba c = background;
+        c.a = 0;
+        if (r.count[i] > 0) {
+          const bool divide = std::abs(w) >= o.min_weight;
+          if (!divide) ++guarded[y], r.guarded_mask[i] = 1;
+          Rgba normalized{};
+          if (divide) normalized = {wc.r / w, wc.g / w, wc.b / w, 1.0f};
+          switch (o.normalization) {
+            case Normalization::normalize:
+              if (divide) c = normalized;
+              break;
+            case Normalization::none:
+              c = {wc.r, wc.g, wc.b, std::clamp(w, 0.0f, 1.0f)};
+              break;
+            case Normalization::alpha: {
+              const float alpha = std::clamp(w, 0.0f, 1.0f);
+              if (divide)
+                c = {alpha * normalized.r + (1 - alpha) * background.r,
+                     alpha * normalized.g + (1 - alpha) * background.g,
+                     alpha * normalized.b + (1 - alpha) * background.b, alpha};
+              break;
+            }
+          }
+        }
+        r.color.at(x, y) = c;
+      }
+    });
+  });
+  for (uint64_t g : guarded) r.guarded += g;
+  for (uint64_t e : evaluations) r.kernel_evaluations += e;
+  return std::move(r);
+}
+
+Splatter::Splatter(const Filter& filter, const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth,
+                   int width, int height, const SplatOptions& options) {
+  if (!visit_kernel_filter(filter, [&](const auto& kf) {
+        using K = std::decay_t<decltype(kf.kernel())>;
+        m_impl = std::make_unique<KernelSplatter<K>>(kf.kernel(), maps, visible_depth, width, height, options);
+      }))
+    throw std::logic_error("not a splattable filter: " + filter.to_string());
+}
+
+Splatter::~Splatter() = default;
+
+void Splatter::add(std::span<const std::span<const Splat>> parts) {
+  m_impl->add(parts);
+}
+
+void Splatter::add(const SplatList& splats) {
+  const std::span<const Splat> part(splats.data(), splats.size());
+  m_impl->add({&part, 1});
+}
+
+SplatResult Splatter::finish(const Rgba& background) {
+  return m_impl->finish(background);
+}
+
 SplatResult splat_all(const Filter& filter, const SplatList& splats, const std::vector<FaceMap>& maps,
                       const std::vector<float>& visible_depth, int width, int height, const Rgba& background,
                       const SplatOptions& o) {
-  SplatResult r;
-  const std::vector<Tile> tiles = make_tiles(width, height, kTile);
-  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  with_kernel(filter, [&](const auto& kernel) {
-    using K = std::decay_t<decltype(kernel)>;
-    std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared(splats.size());
-    {
-      tbb::task_arena arena(resolve_threads(o.threads));
-      arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, splats.size(), 4096), [&](const auto& range) {
-          for (size_t i = range.begin(); i != range.end(); ++i)
-            prepared[i] = prepare(kernel, splats[i], maps, o.support);
-        });
-      });
-    }
-    // Binning in splat order, so each tile's list is in global order: count, then fill one
-    // flat array (tile t's splats are bin_index[bin_start[t] .. bin_start[t + 1])).
-    std::vector<uint32_t> bin_start(tiles.size() + 1, 0);
-    auto for_each_tile = [&](const Box& b, auto&& f) {
-      const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
-                y1 = std::min(b.y1, height);
-      if (x1 <= x0 || y1 <= y0) return false;
-      for (int ty = y0 / kTile; ty <= (y1 - 1) / kTile && ty < tiles_y; ++ty)
-        for (int tx = x0 / kTile; tx <= (x1 - 1) / kTile && tx < tiles_x; ++tx) f(ty * tiles_x + tx);
-      return true;
-    };
-    for (uint32_t i = 0; i < splats.size(); ++i) {
-      r.clipped += prepared[i].clip;
-      if (!for_each_tile(prepared[i].box, [&](int t) { ++bin_start[t + 1]; })) ++r.out_of_view;
-    }
-    for (size_t t = 0; t < tiles.size(); ++t) bin_start[t + 1] += bin_start[t];
-    std::vector<uint32_t, HugePageAllocator<uint32_t>> bin_index(bin_start.back());
-    {
-      std::vector<uint32_t> fill(bin_start.begin(), bin_start.end() - 1);
-      for (uint32_t i = 0; i < splats.size(); ++i)
-        for_each_tile(prepared[i].box, [&](int t) { bin_index[fill[t]++] = i; });
-    }
-    r.color = Image(width, height, Image::Uninitialized{});
-    r.weight.assign(static_cast<size_t>(width) * height, 0.0f);
-    r.count.assign(r.weight.size(), 0);
-    r.normal.assign(r.weight.size(), Vec3::Zero());
-    r.depth.assign(r.weight.size(), std::numeric_limits<float>::infinity());
-    r.guarded_mask.assign(r.weight.size(), 0);
-    std::vector<uint64_t> evaluations(tiles.size(), 0), guarded(tiles.size(), 0);
-    parallel_for_tiles(tiles.size(), o.threads, [&](size_t t) {
-      const Tile& tile = tiles[t];
-      std::vector<Accumulator> acc(static_cast<size_t>(tile.width()) * tile.height());
-      splat_tile(kernel, splats, prepared.data(), bin_index.data() + bin_start[t],
-                 bin_index.data() + bin_start[t + 1], visible_depth, width, tile, o, acc, evaluations[t]);
-      for (int y = tile.y0; y < tile.y1; ++y)
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          const Accumulator& a = acc[static_cast<size_t>(y - tile.y0) * tile.width() + (x - tile.x0)];
-          const size_t i = static_cast<size_t>(y) * width + x;
-          r.weight[i] = a.w;
-          r.count[i] = a.count;
-          const Vec3 n(a.wn[0], a.wn[1], a.wn[2]);
-          r.normal[i] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
-          if (a.w > 0 && a.wd > 0) r.depth[i] = a.wd / a.w;
-          Rgba c = background;
-          c.a = 0;
-          if (a.count > 0) {
-            const bool divide = std::abs(a.w) >= o.min_weight;
-            if (!divide) ++guarded[t], r.guarded_mask[i] = 1;
-            Rgba normalized{};
-            if (divide) normalized = {a.wc[0] / a.w, a.wc[1] / a.w, a.wc[2] / a.w, 1.0f};
-            switch (o.normalization) {
-              case Normalization::normalize:
-                if (divide) c = normalized;
-                break;
-              case Normalization::none:
-                c = {a.wc[0], a.wc[1], a.wc[2], std::clamp(a.w, 0.0f, 1.0f)};
-                break;
-              case Normalization::alpha: {
-                const float alpha = std::clamp(a.w, 0.0f, 1.0f);
-                if (divide)
-                  c = {alpha * normalized.r + (1 - alpha) * background.r,
-                       alpha * normalized.g + (1 - alpha) * background.g,
-                       alpha * normalized.b + (1 - alpha) * background.b, alpha};
-                break;
-              }
-            }
-          }
-          r.color.at(x, y) = c;
-        }
-    });
-    for (size_t t = 0; t < tiles.size(); ++t) r.kernel_evaluations += evaluations[t], r.guarded += guarded[t];
-  });
-  return r;
+  Splatter s(filter, maps, visible_depth, width, height, o);
+  s.add(splats);
+  return s.finish(background);
 }
 
 }  // namespace splat

@@ -11,6 +11,8 @@
 /// so the result is bitwise identical for any thread count.
 
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -80,7 +82,30 @@ struct SplatResult {
   uint64_t clipped = 0;  ///< splats whose support `footprint` clipped
 };
 
-/// `visible_depth` (the mesh's depth pass, +inf where nothing is seen) is used by mesh-depth.
+/// Splats given in their global order, in as many calls to add() as suit the caller: a renderer
+/// streams its samples through in waves, so it never holds all of them. Each wave is prepared,
+/// binned into screen tiles and accumulated tile-parallel into one set of per-pixel sums, so the
+/// result is the same, bit for bit, for any partition into waves and any thread count.
+/// `maps` and `visible_depth` (the mesh's depth pass, +inf where nothing is seen; used by
+/// mesh-depth and coverage) are read, not copied: maps may grow entries between calls.
+class Splatter {
+ public:
+  Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth,
+           int width, int height, const SplatOptions& options);
+  ~Splatter();
+  /// The next splats, in order: the parts one after the other.
+  void add(std::span<const std::span<const Splat>> parts);
+  void add(const SplatList& splats);
+  /// Divides the sums per the normalization policy (once; the splatter is spent).
+  SplatResult finish(const Rgba& background);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> m_impl;
+};
+
+/// All splats at once.
 SplatResult splat_all(const Filter& kernel_filter, const SplatList& splats, const std::vector<FaceMap>& maps,
                       const std::vector<float>& visible_depth, int width, int height, const Rgba& background,
                       const SplatOptions& options);

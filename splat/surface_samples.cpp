@@ -214,12 +214,22 @@ int quadtree_levels(const Texture& texture) {
 
 SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                                     const SampleOptions& options, int threads) {
+  SurfaceSamples r;
+  stream_surface_samples(objects, camera, options, threads, r, [&](std::span<const std::span<const Splat>> parts) {
+    for (const auto& part : parts) r.splats.insert(r.splats.end(), part.begin(), part.end());
+  });
+  return r;
+}
+
+void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                            const SampleOptions& options, int threads, SurfaceSamples& r, const SampleSink& sink) {
   // Jobs in output order: runs of up to 256 small faces, or one band of rows of a large face
   // (a plane of two triangles is otherwise one job on one thread).
   struct Job {
     size_t object, first_face, end_face;
     int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
     bool first_band = true;              ///< the band that stores the face's map
+    double texels = 0;                   ///< level-0 texels it covers at most: sizes the waves
   };
   std::vector<Job> jobs;
   std::vector<size_t> map_base;
@@ -234,122 +244,144 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
     const double top = std::ldexp(1.0, levels);
     const size_t n = mesh.face_count();
     size_t run_start = 0;
+    double run_texels = 0;
     for (size_t f = 0; f <= n; ++f) {
       int r0 = 0, r1 = 0;
+      double texels = 0;
       if (f < n) {
         double lo = 1e300, hi = -1e300;
+        Vec2 t[3];
         for (int c = 0; c < 3; ++c) {
-          const double t = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height()).y() / top;
-          lo = std::min(lo, t), hi = std::max(hi, t);
+          t[c] = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height());
+          lo = std::min(lo, t[c].y() / top), hi = std::max(hi, t[c].y() / top);
         }
+        texels = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
         r0 = static_cast<int>(std::max(-1e9, std::floor(lo))) - 1;
         r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
       }
       const bool large = f < n && r1 - r0 > 2 * band;
       if (f == n || large || f - run_start == kFacesPerJob) {
-        if (f > run_start) jobs.push_back({o, run_start, f});
-        run_start = f;
+        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_texels});
+        run_start = f, run_texels = 0;
       }
       if (large) {
-        for (int r = r0; r < r1; r += band) jobs.push_back({o, f, f + 1, r, std::min(r1, r + band), r == r0});
+        const double per_band = texels * band / (r1 - r0);
+        for (int r = r0; r < r1; r += band)
+          jobs.push_back({o, f, f + 1, r, std::min(r1, r + band), r == r0, per_band});
         run_start = f + 1;
+      } else {
+        run_texels += texels;
       }
     }
     face_total += n;
   }
+  // Waves of consecutive jobs, about kWaveSamples samples each (fewer with the pyramid, whose
+  // samples the texel area overstates), so the samples in flight take a bounded memory.
+  constexpr double kWaveSamples = 1 << 16;
+  constexpr size_t kWaveJobs = 64;
+  std::vector<size_t> wave_start = {0};
+  {
+    double texels = 0;
+    for (size_t ji = 0; ji < jobs.size(); ++ji) {
+      texels += jobs[ji].texels;
+      if (texels >= kWaveSamples || ji + 1 - wave_start.back() == kWaveJobs || ji + 1 == jobs.size())
+        wave_start.push_back(ji + 1), texels = 0;
+    }
+    if (jobs.empty()) wave_start.push_back(0);
+  }
   std::vector<char> closed;
   for (const SceneObject& o : objects) closed.push_back(is_closed(o.mesh));
-  SurfaceSamples r;
-  r.maps.resize(face_total);
-  std::vector<SplatList> job_splats(jobs.size());
-  std::vector<std::vector<SampleCounts>> job_counts(jobs.size());
+  r.maps.assign(face_total, FaceMap{});
+  r.counts.assign(objects.size(), SampleCounts{});
+  std::vector<SplatList> job_splats(kWaveJobs);  // reused by every wave: their pages stay touched
+  std::vector<SampleCounts> job_counts(kWaveJobs);
+  std::vector<std::span<const Splat>> parts;
   std::atomic<uint64_t> made{0};
   const Mat3 k = camera.k();
   tbb::task_arena arena(resolve_threads(threads));
-  arena.execute([&] {
-    tbb::parallel_for(size_t{0}, jobs.size(), [&](size_t ji) {
-      const Job& job = jobs[ji];
-      const SceneObject& object = objects[job.object];
-      const TriangleMesh& mesh = object.mesh;
-      const Texture& texture = object.texture;
-      const int levels = options.pyramid ? quadtree_levels(texture) : 0;
-      SampleCounts counts;
-      counts.by_level.assign(levels + 1, 0);
-      SplatList& out = job_splats[ji];
-      const int tw = texture.width(), th = texture.height();
-      for (size_t f = job.first_face; f < job.end_face; ++f) {
-        const size_t before = counts.made;
-        FaceSampler s{camera,
-                      texture,
-                      mesh,
-                      options,
-                      f,
-                      -1,
-                      {},
-                      {},
-                      {},
-                      {},
-                      {},
-                      {},
-                      0.0,
-                      {},
-                      {},
-                      k,
-                      out,
-                      counts,
-                      closed[job.object] != 0};
-        for (int c = 0; c < 3; ++c) {
-          s.p[c] = mesh.corner(f, c);
-          s.u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
+  for (size_t wave = 0; wave + 1 < wave_start.size(); ++wave) {
+    const size_t first = wave_start[wave], end = wave_start[wave + 1];
+    arena.execute([&] {
+      tbb::parallel_for(first, end, [&](size_t ji) {
+        const Job& job = jobs[ji];
+        const SceneObject& object = objects[job.object];
+        const TriangleMesh& mesh = object.mesh;
+        const Texture& texture = object.texture;
+        const int levels = options.pyramid ? quadtree_levels(texture) : 0;
+        SampleCounts& counts = job_counts[ji - first];
+        counts = SampleCounts{};
+        counts.by_level.assign(levels + 1, 0);
+        SplatList& out = job_splats[ji - first];
+        out.clear();
+        const int tw = texture.width(), th = texture.height();
+        for (size_t f = job.first_face; f < job.end_face; ++f) {
+          const size_t before = counts.made;
+          FaceSampler s{camera,
+                        texture,
+                        mesh,
+                        options,
+                        f,
+                        -1,
+                        {},
+                        {},
+                        {},
+                        {},
+                        {},
+                        {},
+                        0.0,
+                        {},
+                        {},
+                        k,
+                        out,
+                        counts,
+                        closed[job.object] != 0};
+          for (int c = 0; c < 3; ++c) {
+            s.p[c] = mesh.corner(f, c);
+            s.u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
+          }
+          Mat2 du;
+          du << s.u[1] - s.u[0], s.u[2] - s.u[0];
+          if (!(std::abs(du.determinant()) > 1e-12)) continue;  // no texels: a degenerate chart triangle
+          s.du_inv = du.inverse();
+          s.orientation = du.determinant();
+          s.face_normal = (s.p[1] - s.p[0]).cross(s.p[2] - s.p[0]);
+          s.u_min = s.u[0].cwiseMin(s.u[1]).cwiseMin(s.u[2]);
+          s.u_max = s.u[0].cwiseMax(s.u[1]).cwiseMax(s.u[2]);
+          s.tangent = tangent_frame(mesh, f, tw, th);
+          for (int l = 0; l <= levels; ++l) {
+            const double scale = std::ldexp(1.0, -l);
+            s.lattice.emplace_back(s.u[0] * scale, s.u[1] * scale, s.u[2] * scale);
+          }
+          const size_t map_index = map_base[job.object] + f;
+          FaceMap map;
+          if (face_map(camera, s.p, s.u, map)) {
+            s.plane = static_cast<int32_t>(map_index);
+            if (job.first_band) r.maps[map_index] = map;
+          }
+          s.run(levels, job.row0, job.row1);
+          if ((made += counts.made - before) > options.budget)
+            input_error(
+                options.where,
+                "forward mapping would make more than {}M surface samples, the budget: lower the texture "
+                "size, the uv scale or the filter's max_footprint",
+                options.budget / 1'000'000);
         }
-        Mat2 du;
-        du << s.u[1] - s.u[0], s.u[2] - s.u[0];
-        if (!(std::abs(du.determinant()) > 1e-12)) continue;  // no texels: a degenerate chart triangle
-        s.du_inv = du.inverse();
-        s.orientation = du.determinant();
-        s.face_normal = (s.p[1] - s.p[0]).cross(s.p[2] - s.p[0]);
-        s.u_min = s.u[0].cwiseMin(s.u[1]).cwiseMin(s.u[2]);
-        s.u_max = s.u[0].cwiseMax(s.u[1]).cwiseMax(s.u[2]);
-        s.tangent = tangent_frame(mesh, f, tw, th);
-        for (int l = 0; l <= levels; ++l) {
-          const double scale = std::ldexp(1.0, -l);
-          s.lattice.emplace_back(s.u[0] * scale, s.u[1] * scale, s.u[2] * scale);
-        }
-        const size_t map_index = map_base[job.object] + f;
-        FaceMap map;
-        if (face_map(camera, s.p, s.u, map)) {
-          s.plane = static_cast<int32_t>(map_index);
-          if (job.first_band) r.maps[map_index] = map;
-        }
-        s.run(levels, job.row0, job.row1);
-        if ((made += counts.made - before) > options.budget)
-          input_error(
-              options.where,
-              "forward mapping would make more than {}M surface samples, the budget: lower the texture "
-              "size, the uv scale or the filter's max_footprint",
-              options.budget / 1'000'000);
-      }
-      job_counts[ji].assign(objects.size(), SampleCounts{});
-      job_counts[ji][job.object] = std::move(counts);
+      });
     });
-  });
-  r.counts.resize(objects.size());
-  size_t total = 0;
-  for (const auto& v : job_splats) total += v.size();
-  r.splats.reserve(total);
-  for (size_t ji = 0; ji < jobs.size(); ++ji) {
-    r.splats.insert(r.splats.end(), job_splats[ji].begin(), job_splats[ji].end());
-    SplatList().swap(job_splats[ji]);
-    SampleCounts& to = r.counts[jobs[ji].object];
-    const SampleCounts& from = job_counts[ji][jobs[ji].object];
-    to.made += from.made, to.behind += from.behind, to.back_facing += from.back_facing;
-    to.degenerate += from.degenerate, to.outside_texture += from.outside_texture;
-    to.footprint_caps += from.footprint_caps;
-    to.skipped_behind += from.skipped_behind, to.skipped_off_screen += from.skipped_off_screen;
-    if (to.by_level.size() < from.by_level.size()) to.by_level.resize(from.by_level.size(), 0);
-    for (size_t l = 0; l < from.by_level.size(); ++l) to.by_level[l] += from.by_level[l];
+    parts.clear();
+    for (size_t ji = first; ji < end; ++ji) {
+      parts.emplace_back(job_splats[ji - first].data(), job_splats[ji - first].size());
+      SampleCounts& to = r.counts[jobs[ji].object];
+      const SampleCounts& from = job_counts[ji - first];
+      to.made += from.made, to.behind += from.behind, to.back_facing += from.back_facing;
+      to.degenerate += from.degenerate, to.outside_texture += from.outside_texture;
+      to.footprint_caps += from.footprint_caps;
+      to.skipped_behind += from.skipped_behind, to.skipped_off_screen += from.skipped_off_screen;
+      if (to.by_level.size() < from.by_level.size()) to.by_level.resize(from.by_level.size(), 0);
+      for (size_t l = 0; l < from.by_level.size(); ++l) to.by_level[l] += from.by_level[l];
+    }
+    sink(parts);
   }
-  return r;
 }
 
 }  // namespace splat

@@ -17,6 +17,8 @@
 /// pass the sample budget.
 
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,15 @@ struct SurfaceSamples {
 /// The samples of every object, in a fixed order (objects, faces, quadtree) for any thread count.
 SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                                     const SampleOptions& options, int threads);
+
+/// Receives the samples wave by wave, in order (the parts of a wave one after the other).
+using SampleSink = std::function<void(std::span<const std::span<const Splat>> parts)>;
+
+/// The same samples streamed: sink gets each wave (about 2^16 samples) as it is made and `out`
+/// gets no splats, so the samples in flight take a bounded memory. out.maps is sized first and
+/// a wave's maps are filled before sink sees it.
+void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                            const SampleOptions& options, int threads, SurfaceSamples& out, const SampleSink& sink);
 
 /// The number of level-0 samples: the UV area in texels of every chart.
 double level0_sample_count(const std::vector<SceneObject>& objects);
