@@ -49,7 +49,18 @@ void check_ply_header(const std::string& path) {
       if (line != "ply") input_error(where, "not a PLY file (its first line is not 'ply')");
       continue;
     }
-    if (key == "comment" || key == "obj_info") continue;
+    // OpenMesh reads the header word by word, not by lines (a comment excepted), so each line
+    // must hold exactly its words, or its reading drifts (found by fuzzing: "element  1 0 0
+    // property ..." read the body as keywords and looped at the end of the file). obj_info is
+    // read as words too: none of them may be a keyword.
+    std::string rest;
+    if (key == "comment") continue;
+    if (key == "obj_info") {
+      for (std::string w; words >> w;)
+        if (w == "element" || w == "property" || w == "comment" || w == "end_header" || w == "format")
+          input_error(where, "malformed PLY header: obj_info holds the keyword '{}'", w);
+      continue;
+    }
     if (key == "end_header") {
       if (!format || !element)
         input_error(where, "malformed PLY header: no format or no element before end_header");
@@ -63,6 +74,7 @@ void check_ply_header(const std::string& path) {
       // Another version made OpenMesh's reader loop without end (found by fuzzing).
       if (version != "1.0")
         input_error(where, "malformed PLY header: version '{}' (only 1.0 exists)", version);
+      if (words >> rest) input_error(where, "malformed PLY header: '{}' after the format line's version", rest);
       format = true;
     } else if (key == "element") {
       std::string name;
@@ -70,9 +82,10 @@ void check_ply_header(const std::string& path) {
       if (!format || !(words >> name >> count) || count < 0 ||
           count > static_cast<long long>(std::filesystem::file_size(path)))  // each takes a byte at least
         input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
+      if (words >> rest) input_error(where, "malformed PLY header: '{}' after the element's count", rest);
       element = true;
     } else if (key == "property") {
-      std::string type, a, b, name, rest;
+      std::string type, a, b, name;
       words >> type;
       const bool list = type == "list";
       if (list) words >> a >> b;

@@ -84,6 +84,10 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       // found by fuzzing: OpenMesh's PLY reader looped without end on a property without a name
       {"mK.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float \nend_header\n0\n",
        "render {d}/sK.json -o {d}/o.png", 1, "mK.ply:5: malformed PLY header"},
+      // found by fuzzing: OpenMesh reads a PLY header word by word, and a line of more words
+      // than its kind has looped at the end of the file
+      {"mM.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement  1 0 0 property list\nend_header\n",
+       "render {d}/sM.json -o {d}/o.png", 1, "mM.ply:5: malformed PLY header"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex, and on a
       // vertex of stray bytes (dropped, but counted by negative indices)
       {"mA.obj", "vt 1 1\nf 1/1 2/1 3/1\n", "render {d}/sA.json -o {d}/o.png", 1, "mA.obj:2: face corner"},
