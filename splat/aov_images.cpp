@@ -39,7 +39,7 @@ void write_false_color(const std::string& path, const SceneRender& r, const std:
     range = fmt::format("{} {} (depth: white near, dark far)", lo, hi);
   } else if (aov == "normal") {
     for (size_t i = 0; i < img.pixel_count(); ++i) {
-      const Vec3& n = r.normal[i];
+      const Vec3f& n = r.normal[i];
       if (n.squaredNorm() > 0)
         img.data()[i] = {static_cast<float>(0.5 * (n.x() + 1)), static_cast<float>(0.5 * (n.y() + 1)),
                          static_cast<float>(0.5 * (n.z() + 1)), 1};

@@ -82,7 +82,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   SceneRender out;
   out.color = std::move(sr.color);
   out.depth = std::move(sr.depth);  // sum w d / sum w: where the splats put the surface
-  out.normal = sr.normal;
+  out.normal = std::move(sr.normal);
   out.weight = std::move(sr.weight);
   out.count = std::move(sr.count);
   out.guarded = std::move(sr.guarded_mask);
@@ -106,11 +106,11 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
           const Rgba surface{(c.r - (1 - alpha) * background.r) / std::max(alpha, 1e-6f),
                              (c.g - (1 - alpha) * background.g) / std::max(alpha, 1e-6f),
                              (c.b - (1 - alpha) * background.b) / std::max(alpha, 1e-6f), 1};
-          const Rgba s = shade(surface, out.normal[i], to_viewer, scene.shading);
+          const Rgba s = shade(surface, out.normal[i].cast<double>(), to_viewer, scene.shading);
           c = {alpha * s.r + (1 - alpha) * background.r, alpha * s.g + (1 - alpha) * background.g,
                alpha * s.b + (1 - alpha) * background.b, alpha};
         } else {
-          c = shade(c, out.normal[i], to_viewer, scene.shading);
+          c = shade(c, out.normal[i].cast<double>(), to_viewer, scene.shading);
           c.a = alpha;
         }
         out.color.at(x, y) = c;

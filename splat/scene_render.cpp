@@ -33,7 +33,9 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   const int w = camera.width(), h = camera.height();
   const int threads = resolve_threads(options.threads);
   Stopwatch filter_clock;
-  std::vector<Image> albedo;
+  // One image of albedo for all objects: object 0's, then each later object's own pixels copied
+  // in, and shaded in place, so a render holds one color image (two while a later object runs).
+  Image albedo;
   FilterStats filter_stats;
   {
     Progress progress("render", objects.size() * make_tiles(w, h, 32).size(), options.quiet);
@@ -45,16 +47,21 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
                                          *filter, w, h, threads, &progress);
       r.stats.invalid = 0;  // pixels of other objects or of the background: not a property of the map
       filter_stats.merge(r.stats);
-      albedo.push_back(std::move(r.image));
+      if (o == 0) {
+        albedo = std::move(r.image);
+        continue;
+      }
+      for (size_t i = 0; i < albedo.pixel_count(); ++i)
+        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o)) albedo.data()[i] = r.image.data()[i];
     }
   }
   const double filter_seconds = filter_clock.seconds();
 
   Stopwatch shade_clock;
   SceneRender out;
-  out.color = Image(w, h, Image::Uninitialized{});
+  out.color = objects.empty() ? Image(w, h, Image::Uninitialized{}) : std::move(albedo);
   out.depth.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
-  out.normal.assign(static_cast<size_t>(w) * h, Vec3::Zero());
+  out.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
   tbb::task_arena arena(threads);
@@ -71,13 +78,11 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         const TriangleMesh& mesh = *meshes[sf.object];
         const SurfacePoint sp =
             surface_point(mesh, sf.face, g.barycentrics(f, Vec2(x + 0.5, y + 0.5)), scene.camera.eye);
-        const Vec3& n = sp.normal;
-        const Vec3& to_viewer = sp.to_viewer;
-        Rgba c = shade(albedo[sf.object].at(x, y), n, to_viewer, scene.shading);
+        Rgba c = shade(out.color.at(x, y), sp.normal, sp.to_viewer, scene.shading);
         c.a = 1.0f;
         out.color.at(x, y) = c;
         out.depth[i] = g.depth[i];
-        out.normal[i] = n;
+        out.normal[i] = sp.normal.cast<float>();
       }
     });
   });

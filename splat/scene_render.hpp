@@ -23,7 +23,7 @@ struct SceneRenderOptions {
 struct SceneRender {
   Image color;                   ///< shaded, over the background; alpha = coverage
   std::vector<float> depth;      ///< camera depth d per pixel; +inf where nothing is seen
-  std::vector<Vec3> normal;      ///< world-space shading normal; 0 where nothing is seen
+  std::vector<Vec3f> normal;     ///< world-space shading normal; 0 where nothing is seen
   std::vector<float> weight;     ///< forward only: sum w (leakage = 1 - weight)
   std::vector<uint32_t> count;   ///< forward only: splats per pixel
   std::vector<uint8_t> guarded;  ///< forward only: 1 where |sum w| was too small to divide

@@ -290,7 +290,7 @@ struct Sums {
   Rgba* wc;
   float* w;
   uint32_t* count;
-  Vec3* wn;
+  Vec3f* wn;
   float* wd;
   float* z;  ///< fuzzy: the depth of the surface kept; else null
   const float* visible;
@@ -345,7 +345,7 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
           // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
           float& z = sums.z[i];
           if (d < z * (1 - tol)) {
-            sums.wc[i] = Rgba{}, sums.w[i] = 0, sums.count[i] = 0, sums.wn[i] = Vec3::Zero(), sums.wd[i] = 0;
+            sums.wc[i] = Rgba{}, sums.w[i] = 0, sums.count[i] = 0, sums.wn[i] = Vec3f::Zero(), sums.wd[i] = 0;
             z = d;
           } else if (d > z * (1 + tol)) {
             continue;
@@ -355,7 +355,7 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
         Rgba& wc = sums.wc[i];
         wc.r += w * s.color.r, wc.g += w * s.color.g, wc.b += w * s.color.b, wc.a += w * s.color.a;
         sums.w[i] += w;
-        Vec3& wn = sums.wn[i];
+        Vec3f& wn = sums.wn[i];
         wn.x() += w * s.nx, wn.y() += w * s.ny, wn.z() += w * s.nz;
         sums.wd[i] += w * d;
         ++sums.count[i];
@@ -403,7 +403,7 @@ struct Splatter::Impl {
     const size_t n = static_cast<size_t>(width) * height;
     r.weight.assign(n, 0.0f);
     r.count.assign(n, 0);
-    r.normal.assign(n, Vec3::Zero());
+    r.normal.assign(n, Vec3f::Zero());
     r.depth.assign(n, 0.0f);
     if (o.visibility == Visibility::fuzzy) z.assign(n, std::numeric_limits<float>::infinity());
   }
@@ -470,7 +470,24 @@ struct KernelSplatter final : Splatter::Impl {
                  int width, int height, const SplatOptions& o)
       : Impl(maps, visible_depth, width, height, o), kernel(kernel) {}
 
+  // At most kChunk splats are prepared at a time, however large the caller's wave: the
+  // prepared splats are the larger part of the memory in flight.
+  static constexpr size_t kChunk = 1 << 15;
+
   void add(std::span<const std::span<const Splat>> parts) override {
+    chunk.clear();
+    size_t in_chunk = 0;
+    for (std::span<const Splat> part : parts)
+      while (!part.empty()) {
+        const size_t take = std::min(part.size(), kChunk - in_chunk);
+        chunk.push_back(part.first(take));
+        part = part.subspan(take), in_chunk += take;
+        if (in_chunk == kChunk) add_chunk(chunk), chunk.clear(), in_chunk = 0;
+      }
+    if (in_chunk > 0) add_chunk(chunk);
+  }
+
+  void add_chunk(std::span<const std::span<const Splat>> parts) {
     size_t n = 0;
     for (const auto& part : parts) n += part.size();
     if (n == 0) return;
@@ -504,6 +521,7 @@ struct KernelSplatter final : Splatter::Impl {
 
   const K kernel;
   std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared;
+  std::vector<std::span<const Splat>> chunk;
 };
 
 }  // namespace
@@ -517,8 +535,8 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
         const size_t i = static_cast<size_t>(y) * width + x;
         const Rgba wc = r.color.at(x, y);
         const float w = r.weight[i];
-        Vec3& n = r.normal[i];
-        n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+        Vec3f& n = r.normal[i];
+        n = n.norm() > 0 ? Vec3f(n.normalized()) : Vec3f::Zero();
         r.depth[i] = w > 0 && r.depth[i] > 0 ? r.depth[i] / w : std::numeric_limits<float>::infinity();
         Rgba c = background;
         c.a = 0;

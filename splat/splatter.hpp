@@ -75,7 +75,7 @@ struct SplatResult {
   Image color;                        ///< per the normalization policy; alpha = coverage
   std::vector<float> weight;          ///< sum w
   std::vector<uint32_t> count;        ///< splats that contributed
-  std::vector<Vec3> normal;           ///< normalized sum w n (0 where nothing landed)
+  std::vector<Vec3f> normal;          ///< normalized sum w n (0 where nothing landed)
   std::vector<float> depth;           ///< sum w d / sum w over splats with a depth plane; +inf elsewhere
   std::vector<uint8_t> guarded_mask;  ///< 1 where splats landed but |sum w| was too small to divide
   uint64_t kernel_evaluations = 0, guarded = 0, out_of_view = 0;

@@ -240,7 +240,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
     const TriangleMesh& mesh = objects[o].mesh;
     const Texture& texture = objects[o].texture;
     const int levels = options.pyramid ? quadtree_levels(texture) : 0;
-    const int band = levels == 0 ? 64 : 2;  // rows per band at the top level
+    // Rows per band at the top level: about 2^14 samples at level 0, so a wave holds a few.
+    const int band = levels == 0 ? std::clamp(16384 / std::max(texture.width(), 1), 1, 64) : 2;
     const double top = std::ldexp(1.0, levels);
     const size_t n = mesh.face_count();
     size_t run_start = 0;
@@ -277,7 +278,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   }
   // Waves of consecutive jobs, about kWaveSamples samples each (fewer with the pyramid, whose
   // samples the texel area overstates), so the samples in flight take a bounded memory.
-  constexpr double kWaveSamples = 1 << 16;
+  constexpr double kWaveSamples = 1 << 15;
   constexpr size_t kWaveJobs = 64;
   std::vector<size_t> wave_start = {0};
   {

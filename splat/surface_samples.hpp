@@ -54,7 +54,7 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
 /// Receives the samples wave by wave, in order (the parts of a wave one after the other).
 using SampleSink = std::function<void(std::span<const std::span<const Splat>> parts)>;
 
-/// The same samples streamed: sink gets each wave (about 2^16 samples) as it is made and `out`
+/// The same samples streamed: sink gets each wave (about 2^15 samples) as it is made and `out`
 /// gets no splats, so the samples in flight take a bounded memory. out.maps is sized first and
 /// a wave's maps are filled before sink sees it.
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
