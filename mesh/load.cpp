@@ -1,6 +1,7 @@
 #include "load.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -111,7 +112,13 @@ void check_obj_indices(const std::string& path) {
   long long counts[3] = {0, 0, 0};  // v, vt, vn
   std::string line;
   for (long long n = 1; std::getline(in, line); ++n) {
-    std::istringstream words(line);
+    // Lines are skipped as OpenMesh skips them: trimmed of " \t\r\n", then empty, a comment, or
+    // starting with other white space such as \v (found by fuzzing: a vertex after a \v was
+    // counted here but not there, and a face wrote past the vertex list).
+    const size_t start = line.find_first_not_of(" \t\r\n");
+    if (start == std::string::npos || line[start] == '#' || std::isspace(static_cast<unsigned char>(line[start])))
+      continue;
+    std::istringstream words(line.substr(start));
     std::string key;
     words >> key;
     // OpenMesh's reader keeps only the v, vt and vn lines whose numbers stream in, but resolves
