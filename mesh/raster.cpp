@@ -1,5 +1,11 @@
 #include "raster.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -127,61 +133,104 @@ void for_each_covered_pixel_in(const Vec2& a, const Vec2& b, const Vec2& c, int 
   fill_triangle(fix(a), fix(b), fix(c), x_min, y_min, x_max, y_max, visit);
 }
 
-GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats) {
+GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,
+                  int threads) {
   GBuffer g;
   g.width = camera.width();
   g.height = camera.height();
   g.face.assign(static_cast<size_t>(g.width) * g.height, -1);
   g.depth.assign(g.face.size(), std::numeric_limits<float>::infinity());
   const double near = camera.spec().near;
-  for (size_t o = 0; o < objects.size(); ++o) {
-    const TriangleMesh& mesh = *objects[o];
-    for (size_t f = 0; f < mesh.face_count(); ++f) {
-      ++stats.faces;
-      Polygon poly = {camera.to_camera(mesh.corner(f, 0)), camera.to_camera(mesh.corner(f, 1)),
-                      camera.to_camera(mesh.corner(f, 2))};
-      Mat3 m;
-      for (int k = 0; k < 3; ++k) m.col(k) = camera.homogeneous(poly[k]);
-      const double scale = m.cwiseAbs().maxCoeff();
-      if (!(std::abs((m / scale).determinant()) > 1e-14)) {
-        ++stats.edge_on;
-        continue;
+  // Phase 1, per face in parallel: camera space, near and guard-band clipping, the screen
+  // polygon in fixed point. Faces keep their global order.
+  struct Setup {
+    enum { edge_on, behind, off_screen, drawn } kind = off_screen;
+    Mat3 inverse;
+    std::vector<Fixed> fixed;
+    int y0 = 0, y1 = 0;  ///< rows the polygon may cover, [y0, y1]
+  };
+  std::vector<std::pair<int, int>> index;  // (object, face) in order
+  for (size_t o = 0; o < objects.size(); ++o)
+    for (size_t f = 0; f < objects[o]->face_count(); ++f) index.emplace_back(static_cast<int>(o), static_cast<int>(f));
+  std::vector<Setup> setups(index.size());
+  tbb::task_arena arena(resolve_threads(threads));
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, index.size(), 1024), [&](const auto& range) {
+      for (size_t k = range.begin(); k != range.end(); ++k) {
+        const TriangleMesh& mesh = *objects[index[k].first];
+        const int f = index[k].second;
+        Setup& su = setups[k];
+        Polygon poly = {camera.to_camera(mesh.corner(f, 0)), camera.to_camera(mesh.corner(f, 1)),
+                        camera.to_camera(mesh.corner(f, 2))};
+        Mat3 m;
+        for (int c = 0; c < 3; ++c) m.col(c) = camera.homogeneous(poly[c]);
+        const double scale = m.cwiseAbs().maxCoeff();
+        if (!(std::abs((m / scale).determinant()) > 1e-14)) {
+          su.kind = Setup::edge_on;
+          continue;
+        }
+        poly = clip_near(poly, near);
+        if (poly.size() < 3) {
+          su.kind = Setup::behind;
+          continue;
+        }
+        for (Vec3& p : poly) {
+          const Vec3 h = camera.homogeneous(p);
+          p = Vec3(h.x() / h.z(), h.y() / h.z(), 0);
+        }
+        poly = clip_2d(poly, 0, 1, g.width + kGuard);
+        poly = clip_2d(poly, 0, -1, kGuard);
+        poly = clip_2d(poly, 1, 1, g.height + kGuard);
+        poly = clip_2d(poly, 1, -1, kGuard);
+        if (poly.size() < 3) continue;
+        su.kind = Setup::drawn;
+        su.inverse = m.inverse();
+        double y_lo = 1e300, y_hi = -1e300;
+        for (const Vec3& p : poly) {
+          su.fixed.push_back({static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
+                              static_cast<int64_t>(std::llround(p.y() * kSubpixel))});
+          y_lo = std::min(y_lo, p.y()), y_hi = std::max(y_hi, p.y());
+        }
+        su.y0 = static_cast<int>(std::floor(y_lo)) - 1, su.y1 = static_cast<int>(std::ceil(y_hi)) + 1;
       }
-      poly = clip_near(poly, near);
-      if (poly.size() < 3) {
-        ++stats.behind;
-        continue;
-      }
-      for (Vec3& p : poly) {
-        const Vec3 h = camera.homogeneous(p);
-        p = Vec3(h.x() / h.z(), h.y() / h.z(), 0);
-      }
-      poly = clip_2d(poly, 0, 1, g.width + kGuard);
-      poly = clip_2d(poly, 0, -1, kGuard);
-      poly = clip_2d(poly, 1, 1, g.height + kGuard);
-      poly = clip_2d(poly, 1, -1, kGuard);
-      if (poly.size() < 3) continue;
-      const int32_t id = static_cast<int32_t>(g.faces.size());
-      g.faces.push_back({static_cast<int>(o), static_cast<int>(f), m.inverse()});
-      const Mat3& inv = g.faces.back().screen_to_bary;
-      std::vector<Fixed> fixed;
-      for (const Vec3& p : poly)
-        fixed.push_back({static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
-                         static_cast<int64_t>(std::llround(p.y() * kSubpixel))});
-      for (size_t k = 1; k + 1 < fixed.size(); ++k)
-        fill_triangle(fixed[0], fixed[k], fixed[k + 1], 0, 0, g.width, g.height, [&](int px, int py) {
-          const Vec3 mu = inv * Vec3(px + 0.5, py + 0.5, 1);
-          const double sum = mu.sum();
-          if (!(sum > 0)) return;
-          const float d = static_cast<float>(1 / sum);
-          const size_t i = static_cast<size_t>(py) * g.width + px;
-          if (d < g.depth[i]) {
-            g.depth[i] = d;
-            g.face[i] = id;
-          }
-        });
-    }
+    });
+  });
+  std::vector<int32_t> drawn;  // setups index of each face id
+  for (size_t k = 0; k < setups.size(); ++k) {
+    ++stats.faces;
+    const Setup& su = setups[k];
+    if (su.kind == Setup::edge_on) ++stats.edge_on;
+    if (su.kind == Setup::behind) ++stats.behind;
+    if (su.kind != Setup::drawn) continue;
+    drawn.push_back(static_cast<int32_t>(k));
+    g.faces.push_back({index[k].first, index[k].second, su.inverse});
   }
+  // Phase 2, per band of rows in parallel: every face in id order, each band writing only its
+  // own rows, so every pixel sees the same faces in the same order for any thread count.
+  constexpr int kBand = 16;
+  arena.execute([&] {
+    tbb::parallel_for(0, (g.height + kBand - 1) / kBand, [&](int band) {
+      const int y_min = band * kBand, y_max = std::min(g.height, y_min + kBand);
+      for (size_t id = 0; id < drawn.size(); ++id) {
+        const Setup& su = setups[drawn[id]];
+        if (su.y1 < y_min || su.y0 >= y_max) continue;
+        const Mat3& inv = g.faces[id].screen_to_bary;
+        const std::vector<Fixed>& fixed = su.fixed;
+        for (size_t k = 1; k + 1 < fixed.size(); ++k)
+          fill_triangle(fixed[0], fixed[k], fixed[k + 1], 0, y_min, g.width, y_max, [&](int px, int py) {
+            const Vec3 mu = inv * Vec3(px + 0.5, py + 0.5, 1);
+            const double sum = mu.sum();
+            if (!(sum > 0)) return;
+            const float d = static_cast<float>(1 / sum);
+            const size_t i = static_cast<size_t>(py) * g.width + px;
+            if (d < g.depth[i]) {
+              g.depth[i] = d;
+              g.face[i] = static_cast<int32_t>(id);
+            }
+          });
+      }
+    });
+  });
   for (int32_t f : g.face) stats.pixels += f >= 0;
   return g;
 }

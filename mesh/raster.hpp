@@ -70,6 +70,9 @@ class LatticeTriangle {
 };
 
 /// Rasterizes every face of every object (in world space) in order; ties keep the first.
-GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats);
+/// Faces are set up in parallel, then filled band by band of rows; every pixel sees the faces
+/// in their order, so the result is identical for any thread count (0: all cores).
+GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,
+                  int threads = 0);
 
 }  // namespace splat

@@ -24,7 +24,7 @@ namespace splat {
 
 SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
-  PreparedScene prepared(scene, options.filter_spec, options.filter_where);
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
   const Camera& camera = prepared.camera;
   const Filter& filter = *prepared.filter;
   if (!is_splattable(filter))

@@ -53,7 +53,7 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height * 144.0,
                       scene.file + ":/camera",
                       fmt::format("a {}x{} reference", scene.camera.width, scene.camera.height));
-  PreparedScene prepared(scene, "", "");
+  PreparedScene prepared(scene, "", "", o.threads);
   const int w = prepared.camera.width(), h = prepared.camera.height();
   const int n = o.spp, threads = resolve_threads(o.threads);
   const SupersampleFilter sampler(n, o.pixel, o.reconstruction, false);

@@ -35,7 +35,7 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
 }
 
 PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
-                             const std::string& override_where)
+                             const std::string& override_where, int threads)
     : camera(scene.camera, scene.file + ":/camera"),
       filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
       filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
@@ -52,7 +52,7 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
   for (const SceneObject& o : objects) meshes.push_back(&o.mesh);
   setup_seconds = setup.seconds();
   Stopwatch raster;
-  gbuffer = rasterize(camera, meshes, raster_stats);
+  gbuffer = rasterize(camera, meshes, raster_stats, threads);
   raster_seconds = raster.seconds();
 }
 

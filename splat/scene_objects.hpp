@@ -29,7 +29,8 @@ std::vector<SceneObject> build_objects(const Scene& scene);
 /// What both mappings start from: the camera, the filter SPEC in force (the override if given,
 /// else the scene's render.filter), the objects, and the mesh's depth pass, with their times.
 struct PreparedScene {
-  PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where);
+  PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where,
+                int threads = 0);
 
   Camera camera;
   std::string filter_spec, filter_where;

@@ -19,7 +19,7 @@ namespace splat {
 
 SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
-  PreparedScene prepared(scene, options.filter_spec, options.filter_where);
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
   const Camera& camera = prepared.camera;
   const std::vector<SceneObject>& objects = prepared.objects;
   const std::vector<const TriangleMesh*>& meshes = prepared.meshes;
