@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -131,6 +132,11 @@ void check_obj_indices(const std::string& path) {
       if (!(words >> x >> y) || (slot != 1 && !(words >> z)))
         input_error(fmt::format("{}:{}", path, n), "malformed '{}' line: expected {} numbers", key,
                     slot == 1 ? 2 : 3);
+      // OpenMesh reads doubles and stores floats: past float's range a coordinate becomes inf,
+      // and its reader then wrote past its lists (found by fuzzing: "v 1 1 1e300").
+      constexpr double kMax = std::numeric_limits<float>::max();
+      if (!(std::abs(x) <= kMax && std::abs(y) <= kMax && std::abs(z) <= kMax))
+        input_error(fmt::format("{}:{}", path, n), "'{}' line: a number beyond a float's range", key);
       ++counts[slot];
     }
     if (key != "f" && key != "l" && key != "p") continue;

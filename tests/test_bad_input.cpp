@@ -88,6 +88,8 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       // than its kind has looped at the end of the file
       {"mM.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement  1 0 0 property list\nend_header\n",
        "render {d}/sM.json -o {d}/o.png", 1, "mM.ply:5: malformed PLY header"},
+      {"mO.obj", "v 1 0 0\nv 0 1 0\nv 1 1 1e300\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n",
+       "render {d}/sO.json -o {d}/o.png", 1, "mO.obj:3: 'v' line: a number beyond a float's range"},
       {"mN.obj", "v 0 0 0\n\x0bv 1 0 0\nv 0 1 0\nf 1 2 3\n", "render {d}/sN.json -o {d}/o.png", 1,
        "mN.obj:4: face corner '3'"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex, and on a
