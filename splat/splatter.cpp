@@ -119,26 +119,32 @@ inline bool inside_clip(const Prepared<K>& p, float ds, float dt) {
 constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero there
 
 template <class K>
-inline void row_offsets(const Prepared<K>& p, const Splat& s, int xa, int py, int n, float* ds, float* dt,
-                        float* depth) {
-  const float dy = py + 0.5f - s.y;
-  const float h2 = p.clip ? p.h2 : std::numeric_limits<float>::infinity();
+inline void row_offsets(const Prepared<K>& p, const Splat& s, int xa, int py, int n, float* __restrict ds,
+                        float* __restrict dt, float* __restrict depth) {
+  // Everything in locals, so the compiler knows the stores cannot change it and vectorizes.
+  const float dy = py + 0.5f - s.y, sx = s.x;
+  const float h2 = p.clip ? p.h2 : std::numeric_limits<float>::infinity(), e2x = p.e2x, e2y = p.e2y;
   if (p.exact) {
+    const float rs0 = p.rs[0], rt0 = p.rt[0], rw0 = p.rw[0];
+    const float cs = p.rs[1] * dy, ct = p.rt[1] * dy, cw = p.rw[1] * dy;
+    const float rs2 = p.rs[2], rt2 = p.rt[2], rw2 = p.rw[2];
+    const bool has_depth = p.depth;
     for (int m = 0; m < n; ++m) {
-      const float dx = static_cast<float>(xa + m) + 0.5f - s.x;
-      const float w = p.rw[0] * dx + p.rw[1] * dy + p.rw[2];
+      const float dx = static_cast<float>(xa + m) + 0.5f - sx;
+      const float w = rw0 * dx + cw + rw2;
       const float iw = 1 / w;
-      const float a = (p.rs[0] * dx + p.rs[1] * dy + p.rs[2]) * iw;
-      const float b = (p.rt[0] * dx + p.rt[1] * dy + p.rt[2]) * iw;
-      const bool in = w > 0 && std::abs(a * p.e2x + b * p.e2y) <= h2;
+      const float a = (rs0 * dx + cs + rs2) * iw;
+      const float b = (rt0 * dx + ct + rt2) * iw;
+      const bool in = (w > 0) & (std::abs(a * e2x + b * e2y) <= h2);  // no branch: vectorized
       ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
-      depth[m] = p.depth && w > 0 ? 1 / w : 0;
+      depth[m] = has_depth & (w > 0) ? iw : 0;
     }
   } else {
+    const float j11 = s.j11, j21 = s.j21, c1 = s.j12 * dy, c2 = s.j22 * dy;
     for (int m = 0; m < n; ++m) {
-      const float dx = static_cast<float>(xa + m) + 0.5f - s.x;
-      const float a = s.j11 * dx + s.j12 * dy, b = s.j21 * dx + s.j22 * dy;
-      const bool in = std::abs(a * p.e2x + b * p.e2y) <= h2;
+      const float dx = static_cast<float>(xa + m) + 0.5f - sx;
+      const float a = j11 * dx + c1, b = j21 * dx + c2;
+      const bool in = std::abs(a * e2x + b * e2y) <= h2;
       ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
       depth[m] = 0;
     }
