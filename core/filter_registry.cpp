@@ -1,5 +1,9 @@
 #include "filter_registry.hpp"
 
+#include <map>
+#include <mutex>
+#include <tuple>
+
 #include "filters/kernel_ewa.hpp"
 #include "filters/kernel_filter.hpp"
 #include "filters/kernel_jsinc.hpp"
@@ -27,10 +31,18 @@ std::vector<ParamInfo> sinc_params(bool with_rule) {
   return p;
 }
 
+// Tables are shared by every filter of the same (radius, window, beta): building one (its
+// normalizing integral takes 2^16 evaluations) was a fixed cost of every render, a few ms.
 std::shared_ptr<const WindowedSinc> make_sinc(const Params& p) {
   const double radius = p.number_in("radius", 0.5, 16);
   const Window window = parse_window(p.choice("window", {"lanczos", "hann", "kaiser", "none"}), p.where());
-  return std::make_shared<WindowedSinc>(radius, window, p.number_in("beta", 0, 40));
+  const double beta = p.number_in("beta", 0, 40);
+  static std::mutex mutex;
+  static std::map<std::tuple<double, int, double>, std::shared_ptr<const WindowedSinc>> tables;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& table = tables[{radius, static_cast<int>(window), window == Window::kaiser ? beta : 0.0}];
+  if (!table) table = std::make_shared<WindowedSinc>(radius, window, beta);
+  return table;
 }
 
 double max_footprint(const Params& p) {

@@ -36,6 +36,12 @@ class WindowedSinc {
     float f = ax - static_cast<float>(i);
     return m_table[i] + f * (m_table[i + 1] - m_table[i]);
   }
+  /// The table, for batched lookups (splat_weights): x maps to index |x| * kSamplesPerUnit,
+  /// zero from table_end() on; table_last() is the last sample's index.
+  const float* table() const { return m_table.data(); }
+  float table_end() const { return m_table_end; }
+  float table_last() const { return static_cast<float>(m_table.size() - 2); }
+  static constexpr int kSamplesPerUnit = 4096;
   /// The direct formula (same normalization).
   double exact(double x) const;
   /// Integral of the unnormalized sinc(x) w(x/R), the normalization divisor.
@@ -45,7 +51,6 @@ class WindowedSinc {
  private:
   double shape(double x) const;  // sinc(x) w(x/R), unnormalized
 
-  static constexpr int kSamplesPerUnit = 4096;
   double m_radius;
   Window m_window;
   double m_beta;

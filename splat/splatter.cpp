@@ -17,6 +17,7 @@
 #include "filters/kernel_tent_box.hpp"
 #include "footprint.hpp"
 #include "parallel.hpp"
+#include "splat_weights.hpp"
 
 namespace splat {
 
@@ -326,7 +327,11 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
       row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
       const int n = xb - xa;
       row_offsets(p, s, xa, py, n, ds, dt, depth + k);
-      for (int m = 0; m < n; ++m) weight[k + m] = kernel.weight(p.fp, ds[m], dt[m]);
+      if constexpr (std::is_same_v<K, JsincKernel>)
+        jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s, p.fp.inv_t,
+                      ds, dt, weight + k, n);
+      else
+        for (int m = 0; m < n; ++m) weight[k + m] = kernel.weight(p.fp, ds[m], dt[m]);
       k += n;
     });
     evaluations += k;
