@@ -189,24 +189,32 @@ int run_bench_render(const BenchRenderOptions& o) {
   out["bunny"] = bunny;
 
   // 5. Growth: backward time against pixels, forward time against texels, three sizes each.
+  //    Each series holds the work per unit fixed: the pixel series scales the texture with the
+  //    image (a fixed texture would be minified more on a smaller image, and each pixel's
+  //    footprint would grow), and the texel series keeps level 0 (the pyramid would change the
+  //    number of samples itself). Times are of the stages that scale: raster, filter and shade
+  //    for pixels; sampling and splatting for texels.
   std::vector<double> px, tb, tx, tf;
-  for (int s : {big / 4, big / 2, big}) {
-    const Run r = median_run(render("plane-zoneplate", s, "backward", "jsinc", 2), "filter", runs, dir, log);
+  for (int s : {big / 2, big, 2 * big}) {
+    const Run r = median_run(render("plane-zoneplate", s, "backward", "jsinc", 2,
+                                    {fmt::format("objects.0.texture.size=[{},{}]", s, s)}),
+                             "filter", runs, dir, log);
     px.push_back(double(s) * s);
-    tb.push_back(seconds(r, "filter"));
+    tb.push_back(seconds(r, "raster") + seconds(r, "filter") + seconds(r, "shade"));
   }
-  for (int t : {big / 2, big, 2 * big}) {
+  for (int t : {big / 4, big / 2, big}) {
     const Run r = median_run(render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
-                                    {fmt::format("objects.0.texture.size=[{},{}]", t, t)}),
+                                    {fmt::format("objects.0.texture.size=[{},{}]", t, t),
+                                     "render.forward_levels=\"level0\""}),
                              "splat", runs, dir, log);
     tx.push_back(double(t) * t);
     tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
   }
   const double e_pixels = exponent(px, tb), e_texels = exponent(tx, tf);
   std::cout << fmt::format(
-      "\ntime ~ pixels^{:.2f} (backward jsinc, plane-zoneplate {}..{}^2); time ~ texels^{:.2f} "
-      "(forward jsinc:radius=2, torus-checker, textures {}..{}^2)\n",
-      e_pixels, big / 4, big, e_texels, big / 2, 2 * big);
+      "\ntime ~ pixels^{:.2f} (backward jsinc, plane-zoneplate {}..{}^2, texture as large); time ~ "
+      "texels^{:.2f} (forward jsinc:radius=2, torus-checker 256^2, textures {}..{}^2 at level 0)\n",
+      e_pixels, big / 2, 2 * big, e_texels, big / 4, big);
   out["exponent_pixels"] = e_pixels;
   out["exponent_texels"] = e_texels;
 
@@ -216,18 +224,19 @@ int run_bench_render(const BenchRenderOptions& o) {
     const Run base = run_splat(
         render("plane-zoneplate", 16, "backward", "jsinc", 2, {"objects.0.texture.size=[16,16]"}), dir, log);
     nlohmann::json mem;
-    for (const std::string mapping : {"backward", "forward"}) {
-      const Run r = run_splat(render("plane-zoneplate", big, mapping, "jsinc", 2), dir, log);
+    for (const auto& [mapping, size] : {std::pair<std::string, int>{"backward", big}, {"forward", big},
+                                          {"forward", 2 * big}}) {
+      const Run r = run_splat(render("plane-zoneplate", size, mapping, "jsinc", 2), dir, log);
       const double pyramid =
           1024.0 * 1024 * 16 * 4 / 3;  // the scene's 1024^2 RGBA float texture and its levels
       const double per_pixel = (r.max_rss_kb - base.max_rss_kb) * 1024.0 - pyramid;
       std::cout << fmt::format(
           "peak RSS {} {}^2: {:.0f} MB; beyond the baseline ({:.0f} MB) and the pyramid ({:.0f} MB): "
           "{:.1f} bytes per pixel\n",
-          mapping, big, r.max_rss_kb / 1024.0, base.max_rss_kb / 1024.0, pyramid / 1048576,
-          per_pixel / (double(big) * big));
-      mem[mapping] = {{"peak_rss_bytes", r.max_rss_kb * 1024.0},
-                      {"bytes_per_pixel", per_pixel / (double(big) * big)}};
+          mapping, size, r.max_rss_kb / 1024.0, base.max_rss_kb / 1024.0, pyramid / 1048576,
+          per_pixel / (double(size) * size));
+      mem[fmt::format("{}_{}", mapping, size)] = {{"peak_rss_bytes", r.max_rss_kb * 1024.0},
+                                                  {"bytes_per_pixel", per_pixel / (double(size) * size)}};
     }
     out["memory"] = mem;
   }

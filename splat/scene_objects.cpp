@@ -40,9 +40,10 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
       filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
       filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
       filter(make_filter(filter_spec, filter_where)) {
-  // Per pixel, at most: the G-buffer (8 bytes), the color and one albedo image per object (16
-  // each), depth and normal AOVs (28), the output's conversion buffer (4), and forward
-  // mapping's accumulators and AOVs (about 48).
+  // Per pixel, an upper bound: the G-buffer (8 bytes), the color (16) and one more image while
+  // a later object renders (16), depth and normal AOVs (16), the output's conversion buffer
+  // (4), forward mapping's weight, count and guard (9), with a wide margin for the AOVs a study
+  // writes.
   check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height *
                           (104.0 + 16.0 * static_cast<double>(scene.objects.size())),
                       scene.file + ":/camera",
