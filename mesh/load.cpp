@@ -76,7 +76,8 @@ void check_ply_header(const std::string& path) {
       // Another version made OpenMesh's reader loop without end (found by fuzzing).
       if (version != "1.0")
         input_error(where, "malformed PLY header: version '{}' (only 1.0 exists)", version);
-      if (words >> rest) input_error(where, "malformed PLY header: '{}' after the format line's version", rest);
+      if (words >> rest)
+        input_error(where, "malformed PLY header: '{}' after the format line's version", rest);
       format = true;
     } else if (key == "element") {
       std::string name;
@@ -117,7 +118,8 @@ void check_obj_indices(const std::string& path) {
     // starting with other white space such as \v (found by fuzzing: a vertex after a \v was
     // counted here but not there, and a face wrote past the vertex list).
     const size_t start = line.find_first_not_of(" \t\r\n");
-    if (start == std::string::npos || line[start] == '#' || std::isspace(static_cast<unsigned char>(line[start])))
+    if (start == std::string::npos || line[start] == '#' ||
+        std::isspace(static_cast<unsigned char>(line[start])))
       continue;
     std::istringstream words(line.substr(start));
     std::string key;

@@ -151,7 +151,8 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   };
   std::vector<std::pair<int, int>> index;  // (object, face) in order
   for (size_t o = 0; o < objects.size(); ++o)
-    for (size_t f = 0; f < objects[o]->face_count(); ++f) index.emplace_back(static_cast<int>(o), static_cast<int>(f));
+    for (size_t f = 0; f < objects[o]->face_count(); ++f)
+      index.emplace_back(static_cast<int>(o), static_cast<int>(f));
   std::vector<Setup> setups(index.size());
   tbb::task_arena arena(resolve_threads(threads));
   arena.execute([&] {

@@ -203,10 +203,10 @@ int run_bench_render(const BenchRenderOptions& o) {
     tb.push_back(seconds(r, "raster") + seconds(r, "filter") + seconds(r, "shade"));
   }
   for (int t : {big / 4, big / 2, big}) {
-    const Run r = median_run(render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
-                                    {fmt::format("objects.0.texture.size=[{},{}]", t, t),
-                                     "render.forward_levels=\"level0\""}),
-                             "splat", runs, dir, log);
+    const Run r = median_run(
+        render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
+               {fmt::format("objects.0.texture.size=[{},{}]", t, t), "render.forward_levels=\"level0\""}),
+        "splat", runs, dir, log);
     tx.push_back(double(t) * t);
     tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
   }
@@ -224,8 +224,8 @@ int run_bench_render(const BenchRenderOptions& o) {
     const Run base = run_splat(
         render("plane-zoneplate", 16, "backward", "jsinc", 2, {"objects.0.texture.size=[16,16]"}), dir, log);
     nlohmann::json mem;
-    for (const auto& [mapping, size] : {std::pair<std::string, int>{"backward", big}, {"forward", big},
-                                          {"forward", 2 * big}}) {
+    for (const auto& [mapping, size] :
+         {std::pair<std::string, int>{"backward", big}, {"forward", big}, {"forward", 2 * big}}) {
       const Run r = run_splat(render("plane-zoneplate", size, mapping, "jsinc", 2), dir, log);
       const double pyramid =
           1024.0 * 1024 * 16 * 4 / 3;  // the scene's 1024^2 RGBA float texture and its levels

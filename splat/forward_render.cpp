@@ -63,13 +63,13 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   Splatter splatter(filter, samples.maps, g.depth, w, h, so);
   double splat_seconds = 0;
   uint64_t splat_count = 0;
-  stream_surface_samples(
-      objects, camera, sample_options, options.threads, samples, [&](std::span<const std::span<const Splat>> parts) {
-        Stopwatch clock;
-        for (const auto& part : parts) splat_count += part.size();
-        splatter.add(parts);
-        splat_seconds += clock.seconds();
-      });
+  stream_surface_samples(objects, camera, sample_options, options.threads, samples,
+                         [&](std::span<const std::span<const Splat>> parts) {
+                           Stopwatch clock;
+                           for (const auto& part : parts) splat_count += part.size();
+                           splatter.add(parts);
+                           splat_seconds += clock.seconds();
+                         });
   const std::vector<SampleCounts>& counts = samples.counts;
   const Mat3 k = camera.k();
   Stopwatch finish_clock;

@@ -52,7 +52,8 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         continue;
       }
       for (size_t i = 0; i < albedo.pixel_count(); ++i)
-        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o)) albedo.data()[i] = r.image.data()[i];
+        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o))
+          albedo.data()[i] = r.image.data()[i];
     }
   }
   const double filter_seconds = filter_clock.seconds();

@@ -328,8 +328,8 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
       const int n = xb - xa;
       row_offsets(p, s, xa, py, n, ds, dt, depth + k);
       if constexpr (std::is_same_v<K, JsincKernel>)
-        jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s, p.fp.inv_t,
-                      ds, dt, weight + k, n);
+        jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s,
+                      p.fp.inv_t, ds, dt, weight + k, n);
       else
         for (int m = 0; m < n; ++m) weight[k + m] = kernel.weight(p.fp, ds[m], dt[m]);
       k += n;
@@ -406,9 +406,15 @@ struct Splatter::Impl {
 
   Impl(const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth, int width, int height,
        const SplatOptions& o)
-      : maps(maps), visible_depth(visible_depth), width(width), height(height), o(o),
-        arena(resolve_threads(o.threads)), tiles(make_tiles(width, height, kTile)),
-        tiles_x((width + kTile - 1) / kTile), tiles_y((height + kTile - 1) / kTile),
+      : maps(maps),
+        visible_depth(visible_depth),
+        width(width),
+        height(height),
+        o(o),
+        arena(resolve_threads(o.threads)),
+        tiles(make_tiles(width, height, kTile)),
+        tiles_x((width + kTile - 1) / kTile),
+        tiles_y((height + kTile - 1) / kTile),
         evaluations(tiles.size(), 0) {
     r.color = Image(width, height);
     const size_t n = static_cast<size_t>(width) * height;
@@ -420,8 +426,10 @@ struct Splatter::Impl {
   }
 
   Sums sums() {
-    return {r.color.data(),  r.weight.data(), r.count.data(),        r.normal.data(),
-            r.depth.data(), z.empty() ? nullptr : z.data(), visible_depth.data(), width};
+    return {r.color.data(),       r.weight.data(),
+            r.count.data(),       r.normal.data(),
+            r.depth.data(),       z.empty() ? nullptr : z.data(),
+            visible_depth.data(), width};
   }
 
   // Calls f(t) for every tile the pixel box meets; false if it meets none (out of view).
@@ -435,25 +443,30 @@ struct Splatter::Impl {
     return true;
   }
 
-  // Binning in splat order, so each tile's list is in global order: count, then fill one flat
-  // array (tile t's splats are bin_index[bin_start[t] .. bin_start[t + 1])). Returns the tiles
-  // that got any.
+  // One batch's binning: tile t's splats are index[start[t] .. start[t + 1]), in splat order,
+  // so each tile's list is in global order; `active` lists the tiles that got any.
+  struct Bins {
+    std::vector<uint32_t> start, fill, active;
+    std::vector<uint32_t, HugePageAllocator<uint32_t>> index;
+  };
+
+  // Count, then fill one flat array.
   template <class P>
-  void bin(const P& prepared) {
-    bin_start.assign(tiles.size() + 1, 0);
+  void bin(const P& prepared, Bins& b) {
+    b.start.assign(tiles.size() + 1, 0);
     for (const auto& p : prepared) {
       r.clipped += p.clip;
-      if (!for_each_tile(p.box, [&](int t) { ++bin_start[t + 1]; })) ++r.out_of_view;
+      if (!for_each_tile(p.box, [&](int t) { ++b.start[t + 1]; })) ++r.out_of_view;
     }
-    active.clear();
+    b.active.clear();
     for (size_t t = 0; t < tiles.size(); ++t) {
-      if (bin_start[t + 1] > 0) active.push_back(static_cast<uint32_t>(t));
-      bin_start[t + 1] += bin_start[t];
+      if (b.start[t + 1] > 0) b.active.push_back(static_cast<uint32_t>(t));
+      b.start[t + 1] += b.start[t];
     }
-    bin_index.resize(bin_start.back());
-    fill.assign(bin_start.begin(), bin_start.end() - 1);
+    b.index.resize(b.start.back());
+    b.fill.assign(b.start.begin(), b.start.end() - 1);
     for (uint32_t i = 0; i < prepared.size(); ++i)
-      for_each_tile(prepared[i].box, [&](int t) { bin_index[fill[t]++] = i; });
+      for_each_tile(prepared[i].box, [&](int t) { b.index[b.fill[t]++] = i; });
   }
 
   SplatResult finish(const Rgba& background);
@@ -468,9 +481,6 @@ struct Splatter::Impl {
   SplatResult r;
   std::vector<float> z;
   std::vector<uint64_t> evaluations;
-  // Reused from one add() to the next, so their pages are touched once.
-  std::vector<uint32_t> bin_start, fill, active;
-  std::vector<uint32_t, HugePageAllocator<uint32_t>> bin_index;
 };
 
 namespace {
@@ -481,58 +491,87 @@ struct KernelSplatter final : Splatter::Impl {
                  int width, int height, const SplatOptions& o)
       : Impl(maps, visible_depth, width, height, o), kernel(kernel) {}
 
-  // At most kChunk splats are prepared at a time, however large the caller's wave: the
-  // prepared splats are the larger part of the memory in flight.
-  static constexpr size_t kChunk = 1 << 15;
+  // Splats go through in batches of at most kBatch, two in flight: while the tiles splat one
+  // batch, the next is prepared, so the threads stay busy when a batch lands on few tiles (a
+  // receding plane's far rows: thousands of texels in a handful of tiles). Batches are
+  // splatted one after another, so each tile still takes its splats in global order.
+  static constexpr size_t kBatch = 1 << 13;
+
+  struct Batch {
+    std::vector<std::span<const Splat>> parts;
+  };
 
   void add(std::span<const std::span<const Splat>> parts) override {
-    chunk.clear();
-    size_t in_chunk = 0;
+    // Cut the parts into batches.
+    size_t count = 0, in_batch = 0;
+    auto next = [&]() -> Batch& {
+      if (count == batches.size()) batches.emplace_back();
+      Batch& b = batches[count++];
+      b.parts.clear();
+      return b;
+    };
+    Batch* current = nullptr;
     for (std::span<const Splat> part : parts)
       while (!part.empty()) {
-        const size_t take = std::min(part.size(), kChunk - in_chunk);
-        chunk.push_back(part.first(take));
-        part = part.subspan(take), in_chunk += take;
-        if (in_chunk == kChunk) add_chunk(chunk), chunk.clear(), in_chunk = 0;
+        if (!current || in_batch == kBatch) current = &next(), in_batch = 0;
+        const size_t take = std::min(part.size(), kBatch - in_batch);
+        current->parts.push_back(part.first(take));
+        part = part.subspan(take), in_batch += take;
       }
-    if (in_chunk > 0) add_chunk(chunk);
-  }
-
-  void add_chunk(std::span<const std::span<const Splat>> parts) {
-    size_t n = 0;
-    for (const auto& part : parts) n += part.size();
-    if (n == 0) return;
-    prepared.resize(n);
-    arena.execute([&] {
-      size_t base = 0;
+    if (count == 0) return;
+    // Two buffers of prepared splats: batch i is prepared into buffer i % 2.
+    auto prepare_batch = [&](Batch& b, Buffer& buffer) {
+      size_t n = 0;
+      for (const auto& part : b.parts) n += part.size();
+      buffer.prepared.resize(n);
       tbb::task_group g;
-      for (const auto& part : parts) {
+      size_t base = 0;
+      for (const auto& part : b.parts) {
         g.run([&, part, base] {
-          tbb::parallel_for(tbb::blocked_range<size_t>(0, part.size(), 2048), [&](const auto& range) {
+          tbb::parallel_for(tbb::blocked_range<size_t>(0, part.size(), 1024), [&](const auto& range) {
             for (size_t i = range.begin(); i != range.end(); ++i)
-              prepared[base + i] = prepare(kernel, part[i], maps, o.support, width, height);
+              buffer.prepared[base + i] = prepare(kernel, part[i], maps, o.support, width, height);
           });
         });
         base += part.size();
       }
       g.wait();
-    });
-    bin(prepared);
+    };
     const Sums s = sums();
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1), [&](const auto& range) {
+    auto splat_batch = [&](const Buffer& buffer) {
+      const Bins& b = buffer.bins;
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, b.active.size(), 1), [&](const auto& range) {
         for (size_t a = range.begin(); a != range.end(); ++a) {
-          const uint32_t t = active[a];
-          splat_tile(kernel, prepared.data(), bin_index.data() + bin_start[t], bin_index.data() + bin_start[t + 1],
-                     s, tiles[t], o, evaluations[t]);
+          const uint32_t t = b.active[a];
+          splat_tile(kernel, buffer.prepared.data(), b.index.data() + b.start[t],
+                     b.index.data() + b.start[t + 1], s, tiles[t], o, evaluations[t]);
         }
       });
+    };
+    arena.execute([&] {
+      prepare_batch(batches[0], buffers[0]);
+      bin(buffers[0].prepared, buffers[0].bins);
+      for (size_t i = 1; i <= count; ++i) {
+        tbb::task_group g;
+        if (i < count)  // the binning's counters are touched by this task alone
+          g.run([&] {
+            prepare_batch(batches[i], buffers[i % 2]);
+            bin(buffers[i % 2].prepared, buffers[i % 2].bins);
+          });
+        splat_batch(buffers[(i - 1) % 2]);
+        g.wait();
+      }
     });
   }
 
+  struct Buffer {
+    std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared;
+    Bins bins;
+  };
+
   const K kernel;
-  std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared;
-  std::vector<std::span<const Splat>> chunk;
+  std::vector<Batch> batches;  ///< reused by every add(), as are the buffers
+  Buffer buffers[2];
 };
 
 }  // namespace
@@ -582,11 +621,13 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
   return std::move(r);
 }
 
-Splatter::Splatter(const Filter& filter, const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth,
-                   int width, int height, const SplatOptions& options) {
+Splatter::Splatter(const Filter& filter, const std::vector<FaceMap>& maps,
+                   const std::vector<float>& visible_depth, int width, int height,
+                   const SplatOptions& options) {
   if (!visit_kernel_filter(filter, [&](const auto& kf) {
         using K = std::decay_t<decltype(kf.kernel())>;
-        m_impl = std::make_unique<KernelSplatter<K>>(kf.kernel(), maps, visible_depth, width, height, options);
+        m_impl =
+            std::make_unique<KernelSplatter<K>>(kf.kernel(), maps, visible_depth, width, height, options);
       }))
     throw std::logic_error("not a splattable filter: " + filter.to_string());
 }

@@ -90,8 +90,8 @@ struct SplatResult {
 /// mesh-depth and coverage) are read, not copied: maps may grow entries between calls.
 class Splatter {
  public:
-  Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth,
-           int width, int height, const SplatOptions& options);
+  Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps,
+           const std::vector<float>& visible_depth, int width, int height, const SplatOptions& options);
   ~Splatter();
   /// The next splats, in order: the parts one after the other.
   void add(std::span<const std::span<const Splat>> parts);

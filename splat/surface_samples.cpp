@@ -215,14 +215,17 @@ int quadtree_levels(const Texture& texture) {
 SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                                     const SampleOptions& options, int threads) {
   SurfaceSamples r;
-  stream_surface_samples(objects, camera, options, threads, r, [&](std::span<const std::span<const Splat>> parts) {
-    for (const auto& part : parts) r.splats.insert(r.splats.end(), part.begin(), part.end());
-  });
+  stream_surface_samples(objects, camera, options, threads, r,
+                         [&](std::span<const std::span<const Splat>> parts) {
+                           for (const auto& part : parts)
+                             r.splats.insert(r.splats.end(), part.begin(), part.end());
+                         });
   return r;
 }
 
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
-                            const SampleOptions& options, int threads, SurfaceSamples& r, const SampleSink& sink) {
+                            const SampleOptions& options, int threads, SurfaceSamples& r,
+                            const SampleSink& sink) {
   // Jobs in output order: runs of up to 256 small faces, or one band of rows of a large face
   // (a plane of two triangles is otherwise one job on one thread).
   struct Job {
@@ -256,7 +259,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
           t[c] = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height());
           lo = std::min(lo, t[c].y() / top), hi = std::max(hi, t[c].y() / top);
         }
-        texels = 0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
+        texels =
+            0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
         r0 = static_cast<int>(std::max(-1e9, std::floor(lo))) - 1;
         r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
       }

@@ -58,7 +58,8 @@ using SampleSink = std::function<void(std::span<const std::span<const Splat>> pa
 /// gets no splats, so the samples in flight take a bounded memory. out.maps is sized first and
 /// a wave's maps are filled before sink sees it.
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
-                            const SampleOptions& options, int threads, SurfaceSamples& out, const SampleSink& sink);
+                            const SampleOptions& options, int threads, SurfaceSamples& out,
+                            const SampleSink& sink);
 
 /// The number of level-0 samples: the UV area in texels of every chart.
 double level0_sample_count(const std::vector<SceneObject>& objects);

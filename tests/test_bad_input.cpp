@@ -82,11 +82,14 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"m9.ply", "ply\nformat ascii 1.0\nproperty float v\nelement face 1\nend_header\n",
        "render {d}/s9b.json -o {d}/o.png", 1, "m9.ply:3: malformed PLY header"},
       // found by fuzzing: OpenMesh's PLY reader looped without end on a property without a name
-      {"mK.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float \nend_header\n0\n",
+      {"mK.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float \nend_header\n0\n",
        "render {d}/sK.json -o {d}/o.png", 1, "mK.ply:5: malformed PLY header"},
       // found by fuzzing: OpenMesh reads a PLY header word by word, and a line of more words
       // than its kind has looped at the end of the file
-      {"mM.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement  1 0 0 property list\nend_header\n",
+      {"mM.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement  1 0 0 property "
+       "list\nend_header\n",
        "render {d}/sM.json -o {d}/o.png", 1, "mM.ply:5: malformed PLY header"},
       {"mO.obj", "v 1 0 0\nv 0 1 0\nv 1 1 1e300\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n",
        "render {d}/sO.json -o {d}/o.png", 1, "mO.obj:3: 'v' line: a number beyond a float's range"},
