@@ -2,7 +2,7 @@ add_library(splat_render backward.cpp json_reader.cpp scene.cpp scene_objects.cp
 target_include_directories(splat_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splat_render PUBLIC splat_mesh splat_core)
 
-add_executable(splat main.cpp cli_render.cpp cli_warp.cpp cli_texture.cpp cli_bench.cpp cli_reference.cpp cli_compare.cpp cli_study.cpp bench_render.cpp)
+add_executable(splat main.cpp huge_new.cpp cli_render.cpp cli_warp.cpp cli_texture.cpp cli_bench.cpp cli_reference.cpp cli_compare.cpp cli_study.cpp bench_render.cpp)
 target_link_libraries(splat PRIVATE splat_render CLI11::CLI11)
 # The tool lands in build/bin/splat (build/splat is the folder of this directory).
 set_target_properties(splat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
