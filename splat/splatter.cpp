@@ -88,35 +88,10 @@ inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, 
   }
 }
 
-// The texture offset du = u(x) - u_k of pixel center (xc, yc), its inverse depth (0 if none),
-// or false where the pixel's ray misses the face's plane in front of the camera.
-template <class K>
-inline bool offset_at(const Prepared<K>& p, const Splat& s, float xc, float yc, float& ds, float& dt,
-                      float& inverse_depth) {
-  if (!p.exact) {
-    const float dx = xc - s.x, dy = yc - s.y;
-    ds = s.j11 * dx + s.j12 * dy, dt = s.j21 * dx + s.j22 * dy;
-    inverse_depth = 0;
-    return true;
-  }
-  const float dx = xc - s.x, dy = yc - s.y;
-  const float w = p.rw[0] * dx + p.rw[1] * dy + p.rw[2];
-  if (!(w > 0)) return false;
-  const float iw = 1 / w;
-  ds = (p.rs[0] * dx + p.rs[1] * dy + p.rs[2]) * iw;
-  dt = (p.rt[0] * dx + p.rt[1] * dy + p.rt[2]) * iw;
-  inverse_depth = p.depth ? w : 0;
-  return true;
-}
-
-template <class K>
-inline bool inside_clip(const Prepared<K>& p, float ds, float dt) {
-  return !p.clip || std::abs(ds * p.e2x + dt * p.e2y) <= p.h2;
-}
-
-// offset_at and inside_clip for the n pixels of row py from xa, with the same arithmetic, and
-// the depth 1 / w (0 if none): a pixel off the support gets the offset kFar, where every kernel
-// is zero.
+// The texture offsets du = u(x) - u_k of the n pixel centers of row py from xa, exactly through
+// the face map where it is known (else J (x - x_k)), and their depths 1 / w (0 if none). A pixel
+// off the support (its ray misses the face's plane in front of the camera, or the clip cuts it)
+// gets the offset kFar, where every kernel is zero.
 constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero there
 
 template <class K>
@@ -150,6 +125,20 @@ inline void row_offsets(const Prepared<K>& p, const Splat& s, int xa, int py, in
       depth[m] = 0;
     }
   }
+}
+
+// The kernel's weights of the n pixels of row py from xa (n <= kTile), and their depths: the one
+// evaluation both the tiles and the clipped splats' mass use, so the two sum the same numbers.
+template <class K>
+inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, int n, float* weight,
+                        float* depth) {
+  float ds[kTile], dt[kTile];
+  row_offsets(p, *p.splat, xa, py, n, ds, dt, depth);
+  if constexpr (std::is_same_v<K, JsincKernel>)
+    jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s, p.fp.inv_t,
+                  ds, dt, weight, n);
+  else
+    for (int m = 0; m < n; ++m) weight[m] = kernel.weight(p.fp, ds[m], dt[m]);
 }
 
 // A convex polygon of at most 8 corners: a box cut by two lines has at most 6.
@@ -277,11 +266,12 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
       p.scale = 0;
     } else {
       double sum = 0;
+      float weight[kTile], depth[kTile];
       for_each_span(p, p.box.x0, p.box.x1, p.box.y0, p.box.y1, [&](int py, int xa, int xb) {
-        for (int px = xa; px < xb; ++px) {
-          float ds, dt, inverse_depth;
-          if (offset_at(p, s, px + 0.5f, py + 0.5f, ds, dt, inverse_depth) && inside_clip(p, ds, dt))
-            sum += kernel.weight(p.fp, ds, dt);
+        for (int x = xa; x < xb; x += kTile) {
+          const int n = std::min(kTile, xb - x);
+          row_weights(kernel, p, x, py, n, weight, depth);
+          for (int m = 0; m < n; ++m) sum += weight[m];
         }
       });
       p.scale = clip_scale(sum, p.det);
@@ -319,20 +309,14 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
     // Pass 1: the weights (and inverse depths) of the support's part in this tile, row by row:
     // first the offsets, in a loop the compiler vectorizes (an offset off the support is made
     // far, where every kernel is zero), then the kernel's table lookups.
-    float weight[kTile * kTile], depth[kTile * kTile], ds[kTile], dt[kTile];
+    float weight[kTile * kTile], depth[kTile * kTile];
     int16_t row_a[kTile], row_b[kTile];
     int k = 0;
     for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
     for_each_span(p, x0, x1, y0, y1, [&](int py, int xa, int xb) {
       row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
-      const int n = xb - xa;
-      row_offsets(p, s, xa, py, n, ds, dt, depth + k);
-      if constexpr (std::is_same_v<K, JsincKernel>)
-        jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s,
-                      p.fp.inv_t, ds, dt, weight + k, n);
-      else
-        for (int m = 0; m < n; ++m) weight[k + m] = kernel.weight(p.fp, ds[m], dt[m]);
-      k += n;
+      row_weights(kernel, p, xa, py, xb - xa, weight + k, depth + k);
+      k += xb - xa;
     });
     evaluations += k;
     double sum = 0;
