@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -34,13 +37,55 @@ using OpenTriMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
 // before any `element`, found by fuzzing: a crash). So a PLY header is checked here first,
 // line by line, and refused with its line number: the magic line, a format line, elements with
 // counts, properties of known types under an element, comments, end_header.
+// OpenMesh reads an ASCII PLY body word by word, a list's count into an unsigned int: "-1"
+// became 4 billion vertex numbers to read (found by fuzzing: a hang). So the body is read here
+// the same way first: every value a number, every list count 0 .. 1000 (a face's at least 3),
+// every vertex number of a face within the vertices.
+template <class Elements>
+void check_ply_ascii_body(const std::string& path, std::istream& in, const Elements& elements) {
+  long long vertices = 0;
+  for (const auto& e : elements)
+    if (e.name == "vertex") vertices = e.count;
+  std::string word;
+  for (const auto& e : elements)
+    for (long long item = 0; item < e.count; ++item)
+      for (const auto& [list, name] : e.properties) {
+        auto where = [&] { return fmt::format("{}: {} {}, property '{}'", path, e.name, item, name); };
+        char* end = nullptr;
+        if (!list) {
+          if (!(in >> word)) input_error(where(), "the PLY body ends early");
+          std::strtod(word.c_str(), &end);
+          if (*end != '\0') input_error(where(), "'{}' is not a number", word);
+          continue;
+        }
+        if (!(in >> word)) input_error(where(), "the PLY body ends early");
+        const long long count = std::strtoll(word.c_str(), &end, 10);
+        const bool indices = e.name == "face" && (name == "vertex_indices" || name == "vertex_index");
+        if (*end != '\0' || count < (indices ? 3 : 0) || count > 1000)
+          input_error(where(), "a list count of '{}'", word);
+        for (long long k = 0; k < count; ++k) {
+          if (!(in >> word)) input_error(where(), "the PLY body ends early");
+          const double v = std::strtod(word.c_str(), &end);
+          if (*end != '\0') input_error(where(), "'{}' is not a number", word);
+          if (indices && !(v >= 0 && v < static_cast<double>(vertices) && v == std::floor(v)))
+            input_error(where(), "vertex number '{}' outside 0 .. {}", word, vertices - 1);
+        }
+      }
+}
+
 void check_ply_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   static const std::set<std::string> types = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
                                               "float", "double", "int8",    "uint8",  "int16", "uint16",
                                               "int32", "uint32", "float32", "float64"};
   std::string line;
-  bool format = false, element = false;
+  bool format = false, element = false, ascii = false;
+  struct Element {
+    std::string name;
+    long long count;
+    std::vector<std::pair<bool, std::string>> properties;  ///< (is a list, name)
+  };
+  std::vector<Element> elements;
   for (int n = 1; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string where = fmt::format("{}:{}", path, n);
@@ -66,6 +111,7 @@ void check_ply_header(const std::string& path) {
     if (key == "end_header") {
       if (!format || !element)
         input_error(where, "malformed PLY header: no format or no element before end_header");
+      if (ascii) check_ply_ascii_body(path, in, elements);
       return;
     }
     if (key == "format") {
@@ -79,6 +125,7 @@ void check_ply_header(const std::string& path) {
       if (words >> rest)
         input_error(where, "malformed PLY header: '{}' after the format line's version", rest);
       format = true;
+      ascii = kind == "ascii";
     } else if (key == "element") {
       std::string name;
       long long count = -1;
@@ -87,6 +134,7 @@ void check_ply_header(const std::string& path) {
         input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
       if (words >> rest) input_error(where, "malformed PLY header: '{}' after the element's count", rest);
       element = true;
+      elements.push_back({name, count, {}});
     } else if (key == "property") {
       std::string type, a, b, name;
       words >> type;
@@ -97,6 +145,7 @@ void check_ply_header(const std::string& path) {
       // A property without a name made OpenMesh's reader loop without end (found by fuzzing).
       if (!(words >> name) || words >> rest)
         input_error(where, "malformed PLY header: expected 'property TYPE NAME'");
+      elements.back().properties.emplace_back(list, name);
     } else {
       input_error(where, "malformed PLY header: unknown keyword '{}'", key);
     }

@@ -95,6 +95,12 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
        "render {d}/sO.json -o {d}/o.png", 1, "mO.obj:3: 'v' line: a number beyond a float's range"},
       {"mN.obj", "v 0 0 0\n\x0bv 1 0 0\nv 0 1 0\nf 1 2 3\n", "render {d}/sN.json -o {d}/o.png", 1,
        "mN.obj:4: face corner '3'"},
+      // found by fuzzing: a face's count of -1 read as 4 billion vertex numbers (a hang)
+      {"mP.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n-1 0 1\n",
+       "render {d}/sP.json -o {d}/o.png", 1,
+       "mP.ply: face 0, property 'vertex_indices': a list count of '-1'"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex, and on a
       // vertex of stray bytes (dropped, but counted by negative indices)
       {"mA.obj", "vt 1 1\nf 1/1 2/1 3/1\n", "render {d}/sA.json -o {d}/o.png", 1, "mA.obj:2: face corner"},
