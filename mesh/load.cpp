@@ -49,7 +49,9 @@ void check_ply_ascii_body(const std::string& path, std::istream& in, const Eleme
   std::string word;
   for (const auto& e : elements)
     for (long long item = 0; item < e.count; ++item)
-      for (const auto& [list, name] : e.properties) {
+      for (const auto& property : e.properties) {
+        const bool list = property.first;
+        const std::string& name = property.second;
         auto where = [&] { return fmt::format("{}: {} {}, property '{}'", path, e.name, item, name); };
         char* end = nullptr;
         if (!list) {
