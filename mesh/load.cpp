@@ -206,7 +206,7 @@ void check_obj_indices(const std::string& path) {
         if (number.empty()) continue;  // "1//3": no UV
         char* end = nullptr;
         const long long i = std::strtoll(number.c_str(), &end, 10);
-        if (*end != '\0' || i == 0 || (i > 0 ? i > counts[slot] : -i > counts[slot]))
+        if (*end != '\0' || i == 0 || (i > 0 ? i > counts[slot] : i < -counts[slot]))  // no -i: LLONG_MIN
           input_error(fmt::format("{}:{}", path, n),
                       "face corner '{}' refers to {} {} of the {} defined before it", corner,
                       slot == 0   ? "vertex"
@@ -259,7 +259,7 @@ void check_off_header(const std::string& path) {
         input_error(path, "malformed OFF header: expected vertex, face and edge counts");
     }
   }
-  if (counts[0] + counts[1] > size / 2)
+  if (counts[0] > size / 2 || counts[1] > size / 2 - counts[0])  // no sum: it may overflow
     input_error(path, "OFF header promises {} vertices and {} faces, more than a file of {} bytes can hold",
                 counts[0], counts[1], size);
   if (rest == "BINARY") return;
