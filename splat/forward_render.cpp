@@ -32,7 +32,10 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                 "'{}' is backward only; forward mapping splats jsinc, jsinc-aniso, ewa, tent or box",
                 prepared.filter_spec);
   const std::vector<SceneObject>& objects = prepared.objects;
-  const GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
+  GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
+  // Splatting needs only the visible depth: the faces seen go now, not after the render.
+  std::vector<int32_t>().swap(g.face);
+  std::vector<ScreenFace>().swap(g.faces);
 
   const int w = camera.width(), h = camera.height();
   SplatOptions so;

@@ -479,7 +479,7 @@ struct KernelSplatter final : Splatter::Impl {
   // batch, the next is prepared, so the threads stay busy when a batch lands on few tiles (a
   // receding plane's far rows: thousands of texels in a handful of tiles). Batches are
   // splatted one after another, so each tile still takes its splats in global order.
-  static constexpr size_t kBatch = 1 << 14;
+  static constexpr size_t kBatch = 1 << 12;
 
   struct Batch {
     std::vector<std::span<const Splat>> parts;

@@ -223,6 +223,32 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
   return r;
 }
 
+namespace {
+
+// The area of triangle t that lies in the strip ya <= y <= yb: the triangle cut by the strip's
+// two lines (Sutherland-Hodgman), then the shoelace formula. A band's samples are about this.
+double strip_area(const Vec2 t[3], double ya, double yb) {
+  Vec2 a[8], b[8];
+  int n = 3;
+  for (int c = 0; c < 3; ++c) a[c] = t[c];
+  for (int side = 0; side < 2; ++side) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const Vec2 &p = a[i], &q = a[(i + 1) % n];
+      const double fp = side ? yb - p.y() : p.y() - ya, fq = side ? yb - q.y() : q.y() - ya;
+      if (fp >= 0) b[m++] = p;
+      if ((fp >= 0) != (fq >= 0) && m < 8) b[m++] = p + (q - p) * (fp / (fp - fq));
+    }
+    n = m;
+    std::copy(b, b + n, a);
+  }
+  double area = 0;
+  for (int i = 0, j = n - 1; i < n; j = i++) area += a[j].x() * a[i].y() - a[i].x() * a[j].y();
+  return std::abs(area) / 2;
+}
+
+}  // namespace
+
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                             const SampleOptions& options, int threads, SurfaceSamples& r,
                             const SampleSink& sink) {
@@ -232,7 +258,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
     size_t object, first_face, end_face;
     int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
     bool first_band = true;              ///< the band that stores the face's map
-    double texels = 0;                   ///< level-0 texels it covers at most: sizes the waves
+    double texels = 0;                   ///< level-0 texel area it covers: sizes the waves
+    double rows = 0;                     ///< level-0 texel rows of its faces: the edges' slack
   };
   std::vector<Job> jobs;
   std::vector<size_t> map_base;
@@ -248,13 +275,13 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
     const double top = std::ldexp(1.0, levels);
     const size_t n = mesh.face_count();
     size_t run_start = 0;
-    double run_texels = 0;
+    double run_texels = 0, run_rows = 0;
     for (size_t f = 0; f <= n; ++f) {
       int r0 = 0, r1 = 0;
       double texels = 0;
+      Vec2 t[3];
       if (f < n) {
         double lo = 1e300, hi = -1e300;
-        Vec2 t[3];
         for (int c = 0; c < 3; ++c) {
           t[c] = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height());
           lo = std::min(lo, t[c].y() / top), hi = std::max(hi, t[c].y() / top);
@@ -266,33 +293,36 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
       }
       const bool large = f < n && r1 - r0 > 2 * band;
       if (f == n || large || f - run_start == kFacesPerJob) {
-        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_texels});
-        run_start = f, run_texels = 0;
+        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_texels, run_rows});
+        run_start = f, run_texels = 0, run_rows = 0;
       }
       if (large) {
-        const double per_band = texels * band / (r1 - r0);
-        for (int r = r0; r < r1; r += band)
-          jobs.push_back({o, f, f + 1, r, std::min(r1, r + band), r == r0, per_band});
+        for (int r = r0; r < r1; r += band) {
+          const int rb = std::min(r1, r + band);
+          jobs.push_back({o, f, f + 1, r, rb, r == r0, strip_area(t, r * top, rb * top), (rb - r) * top});
+        }
         run_start = f + 1;
       } else {
-        run_texels += texels;
+        run_texels += texels, run_rows += (r1 - r0) * top;
       }
     }
     face_total += n;
   }
-  // Waves of consecutive jobs, about kWaveSamples samples each (fewer with the pyramid, whose
-  // samples the texel area overstates), so the samples in flight take a bounded memory.
+  // Waves of consecutive jobs, at most kWaveSamples samples each unless one job alone has more
+  // (fewer with the pyramid, whose samples the texel area overstates), so the samples in flight
+  // take a bounded memory.
   constexpr double kWaveSamples = 1 << 15;
   constexpr size_t kWaveJobs = 64;
   std::vector<size_t> wave_start = {0};
   {
     double texels = 0;
     for (size_t ji = 0; ji < jobs.size(); ++ji) {
+      if (ji > wave_start.back() &&
+          (texels + jobs[ji].texels > kWaveSamples || ji - wave_start.back() == kWaveJobs))
+        wave_start.push_back(ji), texels = 0;
       texels += jobs[ji].texels;
-      if (texels >= kWaveSamples || ji + 1 - wave_start.back() == kWaveJobs || ji + 1 == jobs.size())
-        wave_start.push_back(ji + 1), texels = 0;
     }
-    if (jobs.empty()) wave_start.push_back(0);
+    wave_start.push_back(jobs.size());
   }
   std::vector<char> closed;
   for (const SceneObject& o : objects) closed.push_back(is_closed(o.mesh));
@@ -316,8 +346,16 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         SampleCounts& counts = job_counts[ji - first];
         counts = SampleCounts{};
         counts.by_level.assign(levels + 1, 0);
+        // At level 0, sized up front to the job's texels, with a texel more per row for the
+        // edges: grown by doubling (and kept by a slot from wave to wave), the buffers held
+        // twice the samples. The pyramid's samples are fewer than the texels: left to grow.
         SplatList& out = job_splats[ji - first];
         out.clear();
+        if (levels == 0) {
+          const size_t expected = static_cast<size_t>(job.texels * 1.02 + job.rows) + 64;
+          if (out.capacity() > 2 * expected) SplatList().swap(out);
+          out.reserve(expected);
+        }
         const int tw = texture.width(), th = texture.height();
         for (size_t f = job.first_face; f < job.end_face; ++f) {
           const size_t before = counts.made;
@@ -386,6 +424,9 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
       for (size_t l = 0; l < from.by_level.size(); ++l) to.by_level[l] += from.by_level[l];
     }
     sink(parts);
+    // A slot this wave left idle lets its buffer go: kept, the idle slots held more samples
+    // than the wave in flight.
+    for (size_t q = end - first; q < job_splats.size(); ++q) SplatList().swap(job_splats[q]);
   }
 }
 
