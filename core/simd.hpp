@@ -42,14 +42,15 @@ struct V4 {
 
 /// sum_i w[i] c[i] over a contiguous row of texels, with two accumulators to hide add latency.
 /// The summation order is fixed, so results do not depend on threads or alignment.
-inline V4 weighted_row_sum(const float* w, const Rgba* c, int n) {
+/// The weights come broadcast (w[i] in all four lanes), as a gather's rows share them.
+inline V4 weighted_row_sum(const V4* w, const Rgba* c, int n) {
   V4 a0 = V4::zero(), a1 = V4::zero();
   int i = 0;
   for (; i + 1 < n; i += 2) {
-    a0 = a0 + V4::splat(w[i]) * V4::load(c[i]);
-    a1 = a1 + V4::splat(w[i + 1]) * V4::load(c[i + 1]);
+    a0 = a0 + w[i] * V4::load(c[i]);
+    a1 = a1 + w[i + 1] * V4::load(c[i + 1]);
   }
-  if (i < n) a0 = a0 + V4::splat(w[i]) * V4::load(c[i]);
+  if (i < n) a0 = a0 + w[i] * V4::load(c[i]);
   return a0 + a1;
 }
 

@@ -18,6 +18,7 @@ namespace splat {
 
 struct GatherScratch {
   std::vector<float> ws, wt;
+  std::vector<V4> ws4;  ///< ws, each broadcast to four lanes once for all rows
   std::vector<int> column;
 };
 
@@ -53,20 +54,31 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
   V4 acc = V4::zero();
   float weight_sum = 0;
   if constexpr (K::separable) {
-    scratch.ws.resize(ni);
-    scratch.wt.resize(nj);
+    // Grown, never shrunk: no per-lookup fill.
+    if (scratch.ws.size() < static_cast<size_t>(ni)) scratch.ws.resize(ni), scratch.ws4.resize(ni);
+    if (scratch.wt.size() < static_cast<size_t>(nj)) scratch.wt.resize(nj);
     float* ws = scratch.ws.data();
     float* wt = scratch.wt.data();
     float sum_s = 0, sum_t = 0;
-    for (int i = 0; i < ni; ++i) sum_s += ws[i] = kernel.weight_s(fp, static_cast<float>(i0 + i + 0.5 - us));
-    for (int j = 0; j < nj; ++j) sum_t += wt[j] = kernel.weight_t(fp, static_cast<float>(j0 + j + 0.5 - ut));
+    // The offsets u_k - u of the box's first texel, then one texel at a time (exact in float).
+    const float ds0 = static_cast<float>(i0 + 0.5 - us), dt0 = static_cast<float>(j0 + 0.5 - ut);
+    if constexpr (requires { kernel.row_weights_s(fp, ds0, ws, ni); }) {
+      sum_s = kernel.row_weights_s(fp, ds0, ws, ni);
+      sum_t = kernel.row_weights_t(fp, dt0, wt, nj);
+    } else {
+      for (int i = 0; i < ni; ++i) sum_s += ws[i] = kernel.weight_s(fp, ds0 + static_cast<float>(i));
+      for (int j = 0; j < nj; ++j) sum_t += wt[j] = kernel.weight_t(fp, dt0 + static_cast<float>(j));
+    }
     weight_sum = sum_s * sum_t;
     if (clipped) {
       texels += static_cast<uint64_t>(ci1 - ci0 + 1) * (cj1 - cj0 + 1);
+      const int n = ci1 - ci0 + 1;
+      V4* w4 = scratch.ws4.data();
+      for (int i = 0; i < n; ++i) w4[i] = V4::splat(ws[ci0 - i0 + i]);
       for (int j = cj0; j <= cj1; ++j) {
         const float w = wt[j - j0];
         if (w == 0.0f) continue;
-        acc = acc + V4::splat(w) * weighted_row_sum(ws + (ci0 - i0), &level.at(ci0, j), ci1 - ci0 + 1);
+        acc = acc + V4::splat(w) * weighted_row_sum(w4, &level.at(ci0, j), n);
       }
     } else {
       texels += static_cast<uint64_t>(ni) * nj;
