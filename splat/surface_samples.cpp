@@ -228,7 +228,7 @@ namespace {
 // The area of triangle t that lies in the strip ya <= y <= yb: the triangle cut by the strip's
 // two lines (Sutherland-Hodgman), then the shoelace formula. A band's samples are about this.
 double strip_area(const Vec2 t[3], double ya, double yb) {
-  Vec2 a[8], b[8];
+  Vec2 a[16], b[16];  // each cut adds a corner per sign change: at most 2 n of n
   int n = 3;
   for (int c = 0; c < 3; ++c) a[c] = t[c];
   for (int side = 0; side < 2; ++side) {
@@ -237,7 +237,7 @@ double strip_area(const Vec2 t[3], double ya, double yb) {
       const Vec2 &p = a[i], &q = a[(i + 1) % n];
       const double fp = side ? yb - p.y() : p.y() - ya, fq = side ? yb - q.y() : q.y() - ya;
       if (fp >= 0) b[m++] = p;
-      if ((fp >= 0) != (fq >= 0) && m < 8) b[m++] = p + (q - p) * (fp / (fp - fq));
+      if ((fp >= 0) != (fq >= 0)) b[m++] = p + (q - p) * (fp / (fp - fq));
     }
     n = m;
     std::copy(b, b + n, a);

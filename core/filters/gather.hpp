@@ -60,7 +60,7 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
     float* ws = scratch.ws.data();
     float* wt = scratch.wt.data();
     float sum_s = 0, sum_t = 0;
-    // The offsets u_k - u of the box's first texel, then one texel at a time (exact in float).
+    // The offset u_k - u of the box's first texel, then one texel more at a time, in float.
     const float ds0 = static_cast<float>(i0 + 0.5 - us), dt0 = static_cast<float>(j0 + 0.5 - ut);
     if constexpr (requires { kernel.row_weights_s(fp, ds0, ws, ni); }) {
       sum_s = kernel.row_weights_s(fp, ds0, ws, ni);
