@@ -60,6 +60,22 @@ struct FilterStats {
   }
 };
 
+/// Where `Filter::render` puts a tile's pixels: output pixel (x, y), in the output's own
+/// coordinates, is at(x, y). Over the whole output image, or over an image of the tile alone
+/// (its first pixel the tile's corner), so a job can take its output tile by tile without
+/// holding all of it, while every filter still works in output coordinates (the supersampler's
+/// jitter, say, is a function of them).
+class TileOutput {
+ public:
+  TileOutput(Image& image) : m_image(image) {}  // NOLINT: the whole output, implicitly
+  TileOutput(Image& image, int x0, int y0) : m_image(image), m_x0(x0), m_y0(y0) {}
+  Rgba& at(int x, int y) const { return m_image.at(x - m_x0, y - m_y0); }
+
+ private:
+  Image& m_image;
+  int m_x0 = 0, m_y0 = 0;
+};
+
 class Filter {
  public:
   virtual ~Filter() = default;
@@ -67,7 +83,7 @@ class Filter {
   /// Called once per texture before rendering (builds what the filter needs, e.g. OIIO's file).
   virtual void prepare(const Texture&) {}
   /// Fills `out` inside `tile`. Pixels whose query is invalid get transparent black.
-  virtual void render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+  virtual void render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
                       FilterStats& stats) const = 0;
   /// One lookup at texture point `u` with Jacobian `jacobian` (the map taken as affine around it).
   /// For tests and probes; renderers use `render`.

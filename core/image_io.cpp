@@ -92,48 +92,35 @@ bool is_float_format(const std::string& path) {
   return ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".pfm";
 }
 
-void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
-  const std::string tmp = temporary_path_beside(path);
-  const bool float_format = is_float_format(path);
-  if (!options.extra.empty() && !float_format)
-    throw std::logic_error("extra channels need a float format: " + path);
-  const bool encode = options.colorspace == ColorSpace::srgb ||
-                      (options.colorspace == ColorSpace::automatic && !float_format);
-  const int color_channels = std::clamp(options.channels, 1, 4);
-  const int nc = color_channels + static_cast<int>(options.extra.size());
-  const int w = image.width(), h = image.height();
+namespace {
 
-  // Float formats get floats; integer formats get 8-bit codes, encoded here (exactly) so that
-  // OIIO does no conversion of its own.
-  auto fill = [&](auto* raw, auto enc, auto plain) {
-    tbb::parallel_for(size_t(0), image.pixel_count(), [&](size_t i) {
-      const Rgba& c = image.data()[i];
-      auto* p = &raw[i * nc];
-      if (color_channels <= 2) {
-        p[0] = enc(c.r);
-        if (color_channels == 2) p[1] = plain(c.a);
-      } else {
-        p[0] = enc(c.r), p[1] = enc(c.g), p[2] = enc(c.b);
-        if (color_channels == 4) p[3] = plain(c.a);
-      }
-      for (size_t e = 0; e < options.extra.size(); ++e)
-        p[color_channels + e] = plain(options.extra[e].values[i]);
-    });
-  };
-  const size_t values = static_cast<size_t>(w) * h * nc;
-  std::vector<float> raw_float;
-  std::vector<unsigned char, HugePageAllocator<unsigned char>> raw_8;
-  if (float_format) {
-    raw_float.resize(values);
-    fill(
-        raw_float.data(), [&](float v) { return encode ? linear_to_srgb(v) : v; }, [](float v) { return v; });
-  } else {
-    raw_8.resize(values);
-    fill(
-        raw_8.data(), [&](float v) { return encode ? linear_to_srgb8(v) : quantize8(v); },
-        [](float v) { return quantize8(v); });
+bool encodes_srgb(const WriteOptions& options, bool float_format) {
+  return options.colorspace == ColorSpace::srgb ||
+         (options.colorspace == ColorSpace::automatic && !float_format);
+}
+
+// One row of n pixels to 8-bit codes, encoded here (exactly) so that OIIO does no conversion of
+// its own.
+void encode8_row(const Rgba* src, int n, int channels, bool srgb, unsigned char* dst) {
+  for (int x = 0; x < n; ++x, dst += channels) {
+    const Rgba& c = src[x];
+    auto enc = [&](float v) { return srgb ? linear_to_srgb8(v) : quantize8(v); };
+    if (channels <= 2) {
+      dst[0] = enc(c.r);
+      if (channels == 2) dst[1] = quantize8(c.a);
+    } else {
+      dst[0] = enc(c.r), dst[1] = enc(c.g), dst[2] = enc(c.b);
+      if (channels == 4) dst[3] = quantize8(c.a);
+    }
   }
+}
 
+// The file: its spec (channel names, color space, compression, metadata), written to a temporary
+// name beside `path` and renamed into place.
+void write_raw(const std::string& path, int w, int h, int color_channels, bool float_format, bool srgb,
+               const void* data, const WriteOptions& options) {
+  const std::string tmp = temporary_path_beside(path);
+  const int nc = color_channels + static_cast<int>(options.extra.size());
   OIIO::TypeDesc format = float_format ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
   OIIO::ImageSpec spec(w, h, nc, format);
   static const char* names[4][4] = {{"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
@@ -141,7 +128,7 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
   for (int c = 0; c < color_channels; ++c) spec.channelnames.push_back(names[color_channels - 1][c]);
   for (const auto& e : options.extra) spec.channelnames.push_back(e.name);
   spec.alpha_channel = color_channels == 2 ? 1 : color_channels == 4 ? 3 : -1;
-  spec.attribute("oiio:ColorSpace", encode ? "sRGB" : "Linear");
+  spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
   if (float_format) spec.attribute("compression", "zip");
   // zlib level 1 with libpng's Up row filter instead of level 6 with adaptive filtering (which
   // tries all five filters on every row): a 2048^2 PNG is written about 3x faster and comes out
@@ -156,10 +143,7 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
 
   auto out = OIIO::ImageOutput::create(path);
   if (!out) input_error(path, "cannot write this format: {}", OIIO::geterror());
-  bool ok = out->open(tmp, spec) &&
-            (float_format ? out->write_image(OIIO::TypeDesc::FLOAT, raw_float.data())
-                          : out->write_image(OIIO::TypeDesc::UINT8, raw_8.data())) &&
-            out->close();
+  bool ok = out->open(tmp, spec) && out->write_image(format, data) && out->close();
   if (!ok) {
     std::string err = out->geterror();
     std::error_code ec;
@@ -167,6 +151,60 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
     input_error(path, "cannot write image: {}", err);
   }
   move_into_place(tmp, path);
+}
+
+}  // namespace
+
+void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
+  const bool float_format = is_float_format(path);
+  if (!float_format) {
+    if (!options.extra.empty()) throw std::logic_error("extra channels need a float format: " + path);
+    Image8 codes = make_image8(image.width(), image.height(), options);
+    tbb::parallel_for(0, image.height(), [&](int y) {
+      encode8_row(image.row(y), image.width(), codes.channels, encodes_srgb(options, false),
+                  &codes.values[static_cast<size_t>(y) * image.width() * codes.channels]);
+    });
+    write_image8(path, codes, options);
+    return;
+  }
+  const bool srgb = encodes_srgb(options, true);
+  const int color_channels = std::clamp(options.channels, 1, 4);
+  const int nc = color_channels + static_cast<int>(options.extra.size());
+  std::vector<float> raw(image.pixel_count() * nc);
+  tbb::parallel_for(size_t(0), image.pixel_count(), [&](size_t i) {
+    const Rgba& c = image.data()[i];
+    float* p = &raw[i * nc];
+    auto enc = [&](float v) { return srgb ? linear_to_srgb(v) : v; };
+    if (color_channels <= 2) {
+      p[0] = enc(c.r);
+      if (color_channels == 2) p[1] = c.a;
+    } else {
+      p[0] = enc(c.r), p[1] = enc(c.g), p[2] = enc(c.b);
+      if (color_channels == 4) p[3] = c.a;
+    }
+    for (size_t e = 0; e < options.extra.size(); ++e) p[color_channels + e] = options.extra[e].values[i];
+  });
+  write_raw(path, image.width(), image.height(), color_channels, true, srgb, raw.data(), options);
+}
+
+Image8 make_image8(int width, int height, const WriteOptions& options) {
+  Image8 r;
+  r.width = width, r.height = height, r.channels = std::clamp(options.channels, 1, 4);
+  r.values.resize(static_cast<size_t>(width) * height * r.channels);
+  return r;
+}
+
+void encode8(const Image& pixels, int x0, int y0, Image8& out, const WriteOptions& options) {
+  const bool srgb = encodes_srgb(options, false);
+  for (int y = 0; y < pixels.height(); ++y)
+    encode8_row(pixels.row(y), pixels.width(), out.channels, srgb,
+                &out.values[(static_cast<size_t>(y0 + y) * out.width + x0) * out.channels]);
+}
+
+void write_image8(const std::string& path, const Image8& image, const WriteOptions& options) {
+  if (is_float_format(path)) throw std::logic_error("8-bit codes need an integer format: " + path);
+  write_raw(path, image.width, image.height, image.channels, false, encodes_srgb(options, false),
+            image.values.data(), options);
 }
 
 }  // namespace splat

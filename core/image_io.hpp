@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "huge_pages.hpp"
 #include "image.hpp"
 
 namespace splat {
@@ -42,5 +43,20 @@ struct WriteOptions {
 bool is_float_format(const std::string& path);
 
 void write_image(const std::string& path, const Image& image, const WriteOptions& options);
+
+/// 8-bit codes as an integer format stores them: `channels` interleaved, rows top down. A job
+/// that makes its output tile by tile encodes each tile into one of these (encode8) and writes it
+/// (write_image8), so the float image of the whole output is never held.
+struct Image8 {
+  int width = 0, height = 0, channels = 0;
+  std::vector<unsigned char, HugePageAllocator<unsigned char>> values;
+};
+/// A width x height Image8 of options.channels (1..4) channels.
+Image8 make_image8(int width, int height, const WriteOptions& options);
+/// `pixels` encoded into `out` with its top-left at (x0, y0), exactly as write_image encodes an
+/// image for an integer format: sRGB codes under `auto` and `srgb`, else quantized.
+void encode8(const Image& pixels, int x0, int y0, Image8& out, const WriteOptions& options);
+/// write_image for codes already encoded; `path` must name an integer format.
+void write_image8(const std::string& path, const Image8& image, const WriteOptions& options);
 
 }  // namespace splat

@@ -25,4 +25,20 @@ BackwardResult render_backward(const Texture& texture, const ScreenMap& map, con
   return result;
 }
 
+FilterStats render_backward_tiles(const Texture& texture, const ScreenMap& map, const Filter& filter,
+                                  int width, int height, int threads,
+                                  const std::function<void(const Tile&, const Image&)>& emit) {
+  const std::vector<Tile> tiles = make_tiles(width, height, kTileSize);
+  std::vector<FilterStats> tile_stats(tiles.size());
+  parallel_for_tiles(tiles.size(), threads, [&](size_t i) {
+    const Tile& t = tiles[i];
+    Image pixels(t.width(), t.height(), Image::Uninitialized{});
+    filter.render(texture, map, t, TileOutput(pixels, t.x0, t.y0), tile_stats[i]);
+    emit(t, pixels);
+  });
+  FilterStats stats;
+  for (const FilterStats& s : tile_stats) stats.merge(s);
+  return stats;
+}
+
 }  // namespace splat

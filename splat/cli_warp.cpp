@@ -94,9 +94,21 @@ int run_warp(const WarpOptions& o) {
   filter->prepare(texture);
   const double load_seconds = load.seconds();
 
+  WriteOptions wo;
+  wo.channels = in.channels;
+  // auto: the output is encoded the way the input was decoded (DESIGN section 9), so an input
+  // that declares itself linear stays linear; float formats (EXR) are linear in any case.
+  wo.colorspace = colorspace == ColorSpace::automatic && !in.decoded_srgb ? ColorSpace::linear : colorspace;
+  wo.metadata = {{"splat:filter", filter->to_string()}, {"splat:homography", h.to_string()}};
+
   Stopwatch filtering;
   const int threads = resolve_threads(o.threads);
   BackwardResult result;
+  // A backward warp to an 8-bit format encodes each tile as it is filtered (the filter time
+  // includes that): the float image of the output, 16 bytes a pixel, is never made, nor its
+  // pages faulted in (a tenth of a 2048^2 warp's time on this project's machine).
+  const bool streamed = !forward && !is_float_format(o.output);
+  Image8 codes;
   nlohmann::json forward_stats;
   if (forward) {
     SplatOptions so;
@@ -113,19 +125,21 @@ int run_warp(const WarpOptions& o) {
         {"culled", {{"beyond_horizon", fw.beyond_horizon}, {"out_of_view", fw.splats.out_of_view}}},
         {"kernel_evaluations", fw.splats.kernel_evaluations},
         {"guarded_pixels", fw.splats.guarded}};
+  } else if (streamed) {
+    codes = make_image8(out_w, out_h, wo);
+    result.stats = render_backward_tiles(
+        texture, HomographyMap(h), *filter, out_w, out_h, threads,
+        [&](const Tile& t, const Image& pixels) { encode8(pixels, t.x0, t.y0, codes, wo); });
   } else {
     result = render_backward(texture, HomographyMap(h), *filter, out_w, out_h, threads);
   }
   const double filter_seconds = filtering.seconds();
 
   Stopwatch writing;
-  WriteOptions wo;
-  wo.channels = in.channels;
-  // auto: the output is encoded the way the input was decoded (DESIGN section 9), so an input
-  // that declares itself linear stays linear; float formats (EXR) are linear in any case.
-  wo.colorspace = colorspace == ColorSpace::automatic && !in.decoded_srgb ? ColorSpace::linear : colorspace;
-  wo.metadata = {{"splat:filter", filter->to_string()}, {"splat:homography", h.to_string()}};
-  write_image(o.output, result.image, wo);
+  if (streamed)
+    write_image8(o.output, codes, wo);
+  else
+    write_image(o.output, result.image, wo);
   const double write_seconds = writing.seconds();
 
   if (!o.stats_json.empty()) {

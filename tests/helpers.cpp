@@ -59,13 +59,16 @@ RunResult run_tool(const std::string& args) {
       std::string(SPLAT_EXE) + " " + args + " 2>" + dir + "/stderr.txt >" + dir + "/stdout.txt";
   int status = std::system(cmd.c_str());
   RunResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), "", ""};
-  for (auto [name, text] : {std::pair{"/stderr.txt", &r.err}, std::pair{"/stdout.txt", &r.out}}) {
-    std::ifstream in(dir + name);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *text = ss.str();
-  }
+  for (auto [name, text] : {std::pair{"/stderr.txt", &r.err}, std::pair{"/stdout.txt", &r.out}})
+    *text = read_file(dir + name);
   return r;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 std::string temp_folder(const std::string& name) {

@@ -34,6 +34,9 @@ struct RunResult {
 };
 RunResult run_tool(const std::string& args);
 
+/// The bytes of a file ("" if it cannot be read).
+std::string read_file(const std::string& path);
+
 /// A fresh empty folder under the system's temporary folder.
 std::string temp_folder(const std::string& name);
 

@@ -16,13 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 int count_lines(const std::string& s) {
   return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
 }
@@ -84,7 +77,7 @@ TEST_CASE("warp output is byte-identical for --threads 1 and 2, in PNG and EXR")
                   .exit_code == 0);
       REQUIRE(test::run_tool("warp " + d + "/in.png " + b + corners + " --filter " + filter + " --threads 2")
                   .exit_code == 0);
-      CHECK(read_file(a) == read_file(b));
+      CHECK(test::read_file(a) == test::read_file(b));
     }
   }
 }
@@ -98,7 +91,7 @@ TEST_CASE("--stats-json reports the stages, the counters and the filter") {
                          " --stats-json " +
                          d + "/s.json")
               .exit_code == 0);
-  const auto s = nlohmann::json::parse(read_file(d + "/s.json"));
+  const auto s = nlohmann::json::parse(test::read_file(d + "/s.json"));
   CHECK(s["pixels"] == 64 * 64);
   CHECK(s["beyond_horizon"] == 64 * 20);  // w = 0.05 (y + 1/2) - 1 <= 0 for y < 20
   CHECK(s["filter"].get<std::string>().rfind("jsinc:radius=3", 0) == 0);
@@ -111,7 +104,7 @@ TEST_CASE("--list-filters lists every registry entry with its parameters") {
   const std::string d = test::temp_folder("list");
   const std::string cmd = std::string(SPLAT_EXE) + " --list-filters > " + d + "/list.txt";
   REQUIRE(std::system(cmd.c_str()) == 0);
-  const std::string list = read_file(d + "/list.txt");
+  const std::string list = test::read_file(d + "/list.txt");
   for (const auto& e : filter_registry().entries()) CHECK(list.find(e.name + " ") != std::string::npos);
   CHECK(list.find("max_footprint") != std::string::npos);
 }
@@ -143,7 +136,7 @@ TEST_CASE("bench warp runs end to end on a small size and reports every contende
       " --dir " +
       d + " --json " + d + "/bench.json");
   REQUIRE(r.exit_code == 0);
-  const auto j = nlohmann::json::parse(read_file(d + "/bench.json"));
+  const auto j = nlohmann::json::parse(test::read_file(d + "/bench.json"));
   REQUIRE(j["results"].size() == 2);
   for (const auto& row : j["results"]) {
     CHECK(row["seconds"].size() == 1);

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <mutex>
 
 #include "helpers.hpp"
 #include "metrics.hpp"
@@ -105,6 +106,38 @@ TEST_CASE("every filter: output is bitwise identical for 1 and 2 threads") {
     const Image a = test::warp(in, Homography(m), spec, 80, 72, Address::border, 1);
     const Image b = test::warp(in, Homography(m), spec, 80, 72, Address::border, 2);
     CHECK(std::memcmp(a.data(), b.data(), a.pixel_count() * sizeof(Rgba)) == 0);
+  }
+}
+
+TEST_CASE("every filter: tile by tile (render_backward_tiles) gives render_backward's pixels and counts") {
+  // The tiles are filtered into images of their own; filters still see output coordinates (the
+  // supersampler's jitter hashes them), so nothing may move by a bit. 80 x 72 leaves part tiles.
+  Texture texture(test::noise_image(96, 96, 3), Address::border);
+  Mat3 m;
+  m << 1.7, 0.4, 3, -0.2, 2.2, 1, 0.001, 0.004, 1;
+  const HomographyMap map{Homography(m)};
+  for (const std::string& name : all_filters()) {
+    CAPTURE(name);
+    auto filter = make_filter(name == "supersample" ? "supersample:n=3" : name, "test");
+    filter->prepare(texture);
+    const BackwardResult whole = render_backward(texture, map, *filter, 80, 72, 2);
+    Image tiled(80, 72, Rgba{-1, -1, -1, -1});
+    int tiles = 0;
+    std::mutex lock;
+    const FilterStats stats =
+        render_backward_tiles(texture, map, *filter, 80, 72, 2, [&](const Tile& t, const Image& pixels) {
+          REQUIRE(pixels.width() == t.width());
+          REQUIRE(pixels.height() == t.height());
+          for (int y = 0; y < t.height(); ++y)
+            for (int x = 0; x < t.width(); ++x) tiled.at(t.x0 + x, t.y0 + y) = pixels.at(x, y);
+          std::lock_guard<std::mutex> g(lock);
+          ++tiles;
+        });
+    CHECK(tiles == 3 * 3);
+    CHECK(std::memcmp(whole.image.data(), tiled.data(), tiled.pixel_count() * sizeof(Rgba)) == 0);
+    CHECK(stats.lookups == whole.stats.lookups);
+    CHECK(stats.texels == whole.stats.texels);
+    CHECK(stats.invalid == whole.stats.invalid);
   }
 }
 

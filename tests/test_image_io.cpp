@@ -48,6 +48,30 @@ TEST_CASE("PNG round trip: sRGB-encoded on save, decoded on load, 8-bit exact") 
   CHECK(files == 1);
 }
 
+TEST_CASE(
+    "8-bit codes encoded block by block (encode8, write_image8) make write_image's file, byte for byte") {
+  const std::string dir = test::temp_folder("io8");
+  const Image img = test::noise_image(37, 21, 5);
+  for (int channels : {1, 3, 4})
+    for (ColorSpace cs : {ColorSpace::automatic, ColorSpace::linear}) {
+      CAPTURE(channels);
+      WriteOptions wo;
+      wo.channels = channels;
+      wo.colorspace = cs;
+      write_image(dir + "/whole.png", img, wo);
+      Image8 codes = make_image8(37, 21, wo);
+      for (int y0 = 0; y0 < 21; y0 += 8)
+        for (int x0 = 0; x0 < 37; x0 += 16) {
+          Image block(std::min(16, 37 - x0), std::min(8, 21 - y0));
+          for (int y = 0; y < block.height(); ++y)
+            for (int x = 0; x < block.width(); ++x) block.at(x, y) = img.at(x0 + x, y0 + y);
+          encode8(block, x0, y0, codes, wo);
+        }
+      write_image8(dir + "/blocks.png", codes, wo);
+      CHECK(test::read_file(dir + "/whole.png") == test::read_file(dir + "/blocks.png"));
+    }
+}
+
 TEST_CASE("EXR keeps linear floats and named extra channels") {
   const std::string dir = test::temp_folder("exr");
   Image img(4, 2, {0.123456f, 2.5f, -0.5f, 1.0f});

@@ -22,22 +22,21 @@ class KernelFilter : public Filter {
   const K& kernel() const { return m_kernel; }
   double max_footprint() const { return m_max_footprint; }
 
-  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
               FilterStats& stats) const override {
     std::vector<TexelQuery> queries(tile.width());
     GatherScratch scratch;
     for (int y = tile.y0; y < tile.y1; ++y) {
       map.map_span(y, tile.x0, tile.x1, queries.data());
-      Rgba* dst = out.row(y);
       for (int x = tile.x0; x < tile.x1; ++x) {
         const TexelQuery& q = queries[x - tile.x0];
         ++stats.lookups;
         if (!q.valid) {
-          dst[x] = {};
+          out.at(x, y) = {};
           ++stats.invalid;
           continue;
         }
-        dst[x] = filter_one(texture, q.u, q.jacobian, scratch, stats);
+        out.at(x, y) = filter_one(texture, q.u, q.jacobian, scratch, stats);
       }
     }
   }

@@ -75,7 +75,7 @@ void OiioTextureFilter::prepare(const Texture& texture) {
   m_state = std::move(state);
 }
 
-void OiioTextureFilter::render(const Texture&, const ScreenMap& map, const Tile& tile, Image& out,
+void OiioTextureFilter::render(const Texture&, const ScreenMap& map, const Tile& tile, TileOutput out,
                                FilterStats& stats) const {
   if (!m_state) throw std::logic_error("oiio filter used before prepare()");
   OIIO::TextureSystem& ts = *m_state->system;

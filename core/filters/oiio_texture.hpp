@@ -19,7 +19,7 @@ class OiioTextureFilter : public Filter {
 
   std::string to_string() const override;
   void prepare(const Texture& texture) override;
-  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
               FilterStats& stats) const override;
 
  private:

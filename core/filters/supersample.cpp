@@ -88,7 +88,7 @@ Rgba SupersampleFilter::reconstruct(const Texture& texture, const Vec2& u) const
           static_cast<float>(acc[2] * inv), static_cast<float>(acc[3] * inv)};
 }
 
-void SupersampleFilter::render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+void SupersampleFilter::render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
                                FilterStats& stats) const {
   const double r = pixel_radius();
   const int pad = static_cast<int>(std::ceil(r));

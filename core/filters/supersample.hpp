@@ -24,7 +24,7 @@ class SupersampleFilter : public Filter {
  public:
   SupersampleFilter(int n, PixelFilter pixel, Reconstruction reconstruction, bool jitter);
   std::string to_string() const override;
-  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
               FilterStats& stats) const override;
 
   /// The pixel filter's value at offset d (pixels) along one axis, and its radius.

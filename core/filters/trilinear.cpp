@@ -13,7 +13,7 @@ double TrilinearFilter::level_of_detail(const Mat2& j) {
   return std::log2(std::max(longer, 1e-30));
 }
 
-void TrilinearFilter::render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+void TrilinearFilter::render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
                              FilterStats& stats) const {
   const TentKernel tent;
   GatherScratch scratch;

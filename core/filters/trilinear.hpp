@@ -10,7 +10,7 @@ namespace splat {
 class TrilinearFilter : public Filter {
  public:
   std::string to_string() const override { return "trilinear"; }
-  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, Image& out,
+  void render(const Texture& texture, const ScreenMap& map, const Tile& tile, TileOutput out,
               FilterStats& stats) const override;
   /// The level of detail lambda for a Jacobian (may be negative: magnification).
   static double level_of_detail(const Mat2& jacobian);
