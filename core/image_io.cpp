@@ -158,7 +158,6 @@ void write_raw(const std::string& path, int w, int h, int color_channels, bool f
 void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
   const bool float_format = is_float_format(path);
   if (!float_format) {
-    if (!options.extra.empty()) throw std::logic_error("extra channels need a float format: " + path);
     Image8 codes = make_image8(image.width(), image.height(), options);
     tbb::parallel_for(0, image.height(), [&](int y) {
       encode8_row(image.row(y), image.width(), codes.channels, encodes_srgb(options, false),
@@ -203,6 +202,7 @@ void encode8(const Image& pixels, int x0, int y0, Image8& out, const WriteOption
 
 void write_image8(const std::string& path, const Image8& image, const WriteOptions& options) {
   if (is_float_format(path)) throw std::logic_error("8-bit codes need an integer format: " + path);
+  if (!options.extra.empty()) throw std::logic_error("extra channels need a float format: " + path);
   write_raw(path, image.width, image.height, image.channels, false, encodes_srgb(options, false),
             image.values.data(), options);
 }
