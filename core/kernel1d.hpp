@@ -29,12 +29,15 @@ class WindowedSinc {
 
   double radius() const { return m_radius; }
   /// Table lookup; zero for |x| >= radius.
-  float operator()(float x) const {
-    float ax = std::abs(x) * kSamplesPerUnit;
-    if (ax >= m_table_end) return 0.0f;
-    int i = static_cast<int>(ax);
-    float f = ax - static_cast<float>(i);
-    return m_table[i] + f * (m_table[i + 1] - m_table[i]);
+  float operator()(float x) const { return lookup(m_table.data(), m_table_end, x); }
+  /// The same lookup in a table passed by value: a loop over many x keeps table and end in
+  /// registers (through stores to a float array the compiler would reload the members).
+  static float lookup(const float* table, float table_end, float x) {
+    const float ax = std::abs(x) * kSamplesPerUnit;
+    if (ax >= table_end) return 0.0f;
+    const int i = static_cast<int>(ax);
+    const float f = ax - static_cast<float>(i);
+    return table[i] + f * (table[i + 1] - table[i]);
   }
   /// The table, for batched lookups (splat_weights): x maps to index |x| * kSamplesPerUnit,
   /// zero from table_end() on; table_last() is the last sample's index.

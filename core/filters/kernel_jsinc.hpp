@@ -6,7 +6,6 @@
 /// prefilter mapped into texture space (passband 1/(2 sigma)) is the sinc of the narrower band,
 /// hence sinc(d / max(sigma, 1)). Separable along s and t.
 
-#include <cmath>
 #include <memory>
 
 #include "../footprint.hpp"
@@ -34,8 +33,7 @@ struct JsincKernel {
   float weight_t(const Footprint& f, float dt) const { return (*k)(dt * f.inv_t) * f.inv_t; }
   float weight(const Footprint& f, float ds, float dt) const { return weight_s(f, ds) * weight_t(f, dt); }
   /// weight_s (weight_t) at the n offsets d0, d0 + 1, ... into w, and their sum in order: a
-  /// gather's row of weights, the lookup of WindowedSinc::operator() with the table and the
-  /// scale held in registers (through `w` the compiler would reload them for every weight).
+  /// gather's row of weights, with the table held in registers (WindowedSinc::lookup).
   float row_weights_s(const Footprint& f, float d0, float* w, int n) const { return row(f.inv_s, d0, w, n); }
   float row_weights_t(const Footprint& f, float d0, float* w, int n) const { return row(f.inv_t, d0, w, n); }
 
@@ -44,16 +42,8 @@ struct JsincKernel {
     const float* table = k->table();
     const float end = k->table_end();
     float sum = 0;
-    for (int i = 0; i < n; ++i) {
-      const float ax = std::abs((d0 + static_cast<float>(i)) * inv) * WindowedSinc::kSamplesPerUnit;
-      float v = 0;
-      if (ax < end) {
-        const int m = static_cast<int>(ax);
-        const float t = ax - static_cast<float>(m);
-        v = (table[m] + t * (table[m + 1] - table[m])) * inv;
-      }
-      sum += w[i] = v;
-    }
+    for (int i = 0; i < n; ++i)
+      sum += w[i] = WindowedSinc::lookup(table, end, (d0 + static_cast<float>(i)) * inv) * inv;
     return sum;
   }
 };
