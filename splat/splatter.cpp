@@ -162,6 +162,19 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   j << s.j11, s.j12, s.j21, s.j22;
   p.fp = kernel.footprint(j);
   const Vec2 h = kernel.half_extent(p.fp);
+  // Out of view, known from the first-order box of the whole support (which holds the box
+  // computed below: clipping only shrinks the support, and the exact box is cut to the first-
+  // order one), a pixel wider for rounding: the splat is left with an empty box. On a minified
+  // plane running past the view that is nearly half of the splats.
+  {
+    const Mat2 a = j.inverse();
+    const double ex = std::abs(a(0, 0)) * h.x() + std::abs(a(0, 1)) * h.y() + 1;
+    const double ey = std::abs(a(1, 0)) * h.x() + std::abs(a(1, 1)) * h.y() + 1;
+    if (s.x + ex < 0 || s.x - ex > width || s.y + ey < 0 || s.y - ey > height) {
+      p.box = {0, 0, 0, 0};
+      return p;
+    }
+  }
   // The texture-space support around u_k: the kernel's box, for jsinc perhaps cut below.
   Polygon poly;
   poly.push({-h.x(), -h.y()}), poly.push({h.x(), -h.y()}), poly.push({h.x(), h.y()}),
