@@ -130,15 +130,21 @@ inline void row_offsets(const Prepared<K>& p, const Splat& s, int xa, int py, in
 // The kernel's weights of the n pixels of row py from xa (n <= kTile), and their depths: the one
 // evaluation both the tiles and the clipped splats' mass use, so the two sum the same numbers.
 template <class K>
-inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, int n, float* weight,
-                        float* depth) {
-  float ds[kTile], dt[kTile];
-  row_offsets(p, *p.splat, xa, py, n, ds, dt, depth);
+inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* ds, const float* dt, float* weight,
+                           int n) {
   if constexpr (std::is_same_v<K, JsincKernel>)
     jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s, p.fp.inv_t,
                   ds, dt, weight, n);
   else
     for (int m = 0; m < n; ++m) weight[m] = kernel.weight(p.fp, ds[m], dt[m]);
+}
+
+template <class K>
+inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, int n, float* weight,
+                        float* depth) {
+  float ds[kTile], dt[kTile];
+  row_offsets(p, *p.splat, xa, py, n, ds, dt, depth);
+  offset_weights(kernel, p, ds, dt, weight, n);
 }
 
 // A convex polygon of at most 8 corners: a box cut by two lines has at most 6.
@@ -322,15 +328,18 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
     // Pass 1: the weights (and inverse depths) of the support's part in this tile, row by row:
     // first the offsets, in a loop the compiler vectorizes (an offset off the support is made
     // far, where every kernel is zero), then the kernel's table lookups.
-    float weight[kTile * kTile], depth[kTile * kTile];
+    // The offsets of all rows first, then their weights in one call: a minified splat's rows
+    // are a few pixels long, too short for the lookups' vector loop.
+    float ds[kTile * kTile], dt[kTile * kTile], weight[kTile * kTile], depth[kTile * kTile];
     int16_t row_a[kTile], row_b[kTile];
     int k = 0;
     for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
     for_each_span(p, x0, x1, y0, y1, [&](int py, int xa, int xb) {
       row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
-      row_weights(kernel, p, xa, py, xb - xa, weight + k, depth + k);
+      row_offsets(p, s, xa, py, xb - xa, ds + k, dt + k, depth + k);
       k += xb - xa;
     });
+    offset_weights(kernel, p, ds, dt, weight, k);
     evaluations += k;
     double sum = 0;
     if (!(p.scale > 0))
