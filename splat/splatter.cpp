@@ -81,38 +81,44 @@ inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, 
   }
 }
 
-// The texture offsets du = u(x) - u_k of the n pixel centers of row py from xa, exactly through
-// the face map where it is known (else J (x - x_k)), and their depths 1 / w (0 if none). A pixel
-// off the support (its ray misses the face's plane in front of the camera, or the clip cuts it)
-// gets the offset kFar, where every kernel is zero.
+// The offset of a pixel off the support.
 constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero there
 
+// The screen offsets x - x_k of the pixel centers of row py from xa to xa + n, appended at dx
+// and dy: a splat's rows are gathered so their offsets are computed in one loop (a minified
+// splat's rows are a few pixels long, too short for a vector loop each).
+inline void row_centers(const Splat& s, int xa, int py, int n, float* dx, float* dy) {
+  const float ry = py + 0.5f - s.y;
+  for (int m = 0; m < n; ++m) dx[m] = static_cast<float>(xa + m) + 0.5f - s.x, dy[m] = ry;
+}
+
+// The texture offsets du = u(x) - u_k of n pixel centers at screen offsets (dx, dy), exactly
+// through the face map where it is known (else J (x - x_k)), and their depths 1 / w (0 if
+// none). A pixel off the support (its ray misses the face's plane in front of the camera, or the
+// clip cuts it) gets the offset kFar, where every kernel is zero.
 template <class K>
-inline void row_offsets(const Prepared<K>& p, const Splat& s, int xa, int py, int n, float* __restrict ds,
-                        float* __restrict dt, float* __restrict depth) {
+inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restrict dx, const float* __restrict dy,
+                    int n, float* __restrict ds, float* __restrict dt, float* __restrict depth) {
   // Everything in locals, so the compiler knows the stores cannot change it and vectorizes.
-  const float dy = py + 0.5f - s.y, sx = s.x;
   const float h2 = p.clip ? p.h2 : std::numeric_limits<float>::infinity(), e2x = p.e2x, e2y = p.e2y;
   if (p.exact) {
-    const float rs0 = p.rs[0], rt0 = p.rt[0], rw0 = p.rw[0];
-    const float cs = p.rs[1] * dy, ct = p.rt[1] * dy, cw = p.rw[1] * dy;
+    const float rs0 = p.rs[0], rt0 = p.rt[0], rw0 = p.rw[0], rs1 = p.rs[1], rt1 = p.rt[1], rw1 = p.rw[1];
     const float rs2 = p.rs[2], rt2 = p.rt[2], rw2 = p.rw[2];
     const bool has_depth = p.depth;
     for (int m = 0; m < n; ++m) {
-      const float dx = static_cast<float>(xa + m) + 0.5f - sx;
-      const float w = rw0 * dx + cw + rw2;
+      const float x = dx[m], y = dy[m];
+      const float w = rw0 * x + rw1 * y + rw2;
       const float iw = 1 / w;
-      const float a = (rs0 * dx + cs + rs2) * iw;
-      const float b = (rt0 * dx + ct + rt2) * iw;
+      const float a = (rs0 * x + rs1 * y + rs2) * iw;
+      const float b = (rt0 * x + rt1 * y + rt2) * iw;
       const bool in = (w > 0) & (std::abs(a * e2x + b * e2y) <= h2);  // no branch: vectorized
       ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
       depth[m] = has_depth & (w > 0) ? iw : 0;
     }
   } else {
-    const float j11 = s.j11, j21 = s.j21, c1 = s.j12 * dy, c2 = s.j22 * dy;
+    const float j11 = s.j11, j12 = s.j12, j21 = s.j21, j22 = s.j22;
     for (int m = 0; m < n; ++m) {
-      const float dx = static_cast<float>(xa + m) + 0.5f - sx;
-      const float a = j11 * dx + c1, b = j21 * dx + c2;
+      const float a = j11 * dx[m] + j12 * dy[m], b = j21 * dx[m] + j22 * dy[m];
       const bool in = std::abs(a * e2x + b * e2y) <= h2;
       ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
       depth[m] = 0;
@@ -135,8 +141,9 @@ inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* d
 template <class K>
 inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, int n, float* weight,
                         float* depth) {
-  float ds[kTile], dt[kTile];
-  row_offsets(p, *p.splat, xa, py, n, ds, dt, depth);
+  float dx[kTile], dy[kTile], ds[kTile], dt[kTile];
+  row_centers(*p.splat, xa, py, n, dx, dy);
+  offsets(p, *p.splat, dx, dy, n, ds, dt, depth);
   offset_weights(kernel, p, ds, dt, weight, n);
 }
 
@@ -323,15 +330,17 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
     // far, where every kernel is zero), then the kernel's table lookups.
     // The offsets of all rows first, then their weights in one call: a minified splat's rows
     // are a few pixels long, too short for the lookups' vector loop.
-    float ds[kTile * kTile], dt[kTile * kTile], weight[kTile * kTile], depth[kTile * kTile];
+    float dx[kTile * kTile], dy[kTile * kTile], ds[kTile * kTile], dt[kTile * kTile];
+    float weight[kTile * kTile], depth[kTile * kTile];
     int16_t row_a[kTile], row_b[kTile];
     int k = 0;
     for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
     for_each_span(p, x0, x1, y0, y1, [&](int py, int xa, int xb) {
       row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
-      row_offsets(p, s, xa, py, xb - xa, ds + k, dt + k, depth + k);
+      row_centers(s, xa, py, xb - xa, dx + k, dy + k);
       k += xb - xa;
     });
+    offsets(p, s, dx, dy, k, ds, dt, depth);
     offset_weights(kernel, p, ds, dt, weight, k);
     evaluations += k;
     double sum = 0;
