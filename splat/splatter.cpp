@@ -347,37 +347,44 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
     if (!(p.scale > 0))
       for (int m = 0; m < k; ++m) sum += weight[m];
     const float scale = p.scale > 0 ? p.scale : clip_scale(sum, p.det);
-    // Pass 2: the sums.
+    // Pass 2: the sums. Everything in locals and restrict pointers: through the stores to the
+    // sums, GCC otherwise reloads every pointer and the splat's color for each pixel.
+    Rgba* __restrict wc = sums.wc;
+    float* __restrict sw = sums.w;
+    uint32_t* __restrict count = sums.count;
+    Vec3f* __restrict wn = sums.wn;
+    float* __restrict wd = sums.wd;
+    float* __restrict zbuf = sums.z;
+    const float* __restrict visible = sums.visible;
+    const size_t width = sums.width;
+    const bool coverage = o.visibility == Visibility::coverage;
+    const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny, nz = s.nz;
     k = 0;
     for (int py = y0; py < y1; ++py) {
       for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {
         const float w = weight[k] * scale;
         if (w == 0.0f) continue;
-        const size_t i = static_cast<size_t>(py) * sums.width + px;
+        const size_t i = py * width + px;
         const float d = depth[k];
         if (d > 0 && depth_test) {
-          const float visible = sums.visible[i];
-          if (!std::isfinite(visible) ? o.visibility == Visibility::coverage
-                                      : std::abs(d - visible) > tol * visible)
-            continue;
-        } else if (d > 0 && sums.z) {
+          const float v = visible[i];
+          if (!std::isfinite(v) ? coverage : std::abs(d - v) > tol * v) continue;
+        } else if (d > 0 && zbuf) {
           // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
-          float& z = sums.z[i];
+          float& z = zbuf[i];
           if (d < z * (1 - tol)) {
-            sums.wc[i] = Rgba{}, sums.w[i] = 0, sums.count[i] = 0, sums.wn[i] = Vec3f::Zero(), sums.wd[i] = 0;
+            wc[i] = Rgba{}, sw[i] = 0, count[i] = 0, wn[i] = Vec3f::Zero(), wd[i] = 0;
             z = d;
           } else if (d > z * (1 + tol)) {
             continue;
           }
           z = std::min(z, d);
         }
-        Rgba& wc = sums.wc[i];
-        wc.r += w * s.color.r, wc.g += w * s.color.g, wc.b += w * s.color.b, wc.a += w * s.color.a;
-        sums.w[i] += w;
-        Vec3f& wn = sums.wn[i];
-        wn.x() += w * s.nx, wn.y() += w * s.ny, wn.z() += w * s.nz;
-        sums.wd[i] += w * d;
-        ++sums.count[i];
+        wc[i].r += w * cr, wc[i].g += w * cg, wc[i].b += w * cb, wc[i].a += w * ca;
+        sw[i] += w;
+        wn[i].x() += w * nx, wn[i].y() += w * ny, wn[i].z() += w * nz;
+        wd[i] += w * d;
+        ++count[i];
       }
     }
   }
