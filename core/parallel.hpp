@@ -27,11 +27,25 @@ inline int resolve_threads(int threads) {
   return threads > 0 ? threads : std::max(1, tbb::this_task_arena::max_concurrency());
 }
 
+/// Runs f on `threads` threads: in the caller's arena when it has that many (a render's stages
+/// then share one set of workers), else in an arena of its own. A fresh arena per call made the
+/// workers move from arena to arena at every wave of samples and batch of splats: the forward
+/// render's sampling was slower on two threads than on one.
+template <class F>
+void in_arena(int threads, F&& f) {
+  const int n = resolve_threads(threads);
+  if (tbb::this_task_arena::max_concurrency() == n) {
+    f();
+  } else {
+    tbb::task_arena arena(n);
+    arena.execute(f);
+  }
+}
+
 /// Calls f(tile_index) for every tile on `threads` threads; f must only write its own tile.
 template <class F>
 void parallel_for_tiles(size_t tile_count, int threads, F&& f) {
-  tbb::task_arena arena(resolve_threads(threads));
-  arena.execute([&] {
+  in_arena(threads, [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i != r.end(); ++i) f(i);
     });

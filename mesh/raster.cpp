@@ -2,7 +2,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "parallel.hpp"
 
@@ -154,8 +153,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
     for (size_t f = 0; f < objects[o]->face_count(); ++f)
       index.emplace_back(static_cast<int>(o), static_cast<int>(f));
   std::vector<Setup> setups(index.size());
-  tbb::task_arena arena(resolve_threads(threads));
-  arena.execute([&] {
+  in_arena(threads, [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, index.size(), 1024), [&](const auto& range) {
       for (size_t k = range.begin(); k != range.end(); ++k) {
         const TriangleMesh& mesh = *objects[index[k].first];
@@ -209,7 +207,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   // Phase 2, per band of rows in parallel: every face in id order, each band writing only its
   // own rows, so every pixel sees the same faces in the same order for any thread count.
   constexpr int kBand = 16;
-  arena.execute([&] {
+  in_arena(threads, [&] {
     tbb::parallel_for(0, (g.height + kBand - 1) / kBand, [&](int band) {
       const int y_min = band * kBand, y_max = std::min(g.height, y_min + kBand);
       for (size_t id = 0; id < drawn.size(); ++id) {

@@ -93,8 +93,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   Mat3 to_world;  // camera -> world rotation, from the camera's own map
   for (int c = 0; c < 3; ++c) to_world.col(c) = camera.to_camera(scene.camera.eye + Vec3::Unit(c));
   to_world.transposeInPlace();
-  tbb::task_arena arena(so.threads);
-  arena.execute([&] {
+  in_arena(so.threads, [&] {
     tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;

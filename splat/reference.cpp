@@ -100,7 +100,6 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   RasterStats raster_stats;
   uint64_t hits = 0, misses = 0;
   double raster_seconds = 0, sample_seconds = 0, reduce_seconds = 0;
-  tbb::task_arena arena(threads);
   Progress progress("reference", static_cast<size_t>(n) * n, o.quiet);
   for (int b = 0; b < n; ++b) {
     for (int a = 0; a < n; ++a) {
@@ -114,7 +113,7 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
       if (k == 0) raster_stats = rs;
 
       Stopwatch sample_clock;
-      arena.execute([&] {
+      in_arena(threads, [&] {
         tbb::parallel_for(0, h, [&](int y) {
           for (int x = 0; x < w; ++x) {
             const int32_t f = g.face_at(x, y);
@@ -147,7 +146,7 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
         wx[t] = sampler.pixel_weight(t - reach + offset.x());
         wy[t] = sampler.pixel_weight(t - reach + offset.y());
       }
-      arena.execute([&] {
+      in_arena(threads, [&] {
         tbb::parallel_for(0, h, [&](int y) {
           for (int x = 0; x < w; ++x) {
             std::array<double, 4> acc{0, 0, 0, 0};

@@ -65,8 +65,7 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   out.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
+  in_arena(threads, [&] {
     tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;

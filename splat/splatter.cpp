@@ -7,7 +7,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include "filters/kernel_ewa.hpp"
@@ -426,7 +425,6 @@ struct Splatter::Impl {
         width(width),
         height(height),
         o(o),
-        arena(resolve_threads(o.threads)),
         tiles(make_tiles(width, height, kTile)),
         tiles_x((width + kTile - 1) / kTile),
         tiles_y((height + kTile - 1) / kTile),
@@ -490,7 +488,6 @@ struct Splatter::Impl {
   const std::vector<float>& visible_depth;
   const int width, height;
   const SplatOptions o;
-  tbb::task_arena arena;
   const std::vector<Tile> tiles;
   const int tiles_x, tiles_y;
   SplatResult r;
@@ -563,7 +560,7 @@ struct KernelSplatter final : Splatter::Impl {
         }
       });
     };
-    arena.execute([&] {
+    in_arena(o.threads, [&] {
       prepare_batch(batches[0], buffers[0]);
       bin(buffers[0].prepared, buffers[0].bins);
       for (size_t i = 1; i <= count; ++i) {
@@ -594,7 +591,7 @@ struct KernelSplatter final : Splatter::Impl {
 SplatResult Splatter::Impl::finish(const Rgba& background) {
   std::vector<uint64_t> guarded(height, 0);
   r.guarded_mask.assign(static_cast<size_t>(width) * height, 0);
-  arena.execute([&] {
+  in_arena(o.threads, [&] {
     tbb::parallel_for(0, height, [&](int y) {
       for (int x = 0; x < width; ++x) {
         const size_t i = static_cast<size_t>(y) * width + x;

@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "error.hpp"
 #include "footprint.hpp"
@@ -333,10 +332,9 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   std::vector<std::span<const Splat>> parts;
   std::atomic<uint64_t> made{0};
   const Mat3 k = camera.k();
-  tbb::task_arena arena(resolve_threads(threads));
   for (size_t wave = 0; wave + 1 < wave_start.size(); ++wave) {
     const size_t first = wave_start[wave], end = wave_start[wave + 1];
-    arena.execute([&] {
+    in_arena(threads, [&] {
       tbb::parallel_for(first, end, [&](size_t ji) {
         const Job& job = jobs[ji];
         const SceneObject& object = objects[job.object];
