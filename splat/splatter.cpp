@@ -171,8 +171,8 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   // computed below: clipping only shrinks the support, and the exact box is cut to the first-
   // order one), a pixel wider for rounding: the splat is left with an empty box. On a minified
   // plane running past the view that is nearly half of the splats.
+  const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
   {
-    const Mat2 a = j.inverse();
     const double ex = std::abs(a(0, 0)) * h.x() + std::abs(a(0, 1)) * h.y() + 1;
     const double ey = std::abs(a(1, 0)) * h.x() + std::abs(a(1, 1)) * h.y() + 1;
     if (s.x + ex < 0 || s.x - ex > width || s.y + ey < 0 || s.y - ey > height) {
@@ -234,9 +234,7 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
     r.row(0) = m.to_texture.row(0) / s.texel - s.u * m.to_texture.row(2);
     r.row(1) = m.to_texture.row(1) / s.texel - s.v * m.to_texture.row(2);
     r.row(2) = m.to_texture.row(2);
-    Mat3 shift = Mat3::Identity();
-    shift(0, 2) = s.x, shift(1, 2) = s.y;
-    r = r * shift;
+    r.col(2) = r.col(0) * double(s.x) + r.col(1) * double(s.y) + r.col(2);  // r times the shift by x_k
     for (int c = 0; c < 3; ++c)
       p.rs[c] = static_cast<float>(r(0, c)), p.rt[c] = static_cast<float>(r(1, c)),
       p.rw[c] = static_cast<float>(r(2, c));
@@ -247,7 +245,6 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
     // The first-order box bounds it too: beyond the face, a grazing face's plane runs on towards
     // its horizon, where u(x) creeps so slowly that the exact map would paint long streaks from
     // a plane the surface has already left. Near the sample the two boxes agree.
-    const Mat2 a = j.inverse();
     double lx0 = 1e300, ly0 = 1e300, lx1 = -1e300, ly1 = -1e300;
     for (int vi = 0; vi < poly.n; ++vi) {
       const Vec2 x = Vec2(s.x, s.y) + a * poly.v[vi];
