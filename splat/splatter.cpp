@@ -171,15 +171,17 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   // computed below: clipping only shrinks the support, and the exact box is cut to the first-
   // order one), a pixel wider for rounding: the splat is left with an empty box. On a minified
   // plane running past the view that is nearly half of the splats.
-  const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
   {
-    const double ex = std::abs(a(0, 0)) * h.x() + std::abs(a(0, 1)) * h.y() + 1;
-    const double ey = std::abs(a(1, 0)) * h.x() + std::abs(a(1, 1)) * h.y() + 1;
-    if (s.x + ex < 0 || s.x - ex > width || s.y + ey < 0 || s.y - ey > height) {
+    // |A| h with A = J^-1 = adj(J) / det J, times |det J|: no division on the way to the test.
+    const double det = std::abs(double(s.j11) * s.j22 - double(s.j12) * s.j21);
+    const double ex = std::abs(double(s.j22)) * h.x() + std::abs(double(s.j12)) * h.y() + det;
+    const double ey = std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y() + det;
+    if (s.x * det + ex < 0 || (s.x - width) * det > ex || s.y * det + ey < 0 || (s.y - height) * det > ey) {
       p.box = {0, 0, 0, 0};
       return p;
     }
   }
+  const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
   // The texture-space support around u_k: the kernel's box, for jsinc perhaps cut below.
   Polygon poly;
   poly.push({-h.x(), -h.y()}), poly.push({h.x(), -h.y()}), poly.push({h.x(), h.y()}),
@@ -231,8 +233,9 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
     // The face map, in this level's texels and offset by u_k: rows (S / texel - u_k W, ...).
     // Taken about x_k, so near the splat the numerators are small and floats keep them exact.
     Mat3 r;
-    r.row(0) = m.to_texture.row(0) / s.texel - s.u * m.to_texture.row(2);
-    r.row(1) = m.to_texture.row(1) / s.texel - s.v * m.to_texture.row(2);
+    const double per_texel = 1.0 / s.texel;  // exact: a texel is 2^L
+    r.row(0) = m.to_texture.row(0) * per_texel - s.u * m.to_texture.row(2);
+    r.row(1) = m.to_texture.row(1) * per_texel - s.v * m.to_texture.row(2);
     r.row(2) = m.to_texture.row(2);
     r.col(2) = r.col(0) * double(s.x) + r.col(1) * double(s.y) + r.col(2);  // r times the shift by x_k
     for (int c = 0; c < 3; ++c)
