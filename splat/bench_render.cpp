@@ -75,15 +75,27 @@ Run run_splat(const std::vector<std::string>& args, const std::string& dir, cons
   return r;
 }
 
-// The run with the median of `key` (a seconds entry) over `runs` runs.
+// For each case, the run with the median of `key` (a seconds entry) over `runs` runs. The cases
+// take turns, run by run, so a machine that speeds up or slows down over the minutes (a shared
+// virtual machine's does, by 20% and more) moves every case of a ratio alike.
+std::vector<Run> median_runs(const std::vector<std::vector<std::string>>& cases, const std::string& key, int runs,
+                             const std::string& dir, const std::string& log) {
+  std::vector<std::vector<Run>> all(cases.size());
+  for (int i = 0; i < runs; ++i)
+    for (size_t c = 0; c < cases.size(); ++c) all[c].push_back(run_splat(cases[c], dir, log));
+  std::vector<Run> median;
+  for (std::vector<Run>& r : all) {
+    std::sort(r.begin(), r.end(), [&](const Run& a, const Run& b) {
+      return a.stats["seconds"][key].get<double>() < b.stats["seconds"][key].get<double>();
+    });
+    median.push_back(r[r.size() / 2]);
+  }
+  return median;
+}
+
 Run median_run(const std::vector<std::string>& args, const std::string& key, int runs, const std::string& dir,
                const std::string& log) {
-  std::vector<Run> all;
-  for (int i = 0; i < runs; ++i) all.push_back(run_splat(args, dir, log));
-  std::sort(all.begin(), all.end(), [&](const Run& a, const Run& b) {
-    return a.stats["seconds"][key].get<double>() < b.stats["seconds"][key].get<double>();
-  });
-  return all[all.size() / 2];
+  return median_runs({args}, key, runs, dir, log)[0];
 }
 
 double seconds(const Run& r, const std::string& key) {
@@ -132,8 +144,14 @@ int run_bench_render(const BenchRenderOptions& o) {
             << "|---|---:|---:|\n";
   double oiio_aniso = 0, oiio_tri = 0;
   nlohmann::json lookups;
-  for (const std::string f : {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc", "trilinear", "ewa"}) {
-    const Run r = median_run(render("plane-zoneplate", big, "backward", f, 1), "filter", runs, dir, log);
+  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc", "trilinear",
+                                            "ewa"};
+  std::vector<std::vector<std::string>> lookup_cases;
+  for (const std::string& f : filters) lookup_cases.push_back(render("plane-zoneplate", big, "backward", f, 1));
+  const std::vector<Run> lookup_runs = median_runs(lookup_cases, "filter", runs, dir, log);
+  for (size_t fi = 0; fi < filters.size(); ++fi) {
+    const std::string& f = filters[fi];
+    const Run& r = lookup_runs[fi];
     const double n =
         r.stats["filter_stats"]["lookups"].get<double>() - r.stats["filter_stats"]["invalid"].get<double>();
     const double rate = n / seconds(r, "filter");
@@ -167,12 +185,14 @@ int run_bench_render(const BenchRenderOptions& o) {
       "|---|---:|---:|---:|---:|\n",
       big);
   double t2[2] = {0, 0};
+  std::vector<std::vector<std::string>> bunny_cases;
+  for (const char* mapping : {"backward", "forward"})
+    for (int threads : {1, 2}) bunny_cases.push_back(render("bunny-text", big, mapping, "jsinc:radius=3", threads));
+  const std::vector<Run> bunny_runs = median_runs(bunny_cases, "total", runs, dir, log);
   for (int m = 0; m < 2; ++m) {
     const std::string mapping = m ? "forward" : "backward";
-    const Run one =
-        median_run(render("bunny-text", big, mapping, "jsinc:radius=3", 1), "total", runs, dir, log);
-    const Run two =
-        median_run(render("bunny-text", big, mapping, "jsinc:radius=3", 2), "total", runs, dir, log);
+    const Run& one = bunny_runs[2 * m];
+    const Run& two = bunny_runs[2 * m + 1];
     const double s1 = seconds(one, "total") - seconds(one, "setup"),
                  s2 = seconds(two, "total") - seconds(two, "setup");
     t2[m] = seconds(two, "total");
@@ -195,21 +215,22 @@ int run_bench_render(const BenchRenderOptions& o) {
   //    number of samples itself). Times are of the stages that scale: raster, filter and shade
   //    for pixels; sampling and splatting for texels.
   std::vector<double> px, tb, tx, tf;
+  std::vector<std::vector<std::string>> pixel_cases, texel_cases;
   for (int s : {big / 2, big, 2 * big}) {
-    const Run r = median_run(render("plane-zoneplate", s, "backward", "jsinc", 2,
-                                    {fmt::format("objects.0.texture.size=[{},{}]", s, s)}),
-                             "filter", runs, dir, log);
+    pixel_cases.push_back(
+        render("plane-zoneplate", s, "backward", "jsinc", 2, {fmt::format("objects.0.texture.size=[{},{}]", s, s)}));
     px.push_back(double(s) * s);
-    tb.push_back(seconds(r, "raster") + seconds(r, "filter") + seconds(r, "shade"));
   }
   for (int t : {big / 4, big / 2, big}) {
-    const Run r = median_run(
+    texel_cases.push_back(
         render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
-               {fmt::format("objects.0.texture.size=[{},{}]", t, t), "render.forward_levels=\"level0\""}),
-        "splat", runs, dir, log);
+               {fmt::format("objects.0.texture.size=[{},{}]", t, t), "render.forward_levels=\"level0\""}));
     tx.push_back(double(t) * t);
-    tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
   }
+  for (const Run& r : median_runs(pixel_cases, "filter", runs, dir, log))
+    tb.push_back(seconds(r, "raster") + seconds(r, "filter") + seconds(r, "shade"));
+  for (const Run& r : median_runs(texel_cases, "splat", runs, dir, log))
+    tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
   const double e_pixels = exponent(px, tb), e_texels = exponent(tx, tf);
   std::cout << fmt::format(
       "\ntime ~ pixels^{:.2f} (backward jsinc, plane-zoneplate {}..{}^2, texture as large); time ~ "
