@@ -267,11 +267,10 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
   if (p.n > 0) {
     // The spans pay where the polygon fills less than 3/4 of its box (a rotated footprint).
     double area = 0;
-    for (int i = 0, j = p.n - 1; i < p.n; j = i++) {
-      area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
-      p.qs[i] = p.qy[i] != p.qy[j] ? (p.qx[i] - p.qx[j]) / (p.qy[i] - p.qy[j]) : 0.0f;
-    }
+    for (int i = 0, j = p.n - 1; i < p.n; j = i++) area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
     if (!(std::abs(area) / 2 < 0.75 * (x1 - x0) * (y1 - y0))) p.n = 0;
+    for (int i = 0, j = p.n - 1; i < p.n; j = i++)  // the edges' slopes, only for spans kept
+      p.qs[i] = p.qy[i] != p.qy[j] ? (p.qx[i] - p.qx[j]) / (p.qy[i] - p.qy[j]) : 0.0f;
   }
   p.det = std::abs(j.determinant());
   if (p.clip) {
