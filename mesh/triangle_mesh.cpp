@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -106,26 +105,38 @@ Eigen::Matrix<double, 3, 2> tangent_frame(const TriangleMesh& mesh, size_t f, in
 bool is_closed(const TriangleMesh& mesh) {
   // Positions to ids, so split seam vertices are one (quantized to 1e-9 of the mesh's size:
   // a seam's two copies come from sin and cos of 0 and 2 pi, equal only to rounding); then count
-  // every undirected edge.
+  // every undirected edge. By sorting, not maps: on the bunny (35k vertices, 105k edges) the
+  // maps' nodes took 60 ms, serial, at the start of every forward render.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double quantum = std::max(1e-300, 1e-9 * (hi - lo).norm());
-  std::map<std::array<long long, 3>, int> ids;
-  std::vector<int> id(mesh.positions.size());
+  using Key = std::array<long long, 3>;
+  std::vector<std::pair<Key, int>> keys(mesh.positions.size());
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     const Vec3 q = (mesh.positions[v] - lo) / quantum;
-    const std::array<long long, 3> key = {std::llround(q.x()), std::llround(q.y()), std::llround(q.z())};
-    id[v] = ids.try_emplace(key, static_cast<int>(ids.size())).first->second;
+    keys[v] = {{std::llround(q.x()), std::llround(q.y()), std::llround(q.z())}, static_cast<int>(v)};
   }
-  std::map<std::pair<int, int>, int> edges;
+  std::sort(keys.begin(), keys.end());
+  std::vector<int> id(mesh.positions.size());
+  for (size_t i = 0, n = 0; i < keys.size(); ++i) {
+    if (i > 0 && keys[i].first != keys[i - 1].first) ++n;
+    id[keys[i].second] = static_cast<int>(n);
+  }
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * mesh.faces.size());
   for (const auto& f : mesh.faces)
     for (int k = 0; k < 3; ++k) {
       const int a = id[f[k]], b = id[f[(k + 1) % 3]];
-      ++edges[{std::min(a, b), std::max(a, b)}];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
     }
   if (edges.empty()) return false;
-  for (const auto& [edge, count] : edges)
-    if (count != 2) return false;
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {  // every edge exactly twice
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
+  }
   return true;
 }
 
