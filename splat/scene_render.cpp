@@ -1,6 +1,5 @@
 #include "scene_render.hpp"
 
-#include <limits>
 
 #include <tbb/parallel_for.h>
 
@@ -61,7 +60,9 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   Stopwatch shade_clock;
   SceneRender out;
   out.color = objects.empty() ? Image(w, h, Image::Uninitialized{}) : std::move(albedo);
-  out.depth.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
+  // The G-buffer's depth is the render's (+inf where nothing is seen): taken, not copied, now
+  // that the filters are done with it.
+  out.depth = std::move(prepared.gbuffer.depth);
   out.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
@@ -81,7 +82,6 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         Rgba c = shade(out.color.at(x, y), sp.normal, sp.to_viewer, scene.shading);
         c.a = 1.0f;
         out.color.at(x, y) = c;
-        out.depth[i] = g.depth[i];
         out.normal[i] = sp.normal.cast<float>();
       }
     });
