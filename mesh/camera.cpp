@@ -30,8 +30,7 @@ Camera::Camera(const CameraSpec& spec, const std::string& where) : m_spec(spec) 
   m_k << m_focal, 0, -cx, 0, -m_focal, -cy, 0, 0, -1;
 }
 
-Eigen::Matrix<double, 2, 3> Camera::projection_jacobian(const Vec3& world) const {
-  const Vec3 p = to_camera(world);
+Eigen::Matrix<double, 2, 3> Camera::projection_jacobian_at(const Vec3& p) const {
   const double d = -p.z();
   // x = cx + f X / d, y = cy - f Y / d, d = -Z: derivatives in camera space, then by rotation.
   Eigen::Matrix<double, 2, 3> j;

@@ -32,7 +32,11 @@ class Camera {
   /// Homogeneous screen coordinates (x d, y d, d) of a camera-space point.
   Vec3 homogeneous(const Vec3& camera_point) const { return m_k * camera_point; }
   /// D pi: the 2x3 Jacobian of the screen position with respect to the world position.
-  Eigen::Matrix<double, 2, 3> projection_jacobian(const Vec3& world) const;
+  Eigen::Matrix<double, 2, 3> projection_jacobian(const Vec3& world) const {
+    return projection_jacobian_at(to_camera(world));
+  }
+  /// The same at a point given in camera space (to_camera(world)), for a caller that has it.
+  Eigen::Matrix<double, 2, 3> projection_jacobian_at(const Vec3& camera_point) const;
   const Mat3& k() const { return m_k; }
   /// The same camera with its image moved by `offset` pixels: pixel center (x + 1/2, y + 1/2) of
   /// the result sees what position (x + 1/2 + offset.x, y + 1/2 + offset.y) of this one sees.

@@ -127,7 +127,7 @@ struct FaceSampler {
       ++counts.back_facing;
       return;
     }
-    const Mat2 a = camera.projection_jacobian(pw) * tangent * texel;  // A = D pi T: pixels per texel
+    const Mat2 a = camera.projection_jacobian_at(pc) * tangent * texel;  // A = D pi T: pixels per texel
     if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
       ++counts.degenerate;
       return;
@@ -355,27 +355,14 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
           out.reserve(expected);
         }
         const int tw = texture.width(), th = texture.height();
+        // One sampler for the job's faces, its fields set anew for each: so its per-level
+        // lattice keeps its buffer (a fresh vector for every face was a malloc per face).
+        FaceSampler s{camera, texture, mesh, options, 0, -1, {}, {}, {}, {}, {}, {}, 0.0, {}, {}, k, out, counts,
+                      closed[job.object] != 0};
         for (size_t f = job.first_face; f < job.end_face; ++f) {
           const size_t before = counts.made;
-          FaceSampler s{camera,
-                        texture,
-                        mesh,
-                        options,
-                        f,
-                        -1,
-                        {},
-                        {},
-                        {},
-                        {},
-                        {},
-                        {},
-                        0.0,
-                        {},
-                        {},
-                        k,
-                        out,
-                        counts,
-                        closed[job.object] != 0};
+          s.face = f, s.plane = -1;
+          s.lattice.clear();
           for (int c = 0; c < 3; ++c) {
             s.p[c] = mesh.corner(f, c);
             s.u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
