@@ -158,11 +158,15 @@ inline float clip_scale(double sum, double det) {
   return static_cast<float>(1 / std::max(sum * det, 0.05));
 }
 
+// Into p, a slot of the batch's buffer reused from batch to batch: written in place (a returned
+// Prepared was a copy of its 200-odd bytes per splat), so the fields read without a flag set
+// are reset first.
 template <class K>
-Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
-                    int width, int height) {
-  Prepared<K> p;
+void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support, int width,
+             int height, Prepared<K>& p) {
   p.splat = &s;
+  p.exact = p.depth = p.clip = false;
+  p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
   Mat2 j;
   j << s.j11, s.j12, s.j21, s.j22;
   p.fp = kernel.footprint(j);
@@ -178,7 +182,7 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
     const double ey = std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y() + det;
     if (s.x * det + ex < 0 || (s.x - width) * det > ex || s.y * det + ey < 0 || (s.y - height) * det > ey) {
       p.box = {0, 0, 0, 0};
-      return p;
+      return;
     }
   }
   const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
@@ -294,7 +298,6 @@ Prepared<K> prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>&
       p.scale = clip_scale(sum, p.det);
     }
   }
-  return p;
 }
 
 // The sums of every pixel while splats come in, in the result's own arrays (row-major), so a
@@ -541,7 +544,7 @@ struct KernelSplatter final : Splatter::Impl {
         g.run([&, part, base] {
           tbb::parallel_for(tbb::blocked_range<size_t>(0, part.size(), 1024), [&](const auto& range) {
             for (size_t i = range.begin(); i != range.end(); ++i)
-              buffer.prepared[base + i] = prepare(kernel, part[i], maps, o.support, width, height);
+              prepare(kernel, part[i], maps, o.support, width, height, buffer.prepared[base + i]);
           });
         });
         base += part.size();
