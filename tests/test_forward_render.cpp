@@ -137,6 +137,26 @@ TEST_CASE("forward: a constant texture gives the constant on every pixel with we
   CHECK(weighted > 5000);
 }
 
+TEST_CASE("splats centered off screen still reach the frame's edge: the weight there is the interior's") {
+  // The plane runs past the frame on three sides. A splat whose support reaches into the frame
+  // must not be taken for out of view: if it were, the edge pixels would lose up to half their
+  // weight. The splats wholly outside are counted.
+  const SceneRender r = render(scene_from(kPlane), "jsinc:radius=2", true);
+  const int w = r.color.width(), h = r.color.height();
+  CHECK(r.stats["splats_out_of_view"].get<uint64_t>() > 10000);
+  size_t edge = 0, near_one = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (x != 0 && x != w - 1 && y != h - 1) continue;  // the left, right and bottom edges
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (!std::isfinite(r.depth[i])) continue;
+      ++edge, near_one += std::abs(r.weight[i] - 1) <= 0.05f;
+    }
+  INFO(fmt::format("{} of {} edge pixels within 0.05 of weight 1", near_one, edge));
+  CHECK(edge > 300);
+  CHECK(near_one >= 0.95 * edge);
+}
+
 TEST_CASE("splat render --mapping forward is byte-identical for 1 and 2 threads") {
   const std::string d = test::temp_folder("fwd-threads");
   const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/occlusion.json";
