@@ -78,8 +78,8 @@ Run run_splat(const std::vector<std::string>& args, const std::string& dir, cons
 // For each case, the run with the median of `key` (a seconds entry) over `runs` runs. The cases
 // take turns, run by run, so a machine that speeds up or slows down over the minutes (a shared
 // virtual machine's does, by 20% and more) moves every case of a ratio alike.
-std::vector<Run> median_runs(const std::vector<std::vector<std::string>>& cases, const std::string& key, int runs,
-                             const std::string& dir, const std::string& log) {
+std::vector<Run> median_runs(const std::vector<std::vector<std::string>>& cases, const std::string& key,
+                             int runs, const std::string& dir, const std::string& log) {
   std::vector<std::vector<Run>> all(cases.size());
   for (int i = 0; i < runs; ++i)
     for (size_t c = 0; c < cases.size(); ++c) all[c].push_back(run_splat(cases[c], dir, log));
@@ -144,10 +144,11 @@ int run_bench_render(const BenchRenderOptions& o) {
             << "|---|---:|---:|\n";
   double oiio_aniso = 0, oiio_tri = 0;
   nlohmann::json lookups;
-  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc", "trilinear",
-                                            "ewa"};
+  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
+                                            "trilinear", "ewa"};
   std::vector<std::vector<std::string>> lookup_cases;
-  for (const std::string& f : filters) lookup_cases.push_back(render("plane-zoneplate", big, "backward", f, 1));
+  for (const std::string& f : filters)
+    lookup_cases.push_back(render("plane-zoneplate", big, "backward", f, 1));
   const std::vector<Run> lookup_runs = median_runs(lookup_cases, "filter", runs, dir, log);
   for (size_t fi = 0; fi < filters.size(); ++fi) {
     const std::string& f = filters[fi];
@@ -187,7 +188,8 @@ int run_bench_render(const BenchRenderOptions& o) {
   double t2[2] = {0, 0};
   std::vector<std::vector<std::string>> bunny_cases;
   for (const char* mapping : {"backward", "forward"})
-    for (int threads : {1, 2}) bunny_cases.push_back(render("bunny-text", big, mapping, "jsinc:radius=3", threads));
+    for (int threads : {1, 2})
+      bunny_cases.push_back(render("bunny-text", big, mapping, "jsinc:radius=3", threads));
   const std::vector<Run> bunny_runs = median_runs(bunny_cases, "total", runs, dir, log);
   for (int m = 0; m < 2; ++m) {
     const std::string mapping = m ? "forward" : "backward";
@@ -217,8 +219,8 @@ int run_bench_render(const BenchRenderOptions& o) {
   std::vector<double> px, tb, tx, tf;
   std::vector<std::vector<std::string>> pixel_cases, texel_cases;
   for (int s : {big / 2, big, 2 * big}) {
-    pixel_cases.push_back(
-        render("plane-zoneplate", s, "backward", "jsinc", 2, {fmt::format("objects.0.texture.size=[{},{}]", s, s)}));
+    pixel_cases.push_back(render("plane-zoneplate", s, "backward", "jsinc", 2,
+                                 {fmt::format("objects.0.texture.size=[{},{}]", s, s)}));
     px.push_back(double(s) * s);
   }
   for (int t : {big / 4, big / 2, big}) {

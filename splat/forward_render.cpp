@@ -63,7 +63,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                             level0_sample_count(objects) > static_cast<double>(sample_options.budget));
   sample_options.where = scene.file;
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
-  Stopwatch sums_clock;     // the splatter's per-pixel sums are the splat stage's
+  Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
   Splatter splatter(filter, samples.maps, g.depth, w, h, so);
   double splat_seconds = sums_clock.seconds();
   uint64_t splat_count = 0;

@@ -1,6 +1,5 @@
 #include "scene_render.hpp"
 
-
 #include <tbb/parallel_for.h>
 
 #include "backward.hpp"

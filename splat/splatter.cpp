@@ -96,8 +96,9 @@ inline void row_centers(const Splat& s, int xa, int py, int n, float* dx, float*
 // none). A pixel off the support (its ray misses the face's plane in front of the camera, or the
 // clip cuts it) gets the offset kFar, where every kernel is zero.
 template <class K>
-inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restrict dx, const float* __restrict dy,
-                    int n, float* __restrict ds, float* __restrict dt, float* __restrict depth) {
+inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restrict dx,
+                    const float* __restrict dy, int n, float* __restrict ds, float* __restrict dt,
+                    float* __restrict depth) {
   // Everything in locals, so the compiler knows the stores cannot change it and vectorizes.
   const float h2 = p.clip ? p.h2 : std::numeric_limits<float>::infinity(), e2x = p.e2x, e2y = p.e2y;
   if (p.exact) {
@@ -128,8 +129,8 @@ inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restric
 // The kernel's weights of the n pixels of row py from xa (n <= kTile), and their depths: the one
 // evaluation both the tiles and the clipped splats' mass use, so the two sum the same numbers.
 template <class K>
-inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* ds, const float* dt, float* weight,
-                           int n) {
+inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* ds, const float* dt,
+                           float* weight, int n) {
   if constexpr (std::is_same_v<K, JsincKernel>)
     jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s, p.fp.inv_t,
                   ds, dt, weight, n);
@@ -162,8 +163,8 @@ inline float clip_scale(double sum, double det) {
 // Prepared was a copy of its 200-odd bytes per splat), so the fields read without a flag set
 // are reset first.
 template <class K>
-void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support, int width,
-             int height, Prepared<K>& p) {
+void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
+             int width, int height, Prepared<K>& p) {
   p.splat = &s;
   p.exact = p.depth = p.clip = false;
   p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
@@ -271,7 +272,8 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   if (p.n > 0) {
     // The spans pay where the polygon fills less than 3/4 of its box (a rotated footprint).
     double area = 0;
-    for (int i = 0, j = p.n - 1; i < p.n; j = i++) area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
+    for (int i = 0, j = p.n - 1; i < p.n; j = i++)
+      area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
     if (!(std::abs(area) / 2 < 0.75 * (x1 - x0) * (y1 - y0))) p.n = 0;
     for (int i = 0, j = p.n - 1; i < p.n; j = i++)  // the edges' slopes, only for spans kept
       p.qs[i] = p.qy[i] != p.qy[j] ? (p.qx[i] - p.qx[j]) / (p.qy[i] - p.qy[j]) : 0.0f;
@@ -359,7 +361,8 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
     const float* __restrict visible = sums.visible;
     const size_t width = sums.width;
     const bool coverage = o.visibility == Visibility::coverage;
-    const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny, nz = s.nz;
+    const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny,
+                nz = s.nz;
     k = 0;
     for (int py = y0; py < y1; ++py) {
       for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {

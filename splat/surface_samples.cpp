@@ -357,7 +357,24 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         const int tw = texture.width(), th = texture.height();
         // One sampler for the job's faces, its fields set anew for each: so its per-level
         // lattice keeps its buffer (a fresh vector for every face was a malloc per face).
-        FaceSampler s{camera, texture, mesh, options, 0, -1, {}, {}, {}, {}, {}, {}, 0.0, {}, {}, k, out, counts,
+        FaceSampler s{camera,
+                      texture,
+                      mesh,
+                      options,
+                      0,
+                      -1,
+                      {},
+                      {},
+                      {},
+                      {},
+                      {},
+                      {},
+                      0.0,
+                      {},
+                      {},
+                      k,
+                      out,
+                      counts,
                       closed[job.object] != 0};
         for (size_t f = job.first_face; f < job.end_face; ++f) {
           const size_t before = counts.made;
