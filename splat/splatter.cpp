@@ -126,8 +126,7 @@ inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restric
   }
 }
 
-// The kernel's weights of the n pixels of row py from xa (n <= kTile), and their depths: the one
-// evaluation both the tiles and the clipped splats' mass use, so the two sum the same numbers.
+// The kernel's weights at n texture offsets.
 template <class K>
 inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* ds, const float* dt,
                            float* weight, int n) {
@@ -138,6 +137,8 @@ inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* d
     for (int m = 0; m < n; ++m) weight[m] = kernel.weight(p.fp, ds[m], dt[m]);
 }
 
+// The weights of the n pixels of row py from xa (n <= kTile), and their depths, for a clipped
+// splat's mass: the tiles' own evaluation element by element, so the two sum the same numbers.
 template <class K>
 inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, int n, float* weight,
                         float* depth) {
@@ -328,11 +329,10 @@ void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* fi
     const int y0 = std::max(p.box.y0, tile.y0), y1 = std::min(p.box.y1, tile.y1);
     const int bw = x1 - x0, bh = y1 - y0;
     if (bw <= 0 || bh <= 0) continue;
-    // Pass 1: the weights (and inverse depths) of the support's part in this tile, row by row:
-    // first the offsets, in a loop the compiler vectorizes (an offset off the support is made
-    // far, where every kernel is zero), then the kernel's table lookups.
-    // The offsets of all rows first, then their weights in one call: a minified splat's rows
-    // are a few pixels long, too short for the lookups' vector loop.
+    // Pass 1: the weights (and inverse depths) of the support's part in this tile: the pixel
+    // centers of all its rows, then their offsets in one loop the compiler vectorizes (an offset
+    // off the support is made far, where every kernel is zero), then the kernel's table lookups
+    // in one call. A minified splat's rows are a few pixels long, too short for a loop each.
     float dx[kTile * kTile], dy[kTile * kTile], ds[kTile * kTile], dt[kTile * kTile];
     float weight[kTile * kTile], depth[kTile * kTile];
     int16_t row_a[kTile], row_b[kTile];
