@@ -341,13 +341,15 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         const TriangleMesh& mesh = object.mesh;
         const Texture& texture = object.texture;
         const int levels = options.pyramid ? quadtree_levels(texture) : 0;
-        SampleCounts& counts = job_counts[ji - first];
-        counts = SampleCounts{};
+        // The job's counts and samples are held here, on its own task, while it runs: held in
+        // the slots' arrays, neighbouring jobs on two threads wrote the same cache lines at
+        // every sample (the counters, the vectors' ends), and sampling scaled 1.2x.
+        SampleCounts counts;
         counts.by_level.assign(levels + 1, 0);
         // At level 0, sized up front to the job's texels, with a texel more per row for the
         // edges: grown by doubling (and kept by a slot from wave to wave), the buffers held
         // twice the samples. The pyramid's samples are fewer than the texels: left to grow.
-        SplatList& out = job_splats[ji - first];
+        SplatList out = std::move(job_splats[ji - first]);
         out.clear();
         if (levels == 0) {
           const size_t expected = static_cast<size_t>(job.texels * 1.02 + job.rows) + 64;
@@ -411,6 +413,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
                 "size, the uv scale or the filter's max_footprint",
                 options.budget / 1'000'000);
         }
+        job_counts[ji - first] = std::move(counts);
+        job_splats[ji - first] = std::move(out);
       });
     });
     parts.clear();
