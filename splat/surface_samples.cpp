@@ -251,8 +251,9 @@ double strip_area(const Vec2 t[3], double ya, double yb) {
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                             const SampleOptions& options, int threads, SurfaceSamples& r,
                             const SampleSink& sink) {
-  // Jobs in output order: runs of up to 256 small faces, or one band of rows of a large face
-  // (a plane of two triangles is otherwise one job on one thread).
+  // Jobs in output order: runs of up to 256 small faces and 2^12 texels, or one band of rows of
+  // a large face (a plane of two triangles is otherwise one job on one thread). A run of 256 of
+  // bunny-text's faces is 19k texels, more than half a wave, and held up the wave's other thread.
   struct Job {
     size_t object, first_face, end_face;
     int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
@@ -264,6 +265,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   std::vector<size_t> map_base;
   size_t face_total = 0;
   constexpr size_t kFacesPerJob = 256;
+  constexpr double kTexelsPerJob = 1 << 12;
   for (size_t o = 0; o < objects.size(); ++o) {
     map_base.push_back(face_total);
     const TriangleMesh& mesh = objects[o].mesh;
@@ -291,7 +293,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
       }
       const bool large = f < n && r1 - r0 > 2 * band;
-      if (f == n || large || f - run_start == kFacesPerJob) {
+      if (f == n || large || f - run_start == kFacesPerJob || run_texels + texels > kTexelsPerJob) {
         if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_texels, run_rows});
         run_start = f, run_texels = 0, run_rows = 0;
       }
