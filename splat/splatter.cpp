@@ -16,6 +16,7 @@
 #include "filters/kernel_tent_box.hpp"
 #include "footprint.hpp"
 #include "parallel.hpp"
+#include "polygon.hpp"
 #include "splat_weights.hpp"
 
 namespace splat {
@@ -148,12 +149,8 @@ inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, i
   offset_weights(kernel, p, ds, dt, weight, n);
 }
 
-// A convex polygon of at most 8 corners: a box cut by two lines has at most 6.
-struct Polygon {
-  Vec2 v[8];
-  int n = 0;
-  void push(const Vec2& p) { v[n++] = p; }
-};
+// A box cut by two lines has at most 6 corners.
+using Polygon = ConvexPolygon<8>;
 
 // 1 / the clipped splat's mass |det J| sum w, bounded where the clip leaves little.
 inline float clip_scale(double sum, double det) {
@@ -204,16 +201,8 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
         p.clip = true;
         p.e2x = static_cast<float>(pf.e2.x()), p.e2y = static_cast<float>(pf.e2.y());
         p.h2 = static_cast<float>(h2);
-        for (double side : {1.0, -1.0}) {  // Sutherland-Hodgman against side (du . e2) <= h2
-          Polygon cut;
-          for (int i = 0; i < poly.n; ++i) {
-            const Vec2 &u0 = poly.v[i], &u1 = poly.v[(i + 1) % poly.n];
-            const double f0 = h2 - side * u0.dot(pf.e2), f1 = h2 - side * u1.dot(pf.e2);
-            if (f0 >= 0) cut.push(u0);
-            if ((f0 >= 0) != (f1 >= 0)) cut.push(u0 + (u1 - u0) * (f0 / (f0 - f1)));
-          }
-          poly = cut;
-        }
+        for (double side : {1.0, -1.0})  // cut to side (du . e2) <= h2
+          poly = clip(poly, [&](const Vec2& u) { return h2 - side * u.dot(pf.e2); });
       }
     }
   }

@@ -10,6 +10,7 @@
 #include "error.hpp"
 #include "footprint.hpp"
 #include "parallel.hpp"
+#include "polygon.hpp"
 #include "raster.hpp"
 
 namespace splat {
@@ -224,26 +225,13 @@ SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, con
 
 namespace {
 
-// The area of triangle t that lies in the strip ya <= y <= yb: the triangle cut by the strip's
-// two lines (Sutherland-Hodgman), then the shoelace formula. A band's samples are about this.
+// The area of triangle t that lies in the strip ya <= y <= yb: a band's samples are about this.
 double strip_area(const Vec2 t[3], double ya, double yb) {
-  Vec2 a[16], b[16];  // each cut adds a corner per sign change: at most 2 n of n
-  int n = 3;
-  for (int c = 0; c < 3; ++c) a[c] = t[c];
-  for (int side = 0; side < 2; ++side) {
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-      const Vec2 &p = a[i], &q = a[(i + 1) % n];
-      const double fp = side ? yb - p.y() : p.y() - ya, fq = side ? yb - q.y() : q.y() - ya;
-      if (fp >= 0) b[m++] = p;
-      if ((fp >= 0) != (fq >= 0)) b[m++] = p + (q - p) * (fp / (fp - fq));
-    }
-    n = m;
-    std::copy(b, b + n, a);
-  }
-  double area = 0;
-  for (int i = 0, j = n - 1; i < n; j = i++) area += a[j].x() * a[i].y() - a[i].x() * a[j].y();
-  return std::abs(area) / 2;
+  ConvexPolygon<8> p;
+  for (int c = 0; c < 3; ++c) p.push(t[c]);
+  p = clip(p, [&](const Vec2& u) { return u.y() - ya; });
+  p = clip(p, [&](const Vec2& u) { return yb - u.y(); });
+  return area(p);
 }
 
 }  // namespace

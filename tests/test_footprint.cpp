@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 
 #include "footprint.hpp"
+#include "polygon.hpp"
 
 using namespace splat;
 
@@ -55,4 +56,21 @@ TEST_CASE("EWA covariance is (J J^T + I) / 4") {
   CHECK(v(1, 1) == doctest::Approx((0.25 + 9 + 1) / 4.0));
   // The identity map: a Gaussian of variance 1/4 (pixel) plus 1/4 (texel).
   CHECK(ewa_covariance(Mat2::Identity()).isApprox(Mat2::Identity() * 0.5));
+}
+
+TEST_CASE("a convex polygon cut by half-planes keeps the part inside, with its exact area") {
+  ConvexPolygon<8> square;
+  for (const Vec2& c : {Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2)}) square.push(c);
+  CHECK(area(square) == doctest::Approx(4).epsilon(1e-15));
+  // Across a corner: x + y <= 1 leaves the triangle (0,0), (1,0), (0,1), of area 1/2.
+  const ConvexPolygon<8> corner = clip(square, [](const Vec2& u) { return 1 - u.x() - u.y(); });
+  CHECK(corner.n == 3);
+  CHECK(area(corner) == doctest::Approx(0.5).epsilon(1e-15));
+  // Two parallel cuts, |x - y| <= 1: a hexagon, the square less two corners of area 1/2 each.
+  ConvexPolygon<8> band = clip(square, [](const Vec2& u) { return 1 - (u.x() - u.y()); });
+  band = clip(band, [](const Vec2& u) { return 1 + (u.x() - u.y()); });
+  CHECK(band.n == 6);
+  CHECK(area(band) == doctest::Approx(3).epsilon(1e-15));
+  // Wholly outside: nothing is left.
+  CHECK(clip(square, [](const Vec2& u) { return -1 - u.x(); }).n == 0);
 }

@@ -1,0 +1,47 @@
+#pragma once
+/// Convex polygons of a few corners: a cut by a half-plane (Sutherland-Hodgman) and the area.
+/// The splatter cuts a footprint's support to its aspect with it; the sampler measures the part
+/// of a triangle in a band of rows.
+
+#include <cmath>
+
+#include "linalg.hpp"
+
+namespace splat {
+
+/// A convex polygon of at most N corners, in order.
+template <int N>
+struct ConvexPolygon {
+  Vec2 v[N];
+  int n = 0;
+  /// Past N corners (a polygon made non-convex by rounding) the corner is dropped, not written
+  /// past the end.
+  void push(const Vec2& p) {
+    if (n < N) v[n++] = p;
+  }
+};
+
+/// The part of p where inside(u) >= 0, for an affine `inside` (a half-plane): the corners kept,
+/// and where an edge crosses, the point at the fraction inside(u0) / (inside(u0) - inside(u1))
+/// along it. A cut adds at most one corner to a convex polygon.
+template <int N, class F>
+ConvexPolygon<N> clip(const ConvexPolygon<N>& p, F&& inside) {
+  ConvexPolygon<N> cut;
+  for (int i = 0; i < p.n; ++i) {
+    const Vec2 &u0 = p.v[i], &u1 = p.v[(i + 1) % p.n];
+    const double f0 = inside(u0), f1 = inside(u1);
+    if (f0 >= 0) cut.push(u0);
+    if ((f0 >= 0) != (f1 >= 0)) cut.push(u0 + (u1 - u0) * (f0 / (f0 - f1)));
+  }
+  return cut;
+}
+
+/// The area (shoelace formula).
+template <int N>
+double area(const ConvexPolygon<N>& p) {
+  double a = 0;
+  for (int i = 0, j = p.n - 1; i < p.n; j = i++) a += p.v[j].x() * p.v[i].y() - p.v[i].x() * p.v[j].y();
+  return std::abs(a) / 2;
+}
+
+}  // namespace splat
