@@ -1,7 +1,8 @@
 #pragma once
 /// Convex polygons of a few corners: a cut by a half-plane (Sutherland-Hodgman) and the area.
 /// The splatter cuts a footprint's support to its aspect with it; the sampler measures the part
-/// of a triangle in a band of rows.
+/// of a triangle in a band of rows; the rasterizer cuts triangles to the near plane and the
+/// guard band.
 
 #include <cmath>
 
@@ -9,14 +10,15 @@
 
 namespace splat {
 
-/// A convex polygon of at most N corners, in order.
-template <int N>
+/// A convex polygon of at most N corners, in order: points P in the plane, or in space for a
+/// planar polygon cut by planes (the rasterizer's triangle against the near plane).
+template <int N, class P = Vec2>
 struct ConvexPolygon {
-  Vec2 v[N];
+  P v[N];
   int n = 0;
   /// Past N corners (a polygon made non-convex by rounding) the corner is dropped, not written
   /// past the end.
-  void push(const Vec2& p) {
+  void push(const P& p) {
     if (n < N) v[n++] = p;
   }
 };
@@ -24,11 +26,11 @@ struct ConvexPolygon {
 /// The part of p where inside(u) >= 0, for an affine `inside` (a half-plane): the corners kept,
 /// and where an edge crosses, the point at the fraction inside(u0) / (inside(u0) - inside(u1))
 /// along it. A cut adds at most one corner to a convex polygon.
-template <int N, class F>
-ConvexPolygon<N> clip(const ConvexPolygon<N>& p, F&& inside) {
-  ConvexPolygon<N> cut;
+template <int N, class P, class F>
+ConvexPolygon<N, P> clip(const ConvexPolygon<N, P>& p, F&& inside) {
+  ConvexPolygon<N, P> cut;
   for (int i = 0; i < p.n; ++i) {
-    const Vec2 &u0 = p.v[i], &u1 = p.v[(i + 1) % p.n];
+    const P &u0 = p.v[i], &u1 = p.v[(i + 1) % p.n];
     const double f0 = inside(u0), f1 = inside(u1);
     if (f0 >= 0) cut.push(u0);
     if ((f0 >= 0) != (f1 >= 0)) cut.push(u0 + (u1 - u0) * (f0 / (f0 - f1)));

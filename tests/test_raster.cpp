@@ -170,3 +170,51 @@ TEST_CASE("a constant texture renders as that constant on every covered pixel, f
     CHECK(covered > 2000);
   }
 }
+
+TEST_CASE("a ground triangle running behind the camera covers exactly the pixels whose rays meet it") {
+  // The triangle lies in the plane y = -1 and reaches behind the eye, so the rasterizer cuts it
+  // at the near plane: at near = 2.5 the cut runs across the view (the ground's bottom rows lie
+  // nearer, at depth 1.7); at near = 1e-6 the cut's corners lie some 10^7 pixels off screen and
+  // the guard band cuts it again. Expected: a pixel is covered where the ray through its center
+  // meets the triangle at depth >= near (pixels within 0.01 of an edge or 1% of the near
+  // plane are not judged).
+  TriangleMesh ground;
+  ground.positions = {Vec3(-50, -1, 5), Vec3(50, -1, 5), Vec3(0, -1, -100),  // the ground
+                      Vec3(0, 0, 5),    Vec3(1, 0, 5),   Vec3(0, 1, 5),      // wholly behind
+                      Vec3(0, 0, -2),   Vec3(0, 1, -3),  Vec3(0, 0, -4)};    // edge-on: x = 0
+  ground.faces = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+  for (double near : {2.5, 1e-6}) {
+    CAPTURE(near);
+    CameraSpec spec;
+    spec.eye = Vec3(0, 0, 0), spec.target = Vec3(0, 0, -1), spec.fov_y_deg = 60;
+    spec.width = spec.height = 64, spec.near = near;
+    const Camera camera(spec, "test");
+    RasterStats stats;
+    const GBuffer g = rasterize(camera, {&ground}, stats, 2);
+    CHECK(stats.faces == 3);
+    CHECK(stats.behind == 1);
+    CHECK(stats.edge_on == 1);
+    const Mat3 k_inv = camera.k().inverse();
+    Vec3 a = camera.to_camera(ground.corner(0, 0)), b = camera.to_camera(ground.corner(0, 1)),
+         c = camera.to_camera(ground.corner(0, 2));
+    const Vec3 n = (b - a).cross(c - a);
+    int judged = 0, covered = 0, wrong = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        // The camera-space point at depth 1 on the pixel's ray (homogeneous = K p, depth = d).
+        const Vec3 r = k_inv * Vec3(x + 0.5, y + 0.5, 1);
+        const double t = n.dot(a) / n.dot(r);  // the ray t r meets the plane; depth t
+        const Vec3 q = t * r;
+        auto side = [&](const Vec3& u, const Vec3& v) { return n.dot((v - u).cross(q - u)) / n.norm(); };
+        const double e = std::min({side(a, b), side(b, c), side(c, a)});
+        if (t > 0 && (std::abs(e) < 0.01 || std::abs(t - near) < 1e-2 * near)) continue;
+        const bool expected = t > 0 && e > 0 && t >= near;
+        const bool seen = g.face_at(x, y) >= 0;
+        ++judged, covered += seen, wrong += seen != expected;
+      }
+    INFO(fmt::format("{} pixels judged, {} covered, {} wrong", judged, covered, wrong));
+    CHECK(judged > 4000);
+    CHECK(covered > (near > 1 ? 900 : 1900));  // the lower half of the view, less the near rows
+    CHECK(wrong == 0);
+  }
+}
