@@ -203,15 +203,37 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
     drawn.push_back(static_cast<int32_t>(k));
     g.faces.push_back({index[k].first, index[k].second, su.inverse});
   }
-  // Phase 2, per band of rows in parallel: every face in id order, each band writing only its
-  // own rows, so every pixel sees the same faces in the same order for any thread count.
+  // Phase 2, per band of rows in parallel: the band's faces in id order, each band writing only
+  // its own rows, so every pixel sees the same faces in the same order for any thread count.
+  // Each band gets its list of faces first (a counting sort by band): scanning every face for
+  // every band read a cache line per face per band, 280 MB for the bunny at 1024^2.
   constexpr int kBand = 16;
+  const int bands = (g.height + kBand - 1) / kBand;
+  auto band_range = [&](const Setup& su) {
+    return std::pair{std::max(su.y0, 0) / kBand, std::min(su.y1, g.height - 1) / kBand};
+  };
+  std::vector<uint32_t> band_start(bands + 1, 0), band_faces;
+  for (int32_t k : drawn) {
+    const auto [b0, b1] = band_range(setups[k]);
+    for (int b = b0; b <= b1 && setups[k].y0 < g.height && setups[k].y1 >= 0; ++b) ++band_start[b + 1];
+  }
+  for (int b = 0; b < bands; ++b) band_start[b + 1] += band_start[b];
+  band_faces.resize(band_start.back());
+  {
+    std::vector<uint32_t> fill(band_start.begin(), band_start.end() - 1);
+    for (size_t id = 0; id < drawn.size(); ++id) {
+      const Setup& su = setups[drawn[id]];
+      const auto [b0, b1] = band_range(su);
+      for (int b = b0; b <= b1 && su.y0 < g.height && su.y1 >= 0; ++b)
+        band_faces[fill[b]++] = static_cast<uint32_t>(id);
+    }
+  }
   in_arena(threads, [&] {
-    tbb::parallel_for(0, (g.height + kBand - 1) / kBand, [&](int band) {
+    tbb::parallel_for(0, bands, [&](int band) {
       const int y_min = band * kBand, y_max = std::min(g.height, y_min + kBand);
-      for (size_t id = 0; id < drawn.size(); ++id) {
+      for (uint32_t n = band_start[band]; n < band_start[band + 1]; ++n) {
+        const uint32_t id = band_faces[n];
         const Setup& su = setups[drawn[id]];
-        if (su.y1 < y_min || su.y0 >= y_max) continue;
         const Mat3& inv = g.faces[id].screen_to_bary;
         auto fixed = [&](int c) { return Fixed{su.fx[c], su.fy[c]}; };
         for (int k = 1; k + 1 < su.n; ++k)
