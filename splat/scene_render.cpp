@@ -62,7 +62,9 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   // The G-buffer's depth is the render's (+inf where nothing is seen): taken, not copied, now
   // that the filters are done with it.
   out.depth = std::move(prepared.gbuffer.depth);
-  out.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
+  // Left unset here and written by the pass below, pixel by pixel on every thread: zeroing it
+  // first was a serial first touch of 12 B a pixel.
+  out.normal.resize(static_cast<size_t>(w) * h);
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
   in_arena(threads, [&] {
@@ -72,6 +74,7 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         const int32_t f = g.face[i];
         if (f < 0) {
           out.color.at(x, y) = background;
+          out.normal[i] = Vec3f::Zero();
           continue;
         }
         const ScreenFace& sf = g.faces[f];
