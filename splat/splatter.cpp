@@ -157,18 +157,54 @@ inline float clip_scale(double sum, double det) {
   return static_cast<float>(1 / std::max(sum * det, 0.05));
 }
 
+// What binning needs of a splat, for every splat of a batch. A splat whose support lies in one
+// tile (most: a minified splat is a few pixels wide) is `deferred`: prepared by the thread that
+// splats that tile, just before it does, so its 200-odd prepared bytes never cross between the
+// cores (on two threads prepare() took twice the cycles when a batch's slots were written by
+// one core and read by the other) and take no slot in the batch's buffer.
+template <class K>
+struct Rough {
+  const Splat* splat;
+  typename K::Footprint fp;  ///< computed for the box, handed on to prepare()
+  Box box;  ///< to bin by: deferred, the first-order box; else the prepared box (empty: out of view)
+  bool deferred = false;
+  bool clip = false;  ///< not deferred: the prepared splat's support is clipped
+};
+
+// The first-order screen box of the splat's whole support, a pixel wider for rounding: it holds
+// the box prepare() computes (clipping only shrinks the support, and the exact box is cut to
+// the first-order one), so if it meets one tile the exact box meets no other. False where
+// |det J| is zero or not finite (prepare() has the last word there).
+template <class K>
+bool rough_box(const K& kernel, const Splat& s, typename K::Footprint& fp, Box& box) {
+  Mat2 j;
+  j << s.j11, s.j12, s.j21, s.j22;
+  fp = kernel.footprint(j);
+  const Vec2 h = kernel.half_extent(fp);
+  const double det = std::abs(double(s.j11) * s.j22 - double(s.j12) * s.j21);
+  if (!(det > 0) || !std::isfinite(det)) return false;
+  // |A| h + 1 with A = J^-1 = adj(J) / det J
+  const double ex = (std::abs(double(s.j22)) * h.x() + std::abs(double(s.j12)) * h.y()) / det + 1;
+  const double ey = (std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y()) / det + 1;
+  if (!std::isfinite(ex) || !std::isfinite(ey)) return false;
+  auto lo = [](double v) { return static_cast<int>(std::clamp(std::ceil(v - 0.5), -1e9, 1e9)); };
+  auto hi = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 0.5), -1e9, 1e9)) + 1; };
+  box = {lo(s.x - ex), lo(s.y - ey), hi(s.x + ex), hi(s.y + ey)};
+  return true;
+}
+
 // Into p, a slot of the batch's buffer reused from batch to batch: written in place (a returned
 // Prepared was a copy of its 200-odd bytes per splat), so the fields read without a flag set
 // are reset first.
 template <class K>
 void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
-             int width, int height, Prepared<K>& p) {
+             int width, int height, Prepared<K>& p, const typename K::Footprint* fp = nullptr) {
   p.splat = &s;
   p.exact = p.depth = p.clip = false;
   p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
   Mat2 j;
   j << s.j11, s.j12, s.j21, s.j22;
-  p.fp = kernel.footprint(j);
+  p.fp = fp ? *fp : kernel.footprint(j);
   const Vec2 h = kernel.half_extent(p.fp);
   // Out of view, known from the first-order box of the whole support (which holds the box
   // computed below: clipping only shrinks the support, and the exact box is cut to the first-
@@ -306,80 +342,104 @@ struct Sums {
   int width;
 };
 
+// What a tile's splatting counts, summed over the tiles when the splatter finishes.
+struct TileCounts {
+  uint64_t evaluations = 0, clipped = 0, out_of_view = 0;
+};
+
+// Adds the prepared splat's part in the tile to the sums.
 template <class K>
-void splat_tile(const K& kernel, const Prepared<K>* prepared, const uint32_t* first, const uint32_t* last,
-                const Sums& sums, const Tile& tile, const SplatOptions& o, uint64_t& evaluations) {
+void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Tile& tile,
+               const SplatOptions& o, TileCounts& counts) {
   const float tol = static_cast<float>(o.depth_tolerance);
   const bool depth_test = o.visibility == Visibility::mesh_depth || o.visibility == Visibility::coverage;
-  for (const uint32_t* it = first; it != last; ++it) {
-    const Prepared<K>& p = prepared[*it];
-    const Splat& s = *p.splat;
-    const int x0 = std::max(p.box.x0, tile.x0), x1 = std::min(p.box.x1, tile.x1);
-    const int y0 = std::max(p.box.y0, tile.y0), y1 = std::min(p.box.y1, tile.y1);
-    const int bw = x1 - x0, bh = y1 - y0;
-    if (bw <= 0 || bh <= 0) continue;
-    // Pass 1: the weights (and inverse depths) of the support's part in this tile: the pixel
-    // centers of all its rows, then their offsets in one loop the compiler vectorizes (an offset
-    // off the support is made far, where every kernel is zero), then the kernel's table lookups
-    // in one call. A minified splat's rows are a few pixels long, too short for a loop each.
-    float dx[kTile * kTile], dy[kTile * kTile], ds[kTile * kTile], dt[kTile * kTile];
-    float weight[kTile * kTile], depth[kTile * kTile];
-    int16_t row_a[kTile], row_b[kTile];
-    int k = 0;
-    for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
-    for_each_span(p, x0, x1, y0, y1, [&](int py, int xa, int xb) {
-      row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
-      row_centers(s, xa, py, xb - xa, dx + k, dy + k);
-      k += xb - xa;
-    });
-    offsets(p, s, dx, dy, k, ds, dt, depth);
-    offset_weights(kernel, p, ds, dt, weight, k);
-    evaluations += k;
-    double sum = 0;
-    if (!(p.scale > 0))
-      for (int m = 0; m < k; ++m) sum += weight[m];
-    const float scale = p.scale > 0 ? p.scale : clip_scale(sum, p.det);
-    // Pass 2: the sums. Everything in locals and restrict pointers: through the stores to the
-    // sums, GCC otherwise reloads every pointer and the splat's color for each pixel.
-    Rgba* __restrict wc = sums.wc;
-    float* __restrict sw = sums.w;
-    uint32_t* __restrict count = sums.count;
-    Vec3f* __restrict wn = sums.wn;
-    float* __restrict wd = sums.wd;
-    float* __restrict zbuf = sums.z;
-    const float* __restrict visible = sums.visible;
-    const size_t width = sums.width;
-    const bool coverage = o.visibility == Visibility::coverage;
-    const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny,
-                nz = s.nz;
-    k = 0;
-    for (int py = y0; py < y1; ++py) {
-      for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {
-        const float w = weight[k] * scale;
-        if (w == 0.0f) continue;
-        const size_t i = py * width + px;
-        const float d = depth[k];
-        if (d > 0 && depth_test) {
-          const float v = visible[i];
-          if (!std::isfinite(v) ? coverage : std::abs(d - v) > tol * v) continue;
-        } else if (d > 0 && zbuf) {
-          // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
-          float& z = zbuf[i];
-          if (d < z * (1 - tol)) {
-            wc[i] = Rgba{}, sw[i] = 0, count[i] = 0, wn[i] = Vec3f::Zero(), wd[i] = 0;
-            z = d;
-          } else if (d > z * (1 + tol)) {
-            continue;
-          }
-          z = std::min(z, d);
+  const Splat& s = *p.splat;
+  const int x0 = std::max(p.box.x0, tile.x0), x1 = std::min(p.box.x1, tile.x1);
+  const int y0 = std::max(p.box.y0, tile.y0), y1 = std::min(p.box.y1, tile.y1);
+  const int bw = x1 - x0, bh = y1 - y0;
+  if (bw <= 0 || bh <= 0) return;
+  // Pass 1: the weights (and inverse depths) of the support's part in this tile: the pixel
+  // centers of all its rows, then their offsets in one loop the compiler vectorizes (an offset
+  // off the support is made far, where every kernel is zero), then the kernel's table lookups
+  // in one call. A minified splat's rows are a few pixels long, too short for a loop each.
+  float dx[kTile * kTile], dy[kTile * kTile], ds[kTile * kTile], dt[kTile * kTile];
+  float weight[kTile * kTile], depth[kTile * kTile];
+  int16_t row_a[kTile], row_b[kTile];
+  int k = 0;
+  for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
+  for_each_span(p, x0, x1, y0, y1, [&](int py, int xa, int xb) {
+    row_a[py - y0] = static_cast<int16_t>(xa), row_b[py - y0] = static_cast<int16_t>(xb);
+    row_centers(s, xa, py, xb - xa, dx + k, dy + k);
+    k += xb - xa;
+  });
+  offsets(p, s, dx, dy, k, ds, dt, depth);
+  offset_weights(kernel, p, ds, dt, weight, k);
+  counts.evaluations += k;
+  double sum = 0;
+  if (!(p.scale > 0))
+    for (int m = 0; m < k; ++m) sum += weight[m];
+  const float scale = p.scale > 0 ? p.scale : clip_scale(sum, p.det);
+  // Pass 2: the sums. Everything in locals and restrict pointers: through the stores to the
+  // sums, GCC otherwise reloads every pointer and the splat's color for each pixel.
+  Rgba* __restrict wc = sums.wc;
+  float* __restrict sw = sums.w;
+  uint32_t* __restrict count = sums.count;
+  Vec3f* __restrict wn = sums.wn;
+  float* __restrict wd = sums.wd;
+  float* __restrict zbuf = sums.z;
+  const float* __restrict visible = sums.visible;
+  const size_t width = sums.width;
+  const bool coverage = o.visibility == Visibility::coverage;
+  const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny, nz = s.nz;
+  k = 0;
+  for (int py = y0; py < y1; ++py) {
+    for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {
+      const float w = weight[k] * scale;
+      if (w == 0.0f) continue;
+      const size_t i = py * width + px;
+      const float d = depth[k];
+      if (d > 0 && depth_test) {
+        const float v = visible[i];
+        if (!std::isfinite(v) ? coverage : std::abs(d - v) > tol * v) continue;
+      } else if (d > 0 && zbuf) {
+        // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
+        float& z = zbuf[i];
+        if (d < z * (1 - tol)) {
+          wc[i] = Rgba{}, sw[i] = 0, count[i] = 0, wn[i] = Vec3f::Zero(), wd[i] = 0;
+          z = d;
+        } else if (d > z * (1 + tol)) {
+          continue;
         }
-        wc[i].r += w * cr, wc[i].g += w * cg, wc[i].b += w * cb, wc[i].a += w * ca;
-        sw[i] += w;
-        wn[i].x() += w * nx, wn[i].y() += w * ny, wn[i].z() += w * nz;
-        wd[i] += w * d;
-        ++count[i];
+        z = std::min(z, d);
       }
+      wc[i].r += w * cr, wc[i].g += w * cg, wc[i].b += w * cb, wc[i].a += w * ca;
+      sw[i] += w;
+      wn[i].x() += w * nx, wn[i].y() += w * ny, wn[i].z() += w * nz;
+      wd[i] += w * d;
+      ++count[i];
     }
+  }
+}
+
+// The tile's splats in their global order: the batch's prepared ones from their slots, the
+// deferred ones prepared here.
+template <class K>
+void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepared, const uint32_t* first,
+                const uint32_t* last, const std::vector<FaceMap>& maps, SplatSupport support, int width,
+                int height, const Sums& sums, const Tile& tile, const SplatOptions& o, TileCounts& counts) {
+  Prepared<K> local;
+  for (const uint32_t* it = first; it != last; ++it) {
+    const Rough<K>& r = rough[*it];
+    if (!r.deferred) {
+      splat_one(kernel, prepared[*it], sums, tile, o, counts);
+      continue;
+    }
+    prepare(kernel, *r.splat, maps, support, width, height, local, &r.fp);
+    counts.clipped += local.clip;
+    const Box& b = local.box;
+    if (std::min(b.x1, width) <= std::max(b.x0, 0) || std::min(b.y1, height) <= std::max(b.y0, 0))
+      ++counts.out_of_view;
+    splat_one(kernel, local, sums, tile, o, counts);
   }
 }
 
@@ -422,7 +482,7 @@ struct Splatter::Impl {
         tiles(make_tiles(width, height, kTile)),
         tiles_x((width + kTile - 1) / kTile),
         tiles_y((height + kTile - 1) / kTile),
-        evaluations(tiles.size(), 0) {
+        counts(tiles.size()) {
     r.color = Image(width, height);
     const size_t n = static_cast<size_t>(width) * height;
     r.weight.assign(n, 0.0f);
@@ -458,10 +518,10 @@ struct Splatter::Impl {
   };
 
   // Count, then fill one flat array.
-  template <class P>
-  void bin(const P& prepared, Bins& b) {
+  template <class R>
+  void bin(const R& rough, Bins& b) {
     b.start.assign(tiles.size() + 1, 0);
-    for (const auto& p : prepared) {
+    for (const auto& p : rough) {
       r.clipped += p.clip;
       if (!for_each_tile(p.box, [&](int t) { ++b.start[t + 1]; })) ++r.out_of_view;
     }
@@ -472,8 +532,8 @@ struct Splatter::Impl {
     }
     b.index.resize(b.start.back());
     b.fill.assign(b.start.begin(), b.start.end() - 1);
-    for (uint32_t i = 0; i < prepared.size(); ++i)
-      for_each_tile(prepared[i].box, [&](int t) { b.index[b.fill[t]++] = i; });
+    for (uint32_t i = 0; i < rough.size(); ++i)
+      for_each_tile(rough[i].box, [&](int t) { b.index[b.fill[t]++] = i; });
   }
 
   SplatResult finish(const Rgba& background);
@@ -486,7 +546,7 @@ struct Splatter::Impl {
   const int tiles_x, tiles_y;
   SplatResult r;
   std::vector<float> z;
-  std::vector<uint64_t> evaluations;
+  std::vector<TileCounts> counts;
 };
 
 namespace {
@@ -530,13 +590,14 @@ struct KernelSplatter final : Splatter::Impl {
       size_t n = 0;
       for (const auto& part : b.parts) n += part.size();
       buffer.prepared.resize(n);
+      buffer.rough.resize(n);
       tbb::task_group g;
       size_t base = 0;
       for (const auto& part : b.parts) {
         g.run([&, part, base] {
           tbb::parallel_for(tbb::blocked_range<size_t>(0, part.size(), 1024), [&](const auto& range) {
             for (size_t i = range.begin(); i != range.end(); ++i)
-              prepare(kernel, part[i], maps, o.support, width, height, buffer.prepared[base + i]);
+              rough_or_prepare(part[i], buffer.rough[base + i], buffer.prepared[base + i]);
           });
         });
         base += part.size();
@@ -549,20 +610,21 @@ struct KernelSplatter final : Splatter::Impl {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, b.active.size(), 1), [&](const auto& range) {
         for (size_t a = range.begin(); a != range.end(); ++a) {
           const uint32_t t = b.active[a];
-          splat_tile(kernel, buffer.prepared.data(), b.index.data() + b.start[t],
-                     b.index.data() + b.start[t + 1], s, tiles[t], o, evaluations[t]);
+          splat_tile(kernel, buffer.rough.data(), buffer.prepared.data(), b.index.data() + b.start[t],
+                     b.index.data() + b.start[t + 1], maps, o.support, width, height, s, tiles[t], o,
+                     counts[t]);
         }
       });
     };
     in_arena(o.threads, [&] {
       prepare_batch(batches[0], buffers[0]);
-      bin(buffers[0].prepared, buffers[0].bins);
+      bin(buffers[0].rough, buffers[0].bins);
       for (size_t i = 1; i <= count; ++i) {
         tbb::task_group g;
         if (i < count)  // the binning's counters are touched by this task alone
           g.run([&] {
             prepare_batch(batches[i], buffers[i % 2]);
-            bin(buffers[i % 2].prepared, buffers[i % 2].bins);
+            bin(buffers[i % 2].rough, buffers[i % 2].bins);
           });
         splat_batch(buffers[(i - 1) % 2]);
         g.wait();
@@ -570,8 +632,30 @@ struct KernelSplatter final : Splatter::Impl {
     });
   }
 
+  // A splat meeting one tile is deferred to it; any other is prepared into its slot now.
+  void rough_or_prepare(const Splat& s, Rough<K>& rough, Prepared<K>& slot) const {
+    rough.splat = &s;
+    rough.deferred = false;
+    Box b;
+    if (rough_box(kernel, s, rough.fp, b)) {
+      const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
+                y1 = std::min(b.y1, height);
+      if (x1 <= x0 || y1 <= y0) {  // out of view: its prepared box would be too
+        rough.box = {0, 0, 0, 0}, rough.clip = false;
+        return;
+      }
+      if (x0 / kTile == (x1 - 1) / kTile && y0 / kTile == (y1 - 1) / kTile) {
+        rough.box = {x0, y0, x1, y1}, rough.deferred = true, rough.clip = false;
+        return;
+      }
+    }
+    prepare(kernel, s, maps, o.support, width, height, slot, &rough.fp);
+    rough.box = slot.box, rough.clip = slot.clip;
+  }
+
   struct Buffer {
     std::vector<Prepared<K>, HugePageAllocator<Prepared<K>>> prepared;
+    std::vector<Rough<K>> rough;
     Bins bins;
   };
 
@@ -623,7 +707,8 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
     });
   });
   for (uint64_t g : guarded) r.guarded += g;
-  for (uint64_t e : evaluations) r.kernel_evaluations += e;
+  for (const TileCounts& c : counts)
+    r.kernel_evaluations += c.evaluations, r.clipped += c.clipped, r.out_of_view += c.out_of_view;
   return std::move(r);
 }
 
