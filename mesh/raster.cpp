@@ -125,8 +125,8 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   GBuffer g;
   g.width = camera.width();
   g.height = camera.height();
-  g.face.assign(static_cast<size_t>(g.width) * g.height, -1);
-  g.depth.assign(g.face.size(), std::numeric_limits<float>::infinity());
+  assign_touched(g.face, static_cast<size_t>(g.width) * g.height, -1, threads);
+  assign_touched(g.depth, g.face.size(), std::numeric_limits<float>::infinity(), threads);
   const double near = camera.spec().near;
   // Phase 1, per face in parallel: camera space, near and guard-band clipping, the screen
   // polygon in fixed point. Faces keep their global order.

@@ -483,13 +483,18 @@ struct Splatter::Impl {
         tiles_x((width + kTile - 1) / kTile),
         tiles_y((height + kTile - 1) / kTile),
         counts(tiles.size()) {
-    r.color = Image(width, height);
+    // The sums start at zero; their 40 B a pixel are faulted in on every thread first.
     const size_t n = static_cast<size_t>(width) * height;
-    r.weight.assign(n, 0.0f);
-    r.count.assign(n, 0);
-    r.normal.assign(n, Vec3f::Zero());
-    r.depth.assign(n, 0.0f);
-    if (o.visibility == Visibility::fuzzy) z.assign(n, std::numeric_limits<float>::infinity());
+    r.color = Image(width, height, Image::Uninitialized{});
+    in_arena(o.threads, [&] {
+      tbb::parallel_for(0, height, [&](int y) { std::fill_n(r.color.row(y), width, Rgba{}); });
+    });
+    assign_touched(r.weight, n, 0.0f, o.threads);
+    assign_touched(r.count, n, 0u, o.threads);
+    assign_touched(r.normal, n, Vec3f(Vec3f::Zero()), o.threads);
+    assign_touched(r.depth, n, 0.0f, o.threads);
+    if (o.visibility == Visibility::fuzzy)
+      assign_touched(z, n, std::numeric_limits<float>::infinity(), o.threads);
   }
 
   Sums sums() {
@@ -668,7 +673,7 @@ struct KernelSplatter final : Splatter::Impl {
 
 SplatResult Splatter::Impl::finish(const Rgba& background) {
   std::vector<uint64_t> guarded(height, 0);
-  r.guarded_mask.assign(static_cast<size_t>(width) * height, 0);
+  assign_touched(r.guarded_mask, static_cast<size_t>(width) * height, uint8_t{0}, o.threads);
   in_arena(o.threads, [&] {
     tbb::parallel_for(0, height, [&](int y) {
       for (int x = 0; x < width; ++x) {
