@@ -1,8 +1,11 @@
 #include "triangle_mesh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <set>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
@@ -17,10 +20,14 @@ std::string TriangleMesh::to_string() const {
 MeshReport validate(TriangleMesh& mesh) {
   MeshReport r;
   r.faces_read = mesh.faces.size();
-  // Duplicates by position, not index: readers (OpenMesh among them) re-add a face that would
-  // make an edge non-manifold with fresh copies of its vertices.
-  std::set<std::array<double, 9>> seen;
-  size_t out = 0;
+  // Pass 1: each face's fate. Duplicates by position, not index: readers (OpenMesh among them)
+  // re-add a face that would make an edge non-manifold with fresh copies of its vertices. A
+  // face's key is its corners in sorted order; sorting the keys finds the repeats (a std::set
+  // of them took 25 ms of the bunny's setup), and the first face of each key is kept.
+  enum Fate : uint8_t { kept, non_finite, degenerate, duplicate };
+  std::vector<Fate> fate(mesh.faces.size(), kept);
+  std::vector<std::pair<std::array<double, 9>, size_t>> keys;
+  keys.reserve(mesh.faces.size());
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& idx = mesh.faces[f];
     bool finite = true;
@@ -31,14 +38,14 @@ MeshReport validate(TriangleMesh& mesh) {
       if (!mesh.normals.empty()) finite &= mesh.normals[f][k].allFinite();
     }
     if (!finite) {
-      ++r.non_finite;
+      fate[f] = non_finite;
       continue;
     }
     const Vec3 a = mesh.positions[idx[0]], b = mesh.positions[idx[1]], c = mesh.positions[idx[2]];
     const double scale = std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
     if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2] ||
         (b - a).cross(c - a).squaredNorm() <= 1e-24 * scale * scale || scale == 0) {
-      ++r.degenerate;
+      fate[f] = degenerate;
       continue;
     }
     std::array<Vec3, 3> sorted = {a, b, c};
@@ -48,10 +55,17 @@ MeshReport validate(TriangleMesh& mesh) {
     std::array<double, 9> key;
     for (int k = 0; k < 3; ++k)
       for (int c3 = 0; c3 < 3; ++c3) key[3 * k + c3] = sorted[k][c3];
-    if (!seen.insert(key).second) {
-      ++r.duplicate;
-      continue;
-    }
+    keys.emplace_back(key, f);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 1; i < keys.size(); ++i)
+    if (!(keys[i - 1].first < keys[i].first)) fate[keys[i].second] = duplicate;  // equal keys
+  // Pass 2: the kept faces, in their order.
+  size_t out = 0;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    r.non_finite += fate[f] == non_finite, r.degenerate += fate[f] == degenerate;
+    r.duplicate += fate[f] == duplicate;
+    if (fate[f] != kept) continue;
     mesh.faces[out] = mesh.faces[f];
     if (mesh.has_uvs()) mesh.uvs[out] = mesh.uvs[f];
     if (!mesh.normals.empty()) mesh.normals[out] = mesh.normals[f];

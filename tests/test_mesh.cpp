@@ -116,6 +116,20 @@ TEST_CASE("validation drops non-finite and zero-area faces") {
   CHECK(m.face_count() == 1);
 }
 
+TEST_CASE("validation keeps the first of faces with the same corners, in their order") {
+  TriangleMesh m;
+  // Vertices 3..5 copy 0..2: faces 2 and 4 are face 0 by position, faces 3 and 5 are face 1
+  // with its corners rotated.
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 0),
+                 Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)};
+  m.faces = {{0, 1, 2}, {1, 6, 2}, {4, 5, 3}, {2, 1, 6}, {3, 4, 5}, {6, 2, 1}};
+  const MeshReport r = validate(m);
+  CHECK(r.duplicate == 4);
+  REQUIRE(m.face_count() == 2);
+  CHECK(m.faces[0] == std::array<int, 3>{0, 1, 2});
+  CHECK(m.faces[1] == std::array<int, 3>{1, 6, 2});
+}
+
 TEST_CASE("OFF, STL and PLY files load through OpenMesh") {
   const std::string d = test::temp_folder("formats");
   std::ofstream(d + "/t.off") << "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
