@@ -164,6 +164,9 @@ void check_obj_indices(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   long long counts[3] = {0, 0, 0};  // v, vt, vn
   std::string line;
+  // One stream for all lines, refilled: a stream made per line (and per face corner) was most
+  // of this check's 0.09 s on the bunny.
+  std::istringstream words;
   for (long long n = 1; std::getline(in, line); ++n) {
     // Lines are skipped as OpenMesh skips them: trimmed of " \t\r\n", then empty, a comment, or
     // starting with other white space such as \v (found by fuzzing: a vertex after a \v was
@@ -172,7 +175,8 @@ void check_obj_indices(const std::string& path) {
     if (start == std::string::npos || line[start] == '#' ||
         std::isspace(static_cast<unsigned char>(line[start])))
       continue;
-    std::istringstream words(line.substr(start));
+    words.clear();
+    words.str(line.substr(start));
     std::string key;
     words >> key;
     // OpenMesh's reader keeps only the v, vt and vn lines whose numbers stream in, but resolves
@@ -199,10 +203,14 @@ void check_obj_indices(const std::string& path) {
       // OpenMesh build (found by fuzzing): an abort.
       if (corner.front() == '/')
         input_error(fmt::format("{}:{}", path, n), "face corner '{}' has no vertex number", corner);
+      // Its fields between slashes, as getline(fields, number, '/') splits them: no field after
+      // a final slash.
       int slot = 0;
       std::string number;
-      std::istringstream fields(corner);
-      for (; std::getline(fields, number, '/') && slot < 3; ++slot) {
+      for (size_t pos = 0; pos < corner.size() && slot < 3; ++slot) {
+        const size_t slash = std::min(corner.find('/', pos), corner.size());
+        number.assign(corner, pos, slash - pos);
+        pos = slash + 1;
         if (number.empty()) continue;  // "1//3": no UV
         char* end = nullptr;
         const long long i = std::strtoll(number.c_str(), &end, 10);
