@@ -209,13 +209,14 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   // every band read a cache line per face per band, 280 MB for the bunny at 1024^2.
   constexpr int kBand = 16;
   const int bands = (g.height + kBand - 1) / kBand;
-  auto band_range = [&](const Setup& su) {
+  auto band_range = [&](const Setup& su) {  // the bands [b0, b1] its rows meet (b0 > b1: none)
+    if (su.y1 < 0 || su.y0 >= g.height) return std::pair{1, 0};
     return std::pair{std::max(su.y0, 0) / kBand, std::min(su.y1, g.height - 1) / kBand};
   };
   std::vector<uint32_t> band_start(bands + 1, 0), band_faces;
   for (int32_t k : drawn) {
     const auto [b0, b1] = band_range(setups[k]);
-    for (int b = b0; b <= b1 && setups[k].y0 < g.height && setups[k].y1 >= 0; ++b) ++band_start[b + 1];
+    for (int b = b0; b <= b1; ++b) ++band_start[b + 1];
   }
   for (int b = 0; b < bands; ++b) band_start[b + 1] += band_start[b];
   band_faces.resize(band_start.back());
@@ -224,8 +225,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
     for (size_t id = 0; id < drawn.size(); ++id) {
       const Setup& su = setups[drawn[id]];
       const auto [b0, b1] = band_range(su);
-      for (int b = b0; b <= b1 && su.y0 < g.height && su.y1 >= 0; ++b)
-        band_faces[fill[b]++] = static_cast<uint32_t>(id);
+      for (int b = b0; b <= b1; ++b) band_faces[fill[b]++] = static_cast<uint32_t>(id);
     }
   }
   in_arena(threads, [&] {
