@@ -23,7 +23,7 @@ MeshReport validate(TriangleMesh& mesh) {
   // Pass 1: each face's fate. Duplicates by position, not index: readers (OpenMesh among them)
   // re-add a face that would make an edge non-manifold with fresh copies of its vertices. A
   // face's key is its corners in sorted order; sorting the keys finds the repeats (a std::set
-  // of them took 25 ms of the bunny's setup), and the first face of each key is kept.
+  // of them took about 35 ms of the bunny's setup), and the first face of each key is kept.
   enum Fate : uint8_t { kept, non_finite, degenerate, duplicate };
   std::vector<Fate> fate(mesh.faces.size(), kept);
   std::vector<std::pair<std::array<double, 9>, size_t>> keys;
