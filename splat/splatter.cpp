@@ -173,8 +173,10 @@ struct Rough {
 
 // The first-order screen box of the splat's whole support, a pixel wider for rounding: it holds
 // the box prepare() computes (clipping only shrinks the support, and the exact box is cut to
-// the first-order one), so if it meets one tile the exact box meets no other. False where
-// |det J| is zero or not finite (prepare() has the last word there).
+// the first-order one), so if it meets one tile the exact box meets no other, and if it misses
+// the view the splat is out of view: the splatter's one cull, before any clip or face map (on a
+// minified plane running past the view, nearly half of the splats). False where |det J| is zero
+// or not finite: such a splat is prepared, and its box decides.
 template <class K>
 bool rough_box(const K& kernel, const Splat& s, typename K::Footprint& fp, Box& box) {
   Mat2 j;
@@ -193,33 +195,20 @@ bool rough_box(const K& kernel, const Splat& s, typename K::Footprint& fp, Box& 
   return true;
 }
 
-// Into p, a slot of the batch's buffer reused from batch to batch: written in place (a returned
-// Prepared was a copy of its 200-odd bytes per splat), so the fields read without a flag set
-// are reset first.
+// Into p, a slot of the batch's buffer reused from batch to batch (or a tile's own): written in
+// place (a returned Prepared was a copy of its 200-odd bytes per splat), so the fields read
+// without a flag set are reset first. fp is the footprint rough_box() computed; a splat its box
+// found out of view never comes here.
 template <class K>
 void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
-             int width, int height, Prepared<K>& p, const typename K::Footprint* fp = nullptr) {
+             int width, int height, Prepared<K>& p, const typename K::Footprint& fp) {
   p.splat = &s;
   p.exact = p.depth = p.clip = false;
   p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
   Mat2 j;
   j << s.j11, s.j12, s.j21, s.j22;
-  p.fp = fp ? *fp : kernel.footprint(j);
+  p.fp = fp;
   const Vec2 h = kernel.half_extent(p.fp);
-  // Out of view, known from the first-order box of the whole support (which holds the box
-  // computed below: clipping only shrinks the support, and the exact box is cut to the first-
-  // order one), a pixel wider for rounding: the splat is left with an empty box. On a minified
-  // plane running past the view that is nearly half of the splats.
-  {
-    // |A| h with A = J^-1 = adj(J) / det J, times |det J|: no division on the way to the test.
-    const double det = std::abs(double(s.j11) * s.j22 - double(s.j12) * s.j21);
-    const double ex = std::abs(double(s.j22)) * h.x() + std::abs(double(s.j12)) * h.y() + det;
-    const double ey = std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y() + det;
-    if (s.x * det + ex < 0 || (s.x - width) * det > ex || s.y * det + ey < 0 || (s.y - height) * det > ey) {
-      p.box = {0, 0, 0, 0};
-      return;
-    }
-  }
   const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
   // The texture-space support around u_k: the kernel's box, for jsinc perhaps cut below.
   Polygon poly;
@@ -434,7 +423,7 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
       splat_one(kernel, prepared[*it], sums, tile, o, counts);
       continue;
     }
-    prepare(kernel, *r.splat, maps, support, width, height, local, &r.fp);
+    prepare(kernel, *r.splat, maps, support, width, height, local, r.fp);
     counts.clipped += local.clip;
     const Box& b = local.box;
     if (std::min(b.x1, width) <= std::max(b.x0, 0) || std::min(b.y1, height) <= std::max(b.y0, 0))
@@ -654,7 +643,7 @@ struct KernelSplatter final : Splatter::Impl {
         return;
       }
     }
-    prepare(kernel, s, maps, o.support, width, height, slot, &rough.fp);
+    prepare(kernel, s, maps, o.support, width, height, slot, rough.fp);
     rough.box = slot.box, rough.clip = slot.clip;
   }
 
