@@ -39,7 +39,7 @@ class WindowedSinc {
     const float f = ax - static_cast<float>(i);
     return table[i] + f * (table[i + 1] - table[i]);
   }
-  /// The table, for batched lookups (splat_weights): x maps to index |x| * kSamplesPerUnit,
+  /// The table, for batched lookups (sinc_batch.hpp): x maps to index |x| * kSamplesPerUnit,
   /// zero from table_end() on; table_last() is the last sample's index.
   const float* table() const { return m_table.data(); }
   float table_end() const { return m_table_end; }

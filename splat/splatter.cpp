@@ -17,7 +17,7 @@
 #include "footprint.hpp"
 #include "parallel.hpp"
 #include "polygon.hpp"
-#include "splat_weights.hpp"
+#include "sinc_batch.hpp"
 
 namespace splat {
 

@@ -11,7 +11,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "../block_sum.hpp"
 #include "../simd.hpp"
+#include "../sinc_batch.hpp"
 #include "../texture.hpp"
 
 namespace splat {
@@ -54,9 +56,12 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
   V4 acc = V4::zero();
   float weight_sum = 0;
   if constexpr (K::separable) {
-    // Grown, never shrunk: no per-lookup fill.
-    if (scratch.ws.size() < static_cast<size_t>(ni)) scratch.ws.resize(ni), scratch.ws4.resize(ni);
-    if (scratch.wt.size() < static_cast<size_t>(nj)) scratch.wt.resize(nj);
+    // Grown, never shrunk: no per-lookup fill. Rows of weights may be computed in whole
+    // batches of kSincRowLanes (sinc_row).
+    const size_t ni_batched = (ni + kSincRowLanes - 1) / kSincRowLanes * kSincRowLanes,
+                 nj_batched = (nj + kSincRowLanes - 1) / kSincRowLanes * kSincRowLanes;
+    if (scratch.ws.size() < ni_batched) scratch.ws.resize(ni_batched), scratch.ws4.resize(ni_batched);
+    if (scratch.wt.size() < nj_batched) scratch.wt.resize(nj_batched);
     float* ws = scratch.ws.data();
     float* wt = scratch.wt.data();
     float sum_s = 0, sum_t = 0;
@@ -75,11 +80,7 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
       const int n = ci1 - ci0 + 1;
       V4* w4 = scratch.ws4.data();
       for (int i = 0; i < n; ++i) w4[i] = V4::splat(ws[ci0 - i0 + i]);
-      for (int j = cj0; j <= cj1; ++j) {
-        const float w = wt[j - j0];
-        if (w == 0.0f) continue;
-        acc = acc + V4::splat(w) * weighted_row_sum(w4, &level.at(ci0, j), n);
-      }
+      acc = weighted_block_sum(w4, wt + (cj0 - j0), &level.at(ci0, cj0), level.width, n, cj1 - cj0 + 1);
     } else {
       texels += static_cast<uint64_t>(ni) * nj;
       const int* column = scratch.column.data();

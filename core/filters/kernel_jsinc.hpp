@@ -10,6 +10,7 @@
 
 #include "../footprint.hpp"
 #include "../kernel1d.hpp"
+#include "../sinc_batch.hpp"
 
 namespace splat {
 
@@ -33,17 +34,16 @@ struct JsincKernel {
   float weight_t(const Footprint& f, float dt) const { return (*k)(dt * f.inv_t) * f.inv_t; }
   float weight(const Footprint& f, float ds, float dt) const { return weight_s(f, ds) * weight_t(f, dt); }
   /// weight_s (weight_t) at the n offsets d0, d0 + 1, ... into w, and their sum in order: a
-  /// gather's row of weights, with the table held in registers (WindowedSinc::lookup).
+  /// gather's row of weights, batched (sinc_row). w holds n rounded up to kSincRowLanes.
   float row_weights_s(const Footprint& f, float d0, float* w, int n) const { return row(f.inv_s, d0, w, n); }
   float row_weights_t(const Footprint& f, float d0, float* w, int n) const { return row(f.inv_t, d0, w, n); }
 
  private:
   float row(const float inv, const float d0, float* w, int n) const {
-    const float* table = k->table();
-    const float end = k->table_end();
+    sinc_row(k->table(), k->table_end(), k->table_last(), d0, inv, w,
+             (n + kSincRowLanes - 1) / kSincRowLanes * kSincRowLanes);
     float sum = 0;
-    for (int i = 0; i < n; ++i)
-      sum += w[i] = WindowedSinc::lookup(table, end, (d0 + static_cast<float>(i)) * inv) * inv;
+    for (int i = 0; i < n; ++i) sum += w[i];
     return sum;
   }
 };

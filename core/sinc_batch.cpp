@@ -1,4 +1,4 @@
-#include "splat_weights.hpp"
+#include "sinc_batch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +32,13 @@ __attribute__((target_clones("avx2", "default"))) void jsinc_weights(
   for (int m = 0; m < n; ++m)
     w[m] = lookup(table, table_end, table_last, ds[m] * inv_s) * inv_s *
            (lookup(table, table_end, table_last, dt[m] * inv_t) * inv_t);
+}
+
+__attribute__((target_clones("avx2", "default"))) void sinc_row(const float* __restrict table,
+                                                                float table_end, float table_last, float d0,
+                                                                float inv, float* __restrict w, int n) {
+  for (int i = 0; i < n; ++i)
+    w[i] = lookup(table, table_end, table_last, (d0 + static_cast<float>(i)) * inv) * inv;
 }
 
 }  // namespace splat

@@ -1,0 +1,24 @@
+#pragma once
+/// The texel loop of a separable gather (gather.hpp): a block of texel rows weighed by the
+/// column weights ws (broadcast, as V4) and then by each row's weight wt. Built for any x86-64
+/// and, where the CPU has AVX, with two texels to a register and two rows to a pass (half the
+/// instructions, and each weight load serves two rows). Both give the same sums in the same
+/// order, weighted_row_sum's, bit for bit: no FMA, and the AVX register's low half holds the
+/// even texels' accumulator, the high half the odd texels'.
+
+#include <cstddef>
+
+#include "simd.hpp"
+
+namespace splat {
+
+/// sum over rows j < rows with wt[j] != 0, in order, of wt[j] * weighted_row_sum(w4, row j, n),
+/// row j starting at first + j * stride.
+V4 weighted_block_sum(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n, int rows);
+
+/// The SSE2 build alone, whatever the CPU has (for tests: the chosen build must match it bit for
+/// bit), and whether the chosen one is the AVX build.
+V4 weighted_block_sum_sse2(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n, int rows);
+bool weighted_block_sum_uses_avx();
+
+}  // namespace splat
