@@ -42,25 +42,29 @@ void in_arena(int threads, F&& f) {
   }
 }
 
-/// v = n copies of value, the fresh buffer's pages faulted in from `threads` threads first. On
-/// this project's virtual machine the first touch of a page the host has not yet backed runs at
-/// about 0.6 GB/s on one thread and 1 GB/s on two, against 15 GB/s once touched: a serial fill
-/// of a per-pixel buffer was mostly that first touch (the G-buffer's 8 B a pixel was all of the
-/// raster stage of a plane: 61 ms at 2048^2).
+/// Faults in the pages of the `bytes` at p from `threads` threads, one byte a page, each 2 MiB
+/// (a huge page) by one thread. On this project's virtual machine the first touch of a page the
+/// host has not yet backed runs at about 0.6 GB/s on one thread and 1 GB/s on two, against
+/// 15 GB/s once touched. The bytes are left unspecified: for storage about to be overwritten.
+inline void touch_pages(void* p, size_t bytes, int threads) {
+  volatile char* b = static_cast<char*>(p);  // volatile: the stores are there for their faults
+  const size_t chunk = size_t(2) << 20, page = 4096;
+  in_arena(threads, [&] {
+    tbb::parallel_for(size_t(0), (bytes + chunk - 1) / chunk, [&](size_t c) {
+      for (size_t i = c * chunk; i < std::min(bytes, (c + 1) * chunk); i += page) b[i] = 0;
+    });
+  });
+}
+
+/// v = n copies of value, the fresh buffer's pages faulted in from `threads` threads first: a
+/// serial fill of a per-pixel buffer was mostly its first touch (the G-buffer's 8 B a pixel
+/// was all of the raster stage of a plane: 61 ms at 2048^2).
 template <class T, class A>
 void assign_touched(std::vector<T, A>& v, size_t n, const T& value, int threads) {
   if (v.capacity() < n) {
     std::vector<T, A>().swap(v);
     v.reserve(n);
-    // One byte a page, through char (the storage holds no objects yet); volatile, as the fill
-    // below overwrites it.
-    volatile char* bytes = reinterpret_cast<char*>(v.data());
-    const size_t size = n * sizeof(T), chunk = size_t(2) << 20, page = 4096;
-    in_arena(threads, [&] {
-      tbb::parallel_for(size_t(0), (size + chunk - 1) / chunk, [&](size_t c) {
-        for (size_t b = c * chunk; b < std::min(size, (c + 1) * chunk); b += page) bytes[b] = 0;
-      });
-    });
+    touch_pages(v.data(), n * sizeof(T), threads);  // through char: the storage holds no objects yet
   }
   v.assign(n, value);
 }

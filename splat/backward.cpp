@@ -15,14 +15,21 @@ BackwardResult render_backward(const Texture& texture, const ScreenMap& map, con
                                int height, int threads, Progress* progress) {
   // Every filter writes every pixel of its tile, so the image starts unset.
   BackwardResult result{Image(width, height, Image::Uninitialized{}), {}};
-  const std::vector<Tile> tiles = make_tiles(width, height, kTileSize);
+  result.stats = render_backward_into(texture, map, filter, result.image, threads, progress);
+  return result;
+}
+
+FilterStats render_backward_into(const Texture& texture, const ScreenMap& map, const Filter& filter,
+                                 Image& out, int threads, Progress* progress) {
+  const std::vector<Tile> tiles = make_tiles(out.width(), out.height(), kTileSize);
   std::vector<FilterStats> tile_stats(tiles.size());
   parallel_for_tiles(tiles.size(), threads, [&](size_t i) {
-    filter.render(texture, map, tiles[i], result.image, tile_stats[i]);
+    filter.render(texture, map, tiles[i], out, tile_stats[i]);
     if (progress) progress->tick();
   });
-  for (const FilterStats& s : tile_stats) result.stats.merge(s);
-  return result;
+  FilterStats stats;
+  for (const FilterStats& s : tile_stats) stats.merge(s);
+  return stats;
 }
 
 FilterStats render_backward_tiles(const Texture& texture, const ScreenMap& map, const Filter& filter,

@@ -21,6 +21,11 @@ class Progress;
 BackwardResult render_backward(const Texture& texture, const ScreenMap& map, const Filter& filter, int width,
                                int height, int threads, Progress* progress = nullptr);
 
+/// The same into `out`, every pixel of which is written (its size is the image's): for a caller
+/// that allocates and faults in the output beforehand.
+FilterStats render_backward_into(const Texture& texture, const ScreenMap& map, const Filter& filter,
+                                 Image& out, int threads, Progress* progress = nullptr);
+
 /// The same pixels, bit for bit, handed over tile by tile instead of held: each tile is filtered
 /// into an image of its own size and passed to emit(tile, pixels) on the thread that made it. A
 /// job whose output is 8-bit encodes each tile as it comes and never holds the float image.

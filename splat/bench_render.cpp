@@ -139,10 +139,13 @@ int run_bench_render(const BenchRenderOptions& o) {
   nlohmann::json out;
   std::cerr << fmt::format("bench render: {} run(s) per case, medians; log: {}\n", runs, log);
 
-  // 1. Backward lookups per second per thread, one thread, on the same scene and pixels.
-  std::cout << "| backward, 1 thread, plane-zoneplate " << big << "^2 | lookups/s | vs OIIO (same mode) |\n"
-            << "|---|---:|---:|\n";
-  double oiio_aniso = 0, oiio_tri = 0;
+  // 1. Backward lookups per second per thread, one thread, on the same scene and pixels. The
+  //    time is the filter stage's, the lookups alone; the output image's first touch (the
+  //    "output" stage, the same 16 B a pixel for every filter) is shown beside it, included.
+  std::cout << "| backward, 1 thread, plane-zoneplate " << big
+            << "^2 | lookups/s | vs OIIO (same mode) | with the output's first touch | vs OIIO |\n"
+            << "|---|---:|---:|---:|---:|\n";
+  double oiio_aniso = 0, oiio_tri = 0, oiio_aniso_touch = 0, oiio_tri_touch = 0;
   nlohmann::json lookups;
   const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
                                             "trilinear", "ewa"};
@@ -155,12 +158,23 @@ int run_bench_render(const BenchRenderOptions& o) {
     const Run& r = lookup_runs[fi];
     const double n =
         r.stats["filter_stats"]["lookups"].get<double>() - r.stats["filter_stats"]["invalid"].get<double>();
-    const double rate = n / seconds(r, "filter");
-    if (f == "oiio") oiio_aniso = rate;
-    if (f.rfind("oiio:", 0) == 0) oiio_tri = rate;
-    const double peer = f == "trilinear" ? oiio_tri : f.rfind("oiio", 0) == 0 ? rate : oiio_aniso;
-    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x |\n", f, rate, rate / peer);
-    lookups.push_back({{"filter", f}, {"lookups_per_second", rate}, {"vs_oiio", rate / peer}});
+    const double rate = n / seconds(r, "filter"), touch = n / (seconds(r, "filter") + seconds(r, "output"));
+    if (f == "oiio") oiio_aniso = rate, oiio_aniso_touch = touch;
+    if (f.rfind("oiio:", 0) == 0) oiio_tri = rate, oiio_tri_touch = touch;
+    const bool own = f.rfind("oiio", 0) == 0;
+    const double peer = f == "trilinear" ? oiio_tri
+                        : own            ? rate
+                                         : oiio_aniso,
+                 peer_touch = f == "trilinear" ? oiio_tri_touch
+                              : own            ? touch
+                                               : oiio_aniso_touch;
+    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x | {:.3g} | {:.2f}x |\n", f, rate, rate / peer, touch,
+                             touch / peer_touch);
+    lookups.push_back({{"filter", f},
+                       {"lookups_per_second", rate},
+                       {"vs_oiio", rate / peer},
+                       {"lookups_per_second_with_output_touch", touch},
+                       {"vs_oiio_with_output_touch", touch / peer_touch}});
   }
   out["backward_lookups"] = lookups;
 
@@ -214,8 +228,8 @@ int run_bench_render(const BenchRenderOptions& o) {
   //    Each series holds the work per unit fixed: the pixel series scales the texture with the
   //    image (a fixed texture would be minified more on a smaller image, and each pixel's
   //    footprint would grow), and the texel series keeps level 0 (the pyramid would change the
-  //    number of samples itself). Times are of the stages that scale: raster, filter and shade
-  //    for pixels; sampling and splatting for texels.
+  //    number of samples itself). Times are of the stages that scale: raster, output, filter
+  //    and shade for pixels; sampling and splatting for texels.
   std::vector<double> px, tb, tx, tf;
   std::vector<std::vector<std::string>> pixel_cases, texel_cases;
   for (int s : {big / 2, big, 2 * big}) {
@@ -230,7 +244,7 @@ int run_bench_render(const BenchRenderOptions& o) {
     tx.push_back(double(t) * t);
   }
   for (const Run& r : median_runs(pixel_cases, "filter", runs, dir, log))
-    tb.push_back(seconds(r, "raster") + seconds(r, "filter") + seconds(r, "shade"));
+    tb.push_back(seconds(r, "raster") + seconds(r, "output") + seconds(r, "filter") + seconds(r, "shade"));
   for (const Run& r : median_runs(texel_cases, "splat", runs, dir, log))
     tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
   const double e_pixels = exponent(px, tb), e_texels = exponent(tx, tf);

@@ -30,10 +30,15 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
 
   const int w = camera.width(), h = camera.height();
   const int threads = resolve_threads(options.threads);
-  Stopwatch filter_clock;
+  // The output's pages are faulted in first, on every thread, and timed as a stage of their own:
+  // "filter" is then the lookups alone, the figure `splat bench render` sets beside OIIO's.
   // One image of albedo for all objects: object 0's, then each later object's own pixels copied
   // in, and shaded in place, so a render holds one color image (two while a later object runs).
-  Image albedo;
+  Stopwatch output_clock;
+  Image albedo(w, h, Image::Uninitialized{});
+  touch_pages(albedo.data(), albedo.pixel_count() * sizeof(Rgba), threads);
+  const double output_seconds = output_clock.seconds();
+  Stopwatch filter_clock;
   FilterStats filter_stats;
   {
     Progress progress("render", objects.size() * make_tiles(w, h, 32).size(), options.quiet);
@@ -41,14 +46,15 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
       // One filter per object: prepare() builds per-texture state (OIIO's texture file).
       auto filter = make_filter(prepared.filter_spec, prepared.filter_where);
       filter->prepare(objects[o].texture);
-      BackwardResult r = render_backward(objects[o].texture, MeshScreenMap(g, maps, static_cast<int>(o)),
-                                         *filter, w, h, threads, &progress);
-      r.stats.invalid = 0;  // pixels of other objects or of the background: not a property of the map
-      filter_stats.merge(r.stats);
+      const MeshScreenMap map(g, maps, static_cast<int>(o));
       if (o == 0) {
-        albedo = std::move(r.image);
+        filter_stats = render_backward_into(objects[o].texture, map, *filter, albedo, threads, &progress);
+        filter_stats.invalid = 0;  // pixels of other objects or of the background: not a property of the map
         continue;
       }
+      BackwardResult r = render_backward(objects[o].texture, map, *filter, w, h, threads, &progress);
+      r.stats.invalid = 0;
+      filter_stats.merge(r.stats);
       for (size_t i = 0; i < albedo.pixel_count(); ++i)
         if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o))
           albedo.data()[i] = r.image.data()[i];
@@ -58,7 +64,7 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
 
   Stopwatch shade_clock;
   SceneRender out;
-  out.color = objects.empty() ? Image(w, h, Image::Uninitialized{}) : std::move(albedo);
+  out.color = std::move(albedo);
   // The G-buffer's depth is the render's (+inf where nothing is seen): taken, not copied, now
   // that the filters are done with it.
   out.depth = std::move(prepared.gbuffer.depth);
@@ -107,6 +113,7 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
       {"seconds",
        {{"setup", prepared.setup_seconds},
         {"raster", raster_seconds},
+        {"output", output_seconds},
         {"filter", filter_seconds},
         {"shade", shade_seconds},
         {"total", total.seconds()}}}};
