@@ -1,5 +1,6 @@
 #include "bench_render.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,8 @@
 
 #include "error.hpp"
 #include "files.hpp"
+#include "scene.hpp"
+#include "scene_render.hpp"
 
 extern char** environ;
 
@@ -139,46 +142,7 @@ int run_bench_render(const BenchRenderOptions& o) {
   nlohmann::json out;
   std::cerr << fmt::format("bench render: {} run(s) per case, medians; log: {}\n", runs, log);
 
-  // 1. Backward lookups per second per thread, one thread, on the same scene and pixels. The
-  //    time is the filter stage's, the lookups alone; the output image's first touch (the
-  //    "output" stage, the same 16 B a pixel for every filter) is shown beside it, included.
-  std::cout << "| backward, 1 thread, plane-zoneplate " << big
-            << "^2 | lookups/s | vs OIIO (same mode) | with the output's first touch | vs OIIO |\n"
-            << "|---|---:|---:|---:|---:|\n";
-  double oiio_aniso = 0, oiio_tri = 0, oiio_aniso_touch = 0, oiio_tri_touch = 0;
-  nlohmann::json lookups;
-  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
-                                            "trilinear", "ewa"};
-  std::vector<std::vector<std::string>> lookup_cases;
-  for (const std::string& f : filters)
-    lookup_cases.push_back(render("plane-zoneplate", big, "backward", f, 1));
-  const std::vector<Run> lookup_runs = median_runs(lookup_cases, "filter", runs, dir, log);
-  for (size_t fi = 0; fi < filters.size(); ++fi) {
-    const std::string& f = filters[fi];
-    const Run& r = lookup_runs[fi];
-    const double n =
-        r.stats["filter_stats"]["lookups"].get<double>() - r.stats["filter_stats"]["invalid"].get<double>();
-    const double rate = n / seconds(r, "filter"), touch = n / (seconds(r, "filter") + seconds(r, "output"));
-    if (f == "oiio") oiio_aniso = rate, oiio_aniso_touch = touch;
-    if (f.rfind("oiio:", 0) == 0) oiio_tri = rate, oiio_tri_touch = touch;
-    const bool own = f.rfind("oiio", 0) == 0;
-    const double peer = f == "trilinear" ? oiio_tri
-                        : own            ? rate
-                                         : oiio_aniso,
-                 peer_touch = f == "trilinear" ? oiio_tri_touch
-                              : own            ? touch
-                                               : oiio_aniso_touch;
-    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x | {:.3g} | {:.2f}x |\n", f, rate, rate / peer, touch,
-                             touch / peer_touch);
-    lookups.push_back({{"filter", f},
-                       {"lookups_per_second", rate},
-                       {"vs_oiio", rate / peer},
-                       {"lookups_per_second_with_output_touch", touch},
-                       {"vs_oiio_with_output_touch", touch / peer_touch}});
-  }
-  out["backward_lookups"] = lookups;
-
-  // 2. Forward splats per second, 2 threads, radius-2 jsinc footprints on a minified plane.
+  // 1. Forward splats per second, 2 threads, radius-2 jsinc footprints on a minified plane.
   {
     const Run r = median_run(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2), "splat",
                              runs, dir, log);
@@ -186,14 +150,14 @@ int run_bench_render(const BenchRenderOptions& o) {
     const double rate = splats / seconds(r, "splat"),
                  with_sampling = splats / (seconds(r, "splat") + seconds(r, "samples"));
     std::cout << fmt::format(
-        "\nforward, 2 threads, plane-zoneplate {}^2, jsinc:radius=2: {:.3g} splats in {:.3f} s: "
+        "forward, 2 threads, plane-zoneplate {}^2, jsinc:radius=2: {:.3g} splats in {:.3f} s: "
         "{:.3g} splats/s ({:.3g}/s with sampling)\n",
         big / 2, splats, seconds(r, "splat"), rate, with_sampling);
     out["forward_splats_per_second"] = rate;
     out["forward_splats_per_second_with_sampling"] = with_sampling;
   }
 
-  // 3. Forward against backward on bunny-text, the same kernel; 4. 2 threads against 1.
+  // 2. Forward against backward on bunny-text, the same kernel; 3. 2 threads against 1.
   nlohmann::json bunny;
   std::cout << fmt::format(
       "\n| bunny-text {}^2, jsinc:radius=3 | 1 thread (s) | 2 threads (s) | speed-up | peak RSS (MB) |\n"
@@ -224,7 +188,7 @@ int run_bench_render(const BenchRenderOptions& o) {
   bunny["forward_over_backward"] = t2[1] / t2[0];
   out["bunny"] = bunny;
 
-  // 5. Growth: backward time against pixels, forward time against texels, three sizes each.
+  // 4. Growth: backward time against pixels, forward time against texels, three sizes each.
   //    Each series holds the work per unit fixed: the pixel series scales the texture with the
   //    image (a fixed texture would be minified more on a smaller image, and each pixel's
   //    footprint would grow), and the texel series keeps level 0 (the pyramid would change the
@@ -255,7 +219,7 @@ int run_bench_render(const BenchRenderOptions& o) {
   out["exponent_pixels"] = e_pixels;
   out["exponent_texels"] = e_texels;
 
-  // 6. Peak memory beyond the texture pyramid, per pixel (less the tool's own baseline: the
+  // 5. Peak memory beyond the texture pyramid, per pixel (less the tool's own baseline: the
   //    libraries, measured on a 16 x 16 render of the same scene with a 16 x 16 texture).
   {
     const Run base = run_splat(
@@ -277,6 +241,71 @@ int run_bench_render(const BenchRenderOptions& o) {
     }
     out["memory"] = mem;
   }
+  // 6. Backward lookups per second per thread, one thread, on the same scene and pixels, over the
+  //    filter stage (the lookups alone: the output image is faulted in before it). The renders
+  //    run in this process, the filters taking turns render by render: this virtual machine's
+  //    speed changes within seconds, and child processes a few seconds apart gave ratios from
+  //    3.5x to 5.1x for one binary. Each filter's best round is reported (noise only adds time),
+  //    with the ratio of the medians and the spread of the ratio between renders of one round. Last, as this
+  //    process's own peak memory is inherited by the children it starts (their rusage would report it).
+  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
+                                            "trilinear", "ewa"};
+  const int rounds = o.quick ? 1 : 2 * runs + 1;
+  std::vector<std::vector<double>> filter_seconds(filters.size());
+  std::vector<double> valid(filters.size());
+  {
+    const Scene plane = load_scene(scenes + "/plane-zoneplate.json", {fmt::format("camera.width={}", big),
+                                                                      fmt::format("camera.height={}", big)});
+    for (int round = 0; round < rounds; ++round)
+      for (size_t fi = 0; fi < filters.size(); ++fi) {
+        SceneRenderOptions ro;
+        ro.filter_spec = filters[fi];
+        ro.filter_where = "bench render";
+        ro.threads = 1;
+        ro.quiet = true;
+        const SceneRender r = render_scene_backward(plane, ro);
+        filter_seconds[fi].push_back(r.stats["seconds"]["filter"].get<double>());
+        valid[fi] = r.stats["filter_stats"]["lookups"].get<double>() -
+                    r.stats["filter_stats"]["invalid"].get<double>();
+      }
+  }
+  // The peer of each filter: OIIO in the same mode (trilinear), else OIIO's anisotropic filter.
+  auto peer_of = [&](size_t fi) -> size_t {
+    if (filters[fi].rfind("oiio", 0) == 0) return fi;
+    return filters[fi] == "trilinear" ? 1 : 0;
+  };
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::cout << fmt::format(
+      "\n| backward, 1 thread, plane-zoneplate {}^2, {} rounds | lookups/s, best round | vs OIIO (same "
+      "mode), "
+      "best rounds | medians | ratio in each round, lowest / highest |\n|---|---:|---:|---:|---:|\n",
+      big, rounds);
+  auto best = [&](size_t i) { return *std::min_element(filter_seconds[i].begin(), filter_seconds[i].end()); };
+  nlohmann::json lookups;
+  for (size_t fi = 0; fi < filters.size(); ++fi) {
+    const size_t peer = peer_of(fi);
+    const double rate = valid[fi] / best(fi), peer_rate = valid[peer] / best(peer);
+    const double median_ratio =
+        (valid[fi] / median(filter_seconds[fi])) / (valid[peer] / median(filter_seconds[peer]));
+    std::vector<double> per_round;
+    for (int round = 0; round < rounds; ++round)
+      per_round.push_back((valid[fi] / filter_seconds[fi][round]) /
+                          (valid[peer] / filter_seconds[peer][round]));
+    const auto [low, high] = std::minmax_element(per_round.begin(), per_round.end());
+    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x | {:.2f}x | {:.2f}x / {:.2f}x |\n", filters[fi], rate,
+                             rate / peer_rate, median_ratio, *low, *high);
+    lookups.push_back({{"filter", filters[fi]},
+                       {"lookups_per_second", rate},
+                       {"vs_oiio", rate / peer_rate},
+                       {"vs_oiio_medians", median_ratio},
+                       {"vs_oiio_lowest_round", *low},
+                       {"vs_oiio_highest_round", *high}});
+  }
+  out["backward_lookups"] = lookups;
+
   out["cores"] = std::thread::hardware_concurrency();
   if (!o.json.empty())
     write_file_atomic(o.json, out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
