@@ -145,3 +145,34 @@ TEST_CASE("bench warp runs end to end on a small size and reports every contende
   }
   CHECK(fs::exists(d + "/reference.exr"));
 }
+
+TEST_CASE("bench render --quick reports every goal, with each lookup ratio inside its rounds' spread") {
+  // The plumbing of the renderer's benchmark (not its timings): child renders, the in-process
+  // lookup rounds, the JSON. It reads scenes/ from the repository's folder.
+  const std::string d = test::temp_folder("bench-render");
+  const std::string cmd = "cd " SPLAT_SOURCE_DIR " && " SPLAT_EXE " bench render --quick --dir " + d +
+                          " --json " + d + "/bench.json >" + d + "/out.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const auto j = nlohmann::json::parse(test::read_file(d + "/bench.json"));
+  REQUIRE(j["backward_lookups"].size() == 5);
+  for (const auto& row : j["backward_lookups"]) {
+    INFO(row.dump());
+    const double rate = row["lookups_per_second"].get<double>();
+    CHECK(std::isfinite(rate));
+    CHECK(rate > 0);
+    CHECK(row["vs_oiio_lowest_round"].get<double>() <= row["vs_oiio_medians"].get<double>());
+    CHECK(row["vs_oiio_medians"].get<double>() <= row["vs_oiio_highest_round"].get<double>());
+    if (row["filter"].get<std::string>().rfind("oiio", 0) == 0) CHECK(row["vs_oiio"].get<double>() == 1.0);
+  }
+  CHECK(j["forward_splats_per_second"].get<double>() > 0);
+  CHECK(j["bunny"]["forward_over_backward"].get<double>() > 0);
+  CHECK(std::isfinite(j["exponent_pixels"].get<double>()));
+  CHECK(std::isfinite(j["exponent_texels"].get<double>()));
+  CHECK(j["memory"].size() == 3);
+  for (const char* m : {"backward_256", "forward_256", "forward_512"}) {  // --quick: a quarter of the sizes
+    INFO(m);
+    REQUIRE(j["memory"].contains(m));
+    CHECK(std::isfinite(j["memory"][m]["bytes_per_pixel"].get<double>()));
+    CHECK(j["memory"][m]["peak_rss_bytes"].get<double>() > 0);
+  }
+}
