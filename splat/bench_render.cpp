@@ -118,6 +118,69 @@ double exponent(const std::vector<double>& x, const std::vector<double>& y) {
   return sxy / sxx;
 }
 
+// Backward lookups per second per thread, one thread, on the same scene and pixels, over the
+// filter stage (the lookups alone: the output image is faulted in before it). The renders run in
+// this process, the filters taking turns render by render: this virtual machine's speed changes
+// within seconds, and child processes a few seconds apart gave one binary ratios from 3.5x to
+// 5.1x. Each filter's best round is reported (noise only adds time), with the ratio of the
+// medians and the lowest and highest ratio between renders of one round.
+nlohmann::json bench_lookups(const std::string& scenes, int size, int rounds) {
+  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
+                                            "trilinear", "ewa"};
+  std::vector<std::vector<double>> filter_seconds(filters.size());
+  std::vector<double> valid(filters.size());
+  const Scene plane = load_scene(scenes + "/plane-zoneplate.json", {fmt::format("camera.width={}", size),
+                                                                    fmt::format("camera.height={}", size)});
+  for (int round = 0; round < rounds; ++round)
+    for (size_t fi = 0; fi < filters.size(); ++fi) {
+      SceneRenderOptions ro;
+      ro.filter_spec = filters[fi];
+      ro.filter_where = "bench render";
+      ro.threads = 1;
+      ro.quiet = true;
+      const SceneRender r = render_scene_backward(plane, ro);
+      filter_seconds[fi].push_back(r.stats["seconds"]["filter"].get<double>());
+      valid[fi] =
+          r.stats["filter_stats"]["lookups"].get<double>() - r.stats["filter_stats"]["invalid"].get<double>();
+    }
+  // The peer of each filter: OIIO in the same mode (trilinear), else OIIO's anisotropic filter.
+  auto peer_of = [&](size_t fi) -> size_t {
+    if (filters[fi].rfind("oiio", 0) == 0) return fi;
+    return filters[fi] == "trilinear" ? 1 : 0;
+  };
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto best = [&](size_t i) { return *std::min_element(filter_seconds[i].begin(), filter_seconds[i].end()); };
+  std::cout << fmt::format(
+      "\n| backward, 1 thread, plane-zoneplate {}^2, {} rounds | lookups/s, best round "
+      "| vs OIIO (same mode), best rounds | medians | ratio in each round, lowest / "
+      "highest |\n|---|---:|---:|---:|---:|\n",
+      size, rounds);
+  nlohmann::json lookups;
+  for (size_t fi = 0; fi < filters.size(); ++fi) {
+    const size_t peer = peer_of(fi);
+    const double rate = valid[fi] / best(fi), peer_rate = valid[peer] / best(peer);
+    const double median_ratio =
+        (valid[fi] / median(filter_seconds[fi])) / (valid[peer] / median(filter_seconds[peer]));
+    std::vector<double> per_round;
+    for (int round = 0; round < rounds; ++round)
+      per_round.push_back((valid[fi] / filter_seconds[fi][round]) /
+                          (valid[peer] / filter_seconds[peer][round]));
+    const auto [low, high] = std::minmax_element(per_round.begin(), per_round.end());
+    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x | {:.2f}x | {:.2f}x / {:.2f}x |\n", filters[fi], rate,
+                             rate / peer_rate, median_ratio, *low, *high);
+    lookups.push_back({{"filter", filters[fi]},
+                       {"lookups_per_second", rate},
+                       {"vs_oiio", rate / peer_rate},
+                       {"vs_oiio_medians", median_ratio},
+                       {"vs_oiio_lowest_round", *low},
+                       {"vs_oiio_highest_round", *high}});
+  }
+  return lookups;
+}
+
 int run_bench_render(const BenchRenderOptions& o) {
   fs::create_directories(o.dir);
   const std::string dir = fs::absolute(o.dir).string(), log = dir + "/bench.log";
@@ -140,7 +203,9 @@ int run_bench_render(const BenchRenderOptions& o) {
     return a;
   };
   nlohmann::json out;
-  std::cerr << fmt::format("bench render: {} run(s) per case, medians; log: {}\n", runs, log);
+  std::cerr << fmt::format(
+      "bench render: {} run(s) per case, medians (lookups: the best of {} rounds); log: {}\n", runs,
+      o.quick ? 1 : 2 * runs + 1, log);
 
   // 1. Forward splats per second, 2 threads, radius-2 jsinc footprints on a minified plane.
   {
@@ -241,70 +306,9 @@ int run_bench_render(const BenchRenderOptions& o) {
     }
     out["memory"] = mem;
   }
-  // 6. Backward lookups per second per thread, one thread, on the same scene and pixels, over the
-  //    filter stage (the lookups alone: the output image is faulted in before it). The renders
-  //    run in this process, the filters taking turns render by render: this virtual machine's
-  //    speed changes within seconds, and child processes a few seconds apart gave ratios from
-  //    3.5x to 5.1x for one binary. Each filter's best round is reported (noise only adds time),
-  //    with the ratio of the medians and the spread of the ratio between renders of one round. Last, as this
-  //    process's own peak memory is inherited by the children it starts (their rusage would report it).
-  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
-                                            "trilinear", "ewa"};
-  const int rounds = o.quick ? 1 : 2 * runs + 1;
-  std::vector<std::vector<double>> filter_seconds(filters.size());
-  std::vector<double> valid(filters.size());
-  {
-    const Scene plane = load_scene(scenes + "/plane-zoneplate.json", {fmt::format("camera.width={}", big),
-                                                                      fmt::format("camera.height={}", big)});
-    for (int round = 0; round < rounds; ++round)
-      for (size_t fi = 0; fi < filters.size(); ++fi) {
-        SceneRenderOptions ro;
-        ro.filter_spec = filters[fi];
-        ro.filter_where = "bench render";
-        ro.threads = 1;
-        ro.quiet = true;
-        const SceneRender r = render_scene_backward(plane, ro);
-        filter_seconds[fi].push_back(r.stats["seconds"]["filter"].get<double>());
-        valid[fi] = r.stats["filter_stats"]["lookups"].get<double>() -
-                    r.stats["filter_stats"]["invalid"].get<double>();
-      }
-  }
-  // The peer of each filter: OIIO in the same mode (trilinear), else OIIO's anisotropic filter.
-  auto peer_of = [&](size_t fi) -> size_t {
-    if (filters[fi].rfind("oiio", 0) == 0) return fi;
-    return filters[fi] == "trilinear" ? 1 : 0;
-  };
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
-  std::cout << fmt::format(
-      "\n| backward, 1 thread, plane-zoneplate {}^2, {} rounds | lookups/s, best round | vs OIIO (same "
-      "mode), "
-      "best rounds | medians | ratio in each round, lowest / highest |\n|---|---:|---:|---:|---:|\n",
-      big, rounds);
-  auto best = [&](size_t i) { return *std::min_element(filter_seconds[i].begin(), filter_seconds[i].end()); };
-  nlohmann::json lookups;
-  for (size_t fi = 0; fi < filters.size(); ++fi) {
-    const size_t peer = peer_of(fi);
-    const double rate = valid[fi] / best(fi), peer_rate = valid[peer] / best(peer);
-    const double median_ratio =
-        (valid[fi] / median(filter_seconds[fi])) / (valid[peer] / median(filter_seconds[peer]));
-    std::vector<double> per_round;
-    for (int round = 0; round < rounds; ++round)
-      per_round.push_back((valid[fi] / filter_seconds[fi][round]) /
-                          (valid[peer] / filter_seconds[peer][round]));
-    const auto [low, high] = std::minmax_element(per_round.begin(), per_round.end());
-    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x | {:.2f}x | {:.2f}x / {:.2f}x |\n", filters[fi], rate,
-                             rate / peer_rate, median_ratio, *low, *high);
-    lookups.push_back({{"filter", filters[fi]},
-                       {"lookups_per_second", rate},
-                       {"vs_oiio", rate / peer_rate},
-                       {"vs_oiio_medians", median_ratio},
-                       {"vs_oiio_lowest_round", *low},
-                       {"vs_oiio_highest_round", *high}});
-  }
-  out["backward_lookups"] = lookups;
+  // 6. Backward lookups per second per thread. Last: this process's own peak memory is
+  //    inherited by the children it starts, whose rusage would report it.
+  out["backward_lookups"] = bench_lookups(scenes, big, o.quick ? 1 : 2 * runs + 1);
 
   out["cores"] = std::thread::hardware_concurrency();
   if (!o.json.empty())
