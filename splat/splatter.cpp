@@ -18,6 +18,7 @@
 #include "parallel.hpp"
 #include "polygon.hpp"
 #include "sinc_batch.hpp"
+#include "splat_sums.hpp"
 
 namespace splat {
 
@@ -50,6 +51,22 @@ struct Prepared {
   float qs[8];                ///< dx/dy of its edge into corner i (0 for a level edge)
 };
 
+// The pixels whose centers lie in [lo, hi] are [first_pixel(lo), end_pixel(hi)), both bounded
+// to +-1e9. Rounded through int, not std::ceil and std::floor: without SSE4.1 (there is no
+// -march) those are an emulated sequence, 130 instructions a splat in rough_box alone.
+template <class T>
+inline int first_pixel(T lo) {
+  const T c = std::clamp(lo - T(0.5), T(-1e9), T(1e9));
+  const int i = static_cast<int>(c);  // toward zero
+  return i + (c > static_cast<T>(i));
+}
+template <class T>
+inline int end_pixel(T hi) {
+  const T c = std::clamp(hi - T(0.5), T(-1e9), T(1e9));
+  const int i = static_cast<int>(c);
+  return i - (c < static_cast<T>(i)) + 1;
+}
+
 // Calls f(py, xa, xb) for the pixels [xa, xb) of every row py in [y0, y1) that the support may
 // reach within [x0, x1): those whose centers lie within kSpanMargin of its screen polygon, or
 // the whole rows without one. Outside it every weight is zero, so only zeros are skipped: on a
@@ -74,8 +91,8 @@ inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, 
       }
       if (!(xl <= xr)) continue;
       // centers px + 0.5 in [xl - margin, xr + margin]
-      xa = std::max(x0, static_cast<int>(std::ceil(xl - kSpanMargin - 0.5f)));
-      xb = std::min(x1, static_cast<int>(std::floor(xr + kSpanMargin - 0.5f)) + 1);
+      xa = std::max(x0, first_pixel(xl - kSpanMargin));
+      xb = std::min(x1, end_pixel(xr + kSpanMargin));
     }
     if (xa < xb) f(py, xa, xb);
   }
@@ -189,9 +206,7 @@ bool rough_box(const K& kernel, const Splat& s, typename K::Footprint& fp, Box& 
   const double ex = (std::abs(double(s.j22)) * h.x() + std::abs(double(s.j12)) * h.y()) / det + 1;
   const double ey = (std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y()) / det + 1;
   if (!std::isfinite(ex) || !std::isfinite(ey)) return false;
-  auto lo = [](double v) { return static_cast<int>(std::clamp(std::ceil(v - 0.5), -1e9, 1e9)); };
-  auto hi = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 0.5), -1e9, 1e9)) + 1; };
-  box = {lo(s.x - ex), lo(s.y - ey), hi(s.x + ex), hi(s.y + ey)};
+  box = {first_pixel(s.x - ex), first_pixel(s.y - ey), end_pixel(s.x + ex), end_pixel(s.y + ey)};
   return true;
 }
 
@@ -281,9 +296,7 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
     else
       x0 = lx0, x1 = lx1, y0 = ly0, y1 = ly1;
   }
-  auto lo = [](double v) { return static_cast<int>(std::clamp(std::ceil(v - 0.5), -1e9, 1e9)); };
-  auto hi = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 0.5), -1e9, 1e9)) + 1; };
-  p.box = {lo(x0), lo(y0), hi(x1), hi(y1)};
+  p.box = {first_pixel(x0), first_pixel(y0), end_pixel(x1), end_pixel(y1)};
   if (p.n > 0) {
     // The spans pay where the polygon fills less than 3/4 of its box (a rotated footprint).
     double area = 0;
@@ -316,20 +329,6 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
     }
   }
 }
-
-// The sums of every pixel while splats come in, in the result's own arrays (row-major), so a
-// render holds one set of per-pixel buffers: color = sum w c, weight = sum w, normal = sum w n,
-// depth = sum w d until finish() divides.
-struct Sums {
-  Rgba* wc;
-  float* w;
-  uint32_t* count;
-  Vec3f* wn;
-  float* wd;
-  float* z;  ///< fuzzy: the depth of the surface kept; else null
-  const float* visible;
-  int width;
-};
 
 // What a tile's splatting counts, summed over the tiles when the splatter finishes.
 struct TileCounts {
@@ -368,17 +367,27 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   if (!(p.scale > 0))
     for (int m = 0; m < k; ++m) sum += weight[m];
   const float scale = p.scale > 0 ? p.scale : clip_scale(sum, p.det);
-  // Pass 2: the sums. Everything in locals and restrict pointers: through the stores to the
-  // sums, GCC otherwise reloads every pointer and the splat's color for each pixel.
+  // Pass 2: the sums, a row at a time (add_span); the fuzzy z-buffer's pixel by pixel below.
+  float* __restrict zbuf = sums.z;
+  const size_t width = sums.width;
+  if (!zbuf) {
+    const SplatAdd add{s.color.r, s.color.g,  s.color.b,
+                       s.color.a, s.nx,       s.ny,
+                       s.nz,      depth_test, o.visibility == Visibility::coverage,
+                       tol};
+    k = 0;
+    for (int py = y0; py < y1; ++py) {
+      const int n = row_b[py - y0] - row_a[py - y0];
+      add_span(sums, py * width + row_a[py - y0], n, weight + k, depth + k, scale, add);
+      k += n;
+    }
+    return;
+  }
   Rgba* __restrict wc = sums.wc;
   float* __restrict sw = sums.w;
   uint32_t* __restrict count = sums.count;
   Vec3f* __restrict wn = sums.wn;
   float* __restrict wd = sums.wd;
-  float* __restrict zbuf = sums.z;
-  const float* __restrict visible = sums.visible;
-  const size_t width = sums.width;
-  const bool coverage = o.visibility == Visibility::coverage;
   const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny, nz = s.nz;
   k = 0;
   for (int py = y0; py < y1; ++py) {
@@ -387,10 +396,7 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
       if (w == 0.0f) continue;
       const size_t i = py * width + px;
       const float d = depth[k];
-      if (d > 0 && depth_test) {
-        const float v = visible[i];
-        if (!std::isfinite(v) ? coverage : std::abs(d - v) > tol * v) continue;
-      } else if (d > 0 && zbuf) {
+      if (d > 0) {
         // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
         float& z = zbuf[i];
         if (d < z * (1 - tol)) {

@@ -7,12 +7,15 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <random>
 #include <vector>
 
 #include "block_sum.hpp"
 #include "helpers.hpp"
 #include "kernel1d.hpp"
 #include "sinc_batch.hpp"
+#include "splat_sums.hpp"
 
 using namespace splat;
 
@@ -29,7 +32,7 @@ TEST_CASE("sinc_row gives WindowedSinc's lookups times 1 / sigma, bit for bit, z
   for (double radius : {2.0, 3.0}) {
     const WindowedSinc k(radius, Window::lanczos);
     // Magnified (inv 1), minified (inv 1/5.3) and a first offset past the support's left end.
-    for (const auto [d0, inv] : {std::pair{-2.7f, 1.0f}, {-15.9f, 1.0f / 5.3f}, {-3.2f, 1.0f}}) {
+    for (const auto& [d0, inv] : {std::pair{-2.7f, 1.0f}, {-15.9f, 1.0f / 5.3f}, {-3.2f, 1.0f}}) {
       INFO("radius " << radius << " d0 " << d0 << " inv " << inv);
       const int n = 2 * kSincRowLanes + 3;  // two whole batches and a ragged one
       std::vector<float> w(3 * kSincRowLanes, 99.0f);
@@ -80,4 +83,65 @@ TEST_CASE("weighted_block_sum: the build the CPU picks matches the SSE2 build an
       }
     }
   }
+}
+
+TEST_CASE("add_span adds a splat's row to the sums as the scalar definition does, bit for bit") {
+  // Two copies of the same sums, one filled by add_span and one by add_span_scalar, over row
+  // lengths 1 to 11 (whole steps of four and ragged ends) at every alignment, with zero weights,
+  // depths on, off and behind the visible surface, nothing seen, and a non-finite color that a
+  // missed pixel must not bring in, nor an infinite depth at a zero weight.
+  const int n = 64;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> visible(n), weight(n), depth(n);
+  for (int i = 0; i < n; ++i) {
+    visible[i] = i % 7 == 3 ? std::numeric_limits<float>::infinity() : 1 + u(rng);
+    weight[i] = i % 5 == 2 ? 0.0f : u(rng) - 0.2f;
+    // on the surface, off it by more than the tolerance, or no depth
+    depth[i] = i % 6 == 1 ? 0.0f : visible[i % n] * (i % 4 == 0 ? 1.5f : 1.001f);
+    if (!std::isfinite(depth[i])) depth[i] = 2;
+    if (i % 10 == 7) depth[i] = std::numeric_limits<float>::infinity();  // at a zero weight
+  }
+  for (bool coverage : {false, true})
+    for (bool depth_test : {false, true}) {
+      struct Buffers {
+        std::vector<Rgba> wc;
+        std::vector<float> w, wd;
+        std::vector<uint32_t> count;
+        std::vector<Vec3f> wn;
+        Sums sums(const std::vector<float>& visible) {
+          return {wc.data(), w.data(), count.data(), wn.data(), wd.data(), nullptr, visible.data(), 64};
+        }
+      };
+      auto make = [&] {
+        return Buffers{std::vector<Rgba>(n), std::vector<float>(n, 0.0f), std::vector<float>(n, 0.0f),
+                       std::vector<uint32_t>(n, 0), std::vector<Vec3f>(n, Vec3f::Zero())};
+      };
+      Buffers a = make(), b = make();
+      int splats = 0;
+      for (int len = 1; len <= 11; ++len)
+        for (int start = 0; start + len <= n; start += 3, ++splats) {
+          const float inf = std::numeric_limits<float>::infinity();
+          const SplatAdd add{
+              u(rng),   u(rng), splats % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
+              coverage, 0.02f};
+          const int m = (start * 7 + len) % (n - len);  // where the weights come from
+          add_span(a.sums(visible), start, len, weight.data() + m, depth.data() + m, 1.25f, add);
+          add_span_scalar(b.sums(visible), start, len, weight.data() + m, depth.data() + m, 1.25f, add);
+        }
+      INFO("coverage " << coverage << " depth test " << depth_test << ", " << splats << " spans");
+      int mismatches = 0, counted = 0;
+      for (int i = 0; i < n; ++i) {
+        const float x[] = {a.wc[i].r,   a.wc[i].g,   a.wc[i].b,   a.wc[i].a, a.w[i],
+                           a.wn[i].x(), a.wn[i].y(), a.wn[i].z(), a.wd[i]};
+        const float y[] = {b.wc[i].r,   b.wc[i].g,   b.wc[i].b,   b.wc[i].a, b.w[i],
+                           b.wn[i].x(), b.wn[i].y(), b.wn[i].z(), b.wd[i]};
+        for (int c = 0; c < 9; ++c)
+          mismatches += std::bit_cast<uint32_t>(x[c]) != std::bit_cast<uint32_t>(y[c]);
+        mismatches += a.count[i] != b.count[i];
+        counted += b.count[i] > 0;
+      }
+      CHECK(mismatches == 0);
+      CHECK(counted > n / 2);  // the spans did add (no test passes on empty sums)
+    }
 }
