@@ -29,9 +29,14 @@ struct ConvexPolygon {
 template <int N, class P, class F>
 ConvexPolygon<N, P> clip(const ConvexPolygon<N, P>& p, F&& inside) {
   ConvexPolygon<N, P> cut;
+  // Each corner's side once, and the next corner without (i + 1) % n: an integer division a
+  // corner, in a cut the splatter makes for every rotated footprint.
+  double f[N];
+  for (int i = 0; i < p.n; ++i) f[i] = inside(p.v[i]);
   for (int i = 0; i < p.n; ++i) {
-    const P &u0 = p.v[i], &u1 = p.v[(i + 1) % p.n];
-    const double f0 = inside(u0), f1 = inside(u1);
+    const int j = i + 1 < p.n ? i + 1 : 0;
+    const P &u0 = p.v[i], &u1 = p.v[j];
+    const double f0 = f[i], f1 = f[j];
     if (f0 >= 0) cut.push(u0);
     if ((f0 >= 0) != (f1 >= 0)) cut.push(u0 + (u1 - u0) * (f0 / (f0 - f1)));
   }

@@ -101,15 +101,24 @@ inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, 
 // The offset of a pixel off the support.
 constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero there
 
-// The screen offsets x - x_k of the pixel centers of row py from xa to xa + n, appended at dx
-// and dy: a splat's rows are gathered so their offsets are computed in one loop (a minified
-// splat's rows are a few pixels long, too short for a vector loop each).
-inline void row_centers(const Splat& s, int xa, int py, int n, float* dx, float* dy) {
-  const float ry = py + 0.5f - s.y;
-  for (int m = 0; m < n; ++m) dx[m] = static_cast<float>(xa + m) + 0.5f - s.x, dy[m] = ry;
+// Offsets and weights are computed in whole batches of kLanes: a loop with no scalar remainder.
+// On a minified splat's two dozen pixels the remainders cost as much as the vector loops, so
+// the buffers hold whole batches, and the lanes past the last pixel are computed and ignored.
+constexpr int kLanes = 8;
+inline int whole_lanes(int n) {
+  return (n + kLanes - 1) / kLanes * kLanes;
 }
 
-// The texture offsets du = u(x) - u_k of n pixel centers at screen offsets (dx, dy), exactly
+// The screen offsets x - x_k of the pixel centers of row py from xa to xa + n, appended at dx
+// and dy (whole_lanes(n) of them): a splat's rows are gathered so their offsets are computed in
+// one loop (a minified splat's rows are a few pixels long, too short for a vector loop each).
+inline void row_centers(const Splat& s, int xa, int py, int n, float* dx, float* dy) {
+  const float ry = py + 0.5f - s.y;
+  for (int m0 = 0; m0 < n; m0 += kLanes)
+    for (int m = m0; m < m0 + kLanes; ++m) dx[m] = static_cast<float>(xa + m) + 0.5f - s.x, dy[m] = ry;
+}
+
+// The texture offsets du = u(x) - u_k of whole_lanes(n) pixel centers at screen offsets (dx, dy), exactly
 // through the face map where it is known (else J (x - x_k)), and their depths 1 / w (0 if
 // none). A pixel off the support (its ray misses the face's plane in front of the camera, or the
 // clip cuts it) gets the offset kFar, where every kernel is zero.
@@ -123,7 +132,7 @@ inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restric
     const float rs0 = p.rs[0], rt0 = p.rt[0], rw0 = p.rw[0], rs1 = p.rs[1], rt1 = p.rt[1], rw1 = p.rw[1];
     const float rs2 = p.rs[2], rt2 = p.rt[2], rw2 = p.rw[2];
     const bool has_depth = p.depth;
-    for (int m = 0; m < n; ++m) {
+    for (int m = 0; m < whole_lanes(n); ++m) {
       const float x = dx[m], y = dy[m];
       const float w = rw0 * x + rw1 * y + rw2;
       const float iw = 1 / w;
@@ -135,7 +144,7 @@ inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restric
     }
   } else {
     const float j11 = s.j11, j12 = s.j12, j21 = s.j21, j22 = s.j22;
-    for (int m = 0; m < n; ++m) {
+    for (int m = 0; m < whole_lanes(n); ++m) {
       const float a = j11 * dx[m] + j12 * dy[m], b = j21 * dx[m] + j22 * dy[m];
       const bool in = std::abs(a * e2x + b * e2y) <= h2;
       ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
@@ -144,13 +153,13 @@ inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restric
   }
 }
 
-// The kernel's weights at n texture offsets.
+// The kernel's weights at n texture offsets (jsinc's at whole_lanes(n)).
 template <class K>
 inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* ds, const float* dt,
                            float* weight, int n) {
   if constexpr (std::is_same_v<K, JsincKernel>)
     jsinc_weights(kernel.k->table(), kernel.k->table_end(), kernel.k->table_last(), p.fp.inv_s, p.fp.inv_t,
-                  ds, dt, weight, n);
+                  ds, dt, weight, whole_lanes(n));
   else
     for (int m = 0; m < n; ++m) weight[m] = kernel.weight(p.fp, ds[m], dt[m]);
 }
@@ -350,8 +359,8 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   // centers of all its rows, then their offsets in one loop the compiler vectorizes (an offset
   // off the support is made far, where every kernel is zero), then the kernel's table lookups
   // in one call. A minified splat's rows are a few pixels long, too short for a loop each.
-  float dx[kTile * kTile], dy[kTile * kTile], ds[kTile * kTile], dt[kTile * kTile];
-  float weight[kTile * kTile], depth[kTile * kTile];
+  constexpr int kMost = kTile * kTile + kLanes;  // the last row's batch may run past the tile
+  float dx[kMost], dy[kMost], ds[kMost], dt[kMost], weight[kMost], depth[kMost];
   int16_t row_a[kTile], row_b[kTile];
   int k = 0;
   for (int r = 0; r < bh; ++r) row_a[r] = row_b[r] = 0;
