@@ -1,11 +1,11 @@
 #pragma once
 /// Batched lookups in a WindowedSinc's table: the splatter's per-pixel jsinc weights and the
-/// gather's rows of weights. Built for AVX2 as well as for any x86-64 (GCC's target_clones
-/// picks one at load time), so where AVX2 is there the lookups are gathered eight at a time.
-/// The arithmetic is the scalar lookup's, operation for operation (no FMA), so the weights are
-/// the same on every machine (a zero weight may come out as -0). The file is built with
-/// -fno-trapping-math, without which GCC forms no float min or max and keeps the loop scalar;
-/// it changes no result.
+/// gather's rows of weights. Where the CPU has AVX2 (picked once, at the first call), eight
+/// lookups a step, each lane's two table samples read with one load; elsewhere the portable
+/// build, which GCC vectorizes for SSE2. The arithmetic is the scalar lookup's, operation for
+/// operation (no FMA), so the weights are the same on every machine (a zero weight may come
+/// out as -0). The file is built with -fno-trapping-math, without which GCC forms no float min
+/// or max and keeps the portable loop scalar; it changes no result.
 
 namespace splat {
 
@@ -19,5 +19,12 @@ void jsinc_weights(const float* table, float table_end, float table_last, float 
 /// kSincRowLanes (the extra weights are those of texels past the box) and w that long.
 void sinc_row(const float* table, float table_end, float table_last, float d0, float inv, float* w, int n);
 constexpr int kSincRowLanes = 8;
+
+/// The portable builds of both, whichever build the two above use; and whether that is AVX2.
+void jsinc_weights_portable_build(const float* table, float table_end, float table_last, float inv_s,
+                                  float inv_t, const float* ds, const float* dt, float* w, int n);
+void sinc_row_portable_build(const float* table, float table_end, float table_last, float d0, float inv,
+                             float* w, int n);
+bool sinc_batch_uses_avx2();
 
 }  // namespace splat

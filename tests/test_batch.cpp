@@ -145,3 +145,31 @@ TEST_CASE("add_span adds a splat's row to the sums as the scalar definition does
       CHECK(counted > n / 2);  // the spans did add (no test passes on empty sums)
     }
 }
+
+TEST_CASE("jsinc_weights and sinc_row: the build in use gives the portable build's weights, bit for bit") {
+  // Offsets inside the support, around its end (radius 2 at sigma 1.7: 3.4), far off it, and
+  // not finite; 8-lane steps and a ragged remainder.
+  const WindowedSinc k(2.0, Window::lanczos);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-4.0f, 4.0f);
+  const int n = 8 * 9 + 5;
+  std::vector<float> ds(n), dt(n);
+  for (int m = 0; m < n; ++m) ds[m] = u(rng), dt[m] = u(rng);
+  ds[3] = std::numeric_limits<float>::quiet_NaN(), dt[5] = std::numeric_limits<float>::infinity();
+  ds[8] = 1e30f, dt[9] = -0.0f, ds[10] = 3.4f, dt[11] = -3.4f;
+  const float inv_s = 1 / 1.7f, inv_t = 1.0f;
+  std::vector<float> a(n), b(n), ra(n), rb(n);
+  jsinc_weights(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(), dt.data(), a.data(), n);
+  jsinc_weights_portable_build(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(), dt.data(),
+                               b.data(), n);
+  sinc_row(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, ra.data(), n);
+  sinc_row_portable_build(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, rb.data(), n);
+  INFO("AVX2 build in use: " << sinc_batch_uses_avx2());
+  int mismatches = 0, nonzero = 0;
+  for (int m = 0; m < n; ++m) {
+    mismatches += !same(a[m], b[m]) + !same(ra[m], rb[m]);
+    nonzero += (b[m] != 0) + (rb[m] != 0);
+  }
+  CHECK(mismatches == 0);
+  CHECK(nonzero > n / 3);  // a third of the weights and a row's first seven are inside the support
+}
