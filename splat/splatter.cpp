@@ -543,6 +543,11 @@ struct Splatter::Impl {
     b.fill.assign(b.start.begin(), b.start.end() - 1);
     for (uint32_t i = 0; i < rough.size(); ++i)
       for_each_tile(rough[i].box, [&](int t) { b.index[b.fill[t]++] = i; });
+    // The busiest tiles first, so the batch does not end on one thread with a long tile while
+    // the other waits (the order of the tiles changes no sum: each takes its splats in order).
+    std::stable_sort(b.active.begin(), b.active.end(), [&](uint32_t s, uint32_t t) {
+      return b.start[s + 1] - b.start[s] > b.start[t + 1] - b.start[t];
+    });
   }
 
   SplatResult finish(const Rgba& background);
@@ -616,14 +621,17 @@ struct KernelSplatter final : Splatter::Impl {
     const Sums s = sums();
     auto splat_batch = [&](const Buffer& buffer) {
       const Bins& b = buffer.bins;
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, b.active.size(), 1), [&](const auto& range) {
-        for (size_t a = range.begin(); a != range.end(); ++a) {
-          const uint32_t t = b.active[a];
-          splat_tile(kernel, buffer.rough.data(), buffer.prepared.data(), b.index.data() + b.start[t],
-                     b.index.data() + b.start[t + 1], maps, o.support, width, height, s, tiles[t], o,
-                     counts[t]);
-        }
-      });
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, b.active.size(), 1),
+          [&](const auto& range) {
+            for (size_t a = range.begin(); a != range.end(); ++a) {
+              const uint32_t t = b.active[a];
+              splat_tile(kernel, buffer.rough.data(), buffer.prepared.data(), b.index.data() + b.start[t],
+                         b.index.data() + b.start[t + 1], maps, o.support, width, height, s, tiles[t], o,
+                         counts[t]);
+            }
+          },
+          tbb::simple_partitioner());
     };
     in_arena(o.threads, [&] {
       prepare_batch(batches[0], buffers[0]);
