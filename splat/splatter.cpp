@@ -5,10 +5,15 @@
 #include <limits>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
+#include "exact_offsets.hpp"
 #include "filters/kernel_ewa.hpp"
 #include "filters/kernel_filter.hpp"
 #include "filters/kernel_jsinc.hpp"
@@ -114,8 +119,18 @@ inline int whole_lanes(int n) {
 // one loop (a minified splat's rows are a few pixels long, too short for a vector loop each).
 inline void row_centers(const Splat& s, int xa, int py, int n, float* dx, float* dy) {
   const float ry = py + 0.5f - s.y;
-  for (int m0 = 0; m0 < n; m0 += kLanes)
-    for (int m = m0; m < m0 + kLanes; ++m) dx[m] = static_cast<float>(xa + m) + 0.5f - s.x, dy[m] = ry;
+#if defined(__SSE2__)
+  // Four lanes a step, in SSE2 (GCC left the loop below scalar: 13 instructions a pixel).
+  const __m128i iota = _mm_setr_epi32(0, 1, 2, 3);
+  const __m128 half = _mm_set1_ps(0.5f), sx = _mm_set1_ps(s.x), vy = _mm_set1_ps(ry);
+  for (int m = 0; m < whole_lanes(n); m += 4) {
+    const __m128 x = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(xa + m), iota));
+    _mm_storeu_ps(dx + m, _mm_sub_ps(_mm_add_ps(x, half), sx));
+    _mm_storeu_ps(dy + m, vy);
+  }
+#else
+  for (int m = 0; m < whole_lanes(n); ++m) dx[m] = static_cast<float>(xa + m) + 0.5f - s.x, dy[m] = ry;
+#endif
 }
 
 // The texture offsets du = u(x) - u_k of whole_lanes(n) pixel centers at screen offsets (dx, dy), exactly
@@ -129,19 +144,10 @@ inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restric
   // Everything in locals, so the compiler knows the stores cannot change it and vectorizes.
   const float h2 = p.clip ? p.h2 : std::numeric_limits<float>::infinity(), e2x = p.e2x, e2y = p.e2y;
   if (p.exact) {
-    const float rs0 = p.rs[0], rt0 = p.rt[0], rw0 = p.rw[0], rs1 = p.rs[1], rt1 = p.rt[1], rw1 = p.rw[1];
-    const float rs2 = p.rs[2], rt2 = p.rt[2], rw2 = p.rw[2];
-    const bool has_depth = p.depth;
-    for (int m = 0; m < whole_lanes(n); ++m) {
-      const float x = dx[m], y = dy[m];
-      const float w = rw0 * x + rw1 * y + rw2;
-      const float iw = 1 / w;
-      const float a = (rs0 * x + rs1 * y + rs2) * iw;
-      const float b = (rt0 * x + rt1 * y + rt2) * iw;
-      const bool in = (w > 0) & (std::abs(a * e2x + b * e2y) <= h2);  // no branch: vectorized
-      ds[m] = in ? a : kFar, dt[m] = in ? b : kFar;
-      depth[m] = has_depth & (w > 0) ? iw : 0;
-    }
+    ExactMap map;
+    for (int c = 0; c < 3; ++c) map.rs[c] = p.rs[c], map.rt[c] = p.rt[c], map.rw[c] = p.rw[c];
+    map.e2x = e2x, map.e2y = e2y, map.h2 = h2, map.depth = p.depth;
+    exact_offsets(map, dx, dy, whole_lanes(n), kFar, ds, dt, depth);
   } else {
     const float j11 = s.j11, j12 = s.j12, j21 = s.j21, j22 = s.j22;
     for (int m = 0; m < whole_lanes(n); ++m) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "block_sum.hpp"
+#include "exact_offsets.hpp"
 #include "helpers.hpp"
 #include "kernel1d.hpp"
 #include "sinc_batch.hpp"
@@ -172,4 +173,32 @@ TEST_CASE("jsinc_weights and sinc_row: the build in use gives the portable build
   }
   CHECK(mismatches == 0);
   CHECK(nonzero > n / 3);  // a third of the weights and a row's first seven are inside the support
+}
+
+TEST_CASE("exact_offsets: the build in use gives the portable build's offsets and depths, bit for bit") {
+  // A tilted face map about the splat: pixels in front of the camera, behind it (w <= 0), cut
+  // by the clip and kept, with and without depth.
+  ExactMap map;
+  const float rs[] = {0.9f, -0.35f, 0.02f}, rt[] = {0.3f, 1.1f, -0.04f}, rw[] = {0.013f, -0.21f, 1.0f};
+  for (int c = 0; c < 3; ++c) map.rs[c] = rs[c], map.rt[c] = rt[c], map.rw[c] = rw[c];
+  map.e2x = 0.6f, map.e2y = 0.8f, map.h2 = 2.5f;
+  const int n = 8 * 12;
+  std::vector<float> dx(n), dy(n);
+  for (int m = 0; m < n; ++m)
+    dx[m] = static_cast<float>(m % 12) - 5.5f, dy[m] = static_cast<float>(m / 12) * 1.3f - 2.1f;
+  for (bool depth : {false, true}) {
+    map.depth = depth;
+    std::vector<float> a(3 * n), b(3 * n);
+    exact_offsets(map, dx.data(), dy.data(), n, 1e15f, a.data(), a.data() + n, a.data() + 2 * n);
+    exact_offsets_portable(map, dx.data(), dy.data(), n, 1e15f, b.data(), b.data() + n, b.data() + 2 * n);
+    INFO("AVX2 build in use: " << exact_offsets_use_avx2() << ", depth " << depth);
+    int mismatches = 0, far = 0, behind = 0;
+    for (int m = 0; m < 3 * n; ++m)
+      mismatches += std::bit_cast<uint32_t>(a[m]) != std::bit_cast<uint32_t>(b[m]);
+    for (int m = 0; m < n; ++m) far += b[m] == 1e15f, behind += rw[0] * dx[m] + rw[1] * dy[m] + rw[2] <= 0;
+    CHECK(mismatches == 0);
+    CHECK(far > behind);  // the clip cut some pixels in front of the camera
+    CHECK(behind > 0);
+    CHECK(far < n);
+  }
 }
