@@ -133,10 +133,10 @@ inline void row_centers(const Splat& s, int xa, int py, int n, float* dx, float*
 #endif
 }
 
-// The texture offsets du = u(x) - u_k of whole_lanes(n) pixel centers at screen offsets (dx, dy), exactly
-// through the face map where it is known (else J (x - x_k)), and their depths 1 / w (0 if
-// none). A pixel off the support (its ray misses the face's plane in front of the camera, or the
-// clip cuts it) gets the offset kFar, where every kernel is zero.
+// The texture offsets du = u(x) - u_k of whole_lanes(n) pixel centers at screen offsets
+// (dx, dy), exactly through the face map where it is known (exact_offsets; else J (x - x_k)),
+// and their depths 1 / w (0 if none). A pixel off the support (its ray misses the face's plane
+// in front of the camera, or the clip cuts it) gets the offset kFar, where every kernel is zero.
 template <class K>
 inline void offsets(const Prepared<K>& p, const Splat& s, const float* __restrict dx,
                     const float* __restrict dy, int n, float* __restrict ds, float* __restrict dt,
@@ -362,9 +362,9 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   const int bw = x1 - x0, bh = y1 - y0;
   if (bw <= 0 || bh <= 0) return;
   // Pass 1: the weights (and inverse depths) of the support's part in this tile: the pixel
-  // centers of all its rows, then their offsets in one loop the compiler vectorizes (an offset
-  // off the support is made far, where every kernel is zero), then the kernel's table lookups
-  // in one call. A minified splat's rows are a few pixels long, too short for a loop each.
+  // centers of all its rows, then their offsets in one vectorized loop (an offset off the
+  // support is made far, where every kernel is zero), then the kernel's table lookups in one
+  // call. A minified splat's rows are a few pixels long, too short for a loop each.
   constexpr int kMost = kTile * kTile + kLanes;  // the last row's batch may run past the tile
   float dx[kMost], dy[kMost], ds[kMost], dt[kMost], weight[kMost], depth[kMost];
   int16_t row_a[kTile], row_b[kTile];
@@ -386,10 +386,8 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   float* __restrict zbuf = sums.z;
   const size_t width = sums.width;
   if (!zbuf) {
-    const SplatAdd add{s.color.r, s.color.g,  s.color.b,
-                       s.color.a, s.nx,       s.ny,
-                       s.nz,      depth_test, o.visibility == Visibility::coverage,
-                       tol};
+    SplatAdd add{s.color.r, s.color.g, s.color.b, s.color.a, s.nx, s.ny, s.nz};
+    add.depth_test = depth_test, add.coverage = o.visibility == Visibility::coverage, add.tol = tol;
     k = 0;
     for (int py = y0; py < y1; ++py) {
       const int n = row_b[py - y0] - row_a[py - y0];
