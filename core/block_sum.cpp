@@ -4,6 +4,8 @@
 #include <immintrin.h>
 #endif
 
+#include "cpu_features.hpp"
+
 namespace splat {
 
 namespace {
@@ -70,8 +72,7 @@ using BlockSum = V4 (*)(const V4*, const float*, const Rgba*, size_t, int, int);
 
 BlockSum pick() {
 #if defined(__x86_64__)
-  __builtin_cpu_init();  // may run before libgcc's own constructor has
-  if (__builtin_cpu_supports("avx")) return block_sum_avx;
+  if (cpu_has_avx()) return block_sum_avx;
 #endif
   return block_sum_sse;
 }

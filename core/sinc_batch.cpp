@@ -8,6 +8,7 @@
 #include <immintrin.h>
 #endif
 
+#include "cpu_features.hpp"
 #include "kernel1d.hpp"
 
 namespace splat {
@@ -127,8 +128,7 @@ const Builds& builds() {
   static const Builds b = [] {
     Builds b;
 #if defined(__x86_64__)
-    __builtin_cpu_init();  // may run before libgcc's own constructor has
-    if (__builtin_cpu_supports("avx2")) b = {jsinc_weights_avx2, sinc_row_avx2, true};
+    if (cpu_has_avx2()) b = {jsinc_weights_avx2, sinc_row_avx2, true};
 #endif
     return b;
   }();

@@ -6,6 +6,8 @@
 #include <immintrin.h>
 #endif
 
+#include "cpu_features.hpp"
+
 namespace splat {
 
 void exact_offsets_portable(const ExactMap& map, const float* __restrict dx, const float* __restrict dy,
@@ -71,8 +73,7 @@ using Offsets = void (*)(const ExactMap&, const float*, const float*, int, float
 Offsets chosen() {
   static const Offsets f = [] {
 #if defined(__x86_64__)
-    __builtin_cpu_init();  // may run before libgcc's own constructor has
-    if (__builtin_cpu_supports("avx2")) return &exact_offsets_avx2;
+    if (cpu_has_avx2()) return &exact_offsets_avx2;
 #endif
     return &exact_offsets_portable;
   }();

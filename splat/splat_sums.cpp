@@ -24,14 +24,7 @@ void add_span_scalar(const Sums& sums, size_t i, int n, const float* weight, con
                      const SplatAdd& s) {
   for (int m = 0; m < n; ++m, ++i) {
     const float w = weight[m] * scale, d = depth[m];
-    if (w == 0.0f || !passes(s, d, sums.visible, i)) continue;
-    Rgba& c = sums.wc[i];
-    c.r += w * s.r, c.g += w * s.g, c.b += w * s.b, c.a += w * s.a;
-    sums.w[i] += w;
-    Vec3f& n3 = sums.wn[i];
-    n3.x() += w * s.nx, n3.y() += w * s.ny, n3.z() += w * s.nz;
-    sums.wd[i] += w * d;
-    ++sums.count[i];
+    if (w != 0.0f && passes(s, d, sums.visible, i)) add_pixel(sums, i, w, d, s);
   }
 }
 

@@ -35,6 +35,18 @@ struct SplatAdd {
   float tol = 0;
 };
 
+/// Adds one pixel's w c, w, w n, w d and count: the definition, without the depth test (the
+/// span's, or the fuzzy z-buffer's, decides first).
+inline void add_pixel(const Sums& sums, size_t i, float w, float d, const SplatAdd& s) {
+  Rgba& c = sums.wc[i];
+  c.r += w * s.r, c.g += w * s.g, c.b += w * s.b, c.a += w * s.a;
+  sums.w[i] += w;
+  Vec3f& n = sums.wn[i];
+  n.x() += w * s.nx, n.y() += w * s.ny, n.z() += w * s.nz;
+  sums.wd[i] += w * d;
+  ++sums.count[i];
+}
+
 /// Adds the n pixels from pixel index i on, with kernel weights weight[m] times scale and
 /// depths depth[m] (0: none): in SSE2, four pixels a step. Each sum gets the scalar definition's
 /// value bit for bit (add_span_scalar): a pixel with weight 0, or failing the depth test, adds

@@ -385,9 +385,9 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   // Pass 2: the sums, a row at a time (add_span); the fuzzy z-buffer's pixel by pixel below.
   float* __restrict zbuf = sums.z;
   const size_t width = sums.width;
+  SplatAdd add{s.color.r, s.color.g, s.color.b, s.color.a, s.nx, s.ny, s.nz};
+  add.depth_test = depth_test, add.coverage = o.visibility == Visibility::coverage, add.tol = tol;
   if (!zbuf) {
-    SplatAdd add{s.color.r, s.color.g, s.color.b, s.color.a, s.nx, s.ny, s.nz};
-    add.depth_test = depth_test, add.coverage = o.visibility == Visibility::coverage, add.tol = tol;
     k = 0;
     for (int py = y0; py < y1; ++py) {
       const int n = row_b[py - y0] - row_a[py - y0];
@@ -396,12 +396,6 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
     }
     return;
   }
-  Rgba* __restrict wc = sums.wc;
-  float* __restrict sw = sums.w;
-  uint32_t* __restrict count = sums.count;
-  Vec3f* __restrict wn = sums.wn;
-  float* __restrict wd = sums.wd;
-  const float cr = s.color.r, cg = s.color.g, cb = s.color.b, ca = s.color.a, nx = s.nx, ny = s.ny, nz = s.nz;
   k = 0;
   for (int py = y0; py < y1; ++py) {
     for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {
@@ -413,18 +407,14 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
         // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
         float& z = zbuf[i];
         if (d < z * (1 - tol)) {
-          wc[i] = Rgba{}, sw[i] = 0, count[i] = 0, wn[i] = Vec3f::Zero(), wd[i] = 0;
+          sums.wc[i] = Rgba{}, sums.w[i] = 0, sums.count[i] = 0, sums.wn[i] = Vec3f::Zero(), sums.wd[i] = 0;
           z = d;
         } else if (d > z * (1 + tol)) {
           continue;
         }
         z = std::min(z, d);
       }
-      wc[i].r += w * cr, wc[i].g += w * cg, wc[i].b += w * cb, wc[i].a += w * ca;
-      sw[i] += w;
-      wn[i].x() += w * nx, wn[i].y() += w * ny, wn[i].z() += w * nz;
-      wd[i] += w * d;
-      ++count[i];
+      add_pixel(sums, i, w, d, add);
     }
   }
 }
