@@ -22,6 +22,7 @@
 #include "footprint.hpp"
 #include "parallel.hpp"
 #include "polygon.hpp"
+#include "rounding.hpp"
 #include "sinc_batch.hpp"
 #include "splat_sums.hpp"
 
@@ -57,19 +58,14 @@ struct Prepared {
 };
 
 // The pixels whose centers lie in [lo, hi] are [first_pixel(lo), end_pixel(hi)), both bounded
-// to +-1e9. Rounded through int, not std::ceil and std::floor: without SSE4.1 (there is no
-// -march) those are an emulated sequence, 130 instructions a splat in rough_box alone.
+// to +-1e9.
 template <class T>
 inline int first_pixel(T lo) {
-  const T c = std::clamp(lo - T(0.5), T(-1e9), T(1e9));
-  const int i = static_cast<int>(c);  // toward zero
-  return i + (c > static_cast<T>(i));
+  return ceil_int(lo - T(0.5));
 }
 template <class T>
 inline int end_pixel(T hi) {
-  const T c = std::clamp(hi - T(0.5), T(-1e9), T(1e9));
-  const int i = static_cast<int>(c);
-  return i - (c < static_cast<T>(i)) + 1;
+  return floor_int(hi - T(0.5)) + 1;
 }
 
 // Calls f(py, xa, xb) for the pixels [xa, xb) of every row py in [y0, y1) that the support may

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../block_sum.hpp"
+#include "../rounding.hpp"
 #include "../simd.hpp"
 #include "../sinc_batch.hpp"
 #include "../texture.hpp"
@@ -35,10 +36,8 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
   // is cut to twice the level, where every addressing mode has long since repeated itself.
   h.x() = std::min(h.x(), 2.0 * level.width + 8.0);
   h.y() = std::min(h.y(), 2.0 * level.height + 8.0);
-  const int i0 = static_cast<int>(std::ceil(us - 0.5 - h.x())),
-            i1 = static_cast<int>(std::floor(us - 0.5 + h.x()));
-  const int j0 = static_cast<int>(std::ceil(ut - 0.5 - h.y())),
-            j1 = static_cast<int>(std::floor(ut - 0.5 + h.y()));
+  const int i0 = ceil_int(us - 0.5 - h.x()), i1 = floor_int(us - 0.5 + h.x());
+  const int j0 = ceil_int(ut - 0.5 - h.y()), j1 = floor_int(ut - 0.5 + h.y());
   if (i1 < i0 || j1 < j0) return {};
   const int ni = i1 - i0 + 1, nj = j1 - j0 + 1;
   const bool inside = i0 >= 0 && i1 < level.width && j0 >= 0 && j1 < level.height;
