@@ -35,6 +35,21 @@ __attribute__((target("avx"))) inline __m128 row_sum(const V4* w4, const Rgba* r
   return row_total(a, w4, row, n);
 }
 
+// Two rows' sums in one pass, for P pairs of texels known at compile time: unrolled, as the
+// loop's control cost as much as its arithmetic on the short rows of a small footprint (radius 3
+// at one texel: three pairs).
+template <int P>
+__attribute__((target("avx"))) inline void two_rows(const float* w, const Rgba* r0, const Rgba* r1, __m256& a,
+                                                    __m256& b) {
+  a = _mm256_setzero_ps(), b = _mm256_setzero_ps();
+#pragma GCC unroll 4
+  for (int p = 0; p < P; ++p) {
+    const __m256 wp = _mm256_loadu_ps(w + 8 * p);
+    a = _mm256_add_ps(a, _mm256_mul_ps(wp, _mm256_loadu_ps(&r0[2 * p].r)));
+    b = _mm256_add_ps(b, _mm256_mul_ps(wp, _mm256_loadu_ps(&r1[2 * p].r)));
+  }
+}
+
 __attribute__((target("avx"))) V4 block_sum_avx(const V4* w4, const float* wt, const Rgba* first,
                                                 size_t stride, int n, int rows) {
   const float* w = reinterpret_cast<const float*>(w4);
@@ -52,11 +67,30 @@ __attribute__((target("avx"))) V4 block_sum_avx(const V4* w4, const float* wt, c
       continue;
     }
     // Two rows a pass: each weight load serves both.
-    __m256 a = _mm256_setzero_ps(), b = _mm256_setzero_ps();
-    for (int p = 0; p < n / 2; ++p) {
-      const __m256 wp = _mm256_loadu_ps(w + 8 * p);
-      a = _mm256_add_ps(a, _mm256_mul_ps(wp, _mm256_loadu_ps(&r0[2 * p].r)));
-      b = _mm256_add_ps(b, _mm256_mul_ps(wp, _mm256_loadu_ps(&r1[2 * p].r)));
+    __m256 a, b;
+    switch (n / 2) {
+      case 0:
+        two_rows<0>(w, r0, r1, a, b);
+        break;
+      case 1:
+        two_rows<1>(w, r0, r1, a, b);
+        break;
+      case 2:
+        two_rows<2>(w, r0, r1, a, b);
+        break;
+      case 3:
+        two_rows<3>(w, r0, r1, a, b);
+        break;
+      case 4:
+        two_rows<4>(w, r0, r1, a, b);
+        break;
+      default:
+        a = _mm256_setzero_ps(), b = _mm256_setzero_ps();
+        for (int p = 0; p < n / 2; ++p) {
+          const __m256 wp = _mm256_loadu_ps(w + 8 * p);
+          a = _mm256_add_ps(a, _mm256_mul_ps(wp, _mm256_loadu_ps(&r0[2 * p].r)));
+          b = _mm256_add_ps(b, _mm256_mul_ps(wp, _mm256_loadu_ps(&r1[2 * p].r)));
+        }
     }
     add_row(wt[j], row_total(a, w4, r0, n));
     add_row(wt[j + 1], row_total(b, w4, r1, n));
