@@ -80,6 +80,27 @@ WindowedSinc::WindowedSinc(double radius, Window window, double kaiser_beta)
   for (int i = 0; i <= samples + 1; ++i)
     m_table[i] = static_cast<float>(shape(static_cast<double>(i) / kSamplesPerUnit) / m_integral);
   m_table_end = static_cast<float>(radius * kSamplesPerUnit);
+
+  // The polyphase table: where R sits on the table's grid, phase p's lane i is the table sample
+  // at |(i - R) 4096 + p|, zero from the radius on, as the lookups read it.
+  const double grid = radius * kSamplesPerUnit;
+  if (grid == std::round(grid) && radius <= 7.5) {
+    const int r = static_cast<int>(grid);
+    m_radius_f = static_cast<float>(radius);
+    m_phase_lanes = (static_cast<int>(std::ceil(2 * radius)) + 1 + 7) / 8 * 8;
+    m_phases.assign(static_cast<size_t>(kSamplesPerUnit + 1) * m_phase_lanes, 0.0f);
+    m_phase_sums.assign(kSamplesPerUnit + 1, 0.0f);
+    for (int p = 0; p <= kSamplesPerUnit; ++p) {
+      double sum = 0;
+      for (int i = 0; i < m_phase_lanes; ++i) {
+        const int at = std::abs(i * kSamplesPerUnit - r + p);
+        const float v = at < r ? m_table[at] : 0.0f;
+        m_phases[static_cast<size_t>(p) * m_phase_lanes + i] = v;
+        sum += v;
+      }
+      m_phase_sums[p] = static_cast<float>(sum);
+    }
+  }
 }
 
 double WindowedSinc::exact(double x) const {

@@ -6,8 +6,16 @@
 /// linear interpolation (4096 samples per unit: interpolation error below 1e-7); `exact()` is
 /// the direct formula, for tests. Integer arguments hit table samples exactly, so sinc's zeros
 /// stay zeros and an interpolating kernel stays interpolating.
+///
+/// For a row of arguments one unit apart, d0 + i (a gather's texel centers where the footprint
+/// is at most a texel, so k is not stretched), every lane has the same fractional position
+/// between table samples. `unit_row` then reads them from a polyphase table (the filter bank of
+/// a fixed-ratio resampler): phase p holds k(p / 4096 - R + i) for every lane i, the same table
+/// samples the lookups interpolate, so a row is two loads and one interpolation per lane with no
+/// gather, and its sum is interpolated from the phases' sums.
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,6 +53,26 @@ class WindowedSinc {
   float table_end() const { return m_table_end; }
   float table_last() const { return static_cast<float>(m_table.size() - 2); }
   static constexpr int kSamplesPerUnit = 4096;
+
+  /// Lanes of a polyphase row: 2R + 1 rounded up to 8; 0 if there is no polyphase table (a
+  /// radius past 7.5, or one off the table's grid of 1/4096).
+  int unit_row_lanes() const { return m_phase_lanes; }
+  /// w[i] = k(d0 + i) for i < n (n <= unit_row_lanes(); k is zero past the 2R + 1 lanes), for
+  /// d0 in [-R, -R + 1): the table lookups' values, up to rounding. w holds n rounded up to 8.
+  /// Returns the sum over all lanes, or NaN (writing nothing) if there is no table or d0 lies
+  /// outside.
+  float unit_row(float d0, float* __restrict w, int n) const {
+    const float a = (d0 + m_radius_f) * kSamplesPerUnit;
+    if (!(a >= 0.0f && a < static_cast<float>(kSamplesPerUnit)))
+      return std::numeric_limits<float>::quiet_NaN();
+    const int p = static_cast<int>(a);
+    const float f = a - static_cast<float>(p);
+    const float* __restrict lo = m_phases.data() + static_cast<size_t>(p) * m_phase_lanes;
+    const float* __restrict hi = lo + m_phase_lanes;
+    for (int b = 0; b < n; b += 8)  // whole batches of 8: a loop of two SSE steps, no remainder
+      for (int i = b; i < b + 8; ++i) w[i] = lo[i] + f * (hi[i] - lo[i]);
+    return m_phase_sums[p] + f * (m_phase_sums[p + 1] - m_phase_sums[p]);
+  }
   /// The direct formula (same normalization).
   double exact(double x) const;
   /// Integral of the unnormalized sinc(x) w(x/R), the normalization divisor.
@@ -60,6 +88,10 @@ class WindowedSinc {
   double m_integral = 1;
   float m_table_end = 0;
   std::vector<float> m_table;
+  float m_radius_f = 0;
+  int m_phase_lanes = 0;
+  std::vector<float> m_phases;      ///< (kSamplesPerUnit + 1) rows of m_phase_lanes
+  std::vector<float> m_phase_sums;  ///< each row's sum
 };
 
 /// Gaussian of standard deviation `sigma`, unnormalized: exp(-x^2 / (2 sigma^2)).

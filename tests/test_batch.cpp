@@ -52,11 +52,56 @@ TEST_CASE("sinc_row gives WindowedSinc's lookups times 1 / sigma, bit for bit, z
   }
 }
 
+TEST_CASE("unit_row: the polyphase row equals the table lookups to 2e-7, and its sum the weights' sum") {
+  for (double radius : {2.0, 3.0, 3.5, 4.0, 7.5}) {
+    const WindowedSinc k(radius, Window::lanczos);
+    const int lanes = k.unit_row_lanes();
+    INFO("radius " << radius << " lanes " << lanes);
+    REQUIRE(lanes == (static_cast<int>(std::ceil(2 * radius)) + 1 + 7) / 8 * 8);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> phase(0.0f, 1.0f);
+    double worst = 0, worst_sum = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      // d0 in [-R, -R + 1): the first texel center of a gather's box at a footprint of one texel;
+      // the ends and a table sample exactly (an interpolating kernel must stay interpolating).
+      const float d0 = trial == 0   ? static_cast<float>(-radius)
+                       : trial == 1 ? std::nextafter(static_cast<float>(1 - radius), -1e9f)
+                       : trial == 2 ? static_cast<float>(-radius + 0.25)
+                                    : static_cast<float>(-radius) + phase(rng);
+      std::vector<float> w(lanes, 99.0f);
+      const int n = static_cast<int>(std::floor(radius - d0)) + 1;  // the texels with d0 + i <= R
+      const float sum = k.unit_row(d0, w.data(), n);
+      REQUIRE(std::isfinite(sum));
+      double weights = 0;
+      for (int i = 0; i < (n + 7) / 8 * 8; ++i) {
+        const float expected = k(d0 + static_cast<float>(i));
+        worst = std::max(worst, double(std::abs(w[i] - expected)));
+        if (std::abs(d0 + static_cast<float>(i)) >= radius) CHECK(w[i] == 0.0f);
+        weights += w[i];
+      }
+      worst_sum = std::max(worst_sum, std::abs(weights - sum));
+      if (trial == 0 || trial == 2)  // on the table's samples: the samples themselves
+        for (int i = 0; i < n; ++i) CHECK(w[i] == k(d0 + static_cast<float>(i)));
+    }
+    CHECK(worst <= 2e-7);
+    CHECK(worst_sum <= 1e-6);
+  }
+  // Outside [-R, -R + 1), or without a table: NaN, nothing written.
+  const WindowedSinc k3(3, Window::lanczos);
+  std::vector<float> w(8, 99.0f);
+  CHECK(std::isnan(k3.unit_row(-3.0001f, w.data(), 7)));
+  CHECK(std::isnan(k3.unit_row(-2.0f, w.data(), 7)));
+  CHECK(std::isnan(k3.unit_row(std::numeric_limits<float>::quiet_NaN(), w.data(), 7)));
+  CHECK(w[0] == 99.0f);
+  CHECK(WindowedSinc(8, Window::lanczos).unit_row_lanes() == 0);
+  CHECK(WindowedSinc(3.00001, Window::lanczos).unit_row_lanes() == 0);
+}
+
 TEST_CASE("weighted_block_sum: the build the CPU picks matches the SSE2 build and the sums, bit for bit") {
   const Image texels = test::noise_image(23, 9, 7);
   const Image weights = test::noise_image(23, 1, 8);
   INFO("AVX build chosen: " << weighted_block_sum_uses_avx());
-  for (int n : {1, 2, 5, 6, 7, 16}) {
+  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 16}) {  // every unrolled pass (1 to 4 pairs), odd and even
     for (int rows : {1, 2, 5, 8}) {
       INFO("n " << n << " rows " << rows);
       std::vector<V4> w4(n);

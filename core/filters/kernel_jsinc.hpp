@@ -40,6 +40,11 @@ struct JsincKernel {
 
  private:
   float row(const float inv, const float d0, float* w, int n) const {
+    // A footprint of at most a texel (sigma clamped to 1): the polyphase row, no lookups.
+    if (inv == 1.0f && n <= k->unit_row_lanes()) {
+      const float sum = k->unit_row(d0, w, n);
+      if (sum == sum) return sum;
+    }
     sinc_row(k->table(), k->table_end(), k->table_last(), d0, inv, w,
              (n + kSincRowLanes - 1) / kSincRowLanes * kSincRowLanes);
     float sum = 0;
