@@ -102,32 +102,23 @@ __attribute__((target("avx"))) V4 block_sum_avx(const V4* w4, const float* wt, c
 }
 #endif
 
-using BlockSum = V4 (*)(const V4*, const float*, const Rgba*, size_t, int, int);
-
-BlockSum pick() {
+BlockSumFn pick() {
 #if defined(__x86_64__)
   if (cpu_has_avx()) return block_sum_avx;
 #endif
   return block_sum_sse;
 }
 
-BlockSum chosen() {
-  static const BlockSum f = pick();
-  return f;
-}
-
 }  // namespace
 
-V4 weighted_block_sum(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n, int rows) {
-  return chosen()(w4, wt, first, stride, n, rows);
-}
+const BlockSumFn weighted_block_sum_build = pick();
 
 V4 weighted_block_sum_sse2(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n, int rows) {
   return block_sum_sse(w4, wt, first, stride, n, rows);
 }
 
 bool weighted_block_sum_uses_avx() {
-  return chosen() != &block_sum_sse;
+  return weighted_block_sum_build != &block_sum_sse;
 }
 
 }  // namespace splat

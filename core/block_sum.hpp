@@ -12,9 +12,17 @@
 
 namespace splat {
 
+/// The build the CPU runs, picked when the program loads: one indirect call a gather, where a
+/// wrapper and its first-call guard cost a tenth of the block sum's own instructions.
+using BlockSumFn = V4 (*)(const V4*, const float*, const Rgba*, size_t, int, int);
+extern const BlockSumFn weighted_block_sum_build;
+
 /// sum over rows j < rows with wt[j] != 0, in order, of wt[j] * weighted_row_sum(w4, row j, n),
 /// row j starting at first + j * stride.
-V4 weighted_block_sum(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n, int rows);
+inline V4 weighted_block_sum(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n,
+                             int rows) {
+  return weighted_block_sum_build(w4, wt, first, stride, n, rows);
+}
 
 /// The SSE2 build alone, whatever the CPU has (for tests: the chosen build must match it bit for
 /// bit), and whether the chosen one is the AVX build.

@@ -1,6 +1,6 @@
 #pragma once
 /// What the CPU can run, asked once: the batched loops (block_sum, sinc_batch, the splatter's
-/// exact_offsets) pick an AVX or AVX2 build at their first call and keep it. Every build gives
+/// exact_offsets) pick an AVX or AVX2 build once and keep it. Every build gives
 /// the same results bit for bit, so the choice changes speed only.
 
 namespace splat {

@@ -114,37 +114,21 @@ __attribute__((target("avx2"))) void sinc_row_avx2(const float* __restrict table
 
 #endif
 
-using JsincWeights = void (*)(const float*, float, float, float, float, const float*, const float*, float*,
-                              int);
-using SincRow = void (*)(const float*, float, float, float, float, float*, int);
-
-struct Builds {
-  JsincWeights weights = jsinc_weights_portable;
-  SincRow row = sinc_row_portable;
-  bool avx2 = false;
-};
-
-const Builds& builds() {
-  static const Builds b = [] {
-    Builds b;
 #if defined(__x86_64__)
-    if (cpu_has_avx2()) b = {jsinc_weights_avx2, sinc_row_avx2, true};
+const bool kAvx2 = cpu_has_avx2();
+#else
+const bool kAvx2 = false;
 #endif
-    return b;
-  }();
-  return b;
-}
 
 }  // namespace
 
-void jsinc_weights(const float* table, float table_end, float table_last, float inv_s, float inv_t,
-                   const float* ds, const float* dt, float* w, int n) {
-  builds().weights(table, table_end, table_last, inv_s, inv_t, ds, dt, w, n);
-}
-
-void sinc_row(const float* table, float table_end, float table_last, float d0, float inv, float* w, int n) {
-  builds().row(table, table_end, table_last, d0, inv, w, n);
-}
+#if defined(__x86_64__)
+const JsincWeightsFn jsinc_weights_build = kAvx2 ? jsinc_weights_avx2 : jsinc_weights_portable;
+const SincRowFn sinc_row_build = kAvx2 ? sinc_row_avx2 : sinc_row_portable;
+#else
+const JsincWeightsFn jsinc_weights_build = jsinc_weights_portable;
+const SincRowFn sinc_row_build = sinc_row_portable;
+#endif
 
 void jsinc_weights_portable_build(const float* table, float table_end, float table_last, float inv_s,
                                   float inv_t, const float* ds, const float* dt, float* w, int n) {
@@ -157,7 +141,7 @@ void sinc_row_portable_build(const float* table, float table_end, float table_la
 }
 
 bool sinc_batch_uses_avx2() {
-  return builds().avx2;
+  return sinc_row_build != &sinc_row_portable;
 }
 
 }  // namespace splat

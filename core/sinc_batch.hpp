@@ -1,6 +1,6 @@
 #pragma once
 /// Batched lookups in a WindowedSinc's table: the splatter's per-pixel jsinc weights and the
-/// gather's rows of weights. Where the CPU has AVX2 (picked once, at the first call), eight
+/// gather's rows of weights. Where the CPU has AVX2 (picked when the program loads), eight
 /// lookups a step, each lane's two table samples read with one load; elsewhere the portable
 /// build, which GCC vectorizes for SSE2. The arithmetic is the scalar lookup's, operation for
 /// operation (no FMA), so the weights are the same on every machine (a zero weight may come
@@ -9,15 +9,28 @@
 
 namespace splat {
 
+/// The builds the CPU runs, picked when the program loads (one indirect call, no first-call
+/// guard), behind the two functions below.
+using JsincWeightsFn = void (*)(const float*, float, float, float, float, const float*, const float*, float*,
+                                int);
+using SincRowFn = void (*)(const float*, float, float, float, float, float*, int);
+extern const JsincWeightsFn jsinc_weights_build;
+extern const SincRowFn sinc_row_build;
+
 /// w[m] = k(ds[m] inv_s) inv_s * k(dt[m] inv_t) inv_t for m < n, with k the table of a
 /// WindowedSinc (its table(), table_end(), table_last()) read as WindowedSinc::operator().
-void jsinc_weights(const float* table, float table_end, float table_last, float inv_s, float inv_t,
-                   const float* ds, const float* dt, float* w, int n);
+inline void jsinc_weights(const float* table, float table_end, float table_last, float inv_s, float inv_t,
+                          const float* ds, const float* dt, float* w, int n) {
+  jsinc_weights_build(table, table_end, table_last, inv_s, inv_t, ds, dt, w, n);
+}
 
 /// w[i] = k((d0 + i) inv) inv for i < n: one axis of a separable gather (DESIGN section 4),
 /// the offsets of a row of texel centers one texel apart. Pass n rounded up to a multiple of
 /// kSincRowLanes (the extra weights are those of texels past the box) and w that long.
-void sinc_row(const float* table, float table_end, float table_last, float d0, float inv, float* w, int n);
+inline void sinc_row(const float* table, float table_end, float table_last, float d0, float inv, float* w,
+                     int n) {
+  sinc_row_build(table, table_end, table_last, d0, inv, w, n);
+}
 constexpr int kSincRowLanes = 8;
 
 /// The portable builds of both, whichever build the two above use; and whether that is AVX2.
