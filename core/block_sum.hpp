@@ -1,6 +1,6 @@
 #pragma once
 /// The texel loop of a separable gather (gather.hpp): a block of texel rows weighed by the
-/// column weights ws (broadcast, as V4) and then by each row's weight wt. Built for any x86-64
+/// column weights ws and then by each row's weight wt. Built for any x86-64
 /// and, where the CPU has AVX, with two texels to a register and two rows to a pass (half the
 /// instructions, and each weight load serves two rows). Both give the same sums in the same
 /// order, weighted_row_sum's, bit for bit: no FMA, and the AVX register's low half holds the
@@ -14,19 +14,21 @@ namespace splat {
 
 /// The build the CPU runs, picked when the program loads: one indirect call a gather, where a
 /// wrapper and its first-call guard cost a tenth of the block sum's own instructions.
-using BlockSumFn = V4 (*)(const V4*, const float*, const Rgba*, size_t, int, int);
+using BlockSumFn = V4 (*)(const float*, V4*, const float*, const Rgba*, size_t, int, int);
 extern const BlockSumFn weighted_block_sum_build;
 
-/// sum over rows j < rows with wt[j] != 0, in order, of wt[j] * weighted_row_sum(w4, row j, n),
-/// row j starting at first + j * stride.
-inline V4 weighted_block_sum(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n,
-                             int rows) {
-  return weighted_block_sum_build(w4, wt, first, stride, n, rows);
+/// sum over rows j < rows with wt[j] != 0, in order, of wt[j] * weighted_row_sum(ws broadcast,
+/// row j, n), row j starting at first + j * stride. scratch holds n V4s: the broadcast column
+/// weights where they do not fit in registers (the AVX build keeps up to 9 there).
+inline V4 weighted_block_sum(const float* ws, V4* scratch, const float* wt, const Rgba* first, size_t stride,
+                             int n, int rows) {
+  return weighted_block_sum_build(ws, scratch, wt, first, stride, n, rows);
 }
 
 /// The SSE2 build alone, whatever the CPU has (for tests: the chosen build must match it bit for
 /// bit), and whether the chosen one is the AVX build.
-V4 weighted_block_sum_sse2(const V4* w4, const float* wt, const Rgba* first, size_t stride, int n, int rows);
+V4 weighted_block_sum_sse2(const float* ws, V4* scratch, const float* wt, const Rgba* first, size_t stride,
+                           int n, int rows);
 bool weighted_block_sum_uses_avx();
 
 }  // namespace splat

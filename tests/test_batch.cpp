@@ -109,8 +109,14 @@ TEST_CASE("weighted_block_sum: the build the CPU picks matches the SSE2 build an
       std::vector<float> wt(rows);
       for (int j = 0; j < rows; ++j) wt[j] = j == 2 ? 0.0f : weights.data()[j].g - 0.4f;  // one zero row
       const Rgba* first = &texels.at(3, 0);
-      const Rgba chosen = weighted_block_sum(w4.data(), wt.data(), first, texels.width(), n, rows).store();
-      const Rgba sse2 = weighted_block_sum_sse2(w4.data(), wt.data(), first, texels.width(), n, rows).store();
+      std::vector<float> ws(n);
+      for (int i = 0; i < n; ++i) ws[i] = w4[i].store()[0];
+      std::vector<V4> scratch(n);
+      const Rgba chosen =
+          weighted_block_sum(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows).store();
+      const Rgba sse2 =
+          weighted_block_sum_sse2(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows)
+              .store();
       // The reference: the definition, row by row, through weighted_row_sum.
       V4 acc = V4::zero();
       double exact[4] = {0, 0, 0, 0};

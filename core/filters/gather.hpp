@@ -21,7 +21,7 @@ namespace splat {
 
 struct GatherScratch {
   std::vector<float> ws, wt;
-  std::vector<V4> ws4;  ///< ws, each broadcast to four lanes once for all rows
+  std::vector<V4> ws4;  ///< ws broadcast to four lanes, for a block sum's wide rows
   std::vector<int> column;
 };
 
@@ -77,9 +77,8 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
     if (clipped) {
       texels += static_cast<uint64_t>(ci1 - ci0 + 1) * (cj1 - cj0 + 1);
       const int n = ci1 - ci0 + 1;
-      V4* w4 = scratch.ws4.data();
-      for (int i = 0; i < n; ++i) w4[i] = V4::splat(ws[ci0 - i0 + i]);
-      acc = weighted_block_sum(w4, wt + (cj0 - j0), &level.at(ci0, cj0), level.width, n, cj1 - cj0 + 1);
+      acc = weighted_block_sum(ws + (ci0 - i0), scratch.ws4.data(), wt + (cj0 - j0), &level.at(ci0, cj0),
+                               level.width, n, cj1 - cj0 + 1);
     } else {
       texels += static_cast<uint64_t>(ni) * nj;
       const int* column = scratch.column.data();
