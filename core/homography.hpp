@@ -36,6 +36,18 @@ class Homography {
   /// The same from an already mapped point (saves mapping x twice on the per-pixel path).
   Mat2 jacobian(const Mapped& mapped) const;
 
+  /// map(x) and its Jacobian with one division: u and J times 1 / w, within an ulp or two of
+  /// the quotients. The backward renderers' per-pixel path, where six divisions in double were
+  /// a tenth of a lookup's time.
+  Mapped map_with_jacobian(const Vec2& x, Mat2& j) const {
+    const Vec3 p = m_h * Vec3(x.x(), x.y(), 1.0);
+    const double r = 1.0 / p.z();
+    const double s = p.x() * r, t = p.y() * r;
+    j << (m_h(0, 0) - s * m_h(2, 0)) * r, (m_h(0, 1) - s * m_h(2, 1)) * r,  //
+        (m_h(1, 0) - t * m_h(2, 0)) * r, (m_h(1, 1) - t * m_h(2, 1)) * r;
+    return {Vec2(s, t), p.z()};
+  }
+
   Homography inverse() const;
   const Mat3& matrix() const { return m_h; }
   std::string to_string() const;

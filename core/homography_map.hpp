@@ -15,12 +15,11 @@ class HomographyMap : public ScreenMap {
   void map_span(int y, int x0, int x1, TexelQuery* out) const override {
     for (int x = x0; x < x1; ++x) {
       const Vec2 p(x + 0.5, y + 0.5);
-      const Homography::Mapped m = m_h.map(p);
       TexelQuery& q = out[x - x0];
+      const Homography::Mapped m = m_h.map_with_jacobian(p, q.jacobian);
       q.valid = m.w > 0 && m.u.allFinite();
       if (!q.valid) continue;
       q.u = m.u;
-      q.jacobian = m_h.jacobian(m);
       q.valid = q.jacobian.allFinite();
     }
   }

@@ -40,10 +40,9 @@ class MeshScreenMap : public ScreenMap {
   TexelQuery query(int32_t f, const Vec2& x) const {
     TexelQuery q;
     if (f < 0 || m_g.faces[f].object != m_object) return q;
-    const Homography::Mapped m = m_maps[f].map(x);
+    const Homography::Mapped m = m_maps[f].map_with_jacobian(x, q.jacobian);
     if (!(m.w > 0) || !m.u.allFinite()) return q;
     q.u = m.u;
-    q.jacobian = m_maps[f].jacobian(m);
     q.valid = q.jacobian.allFinite();
     return q;
   }
