@@ -46,17 +46,16 @@ struct FilterStats {
   uint64_t texels = 0;          ///< texels read (kernel evaluations)
   uint64_t footprint_caps = 0;  ///< lookups moved to a coarser pyramid level by max_footprint
   uint64_t undersampled = 0;    ///< supersampling: pixels with more texels per axis than samples
+  uint64_t background = 0;      ///< scene renders: pixels of another object or of none (not filtered)
 
   void merge(const FilterStats& o) {
     lookups += o.lookups, invalid += o.invalid, texels += o.texels;
-    footprint_caps += o.footprint_caps, undersampled += o.undersampled;
+    footprint_caps += o.footprint_caps, undersampled += o.undersampled, background += o.background;
   }
   nlohmann::json to_json() const {
-    return {{"lookups", lookups},
-            {"invalid", invalid},
-            {"texels_read", texels},
-            {"footprint_caps", footprint_caps},
-            {"undersampled", undersampled}};
+    return {{"lookups", lookups},           {"invalid", invalid},
+            {"texels_read", texels},        {"footprint_caps", footprint_caps},
+            {"undersampled", undersampled}, {"background", background}};
   }
 };
 

@@ -140,8 +140,10 @@ nlohmann::json bench_lookups(const std::string& scenes, int size, int rounds) {
       ro.quiet = true;
       const SceneRender r = render_scene_backward(plane, ro);
       filter_seconds[fi].push_back(r.stats["seconds"]["filter"].get<double>());
-      valid[fi] =
-          r.stats["filter_stats"]["lookups"].get<double>() - r.stats["filter_stats"]["invalid"].get<double>();
+      // The lookups the filter made: not the background's pixels (the plane leaves the top of
+      // the view, 392,192 pixels at 1024^2, where only the map is asked).
+      const auto& fs = r.stats["filter_stats"];
+      valid[fi] = fs["lookups"].get<double>() - fs["invalid"].get<double>() - fs["background"].get<double>();
     }
   // The peer of each filter: OIIO in the same mode (trilinear), else OIIO's anisotropic filter.
   auto peer_of = [&](size_t fi) -> size_t {

@@ -49,11 +49,13 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
       const MeshScreenMap map(g, maps, static_cast<int>(o));
       if (o == 0) {
         filter_stats = render_backward_into(objects[o].texture, map, *filter, albedo, threads, &progress);
-        filter_stats.invalid = 0;  // pixels of other objects or of the background: not a property of the map
+        // The map's invalid pixels are those of other objects or of the background: not a
+        // property of the map, and not filtered.
+        filter_stats.background = filter_stats.invalid, filter_stats.invalid = 0;
         continue;
       }
       BackwardResult r = render_backward(objects[o].texture, map, *filter, w, h, threads, &progress);
-      r.stats.invalid = 0;
+      r.stats.background = r.stats.invalid, r.stats.invalid = 0;
       filter_stats.merge(r.stats);
       for (size_t i = 0; i < albedo.pixel_count(); ++i)
         if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o))

@@ -142,6 +142,11 @@ TEST_CASE("a plane rendered backward equals splat warp of its texture by the equ
                     spec, worst, covered));
     CHECK(covered > 10000);
     CHECK(worst <= 1e-4);
+    // The filter looked up the covered pixels only; the rest are counted as background.
+    const auto& fs = r.stats["filter_stats"];
+    CHECK(fs["lookups"].get<int>() == 200 * 150);
+    CHECK(fs["background"].get<int>() == 200 * 150 - covered);
+    CHECK(fs["invalid"].get<int>() == 0);
   }
 }
 
