@@ -71,11 +71,7 @@ Homography Homography::fit(const std::array<Vec2, 4>& from, const std::array<Vec
 }
 
 Mat2 Homography::jacobian(const Mapped& p) const {
-  const double s = p.u.x(), t = p.u.y(), w = p.w;
-  Mat2 j;
-  j << (m_h(0, 0) - s * m_h(2, 0)) / w, (m_h(0, 1) - s * m_h(2, 1)) / w,  //
-      (m_h(1, 0) - t * m_h(2, 0)) / w, (m_h(1, 1) - t * m_h(2, 1)) / w;
-  return j;
+  return jacobian_at(p.u, 1.0 / p.w);
 }
 
 Homography Homography::inverse() const {

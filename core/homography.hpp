@@ -42,10 +42,9 @@ class Homography {
   Mapped map_with_jacobian(const Vec2& x, Mat2& j) const {
     const Vec3 p = m_h * Vec3(x.x(), x.y(), 1.0);
     const double r = 1.0 / p.z();
-    const double s = p.x() * r, t = p.y() * r;
-    j << (m_h(0, 0) - s * m_h(2, 0)) * r, (m_h(0, 1) - s * m_h(2, 1)) * r,  //
-        (m_h(1, 0) - t * m_h(2, 0)) * r, (m_h(1, 1) - t * m_h(2, 1)) * r;
-    return {Vec2(s, t), p.z()};
+    const Vec2 u(p.x() * r, p.y() * r);
+    j = jacobian_at(u, r);
+    return {u, p.z()};
   }
 
   Homography inverse() const;
@@ -53,6 +52,14 @@ class Homography {
   std::string to_string() const;
 
  private:
+  /// Eq. 2 at u = map(x), with r = 1 / w.
+  Mat2 jacobian_at(const Vec2& u, double r) const {
+    Mat2 j;
+    j << (m_h(0, 0) - u.x() * m_h(2, 0)) * r, (m_h(0, 1) - u.x() * m_h(2, 1)) * r,  //
+        (m_h(1, 0) - u.y() * m_h(2, 0)) * r, (m_h(1, 1) - u.y() * m_h(2, 1)) * r;
+    return j;
+  }
+
   Mat3 m_h;
 };
 

@@ -68,27 +68,16 @@ __attribute__((target("avx2"))) void exact_offsets_avx2(const ExactMap& map, con
 }
 #endif
 
-using Offsets = void (*)(const ExactMap&, const float*, const float*, int, float, float*, float*, float*);
-
-Offsets chosen() {
-  static const Offsets f = [] {
-#if defined(__x86_64__)
-    if (cpu_has_avx2()) return &exact_offsets_avx2;
-#endif
-    return &exact_offsets_portable;
-  }();
-  return f;
-}
-
 }  // namespace
 
-void exact_offsets(const ExactMap& map, const float* dx, const float* dy, int n, float far, float* ds,
-                   float* dt, float* depth) {
-  chosen()(map, dx, dy, n, far, ds, dt, depth);
-}
+const ExactOffsetsFn exact_offsets_build =
+#if defined(__x86_64__)
+    cpu_has_avx2() ? &exact_offsets_avx2 :
+#endif
+                   &exact_offsets_portable;
 
 bool exact_offsets_use_avx2() {
-  return chosen() != &exact_offsets_portable;
+  return exact_offsets_build != &exact_offsets_portable;
 }
 
 }  // namespace splat

@@ -1,7 +1,7 @@
 #pragma once
 /// The splatter's first inner loop (DESIGN section 5, step 4): the texture offsets
 /// du = u(x) - u_k of pixel centers through a face's exact map, (s, t) / w with
-/// (s, t, w) = R (x - x_k, 1). Where the CPU has AVX2 (picked once), eight pixels a step;
+/// (s, t, w) = R (x - x_k, 1). Where the CPU has AVX2 (picked at load), eight pixels a step;
 /// elsewhere the portable loop, which GCC vectorizes for SSE2. Both do the same float
 /// operations in the same order (no FMA), so the offsets are the same on every machine.
 
@@ -17,8 +17,13 @@ struct ExactMap {
 /// For m < n (a multiple of 8): ds[m], dt[m] the offset of the pixel at screen offset
 /// (dx[m], dy[m]), or `far` where the ray misses the face's plane in front of the camera (w <= 0)
 /// or the clip cuts it; depth[m] = 1 / w where w > 0 and the map has depth, else 0.
-void exact_offsets(const ExactMap& map, const float* dx, const float* dy, int n, float far, float* ds,
-                   float* dt, float* depth);
+using ExactOffsetsFn = void (*)(const ExactMap&, const float*, const float*, int, float, float*, float*,
+                                float*);
+extern const ExactOffsetsFn exact_offsets_build;  ///< picked when the program loads
+inline void exact_offsets(const ExactMap& map, const float* dx, const float* dy, int n, float far, float* ds,
+                          float* dt, float* depth) {
+  exact_offsets_build(map, dx, dy, n, far, ds, dt, depth);
+}
 void exact_offsets_portable(const ExactMap& map, const float* dx, const float* dy, int n, float far,
                             float* ds, float* dt, float* depth);
 bool exact_offsets_use_avx2();

@@ -6,6 +6,7 @@
 /// prefilter mapped into texture space (passband 1/(2 sigma)) is the sinc of the narrower band,
 /// hence sinc(d / max(sigma, 1)). Separable along s and t.
 
+#include <cmath>
 #include <memory>
 
 #include "../footprint.hpp"
@@ -43,7 +44,7 @@ struct JsincKernel {
     // A footprint of at most a texel (sigma clamped to 1): the polyphase row, no lookups.
     if (inv == 1.0f && n <= k->unit_row_lanes()) {
       const float sum = k->unit_row(d0, w, n);
-      if (sum == sum) return sum;
+      if (!std::isnan(sum)) return sum;  // NaN: d0 off the table's phases
     }
     sinc_row(k->table(), k->table_end(), k->table_last(), d0, inv, w,
              (n + kSincRowLanes - 1) / kSincRowLanes * kSincRowLanes);
