@@ -1,10 +1,15 @@
 #include "splat_sums.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-#if defined(__SSE2__)
+#if defined(__x86_64__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+
+#include "cpu_features.hpp"
 
 namespace splat {
 
@@ -12,91 +17,190 @@ namespace {
 
 // The depth test of DESIGN section 5: false where the splat's depth d is off the visible
 // surface v, or where nothing is seen and splats are clipped to coverage.
-inline bool passes(const SplatAdd& s, float d, const float* visible, size_t i) {
+inline bool passes(const SplatAdd& s, float d, float v) {
   if (!(d > 0) || !s.depth_test) return true;
-  const float v = visible[i];
   return !(std::isfinite(v) ? std::abs(d - v) > s.tol * v : s.coverage);
+}
+
+// One pixel of the definition: weight w (times the scale already), depth d.
+inline void add_tested(const Sums& sums, int x, int y, float w, float d, const SplatAdd& s) {
+  if (w != 0.0f && passes(s, d, s.depth_test ? sums.visible[sums.index(x, y)] : 0.0f))
+    add_pixel(sums, x, y, w, d, s);
 }
 
 }  // namespace
 
-void add_span_scalar(const Sums& sums, size_t i, int n, const float* weight, const float* depth, float scale,
-                     const SplatAdd& s) {
-  for (int m = 0; m < n; ++m, ++i) {
-    const float w = weight[m] * scale, d = depth[m];
-    if (w != 0.0f && passes(s, d, sums.visible, i)) add_pixel(sums, i, w, d, s);
-  }
+void add_rows_scalar(const Sums& sums, const SplatRows& rows, float scale, const SplatAdd& s) {
+  int k = 0;
+  for (int r = 0; r < rows.rows; ++r)
+    for (int x = rows.xa[r]; x < rows.xb[r]; ++x, ++k)
+      add_tested(sums, x, rows.y0 + r, rows.weight[k] * scale, rows.depth[k], s);
 }
+
+void unblock_row(float* row, int width, int channels, float* scratch) {
+  std::copy_n(row, static_cast<size_t>(channels) * width, scratch);
+  for (int x = 0; x < width; ++x)
+    for (int c = 0; c < channels; ++c) row[x * channels + c] = scratch[blocked_offset(x, c, channels, width)];
+}
+
+// Both vector builds step through a row's whole blocks, lane l of a step at pixel x + l and
+// span element x + l - xa. The lanes off the span (before xa, or at xb and past, read up to a
+// step past the rows' end) are kept out by the mask, as are zero weights and failed depth
+// tests: their adds are selected zeros. Pixels past the row's last whole block are the
+// definition's, one at a time.
 
 #if defined(__SSE2__)
 
-void add_span(const Sums& sums, size_t i, int n, const float* weight, const float* depth, float scale,
-              const SplatAdd& s) {
-  // Locals and restrict pointers: through the stores, GCC otherwise reloads every pointer.
-  Rgba* __restrict wc = sums.wc + i;
-  float* __restrict sw = sums.w + i;
-  uint32_t* __restrict count = sums.count + i;
-  float* __restrict wn = sums.wn[i].data();  // x y z, x y z, ...: 12 floats for 4 pixels
-  float* __restrict wd = sums.wd + i;
-  const float* __restrict visible = s.depth_test ? sums.visible + i : nullptr;  // none without a test
+namespace {
+inline void add4(float* p, __m128 term) {
+  _mm_storeu_ps(p, _mm_add_ps(_mm_loadu_ps(p), term));
+}
+}  // namespace
+
+void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, const SplatAdd& s) {
   const __m128 zero = _mm_setzero_ps(), vscale = _mm_set1_ps(scale), tol = _mm_set1_ps(s.tol);
   const __m128 inf = _mm_set1_ps(INFINITY);
   const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
   const __m128 coverage = _mm_castsi128_ps(_mm_set1_epi32(s.coverage ? -1 : 0));
-  const __m128 color = _mm_setr_ps(s.r, s.g, s.b, s.a);
-  // The normal repeats every three lanes across the 12 floats of four pixels.
-  const __m128 n0 = _mm_setr_ps(s.nx, s.ny, s.nz, s.nx), n1 = _mm_setr_ps(s.ny, s.nz, s.nx, s.ny),
-               n2 = _mm_setr_ps(s.nz, s.nx, s.ny, s.nz);
-  int m = 0;
-  for (; m + 4 <= n; m += 4) {
-    const __m128 w0 = _mm_mul_ps(_mm_loadu_ps(weight + m), vscale), d = _mm_loadu_ps(depth + m);
-    __m128 keep = _mm_cmpneq_ps(w0, zero);  // NaN is kept, as the scalar w == 0 test keeps it
-    if (s.depth_test) {
-      const __m128 v = _mm_loadu_ps(visible + m);
-      const __m128 finite = _mm_cmplt_ps(_mm_and_ps(v, abs_mask), inf);
-      const __m128 off = _mm_cmpgt_ps(_mm_and_ps(_mm_sub_ps(d, v), abs_mask), _mm_mul_ps(tol, v));
-      const __m128 fails = _mm_or_ps(_mm_and_ps(finite, off), _mm_andnot_ps(finite, coverage));
-      keep = _mm_andnot_ps(_mm_and_ps(_mm_cmpgt_ps(d, zero), fails), keep);
+  const __m128 r = _mm_set1_ps(s.r), g = _mm_set1_ps(s.g), b = _mm_set1_ps(s.b), a = _mm_set1_ps(s.a);
+  const __m128 nx = _mm_set1_ps(s.nx), ny = _mm_set1_ps(s.ny), nz = _mm_set1_ps(s.nz);
+  const __m128i iota = _mm_setr_epi32(0, 1, 2, 3);
+  const int whole = sums.width / kSumBlock * kSumBlock;
+  const float* weight = rows.weight;
+  const float* depth = rows.depth;
+  for (int row = 0; row < rows.rows; ++row) {
+    const int xa = rows.xa[row], xb = rows.xb[row], y = rows.y0 + row;
+    if (xb <= xa) continue;
+    const size_t i = sums.index(0, y);
+    float* __restrict colors = sums.wc + 4 * i;
+    float* __restrict normals = sums.wn + 3 * i;
+    int x = xa;
+    // SSE2 cannot move lanes by a variable count: up to a multiple of 4 one at a time.
+    for (; x < xb && x % 4 != 0; ++x) add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
+    for (; x < std::min(xb, whole); x += 4) {
+      const int e = x - xa;
+      const __m128 on_span = _mm_castsi128_ps(_mm_cmplt_epi32(iota, _mm_set1_epi32(xb - x)));
+      const __m128 w0 = _mm_mul_ps(_mm_loadu_ps(weight + e), vscale), d = _mm_loadu_ps(depth + e);
+      __m128 keep = _mm_and_ps(on_span, _mm_cmpneq_ps(w0, zero));  // NaN is kept, as w == 0 keeps it
+      if (s.depth_test) {
+        const __m128 v = _mm_loadu_ps(sums.visible + i + x);
+        const __m128 finite = _mm_cmplt_ps(_mm_and_ps(v, abs_mask), inf);
+        const __m128 off = _mm_cmpgt_ps(_mm_and_ps(_mm_sub_ps(d, v), abs_mask), _mm_mul_ps(tol, v));
+        const __m128 fails = _mm_or_ps(_mm_and_ps(finite, off), _mm_andnot_ps(finite, coverage));
+        keep = _mm_andnot_ps(_mm_and_ps(_mm_cmpgt_ps(d, zero), fails), keep);
+      }
+      if (_mm_movemask_ps(keep) == 0) continue;
+      const __m128 w = _mm_and_ps(w0, keep);
+      add4(sums.w + i + x, w);
+      add4(sums.wd + i + x, _mm_and_ps(_mm_mul_ps(w, d), keep));
+      // The product before the mask: a kept pixel of weight w and color inf adds inf, a missed one 0.
+      float* c = colors + blocked_offset(x, 0, 4, sums.width);
+      add4(c, _mm_and_ps(_mm_mul_ps(w, r), keep));
+      add4(c + kSumBlock, _mm_and_ps(_mm_mul_ps(w, g), keep));
+      add4(c + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, b), keep));
+      add4(c + 3 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, a), keep));
+      float* n = normals + blocked_offset(x, 0, 3, sums.width);
+      add4(n, _mm_and_ps(_mm_mul_ps(w, nx), keep));
+      add4(n + kSumBlock, _mm_and_ps(_mm_mul_ps(w, ny), keep));
+      add4(n + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, nz), keep));
+      __m128i* q = reinterpret_cast<__m128i*>(sums.count + i + x);
+      _mm_storeu_si128(q, _mm_sub_epi32(_mm_loadu_si128(q), _mm_castps_si128(keep)));
     }
-    if (_mm_movemask_ps(keep) == 0) continue;
-    const __m128 w = _mm_and_ps(w0, keep);
-    _mm_storeu_ps(sw + m, _mm_add_ps(_mm_loadu_ps(sw + m), w));
-    _mm_storeu_ps(wd + m, _mm_add_ps(_mm_loadu_ps(wd + m), _mm_and_ps(_mm_mul_ps(w, d), keep)));
-    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(count + m));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(count + m), _mm_sub_epi32(c, _mm_castps_si128(keep)));
-    // Each pixel's color: its weight and mask in all four lanes.
-#define SPLAT_ADD_COLOR(j)                                                                              \
-  _mm_storeu_ps(&wc[m + j].r,                                                                           \
-                _mm_add_ps(_mm_loadu_ps(&wc[m + j].r),                                                  \
-                           _mm_and_ps(_mm_mul_ps(_mm_shuffle_ps(w, w, _MM_SHUFFLE(j, j, j, j)), color), \
-                                      _mm_shuffle_ps(keep, keep, _MM_SHUFFLE(j, j, j, j)))))
-    SPLAT_ADD_COLOR(0);
-    SPLAT_ADD_COLOR(1);
-    SPLAT_ADD_COLOR(2);
-    SPLAT_ADD_COLOR(3);
-#undef SPLAT_ADD_COLOR
-    // The normals: lanes (p0 p0 p0 p1), (p1 p1 p2 p2), (p2 p3 p3 p3).
-    float* nq = wn + 3 * m;
-    const __m128 w_0 = _mm_shuffle_ps(w, w, _MM_SHUFFLE(1, 0, 0, 0)),
-                 w_1 = _mm_shuffle_ps(w, w, _MM_SHUFFLE(2, 2, 1, 1)),
-                 w_2 = _mm_shuffle_ps(w, w, _MM_SHUFFLE(3, 3, 3, 2));
-    const __m128 k_0 = _mm_shuffle_ps(keep, keep, _MM_SHUFFLE(1, 0, 0, 0)),
-                 k_1 = _mm_shuffle_ps(keep, keep, _MM_SHUFFLE(2, 2, 1, 1)),
-                 k_2 = _mm_shuffle_ps(keep, keep, _MM_SHUFFLE(3, 3, 3, 2));
-    _mm_storeu_ps(nq, _mm_add_ps(_mm_loadu_ps(nq), _mm_and_ps(_mm_mul_ps(w_0, n0), k_0)));
-    _mm_storeu_ps(nq + 4, _mm_add_ps(_mm_loadu_ps(nq + 4), _mm_and_ps(_mm_mul_ps(w_1, n1), k_1)));
-    _mm_storeu_ps(nq + 8, _mm_add_ps(_mm_loadu_ps(nq + 8), _mm_and_ps(_mm_mul_ps(w_2, n2), k_2)));
+    for (; x < xb; ++x) add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
+    weight += xb - xa, depth += xb - xa;
   }
-  if (m < n) add_span_scalar(sums, i + m, n - m, weight + m, depth + m, scale, s);
 }
 
 #else
 
-void add_span(const Sums& sums, size_t i, int n, const float* weight, const float* depth, float scale,
-              const SplatAdd& s) {
-  add_span_scalar(sums, i, n, weight, depth, scale, s);
+void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, const SplatAdd& s) {
+  add_rows_scalar(sums, rows, scale, s);
 }
 
 #endif
+
+namespace {
+
+#if defined(__x86_64__)
+// (a function, not a lambda: a lambda would not get the enclosing function's target)
+__attribute__((target("avx2"))) inline void add8(float* p, __m256 term) {
+  _mm256_storeu_ps(p, _mm256_add_ps(_mm256_loadu_ps(p), term));
+}
+
+__attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const SplatRows& rows, float scale,
+                                                   const SplatAdd& s) {
+  const __m256 zero = _mm256_setzero_ps(), vscale = _mm256_set1_ps(scale), tol = _mm256_set1_ps(s.tol);
+  const __m256 inf = _mm256_set1_ps(INFINITY);
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 coverage = _mm256_castsi256_ps(_mm256_set1_epi32(s.coverage ? -1 : 0));
+  const __m256 r = _mm256_set1_ps(s.r), g = _mm256_set1_ps(s.g), b = _mm256_set1_ps(s.b),
+               a = _mm256_set1_ps(s.a);
+  const __m256 nx = _mm256_set1_ps(s.nx), ny = _mm256_set1_ps(s.ny), nz = _mm256_set1_ps(s.nz);
+  const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), none = _mm256_set1_epi32(-1);
+  const int whole = sums.width / kSumBlock * kSumBlock;
+  const float* weight = rows.weight;
+  const float* depth = rows.depth;
+  for (int row = 0; row < rows.rows; ++row) {
+    const int xa = rows.xa[row], xb = rows.xb[row], y = rows.y0 + row;
+    if (xb <= xa) continue;
+    const size_t i = sums.index(0, y);
+    float* __restrict colors = sums.wc + 4 * i;
+    float* __restrict normals = sums.wn + 3 * i;
+    for (int x = xa / kSumBlock * kSumBlock; x < std::min(xb, whole); x += kSumBlock) {
+      const int e0 = x - xa;  // lane 0's span element, -7 to xb - xa - 1
+      const __m256i e = _mm256_add_epi32(iota, _mm256_set1_epi32(e0));
+      __m256 w0, d;
+      if (e0 >= 0) {
+        w0 = _mm256_loadu_ps(weight + e0), d = _mm256_loadu_ps(depth + e0);
+      } else {  // the row's first block: its elements from 0, moved up to their lanes
+        w0 = _mm256_permutevar8x32_ps(_mm256_loadu_ps(weight), e);
+        d = _mm256_permutevar8x32_ps(_mm256_loadu_ps(depth), e);
+      }
+      w0 = _mm256_mul_ps(w0, vscale);
+      const __m256 on_span = _mm256_castsi256_ps(
+          _mm256_and_si256(_mm256_cmpgt_epi32(e, none), _mm256_cmpgt_epi32(_mm256_set1_epi32(xb - xa), e)));
+      __m256 keep = _mm256_and_ps(on_span, _mm256_cmp_ps(w0, zero, _CMP_NEQ_UQ));  // NaN is kept
+      if (s.depth_test) {
+        const __m256 v = _mm256_loadu_ps(sums.visible + i + x);
+        const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(v, abs_mask), inf, _CMP_LT_OQ);
+        const __m256 off =
+            _mm256_cmp_ps(_mm256_and_ps(_mm256_sub_ps(d, v), abs_mask), _mm256_mul_ps(tol, v), _CMP_GT_OQ);
+        const __m256 fails = _mm256_or_ps(_mm256_and_ps(finite, off), _mm256_andnot_ps(finite, coverage));
+        keep = _mm256_andnot_ps(_mm256_and_ps(_mm256_cmp_ps(d, zero, _CMP_GT_OQ), fails), keep);
+      }
+      if (_mm256_movemask_ps(keep) == 0) continue;
+      const __m256 w = _mm256_and_ps(w0, keep);
+      add8(sums.w + i + x, w);
+      add8(sums.wd + i + x, _mm256_and_ps(_mm256_mul_ps(w, d), keep));
+      float* c = colors + 4 * x;  // the block's channels, 8 floats each
+      add8(c, _mm256_and_ps(_mm256_mul_ps(w, r), keep));
+      add8(c + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, g), keep));
+      add8(c + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, b), keep));
+      add8(c + 3 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, a), keep));
+      float* n = normals + 3 * x;
+      add8(n, _mm256_and_ps(_mm256_mul_ps(w, nx), keep));
+      add8(n + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, ny), keep));
+      add8(n + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, nz), keep));
+      __m256i* q = reinterpret_cast<__m256i*>(sums.count + i + x);
+      _mm256_storeu_si256(q, _mm256_sub_epi32(_mm256_loadu_si256(q), _mm256_castps_si256(keep)));
+    }
+    for (int x = std::max(xa, whole); x < xb; ++x)
+      add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
+    weight += xb - xa, depth += xb - xa;
+  }
+}
+#endif
+
+}  // namespace
+
+const AddRowsFn add_rows_build =
+#if defined(__x86_64__)
+    cpu_has_avx2() ? &add_rows_avx2 :
+#endif
+                   &add_rows_portable;
+
+bool add_rows_uses_avx2() {
+  return add_rows_build != &add_rows_portable;
+}
 
 }  // namespace splat

@@ -378,39 +378,29 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   if (!(p.scale > 0))
     for (int m = 0; m < k; ++m) sum += weight[m];
   const float scale = p.scale > 0 ? p.scale : clip_scale(sum, p.det);
-  // Pass 2: the sums, a row at a time (add_span); the fuzzy z-buffer's pixel by pixel below.
+  // Pass 2: the sums, a block of a row at a time (add_rows); the fuzzy z-buffer's pixel by pixel.
   float* __restrict zbuf = sums.z;
-  const size_t width = sums.width;
   SplatAdd add{s.color.r, s.color.g, s.color.b, s.color.a, s.nx, s.ny, s.nz};
   add.depth_test = depth_test, add.coverage = o.visibility == Visibility::coverage, add.tol = tol;
-  if (!zbuf) {
-    k = 0;
-    for (int py = y0; py < y1; ++py) {
-      const int n = row_b[py - y0] - row_a[py - y0];
-      add_span(sums, py * width + row_a[py - y0], n, weight + k, depth + k, scale, add);
-      k += n;
-    }
-    return;
-  }
+  if (!zbuf) return add_rows(sums, {y0, bh, row_a, row_b, weight, depth}, scale, add);
   k = 0;
   for (int py = y0; py < y1; ++py) {
     for (int px = row_a[py - y0]; px < row_b[py - y0]; ++px, ++k) {
       const float w = weight[k] * scale;
       if (w == 0.0f) continue;
-      const size_t i = py * width + px;
       const float d = depth[k];
       if (d > 0) {
         // an epsilon z-buffer (Zwicker et al. 2001), in this tile's fixed order
-        float& z = zbuf[i];
+        float& z = zbuf[sums.index(px, py)];
         if (d < z * (1 - tol)) {
-          sums.wc[i] = Rgba{}, sums.w[i] = 0, sums.count[i] = 0, sums.wn[i] = Vec3f::Zero(), sums.wd[i] = 0;
+          clear_pixel(sums, px, py);
           z = d;
         } else if (d > z * (1 + tol)) {
           continue;
         }
         z = std::min(z, d);
       }
-      add_pixel(sums, i, w, d, add);
+      add_pixel(sums, px, py, w, d, add);
     }
   }
 }
@@ -491,11 +481,16 @@ struct Splatter::Impl {
       assign_touched(z, n, std::numeric_limits<float>::infinity(), o.threads);
   }
 
+  // The color image's and the normals' bytes hold the blocked sums until finish().
   Sums sums() {
-    return {r.color.data(),       r.weight.data(),
-            r.count.data(),       r.normal.data(),
-            r.depth.data(),       z.empty() ? nullptr : z.data(),
-            visible_depth.data(), width};
+    return {reinterpret_cast<float*>(r.color.data()),
+            r.weight.data(),
+            r.count.data(),
+            r.normal.data()->data(),
+            r.depth.data(),
+            z.empty() ? nullptr : z.data(),
+            visible_depth.data(),
+            width};
   }
 
   // Calls f(t) for every tile the pixel box meets; false if it meets none (out of view).
@@ -678,6 +673,11 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
   assign_touched(r.guarded_mask, static_cast<size_t>(width) * height, uint8_t{0}, o.threads);
   in_arena(o.threads, [&] {
     tbb::parallel_for(0, height, [&](int y) {
+      // The sums' rows back into pixels (Sums: blocked while the splats came in).
+      thread_local std::vector<float> scratch;
+      scratch.resize(4 * static_cast<size_t>(width));
+      unblock_row(reinterpret_cast<float*>(r.color.row(y)), width, 4, scratch.data());
+      unblock_row(r.normal[static_cast<size_t>(y) * width].data(), width, 3, scratch.data());
       for (int x = 0; x < width; ++x) {
         const size_t i = static_cast<size_t>(y) * width + x;
         const Rgba wc = r.color.at(x, y);

@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -137,65 +138,104 @@ TEST_CASE("weighted_block_sum: the build the CPU picks matches the SSE2 build an
   }
 }
 
-TEST_CASE("add_span adds a splat's row to the sums as the scalar definition does, bit for bit") {
-  // Two copies of the same sums, one filled by add_span and one by add_span_scalar, over row
-  // lengths 1 to 11 (whole steps of four and ragged ends) at every alignment, with zero weights,
-  // depths on, off and behind the visible surface, nothing seen, and a non-finite color that a
-  // missed pixel must not bring in, nor an infinite depth at a zero weight.
-  const int n = 64;
+TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition does, bit for bit") {
+  // Three copies of the same blocked sums, filled by the build in use (AVX2 where the CPU has
+  // it), the portable build (SSE2) and add_rows_scalar: splats of one to four rows, each row
+  // 0 to 19 pixels (none, within a block, across two and three), starting anywhere, on a
+  // width of 61 (7 whole blocks and 5 pixels past them); with zero weights, depths on, off and
+  // behind the visible surface, nothing seen, and a non-finite color that a missed pixel must
+  // not bring in, nor an infinite depth at a zero weight.
+  const int width = 61, height = 6, n = width * height;
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<float> visible(n), weight(n), depth(n);
-  for (int i = 0; i < n; ++i) {
-    visible[i] = i % 7 == 3 ? std::numeric_limits<float>::infinity() : 1 + u(rng);
+  std::uniform_int_distribution<int> pick(0, 1 << 20);
+  std::vector<float> visible(n), weight(4 * 20 + 8), depth(4 * 20 + 8);
+  for (int i = 0; i < n; ++i) visible[i] = i % 7 == 3 ? std::numeric_limits<float>::infinity() : 1 + u(rng);
+  for (size_t i = 0; i < weight.size(); ++i) {
     weight[i] = i % 5 == 2 ? 0.0f : u(rng) - 0.2f;
     // on the surface, off it by more than the tolerance, or no depth
-    depth[i] = i % 6 == 1 ? 0.0f : visible[i % n] * (i % 4 == 0 ? 1.5f : 1.001f);
-    if (!std::isfinite(depth[i])) depth[i] = 2;
+    depth[i] = i % 6 == 1 ? 0.0f : (1 + u(rng)) * (i % 4 == 0 ? 1.5f : 1.001f);
     if (i % 10 == 7) depth[i] = std::numeric_limits<float>::infinity();  // at a zero weight
   }
   for (bool coverage : {false, true})
     for (bool depth_test : {false, true}) {
       struct Buffers {
-        std::vector<Rgba> wc;
-        std::vector<float> w, wd;
+        std::vector<float> wc, w, wd, wn;
         std::vector<uint32_t> count;
-        std::vector<Vec3f> wn;
         Sums sums(const std::vector<float>& visible) {
-          return {wc.data(), w.data(), count.data(), wn.data(), wd.data(), nullptr, visible.data(), 64};
+          return {wc.data(), w.data(), count.data(), wn.data(), wd.data(), nullptr, visible.data(), width};
         }
       };
       auto make = [&] {
-        return Buffers{std::vector<Rgba>(n), std::vector<float>(n, 0.0f), std::vector<float>(n, 0.0f),
-                       std::vector<uint32_t>(n, 0), std::vector<Vec3f>(n, Vec3f::Zero())};
+        return Buffers{std::vector<float>(4 * n, 0.0f), std::vector<float>(n, 0.0f),
+                       std::vector<float>(n, 0.0f), std::vector<float>(3 * n, 0.0f),
+                       std::vector<uint32_t>(n, 0)};
       };
-      Buffers a = make(), b = make();
-      int splats = 0;
-      for (int len = 1; len <= 11; ++len)
-        for (int start = 0; start + len <= n; start += 3, ++splats) {
-          const float inf = std::numeric_limits<float>::infinity();
-          const SplatAdd add{
-              u(rng),   u(rng), splats % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
-              coverage, 0.02f};
-          const int m = (start * 7 + len) % (n - len);  // where the weights come from
-          add_span(a.sums(visible), start, len, weight.data() + m, depth.data() + m, 1.25f, add);
-          add_span_scalar(b.sums(visible), start, len, weight.data() + m, depth.data() + m, 1.25f, add);
+      Buffers chosen = make(), portable = make(), scalar = make();
+      for (int splat = 0; splat < 3000; ++splat) {
+        const int rows = 1 + splat % 4, y0 = pick(rng) % (height - rows + 1);
+        int16_t xa[4], xb[4];
+        int k = 0;
+        for (int r = 0; r < rows; ++r) {
+          const int len = pick(rng) % 20;
+          xa[r] = static_cast<int16_t>(pick(rng) % (width - len + 1)),
+          xb[r] = static_cast<int16_t>(xa[r] + len);
+          k += len;
         }
-      INFO("coverage " << coverage << " depth test " << depth_test << ", " << splats << " spans");
-      int mismatches = 0, counted = 0;
-      for (int i = 0; i < n; ++i) {
-        const float x[] = {a.wc[i].r,   a.wc[i].g,   a.wc[i].b,   a.wc[i].a, a.w[i],
-                           a.wn[i].x(), a.wn[i].y(), a.wn[i].z(), a.wd[i]};
-        const float y[] = {b.wc[i].r,   b.wc[i].g,   b.wc[i].b,   b.wc[i].a, b.w[i],
-                           b.wn[i].x(), b.wn[i].y(), b.wn[i].z(), b.wd[i]};
-        for (int c = 0; c < 9; ++c)
-          mismatches += std::bit_cast<uint32_t>(x[c]) != std::bit_cast<uint32_t>(y[c]);
-        mismatches += a.count[i] != b.count[i];
-        counted += b.count[i] > 0;
+        const int m =
+            pick(rng) % (static_cast<int>(weight.size()) - 8 - k + 1);  // where the weights come from
+        const SplatRows part{y0, rows, xa, xb, weight.data() + m, depth.data() + m};
+        const float inf = std::numeric_limits<float>::infinity();
+        const SplatAdd add{
+            u(rng),   u(rng), splat % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
+            coverage, 0.02f};
+        add_rows(chosen.sums(visible), part, 1.25f, add);
+        add_rows_portable(portable.sums(visible), part, 1.25f, add);
+        add_rows_scalar(scalar.sums(visible), part, 1.25f, add);
       }
-      CHECK(mismatches == 0);
-      CHECK(counted > n / 2);  // the spans did add (no test passes on empty sums)
+      INFO("coverage " << coverage << " depth test " << depth_test << ", AVX2 build "
+                       << add_rows_uses_avx2());
+      auto mismatches = [](const Buffers& a, const Buffers& b) {
+        int count = 0;
+        auto compare = [&](const std::vector<float>& x, const std::vector<float>& y) {
+          for (size_t i = 0; i < x.size(); ++i)
+            count += std::bit_cast<uint32_t>(x[i]) != std::bit_cast<uint32_t>(y[i]);
+        };
+        compare(a.wc, b.wc), compare(a.w, b.w), compare(a.wd, b.wd), compare(a.wn, b.wn);
+        for (size_t i = 0; i < a.count.size(); ++i) count += a.count[i] != b.count[i];
+        return count;
+      };
+      CHECK(mismatches(chosen, scalar) == 0);
+      CHECK(mismatches(portable, scalar) == 0);
+      int counted = 0, colored = 0, past_blocks = 0;
+      for (int i = 0; i < n; ++i)
+        counted += scalar.count[i] > 0, past_blocks += i % width >= 56 && scalar.w[i] != 0;
+      for (float c : scalar.wc) colored += c != 0;
+      CHECK(counted > n * 3 / 4);  // the rows did add (no test passes on empty sums) ...
+      CHECK(colored > 3 * n);      // ... to the color channels ...
+      CHECK(past_blocks > 12);     // ... and past the last whole block
     }
+}
+
+TEST_CASE("blocked sums: every channel of every pixel has its own place, and unblock_row finds it") {
+  for (int width : {5, 8, 16, 61}) {
+    for (int channels : {3, 4}) {
+      std::vector<int> seen(channels * width, 0);
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c) ++seen[blocked_offset(x, c, channels, width)];
+      CHECK(std::count(seen.begin(), seen.end(), 1) == channels * width);
+      std::vector<float> row(channels * width), scratch(channels * width);
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c) row[blocked_offset(x, c, channels, width)] = 10.0f * x + c;
+      unblock_row(row.data(), width, channels, scratch.data());
+      int wrong = 0;
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c) wrong += row[channels * x + c] != 10.0f * x + c;
+      CHECK(wrong == 0);
+    }
+  }
+  // A whole block's channel is 8 floats in a row: one vector.
+  CHECK(blocked_offset(9, 2, 4, 64) == 32 + 16 + 1);
 }
 
 TEST_CASE("jsinc_weights and sinc_row: the build in use gives the portable build's weights, bit for bit") {
