@@ -22,6 +22,7 @@
 #include "footprint.hpp"
 #include "parallel.hpp"
 #include "polygon.hpp"
+#include "polygon_band.hpp"
 #include "rounding.hpp"
 #include "sinc_batch.hpp"
 #include "splat_sums.hpp"
@@ -76,25 +77,19 @@ constexpr float kSpanMargin = 0.05f;
 
 template <class K, class F>
 inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, F&& f) {
+  if (p.n == 0) {
+    if (x0 < x1)
+      for (int py = y0; py < y1; ++py) f(py, x0, x1);
+    return;
+  }
+  const PolygonBand band(p.qx, p.qy, p.qs, p.n);
   for (int py = y0; py < y1; ++py) {
-    int xa = x0, xb = x1;
-    if (p.n > 0) {
-      // The polygon's x-extent over the band of rows within the margin of this row's centers.
-      const float ya = py + 0.5f - kSpanMargin, yb = py + 0.5f + kSpanMargin;
-      float xl = std::numeric_limits<float>::infinity(), xr = -xl;
-      for (int i = 0, j = p.n - 1; i < p.n; j = i++) {
-        const float ax = p.qx[j], ay = p.qy[j], bx = p.qx[i], by = p.qy[i];
-        const float lo = std::max(std::min(ay, by), ya), hi = std::min(std::max(ay, by), yb);
-        if (lo > hi) continue;
-        float xlo = ax, xhi = bx;
-        if (ay != by) xlo = ax + (lo - ay) * p.qs[i], xhi = ax + (hi - ay) * p.qs[i];
-        xl = std::min({xl, xlo, xhi}), xr = std::max({xr, xlo, xhi});
-      }
-      if (!(xl <= xr)) continue;
-      // centers px + 0.5 in [xl - margin, xr + margin]
-      xa = std::max(x0, first_pixel(xl - kSpanMargin));
-      xb = std::min(x1, end_pixel(xr + kSpanMargin));
-    }
+    // The polygon's x-extent over the band of rows within the margin of this row's centers.
+    float xl, xr;
+    if (!band.extent(py + 0.5f - kSpanMargin, py + 0.5f + kSpanMargin, xl, xr)) continue;
+    // centers px + 0.5 in [xl - margin, xr + margin]
+    const int xa = std::max(x0, first_pixel(xl - kSpanMargin)),
+              xb = std::min(x1, end_pixel(xr + kSpanMargin));
     if (xa < xb) f(py, xa, xb);
   }
 }

@@ -16,6 +16,7 @@
 #include "exact_offsets.hpp"
 #include "helpers.hpp"
 #include "kernel1d.hpp"
+#include "polygon_band.hpp"
 #include "sinc_batch.hpp"
 #include "splat_sums.hpp"
 
@@ -236,6 +237,51 @@ TEST_CASE("blocked sums: every channel of every pixel has its own place, and unb
   }
   // A whole block's channel is 8 floats in a row: one vector.
   CHECK(blocked_offset(9, 2, 4, 64) == 32 + 16 + 1);
+}
+
+TEST_CASE("PolygonBand: a convex polygon's x-extent over a band, as the edge-by-edge definition gives it") {
+  // Random convex polygons of 3 to 8 corners (some with a level or a vertical edge) against
+  // bands above, across and below them; the definition clips each edge to the band in turn.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const float inf = std::numeric_limits<float>::infinity();
+  int mismatches = 0, met = 0, missed = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = 3 + trial % 6;
+    std::vector<float> angle(n);
+    for (float& a : angle) a = 6.2831853f * u(rng);
+    std::sort(angle.begin(), angle.end());
+    float qx[8], qy[8], qs[8];
+    const float cx = 100 * u(rng), cy = 100 * u(rng), rx = 0.2f + 5 * u(rng), ry = 0.2f + 5 * u(rng);
+    for (int i = 0; i < n; ++i) qx[i] = cx + rx * std::cos(angle[i]), qy[i] = cy + ry * std::sin(angle[i]);
+    if (trial % 5 == 1) qy[1] = qy[0];  // a level edge
+    if (trial % 5 == 2) qx[1] = qx[0];  // a vertical one
+    for (int i = 0, j = n - 1; i < n; j = i++)
+      qs[i] = qy[i] != qy[j] ? (qx[i] - qx[j]) / (qy[i] - qy[j]) : 0.0f;
+    const PolygonBand band(qx, qy, qs, n);
+    for (int b = 0; b < 8; ++b) {
+      // half the bands of a polygon with a level edge hold that edge
+      const float ya = trial % 5 == 1 && b % 2 == 0 ? qy[0] - 0.05f * u(rng) : cy + (u(rng) - 0.5f) * 3 * ry;
+      const float yb = ya + 0.1f * u(rng);
+      float xl = inf, xr = -inf;
+      for (int i = 0, j = n - 1; i < n; j = i++) {
+        const float ax = qx[j], ay = qy[j], bx = qx[i], by = qy[i];
+        const float lo = std::max(std::min(ay, by), ya), hi = std::min(std::max(ay, by), yb);
+        if (lo > hi) continue;
+        float xlo = ax, xhi = bx;
+        if (ay != by) xlo = ax + (lo - ay) * qs[i], xhi = ax + (hi - ay) * qs[i];
+        xl = std::min({xl, xlo, xhi}), xr = std::max({xr, xlo, xhi});
+      }
+      float l = 0, r = 0;
+      const bool meets = band.extent(ya, yb, l, r);
+      mismatches += meets != (xl <= xr);
+      if (meets) mismatches += !same(l, xl) + !same(r, xr);
+      (meets ? met : missed) += 1;
+    }
+  }
+  CHECK(mismatches == 0);
+  CHECK(met > 12000);  // both kinds of band were tried
+  CHECK(missed > 4000);
 }
 
 TEST_CASE("jsinc_weights and sinc_row: the build in use gives the portable build's weights, bit for bit") {
