@@ -405,7 +405,11 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
 template <class K>
 void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepared, const uint32_t* first,
                 const uint32_t* last, const std::vector<FaceMap>& maps, SplatSupport support, int width,
-                int height, const Sums& sums, const Tile& tile, const SplatOptions& o, TileCounts& counts) {
+                int height, const Sums& sums, const Tile& tile, const SplatOptions& o,
+                TileCounts& tile_counts) {
+  // Counted here and stored once: the tiles' counts share cache lines, and a store per splat
+  // into a line the other thread's tile was also storing into cost a miss each time.
+  TileCounts counts = tile_counts;
   Prepared<K> local;
   for (const uint32_t* it = first; it != last; ++it) {
     const Rough<K>& r = rough[*it];
@@ -420,6 +424,7 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
       ++counts.out_of_view;
     splat_one(kernel, local, sums, tile, o, counts);
   }
+  tile_counts = counts;
 }
 
 // The one list of splattable kernels: calls visit(kernel_filter) with the concrete
