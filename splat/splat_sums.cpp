@@ -28,6 +28,33 @@ inline void add_tested(const Sums& sums, int x, int y, float w, float d, const S
     add_pixel(sums, x, y, w, d, s);
 }
 
+// Row r of a splat's rows: its span [xa, xb) of row y, its weights and depths (from element k
+// on; k moves past them), and the sums' arrays of that row.
+struct SumRow {
+  int xa, xb, y;
+  const float *weight, *depth;
+  float *w, *wd, *colors, *normals;
+  uint32_t* count;
+  const float* visible;
+};
+inline SumRow sum_row(const Sums& sums, const SplatRows& rows, int r, int& k) {
+  const int y = rows.y0 + r, xa = rows.xa[r], xb = rows.xb[r];
+  const size_t i = sums.index(0, y);
+  const SumRow q{xa,
+                 xb,
+                 y,
+                 rows.weight + k,
+                 rows.depth + k,
+                 sums.w + i,
+                 sums.wd + i,
+                 sums.wc + 4 * i,
+                 sums.wn + 3 * i,
+                 sums.count + i,
+                 sums.visible + i};
+  k += std::max(xb - xa, 0);
+  return q;
+}
+
 }  // namespace
 
 void add_rows_scalar(const Sums& sums, const SplatRows& rows, float scale, const SplatAdd& s) {
@@ -66,14 +93,10 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
   const __m128 nx = _mm_set1_ps(s.nx), ny = _mm_set1_ps(s.ny), nz = _mm_set1_ps(s.nz);
   const __m128i iota = _mm_setr_epi32(0, 1, 2, 3);
   const int whole = sums.width / kSumBlock * kSumBlock;
-  const float* weight = rows.weight;
-  const float* depth = rows.depth;
-  for (int row = 0; row < rows.rows; ++row) {
-    const int xa = rows.xa[row], xb = rows.xb[row], y = rows.y0 + row;
-    if (xb <= xa) continue;
-    const size_t i = sums.index(0, y);
-    float* __restrict colors = sums.wc + 4 * i;
-    float* __restrict normals = sums.wn + 3 * i;
+  for (int row = 0, k = 0; row < rows.rows; ++row) {
+    const SumRow q = sum_row(sums, rows, row, k);
+    const int xa = q.xa, xb = q.xb, y = q.y;
+    const float *weight = q.weight, *depth = q.depth;
     int x = xa;
     // SSE2 cannot move lanes by a variable count: up to a multiple of 4 one at a time.
     for (; x < xb && x % 4 != 0; ++x) add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
@@ -83,7 +106,7 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
       const __m128 w0 = _mm_mul_ps(_mm_loadu_ps(weight + e), vscale), d = _mm_loadu_ps(depth + e);
       __m128 keep = _mm_and_ps(on_span, _mm_cmpneq_ps(w0, zero));  // NaN is kept, as w == 0 keeps it
       if (s.depth_test) {
-        const __m128 v = _mm_loadu_ps(sums.visible + i + x);
+        const __m128 v = _mm_loadu_ps(q.visible + x);
         const __m128 finite = _mm_cmplt_ps(_mm_and_ps(v, abs_mask), inf);
         const __m128 off = _mm_cmpgt_ps(_mm_and_ps(_mm_sub_ps(d, v), abs_mask), _mm_mul_ps(tol, v));
         const __m128 fails = _mm_or_ps(_mm_and_ps(finite, off), _mm_andnot_ps(finite, coverage));
@@ -91,23 +114,22 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
       }
       if (_mm_movemask_ps(keep) == 0) continue;
       const __m128 w = _mm_and_ps(w0, keep);
-      add4(sums.w + i + x, w);
-      add4(sums.wd + i + x, _mm_and_ps(_mm_mul_ps(w, d), keep));
+      add4(q.w + x, w);
+      add4(q.wd + x, _mm_and_ps(_mm_mul_ps(w, d), keep));
       // The product before the mask: a kept pixel of weight w and color inf adds inf, a missed one 0.
-      float* c = colors + blocked_offset(x, 0, 4, sums.width);
+      float* c = q.colors + blocked_offset(x, 0, 4, sums.width);
       add4(c, _mm_and_ps(_mm_mul_ps(w, r), keep));
       add4(c + kSumBlock, _mm_and_ps(_mm_mul_ps(w, g), keep));
       add4(c + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, b), keep));
       add4(c + 3 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, a), keep));
-      float* n = normals + blocked_offset(x, 0, 3, sums.width);
+      float* n = q.normals + blocked_offset(x, 0, 3, sums.width);
       add4(n, _mm_and_ps(_mm_mul_ps(w, nx), keep));
       add4(n + kSumBlock, _mm_and_ps(_mm_mul_ps(w, ny), keep));
       add4(n + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, nz), keep));
-      __m128i* q = reinterpret_cast<__m128i*>(sums.count + i + x);
-      _mm_storeu_si128(q, _mm_sub_epi32(_mm_loadu_si128(q), _mm_castps_si128(keep)));
+      __m128i* count = reinterpret_cast<__m128i*>(q.count + x);
+      _mm_storeu_si128(count, _mm_sub_epi32(_mm_loadu_si128(count), _mm_castps_si128(keep)));
     }
     for (; x < xb; ++x) add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
-    weight += xb - xa, depth += xb - xa;
   }
 }
 
@@ -138,14 +160,10 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
   const __m256 nx = _mm256_set1_ps(s.nx), ny = _mm256_set1_ps(s.ny), nz = _mm256_set1_ps(s.nz);
   const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), none = _mm256_set1_epi32(-1);
   const int whole = sums.width / kSumBlock * kSumBlock;
-  const float* weight = rows.weight;
-  const float* depth = rows.depth;
-  for (int row = 0; row < rows.rows; ++row) {
-    const int xa = rows.xa[row], xb = rows.xb[row], y = rows.y0 + row;
-    if (xb <= xa) continue;
-    const size_t i = sums.index(0, y);
-    float* __restrict colors = sums.wc + 4 * i;
-    float* __restrict normals = sums.wn + 3 * i;
+  for (int row = 0, k = 0; row < rows.rows; ++row) {
+    const SumRow q = sum_row(sums, rows, row, k);
+    const int xa = q.xa, xb = q.xb, y = q.y;
+    const float *weight = q.weight, *depth = q.depth;
     for (int x = xa / kSumBlock * kSumBlock; x < std::min(xb, whole); x += kSumBlock) {
       const int e0 = x - xa;  // lane 0's span element, -7 to xb - xa - 1
       const __m256i e = _mm256_add_epi32(iota, _mm256_set1_epi32(e0));
@@ -161,7 +179,7 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
           _mm256_and_si256(_mm256_cmpgt_epi32(e, none), _mm256_cmpgt_epi32(_mm256_set1_epi32(xb - xa), e)));
       __m256 keep = _mm256_and_ps(on_span, _mm256_cmp_ps(w0, zero, _CMP_NEQ_UQ));  // NaN is kept
       if (s.depth_test) {
-        const __m256 v = _mm256_loadu_ps(sums.visible + i + x);
+        const __m256 v = _mm256_loadu_ps(q.visible + x);
         const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(v, abs_mask), inf, _CMP_LT_OQ);
         const __m256 off =
             _mm256_cmp_ps(_mm256_and_ps(_mm256_sub_ps(d, v), abs_mask), _mm256_mul_ps(tol, v), _CMP_GT_OQ);
@@ -170,23 +188,22 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
       }
       if (_mm256_movemask_ps(keep) == 0) continue;
       const __m256 w = _mm256_and_ps(w0, keep);
-      add8(sums.w + i + x, w);
-      add8(sums.wd + i + x, _mm256_and_ps(_mm256_mul_ps(w, d), keep));
-      float* c = colors + 4 * x;  // the block's channels, 8 floats each
+      add8(q.w + x, w);
+      add8(q.wd + x, _mm256_and_ps(_mm256_mul_ps(w, d), keep));
+      float* c = q.colors + 4 * x;  // the block's channels, 8 floats each
       add8(c, _mm256_and_ps(_mm256_mul_ps(w, r), keep));
       add8(c + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, g), keep));
       add8(c + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, b), keep));
       add8(c + 3 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, a), keep));
-      float* n = normals + 3 * x;
+      float* n = q.normals + 3 * x;
       add8(n, _mm256_and_ps(_mm256_mul_ps(w, nx), keep));
       add8(n + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, ny), keep));
       add8(n + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, nz), keep));
-      __m256i* q = reinterpret_cast<__m256i*>(sums.count + i + x);
-      _mm256_storeu_si256(q, _mm256_sub_epi32(_mm256_loadu_si256(q), _mm256_castps_si256(keep)));
+      __m256i* count = reinterpret_cast<__m256i*>(q.count + x);
+      _mm256_storeu_si256(count, _mm256_sub_epi32(_mm256_loadu_si256(count), _mm256_castps_si256(keep)));
     }
     for (int x = std::max(xa, whole); x < xb; ++x)
       add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
-    weight += xb - xa, depth += xb - xa;
   }
 }
 #endif
