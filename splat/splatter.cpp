@@ -34,6 +34,7 @@ namespace {
 // 64 x 64 pixels: fewer splats cross a tile's edge, where their part in each tile is computed
 // anew (and a clipped one's mass once more before): bunny-text's splat stage 12% faster than at 32.
 constexpr int kTile = 64;
+static_assert(kTile % kSumBlock == 0, "a tile owns whole blocks of the sums (add_rows)");
 
 struct Box {
   int x0, y0, x1, y1;  ///< pixels [x0, x1) x [y0, y1)
