@@ -17,6 +17,21 @@ namespace splat {
 
 namespace {
 
+// Where a job's samples go: its share of the wave's one buffer, sized to the job's expected
+// samples, and past that a vector of its own (the pyramid's jobs, whose samples are not
+// known ahead, use only the vector).
+struct JobSamples {
+  Splat* share = nullptr;
+  size_t capacity = 0, size = 0;
+  SplatList* overflow = nullptr;
+  void push_back(const Splat& s) {
+    if (size < capacity)
+      share[size++] = s;
+    else
+      overflow->push_back(s);
+  }
+};
+
 // One face of one object: its corners in world space and in level-0 texels, the affine map
 // p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
 struct FaceSampler {
@@ -33,7 +48,7 @@ struct FaceSampler {
   Eigen::Matrix<double, 3, 2> tangent;
   std::vector<LatticeTriangle> lattice;  ///< per level
   Mat3 k;
-  SplatList& out;
+  JobSamples& out;
   SampleCounts& counts;
   bool cull_back_faces = true;  ///< only on closed meshes: an open one shows its back (inside)
 
@@ -317,13 +332,33 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   for (const SceneObject& o : objects) closed.push_back(is_closed(o.mesh));
   r.maps.assign(face_total, FaceMap{});
   r.counts.assign(objects.size(), SampleCounts{});
-  std::vector<SplatList> job_splats(kWaveJobs);  // reused by every wave: their pages stay touched
+  // One buffer for a wave's samples, each job's share sized up front to its texels, with a texel
+  // more per row for the edges: reused by every wave, so its pages stay touched. (A vector per
+  // job, each kept from wave to wave while it held at most twice its next job's samples, held
+  // 4.5 MB for a wave of 2^15 samples, 2.6 MB.)
+  std::vector<size_t> expected(jobs.size(), 0);
+  size_t most = 0;  // the largest wave's
+  for (size_t wave = 0; wave + 1 < wave_start.size(); ++wave) {
+    size_t total = 0;
+    for (size_t ji = wave_start[wave]; ji < wave_start[wave + 1]; ++ji) {
+      const bool level0 = !options.pyramid || quadtree_levels(objects[jobs[ji].object].texture) == 0;
+      if (level0) expected[ji] = static_cast<size_t>(jobs[ji].texels * 1.02 + jobs[ji].rows) + 64;
+      total += expected[ji];
+    }
+    most = std::max(most, total);
+  }
+  SplatList wave_buffer(most);  // allocated once: a fresh buffer's first touch is slow here
+  std::vector<size_t> share_start(kWaveJobs + 1);
+  std::vector<JobSamples> sinks(kWaveJobs);
+  std::vector<SplatList> job_splats(kWaveJobs);  // past a job's share, and the pyramid's
   std::vector<SampleCounts> job_counts(kWaveJobs);
   std::vector<std::span<const Splat>> parts;
   std::atomic<uint64_t> made{0};
   const Mat3 k = camera.k();
   for (size_t wave = 0; wave + 1 < wave_start.size(); ++wave) {
     const size_t first = wave_start[wave], end = wave_start[wave + 1];
+    for (size_t ji = first; ji < end; ++ji)
+      share_start[ji - first + 1] = share_start[ji - first] + expected[ji];
     in_arena(threads, [&] {
       tbb::parallel_for(first, end, [&](size_t ji) {
         const Job& job = jobs[ji];
@@ -336,16 +371,14 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         // every sample (the counters, the vectors' ends), and sampling scaled 1.2x.
         SampleCounts counts;
         counts.by_level.assign(levels + 1, 0);
-        // At level 0, sized up front to the job's texels, with a texel more per row for the
-        // edges: grown by doubling (and kept by a slot from wave to wave), the buffers held
-        // twice the samples. The pyramid's samples are fewer than the texels: left to grow.
-        SplatList out = std::move(job_splats[ji - first]);
-        out.clear();
-        if (levels == 0) {
-          const size_t expected = static_cast<size_t>(job.texels * 1.02 + job.rows) + 64;
-          if (out.capacity() > 2 * expected) SplatList().swap(out);
-          out.reserve(expected);
-        }
+        // At level 0 the job's share of the wave's buffer holds its samples; the pyramid's are
+        // fewer than the texels, left to grow in the job's own vector.
+        SplatList& overflow = job_splats[ji - first];
+        overflow.clear();
+        if (levels == 0) SplatList().swap(overflow);  // a pyramid job's buffer, not needed here
+        JobSamples& out = sinks[ji - first];
+        out = {wave_buffer.data() + share_start[ji - first],
+               share_start[ji - first + 1] - share_start[ji - first], 0, &overflow};
         const int tw = texture.width(), th = texture.height();
         // One sampler for the job's faces, its fields set anew for each: so its per-level
         // lattice keeps its buffer (a fresh vector for every face was a malloc per face).
@@ -404,12 +437,15 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
                 options.budget / 1'000'000);
         }
         job_counts[ji - first] = std::move(counts);
-        job_splats[ji - first] = std::move(out);
       });
     });
     parts.clear();
     for (size_t ji = first; ji < end; ++ji) {
-      parts.emplace_back(job_splats[ji - first].data(), job_splats[ji - first].size());
+      // The job's samples in the order made: its share, then what passed it.
+      const JobSamples& sink = sinks[ji - first];
+      if (sink.size > 0) parts.emplace_back(sink.share, sink.size);
+      if (!job_splats[ji - first].empty())
+        parts.emplace_back(job_splats[ji - first].data(), job_splats[ji - first].size());
       SampleCounts& to = r.counts[jobs[ji].object];
       const SampleCounts& from = job_counts[ji - first];
       to.made += from.made, to.behind += from.behind, to.back_facing += from.back_facing;
