@@ -335,7 +335,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   // One buffer for a wave's samples, each job's share sized up front to its texels, with a texel
   // more per row for the edges: reused by every wave, so its pages stay touched. (A vector per
   // job, each kept from wave to wave while it held at most twice its next job's samples, held
-  // 4.5 MB for a wave of 2^15 samples, 2.6 MB.)
+  // 4.2 to 4.5 MB for a wave of 2^15 samples, 2.6 MB.)
   std::vector<size_t> expected(jobs.size(), 0);
   size_t most = 0;  // the largest wave's
   for (size_t wave = 0; wave + 1 < wave_start.size(); ++wave) {
