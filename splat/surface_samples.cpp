@@ -269,11 +269,15 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   size_t face_total = 0;
   constexpr size_t kFacesPerJob = 256;
   constexpr double kTexelsPerJob = 1 << 12;
+  // Each object's levels above level 0 it is sampled from (0: level 0 only).
+  std::vector<int> object_levels;
+  for (const SceneObject& o : objects)
+    object_levels.push_back(options.pyramid ? quadtree_levels(o.texture) : 0);
   for (size_t o = 0; o < objects.size(); ++o) {
     map_base.push_back(face_total);
     const TriangleMesh& mesh = objects[o].mesh;
     const Texture& texture = objects[o].texture;
-    const int levels = options.pyramid ? quadtree_levels(texture) : 0;
+    const int levels = object_levels[o];
     // Rows per band at the top level: about 2^14 samples at level 0, so a wave holds a few.
     const int band = levels == 0 ? std::clamp(16384 / std::max(texture.width(), 1), 1, 64) : 2;
     const double top = std::ldexp(1.0, levels);
@@ -341,8 +345,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   for (size_t wave = 0; wave + 1 < wave_start.size(); ++wave) {
     size_t total = 0;
     for (size_t ji = wave_start[wave]; ji < wave_start[wave + 1]; ++ji) {
-      const bool level0 = !options.pyramid || quadtree_levels(objects[jobs[ji].object].texture) == 0;
-      if (level0) expected[ji] = static_cast<size_t>(jobs[ji].texels * 1.02 + jobs[ji].rows) + 64;
+      if (object_levels[jobs[ji].object] == 0)
+        expected[ji] = static_cast<size_t>(jobs[ji].texels * 1.02 + jobs[ji].rows) + 64;
       total += expected[ji];
     }
     most = std::max(most, total);
@@ -365,7 +369,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         const SceneObject& object = objects[job.object];
         const TriangleMesh& mesh = object.mesh;
         const Texture& texture = object.texture;
-        const int levels = options.pyramid ? quadtree_levels(texture) : 0;
+        const int levels = object_levels[job.object];
         // The job's counts and samples are held here, on its own task, while it runs: held in
         // the slots' arrays, neighbouring jobs on two threads wrote the same cache lines at
         // every sample (the counters, the vectors' ends), and sampling scaled 1.2x.
