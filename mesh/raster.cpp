@@ -38,6 +38,12 @@ struct Fixed {
   int64_t x, y;
 };
 
+// A lattice point in fixed point (1/kSubpixel of a cell).
+Fixed fix(const Vec2& p) {
+  return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
+               static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
+}
+
 int64_t edge(const Fixed& a, const Fixed& b, int64_t px, int64_t py) {
   return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
 }
@@ -81,10 +87,6 @@ void fill_triangle(Fixed a, Fixed b, Fixed c, int x_min, int y_min, int x_max, i
 }  // namespace
 
 LatticeTriangle::LatticeTriangle(const Vec2& pa, const Vec2& pb, const Vec2& pc) {
-  auto fix = [](const Vec2& p) {
-    return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
-                 static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
-  };
   Fixed a = fix(pa), b = fix(pb), c = fix(pc);
   m_area = edge(a, b, c.x, c.y);
   if (m_area < 0) std::swap(b, c), m_area = -m_area;
@@ -104,20 +106,19 @@ bool LatticeTriangle::covers(int i, int j) const {
 
 void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int width, int height,
                             const std::function<void(int, int)>& visit) {
-  auto fix = [](const Vec2& p) {
-    return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
-                 static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
-  };
   fill_triangle(fix(a), fix(b), fix(c), 0, 0, width, height, visit);
 }
 
 void for_each_covered_pixel_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
                                int y_max, const std::function<void(int, int)>& visit) {
-  auto fix = [](const Vec2& p) {
-    return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
-                 static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
-  };
   fill_triangle(fix(a), fix(b), fix(c), x_min, y_min, x_max, y_max, visit);
+}
+
+uint64_t count_covered_pixels_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
+                                 int y_max) {
+  uint64_t n = 0;
+  fill_triangle(fix(a), fix(b), fix(c), x_min, y_min, x_max, y_max, [&](int, int) { ++n; });
+  return n;
 }
 
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,

@@ -55,6 +55,10 @@ void for_each_covered_pixel(const Vec2& a, const Vec2& b, const Vec2& c, int wid
 void for_each_covered_pixel_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
                                int y_max, const std::function<void(int, int)>& visit);
 
+/// The number of cells for_each_covered_pixel_in visits, without a call per cell.
+uint64_t count_covered_pixels_in(const Vec2& a, const Vec2& b, const Vec2& c, int x_min, int y_min, int x_max,
+                                 int y_max);
+
 /// One triangle on a lattice (pixels, or texels of one pyramid level), in the same fixed-point
 /// arithmetic and top-left rule as the functions above: covers(i, j) says whether the center
 /// (i + 1/2, j + 1/2) belongs to it. For point queries, e.g. a quadtree over texture levels.

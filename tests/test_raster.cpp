@@ -54,6 +54,29 @@ TEST_CASE("triangles sharing edges cover every pixel of their union exactly once
   }
 }
 
+TEST_CASE("count_covered_pixels_in counts the cells for_each_covered_pixel_in visits, in any window") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coord(-20.0, 40.0);
+  uint64_t total = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Vec2 p[3];
+    for (Vec2& q : p) q = Vec2(coord(rng), coord(rng));
+    if (trial % 3 == 0)  // corners on cell centers, where the fill rule decides
+      for (Vec2& q : p) q = (q.array() - 0.5).round() + 0.5;
+    // A window that may cut the triangle, lie past it or be empty.
+    const int x0 = static_cast<int>(coord(rng)), y0 = static_cast<int>(coord(rng));
+    const int x1 = x0 + trial % 40, y1 = y0 + (trial * 7) % 40;
+    uint64_t visited = 0;
+    for_each_covered_pixel_in(p[0], p[1], p[2], x0, y0, x1, y1, [&](int x, int y) {
+      CHECK((x >= x0 && x < x1 && y >= y0 && y < y1));
+      ++visited;
+    });
+    REQUIRE(count_covered_pixels_in(p[0], p[1], p[2], x0, y0, x1, y1) == visited);
+    total += visited;
+  }
+  CHECK(total > 5000);  // the windows hold some of their triangles (7,572 cells with this seed)
+}
+
 namespace {
 
 Scene scene_from(const std::string& json) {
