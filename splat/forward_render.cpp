@@ -135,7 +135,8 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                        {"degenerate_jacobian", c.degenerate}};
     stats["footprint_caps"] = c.footprint_caps;
     stats["pyramid_skipped"] = {{"behind_near_plane", c.skipped_behind},
-                                {"off_screen", c.skipped_off_screen}};
+                                {"off_screen", c.skipped_off_screen},
+                                {"back_facing_faces", c.skipped_back_facing}};
     stats["samples_by_level"] = c.by_level;
     per_object.push_back(std::move(stats));
   }

@@ -32,6 +32,23 @@ struct JobSamples {
   }
 };
 
+// True if a face with world corners p is turned away from the eye and wholly in front of the
+// near plane, with a margin: on a closed mesh every sample emit() would make of it is then culled
+// as back-facing. n . (eye - x) is the same at every point x of the face's plane (n is normal to
+// it), so the corners' values differ from a sample's only by rounding; the margin is far above
+// that, and a face within it (near edge-on, or at the near plane) is left to the per-sample tests.
+bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
+  const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+  const Vec3& eye = camera.spec().eye;
+  double reach = eye.norm();
+  for (const Vec3& c : p) reach = std::max(reach, c.norm());
+  const double margin = 1e-9 * n.norm() * reach;
+  for (const Vec3& c : p)
+    if (!(n.dot(eye - c) < -margin) || !(-camera.to_camera(c).z() > camera.spec().near * (1 + 1e-9)))
+      return false;
+  return true;
+}
+
 // One face of one object: its corners in world space and in level-0 texels, the affine map
 // p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
 struct FaceSampler {
@@ -102,6 +119,34 @@ struct FaceSampler {
     return true;
   }
 
+  // The level-0 lattice cells [i0, i1) x [j0, j1) that may hold the face's texel centers in
+  // the band of rows [row0, row1).
+  struct Cells {
+    int i0, j0, i1, j1;
+  };
+  Cells level0_cells(int row0, int row1) const {
+    return {static_cast<int>(std::floor(u_min.x())) - 1,
+            std::max(row0, static_cast<int>(std::floor(u_min.y())) - 1),
+            static_cast<int>(std::ceil(u_max.x())) + 1,
+            std::min(row1, static_cast<int>(std::ceil(u_max.y())) + 1)};
+  }
+
+  // A turned-away face at level 0: its texels are counted as emit() would count them (made, by
+  // level, then outside the texture or back-facing) without being sampled. On bunny-text 72% of
+  // the texels are on faces turned away, and emit() took 8% of the forward's instructions for them.
+  void count_turned_away(int row0, int row1) {
+    const Cells c = level0_cells(row0, row1);
+    const uint64_t made = count_covered_pixels_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1);
+    // Only border addressing has texel centers outside the texture: those past its edges.
+    const uint64_t inside =
+        texture.address() != Address::border
+            ? made
+            : count_covered_pixels_in(u[0], u[1], u[2], std::max(c.i0, 0), std::max(c.j0, 0),
+                                      std::min(c.i1, texture.width()), std::min(c.j1, texture.height()));
+    counts.made += made, counts.by_level[0] += made;
+    counts.outside_texture += made - inside, counts.back_facing += inside;
+  }
+
   void visit(int level, int i, int j) {
     const double texel = std::ldexp(1.0, level);
     const Place where = place(i, j, texel);
@@ -170,11 +215,8 @@ struct FaceSampler {
   // Top-level rows [row0, row1) of the face (texel rows at level 0): a band of it.
   void run(int levels, int row0, int row1) {
     if (levels == 0) {  // one sample per covered texel, rasterized by scanlines
-      const int i0 = static_cast<int>(std::floor(u_min.x())) - 1,
-                i1 = static_cast<int>(std::ceil(u_max.x())) + 1;
-      const int j0 = std::max(row0, static_cast<int>(std::floor(u_min.y())) - 1),
-                j1 = std::min(row1, static_cast<int>(std::ceil(u_max.y())) + 1);
-      for_each_covered_pixel_in(u[0], u[1], u[2], i0, j0, i1, j1,
+      const Cells c = level0_cells(row0, row1);
+      for_each_covered_pixel_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1,
                                 [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
       return;
     }
@@ -261,8 +303,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
     size_t object, first_face, end_face;
     int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
     bool first_band = true;              ///< the band that stores the face's map
-    double texels = 0;                   ///< level-0 texel area it covers: sizes the waves
-    double rows = 0;                     ///< level-0 texel rows of its faces: the edges' slack
+    double samples = 0;                  ///< level-0 texel area of its faces not turned away
+    double rows = 0;                     ///< level-0 texel rows of those faces: the edges' slack
   };
   std::vector<Job> jobs;
   std::vector<size_t> map_base;
@@ -273,6 +315,17 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   std::vector<int> object_levels;
   for (const SceneObject& o : objects)
     object_levels.push_back(options.pyramid ? quadtree_levels(o.texture) : 0);
+  // Faces turned away (on closed meshes) make no samples: known here, so they take no room in
+  // a wave (on bunny-text 72% of the texels; waves sized by all texels held a quarter of their
+  // samples, and each wave's splatting starts and drains its pipeline of batches).
+  std::vector<char> closed, turned;
+  for (const SceneObject& o : objects) {
+    closed.push_back(is_closed(o.mesh));
+    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
+      const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
+      turned.push_back(closed.back() && turned_away(camera, p));
+    }
+  }
   for (size_t o = 0; o < objects.size(); ++o) {
     map_base.push_back(face_total);
     const TriangleMesh& mesh = objects[o].mesh;
@@ -283,7 +336,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
     const double top = std::ldexp(1.0, levels);
     const size_t n = mesh.face_count();
     size_t run_start = 0;
-    double run_texels = 0, run_rows = 0;
+    double run_texels = 0, run_samples = 0, run_rows = 0;
     for (size_t f = 0; f <= n; ++f) {
       int r0 = 0, r1 = 0;
       double texels = 0;
@@ -300,18 +353,21 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
       }
       const bool large = f < n && r1 - r0 > 2 * band;
+      const bool sampled = f < n && !turned[face_total + f];
       if (f == n || large || f - run_start == kFacesPerJob || run_texels + texels > kTexelsPerJob) {
-        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_texels, run_rows});
-        run_start = f, run_texels = 0, run_rows = 0;
+        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_samples, run_rows});
+        run_start = f, run_texels = 0, run_samples = 0, run_rows = 0;
       }
       if (large) {
         for (int r = r0; r < r1; r += band) {
           const int rb = std::min(r1, r + band);
-          jobs.push_back({o, f, f + 1, r, rb, r == r0, strip_area(t, r * top, rb * top), (rb - r) * top});
+          jobs.push_back({o, f, f + 1, r, rb, r == r0, sampled ? strip_area(t, r * top, rb * top) : 0,
+                          sampled ? (rb - r) * top : 0});
         }
         run_start = f + 1;
       } else {
-        run_texels += texels, run_rows += (r1 - r0) * top;
+        run_texels += texels;
+        if (sampled) run_samples += texels, run_rows += (r1 - r0) * top;
       }
     }
     face_total += n;
@@ -323,20 +379,18 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   constexpr size_t kWaveJobs = 64;
   std::vector<size_t> wave_start = {0};
   {
-    double texels = 0;
+    double samples = 0;
     for (size_t ji = 0; ji < jobs.size(); ++ji) {
       if (ji > wave_start.back() &&
-          (texels + jobs[ji].texels > kWaveSamples || ji - wave_start.back() == kWaveJobs))
-        wave_start.push_back(ji), texels = 0;
-      texels += jobs[ji].texels;
+          (samples + jobs[ji].samples > kWaveSamples || ji - wave_start.back() == kWaveJobs))
+        wave_start.push_back(ji), samples = 0;
+      samples += jobs[ji].samples;
     }
     wave_start.push_back(jobs.size());
   }
-  std::vector<char> closed;
-  for (const SceneObject& o : objects) closed.push_back(is_closed(o.mesh));
   r.maps.assign(face_total, FaceMap{});
   r.counts.assign(objects.size(), SampleCounts{});
-  // One buffer for a wave's samples, each job's share sized up front to its texels, with a texel
+  // One buffer for a wave's samples, each job's share sized up front to its samples, with a texel
   // more per row for the edges: reused by every wave, so its pages stay touched. (A vector per
   // job, each kept from wave to wave while it held at most twice its next job's samples, held
   // 4.2 to 4.5 MB for a wave of 2^15 samples, 2.6 MB.)
@@ -346,7 +400,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
     size_t total = 0;
     for (size_t ji = wave_start[wave]; ji < wave_start[wave + 1]; ++ji) {
       if (object_levels[jobs[ji].object] == 0)
-        expected[ji] = static_cast<size_t>(jobs[ji].texels * 1.02 + jobs[ji].rows) + 64;
+        expected[ji] = static_cast<size_t>(jobs[ji].samples * 1.02 + jobs[ji].rows) + 64;
       total += expected[ji];
     }
     most = std::max(most, total);
@@ -432,7 +486,12 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
             s.plane = static_cast<int32_t>(map_index);
             if (job.first_band) r.maps[map_index] = map;
           }
-          s.run(levels, job.row0, job.row1);
+          if (!turned[map_index])
+            s.run(levels, job.row0, job.row1);
+          else if (levels == 0)
+            s.count_turned_away(job.row0, job.row1);
+          else if (job.first_band)  // the pyramid's quadtree is not walked: a face is counted once
+            ++counts.skipped_back_facing;
           if ((made += counts.made - before) > options.budget)
             input_error(
                 options.where,
@@ -456,6 +515,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
       to.degenerate += from.degenerate, to.outside_texture += from.outside_texture;
       to.footprint_caps += from.footprint_caps;
       to.skipped_behind += from.skipped_behind, to.skipped_off_screen += from.skipped_off_screen;
+      to.skipped_back_facing += from.skipped_back_facing;
       if (to.by_level.size() < from.by_level.size()) to.by_level.resize(from.by_level.size(), 0);
       for (size_t l = 0; l < from.by_level.size(); ++l) to.by_level[l] += from.by_level[l];
     }

@@ -30,6 +30,7 @@ namespace splat {
 struct SampleCounts {
   uint64_t made = 0, behind = 0, back_facing = 0, degenerate = 0, outside_texture = 0, footprint_caps = 0;
   uint64_t skipped_behind = 0, skipped_off_screen = 0;  ///< texel squares never sampled (any level)
+  uint64_t skipped_back_facing = 0;                     ///< the pyramid's: faces turned away, never sampled
   std::vector<uint64_t> by_level;                       ///< samples made at each pyramid level
 };
 

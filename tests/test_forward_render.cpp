@@ -70,6 +70,39 @@ TEST_CASE("a plane of two triangles with UVs over an N x N texture makes exactly
   }
 }
 
+TEST_CASE("a cube's faces turned away are counted as their samples would be, and not sampled") {
+  // Each face of the cube is its own UV square, scaled to [0, 2] x [0, 1] over 32 x 32 texels with
+  // border addressing: 2 x 32^2 texel centers a face, half of them outside the texture. From this
+  // eye the faces +x, +y, +z face it and -x, -y, -z are turned away.
+  Scene s = scene_from(R"({
+    "camera": {"eye": [3, 2.5, 4], "target": [0, 0, 0], "fov_y_deg": 40, "width": 160, "height": 120},
+    "shading": {"model": "none"},
+    "objects": [{"mesh": {"shape": "cube"}, "uv": {"scale": [2, 1]},
+                 "texture": {"procedural": "checker", "size": [32, 32]}, "address": "border"}]
+  })");
+  constexpr int kFace = 32 * 32;  // inside the texture, per face
+  s.render.forward_levels = "level0";
+  const SceneRender level0 = render(s, "jsinc", true);
+  const auto& o = level0.stats["objects"][0];
+  CHECK(o["samples"] == 12 * kFace);
+  CHECK(o["culled"]["outside_texture"] == 6 * kFace);  // every face's half past u = 1
+  CHECK(o["culled"]["back_facing"] == 3 * kFace);      // the rest of the three turned away
+  CHECK(o["pyramid_skipped"]["back_facing_faces"] == 0);
+  CHECK(level0.stats["splats"] == 3 * kFace);
+  // The pyramid's quadtree skips the turned-away faces (two triangles each) whole.
+  s.render.forward_levels = "pyramid";
+  const SceneRender pyramid = render(s, "jsinc", true);
+  const auto& p = pyramid.stats["objects"][0];
+  CHECK(p["pyramid_skipped"]["back_facing_faces"] == 6);
+  CHECK(p["culled"]["back_facing"] == 0);
+  CHECK(p["samples"] == 6 * kFace);
+  CHECK(pyramid.stats["splats"] == 3 * kFace);
+  // Every sample here is at level 0 either way, so the images agree to the rounding of sums
+  // taken in another order (the quadtree's, not the rows').
+  CHECK(p["samples_by_level"][0] == 6 * kFace);
+  CHECK(test::max_abs_diff(level0.color, pyramid.color) < 1e-5);
+}
+
 TEST_CASE("forward and backward agree in the interior, where the weight sum is about 1") {
   for (const char* json : {kPlane, kTorus}) {
     const Scene s = scene_from(json);
