@@ -259,6 +259,23 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   bool mapped = s.face >= 0;
   if (mapped) {
     const FaceMap& m = maps[s.face];
+    if (m.has_depth && m.near > 0) {
+      // The support past the near plane is cut off, as the rasterizer cuts a face there: on the
+      // face's plane the depth is affine in u (to_screen's last row), so the cut is a line in
+      // texture space. Beside the camera a texel's support can reach behind it, where the exact
+      // map has no bounded image, and its box was the whole view: on plane-checker 27k such
+      // splats, each evaluated at every pixel (7.9G evaluations, all but nothing of weight 0).
+      const Vec3 d = m.to_screen.row(2).transpose() * s.texel;  // depth at level texel (s, t)
+      const double d0 = d.x() * s.u + d.y() * s.v + m.to_screen(2, 2);
+      auto in_front = [&](const Vec2& du) { return d0 + d.x() * du.x() + d.y() * du.y() - m.near; };
+      bool cut = false;
+      for (int vi = 0; vi < poly.n; ++vi) cut |= !(in_front(poly.v[vi]) >= 0);
+      if (cut) poly = clip(poly, in_front);
+      if (poly.n < 3) {  // nothing of the support in front of the near plane
+        p.box = {0, 0, 0, 0};
+        return;
+      }
+    }
     for (int vi = 0; vi < poly.n; ++vi) {
       const Vec2& du = poly.v[vi];
       const Vec3 x = m.to_screen * Vec3((s.u + du.x()) * s.texel, (s.v + du.y()) * s.texel, 1.0);

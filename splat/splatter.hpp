@@ -44,6 +44,9 @@ using SplatList = std::vector<Splat, HugePageAllocator<Splat>>;
 struct FaceMap {
   Mat3 to_texture, to_screen;  ///< to_screen = to_texture^-1
   bool has_depth = true;
+  /// With a depth: the camera's near plane. A splat's support is cut to the part of the face's
+  /// plane at least this deep, as the rasterizer cuts the faces.
+  double near = 0;
 };
 
 /// mesh_depth: a splat counts at a pixel within depth_tolerance of the depth pass there, or where

@@ -244,6 +244,7 @@ bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], Face
   if (!(std::abs((uv / uv.cwiseAbs().maxCoeff()).determinant()) > 1e-14)) return false;
   map.to_screen = map.to_texture.inverse();
   map.has_depth = true;
+  map.near = camera.spec().near;
   return map.to_texture.allFinite() && map.to_screen.allFinite();
 }
 

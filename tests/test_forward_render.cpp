@@ -291,6 +291,13 @@ TEST_CASE("a plane to the horizon samples from the pyramid: bounded samples, no 
   MESSAGE(fmt::format("{} samples over levels {}", samples, levels.dump()));
   CHECK(samples < 2'000'000);
   CHECK(levels.at(3).get<uint64_t>() > 0);
+  // Beside the camera a texel's support reaches behind it; cut at the near plane, its splat is
+  // evaluated only where the plane is in front (uncut: 4,387 evaluations a splat in view, nearly
+  // all of weight 0, as such splats' boxes were the whole view; cut: 54).
+  const double in_view = f.stats["splats"].get<double>() - f.stats["splats_out_of_view"].get<double>();
+  MESSAGE(fmt::format("{:.1f} kernel evaluations per splat in view",
+                      f.stats["kernel_evaluations"].get<double>() / in_view));
+  CHECK(f.stats["kernel_evaluations"].get<double>() < 100 * in_view);
   // The sky (no backward coverage, more than 4 px above the horizon) keeps the background.
   const int w = b.color.width();
   size_t sky = 0, painted = 0;
