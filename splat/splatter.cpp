@@ -265,9 +265,10 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
       // texture space. Beside the camera a texel's support can reach behind it, where the exact
       // map has no bounded image, and its box was the whole view: on plane-checker 27k such
       // splats, each evaluated at every pixel (7.9G evaluations, all but nothing of weight 0).
-      const Vec3 d = m.to_screen.row(2).transpose() * s.texel;  // depth at level texel (s, t)
-      const double d0 = d.x() * s.u + d.y() * s.v + m.to_screen(2, 2);
-      auto in_front = [&](const Vec2& du) { return d0 + d.x() * du.x() + d.y() * du.y() - m.near; };
+      // depth(u_k + du) = d0 + ds du_s + dt du_t, du in this level's texels
+      const double ds = m.to_screen(2, 0) * s.texel, dt = m.to_screen(2, 1) * s.texel;
+      const double d0 = ds * s.u + dt * s.v + m.to_screen(2, 2);
+      auto in_front = [&](const Vec2& du) { return d0 + ds * du.x() + dt * du.y() - m.near; };
       bool cut = false;
       for (int vi = 0; vi < poly.n; ++vi) cut |= !(in_front(poly.v[vi]) >= 0);
       if (cut) poly = clip(poly, in_front);
