@@ -102,8 +102,9 @@ constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero the
 // On a minified splat's two dozen pixels the remainders cost as much as the vector loops, so
 // the buffers hold whole batches, and the lanes past the last pixel are computed and ignored.
 constexpr int kLanes = 8;
-inline int whole_lanes(int n) {
-  return (n + kLanes - 1) / kLanes * kLanes;
+static_assert((kLanes & (kLanes - 1)) == 0, "whole_lanes rounds up with a mask");
+inline int whole_lanes(int n) {  // n >= 0; the division's sign fix-up cost 59 instructions a splat
+  return (n + kLanes - 1) & ~(kLanes - 1);
 }
 
 // The screen offsets x - x_k of the pixel centers of row py from xa to xa + n, appended at dx
@@ -269,8 +270,11 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
       const double ds = m.to_screen(2, 0) * s.texel, dt = m.to_screen(2, 1) * s.texel;
       const double d0 = ds * s.u + dt * s.v + m.to_screen(2, 2);
       auto in_front = [&](const Vec2& du) { return d0 + ds * du.x() + dt * du.y() - m.near; };
+      // The support lies in the box |du| <= h, where the depth is at least d0 - |ds| h_s - |dt| h_t:
+      // one test for nearly every splat, and the corners only for those it does not clear.
       bool cut = false;
-      for (int vi = 0; vi < poly.n; ++vi) cut |= !(in_front(poly.v[vi]) >= 0);
+      if (!(d0 - std::abs(ds) * h.x() - std::abs(dt) * h.y() >= m.near))
+        for (int vi = 0; vi < poly.n; ++vi) cut |= !(in_front(poly.v[vi]) >= 0);
       if (cut) poly = clip(poly, in_front);
       if (poly.n < 3) {  // nothing of the support in front of the near plane
         p.box = {0, 0, 0, 0};
