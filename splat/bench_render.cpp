@@ -230,7 +230,7 @@ int run_bench_render(const BenchRenderOptions& o) {
       "\n| bunny-text {}^2, jsinc:radius=3 | 1 thread (s) | 2 threads (s) | speed-up | peak RSS (MB) |\n"
       "|---|---:|---:|---:|---:|\n",
       big);
-  double t2[2] = {0, 0};
+  double t2[2] = {0, 0}, own2[2] = {0, 0};  // whole renders, and less the setup they share
   std::vector<std::vector<std::string>> bunny_cases;
   for (const char* mapping : {"backward", "forward"})
     for (int threads : {1, 2})
@@ -242,7 +242,7 @@ int run_bench_render(const BenchRenderOptions& o) {
     const Run& two = bunny_runs[2 * m + 1];
     const double s1 = seconds(one, "total") - seconds(one, "setup"),
                  s2 = seconds(two, "total") - seconds(two, "setup");
-    t2[m] = seconds(two, "total");
+    t2[m] = seconds(two, "total"), own2[m] = s2;
     std::cout << fmt::format("| {} (less setup) | {:.3f} | {:.3f} | {:.2f}x | {:.0f} |\n", mapping, s1, s2,
                              s1 / s2, two.max_rss_kb / 1024.0);
     bunny[mapping] = {{"seconds_1_thread", s1},
@@ -251,8 +251,12 @@ int run_bench_render(const BenchRenderOptions& o) {
                       {"total_2_threads", t2[m]},
                       {"peak_rss_bytes", two.max_rss_kb * 1024.0}};
   }
-  std::cout << fmt::format("forward / backward (2 threads, whole render): {:.2f}x\n", t2[1] / t2[0]);
+  // The goal's ratio is of whole renders; the setup both share (mesh, texture) moves it most,
+  // so the ratio of their own work is printed beside it.
+  std::cout << fmt::format("forward / backward (2 threads, whole render): {:.2f}x; less setup: {:.2f}x\n",
+                           t2[1] / t2[0], own2[1] / own2[0]);
   bunny["forward_over_backward"] = t2[1] / t2[0];
+  bunny["forward_over_backward_less_setup"] = own2[1] / own2[0];
   out["bunny"] = bunny;
 
   // 4. Growth: backward time against pixels, forward time against texels, three sizes each.

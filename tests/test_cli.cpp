@@ -166,6 +166,7 @@ TEST_CASE("bench render --quick reports every goal, with each lookup ratio insid
   }
   CHECK(j["forward_splats_per_second"].get<double>() > 0);
   CHECK(j["bunny"]["forward_over_backward"].get<double>() > 0);
+  CHECK(j["bunny"]["forward_over_backward_less_setup"].get<double>() > 0);
   CHECK(std::isfinite(j["exponent_pixels"].get<double>()));
   CHECK(std::isfinite(j["exponent_texels"].get<double>()));
   CHECK(j["memory"].size() == 3);
