@@ -71,22 +71,33 @@ struct FaceSampler {
 
   enum class Place { behind, off_screen, straddles_near, in_view };
 
-  // Where the texel square of size `texel` (level-0 units) at (i, j) lies: wholly behind the
-  // near plane, wholly off screen by more than any splat of it could reach, across the near
-  // plane, or possibly in view. Decided from its four corners on the face's plane.
-  Place place(int i, int j, double texel) const {
+  // A corner (i, j) of the lattice of squares of size `texel` (level-0 units), on the face's
+  // plane: whether it lies in front of the near plane, and if so where it lands on screen.
+  struct Corner {
+    bool in_front = false;
+    double x = 0, y = 0;
+  };
+  Corner corner(int i, int j, double texel) const {
+    const Vec2 uc(i * texel, j * texel);
+    const Vec3 pc = camera.to_camera(p[0] + tangent * (uc - u[0]));
+    if (!(-pc.z() >= camera.spec().near)) return {};
+    const Vec3 h = k * pc;
+    return {true, h.x() / h.z(), h.y() / h.z()};
+  }
+
+  // Where a texel square lies, from its corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1):
+  // wholly behind the near plane, wholly off screen by more than any splat of it could reach,
+  // across the near plane, or possibly in view.
+  Place place(const Corner (&c)[4]) const {
     int behind = 0;
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (int c = 0; c < 4; ++c) {
-      const Vec2 uc((i + (c & 1)) * texel, (j + (c >> 1)) * texel);
-      const Vec3 pc = camera.to_camera(p[0] + tangent * (uc - u[0]));
-      if (!(-pc.z() >= camera.spec().near)) {
+    for (const Corner& q : c) {
+      if (!q.in_front) {
         ++behind;
         continue;
       }
-      const Vec3 h = k * pc;
-      x0 = std::min(x0, h.x() / h.z()), x1 = std::max(x1, h.x() / h.z());
-      y0 = std::min(y0, h.y() / h.z()), y1 = std::max(y1, h.y() / h.z());
+      x0 = std::min(x0, q.x), x1 = std::max(x1, q.x);
+      y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
     }
     if (behind == 4) return Place::behind;
     if (behind > 0) return Place::straddles_near;
@@ -147,9 +158,10 @@ struct FaceSampler {
     counts.outside_texture += made - inside, counts.back_facing += inside;
   }
 
-  void visit(int level, int i, int j) {
+  // The square (i, j) of level `level`, with its corners (place()).
+  void visit(int level, int i, int j, const Corner (&c)[4]) {
     const double texel = std::ldexp(1.0, level);
-    const Place where = place(i, j, texel);
+    const Place where = place(c);
     if (where == Place::behind || where == Place::off_screen) {
       ++(where == Place::behind ? counts.skipped_behind : counts.skipped_off_screen);
       return;
@@ -158,9 +170,24 @@ struct FaceSampler {
     // Refine while the next level would still fit the budget, and across the near plane.
     if (level > 0 &&
         (where == Place::straddles_near || minification_at(center) / texel < options.max_footprint / 2)) {
+      // The children's corners are a 3 x 3 grid whose outer four are this square's: each is
+      // projected once (the same point in the same arithmetic: (2 i) (texel / 2) = i texel),
+      // not once for every child that shares it, which made place() a tenth of plane-checker's
+      // forward render.
+      Corner grid[3][3];
+      bool known[3][3] = {};
+      grid[0][0] = c[0], grid[2][0] = c[1], grid[0][2] = c[2], grid[2][2] = c[3];
+      known[0][0] = known[2][0] = known[0][2] = known[2][2] = true;
+      auto at = [&](int a, int b) -> const Corner& {
+        if (!known[a][b]) grid[a][b] = corner(2 * i + a, 2 * j + b, texel / 2), known[a][b] = true;
+        return grid[a][b];
+      };
       for (int dj = 0; dj < 2; ++dj)
         for (int di = 0; di < 2; ++di)
-          if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) visit(level - 1, 2 * i + di, 2 * j + dj);
+          if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) {
+            const Corner child[4] = {at(di, dj), at(di + 1, dj), at(di, dj + 1), at(di + 1, dj + 1)};
+            visit(level - 1, 2 * i + di, 2 * j + dj, child);
+          }
       return;
     }
     if (lattice[level].covers(i, j)) emit(level, i, j, center, texel);
@@ -227,7 +254,11 @@ struct FaceSampler {
               j1 = std::min(row1 - 1, static_cast<int>(std::floor(u_max.y() / top)));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i)
-        if (may_overlap(i, j, top)) visit(levels, i, j);
+        if (may_overlap(i, j, top)) {
+          const Corner c[4] = {corner(i, j, top), corner(i + 1, j, top), corner(i, j + 1, top),
+                               corner(i + 1, j + 1, top)};
+          visit(levels, i, j, c);
+        }
   }
 };
 
