@@ -265,7 +265,7 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
       // face's plane the depth is affine in u (to_screen's last row), so the cut is a line in
       // texture space. Beside the camera a texel's support can reach behind it, where the exact
       // map has no bounded image, and its box was the whole view: on plane-checker 27k such
-      // splats, each evaluated at every pixel (7.9G evaluations, all but nothing of weight 0).
+      // splats, each evaluated at every pixel (7.9G evaluations, nearly all of weight 0).
       // depth(u_k + du) = d0 + ds du_s + dt du_t, du in this level's texels
       const double ds = m.to_screen(2, 0) * s.texel, dt = m.to_screen(2, 1) * s.texel;
       const double d0 = ds * s.u + dt * s.v + m.to_screen(2, 2);
