@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(splat LANGUAGES CXX)
+project(splat VERSION 0.9.0 LANGUAGES CXX
+  DESCRIPTION "texture mapping by forward splatting and backward resampling with Jacobian-scaled filters")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -7,13 +8,16 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O3 in Release; no -march so the binary runs on any x86-64 machine CI may get.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-# -Wno-restrict: GCC 12 false positives inside std::string (GCC bug 105329).
-add_compile_options(-Wall -Wextra -Wno-deprecated-declarations -Wno-missing-field-initializers)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-Wno-restrict)
-endif()
+# -O3 in Release (CMake's default is -O2); no -march so the binary runs on any x86-64 machine.
+string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+
+include(GNUInstallDirs)
+
+# The project's own warnings, on every target of this tree and not passed on to consumers of the
+# installed package. -Wno-restrict: GCC 12 false positives inside std::string (GCC bug 105329).
+add_library(splat_warnings INTERFACE)
+target_compile_options(splat_warnings INTERFACE -Wall -Wextra -Wno-deprecated-declarations
+  -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything (.ci/sanitize): every
 # finding is fatal, so a test that trips one fails.
@@ -30,24 +34,21 @@ if(SPLAT_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(OpenImageIO CONFIG REQUIRED)
-find_package(OpenMesh CONFIG REQUIRED)
-find_package(TBB REQUIRED)
-find_package(fmt REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
-find_package(doctest REQUIRED)
+include(cmake/dependencies.cmake)
 
-# Debian's OpenImageIO config lists /usr/include/opencv4, which does not exist: keep existing paths only.
-get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-set(_oiio_inc_ok "")
-foreach(_dir IN LISTS _oiio_inc)
-  if(EXISTS "${_dir}")
-    list(APPEND _oiio_inc_ok "${_dir}")
-  endif()
-endforeach()
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc_ok}")
+# splat_add_library(NAME SOURCES...): one of the project's libraries, its headers included from
+# the repository's root ("core/image.hpp", "splat/forward/splatter.hpp") in the build tree and
+# from include/splat once installed.
+function(splat_add_library name)
+  add_library(${name} ${ARGN})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/splat>)
+  target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:splat_warnings>)
+  set_property(GLOBAL APPEND PROPERTY SPLAT_LIBRARIES ${name})
+endfunction()
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/splat/version.hpp @ONLY)
 
 add_subdirectory(core)
 add_subdirectory(mesh)
@@ -59,3 +60,5 @@ if(SPLAT_FUZZ)
 elseif(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+include(cmake/install.cmake)

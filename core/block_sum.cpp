@@ -1,16 +1,15 @@
-#include "block_sum.hpp"
+#include "core/block_sum.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
-#include "cpu_features.hpp"
 
 namespace splat {
 
 namespace {
 
-V4 block_sum_sse(const float* ws, V4* w4, const float* wt, const Rgba* first, size_t stride, int n,
+V4 weighted_block_sum_portable(const float* ws, V4* w4, const float* wt, const Rgba* first, size_t stride, int n,
                  int rows) {
   for (int i = 0; i < n; ++i) w4[i] = V4::splat(ws[i]);
   V4 acc = V4::zero();
@@ -109,7 +108,7 @@ __attribute__((target("avx"))) V4 block_sum_pairs(const float* ws, V4* scratch, 
   return out;
 }
 
-__attribute__((target("avx"))) V4 block_sum_avx(const float* ws, V4* scratch, const float* wt,
+__attribute__((target("avx"))) V4 weighted_block_sum_avx(const float* ws, V4* scratch, const float* wt,
                                                 const Rgba* first, size_t stride, int n, int rows) {
   switch (n / 2) {
     case 0:
@@ -128,24 +127,14 @@ __attribute__((target("avx"))) V4 block_sum_avx(const float* ws, V4* scratch, co
 }
 #endif
 
-BlockSumFn pick() {
-#if defined(__x86_64__)
-  if (cpu_has_avx()) return block_sum_avx;
-#endif
-  return block_sum_sse;
-}
-
 }  // namespace
 
-const BlockSumFn weighted_block_sum_build = pick();
-
-V4 weighted_block_sum_sse2(const float* ws, V4* scratch, const float* wt, const Rgba* first, size_t stride,
-                           int n, int rows) {
-  return block_sum_sse(ws, scratch, wt, first, stride, n, rows);
-}
-
-bool weighted_block_sum_uses_avx() {
-  return weighted_block_sum_build != &block_sum_sse;
-}
+const CpuDispatch<BlockSumFn> weighted_block_sum_builds(weighted_block_sum_portable,
+#if defined(__x86_64__)
+                                                        Isa::avx, weighted_block_sum_avx
+#else
+                                                        Isa::portable, weighted_block_sum_portable
+#endif
+);
 
 }  // namespace splat

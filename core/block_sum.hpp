@@ -8,27 +8,22 @@
 
 #include <cstddef>
 
-#include "simd.hpp"
+#include "core/cpu_dispatch.hpp"
+#include "core/simd.hpp"
 
 namespace splat {
 
-/// The build the CPU runs, picked when the program loads: one indirect call a gather, where a
-/// wrapper and its first-call guard cost a tenth of the block sum's own instructions.
+/// The portable build and the AVX build (core/cpu_dispatch.hpp).
 using BlockSumFn = V4 (*)(const float*, V4*, const float*, const Rgba*, size_t, int, int);
-extern const BlockSumFn weighted_block_sum_build;
+extern const CpuDispatch<BlockSumFn> weighted_block_sum_builds;
 
 /// sum over rows j < rows with wt[j] != 0, in order, of wt[j] * weighted_row_sum(ws broadcast,
 /// row j, n), row j starting at first + j * stride. scratch holds n V4s: the broadcast column
 /// weights where they do not fit in registers (the AVX build keeps up to 9 there).
 inline V4 weighted_block_sum(const float* ws, V4* scratch, const float* wt, const Rgba* first, size_t stride,
                              int n, int rows) {
-  return weighted_block_sum_build(ws, scratch, wt, first, stride, n, rows);
+  return weighted_block_sum_builds.active()(ws, scratch, wt, first, stride, n, rows);
 }
 
-/// The SSE2 build alone, whatever the CPU has (for tests: the chosen build must match it bit for
-/// bit), and whether the chosen one is the AVX build.
-V4 weighted_block_sum_sse2(const float* ws, V4* scratch, const float* wt, const Rgba* first, size_t stride,
-                           int n, int rows);
-bool weighted_block_sum_uses_avx();
 
 }  // namespace splat

@@ -1,5 +1,5 @@
 #pragma once
-/// Boundary pixels of a rendered view (DESIGN section 7), the seeds of the boundary band:
+/// Boundary pixels of a rendered view (docs/design.md section 7), the seeds of the boundary band:
 ///  - coverage edges: a covered pixel 4-adjacent to an uncovered one (both are seeds);
 ///  - depth edges: 4-adjacent covered pixels p, q whose inverse depths 1/d jump by more than
 ///    kDepthEdgeRatio times the surface's own step on either side (p's other neighbour, q's other

@@ -1,4 +1,4 @@
-#include "color.hpp"
+#include "core/color.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,6 @@
 #pragma once
 /// sRGB transfer functions (IEC 61966-2-1). Colors inside splat are linear floats; 8-bit
-/// textures are decoded on load and PNG output is encoded on save (DESIGN section 6).
+/// textures are decoded on load and PNG output is encoded on save (docs/design.md section 6).
 
 #include <cmath>
 

@@ -1,13 +1,13 @@
-#include "comparison.hpp"
+#include "core/comparison.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
 
-#include "error.hpp"
-#include "metrics.hpp"
-#include "ssim.hpp"
+#include "core/error.hpp"
+#include "core/metrics.hpp"
+#include "core/ssim.hpp"
 
 namespace splat {
 

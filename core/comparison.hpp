@@ -1,5 +1,5 @@
 #pragma once
-/// Scoring an image against a reference (DESIGN section 7): MSE and PSNR over the R, G, B values
+/// Scoring an image against a reference (docs/design.md section 7): MSE and PSNR over the R, G, B values
 /// (PSNR = 10 log10(1 / MSE): values in [0, 1]), SSIM (ssim.hpp) on luminance, each over the whole
 /// image, the interior (farther than `band` px from a boundary pixel) and the boundary band
 /// (within `band` px), and the error binned by distance to the nearest boundary pixel. SSIM of a
@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "image.hpp"
+#include "core/image.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "distance.hpp"
+#include "core/distance.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -5,7 +5,7 @@
 #include <array>
 #include <cmath>
 
-#include "image.hpp"
+#include "core/image.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "files.hpp"
+#include "core/files.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -8,7 +8,7 @@
 
 #include <unistd.h>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "filter.hpp"
+#include "core/filter.hpp"
 
 namespace splat {
 

@@ -11,9 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "image.hpp"
-#include "linalg.hpp"
-#include "texture.hpp"
+#include "core/image.hpp"
+#include "core/linalg.hpp"
+#include "core/texture.hpp"
 
 namespace splat {
 

@@ -1,17 +1,13 @@
-#include "filter_registry.hpp"
+#include "core/filter_registry.hpp"
 
 #include <map>
 #include <mutex>
 #include <tuple>
 
-#include "filters/kernel_ewa.hpp"
-#include "filters/kernel_filter.hpp"
-#include "filters/kernel_jsinc.hpp"
-#include "filters/kernel_jsinc_aniso.hpp"
-#include "filters/kernel_tent_box.hpp"
-#include "filters/oiio_texture.hpp"
-#include "filters/supersample.hpp"
-#include "filters/trilinear.hpp"
+#include "core/filters/kernels.hpp"
+#include "core/filters/oiio_texture.hpp"
+#include "core/filters/supersample.hpp"
+#include "core/filters/trilinear.hpp"
 
 namespace splat {
 
@@ -61,8 +57,7 @@ std::vector<RegistryEntry<Filter>> entries() {
                      fmt::format("jsinc:radius={},window={},footprint={},max_footprint={}", k.k->radius(),
                                  p.text("window"), p.text("footprint"), max_footprint(p));
                  return std::make_unique<KernelFilter<JsincKernel>>(d, k, max_footprint(p));
-               },
-               {"forward"}});
+               }});
   e.push_back({"jsinc-aniso",
                "the sinc of Eq. 3 turned to the footprint's principal axes (SVD of J)",
                sinc_params(false),
@@ -71,8 +66,7 @@ std::vector<RegistryEntry<Filter>> entries() {
                  std::string d = fmt::format("jsinc-aniso:radius={},window={},max_footprint={}",
                                              k.k->radius(), p.text("window"), max_footprint(p));
                  return std::make_unique<KernelFilter<JsincAnisoKernel>>(d, k, max_footprint(p));
-               },
-               {"forward"}});
+               }});
   e.push_back(
       {"ewa",
        "elliptical weighted average Gaussian, V = (J J^T + I)/4 (Heckbert; Zwicker et al.)",
@@ -85,27 +79,34 @@ std::vector<RegistryEntry<Filter>> entries() {
          std::string d = fmt::format("ewa:cutoff={},max_aniso={},max_footprint={}", cutoff, k.max_aniso,
                                      max_footprint(p));
          return std::make_unique<KernelFilter<EwaKernel>>(d, k, max_footprint(p));
-       },
-       {"forward"}});
+       }});
+  e.push_back({"gaussian",
+               "a Gaussian scaled by the Jacobian as Eq. 3 scales the sinc (separable; smooth, blurs)",
+               {{"sigma", 0.5, "standard deviation in texels at footprint 1"},
+                {"cutoff", 3.0, "cut at this many standard deviations (renormalized to integral 1)"},
+                {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
+               [](const Params& p) -> std::unique_ptr<Filter> {
+                 GaussianKernel k{p.number_in("sigma", 0.1, 4), p.number_in("cutoff", 1, 6)};
+                 std::string d = fmt::format("gaussian:sigma={},cutoff={},max_footprint={}", k.sigma, k.cutoff,
+                                             max_footprint(p));
+                 return std::make_unique<KernelFilter<GaussianKernel>>(d, k, max_footprint(p));
+               }});
   e.push_back({"tent",
                "bilinear reconstruction, no prefilter (an aliasing baseline)",
                {},
                [](const Params&) -> std::unique_ptr<Filter> {
                  return std::make_unique<KernelFilter<TentKernel>>("tent", TentKernel{}, 1e30);
-               },
-               {"forward"}});
+               }});
   e.push_back({"box",
                "nearest texel, no prefilter (an aliasing baseline)",
                {},
                [](const Params&) -> std::unique_ptr<Filter> {
                  return std::make_unique<KernelFilter<BoxKernel>>("box", BoxKernel{}, 1e30);
-               },
-               {"forward"}});
+               }});
   e.push_back({"trilinear",
                "OpenGL MIP-map: bilinear in the two nearest levels, linear between (backward only)",
                {},
-               [](const Params&) -> std::unique_ptr<Filter> { return std::make_unique<TrilinearFilter>(); },
-               {}});
+               [](const Params&) -> std::unique_ptr<Filter> { return std::make_unique<TrilinearFilter>(); }});
   e.push_back({"oiio",
                "OpenImageIO's TextureSystem fed the same derivatives (backward only)",
                {{"mip", "aniso", "MIP mode: aniso or trilinear"},
@@ -116,8 +117,7 @@ std::vector<RegistryEntry<Filter>> entries() {
                      p.choice("mip", {"aniso", "trilinear"}),
                      p.choice("interp", {"bilinear", "bicubic", "smartbicubic"}),
                      p.integer_in("anisotropic", 1, 1024));
-               },
-               {}});
+               }});
   e.push_back({"supersample",
                "the reference: n x n stratified samples per pixel through the exact map",
                {{"n", 16, "samples per pixel along each axis"},
@@ -134,8 +134,10 @@ std::vector<RegistryEntry<Filter>> entries() {
                                            : PixelFilter::box,
                      recon == "catmull-rom" ? Reconstruction::catmull_rom : Reconstruction::lanczos4,
                      p.flag("jitter"));
-               },
-               {}});
+               }});
+  // What each filter can do follows from the kernel list: its kernels can also be splatted.
+  for (auto& entry : e)
+    if (is_kernel_name(entry.name)) entry.tags.push_back("forward");
   return e;
 }
 
@@ -144,6 +146,12 @@ std::vector<RegistryEntry<Filter>> entries() {
 const Registry<Filter>& filter_registry() {
   static const Registry<Filter> registry("filter", entries());
   return registry;
+}
+
+std::string filter_table_markdown() {
+  return filter_registry().describe_markdown("mappings", [](const RegistryEntry<Filter>& e) {
+    return e.has_tag("forward") ? "backward, forward" : "backward";
+  });
 }
 
 std::unique_ptr<Filter> make_filter(const std::string& spec, const std::string& where) {

@@ -6,12 +6,16 @@
 #include <memory>
 #include <string>
 
-#include "filter.hpp"
-#include "registry.hpp"
+#include "core/filter.hpp"
+#include "core/registry.hpp"
 
 namespace splat {
 
 const Registry<Filter>& filter_registry();
+
+/// The registry as the Markdown table of docs/filters.md (`splat --filter-table`), with the
+/// mappings each filter supports: both for the kernels of core/filters/kernels.hpp.
+std::string filter_table_markdown();
 
 /// Parses a SPEC such as "jsinc:radius=3,window=lanczos" and creates the filter.
 std::unique_ptr<Filter> make_filter(const std::string& spec, const std::string& where);

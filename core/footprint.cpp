@@ -1,9 +1,9 @@
-#include "footprint.hpp"
+#include "core/footprint.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

@@ -4,11 +4,11 @@
 
 #include <string>
 
-#include "linalg.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 
-/// Which sums of |J| give the footprint's extents along the texture axes (DESIGN section 3).
+/// Which sums of |J| give the footprint's extents along the texture axes (docs/design.md section 3).
 /// `rows` (default, the consistent reading of Eq. 3): sigma_s = |J11| + |J12|, the extent along s
 /// of the pixel's image. `columns` (Eq. 3 as printed): sigma_s = |J11| + |J21|, the length of the
 /// image of one screen-x step; it agrees with `rows` only for axis-aligned maps.

@@ -1,4 +1,4 @@
-#include "grating.hpp"
+#include "core/grating.hpp"
 
 #include <cmath>
 

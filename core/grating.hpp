@@ -1,14 +1,14 @@
 #pragma once
-/// Reference-free frequency measurements (DESIGN section 7). Under an affine map the output of a
+/// Reference-free frequency measurements (docs/design.md section 7). Under an affine map the output of a
 /// grating is a sinusoid of known frequency f (cycles per output pixel, a 2D vector):
 ///   f < 1/2: passband gain = fitted amplitude / input amplitude (ideal 1, sharpness);
 ///   f > 1/2: aliasing residual = RMS about the mean / input RMS about its mean (ideal 0).
 /// The fit is linear least squares of mean + a cos(2 pi f.x) + b sin(2 pi f.x) over the pixel
 /// centers of a window, on one channel (R).
 
-#include "filter.hpp"
-#include "image.hpp"
-#include "linalg.hpp"
+#include "core/filter.hpp"
+#include "core/image.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "homography.hpp"
+#include "core/homography.hpp"
 
 #include <sstream>
 
@@ -6,7 +6,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

@@ -6,7 +6,7 @@
 #include <array>
 #include <string>
 
-#include "linalg.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 

@@ -3,8 +3,8 @@
 /// exact Jacobian (Eq. 2). Pixels on or beyond the horizon (w <= 0) or whose values are not
 /// finite are invalid: they get the border value and are counted, never NaN.
 
-#include "filter.hpp"
-#include "homography.hpp"
+#include "core/filter.hpp"
+#include "core/homography.hpp"
 
 namespace splat {
 

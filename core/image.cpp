@@ -1,4 +1,4 @@
-#include "image.hpp"
+#include "core/image.hpp"
 
 #include <fmt/format.h>
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "huge_pages.hpp"
+#include "core/huge_pages.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "image_io.hpp"
+#include "core/image_io.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -7,9 +7,9 @@
 #include <OpenImageIO/imageio.h>
 #include <tbb/parallel_for.h>
 
-#include "color.hpp"
-#include "error.hpp"
-#include "files.hpp"
+#include "core/color.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
 
 namespace splat {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "huge_pages.hpp"
-#include "image.hpp"
+#include "core/huge_pages.hpp"
+#include "core/image.hpp"
 
 namespace splat {
 

@@ -1,8 +1,8 @@
-#include "kernel1d.hpp"
+#include "core/kernel1d.hpp"
 
 #include <fmt/format.h>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

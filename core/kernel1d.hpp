@@ -2,7 +2,7 @@
 /// One-dimensional kernels, in units of their own argument.
 ///
 /// `WindowedSinc` is k(x) = sinc(x) w(x / R) for |x| < R, scaled so that its integral is 1
-/// (DESIGN section 3: every kernel integrates to 1). It is read through a lookup table with
+/// (docs/design.md section 3: every kernel integrates to 1). It is read through a lookup table with
 /// linear interpolation (4096 samples per unit: interpolation error below 1e-7); `exact()` is
 /// the direct formula, for tests. Integer arguments hit table samples exactly, so sinc's zeros
 /// stay zeros and an interpolating kernel stays interpolating.

@@ -1,8 +1,8 @@
 #pragma once
-/// Image metrics against a reference (DESIGN section 7), on values as stored in [0, 1].
+/// Image metrics against a reference (docs/design.md section 7), on values as stored in [0, 1].
 /// MSE is the mean over pixels and the R, G, B channels; PSNR = 10 log10(1 / MSE).
 
-#include "image.hpp"
+#include "core/image.hpp"
 
 namespace splat {
 

@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "filter.hpp"
+#include "core/filter.hpp"
 
 namespace splat {
 

@@ -1,11 +1,11 @@
-#include "params.hpp"
+#include "core/params.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "linalg.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 

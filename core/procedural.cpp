@@ -1,11 +1,11 @@
-#include "procedural.hpp"
+#include "core/procedural.hpp"
 
 #include <cmath>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

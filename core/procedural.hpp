@@ -1,5 +1,5 @@
 #pragma once
-/// Procedural textures, made in memory so that no binary file needs to ship (DESIGN section 8).
+/// Procedural textures, made in memory so that no binary file needs to ship (docs/design.md section 8).
 /// Values are linear RGBA; texel (i, j) is evaluated at its center (i + 1/2, j + 1/2).
 ///   checker    `checks` squares along each axis, colors `a` and `b`
 ///   zoneplate  0.5 + 0.5 cos(pi r^2 / width): local frequency r / width cycles per texel,
@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "image.hpp"
-#include "registry.hpp"
+#include "core/image.hpp"
+#include "core/registry.hpp"
 
 namespace splat {
 

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "error.hpp"
-#include "params.hpp"
+#include "core/error.hpp"
+#include "core/params.hpp"
 
 namespace splat {
 
@@ -60,17 +60,39 @@ class Registry {
     std::string s;
     for (const auto& e : m_entries) {
       s += fmt::format("{:<12} {}\n", e.name, e.help);
+      for (const auto& p : e.params) s += fmt::format("    {:<14} = {:<10} {}\n", p.name, default_text(p), p.help);
+    }
+    return s;
+  }
+
+  /// The same as a Markdown table, one row an entry, with `tag_column(entry)` as its second
+  /// column (docs/filters.md holds this table, and a test checks that it still does).
+  template <class F>
+  std::string describe_markdown(const std::string& tag_header, F&& tag_column) const {
+    std::string s = fmt::format("| name | {} | what it is | parameters (defaults) |\n|---|---|---|---|\n", tag_header);
+    for (const auto& e : m_entries) {
+      std::string params;
       for (const auto& p : e.params)
-        s += fmt::format("    {:<14} = {:<10} {}\n", p.name,
-                         p.default_value.is_string()
-                             ? p.default_value.template get<std::string>()
-                             : p.default_value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
-                         p.help);
+        params += fmt::format("{}`{}={}`: {}", params.empty() ? "" : "; ", p.name, default_text(p), cell(p.help));
+      s += fmt::format("| `{}` | {} | {} | {} |\n", e.name, tag_column(e), cell(e.help),
+                       params.empty() ? "-" : params);
     }
     return s;
   }
 
  private:
+  // Text in a Markdown table's cell: its bars escaped.
+  static std::string cell(const std::string& text) {
+    std::string s;
+    for (char c : text) s += c == '|' ? std::string("\\|") : std::string(1, c);
+    return s;
+  }
+  static std::string default_text(const ParamInfo& p) {
+    return p.default_value.is_string()
+               ? p.default_value.template get<std::string>()
+               : p.default_value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+
   std::string m_concept;
   std::vector<RegistryEntry<T>> m_entries;
 };

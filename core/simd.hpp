@@ -2,7 +2,7 @@
 /// Four-float vectors for RGBA accumulation: one SSE register per texel on x86-64 (SSE2 is in
 /// the baseline, so no -march is needed), plain floats elsewhere.
 
-#include "image.hpp"
+#include "core/image.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>

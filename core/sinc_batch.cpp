@@ -1,4 +1,4 @@
-#include "sinc_batch.hpp"
+#include "core/sinc_batch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,7 @@
 #include <immintrin.h>
 #endif
 
-#include "cpu_features.hpp"
-#include "kernel1d.hpp"
+#include "core/kernel1d.hpp"
 
 namespace splat {
 
@@ -114,34 +113,15 @@ __attribute__((target("avx2"))) void sinc_row_avx2(const float* __restrict table
 
 #endif
 
-#if defined(__x86_64__)
-const bool kAvx2 = cpu_has_avx2();
-#else
-const bool kAvx2 = false;
-#endif
-
 }  // namespace
 
 #if defined(__x86_64__)
-const JsincWeightsFn jsinc_weights_build = kAvx2 ? jsinc_weights_avx2 : jsinc_weights_portable;
-const SincRowFn sinc_row_build = kAvx2 ? sinc_row_avx2 : sinc_row_portable;
+const CpuDispatch<JsincWeightsFn> jsinc_weights_builds(jsinc_weights_portable, Isa::avx2, jsinc_weights_avx2);
+const CpuDispatch<SincRowFn> sinc_row_builds(sinc_row_portable, Isa::avx2, sinc_row_avx2);
 #else
-const JsincWeightsFn jsinc_weights_build = jsinc_weights_portable;
-const SincRowFn sinc_row_build = sinc_row_portable;
+const CpuDispatch<JsincWeightsFn> jsinc_weights_builds(jsinc_weights_portable, Isa::portable,
+                                                       jsinc_weights_portable);
+const CpuDispatch<SincRowFn> sinc_row_builds(sinc_row_portable, Isa::portable, sinc_row_portable);
 #endif
-
-void jsinc_weights_portable_build(const float* table, float table_end, float table_last, float inv_s,
-                                  float inv_t, const float* ds, const float* dt, float* w, int n) {
-  jsinc_weights_portable(table, table_end, table_last, inv_s, inv_t, ds, dt, w, n);
-}
-
-void sinc_row_portable_build(const float* table, float table_end, float table_last, float d0, float inv,
-                             float* w, int n) {
-  sinc_row_portable(table, table_end, table_last, d0, inv, w, n);
-}
-
-bool sinc_batch_uses_avx2() {
-  return sinc_row_build != &sinc_row_portable;
-}
 
 }  // namespace splat

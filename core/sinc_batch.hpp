@@ -7,37 +7,32 @@
 /// out as -0). The file is built with -fno-trapping-math, without which GCC forms no float min
 /// or max and keeps the portable loop scalar; it changes no result.
 
+#include "core/cpu_dispatch.hpp"
+
 namespace splat {
 
-/// The builds the CPU runs, picked when the program loads (one indirect call, no first-call
-/// guard), behind the two functions below.
+/// The portable and AVX2 builds of the two functions below (core/cpu_dispatch.hpp).
 using JsincWeightsFn = void (*)(const float*, float, float, float, float, const float*, const float*, float*,
                                 int);
 using SincRowFn = void (*)(const float*, float, float, float, float, float*, int);
-extern const JsincWeightsFn jsinc_weights_build;
-extern const SincRowFn sinc_row_build;
+extern const CpuDispatch<JsincWeightsFn> jsinc_weights_builds;
+extern const CpuDispatch<SincRowFn> sinc_row_builds;
 
 /// w[m] = k(ds[m] inv_s) inv_s * k(dt[m] inv_t) inv_t for m < n, with k the table of a
 /// WindowedSinc (its table(), table_end(), table_last()) read as WindowedSinc::operator().
 inline void jsinc_weights(const float* table, float table_end, float table_last, float inv_s, float inv_t,
                           const float* ds, const float* dt, float* w, int n) {
-  jsinc_weights_build(table, table_end, table_last, inv_s, inv_t, ds, dt, w, n);
+  jsinc_weights_builds.active()(table, table_end, table_last, inv_s, inv_t, ds, dt, w, n);
 }
 
-/// w[i] = k((d0 + i) inv) inv for i < n: one axis of a separable gather (DESIGN section 4),
+/// w[i] = k((d0 + i) inv) inv for i < n: one axis of a separable gather (docs/design.md section 4),
 /// the offsets of a row of texel centers one texel apart. Pass n rounded up to a multiple of
 /// kSincRowLanes (the extra weights are those of texels past the box) and w that long.
 inline void sinc_row(const float* table, float table_end, float table_last, float d0, float inv, float* w,
                      int n) {
-  sinc_row_build(table, table_end, table_last, d0, inv, w, n);
+  sinc_row_builds.active()(table, table_end, table_last, d0, inv, w, n);
 }
 constexpr int kSincRowLanes = 8;
 
-/// The portable builds of both, whichever build the two above use; and whether that is AVX2.
-void jsinc_weights_portable_build(const float* table, float table_end, float table_last, float inv_s,
-                                  float inv_t, const float* ds, const float* dt, float* w, int n);
-void sinc_row_portable_build(const float* table, float table_end, float table_last, float d0, float inv,
-                             float* w, int n);
-bool sinc_batch_uses_avx2();
 
 }  // namespace splat

@@ -1,4 +1,4 @@
-#include "ssim.hpp"
+#include "core/ssim.hpp"
 
 #include <array>
 #include <cmath>

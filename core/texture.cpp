@@ -1,11 +1,11 @@
-#include "texture.hpp"
+#include "core/texture.hpp"
 
 #include <algorithm>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "image.hpp"
+#include "core/image.hpp"
 
 namespace splat {
 
-/// What a texel index outside [0, size) reads (DESIGN section 3).
+/// What a texel index outside [0, size) reads (docs/design.md section 3).
 enum class Address { border, clamp, wrap };
 Address parse_address(const std::string& name, const std::string& where);
 std::string to_string(Address a);

@@ -1,10 +1,10 @@
-#include "camera.hpp"
+#include "mesh/camera.hpp"
 
 #include <cmath>
 
 #include <Eigen/Geometry>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

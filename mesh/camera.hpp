@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "linalg.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 
@@ -40,7 +40,7 @@ class Camera {
   const Mat3& k() const { return m_k; }
   /// The same camera with its image moved by `offset` pixels: pixel center (x + 1/2, y + 1/2) of
   /// the result sees what position (x + 1/2 + offset.x, y + 1/2 + offset.y) of this one sees.
-  /// The reference's stratified passes (DESIGN section 7) rasterize through these.
+  /// The reference's stratified passes (docs/design.md section 7) rasterize through these.
   Camera shifted(const Vec2& offset) const;
 
  private:

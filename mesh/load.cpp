@@ -1,4 +1,4 @@
-#include "load.hpp"
+#include "mesh/load.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -19,8 +19,8 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
-#include "error.hpp"
-#include "files.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
 
 namespace splat {
 

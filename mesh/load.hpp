@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "triangle_mesh.hpp"
+#include "mesh/triangle_mesh.hpp"
 
 namespace splat {
 

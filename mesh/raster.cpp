@@ -1,10 +1,10 @@
-#include "raster.hpp"
+#include "mesh/raster.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "parallel.hpp"
-#include "polygon.hpp"
+#include "core/parallel.hpp"
+#include "core/polygon.hpp"
 
 #include <algorithm>
 #include <cmath>

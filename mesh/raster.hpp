@@ -14,8 +14,8 @@
 #include <functional>
 #include <vector>
 
-#include "camera.hpp"
-#include "triangle_mesh.hpp"
+#include "mesh/camera.hpp"
+#include "mesh/triangle_mesh.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "shapes.hpp"
+#include "mesh/shapes.hpp"
 
 #include <cmath>
 #include <functional>

@@ -10,8 +10,8 @@
 
 #include <memory>
 
-#include "registry.hpp"
-#include "triangle_mesh.hpp"
+#include "core/registry.hpp"
+#include "mesh/triangle_mesh.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "triangle_mesh.hpp"
+#include "mesh/triangle_mesh.hpp"
 
 #include <algorithm>
 #include <array>

@@ -2,13 +2,13 @@
 /// A triangle mesh as the renderers use it: vertex positions, and per corner (halfedge) a UV and
 /// a normal, so that a UV seam or a crease is just two corners that differ. UVs are in [0,1]
 /// units (v up, as in OBJ); a texture of W x H texels maps them to texel units as
-/// s = u W, t = (1 - v) H (DESIGN section 2).
+/// s = u W, t = (1 - v) H (docs/design.md section 2).
 
 #include <array>
 #include <string>
 #include <vector>
 
-#include "linalg.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 

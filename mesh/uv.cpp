@@ -1,4 +1,4 @@
-#include "uv.hpp"
+#include "mesh/uv.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-/// UV generators (DESIGN section 9, `uv.source`), written per corner. `planar` projects along an
+/// UV generators (docs/design.md section 9, `uv.source`), written per corner. `planar` projects along an
 /// axis onto the mesh's bounding box; `spherical` and `cylindrical` take the angle around +y
 /// about the bounding box's center. A triangle that straddles the angle's wrap-around gets its
 /// small-u corners moved up by 1, so its UVs stay consistent (with `wrap` addressing the texture
@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "triangle_mesh.hpp"
+#include "mesh/triangle_mesh.hpp"
 
 namespace splat {
 

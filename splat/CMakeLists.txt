@@ -1,8 +1,16 @@
-add_library(splat_render backward.cpp splat_sums.cpp exact_offsets.cpp json_reader.cpp scene.cpp scene_objects.cpp mesh_map.cpp scene_render.cpp splatter.cpp forward_warp.cpp forward_render.cpp surface_samples.cpp reference.cpp grating_measure.cpp aov_images.cpp plot.cpp montage.cpp study_common.cpp study_boundary.cpp study_kernels.cpp study_sweep.cpp study_figure2.cpp)
-target_include_directories(splat_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(splat_render PUBLIC splat_mesh splat_core)
+# splat/: the renderers over core/ and mesh/, one library a folder, in the order data flows:
+# scene -> backward, forward -> render, reference -> studies -> app (the tool).
+add_subdirectory(scene)
+add_subdirectory(backward)
+add_subdirectory(forward)
+add_subdirectory(render)
+add_subdirectory(reference)
+add_subdirectory(studies)
+add_subdirectory(app)
 
-add_executable(splat main.cpp huge_new.cpp cli_render.cpp cli_warp.cpp cli_texture.cpp cli_bench.cpp cli_reference.cpp cli_compare.cpp cli_study.cpp bench_render.cpp)
-target_link_libraries(splat PRIVATE splat_render CLI11::CLI11)
-# The tool lands in build/bin/splat (build/splat is the folder of this directory).
-set_target_properties(splat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# splat::splat: every library, for projects that find_package(splat) (and the tests).
+add_library(splat_all INTERFACE)
+target_link_libraries(splat_all INTERFACE splat_studies splat_render splat_reference splat_forward
+  splat_backward splat_scene splat_mesh splat_core)
+set_target_properties(splat_all PROPERTIES EXPORT_NAME splat)
+add_library(splat::splat ALIAS splat_all)

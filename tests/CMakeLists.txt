@@ -1,13 +1,21 @@
 include(doctest)
 
-add_executable(splat_tests
-  test_main.cpp helpers.cpp
+# Two executables, whose test cases ctest labels by their doctest suite: `unit` (the libraries,
+# in process) and `e2e` (those that launch the tool): `ctest -L unit`, `ctest -L e2e`.
+set(SPLAT_UNIT_TESTS
   test_params.cpp test_kernel1d.cpp test_footprint.cpp test_homography.cpp test_image_io.cpp
-  test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_cli.cpp
-  test_mesh.cpp test_raster.cpp test_scene.cpp test_forward.cpp test_forward_render.cpp
-  test_metrics.cpp test_reference.cpp test_studies.cpp test_bad_input.cpp test_files.cpp
-  test_parallel.cpp test_batch.cpp)
-target_link_libraries(splat_tests PRIVATE splat_render doctest::doctest)
-target_compile_definitions(splat_tests PRIVATE SPLAT_EXE="$<TARGET_FILE:splat>" SPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(splat_tests splat)
-doctest_discover_tests(splat_tests)
+  test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_mesh.cpp test_raster.cpp
+  test_scene.cpp test_forward.cpp test_forward_render.cpp test_metrics.cpp test_reference.cpp
+  test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp)
+set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp)
+
+foreach(suite unit e2e)
+  string(TOUPPER ${suite} _list)
+  add_executable(splat_${suite}_tests test_main.cpp helpers.cpp ${SPLAT_${_list}_TESTS})
+  target_link_libraries(splat_${suite}_tests PRIVATE splat::splat doctest::doctest splat_warnings)
+  target_compile_definitions(splat_${suite}_tests PRIVATE SPLAT_EXE="$<TARGET_FILE:splat>"
+    SPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(splat_${suite}_tests splat)
+  # A test that could not check what it is for on this machine says "SKIPPED:" (test::fast_build).
+  doctest_discover_tests(splat_${suite}_tests PROPERTIES LABELS ${suite} SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endforeach()

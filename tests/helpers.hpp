@@ -1,14 +1,17 @@
 #pragma once
 /// Shared test helpers: small textures, warps through the same code path as `splat warp`, and
-/// the grating measurement of DESIGN section 7.
+/// the grating measurement of docs/design.md section 7.
 
 #include <string>
 
-#include "backward.hpp"
-#include "filter_registry.hpp"
-#include "homography.hpp"
-#include "homography_map.hpp"
-#include "texture.hpp"
+#include <doctest/doctest.h>
+
+#include "core/cpu_dispatch.hpp"
+#include "splat/backward/backward.hpp"
+#include "core/filter_registry.hpp"
+#include "core/homography.hpp"
+#include "core/homography_map.hpp"
+#include "core/texture.hpp"
 
 namespace splat::test {
 
@@ -23,6 +26,17 @@ Homography affine(const Mat2& m, const Vec2& b);
 /// Backward warp of `image` by `h` with the filter `spec` into width x height.
 Image warp(const Image& image, const Homography& h, const std::string& spec, int width, int height,
            Address address = Address::border, int threads = 2);
+
+/// The fast build of a dispatched loop (core/cpu_dispatch.hpp), to be checked against its
+/// portable build; where this CPU cannot run it, the portable build, with a "SKIPPED" message
+/// that ctest reports the test by (tests/CMakeLists.txt), so that no test passes by comparing a
+/// build with itself unseen.
+template <class Fn>
+Fn fast_build(const CpuDispatch<Fn>& builds) {
+  if (cpu_supports(builds.fast_isa())) return builds.fast();
+  MESSAGE("SKIPPED: this CPU has no " << to_string(builds.fast_isa()) << ": only the portable build was checked");
+  return builds.portable();
+}
 
 /// Largest absolute difference over all channels.
 double max_abs_diff(const Image& a, const Image& b);

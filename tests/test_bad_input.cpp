@@ -13,6 +13,8 @@
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;
+
+TEST_SUITE_BEGIN("e2e");
 namespace test = splat::test;
 
 namespace {
@@ -211,3 +213,5 @@ TEST_CASE("extreme but valid input renders: grazing, inside a mesh, a 1 x 1 text
     }
   }
 }
+
+TEST_SUITE_END();

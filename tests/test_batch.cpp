@@ -12,15 +12,17 @@
 #include <random>
 #include <vector>
 
-#include "block_sum.hpp"
-#include "exact_offsets.hpp"
+#include "core/block_sum.hpp"
+#include "splat/forward/exact_offsets.hpp"
 #include "helpers.hpp"
-#include "kernel1d.hpp"
-#include "polygon_band.hpp"
-#include "sinc_batch.hpp"
-#include "splat_sums.hpp"
+#include "core/kernel1d.hpp"
+#include "splat/forward/polygon_band.hpp"
+#include "core/sinc_batch.hpp"
+#include "splat/forward/splat_sums.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -99,10 +101,10 @@ TEST_CASE("unit_row: the polyphase row equals the table lookups to 2e-7, and its
   CHECK(WindowedSinc(3.00001, Window::lanczos).unit_row_lanes() == 0);
 }
 
-TEST_CASE("weighted_block_sum: the build the CPU picks matches the SSE2 build and the sums, bit for bit") {
+TEST_CASE("weighted_block_sum: the AVX build and the portable build give the sums, bit for bit") {
+  const auto fast = test::fast_build(weighted_block_sum_builds);
   const Image texels = test::noise_image(23, 9, 7);
   const Image weights = test::noise_image(23, 1, 8);
-  INFO("AVX build chosen: " << weighted_block_sum_uses_avx());
   for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 16}) {  // every unrolled pass (1 to 4 pairs), odd and even
     for (int rows : {1, 2, 5, 8}) {
       INFO("n " << n << " rows " << rows);
@@ -114,10 +116,10 @@ TEST_CASE("weighted_block_sum: the build the CPU picks matches the SSE2 build an
       std::vector<float> ws(n);
       for (int i = 0; i < n; ++i) ws[i] = w4[i].store()[0];
       std::vector<V4> scratch(n);
-      const Rgba chosen =
-          weighted_block_sum(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows).store();
+      const Rgba chosen = fast(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows).store();
       const Rgba sse2 =
-          weighted_block_sum_sse2(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows)
+          weighted_block_sum_builds.portable()(ws.data(), scratch.data(), wt.data(), first, texels.width(), n,
+                                               rows)
               .store();
       // The reference: the definition, row by row, through weighted_row_sum.
       V4 acc = V4::zero();
@@ -172,6 +174,7 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
                        std::vector<float>(n, 0.0f), std::vector<float>(3 * n, 0.0f),
                        std::vector<uint32_t>(n, 0)};
       };
+      const auto fast = test::fast_build(add_rows_builds);
       Buffers chosen = make(), portable = make(), scalar = make();
       for (int splat = 0; splat < 3000; ++splat) {
         const int rows = 1 + splat % 4, y0 = pick(rng) % (height - rows + 1);
@@ -190,12 +193,11 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
         const SplatAdd add{
             u(rng),   u(rng), splat % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
             coverage, 0.02f};
-        add_rows(chosen.sums(visible), part, 1.25f, add);
-        add_rows_portable(portable.sums(visible), part, 1.25f, add);
+        fast(chosen.sums(visible), part, 1.25f, add);
+        add_rows_builds.portable()(portable.sums(visible), part, 1.25f, add);
         add_rows_scalar(scalar.sums(visible), part, 1.25f, add);
       }
-      INFO("coverage " << coverage << " depth test " << depth_test << ", AVX2 build "
-                       << add_rows_uses_avx2());
+      INFO("coverage " << coverage << " depth test " << depth_test);
       auto mismatches = [](const Buffers& a, const Buffers& b) {
         int count = 0;
         auto compare = [&](const std::vector<float>& x, const std::vector<float>& y) {
@@ -297,12 +299,12 @@ TEST_CASE("jsinc_weights and sinc_row: the build in use gives the portable build
   ds[8] = 1e30f, dt[9] = -0.0f, ds[10] = 3.4f, dt[11] = -3.4f;
   const float inv_s = 1 / 1.7f, inv_t = 1.0f;
   std::vector<float> a(n), b(n), ra(n), rb(n);
-  jsinc_weights(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(), dt.data(), a.data(), n);
-  jsinc_weights_portable_build(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(), dt.data(),
-                               b.data(), n);
-  sinc_row(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, ra.data(), n);
-  sinc_row_portable_build(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, rb.data(), n);
-  INFO("AVX2 build in use: " << sinc_batch_uses_avx2());
+  test::fast_build(jsinc_weights_builds)(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(),
+                                          dt.data(), a.data(), n);
+  jsinc_weights_builds.portable()(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(), dt.data(),
+                                  b.data(), n);
+  test::fast_build(sinc_row_builds)(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, ra.data(), n);
+  sinc_row_builds.portable()(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, rb.data(), n);
   int mismatches = 0, nonzero = 0;
   for (int m = 0; m < n; ++m) {
     mismatches += !same(a[m], b[m]) + !same(ra[m], rb[m]);
@@ -326,9 +328,11 @@ TEST_CASE("exact_offsets: the build in use gives the portable build's offsets an
   for (bool depth : {false, true}) {
     map.depth = depth;
     std::vector<float> a(3 * n), b(3 * n);
-    exact_offsets(map, dx.data(), dy.data(), n, 1e15f, a.data(), a.data() + n, a.data() + 2 * n);
-    exact_offsets_portable(map, dx.data(), dy.data(), n, 1e15f, b.data(), b.data() + n, b.data() + 2 * n);
-    INFO("AVX2 build in use: " << exact_offsets_use_avx2() << ", depth " << depth);
+    test::fast_build(exact_offsets_builds)(map, dx.data(), dy.data(), n, 1e15f, a.data(), a.data() + n,
+                                           a.data() + 2 * n);
+    exact_offsets_builds.portable()(map, dx.data(), dy.data(), n, 1e15f, b.data(), b.data() + n,
+                                    b.data() + 2 * n);
+    INFO("depth " << depth);
     int mismatches = 0, far = 0, behind = 0;
     for (int m = 0; m < 3 * n; ++m)
       mismatches += std::bit_cast<uint32_t>(a[m]) != std::bit_cast<uint32_t>(b[m]);
@@ -339,3 +343,5 @@ TEST_CASE("exact_offsets: the build in use gives the portable build's offsets an
     CHECK(far < n);
   }
 }
+
+TEST_SUITE_END();

@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "helpers.hpp"
-#include "image_io.hpp"
+#include "core/image_io.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;
+
+TEST_SUITE_BEGIN("e2e");
 
 namespace {
 
@@ -155,14 +157,23 @@ TEST_CASE("bench render --quick reports every goal, with each lookup ratio insid
   REQUIRE(std::system(cmd.c_str()) == 0);
   const auto j = nlohmann::json::parse(test::read_file(d + "/bench.json"));
   REQUIRE(j["backward_lookups"].size() == 5);
+  // Every filter filters the same pixels of the plane: those it covers, not the background above
+  // its horizon (counted once as lookups, they overstated every rate by 1.6x).
+  const double lookups = j["backward_lookups"][0]["lookups"].get<double>();
+  CHECK(lookups > 0.4 * 256 * 256);
+  CHECK(lookups < 0.8 * 256 * 256);
   for (const auto& row : j["backward_lookups"]) {
     INFO(row.dump());
+    const std::string filter = row["filter"].get<std::string>();
+    CHECK(row["lookups"].get<double>() == lookups);
     const double rate = row["lookups_per_second"].get<double>();
     CHECK(std::isfinite(rate));
     CHECK(rate > 0);
-    CHECK(row["vs_oiio_lowest_round"].get<double>() <= row["vs_oiio_medians"].get<double>());
-    CHECK(row["vs_oiio_medians"].get<double>() <= row["vs_oiio_highest_round"].get<double>());
-    if (row["filter"].get<std::string>().rfind("oiio", 0) == 0) CHECK(row["vs_oiio"].get<double>() == 1.0);
+    // Each filter is set against OIIO in its own mode.
+    CHECK(row["peer"] == (filter == "trilinear" || filter.find("trilinear") != std::string::npos
+                              ? "oiio:mip=trilinear,interp=bilinear"
+                              : "oiio"));
+    CHECK(std::isfinite(row["vs_oiio_medians"].get<double>()));
   }
   CHECK(j["forward_splats_per_second"].get<double>() > 0);
   CHECK(j["bunny"]["forward_over_backward"].get<double>() > 0);
@@ -177,3 +188,5 @@ TEST_CASE("bench render --quick reports every goal, with each lookup ratio insid
     CHECK(j["memory"][m]["peak_rss_bytes"].get<double>() > 0);
   }
 }
+
+TEST_SUITE_END();

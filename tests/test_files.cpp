@@ -10,10 +10,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "files.hpp"
+#include "core/files.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("a process stopped by SIGTERM while writing removes its temporary file") {
   const std::string dir = splat::test::temp_folder("signal");
@@ -44,3 +46,5 @@ TEST_CASE("write_file_atomic leaves only the finished file") {
   std::getline(in, line);
   CHECK(line == "content");
 }
+
+TEST_SUITE_END();

@@ -6,9 +6,11 @@
 #include <mutex>
 
 #include "helpers.hpp"
-#include "metrics.hpp"
+#include "core/metrics.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -165,3 +167,5 @@ TEST_CASE("max_footprint moves wide footprints to a pyramid level, and the stats
       texture, HomographyMap(test::affine(Mat2::Identity() * 3, Vec2(0, 0))), *filter, 16, 16, 1);
   CHECK(exact.stats.footprint_caps == 0);
 }
+
+TEST_SUITE_END();

@@ -3,10 +3,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
-#include "footprint.hpp"
-#include "polygon.hpp"
+#include "core/footprint.hpp"
+#include "core/polygon.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("Eq. 3 extents: rows of |J| by default, columns as printed, never below 1 texel") {
   Mat2 j;
@@ -74,3 +76,5 @@ TEST_CASE("a convex polygon cut by half-planes keeps the part inside, with its e
   // Wholly outside: nothing is left.
   CHECK(clip(square, [](const Vec2& u) { return -1 - u.x(); }).n == 0);
 }
+
+TEST_SUITE_END();

@@ -7,12 +7,15 @@
 
 #include <fmt/format.h>
 
-#include "forward_warp.hpp"
+#include "splat/forward/forward_warp.hpp"
+#include "core/filters/kernels.hpp"
 #include "helpers.hpp"
-#include "metrics.hpp"
-#include "procedural.hpp"
+#include "core/metrics.hpp"
+#include "core/procedural.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -100,14 +103,15 @@ TEST_CASE("forward: a constant gives the constant on every pixel with weight, an
     CHECK(u.splats.color.data()[i].r == doctest::Approx(0.4 * u.splats.weight[i]).epsilon(1e-4));
 }
 
-TEST_CASE("forward output is bitwise identical for 1 and 2 threads") {
+TEST_CASE_TEMPLATE_DEFINE("forward output is bitwise identical for 1 and 2 threads", K, forward_threads) {
   const Image in = test::noise_image(96, 96, 3);
-  for (const std::string spec : {"jsinc", "jsinc-aniso", "ewa", "tent", "box"}) {
-    CAPTURE(spec);
-    const ForwardWarpResult a = forward(in, perspective(), spec, 90, 80, 1);
-    const ForwardWarpResult b = forward(in, perspective(), spec, 90, 80, 2);
-    CHECK(std::memcmp(a.splats.color.data(), b.splats.color.data(),
-                      a.splats.color.pixel_count() * sizeof(Rgba)) == 0);
-    CHECK(a.splats.weight == b.splats.weight);
-  }
+  const ForwardWarpResult a = forward(in, perspective(), K::name, 90, 80, 1);
+  const ForwardWarpResult b = forward(in, perspective(), K::name, 90, 80, 2);
+  CHECK(std::memcmp(a.splats.color.data(), b.splats.color.data(), a.splats.color.pixel_count() * sizeof(Rgba)) ==
+        0);
+  CHECK(a.splats.weight == b.splats.weight);
+  CHECK(*std::max_element(a.splats.weight.begin(), a.splats.weight.end()) > 0.5);  // it splatted
 }
+TEST_CASE_TEMPLATE_APPLY(forward_threads, SplatKernels);
+
+TEST_SUITE_END();

@@ -7,11 +7,13 @@
 #include <fstream>
 
 #include "helpers.hpp"
-#include "metrics.hpp"
-#include "scene.hpp"
-#include "scene_render.hpp"
+#include "core/metrics.hpp"
+#include "splat/scene/scene.hpp"
+#include "splat/render/render_scene.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -37,7 +39,7 @@ SceneRender render(const Scene& s, const std::string& filter, bool forward) {
   SceneRenderOptions o;
   o.filter_spec = filter;
   o.quiet = true;
-  return forward ? render_scene_forward(s, o) : render_scene_backward(s, o);
+  return render_scene(s, forward ? Mapping::forward : Mapping::backward, o);
 }
 
 // Interior: every pixel within `d` is covered and within 10% of this pixel's depth.
@@ -188,20 +190,6 @@ TEST_CASE("splats centered off screen still reach the frame's edge: the weight t
   INFO(fmt::format("{} of {} edge pixels within 0.05 of weight 1", near_one, edge));
   CHECK(edge > 300);
   CHECK(near_one >= 0.95 * edge);
-}
-
-TEST_CASE("splat render --mapping forward is byte-identical for 1 and 2 threads") {
-  const std::string d = test::temp_folder("fwd-threads");
-  const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/occlusion.json";
-  const std::string common = "render " + scene +
-                             " --mapping forward --set camera.width=96 --set camera.height=96 "
-                             "--quiet --aov weight,count";
-  REQUIRE(test::run_tool(common + " --threads 1 -o " + d + "/a.exr").exit_code == 0);
-  REQUIRE(test::run_tool(common + " --threads 2 -o " + d + "/b.exr").exit_code == 0);
-  std::ifstream a(d + "/a.exr", std::ios::binary), b(d + "/b.exr", std::ios::binary);
-  const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
-  CHECK(sa.size() > 1000);
-  CHECK(sa == sb);
 }
 
 namespace {
@@ -362,8 +350,8 @@ TEST_CASE("forward mapping shows the inside of an open surface: the border cylin
   const Scene s = load_scene(std::string(SPLAT_SOURCE_DIR) + "/scenes/border.json", sets);
   SceneRenderOptions o;
   o.quiet = true;
-  const SceneRender back = render_scene_backward(s, o);
-  const SceneRender fwd = render_scene_forward(s, o);
+  const SceneRender back = render_scene(s, Mapping::backward, o);
+  const SceneRender fwd = render_scene(s, Mapping::forward, o);
   int covered = 0, holes = 0;
   for (int y = 2; y < 126; ++y)
     for (int x = 2; x < 126; ++x) {
@@ -378,3 +366,5 @@ TEST_CASE("forward mapping shows the inside of an open surface: the border cylin
   CHECK(covered > 3000);
   CHECK(holes < covered / 100);
 }
+
+TEST_SUITE_END();

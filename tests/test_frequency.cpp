@@ -1,16 +1,18 @@
 /// Frequency response measured through the renderer itself, without a reference image
-/// (DESIGN section 7; the bars of the foundation issue). Gain: ideal 1 below 1/2 cycle per
+/// (docs/design.md section 7; the bars of the foundation issue). Gain: ideal 1 below 1/2 cycle per
 /// output pixel. Residual: ideal 0 above it.
 
 #include <doctest/doctest.h>
 
 #include <fmt/format.h>
 
-#include "grating.hpp"
-#include "grating_measure.hpp"
+#include "core/grating.hpp"
+#include "splat/studies/grating_measure.hpp"
 #include "helpers.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("the grating fit recovers a known synthetic amplitude, mean and RMS") {
   Image img(100, 80);
@@ -91,3 +93,5 @@ TEST_CASE("the frequency table of the other filters (printed: the paper's 'sinc 
     if (spec != "tent") CHECK(g15 > 0.6);
   }
 }
+
+TEST_SUITE_END();

@@ -1,9 +1,11 @@
 #include <doctest/doctest.h>
 
-#include "error.hpp"
-#include "homography.hpp"
+#include "core/error.hpp"
+#include "core/homography.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 Homography perspective() {
@@ -54,3 +56,5 @@ TEST_CASE("singular and malformed homographies are usage errors") {
   CHECK_THROWS_AS(Homography::fit(collinear, square, "--corners"), UsageError);
   CHECK(Homography::parse("1,0,0, 0,1,0, 0,0,1", "x").matrix() == Mat3::Identity());
 }
+
+TEST_SUITE_END();

@@ -2,13 +2,15 @@
 
 #include <filesystem>
 
-#include "color.hpp"
-#include "error.hpp"
+#include "core/color.hpp"
+#include "core/error.hpp"
 #include "helpers.hpp"
-#include "image_io.hpp"
+#include "core/image_io.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("8-bit sRGB tables are exact: decode is the formula, encode rounds in sRGB space") {
   const float* table = srgb8_to_linear_table();
@@ -95,3 +97,5 @@ TEST_CASE("missing and unreadable files are input errors naming the file") {
   CHECK_THROWS_AS(read_image(dir + "/junk.png", ColorSpace::automatic), InputError);
   CHECK_THROWS_AS(write_image(dir + "/no/such/folder/a.png", Image(2, 2), {}), InputError);
 }
+
+TEST_SUITE_END();

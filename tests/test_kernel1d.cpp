@@ -1,8 +1,10 @@
 #include <doctest/doctest.h>
 
-#include "kernel1d.hpp"
+#include "core/kernel1d.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("windowed sincs integrate to 1, vanish past the radius and at the integers") {
   for (Window w : {Window::lanczos, Window::hann, Window::kaiser, Window::none}) {
@@ -73,3 +75,5 @@ TEST_CASE("tent, box and Catmull-Rom are partitions of unity") {
   CHECK(catmull_rom(1) == 0.0);
   CHECK(catmull_rom(2) == 0.0);
 }
+
+TEST_SUITE_END();

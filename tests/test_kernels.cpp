@@ -1,16 +1,16 @@
-/// Property tests of the texture-space kernels rho(du; J) themselves (DESIGN section 3), as in
+/// Property tests of the texture-space kernels rho(du; J) themselves (docs/design.md section 3), as in
 /// pbrt's filters_test: integral 1, zero past the support, reductions and rotation behaviour.
 
 #include <doctest/doctest.h>
 
 #include <Eigen/Cholesky>
 
-#include "filters/kernel_ewa.hpp"
-#include "filters/kernel_jsinc.hpp"
-#include "filters/kernel_jsinc_aniso.hpp"
-#include "filters/kernel_tent_box.hpp"
+#include "core/filter_registry.hpp"
+#include "core/filters/kernels.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -55,12 +55,18 @@ auto sinc3 = std::make_shared<WindowedSinc>(3, Window::lanczos);
 
 }  // namespace
 
+namespace splat::test {
+// The kernel of the registry's filter K::name with its default parameters: tests go through the
+// same factory as the tool.
+template <class K>
+K registry_kernel() {
+  const auto filter = make_filter(K::name, "test");
+  return dynamic_cast<const KernelFilter<K>&>(*filter).kernel();
+}
+}  // namespace splat::test
+
 TEST_CASE_TEMPLATE_DEFINE("every kernel integrates to 1 and is zero past its support", K, kernel_properties) {
-  K kernel{};
-  if constexpr (std::is_same_v<K, JsincKernel>) kernel = JsincKernel{sinc3, FootprintRule::rows};
-  if constexpr (std::is_same_v<K, JsincAnisoKernel>) kernel = JsincAnisoKernel{sinc3};
-  if constexpr (std::is_same_v<K, EwaKernel>)
-    kernel = EwaKernel{std::make_shared<GaussianTable>(2.0), 2.0, 0.0};
+  const K kernel = test::registry_kernel<K>();
   for (const Mat2& j : jacobians()) {
     CAPTURE(to_string(j));
     auto [integral, outside] = integral_and_outside(kernel, j);
@@ -69,7 +75,7 @@ TEST_CASE_TEMPLATE_DEFINE("every kernel integrates to 1 and is zero past its sup
     CHECK(outside == 0.0);
   }
 }
-TEST_CASE_TEMPLATE_INVOKE(kernel_properties, JsincKernel, JsincAnisoKernel, EwaKernel, TentKernel, BoxKernel);
+TEST_CASE_TEMPLATE_APPLY(kernel_properties, SplatKernels);
 
 TEST_CASE("jsinc equals jsinc-aniso for axis-aligned J") {
   JsincKernel js{sinc3, FootprintRule::rows};
@@ -140,3 +146,5 @@ TEST_CASE("EWA weight is the normalized Gaussian of covariance (J J^T + I)/4") {
                          (2 * M_PI * std::sqrt(v.determinant()) * (1 - 3 * std::exp(-2.0)));
   CHECK(t.weight(ft, 0.7f, -0.4f) == doctest::Approx(tapered).epsilon(1e-3));
 }
+
+TEST_SUITE_END();

@@ -4,13 +4,15 @@
 
 #include <fstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
 #include "helpers.hpp"
-#include "load.hpp"
-#include "shapes.hpp"
-#include "uv.hpp"
+#include "mesh/load.hpp"
+#include "mesh/shapes.hpp"
+#include "mesh/uv.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 TriangleMesh shape(const std::string& spec) {
@@ -170,3 +172,5 @@ TEST_CASE("closed meshes are told from open ones, across UV seams") {
   t.faces.pop_back();  // a hole
   CHECK_FALSE(is_closed(t));
 }
+
+TEST_SUITE_END();

@@ -1,4 +1,4 @@
-/// The metrics of DESIGN section 7: PSNR, SSIM (Wang et al. 2004), the exact distance
+/// The metrics of docs/design.md section 7: PSNR, SSIM (Wang et al. 2004), the exact distance
 /// transform, boundary pixels, and regions.
 
 #include <doctest/doctest.h>
@@ -6,14 +6,16 @@
 #include <cmath>
 #include <limits>
 
-#include "boundary.hpp"
-#include "comparison.hpp"
-#include "distance.hpp"
+#include "core/boundary.hpp"
+#include "core/comparison.hpp"
+#include "core/distance.hpp"
 #include "helpers.hpp"
-#include "metrics.hpp"
-#include "ssim.hpp"
+#include "core/metrics.hpp"
+#include "core/ssim.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -167,3 +169,5 @@ TEST_CASE("regions: the band holds the pixels within d of a boundary, and the sc
   CHECK(c.bins[1].mse == doctest::Approx(0.02).epsilon(1e-5));
   CHECK(c.bins[2].mse == 0);
 }
+
+TEST_SUITE_END();

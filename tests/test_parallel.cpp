@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <vector>
 
-#include "huge_pages.hpp"
-#include "parallel.hpp"
+#include "core/huge_pages.hpp"
+#include "core/parallel.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("assign_touched fills a fresh buffer, a reused one and one of huge pages with the value") {
   for (int threads : {1, 2}) {
@@ -40,3 +42,5 @@ TEST_CASE("tiles cover the image once, row by row, the last ones cut to its edge
   CHECK(tiles[3].x1 == 100);
   CHECK(tiles[11].y1 == 70);
 }
+
+TEST_SUITE_END();

@@ -1,11 +1,13 @@
 #include <doctest/doctest.h>
 
-#include "error.hpp"
-#include "filter_registry.hpp"
-#include "params.hpp"
-#include "procedural.hpp"
+#include "core/error.hpp"
+#include "core/filter_registry.hpp"
+#include "core/params.hpp"
+#include "core/procedural.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("SPEC strings parse into a name and JSON values, brackets and quotes kept whole") {
   Spec s = Spec::parse("text:text=\"a, b\",size=[64,32],font_size=12", "here");
@@ -26,9 +28,12 @@ TEST_CASE("bad SPEC strings are usage errors that name the place and list the va
     }
     return "no error";
   };
-  CHECK(message("jsincc") ==
-        "--filter: unknown filter 'jsincc' (valid: jsinc, jsinc-aniso, ewa, tent, box, trilinear, "
-        "oiio, supersample)");
+  // The valid names are the registry's, in its order: the kernel list's first, then the others.
+  std::string names;
+  for (const auto& e : filter_registry().entries()) names += (names.empty() ? "" : ", ") + e.name;
+  CHECK(names.rfind("jsinc, jsinc-aniso, ewa, ", 0) == 0);
+  CHECK(names.find(", trilinear, oiio, supersample") != std::string::npos);
+  CHECK(message("jsincc") == "--filter: unknown filter 'jsincc' (valid: " + names + ")");
   CHECK(message("jsinc:raduis=3") ==
         "--filter: unknown parameter 'raduis' for 'jsinc' (valid: radius, window, beta, footprint, "
         "max_footprint)");
@@ -65,3 +70,5 @@ TEST_CASE("the text texture renders DejaVuSans: dark ink covers part of the ligh
   CHECK(covered > 0.05);  // text is there
   CHECK(covered < 0.6);   // and it is text, not a filled page
 }
+
+TEST_SUITE_END();

@@ -7,15 +7,17 @@
 #include <fmt/format.h>
 
 #include "helpers.hpp"
-#include "mesh_map.hpp"
-#include "procedural.hpp"
-#include "raster.hpp"
-#include "scene.hpp"
-#include "scene_objects.hpp"
-#include "scene_render.hpp"
-#include "shapes.hpp"
+#include "splat/backward/mesh_map.hpp"
+#include "core/procedural.hpp"
+#include "mesh/raster.hpp"
+#include "splat/scene/scene.hpp"
+#include "splat/scene/scene_objects.hpp"
+#include "splat/render/render_scene.hpp"
+#include "mesh/shapes.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("triangles sharing edges cover every pixel of their union exactly once") {
   std::mt19937 rng(5);
@@ -149,7 +151,7 @@ TEST_CASE("a plane rendered backward equals splat warp of its texture by the equ
     SceneRenderOptions ro;
     ro.filter_spec = spec;
     ro.quiet = true;
-    const SceneRender r = render_scene_backward(scene, ro);
+    const SceneRender r = render_scene(scene, Mapping::backward, ro);
     const Image warped = test::warp(texture, screen_to_texel, spec, 200, 150, Address::clamp);
     double worst = 0;
     int covered = 0;
@@ -185,7 +187,7 @@ TEST_CASE("a constant texture renders as that constant on every covered pixel, f
     SceneRenderOptions ro;
     ro.filter_spec = entry.name == "supersample" ? "supersample:n=2" : entry.name;
     ro.quiet = true;
-    const SceneRender r = render_scene_backward(scene, ro);
+    const SceneRender r = render_scene(scene, Mapping::backward, ro);
     int covered = 0;
     for (size_t i = 0; i < r.color.pixel_count(); ++i) {
       const Rgba& c = r.color.data()[i];
@@ -246,3 +248,5 @@ TEST_CASE("a ground triangle running behind the camera covers exactly the pixels
     CHECK(wrong == 0);
   }
 }
+
+TEST_SUITE_END();

@@ -1,16 +1,18 @@
-/// The supersampled reference (DESIGN section 7): known answers, convergence, coverage,
+/// The supersampled reference (docs/design.md section 7): known answers, convergence, coverage,
 /// determinism, and the undersampling report.
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 
-#include "camera.hpp"
-#include "metrics.hpp"
-#include "reference.hpp"
-#include "scene.hpp"
+#include "mesh/camera.hpp"
+#include "core/metrics.hpp"
+#include "splat/reference/reference.hpp"
+#include "splat/scene/scene.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 namespace {
 
@@ -113,3 +115,5 @@ TEST_CASE("pixels holding more texels than N along an axis are mapped and counte
   const ReferenceRender fine = reference(with_size("[64, 32]"), 8);
   CHECK(fine.undersampled_pixels == 0);
 }
+
+TEST_SUITE_END();

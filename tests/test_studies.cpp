@@ -10,14 +10,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "comparison.hpp"
-#include "grating.hpp"
-#include "grating_measure.hpp"
+#include "core/comparison.hpp"
+#include "core/grating.hpp"
+#include "splat/studies/grating_measure.hpp"
 #include "helpers.hpp"
-#include "image_io.hpp"
+#include "core/image_io.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;
+
+TEST_SUITE_BEGIN("e2e");
 
 namespace {
 
@@ -193,3 +195,5 @@ TEST_CASE("study figure2: one labeled montage and the scores of every panel") {
     CHECK(fs::exists(fs::path(dir) / p["image"].get<std::string>()));
   }
 }
+
+TEST_SUITE_END();

@@ -1,8 +1,10 @@
 #include <doctest/doctest.h>
 
-#include "texture.hpp"
+#include "core/texture.hpp"
 
 using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
 
 TEST_CASE("addressing: border reads -1, clamp the edge, wrap the period") {
   CHECK(resolve_index(-1, 8, Address::border) == -1);
@@ -29,3 +31,5 @@ TEST_CASE("the pyramid box-averages 2x2 blocks down to 1x1, keeping the mean") {
   CHECK(t.level(3).width == 1);
   CHECK(t.level(3).height == 1);
 }
+
+TEST_SUITE_END();

@@ -1,5 +1,5 @@
 #pragma once
-/// The backward gather (DESIGN section 4): color = sum_k c_k rho(u_k - u) / sum_k rho(u_k - u)
+/// The backward gather (docs/design.md section 4): color = sum_k c_k rho(u_k - u) / sum_k rho(u_k - u)
 /// over the texels k whose centers u_k = (i + 1/2, j + 1/2) lie inside the kernel's support box.
 /// A template over the kernel, so the per-texel work inlines (STYLE.md 5). Separable kernels
 /// weigh each row and column once: (n_s + n_t) kernel evaluations instead of n_s n_t.
@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "../block_sum.hpp"
-#include "../rounding.hpp"
-#include "../simd.hpp"
-#include "../sinc_batch.hpp"
-#include "../texture.hpp"
+#include "core/block_sum.hpp"
+#include "core/rounding.hpp"
+#include "core/simd.hpp"
+#include "core/sinc_batch.hpp"
+#include "core/texture.hpp"
 
 namespace splat {
 

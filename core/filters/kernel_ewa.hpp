@@ -16,7 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include "../footprint.hpp"
+#include "core/footprint.hpp"
 
 namespace splat {
 
@@ -56,6 +56,7 @@ struct EwaKernel {
     double v11, v22;  ///< diagonal of V, for the bounding box
     double extent;    ///< largest singular value of J (texels per pixel, widest axis)
   };
+  static constexpr const char* name = "ewa";
   static constexpr bool separable = false;
 
   Footprint footprint(const Mat2& jacobian) const {

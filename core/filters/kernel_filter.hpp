@@ -7,8 +7,8 @@
 #include <string>
 #include <utility>
 
-#include "../filter.hpp"
-#include "gather.hpp"
+#include "core/filter.hpp"
+#include "core/filters/gather.hpp"
 
 namespace splat {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// `jsinc`, the paper's filter (Eq. 3, consistent reading; DESIGN section 3):
+/// `jsinc`, the paper's filter (Eq. 3, consistent reading; docs/design.md section 3):
 ///   rho(ds, dt; J) = k(ds / sigma_s) k(dt / sigma_t) / (sigma_s sigma_t),
 /// with k a windowed sinc of `radius` lobes and sigma = max(footprint extent, 1) along each
 /// texture axis. The reconstruction sinc (passband 1/2 cycle per texel) convolved with the pixel
@@ -9,9 +9,9 @@
 #include <cmath>
 #include <memory>
 
-#include "../footprint.hpp"
-#include "../kernel1d.hpp"
-#include "../sinc_batch.hpp"
+#include "core/footprint.hpp"
+#include "core/kernel1d.hpp"
+#include "core/sinc_batch.hpp"
 
 namespace splat {
 
@@ -23,7 +23,10 @@ struct JsincKernel {
     float inv_s, inv_t;  ///< 1 / sigma
     double sigma_s, sigma_t;
   };
+  static constexpr const char* name = "jsinc";
   static constexpr bool separable = true;
+  /// The splatter may cut the axis-aligned support across the footprint (kernel.hpp).
+  static constexpr bool clip_to_footprint = true;
 
   Footprint footprint(const Mat2& jacobian) const {
     AxisFootprint a = axis_footprint(jacobian, rule);
@@ -38,6 +41,10 @@ struct JsincKernel {
   /// gather's row of weights, batched (sinc_row). w holds n rounded up to kSincRowLanes.
   float row_weights_s(const Footprint& f, float d0, float* w, int n) const { return row(f.inv_s, d0, w, n); }
   float row_weights_t(const Footprint& f, float d0, float* w, int n) const { return row(f.inv_t, d0, w, n); }
+  /// weight at the n offsets (ds[m], dt[m]) into w, n a multiple of 8 (jsinc_weights).
+  void batch_weights(const Footprint& f, const float* ds, const float* dt, float* w, int n) const {
+    jsinc_weights(k->table(), k->table_end(), k->table_last(), f.inv_s, f.inv_t, ds, dt, w, n);
+  }
 
  private:
   float row(const float inv, const float d0, float* w, int n) const {

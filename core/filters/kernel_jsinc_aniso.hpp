@@ -1,5 +1,5 @@
 #pragma once
-/// `jsinc-aniso` (beyond the paper; DESIGN section 3): the sinc of Eq. 3 turned to the
+/// `jsinc-aniso` (beyond the paper; docs/design.md section 3): the sinc of Eq. 3 turned to the
 /// footprint's principal axes. With J = U S V^T and e1, e2 the columns of U,
 ///   rho = k(e1.du / max(S1, 1)) k(e2.du / max(S2, 1)) / (max(S1, 1) max(S2, 1)).
 /// Equal to `jsinc` for axis-aligned J; where `jsinc` blurs the bounding box of a diagonal
@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <memory>
 
-#include "../footprint.hpp"
-#include "../kernel1d.hpp"
+#include "core/footprint.hpp"
+#include "core/kernel1d.hpp"
 
 namespace splat {
 
@@ -22,6 +22,7 @@ struct JsincAnisoKernel {
     float norm;                ///< 1 / (max(S1,1) max(S2,1)): integral 1
     double a1, a2;             ///< max(S_i, 1)
   };
+  static constexpr const char* name = "jsinc-aniso";
   static constexpr bool separable = false;
 
   Footprint footprint(const Mat2& jacobian) const {

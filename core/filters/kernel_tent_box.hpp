@@ -3,12 +3,13 @@
 /// `tent`: bilinear reconstruction, tent(ds) tent(dt). `box`: nearest texel, box(ds) box(dt).
 /// Both separable and of integral 1.
 
-#include "../kernel1d.hpp"
-#include "../linalg.hpp"
+#include "core/kernel1d.hpp"
+#include "core/linalg.hpp"
 
 namespace splat {
 
 struct TentKernel {
+  static constexpr const char* name = "tent";
   struct Footprint {};
   static constexpr bool separable = true;
   Footprint footprint(const Mat2&) const { return {}; }
@@ -20,6 +21,7 @@ struct TentKernel {
 };
 
 struct BoxKernel {
+  static constexpr const char* name = "box";
   struct Footprint {};
   static constexpr bool separable = true;
   Footprint footprint(const Mat2&) const { return {}; }

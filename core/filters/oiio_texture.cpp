@@ -1,4 +1,4 @@
-#include "oiio_texture.hpp"
+#include "core/filters/oiio_texture.hpp"
 
 #include <atomic>
 #include <filesystem>
@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "../error.hpp"
+#include "core/error.hpp"
 
 namespace splat {
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "../filter.hpp"
+#include "core/filter.hpp"
 
 namespace splat {
 

@@ -1,4 +1,4 @@
-#include "supersample.hpp"
+#include "core/filters/supersample.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "../hash.hpp"
+#include "core/hash.hpp"
 
 namespace splat {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// `supersample`, the reference (DESIGN section 7): n x n stratified samples per pixel area
+/// `supersample`, the reference (docs/design.md section 7): n x n stratified samples per pixel area
 /// through the exact map, the texture reconstructed at each sample by Catmull-Rom bicubic or
 /// Lanczos-4, and reduced by a stated pixel filter: `gaussian` (sigma 1/2 px, radius 3 sigma,
 /// less its value at the radius as in pbrt, so it reaches 0 there), `lanczos3`, or `box` (the
@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "../filter.hpp"
-#include "../kernel1d.hpp"
+#include "core/filter.hpp"
+#include "core/kernel1d.hpp"
 
 namespace splat {
 

@@ -1,10 +1,10 @@
-#include "trilinear.hpp"
+#include "core/filters/trilinear.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "gather.hpp"
-#include "kernel_tent_box.hpp"
+#include "core/filters/gather.hpp"
+#include "core/filters/kernel_tent_box.hpp"
 
 namespace splat {
 

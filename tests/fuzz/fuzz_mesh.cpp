@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "error.hpp"
-#include "load.hpp"
+#include "core/error.hpp"
+#include "mesh/load.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "error.hpp"
-#include "filter_registry.hpp"
-#include "scene.hpp"
+#include "core/error.hpp"
+#include "core/filter_registry.hpp"
+#include "splat/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,0 +1,15 @@
+# What the libraries link publicly: found by the build (REQUIRED) and again by splatConfig.cmake
+# (find_dependency, which fails the consumer's find_package(splat) with the missing one's name).
+macro(_splat_dependency)
+  if(COMMAND find_dependency)
+    find_dependency(${ARGV})
+  else()
+    find_package(${ARGV} REQUIRED)
+  endif()
+endmacro()
+_splat_dependency(Eigen3 NO_MODULE)
+_splat_dependency(OpenImageIO CONFIG)
+_splat_dependency(OpenMesh CONFIG)
+_splat_dependency(TBB)
+_splat_dependency(fmt)
+_splat_dependency(nlohmann_json)

@@ -1,0 +1,44 @@
+#pragma once
+/// A progress line on stderr for work that takes longer than a second, only when stderr is a
+/// terminal and not silenced: "render: 42%". Ticks come from any thread.
+
+#include <atomic>
+#include <cstdio>
+#include <string>
+
+#include <unistd.h>
+
+#include "core/files.hpp"
+
+namespace splat {
+
+class Progress {
+ public:
+  Progress(std::string label, size_t total, bool quiet)
+      : m_label(std::move(label)), m_total(total), m_enabled(!quiet && ::isatty(STDERR_FILENO)) {}
+  ~Progress() {
+    if (m_shown) std::fprintf(stderr, "\r%s: done      \n", m_label.c_str());
+  }
+  void tick() {
+    const size_t done = ++m_done;
+    if (!m_enabled || m_clock.seconds() < 1.0) return;
+    const int percent = static_cast<int>(100 * done / std::max<size_t>(1, m_total));
+    int last = m_last.load();
+    if (percent > last && m_last.compare_exchange_strong(last, percent)) {
+      std::fprintf(stderr, "\r%s: %3d%%", m_label.c_str(), percent);
+      std::fflush(stderr);
+      m_shown = true;
+    }
+  }
+
+ private:
+  std::string m_label;
+  size_t m_total;
+  bool m_enabled;
+  std::atomic<size_t> m_done{0};
+  std::atomic<int> m_last{-1};
+  std::atomic<bool> m_shown{false};
+  Stopwatch m_clock;
+};
+
+}  // namespace splat

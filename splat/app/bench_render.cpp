@@ -1,0 +1,340 @@
+#include "splat/app/bench_render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "splat/scene/scene.hpp"
+#include "splat/render/render_scene.hpp"
+
+extern char** environ;
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BenchRenderOptions {
+  std::string dir = "out/bench-render", json;
+  int runs = 3;
+  bool quick = false;
+};
+
+struct Run {
+  nlohmann::json stats;
+  double wall = 0;
+  long max_rss_kb = 0;
+};
+
+std::string self_path() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("splat") : p.string();
+}
+
+// Runs `splat ARGS --stats-json FILE --quiet` as a child, with its wall time and peak RSS.
+Run run_splat(const std::vector<std::string>& args, const std::string& dir, const std::string& log) {
+  static int counter = 0;
+  const std::string stats = fmt::format("{}/stats-{}.json", dir, counter++);
+  std::vector<std::string> argv = {self_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (const char* a : {"--stats-json", stats.c_str(), "--quiet"}) argv.push_back(a);
+  std::vector<char*> cargv;
+  for (std::string& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  Stopwatch clock;
+  pid_t pid = 0;
+  if (posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), environ) != 0)
+    input_error(log, "cannot start {}", argv[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  Run r;
+  r.wall = clock.seconds();
+  posix_spawn_file_actions_destroy(&fa);
+  std::string cmd;
+  for (const std::string& a : argv) cmd += a + " ";
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) input_error(log, "benchmark command failed: {}", cmd);
+  r.max_rss_kb = usage.ru_maxrss;
+  std::ifstream in(stats);
+  r.stats = nlohmann::json::parse(in);
+  return r;
+}
+
+// For each case, the run with the median of `key` (a seconds entry) over `runs` runs. The cases
+// take turns, run by run, so a machine that speeds up or slows down over the minutes (a shared
+// virtual machine's does, by 20% and more) moves every case of a ratio alike.
+std::vector<Run> median_runs(const std::vector<std::vector<std::string>>& cases, const std::string& key,
+                             int runs, const std::string& dir, const std::string& log) {
+  std::vector<std::vector<Run>> all(cases.size());
+  for (int i = 0; i < runs; ++i)
+    for (size_t c = 0; c < cases.size(); ++c) all[c].push_back(run_splat(cases[c], dir, log));
+  std::vector<Run> median;
+  for (std::vector<Run>& r : all) {
+    std::sort(r.begin(), r.end(), [&](const Run& a, const Run& b) {
+      return a.stats["seconds"][key].get<double>() < b.stats["seconds"][key].get<double>();
+    });
+    median.push_back(r[r.size() / 2]);
+  }
+  return median;
+}
+
+Run median_run(const std::vector<std::string>& args, const std::string& key, int runs, const std::string& dir,
+               const std::string& log) {
+  return median_runs({args}, key, runs, dir, log)[0];
+}
+
+double seconds(const Run& r, const std::string& key) {
+  return r.stats["seconds"][key].get<double>();
+}
+
+// Least-squares slope of log(y) against log(x).
+double exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) mx += std::log(x[i]), my += std::log(y[i]);
+  mx /= x.size(), my /= y.size();
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double dx = std::log(x[i]) - mx;
+    sxy += dx * (std::log(y[i]) - my), sxx += dx * dx;
+  }
+  return sxy / sxx;
+}
+
+// Backward lookups per second per thread, one thread, on the same scene and pixels, over the
+// filter stage (the lookups alone: the output image is faulted in before it). The renders run in
+// this process, the filters taking turns render by render: this virtual machine's speed changes
+// within seconds, and child processes a few seconds apart gave one binary ratios from 3.5x to
+// 5.1x. Each filter's best round is reported (noise only adds time), with the ratio of the
+// medians and the lowest and highest ratio between renders of one round.
+nlohmann::json bench_lookups(const std::string& scenes, int size, int rounds) {
+  const std::vector<std::string> filters = {"oiio", "oiio:mip=trilinear,interp=bilinear", "jsinc",
+                                            "trilinear", "ewa"};
+  std::vector<std::vector<double>> filter_seconds(filters.size());
+  std::vector<double> valid(filters.size());
+  const Scene plane = load_scene(scenes + "/plane-zoneplate.json", {fmt::format("camera.width={}", size),
+                                                                    fmt::format("camera.height={}", size)});
+  for (int round = 0; round < rounds; ++round)
+    for (size_t fi = 0; fi < filters.size(); ++fi) {
+      SceneRenderOptions ro;
+      ro.filter_spec = filters[fi];
+      ro.filter_where = "bench render";
+      ro.threads = 1;
+      ro.quiet = true;
+      const SceneRender r = render_scene(plane, Mapping::backward, ro);
+      filter_seconds[fi].push_back(r.stats["seconds"]["filter"].get<double>());
+      // The lookups the filter made: not the background's pixels (the plane leaves the top of
+      // the view, 392,192 pixels at 1024^2, where only the map is asked).
+      const auto& fs = r.stats["filter_stats"];
+      valid[fi] = fs["lookups"].get<double>() - fs["invalid"].get<double>() - fs["background"].get<double>();
+    }
+  // The peer of each filter: OIIO in the same mode (trilinear), else OIIO's anisotropic filter.
+  auto peer_of = [&](size_t fi) -> size_t {
+    if (filters[fi].rfind("oiio", 0) == 0) return fi;
+    return filters[fi] == "trilinear" ? 1 : 0;
+  };
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto best = [&](size_t i) { return *std::min_element(filter_seconds[i].begin(), filter_seconds[i].end()); };
+  std::cout << fmt::format(
+      "\n| backward, 1 thread, plane-zoneplate {}^2, {} rounds | lookups/s, best round "
+      "| vs OIIO (same mode), best rounds | medians | ratio in each round, lowest / "
+      "highest |\n|---|---:|---:|---:|---:|\n",
+      size, rounds);
+  nlohmann::json lookups;
+  for (size_t fi = 0; fi < filters.size(); ++fi) {
+    const size_t peer = peer_of(fi);
+    const double rate = valid[fi] / best(fi), peer_rate = valid[peer] / best(peer);
+    const double median_ratio =
+        (valid[fi] / median(filter_seconds[fi])) / (valid[peer] / median(filter_seconds[peer]));
+    std::vector<double> per_round;
+    for (int round = 0; round < rounds; ++round)
+      per_round.push_back((valid[fi] / filter_seconds[fi][round]) /
+                          (valid[peer] / filter_seconds[peer][round]));
+    const auto [low, high] = std::minmax_element(per_round.begin(), per_round.end());
+    std::cout << fmt::format("| `{}` | {:.3g} | {:.2f}x | {:.2f}x | {:.2f}x / {:.2f}x |\n", filters[fi], rate,
+                             rate / peer_rate, median_ratio, *low, *high);
+    lookups.push_back({{"filter", filters[fi]},
+                       {"peer", filters[peer]},
+                       {"lookups", valid[fi]},
+                       {"lookups_per_second", rate},
+                       {"vs_oiio", rate / peer_rate},
+                       {"vs_oiio_medians", median_ratio},
+                       {"vs_oiio_lowest_round", *low},
+                       {"vs_oiio_highest_round", *high}});
+  }
+  return lookups;
+}
+
+int run_bench_render(const BenchRenderOptions& o) {
+  fs::create_directories(o.dir);
+  const std::string dir = fs::absolute(o.dir).string(), log = dir + "/bench.log";
+  fs::remove(log);
+  const std::string scenes = fs::absolute("scenes").string();
+  if (!fs::exists(scenes + "/bunny-text.json"))
+    input_error(scenes, "has no bunny-text.json: run `splat bench render` from the repository's folder");
+  const int runs = o.quick ? 1 : o.runs;
+  const int big = o.quick ? 256 : 1024;
+  auto render = [&](const std::string& scene, int size, const std::string& mapping, const std::string& filter,
+                    int threads, std::vector<std::string> sets = {}) {
+    std::vector<std::string> a = {"render",    scenes + "/" + scene + ".json",
+                                  "-o",        dir + "/out.png",
+                                  "--mapping", mapping,
+                                  "--filter",  filter,
+                                  "--threads", std::to_string(threads),
+                                  "--set",     fmt::format("camera.width={}", size),
+                                  "--set",     fmt::format("camera.height={}", size)};
+    for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
+    return a;
+  };
+  nlohmann::json out;
+  std::cerr << fmt::format(
+      "bench render: {} run(s) per case, medians (lookups: the best of {} rounds); log: {}\n", runs,
+      o.quick ? 1 : 2 * runs + 1, log);
+
+  // 1. Forward splats per second, 2 threads, radius-2 jsinc footprints on a minified plane.
+  {
+    const Run r = median_run(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2), "splat",
+                             runs, dir, log);
+    const double splats = r.stats["splats"].get<double>();
+    const double rate = splats / seconds(r, "splat"),
+                 with_sampling = splats / (seconds(r, "splat") + seconds(r, "samples"));
+    std::cout << fmt::format(
+        "forward, 2 threads, plane-zoneplate {}^2, jsinc:radius=2: {:.3g} splats in {:.3f} s: "
+        "{:.3g} splats/s ({:.3g}/s with sampling)\n",
+        big / 2, splats, seconds(r, "splat"), rate, with_sampling);
+    out["forward_splats_per_second"] = rate;
+    out["forward_splats_per_second_with_sampling"] = with_sampling;
+  }
+
+  // 2. Forward against backward on bunny-text, the same kernel; 3. 2 threads against 1.
+  nlohmann::json bunny;
+  std::cout << fmt::format(
+      "\n| bunny-text {}^2, jsinc:radius=3 | 1 thread (s) | 2 threads (s) | speed-up | peak RSS (MB) |\n"
+      "|---|---:|---:|---:|---:|\n",
+      big);
+  double t2[2] = {0, 0}, own2[2] = {0, 0};  // whole renders, and less the setup they share
+  std::vector<std::vector<std::string>> bunny_cases;
+  for (const char* mapping : {"backward", "forward"})
+    for (int threads : {1, 2})
+      bunny_cases.push_back(render("bunny-text", big, mapping, "jsinc:radius=3", threads));
+  const std::vector<Run> bunny_runs = median_runs(bunny_cases, "total", runs, dir, log);
+  for (int m = 0; m < 2; ++m) {
+    const std::string mapping = m ? "forward" : "backward";
+    const Run& one = bunny_runs[2 * m];
+    const Run& two = bunny_runs[2 * m + 1];
+    const double s1 = seconds(one, "total") - seconds(one, "setup"),
+                 s2 = seconds(two, "total") - seconds(two, "setup");
+    t2[m] = seconds(two, "total"), own2[m] = s2;
+    std::cout << fmt::format("| {} (less setup) | {:.3f} | {:.3f} | {:.2f}x | {:.0f} |\n", mapping, s1, s2,
+                             s1 / s2, two.max_rss_kb / 1024.0);
+    bunny[mapping] = {{"seconds_1_thread", s1},
+                      {"seconds_2_threads", s2},
+                      {"speedup", s1 / s2},
+                      {"total_2_threads", t2[m]},
+                      {"peak_rss_bytes", two.max_rss_kb * 1024.0}};
+  }
+  // The goal's ratio is of whole renders; the setup both share (mesh, texture) moves it most,
+  // so the ratio of their own work is printed beside it.
+  std::cout << fmt::format("forward / backward (2 threads, whole render): {:.2f}x; less setup: {:.2f}x\n",
+                           t2[1] / t2[0], own2[1] / own2[0]);
+  bunny["forward_over_backward"] = t2[1] / t2[0];
+  bunny["forward_over_backward_less_setup"] = own2[1] / own2[0];
+  out["bunny"] = bunny;
+
+  // 4. Growth: backward time against pixels, forward time against texels, three sizes each.
+  //    Each series holds the work per unit fixed: the pixel series scales the texture with the
+  //    image (a fixed texture would be minified more on a smaller image, and each pixel's
+  //    footprint would grow), and the texel series keeps level 0 (the pyramid would change the
+  //    number of samples itself). Times are of the stages that scale: raster, output, filter
+  //    and shade for pixels; sampling and splatting for texels.
+  std::vector<double> px, tb, tx, tf;
+  std::vector<std::vector<std::string>> pixel_cases, texel_cases;
+  for (int s : {big / 2, big, 2 * big}) {
+    pixel_cases.push_back(render("plane-zoneplate", s, "backward", "jsinc", 2,
+                                 {fmt::format("objects.0.texture.size=[{},{}]", s, s)}));
+    px.push_back(double(s) * s);
+  }
+  for (int t : {big / 4, big / 2, big}) {
+    texel_cases.push_back(
+        render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
+               {fmt::format("objects.0.texture.size=[{},{}]", t, t), "render.forward_levels=\"level0\""}));
+    tx.push_back(double(t) * t);
+  }
+  for (const Run& r : median_runs(pixel_cases, "filter", runs, dir, log))
+    tb.push_back(seconds(r, "raster") + seconds(r, "output") + seconds(r, "filter") + seconds(r, "shade"));
+  for (const Run& r : median_runs(texel_cases, "splat", runs, dir, log))
+    tf.push_back(seconds(r, "splat") + seconds(r, "samples"));
+  const double e_pixels = exponent(px, tb), e_texels = exponent(tx, tf);
+  std::cout << fmt::format(
+      "\ntime ~ pixels^{:.2f} (backward jsinc, plane-zoneplate {}..{}^2, texture as large); time ~ "
+      "texels^{:.2f} (forward jsinc:radius=2, torus-checker 256^2, textures {}..{}^2 at level 0)\n",
+      e_pixels, big / 2, 2 * big, e_texels, big / 4, big);
+  out["exponent_pixels"] = e_pixels;
+  out["exponent_texels"] = e_texels;
+
+  // 5. Peak memory beyond the texture pyramid, per pixel (less the tool's own baseline: the
+  //    libraries, measured on a 16 x 16 render of the same scene with a 16 x 16 texture).
+  {
+    const Run base = run_splat(
+        render("plane-zoneplate", 16, "backward", "jsinc", 2, {"objects.0.texture.size=[16,16]"}), dir, log);
+    nlohmann::json mem;
+    for (const auto& [mapping, size] :
+         {std::pair<std::string, int>{"backward", big}, {"forward", big}, {"forward", 2 * big}}) {
+      const Run r = run_splat(render("plane-zoneplate", size, mapping, "jsinc", 2), dir, log);
+      const double pyramid =
+          1024.0 * 1024 * 16 * 4 / 3;  // the scene's 1024^2 RGBA float texture and its levels
+      const double per_pixel = (r.max_rss_kb - base.max_rss_kb) * 1024.0 - pyramid;
+      std::cout << fmt::format(
+          "peak RSS {} {}^2: {:.0f} MB; beyond the baseline ({:.0f} MB) and the pyramid ({:.0f} MB): "
+          "{:.1f} bytes per pixel\n",
+          mapping, size, r.max_rss_kb / 1024.0, base.max_rss_kb / 1024.0, pyramid / 1048576,
+          per_pixel / (double(size) * size));
+      mem[fmt::format("{}_{}", mapping, size)] = {{"peak_rss_bytes", r.max_rss_kb * 1024.0},
+                                                  {"bytes_per_pixel", per_pixel / (double(size) * size)}};
+    }
+    out["memory"] = mem;
+  }
+  // 6. Backward lookups per second per thread. Last: this process's own peak memory is
+  //    inherited by the children it starts, whose rusage would report it.
+  out["backward_lookups"] = bench_lookups(scenes, big, o.quick ? 1 : 2 * runs + 1);
+
+  out["cores"] = std::thread::hardware_concurrency();
+  if (!o.json.empty())
+    write_file_atomic(o.json, out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_bench_render(CLI::App* bench) {
+  auto o = std::make_shared<BenchRenderOptions>();
+  CLI::App* sub = bench->add_subcommand(
+      "render", "renderer goals: lookups/s vs OIIO, splats/s, forward vs backward, scaling, growth, memory");
+  sub->add_option("--dir", o->dir, "folder for outputs, stats and the log");
+  sub->add_option("--runs", o->runs, "runs of each case (median reported)")->check(CLI::Range(1, 50));
+  sub->add_option("--json", o->json, "also write the results to this JSON file");
+  sub->add_flag("--quick", o->quick, "one run per case at a quarter of the sizes (a smoke test)");
+  return [o, sub] { return sub->parsed() ? run_bench_render(*o) : -1; };
+}
+
+}  // namespace splat

@@ -1,0 +1,126 @@
+/// `splat render SCENE.json`: renders a scene (docs/design.md section 9). EXR output is linear float with
+/// R, G, B, A (coverage) and the requested AOVs as channels Z and N.X, N.Y, N.Z; PNG output is
+/// the sRGB color, and each requested AOV also goes to OUT.<aov>.png in false color with its value
+/// range in the file's metadata ("splat:range").
+
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+#include "splat/render/aov_images.hpp"
+#include "splat/app/commands.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/image_io.hpp"
+#include "splat/scene/scene.hpp"
+#include "splat/render/render_scene.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RenderCliOptions {
+  std::string scene, output = "render.png", mapping, filter, aov, stats_json;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+};
+
+std::vector<std::string> parse_aovs(const std::string& text, bool forward) {
+  std::vector<std::string> aovs;
+  std::stringstream ss(text);
+  for (std::string a; std::getline(ss, a, ',');) {
+    if (a.empty()) continue;
+    const bool forward_only = a == "weight" || a == "leakage" || a == "count" || a == "guarded";
+    if (forward_only && !forward)
+      usage_error("--aov", "'{}' is an AOV of forward mapping (--mapping forward)", a);
+    if (!forward_only && a != "depth" && a != "normal" && a != "alpha")
+      usage_error(
+          "--aov",
+          "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count, guarded)", a);
+    aovs.push_back(a);
+  }
+  return aovs;
+}
+
+int run_render(const RenderCliOptions& o) {
+  if (!OIIO::ImageOutput::create(o.output)) usage_error("-o", "no image format for '{}'", o.output);
+  Scene scene = load_scene(o.scene, o.sets);
+  if (!o.mapping.empty()) scene.render.mapping = parse_mapping(o.mapping, "--mapping");
+  const bool forward = scene.render.mapping == Mapping::forward;
+  const std::vector<std::string> aovs = parse_aovs(o.aov, forward);
+
+  SceneRenderOptions ro;
+  ro.filter_spec = o.filter;
+  ro.filter_where = "--filter";
+  ro.threads = o.threads;
+  ro.quiet = o.quiet;
+  SceneRender r = render_scene(scene, ro);
+
+  Stopwatch writing;
+  WriteOptions wo;
+  wo.metadata = {{"splat:scene", o.scene}, {"splat:filter", r.stats["filter"].get<std::string>()}};
+  const bool exr = is_float_format(o.output);
+  if (exr) {
+    wo.channels = 4;
+    for (const std::string& a : aovs) {
+      if (a == "depth") wo.extra.push_back({"Z", r.depth});
+      if (a == "weight") wo.extra.push_back({"weight", r.weight});
+      if (a == "leakage") {
+        std::vector<float> leak(r.weight.size());
+        for (size_t i = 0; i < leak.size(); ++i) leak[i] = 1.0f - r.weight[i];
+        wo.extra.push_back({"leakage", std::move(leak)});
+      }
+      if (a == "count") wo.extra.push_back({"count", std::vector<float>(r.count.begin(), r.count.end())});
+      if (a == "guarded")
+        wo.extra.push_back({"guarded", std::vector<float>(r.guarded.begin(), r.guarded.end())});
+      if (a == "normal")
+        for (int c = 0; c < 3; ++c) {
+          std::vector<float> v(r.normal.size());
+          for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(r.normal[i][c]);
+          wo.extra.push_back({std::string("N.") + "XYZ"[c], std::move(v)});
+        }
+    }
+  } else {
+    wo.channels = 3;
+  }
+  write_image(o.output, r.color, wo);
+  if (!exr) {
+    const fs::path out(o.output);
+    for (const std::string& a : aovs)
+      write_false_color((out.parent_path() / (out.stem().string() + "." + a + ".png")).string(), r, a);
+  }
+  r.stats["seconds"]["write"] = writing.seconds();
+  r.stats["scene"] = o.scene;
+  r.stats["output"] = o.output;
+  if (!o.stats_json.empty())
+    write_file_atomic(o.stats_json,
+                      r.stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderCliOptions>();
+  CLI::App* sub = app.add_subcommand("render", "render a scene file (backward or forward mapping)");
+  sub->add_option("scene", o->scene, "scene file (JSON, version 1)")->required();
+  sub->add_option("-o,--output", o->output,
+                  "output image: PNG (color, AOVs beside it) or EXR (all channels)");
+  sub->add_option("--mapping", o->mapping, "backward (per-pixel resampling) or forward (splatting)");
+  sub->add_option("--filter", o->filter, "filter SPEC, overriding the scene's render.filter");
+  sub->add_option("--set", o->sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
+  sub->add_option("--aov", o->aov,
+                  "extra outputs: depth,normal,alpha; forward also weight,leakage,count,guarded");
+  sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
+  sub->add_flag("--quiet", o->quiet, "no progress line");
+  return [o] { return run_render(*o); };
+}
+
+}  // namespace splat

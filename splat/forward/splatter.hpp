@@ -1,0 +1,126 @@
+#pragma once
+/// The forward splatter (docs/design.md section 5, steps 3-5). Each splat k, at screen position x_k with
+/// Jacobian J_k = du/dx there, adds w_k(x) = rho(J_k (x - x_k); J_k) to every pixel of the screen
+/// bounding box of its support: sum w c, sum w, sum w n, and a count. rho is the registry's
+/// texture-space kernel, normalized to integrate to 1 over texture space, so inside a surface
+/// the weights of the texel lattice sum to about 1 at every pixel (EWA splatting's 1/|J^-1|).
+/// The kernel is evaluated at u(x) - u_k with the face's exact map u(x), not at J (x - x_k): the
+/// two agree to first order, but only the exact one keeps a texel just in front of the camera
+/// (where a texel spans millions of pixels to first order) from painting the whole view.
+/// Splats are binned into screen tiles; each tile accumulates its splats in their global order,
+/// so the result is bitwise identical for any thread count.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/filter.hpp"
+#include "core/huge_pages.hpp"
+#include "core/image.hpp"
+
+namespace splat {
+
+struct Splat {
+  float x, y;                ///< screen position, pixels
+  float j11, j12, j21, j22;  ///< J = du/dx, texels (of the sample's level) per pixel
+  Rgba color;
+  float nx, ny, nz;  ///< world normal of the sample
+  int32_t face;      ///< index into the face maps, -1: none (the local affine map, no depth)
+  float u, v;        ///< the texel center, in texels of the sample's level
+  float texel;       ///< the level's texel size in level-0 texels (2^L)
+};
+
+/// Splats live in huge pages: millions of them, written once (page faults were a fifth of the
+/// forward render with plain vectors).
+using SplatList = std::vector<Splat, HugePageAllocator<Splat>>;
+
+/// The exact map of a face (or of a warp) from the screen to level-0 texels: (s, t, w) =
+/// to_texture (x, y, 1), u = (s, t) / w. For a mesh face (Eq. 1, M^-1 with the corners' UVs)
+/// w = 1 / depth, affine on screen.
+struct FaceMap {
+  Mat3 to_texture, to_screen;  ///< to_screen = to_texture^-1
+  bool has_depth = true;
+  /// With a depth: the camera's near plane. A splat's support is cut to the part of the face's
+  /// plane at least this deep, as the rasterizer cuts the faces.
+  double near = 0;
+};
+
+/// mesh_depth: a splat counts at a pixel within depth_tolerance of the depth pass there, or where
+/// nothing is seen (spill past silhouettes: the paper's leakage). coverage: the same, but never
+/// where nothing is seen, i.e. splats clipped to the mesh's coverage (a remedy beyond the paper).
+enum class Visibility { mesh_depth, coverage, fuzzy, none };
+enum class Normalization { normalize, none, alpha };
+
+/// Which screen pixels a splat reaches. `kernel`: the kernel's whole texture-space support. For
+/// `jsinc` that is an axis-aligned box sized by the footprint's bounding box (Eq. 3), which for
+/// a rotated anisotropic footprint reaches far along the magnified direction: each texel paints
+/// a long streak, and at a silhouette the streaks leak far into the background. `footprint`
+/// (default) clips jsinc's support across the footprint's major axis e1 to the footprint's own
+/// aspect, |du . e2| <= sqrt(2) reach_e1 max(s2, 1) / max(s1, 1), and rescales the splat so its
+/// weights still sum to 1 / |det J| over the pixel lattice. Isotropic and axis-aligned
+/// footprints are left whole, so there the two agree.
+enum class SplatSupport { footprint, kernel };
+
+struct SplatOptions {
+  Visibility visibility = Visibility::mesh_depth;
+  Normalization normalization = Normalization::normalize;
+  double depth_tolerance = 0.02;  ///< relative: |d_splat - d_visible| <= tol d_visible
+  float min_weight = 1e-3f;       ///< |sum w| below this is not divided by (guarded)
+  SplatSupport support = SplatSupport::footprint;
+  int threads = 0;
+};
+
+struct SplatResult {
+  Image color;                        ///< per the normalization policy; alpha = coverage
+  std::vector<float> weight;          ///< sum w
+  std::vector<uint32_t> count;        ///< splats that contributed
+  std::vector<Vec3f> normal;          ///< normalized sum w n (0 where nothing landed)
+  std::vector<float> depth;           ///< sum w d / sum w over splats with a depth plane; +inf elsewhere
+  std::vector<uint8_t> guarded_mask;  ///< 1 where splats landed but |sum w| was too small to divide
+  uint64_t kernel_evaluations = 0, guarded = 0, out_of_view = 0;
+  uint64_t clipped = 0;  ///< splats whose support `footprint` clipped
+};
+
+/// Splats given in their global order, in as many calls to add() as suit the caller: a renderer
+/// streams its samples through in waves, so it never holds all of them. Each wave is prepared,
+/// binned into screen tiles and accumulated tile-parallel into one set of per-pixel sums, so the
+/// result is the same, bit for bit, for any partition into waves and any thread count.
+/// `maps` and `visible_depth` (the mesh's depth pass, +inf where nothing is seen; used by
+/// mesh-depth and coverage) are read, not copied: maps may grow entries between calls.
+class Splatter {
+ public:
+  Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps,
+           const std::vector<float>& visible_depth, int width, int height, const SplatOptions& options);
+  ~Splatter();
+  /// The next splats, in order: the parts one after the other.
+  void add(std::span<const std::span<const Splat>> parts);
+  void add(const SplatList& splats);
+  /// Divides the sums per the normalization policy (once; the splatter is spent).
+  SplatResult finish(const Rgba& background);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> m_impl;
+};
+
+/// All splats at once.
+SplatResult splat_all(const Filter& kernel_filter, const SplatList& splats, const std::vector<FaceMap>& maps,
+                      const std::vector<float>& visible_depth, int width, int height, const Rgba& background,
+                      const SplatOptions& options);
+
+/// True if the filter is made of one of the kernels of core/filters/kernels.hpp.
+bool is_splattable(const Filter& filter);
+/// Unless it is, a usage error at `where`: "'SPEC' is backward only; forward mapping splats
+/// jsinc, ... or box".
+void require_splattable(const Filter& filter, const std::string& spec, const std::string& where);
+
+/// The filter's max_footprint (texels per pixel along the widest axis): forward mapping clamps
+/// J to it (clamp_footprint), as backward mapping moves to a pyramid level.
+double splat_max_footprint(const Filter& filter);
+
+}  // namespace splat

@@ -1,0 +1,570 @@
+#include "splat/forward/surface_samples.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <climits>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+#include "core/error.hpp"
+#include "core/footprint.hpp"
+#include "core/parallel.hpp"
+#include "core/polygon.hpp"
+#include "mesh/raster.hpp"
+
+namespace splat {
+
+namespace {
+
+// Where a job's samples go: its share of the wave's one buffer, sized to the job's expected
+// samples, and past that a vector of its own (the pyramid's jobs, whose samples are not
+// known ahead, use only the vector).
+struct JobSamples {
+  Splat* share = nullptr;
+  size_t capacity = 0, size = 0;
+  SplatList* overflow = nullptr;
+  void push_back(const Splat& s) {
+    if (size < capacity)
+      share[size++] = s;
+    else
+      overflow->push_back(s);
+  }
+};
+
+// True if a face with world corners p is turned away from the eye and wholly in front of the
+// near plane, with a margin: on a closed mesh every sample emit() would make of it is then culled
+// as back-facing. n . (eye - x) is the same at every point x of the face's plane (n is normal to
+// it), so the corners' values differ from a sample's only by rounding; the margin is far above
+// that, and a face within it (near edge-on, or at the near plane) is left to the per-sample tests.
+bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
+  const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+  const Vec3& eye = camera.spec().eye;
+  double reach = eye.norm();
+  for (const Vec3& c : p) reach = std::max(reach, c.norm());
+  const double margin = 1e-9 * n.norm() * reach;
+  for (const Vec3& c : p)
+    if (!(n.dot(eye - c) < -margin) || !(-camera.to_camera(c).z() > camera.spec().near * (1 + 1e-9)))
+      return false;
+  return true;
+}
+
+// One face of one object: its corners in world space and in level-0 texels, the affine map
+// p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
+struct FaceSampler {
+  FaceSampler(const Camera& camera, const Texture& texture, const TriangleMesh& mesh, const SampleOptions& options,
+              JobSamples& out, SampleCounts& counts, bool cull_back_faces)
+      : camera(camera), texture(texture), mesh(mesh), options(options), k(camera.k()), out(out), counts(counts),
+        cull_back_faces(cull_back_faces) {}
+
+  // Sets the sampler to face f, with a lattice for each of levels + 1 levels; false if the face
+  // covers no texels (a degenerate chart triangle). plane is left -1 (no face map yet).
+  bool start_face(size_t f, int levels) {
+    face = f, plane = -1;
+    lattice.clear();
+    const int tw = texture.width(), th = texture.height();
+    for (int c = 0; c < 3; ++c) {
+      p[c] = mesh.corner(f, c);
+      u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
+    }
+    Mat2 du;
+    du << u[1] - u[0], u[2] - u[0];
+    if (!(std::abs(du.determinant()) > 1e-12)) return false;
+    du_inv = du.inverse();
+    orientation = du.determinant();
+    face_normal = (p[1] - p[0]).cross(p[2] - p[0]);
+    u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
+    u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
+    tangent = tangent_frame(mesh, f, tw, th);
+    for (int l = 0; l <= levels; ++l) {
+      const double scale = std::ldexp(1.0, -l);
+      lattice.emplace_back(u[0] * scale, u[1] * scale, u[2] * scale);
+    }
+    return true;
+  }
+
+  const Camera& camera;
+  const Texture& texture;
+  const TriangleMesh& mesh;
+  const SampleOptions& options;
+  size_t face = 0;
+  int32_t plane = -1;  ///< face map index, -1: none
+  Vec3 p[3], face_normal;
+  Vec2 u[3], u_min, u_max;
+  Mat2 du_inv;
+  double orientation = 0;  ///< det [u1 - u0, u2 - u0]: which side of each edge is inside
+  Eigen::Matrix<double, 3, 2> tangent;
+  std::vector<LatticeTriangle> lattice;  ///< per level
+  Mat3 k;
+  JobSamples& out;
+  SampleCounts& counts;
+  bool cull_back_faces = true;  ///< only on closed meshes: an open one shows its back (inside)
+
+  enum class Place { behind, off_screen, straddles_near, in_view };
+
+  // A corner (i, j) of the lattice of squares of size `texel` (level-0 units), on the face's
+  // plane: whether it lies in front of the near plane, and if so where it lands on screen.
+  struct Corner {
+    bool in_front = false;
+    double x = 0, y = 0;
+  };
+  Corner corner(int i, int j, double texel) const {
+    const Vec2 uc(i * texel, j * texel);
+    const Vec3 pc = camera.to_camera(p[0] + tangent * (uc - u[0]));
+    if (!(-pc.z() >= camera.spec().near)) return {};
+    const Vec3 h = k * pc;
+    return {true, h.x() / h.z(), h.y() / h.z()};
+  }
+
+  // Where a texel square lies, from its corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1):
+  // wholly behind the near plane, wholly off screen by more than any splat of it could reach,
+  // across the near plane, or possibly in view.
+  Place place(const Corner (&c)[4]) const {
+    int behind = 0;
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const Corner& q : c) {
+      if (!q.in_front) {
+        ++behind;
+        continue;
+      }
+      x0 = std::min(x0, q.x), x1 = std::max(x1, q.x);
+      y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+    }
+    if (behind == 4) return Place::behind;
+    if (behind > 0) return Place::straddles_near;
+    const double reach = options.kernel_reach * std::max({x1 - x0, y1 - y0, 1.0}) + 2;
+    if (x1 < -reach || y1 < -reach || x0 > camera.width() + reach || y0 > camera.height() + reach)
+      return Place::off_screen;
+    return Place::in_view;
+  }
+
+  // s1 of the level-0 footprint J = (D pi T)^-1 at texture point uc (in front of the camera).
+  double minification_at(const Vec2& uc) const {
+    const Vec3 pw = p[0] + tangent * (uc - u[0]);
+    const Mat2 a = camera.projection_jacobian(pw) * tangent;
+    if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) return 1e30;
+    return principal_footprint(a.inverse()).s1;
+  }
+
+  // True if the texel square [i, i+1) x [j, j+1) of size `texel` (level-0 units) may hold
+  // covered centers: it meets the triangle's bounding box and no edge separates it.
+  bool may_overlap(int i, int j, double texel) const {
+    const double x0 = i * texel, y0 = j * texel, x1 = x0 + texel, y1 = y0 + texel;
+    if (x1 < u_min.x() || y1 < u_min.y() || x0 > u_max.x() || y0 > u_max.y()) return false;
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 a = u[e], b = u[(e + 1) % 3];
+      auto side = [&](double x, double y) {
+        return ((b - a).x() * (y - a.y()) - (b - a).y() * (x - a.x())) * orientation;
+      };
+      if (side(x0, y0) < 0 && side(x1, y0) < 0 && side(x0, y1) < 0 && side(x1, y1) < 0) return false;
+    }
+    return true;
+  }
+
+  // The level-0 lattice cells [i0, i1) x [j0, j1) that may hold the face's texel centers in
+  // the band of rows [row0, row1).
+  struct Cells {
+    int i0, j0, i1, j1;
+  };
+  Cells level0_cells(int row0, int row1) const {
+    return {static_cast<int>(std::floor(u_min.x())) - 1,
+            std::max(row0, static_cast<int>(std::floor(u_min.y())) - 1),
+            static_cast<int>(std::ceil(u_max.x())) + 1,
+            std::min(row1, static_cast<int>(std::ceil(u_max.y())) + 1)};
+  }
+
+  // A turned-away face at level 0: its texels are counted as emit() would count them (made, by
+  // level, then outside the texture or back-facing) without being sampled. On bunny-text 72% of
+  // the texels are on faces turned away, and emit() took 8% of the forward's instructions for them.
+  void count_turned_away(int row0, int row1) {
+    const Cells c = level0_cells(row0, row1);
+    const uint64_t made = count_covered_pixels_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1);
+    // Only border addressing has texel centers outside the texture: those past its edges.
+    const uint64_t inside =
+        texture.address() != Address::border
+            ? made
+            : count_covered_pixels_in(u[0], u[1], u[2], std::max(c.i0, 0), std::max(c.j0, 0),
+                                      std::min(c.i1, texture.width()), std::min(c.j1, texture.height()));
+    counts.made += made, counts.by_level[0] += made;
+    counts.outside_texture += made - inside, counts.back_facing += inside;
+  }
+
+  // The square (i, j) of level `level`, with its corners (place()).
+  void visit(int level, int i, int j, const Corner (&c)[4]) {
+    const double texel = std::ldexp(1.0, level);
+    const Place where = place(c);
+    if (where == Place::behind || where == Place::off_screen) {
+      ++(where == Place::behind ? counts.skipped_behind : counts.skipped_off_screen);
+      return;
+    }
+    const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
+    // Refine while the next level would still fit the budget, and across the near plane.
+    if (level > 0 &&
+        (where == Place::straddles_near || minification_at(center) / texel < options.max_footprint / 2)) {
+      // The children's corners are a 3 x 3 grid whose outer four are this square's: each is
+      // projected once (the same point in the same arithmetic: (2 i) (texel / 2) = i texel),
+      // not once for every child that shares it, which made place() a tenth of plane-checker's
+      // forward render.
+      Corner grid[3][3];
+      bool known[3][3] = {};
+      grid[0][0] = c[0], grid[2][0] = c[1], grid[0][2] = c[2], grid[2][2] = c[3];
+      known[0][0] = known[2][0] = known[0][2] = known[2][2] = true;
+      auto at = [&](int a, int b) -> const Corner& {
+        if (!known[a][b]) grid[a][b] = corner(2 * i + a, 2 * j + b, texel / 2), known[a][b] = true;
+        return grid[a][b];
+      };
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di)
+          if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) {
+            const Corner child[4] = {at(di, dj), at(di + 1, dj), at(di, dj + 1), at(di + 1, dj + 1)};
+            visit(level - 1, 2 * i + di, 2 * j + dj, child);
+          }
+      return;
+    }
+    if (lattice[level].covers(i, j)) emit(level, i, j, center, texel);
+  }
+
+  void emit(int level, int i, int j, const Vec2& center, double texel) {
+    ++counts.made;
+    ++counts.by_level[level];
+    const TextureLevel& tl = texture.level(level);
+    const int ri = resolve_index(i, tl.width, texture.address()),
+              rj = resolve_index(j, tl.height, texture.address());
+    if (ri < 0 || rj < 0) {  // border addressing: there is no texel here
+      ++counts.outside_texture;
+      return;
+    }
+    const Vec2 ab = du_inv * (center - u[0]);  // barycentrics (1 - a - b, a, b), affine in texture space
+    const Vec3 lambda(1 - ab.x() - ab.y(), ab.x(), ab.y());
+    const Vec3 pw = lambda[0] * p[0] + lambda[1] * p[1] + lambda[2] * p[2];
+    const Vec3 pc = camera.to_camera(pw);
+    if (-pc.z() < camera.spec().near) {
+      ++counts.behind;
+      return;
+    }
+    if (cull_back_faces && face_normal.dot(camera.spec().eye - pw) <= 0) {
+      ++counts.back_facing;
+      return;
+    }
+    const Mat2 a = camera.projection_jacobian_at(pc) * tangent * texel;  // A = D pi T: pixels per texel
+    if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
+      ++counts.degenerate;
+      return;
+    }
+    bool clamped = false;
+    const Mat2 jac = clamp_footprint(a.inverse(), options.max_footprint, &clamped);
+    counts.footprint_caps += clamped;
+    const Vec3 h = k * pc;
+    Vec3 n = lambda[0] * mesh.normals[face][0] + lambda[1] * mesh.normals[face][1] +
+             lambda[2] * mesh.normals[face][2];
+    n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(face_normal.normalized());
+    Splat s{};
+    s.x = static_cast<float>(h.x() / h.z()), s.y = static_cast<float>(h.y() / h.z());
+    s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
+    s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
+    s.color = tl.at(ri, rj);
+    s.nx = static_cast<float>(n.x()), s.ny = static_cast<float>(n.y()), s.nz = static_cast<float>(n.z());
+    s.face = plane;
+    s.u = static_cast<float>(i + 0.5), s.v = static_cast<float>(j + 0.5);
+    s.texel = static_cast<float>(texel);
+    out.push_back(s);
+  }
+
+  // Top-level rows [row0, row1) of the face (texel rows at level 0): a band of it.
+  void run(int levels, int row0, int row1) {
+    if (levels == 0) {  // one sample per covered texel, rasterized by scanlines
+      const Cells c = level0_cells(row0, row1);
+      for_each_covered_pixel_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1,
+                                [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
+      return;
+    }
+    const double top = std::ldexp(1.0, levels);
+    const int i0 = static_cast<int>(std::floor(u_min.x() / top)),
+              i1 = static_cast<int>(std::floor(u_max.x() / top));
+    const int j0 = std::max(row0, static_cast<int>(std::floor(u_min.y() / top))),
+              j1 = std::min(row1 - 1, static_cast<int>(std::floor(u_max.y() / top)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (may_overlap(i, j, top)) {
+          const Corner c[4] = {corner(i, j, top), corner(i + 1, j, top), corner(i, j + 1, top),
+                               corner(i + 1, j + 1, top)};
+          visit(levels, i, j, c);
+        }
+  }
+};
+
+// The face's exact map (Eq. 1): with M = K [P0 P1 P2] (camera space) and U its corners' texels,
+// (s w, t w, w) = [U; 1] M^-1 (x, y, 1), and w = 1 / depth.
+bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], FaceMap& map) {
+  Mat3 m, uv;
+  for (int c = 0; c < 3; ++c) {
+    m.col(c) = camera.k() * camera.to_camera(p[c]);
+    uv.col(c) = Vec3(u[c].x(), u[c].y(), 1);
+  }
+  if (!(std::abs((m / m.cwiseAbs().maxCoeff()).determinant()) > 1e-14)) return false;
+  map.to_texture = uv * m.inverse();
+  if (!(std::abs((uv / uv.cwiseAbs().maxCoeff()).determinant()) > 1e-14)) return false;
+  map.to_screen = map.to_texture.inverse();
+  map.has_depth = true;
+  map.near = camera.spec().near;
+  return map.to_texture.allFinite() && map.to_screen.allFinite();
+}
+
+}  // namespace
+
+double level0_sample_count(const std::vector<SceneObject>& objects) {
+  double area = 0;
+  for (const SceneObject& o : objects)
+    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
+      const int w = o.texture.width(), h = o.texture.height();
+      const Vec2 a = uv_to_texel(o.mesh.uvs[f][0], w, h), b = uv_to_texel(o.mesh.uvs[f][1], w, h),
+                 c = uv_to_texel(o.mesh.uvs[f][2], w, h);
+      area += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    }
+  return area;
+}
+
+int quadtree_levels(const Texture& texture) {
+  int levels = 0;
+  while (levels + 1 < texture.level_count() && texture.width() % (2 << levels) == 0 &&
+         texture.height() % (2 << levels) == 0)
+    ++levels;
+  return levels;
+}
+
+SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                                    const SampleOptions& options, int threads) {
+  SurfaceSamples r;
+  stream_surface_samples(objects, camera, options, threads, r,
+                         [&](std::span<const std::span<const Splat>> parts) {
+                           for (const auto& part : parts)
+                             r.splats.insert(r.splats.end(), part.begin(), part.end());
+                         });
+  return r;
+}
+
+namespace {
+
+// The area of triangle t that lies in the strip ya <= y <= yb: a band's samples are about this.
+double strip_area(const Vec2 t[3], double ya, double yb) {
+  ConvexPolygon<8> p;
+  for (int c = 0; c < 3; ++c) p.push(t[c]);
+  p = clip(p, [&](const Vec2& u) { return u.y() - ya; });
+  p = clip(p, [&](const Vec2& u) { return yb - u.y(); });
+  return area(p);
+}
+
+// A job of the sampling: a run of small faces, or a band of rows of one large face, in output order.
+struct Job {
+  size_t object, first_face, end_face;
+  int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
+  bool first_band = true;              ///< the band that stores the face's map
+  double samples = 0;                  ///< level-0 texel area of its faces not turned away
+  double rows = 0;                     ///< level-0 texel rows of those faces: the edges' slack
+};
+
+struct SamplingPlan {
+  std::vector<int> object_levels;  ///< each object's levels above level 0 (0: level 0 only)
+  std::vector<char> closed;        ///< per object: a closed mesh, whose faces turned away are culled
+  std::vector<char> turned;        ///< per face of every object: culled whole (turned_away)
+  std::vector<size_t> map_base;    ///< per object: its first face's index into the face maps
+  size_t face_total = 0;
+  std::vector<Job> jobs;
+  std::vector<size_t> wave_start;  ///< waves of consecutive jobs: [wave_start[w], wave_start[w + 1])
+  std::vector<size_t> expected;    ///< per job: its share of the wave's buffer, in samples
+  size_t most = 0;                 ///< the largest wave's samples
+};
+
+// Faces turned away (on closed meshes) make no samples: known here, so they take no room in a
+// wave (on bunny-text 72% of the texels; waves sized by all texels held a quarter of their
+// samples, and each wave's splatting starts and drains its pipeline of batches).
+void cull_faces(const std::vector<SceneObject>& objects, const Camera& camera, SamplingPlan& plan) {
+  for (const SceneObject& o : objects) {
+    plan.closed.push_back(is_closed(o.mesh));
+    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
+      const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
+      plan.turned.push_back(plan.closed.back() && turned_away(camera, p));
+    }
+  }
+}
+
+// Jobs in output order: runs of up to 256 small faces and 2^12 texels, or one band of rows of a
+// large face (a plane of two triangles is otherwise one job on one thread). A run of 256 of
+// bunny-text's faces is 19k texels, more than half a wave, and held up the wave's other thread.
+void plan_jobs(const std::vector<SceneObject>& objects, SamplingPlan& plan) {
+  constexpr size_t kFacesPerJob = 256;
+  constexpr double kTexelsPerJob = 1 << 12;
+  std::vector<Job>& jobs = plan.jobs;
+  for (size_t o = 0; o < objects.size(); ++o) {
+    plan.map_base.push_back(plan.face_total);
+    const TriangleMesh& mesh = objects[o].mesh;
+    const Texture& texture = objects[o].texture;
+    const int levels = plan.object_levels[o];
+    // Rows per band at the top level: about 2^14 samples at level 0, so a wave holds a few.
+    const int band = levels == 0 ? std::clamp(16384 / std::max(texture.width(), 1), 1, 64) : 2;
+    const double top = std::ldexp(1.0, levels);
+    const size_t n = mesh.face_count();
+    size_t run_start = 0;
+    double run_texels = 0, run_samples = 0, run_rows = 0;
+    for (size_t f = 0; f <= n; ++f) {
+      int r0 = 0, r1 = 0;
+      double texels = 0;
+      Vec2 t[3];
+      if (f < n) {
+        double lo = 1e300, hi = -1e300;
+        for (int c = 0; c < 3; ++c) {
+          t[c] = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height());
+          lo = std::min(lo, t[c].y() / top), hi = std::max(hi, t[c].y() / top);
+        }
+        texels =
+            0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
+        r0 = static_cast<int>(std::max(-1e9, std::floor(lo))) - 1;
+        r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
+      }
+      const bool large = f < n && r1 - r0 > 2 * band;
+      const bool sampled = f < n && !plan.turned[plan.face_total + f];
+      if (f == n || large || f - run_start == kFacesPerJob || run_texels + texels > kTexelsPerJob) {
+        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_samples, run_rows});
+        run_start = f, run_texels = 0, run_samples = 0, run_rows = 0;
+      }
+      if (large) {
+        for (int r = r0; r < r1; r += band) {
+          const int rb = std::min(r1, r + band);
+          jobs.push_back({o, f, f + 1, r, rb, r == r0, sampled ? strip_area(t, r * top, rb * top) : 0,
+                          sampled ? (rb - r) * top : 0});
+        }
+        run_start = f + 1;
+      } else {
+        run_texels += texels;
+        if (sampled) run_samples += texels, run_rows += (r1 - r0) * top;
+      }
+    }
+    plan.face_total += n;
+  }
+}
+
+constexpr size_t kWaveJobs = 64;
+
+// Waves of consecutive jobs, at most kWaveSamples samples each unless one job alone has more
+// (fewer with the pyramid, whose samples the texel area overstates), so the samples in flight
+// take a bounded memory; and each job's share of the wave's one buffer, sized up front to its
+// samples, with a texel more per row for the edges. (A vector per job, each kept from wave to
+// wave while it held at most twice its next job's samples, held 4.2 to 4.5 MB for a wave of 2^15
+// samples, 2.6 MB.)
+void plan_waves(SamplingPlan& plan) {
+  constexpr double kWaveSamples = 1 << 15;
+  const std::vector<Job>& jobs = plan.jobs;
+  plan.wave_start = {0};
+  double samples = 0;
+  for (size_t ji = 0; ji < jobs.size(); ++ji) {
+    if (ji > plan.wave_start.back() &&
+        (samples + jobs[ji].samples > kWaveSamples || ji - plan.wave_start.back() == kWaveJobs))
+      plan.wave_start.push_back(ji), samples = 0;
+    samples += jobs[ji].samples;
+  }
+  plan.wave_start.push_back(jobs.size());
+  plan.expected.assign(jobs.size(), 0);
+  for (size_t wave = 0; wave + 1 < plan.wave_start.size(); ++wave) {
+    size_t total = 0;
+    for (size_t ji = plan.wave_start[wave]; ji < plan.wave_start[wave + 1]; ++ji) {
+      if (plan.object_levels[jobs[ji].object] == 0)
+        plan.expected[ji] = static_cast<size_t>(jobs[ji].samples * 1.02 + jobs[ji].rows) + 64;
+      total += plan.expected[ji];
+    }
+    plan.most = std::max(plan.most, total);
+  }
+}
+
+// The samples of one job, into `out`, counted into `counts`; the first band of each face stores
+// its map into `maps`. `made` counts every job's samples against the budget.
+void sample_job(const Job& job, const SceneObject& object, const Camera& camera, const SampleOptions& options,
+                const SamplingPlan& plan, JobSamples& out, SampleCounts& counts, std::vector<FaceMap>& maps,
+                std::atomic<uint64_t>& made) {
+  const int levels = plan.object_levels[job.object];
+  counts.by_level.assign(levels + 1, 0);
+  // One sampler for the job's faces, set anew for each: so its per-level lattice keeps its
+  // buffer (a fresh vector for every face was a malloc per face).
+  FaceSampler s(camera, object.texture, object.mesh, options, out, counts, plan.closed[job.object] != 0);
+  for (size_t f = job.first_face; f < job.end_face; ++f) {
+    const size_t before = counts.made;
+    if (!s.start_face(f, levels)) continue;
+    const size_t map_index = plan.map_base[job.object] + f;
+    FaceMap map;
+    if (face_map(camera, s.p, s.u, map)) {
+      s.plane = static_cast<int32_t>(map_index);
+      if (job.first_band) maps[map_index] = map;
+    }
+    if (!plan.turned[map_index])
+      s.run(levels, job.row0, job.row1);
+    else if (levels == 0)
+      s.count_turned_away(job.row0, job.row1);
+    else if (job.first_band)  // the pyramid's quadtree is not walked: a face is counted once
+      ++counts.skipped_back_facing;
+    if ((made += counts.made - before) > options.budget)
+      input_error(options.where,
+                  "forward mapping would make more than {}M surface samples, the budget: lower the texture "
+                  "size, the uv scale or the filter's max_footprint",
+                  options.budget / 1'000'000);
+  }
+}
+
+}  // namespace
+
+void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                            const SampleOptions& options, int threads, SurfaceSamples& r,
+                            const SampleSink& sink) {
+  SamplingPlan plan;
+  for (const SceneObject& o : objects)
+    plan.object_levels.push_back(options.pyramid ? quadtree_levels(o.texture) : 0);
+  cull_faces(objects, camera, plan);
+  plan_jobs(objects, plan);
+  plan_waves(plan);
+  r.maps.assign(plan.face_total, FaceMap{});
+  r.counts.assign(objects.size(), SampleCounts{});
+  SplatList wave_buffer(plan.most);  // allocated once: a fresh buffer's first touch is slow here
+  std::vector<size_t> share_start(kWaveJobs + 1);
+  std::vector<JobSamples> sinks(kWaveJobs);
+  std::vector<SplatList> job_splats(kWaveJobs);  // past a job's share, and the pyramid's
+  std::vector<SampleCounts> job_counts(kWaveJobs);
+  std::vector<std::span<const Splat>> parts;
+  std::atomic<uint64_t> made{0};
+  for (size_t wave = 0; wave + 1 < plan.wave_start.size(); ++wave) {
+    const size_t first = plan.wave_start[wave], end = plan.wave_start[wave + 1];
+    for (size_t ji = first; ji < end; ++ji)
+      share_start[ji - first + 1] = share_start[ji - first] + plan.expected[ji];
+    in_arena(threads, [&] {
+      tbb::parallel_for(first, end, [&](size_t ji) {
+        const size_t slot = ji - first;
+        // The job's counts are held here, on its own task, while it runs: held in the slots'
+        // arrays, neighbouring jobs on two threads wrote the same cache lines at every sample
+        // (the counters, the vectors' ends), and sampling scaled 1.2x.
+        SampleCounts counts;
+        // At level 0 the job's share of the wave's buffer holds its samples; the pyramid's are
+        // fewer than the texels, left to grow in the job's own vector.
+        SplatList& overflow = job_splats[slot];
+        overflow.clear();
+        if (plan.object_levels[plan.jobs[ji].object] == 0) SplatList().swap(overflow);
+        JobSamples& out = sinks[slot];
+        out = {wave_buffer.data() + share_start[slot], share_start[slot + 1] - share_start[slot], 0, &overflow};
+        sample_job(plan.jobs[ji], objects[plan.jobs[ji].object], camera, options, plan, out, counts, r.maps,
+                   made);
+        job_counts[slot] = std::move(counts);
+      });
+    });
+    parts.clear();
+    for (size_t ji = first; ji < end; ++ji) {
+      // The job's samples in the order made: its share, then what passed it.
+      const JobSamples& out = sinks[ji - first];
+      if (out.size > 0) parts.emplace_back(out.share, out.size);
+      if (!job_splats[ji - first].empty())
+        parts.emplace_back(job_splats[ji - first].data(), job_splats[ji - first].size());
+      r.counts[plan.jobs[ji].object].merge(job_counts[ji - first]);
+    }
+    sink(parts);
+    // A slot this wave left idle lets its buffer go: kept, the idle slots held more samples
+    // than the wave in flight.
+    for (size_t q = end - first; q < job_splats.size(); ++q) SplatList().swap(job_splats[q]);
+  }
+}
+
+}  // namespace splat

@@ -1,0 +1,81 @@
+#pragma once
+/// Texels to surface samples (docs/design.md section 5, steps 1-2). Each triangle is rasterized in
+/// texture space with the top-left rule, so a chart's shared edges give each texel once; every
+/// covered texel center becomes a sample: position and normal by barycentric interpolation, the
+/// texel's color, the face's tangent frame T = dp/du. It is projected, x_k = pi(p_k), with
+/// A_k = D pi(p_k) T and J_k = A_k^-1.
+///
+/// The footprint budget: where a texel's footprint passes the filter's max_footprint, the samples
+/// come from a coarser pyramid level, as backward mapping moves to a level. A quadtree over the
+/// levels starts at the coarsest one and refines a texel while its level-L footprint J_L = J / 2^L
+/// is still below max_footprint / 2, so each point of a chart is sampled at exactly one level
+/// (the children of a texel tile it). A plane receding to the horizon then needs a bounded number
+/// of samples instead of one per level-0 texel. The price is the seam between levels: there two
+/// lattices with kernels of different widths overlap, and the weight sum strays from 1 within a
+/// kernel's reach of it (on the test plane: 80% of interior pixels within 0.05 of 1, against
+/// 100% at level 0). So scenes use it (render.forward_levels "auto") only when level 0 would
+/// pass the sample budget.
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "splat/scene/scene_objects.hpp"
+#include "splat/forward/splatter.hpp"
+
+namespace splat {
+
+struct SampleCounts {
+  uint64_t made = 0, behind = 0, back_facing = 0, degenerate = 0, outside_texture = 0, footprint_caps = 0;
+  uint64_t skipped_behind = 0, skipped_off_screen = 0;  ///< texel squares never sampled (any level)
+  uint64_t skipped_back_facing = 0;                     ///< the pyramid's: faces turned away, never sampled
+  std::vector<uint64_t> by_level;                       ///< samples made at each pyramid level
+
+  void merge(const SampleCounts& o) {
+    made += o.made, behind += o.behind, back_facing += o.back_facing;
+    degenerate += o.degenerate, outside_texture += o.outside_texture, footprint_caps += o.footprint_caps;
+    skipped_behind += o.skipped_behind, skipped_off_screen += o.skipped_off_screen;
+    skipped_back_facing += o.skipped_back_facing;
+    if (by_level.size() < o.by_level.size()) by_level.resize(o.by_level.size(), 0);
+    for (size_t l = 0; l < o.by_level.size(); ++l) by_level[l] += o.by_level[l];
+  }
+};
+
+struct SampleOptions {
+  double max_footprint = 16;  ///< the filter's: texels per pixel before a coarser level
+  bool pyramid = false;       ///< false: level 0 only, one sample per texel
+  double kernel_reach = 8;    ///< a splat's reach in texel sizes on screen (a bound over the kernels)
+  uint64_t budget = 48'000'000;
+  std::string where;  ///< names the scene in the budget error
+};
+
+struct SurfaceSamples {
+  SplatList splats;
+  std::vector<FaceMap> maps;         ///< one per face of every object, in order
+  std::vector<SampleCounts> counts;  ///< per object
+};
+
+/// The samples of every object, in a fixed order (objects, faces, quadtree) for any thread count.
+SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                                    const SampleOptions& options, int threads);
+
+/// Receives the samples wave by wave, in order (the parts of a wave one after the other).
+using SampleSink = std::function<void(std::span<const std::span<const Splat>> parts)>;
+
+/// The same samples streamed: sink gets each wave (about 2^15 samples) as it is made and `out`
+/// gets no splats, so the samples in flight take a bounded memory. out.maps is sized first and
+/// a wave's maps are filled before sink sees it.
+void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
+                            const SampleOptions& options, int threads, SurfaceSamples& out,
+                            const SampleSink& sink);
+
+/// The number of level-0 samples: the UV area in texels of every chart.
+double level0_sample_count(const std::vector<SceneObject>& objects);
+
+/// Levels 0..L usable by the quadtree: both sizes divisible by 2^L, so a level's texels tile the
+/// level-0 lattice exactly (and wrap addressing repeats at every level).
+int quadtree_levels(const Texture& texture);
+
+}  // namespace splat

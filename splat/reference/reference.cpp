@@ -1,0 +1,207 @@
+#include "splat/reference/reference.hpp"
+
+#include <array>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/hash.hpp"
+#include "core/memory_budget.hpp"
+#include "splat/backward/mesh_map.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "mesh/raster.hpp"
+#include "splat/scene/scene_objects.hpp"
+#include "splat/scene/shading.hpp"
+#include "splat/scene/surface_point.hpp"
+
+namespace splat {
+
+namespace {
+
+// Deterministic jitter of stratum k inside its cell.
+double stratum_jitter(uint32_t k) {
+  return unit_from_hash(hash32(k));
+}
+
+const char* pixel_name(PixelFilter p) {
+  return p == PixelFilter::gaussian ? "gaussian(sigma=0.5)" : p == PixelFilter::lanczos3 ? "lanczos3" : "box";
+}
+
+}  // namespace
+
+PixelFilter parse_pixel_filter(const std::string& name, const std::string& where) {
+  if (name == "gaussian") return PixelFilter::gaussian;
+  if (name == "lanczos3") return PixelFilter::lanczos3;
+  if (name == "box") return PixelFilter::box;
+  usage_error(where, "unknown pixel filter '{}' (valid: gaussian, lanczos3, box)", name);
+}
+
+Reconstruction parse_reconstruction(const std::string& name, const std::string& where) {
+  if (name == "catmull-rom") return Reconstruction::catmull_rom;
+  if (name == "lanczos4") return Reconstruction::lanczos4;
+  usage_error(where, "unknown reconstruction '{}' (valid: catmull-rom, lanczos4)", name);
+}
+
+ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
+  Stopwatch total;
+  // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
+  // samples and G-buffer (24), the center pass and the outputs (about 40).
+  check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height * 144.0,
+                      scene.file + ":/camera",
+                      fmt::format("a {}x{} reference", scene.camera.width, scene.camera.height));
+  PreparedScene prepared(scene, "", "", o.threads);
+  const int w = prepared.camera.width(), h = prepared.camera.height();
+  const int n = o.spp, threads = resolve_threads(o.threads);
+  const SupersampleFilter sampler(n, o.pixel, o.reconstruction, false);
+  std::vector<std::pair<int, int>> sizes;
+  for (const SceneObject& obj : prepared.objects)
+    sizes.emplace_back(obj.texture.width(), obj.texture.height());
+  const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
+                        static_cast<float>(scene.background.z()), 0.0f};
+
+  ReferenceRender out;
+  out.description = fmt::format("spp={} pixel={} recon={}", n, pixel_name(o.pixel),
+                                o.reconstruction == Reconstruction::catmull_rom ? "catmull-rom" : "lanczos4");
+  const size_t pixels = static_cast<size_t>(w) * h;
+  const GBuffer& center = prepared.gbuffer;
+  out.covered.resize(pixels);
+  out.depth = center.depth;
+  for (size_t i = 0; i < pixels; ++i) out.covered[i] = center.face[i] >= 0;
+
+  // Where N x N samples cannot resolve the texture at level 0: more than N texels per pixel along
+  // the longer screen axis (|J| columns, Eq. 2).
+  out.undersampled.assign(pixels, 0.0f);
+  {
+    const std::vector<Homography> maps = face_homographies(center, prepared.meshes, sizes);
+    for (size_t obj = 0; obj < prepared.objects.size(); ++obj) {
+      const MeshScreenMap map(center, maps, static_cast<int>(obj));
+      std::vector<TexelQuery> q(w);
+      for (int y = 0; y < h; ++y) {
+        map.map_span(y, 0, w, q.data());
+        for (int x = 0; x < w; ++x)
+          if (q[x].valid && std::max(q[x].jacobian.col(0).norm(), q[x].jacobian.col(1).norm()) > n)
+            out.undersampled[static_cast<size_t>(y) * w + x] = 1.0f;
+      }
+    }
+    for (float u : out.undersampled) out.undersampled_pixels += u > 0;
+  }
+
+  // Separable pixel filter: a sample at offset o from pixel x's center reaches pixel x + k with
+  // weight f(k + o) ... with k in [-reach, reach].
+  const int reach = static_cast<int>(std::ceil(sampler.pixel_radius() + 0.5));
+  const int taps = 2 * reach + 1;
+  std::vector<std::array<double, 4>> sum_wc(pixels, {0, 0, 0, 0}), rows(pixels);
+  std::vector<double> sum_w(pixels, 0.0), rows_w(pixels);
+  Image samples(w, h, Image::Uninitialized{});
+  RasterStats raster_stats;
+  uint64_t hits = 0, misses = 0;
+  double raster_seconds = 0, sample_seconds = 0, reduce_seconds = 0;
+  Progress progress("reference", static_cast<size_t>(n) * n, o.quiet);
+  for (int b = 0; b < n; ++b) {
+    for (int a = 0; a < n; ++a) {
+      const uint32_t k = static_cast<uint32_t>(b * n + a);
+      const Vec2 offset((a + stratum_jitter(2 * k)) / n - 0.5, (b + stratum_jitter(2 * k + 1)) / n - 0.5);
+      Stopwatch raster_clock;
+      RasterStats rs;
+      const GBuffer g = rasterize(prepared.camera.shifted(offset), prepared.meshes, rs);
+      const std::vector<Homography> maps = face_homographies(g, prepared.meshes, sizes);
+      raster_seconds += raster_clock.seconds();
+      if (k == 0) raster_stats = rs;
+
+      Stopwatch sample_clock;
+      in_arena(threads, [&] {
+        tbb::parallel_for(0, h, [&](int y) {
+          for (int x = 0; x < w; ++x) {
+            const int32_t f = g.face_at(x, y);
+            if (f < 0) {
+              samples.at(x, y) = background;
+              continue;
+            }
+            const Vec2 p(x + 0.5, y + 0.5);  // in the shifted camera's pixels
+            const Homography::Mapped m = maps[f].map(p);
+            const ScreenFace& sf = g.faces[f];
+            const SceneObject& obj = prepared.objects[sf.object];
+            if (!(m.w > 0) || !m.u.allFinite()) {
+              samples.at(x, y) = background;
+              continue;
+            }
+            const SurfacePoint sp = surface_point(obj.mesh, sf.face, g.barycentrics(f, p), scene.camera.eye);
+            Rgba c = shade(sampler.reconstruct(obj.texture, m.u), sp.normal, sp.to_viewer, scene.shading);
+            c.a = 1.0f;
+            samples.at(x, y) = c;
+          }
+        });
+      });
+      for (size_t i = 0; i < pixels; ++i) (g.face[i] >= 0 ? hits : misses) += 1;
+      sample_seconds += sample_clock.seconds();
+
+      Stopwatch reduce_clock;
+      double wx[16], wy[16];
+      for (int t = 0; t < taps; ++t) {
+        // Sample of pixel x + t - reach lies at offset (t - reach) + o from pixel x's center.
+        wx[t] = sampler.pixel_weight(t - reach + offset.x());
+        wy[t] = sampler.pixel_weight(t - reach + offset.y());
+      }
+      in_arena(threads, [&] {
+        tbb::parallel_for(0, h, [&](int y) {
+          for (int x = 0; x < w; ++x) {
+            std::array<double, 4> acc{0, 0, 0, 0};
+            double wsum = 0;
+            for (int t = 0; t < taps; ++t) {
+              const int sx = x + t - reach;
+              if (sx < 0 || sx >= w) continue;
+              const Rgba& c = samples.at(sx, y);
+              for (int ch = 0; ch < 4; ++ch) acc[ch] += wx[t] * c[ch];
+              wsum += wx[t];
+            }
+            rows[static_cast<size_t>(y) * w + x] = acc;
+            rows_w[static_cast<size_t>(y) * w + x] = wsum;
+          }
+        });
+        tbb::parallel_for(0, h, [&](int y) {
+          for (int x = 0; x < w; ++x) {
+            const size_t i = static_cast<size_t>(y) * w + x;
+            for (int t = 0; t < taps; ++t) {
+              const int sy = y + t - reach;
+              if (sy < 0 || sy >= h) continue;
+              const size_t s = static_cast<size_t>(sy) * w + x;
+              for (int ch = 0; ch < 4; ++ch) sum_wc[i][ch] += wy[t] * rows[s][ch];
+              sum_w[i] += wy[t] * rows_w[s];
+            }
+          }
+        });
+      });
+      reduce_seconds += reduce_clock.seconds();
+      progress.tick();
+    }
+  }
+
+  out.color = Image(w, h, Image::Uninitialized{});
+  for (size_t i = 0; i < pixels; ++i)
+    for (int ch = 0; ch < 4; ++ch)
+      out.color.data()[i][ch] = static_cast<float>(sum_w[i] != 0 ? sum_wc[i][ch] / sum_w[i] : 0.0);
+
+  out.stats = {
+      {"reference", out.description},
+      {"size", {w, h}},
+      {"threads", threads},
+      {"spp", n},
+      {"samples", static_cast<uint64_t>(pixels) * n * n},
+      {"samples_hit", hits},
+      {"samples_background", misses},
+      {"undersampled_pixels", out.undersampled_pixels},
+      {"faces_culled", {{"behind_near_plane", raster_stats.behind}, {"edge_on", raster_stats.edge_on}}},
+      {"seconds",
+       {{"setup", prepared.setup_seconds},
+        {"raster", raster_seconds},
+        {"sample", sample_seconds},
+        {"reduce", reduce_seconds},
+        {"total", total.seconds()}}}};
+  return out;
+}
+
+}  // namespace splat

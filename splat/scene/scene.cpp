@@ -1,0 +1,243 @@
+#include "splat/scene/scene.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "splat/scene/json_reader.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+void apply_override(nlohmann::json& scene, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) usage_error("--set", "'{}' is not PATH=VALUE", assignment);
+  std::string pointer;
+  std::vector<std::string> parts;
+  std::stringstream path(assignment.substr(0, eq));
+  for (std::string part; std::getline(path, part, '.');) {
+    if (part.empty()) usage_error("--set", "empty component in '{}'", assignment.substr(0, eq));
+    if (part.find_first_of("/~") != std::string::npos)
+      usage_error("--set", "'{}': a path component may not hold '/' or '~'", assignment.substr(0, eq));
+    pointer += "/" + part;
+    parts.push_back(part);
+  }
+  // Into an array, only an element that exists: nlohmann would grow the array to any index
+  // (found by fuzzing: `objects.2666666644=1` asked for 100 GB).
+  const nlohmann::json* node = &scene;
+  for (const std::string& part : parts) {
+    if (node->is_array()) {
+      const bool digits = part.size() <= 9 &&
+                          std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits || std::stoul(part) >= node->size())
+        usage_error("--set", "'{}': '{}' is not an element of an array of {}", assignment, part,
+                    node->size());
+      node = &(*node)[std::stoul(part)];
+    } else if (node->is_object() && node->contains(part)) {
+      node = &(*node)[part];
+    } else {
+      // Made below; but a number below a missing key would make an array of that size.
+      const size_t k = static_cast<size_t>(&part - parts.data());
+      for (size_t j = k; j < parts.size(); ++j)
+        if (std::all_of(parts[j].begin(), parts[j].end(), [](char c) { return c >= '0' && c <= '9'; }))
+          usage_error("--set", "'{}': '{}' indexes an array that does not exist", assignment, parts[j]);
+      break;
+    }
+  }
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded()) value = text;
+  try {
+    const nlohmann::json::json_pointer ptr(pointer);
+    // Missing objects on the way are made (a misspelt key still fails at parse: nothing reads
+    // it); a missing array element, or an index into something missing, is an error.
+    for (auto parent = ptr.parent_pointer(); !parent.empty() && !scene.contains(parent);
+         parent = parent.parent_pointer()) {
+      const std::string key = parent.back();
+      if (!key.empty() && std::all_of(key.begin(), key.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        usage_error("--set", "'{}': '{}' does not exist in the scene", assignment, parent.to_string());
+    }
+    scene[ptr] = value;
+  } catch (const nlohmann::json::exception& e) {
+    usage_error("--set", "'{}': {}", assignment, e.what());
+  }
+}
+
+namespace {
+
+std::string resolve(const std::string& file, const std::string& scene_file) {
+  fs::path p(file);
+  if (p.is_absolute()) return p.string();
+  return (fs::path(scene_file).parent_path() / p).lexically_normal().string();
+}
+
+// A registry SPEC from an object of the form {"<kind>": name, params...}.
+Spec spec_from(JsonReader& r, const std::string& kind) {
+  Spec s;
+  s.name = r.text(kind, "");
+  s.where = r.where();
+  for (const auto& [key, v] : r.value().items()) {
+    if (key == kind) continue;
+    r.mark(key);
+    s.values[key] = v;
+  }
+  return s;
+}
+
+ObjectDesc parse_object(JsonReader r, const std::string& file) {
+  ObjectDesc o;
+  o.where = r.where();
+  {
+    JsonReader m = r.child("mesh");
+    r.mark("mesh");
+    o.mesh.where = m.where();
+    if (m.has("file") == m.has("shape")) input_error(m.where(), "give exactly one of \"file\" and \"shape\"");
+    if (m.has("file")) {
+      o.mesh.is_file = true;
+      o.mesh.file = resolve(m.text("file", ""), file);
+    } else {
+      o.mesh.shape = spec_from(m, "shape");
+    }
+    m.finish();
+  }
+  if (r.has("transform")) {
+    JsonReader t = r.child("transform");
+    r.mark("transform");
+    o.scale = t.number("scale", 1);
+    if (o.scale == 0) input_error(t.where("scale"), "scale must not be 0");
+    o.rotate_deg = t.vec3("rotate_deg", Vec3::Zero());
+    o.translate = t.vec3("translate", Vec3::Zero());
+    t.finish();
+  }
+  if (r.has("uv")) {
+    JsonReader u = r.child("uv");
+    r.mark("uv");
+    const std::string source = u.choice("source", "file", {"file", "planar", "spherical", "cylindrical"});
+    o.uv.source = source == "planar"        ? UvSource::planar
+                  : source == "spherical"   ? UvSource::spherical
+                  : source == "cylindrical" ? UvSource::cylindrical
+                                            : UvSource::file;
+    const std::string axis = u.choice("axis", "y", {"x", "y", "z"});
+    o.uv.axis = axis == "x" ? 0 : axis == "y" ? 1 : 2;
+    o.uv.scale = u.vec2("scale", Vec2(1, 1));
+    o.uv.offset = u.vec2("offset", Vec2(0, 0));
+    u.finish();
+  }
+  {
+    JsonReader t = r.child("texture");
+    r.mark("texture");
+    o.texture.where = t.where();
+    if (t.has("file") == t.has("procedural"))
+      input_error(t.where(), "give exactly one of \"file\" and \"procedural\"");
+    if (t.has("file")) {
+      o.texture.is_file = true;
+      o.texture.file = resolve(t.text("file", ""), file);
+      o.texture.colorspace =
+          parse_colorspace(t.choice("colorspace", "auto", {"auto", "linear", "srgb"}), t.where());
+      t.finish();
+    } else {
+      o.texture.procedural = spec_from(t, "procedural");  // its parameters are checked by the registry
+    }
+  }
+  o.address = parse_address(r.choice("address", "wrap", {"border", "clamp", "wrap"}), r.where("address"));
+  r.finish();
+  return o;
+}
+
+}  // namespace
+
+Scene parse_scene(const nlohmann::json& json, const std::string& file) {
+  Scene s;
+  s.file = file;
+  JsonReader root(json, file, "");
+  if (root.integer("version", 1, 0, 1000) != 1) input_error(root.where("version"), "only version 1 is known");
+  if (root.has("camera")) {
+    JsonReader c = root.child("camera");
+    root.mark("camera");
+    CameraSpec& cam = s.camera;
+    cam.eye = c.vec3("eye", cam.eye);
+    cam.target = c.vec3("target", cam.target);
+    cam.up = c.vec3("up", cam.up);
+    cam.fov_y_deg = c.number("fov_y_deg", cam.fov_y_deg);
+    cam.width = c.integer("width", cam.width, 1, 16384);
+    cam.height = c.integer("height", cam.height, 1, 16384);
+    cam.near = c.number("near", cam.near);
+    c.finish();
+    Camera(cam, c.where());  // validates
+  }
+  s.background = root.vec3("background", s.background);
+  if (root.has("shading")) {
+    JsonReader sh = root.child("shading");
+    root.mark("shading");
+    s.shading.model = sh.choice("model", s.shading.model, {"none", "lambert", "phong"});
+    s.shading.light_dir = sh.vec3("light_dir", s.shading.light_dir);
+    if (!(s.shading.light_dir.norm() > 0)) input_error(sh.where("light_dir"), "must not be zero");
+    s.shading.ambient = sh.number("ambient", s.shading.ambient);
+    s.shading.specular = sh.number("specular", s.shading.specular);
+    s.shading.shininess = sh.number("shininess", s.shading.shininess);
+    sh.finish();
+  }
+  if (root.has("render")) {
+    JsonReader re = root.child("render");
+    root.mark("render");
+    s.render.mapping = parse_mapping(re.choice("mapping", to_string(s.render.mapping), {"forward", "backward"}), "");
+    s.render.filter = re.text("filter", s.render.filter);
+    s.render.filter_where = re.where("filter");
+    s.render.visibility =
+        re.choice("visibility", s.render.visibility, {"mesh-depth", "coverage", "fuzzy", "none"});
+    s.render.normalization =
+        re.choice("normalization", s.render.normalization, {"normalize", "none", "alpha"});
+    s.render.depth_tolerance = re.number("depth_tolerance", s.render.depth_tolerance);
+    if (!(s.render.depth_tolerance >= 0 && s.render.depth_tolerance < 1))
+      input_error(re.where("depth_tolerance"), "must be in [0, 1), got {}", s.render.depth_tolerance);
+    s.render.min_weight = re.number("min_weight", s.render.min_weight);
+    if (!(s.render.min_weight > 0 && s.render.min_weight < 1))
+      input_error(re.where("min_weight"), "must be in (0, 1), got {}", s.render.min_weight);
+    s.render.splat_support = re.choice("splat_support", s.render.splat_support, {"footprint", "kernel"});
+    s.render.forward_levels =
+        re.choice("forward_levels", s.render.forward_levels, {"auto", "level0", "pyramid"});
+    re.finish();
+  }
+  if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";
+  for (JsonReader& o : root.array_of_objects("objects")) s.objects.push_back(parse_object(o, file));
+  root.mark("objects");
+  if (s.objects.empty()) input_error(root.where("objects"), "a scene needs at least one object");
+  root.finish();
+  return s;
+}
+
+Scene parse_scene_text(const std::string& text, const std::string& path,
+                       const std::vector<std::string>& overrides) {
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::out_of_range&) {
+    // A number too large for a double (406): the parser gives no offset.
+    input_error(path, "malformed JSON: a number is out of range");
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is the offset of the error: report it as line and column.
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n')
+        ++line, col = 1;
+      else
+        ++col;
+    }
+    input_error(fmt::format("{}:{}:{}", path, line, col), "malformed JSON");
+  }
+  for (const std::string& o : overrides) apply_override(json, o);
+  return parse_scene(json, path);
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  require_readable_file(path);
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scene_text(ss.str(), path, overrides);
+}
+
+}  // namespace splat

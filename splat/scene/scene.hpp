@@ -1,0 +1,81 @@
+#pragma once
+/// Scene files, version 1 (docs/design.md section 9), parsed once into typed structs. Paths are relative
+/// to the scene file. Every value not given takes the default listed in the README.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mesh/camera.hpp"
+#include "core/image_io.hpp"
+#include "core/mapping.hpp"
+#include "core/params.hpp"
+#include "core/texture.hpp"
+#include "mesh/uv.hpp"
+
+namespace splat {
+
+struct MeshSource {
+  bool is_file = false;
+  std::string file;  ///< resolved against the scene's folder
+  Spec shape;        ///< a shape registry SPEC when !is_file
+  std::string where;
+};
+
+struct TextureSource {
+  bool is_file = false;
+  std::string file;
+  ColorSpace colorspace = ColorSpace::automatic;
+  Spec procedural;
+  std::string where;
+};
+
+struct ObjectDesc {
+  MeshSource mesh;
+  double scale = 1;
+  Vec3 rotate_deg = Vec3::Zero(), translate = Vec3::Zero();
+  UvSpec uv;
+  TextureSource texture;
+  Address address = Address::wrap;
+  std::string where;
+};
+
+struct ShadingDesc {
+  std::string model = "lambert";  ///< none, lambert, phong
+  Vec3 light_dir{0.3, 0.8, 0.5};  ///< towards the light, world space
+  double ambient = 0.25, specular = 0.3, shininess = 32;
+};
+
+struct RenderDesc {
+  Mapping mapping = Mapping::backward;
+  std::string filter = "jsinc", visibility = "mesh-depth", normalization = "normalize";
+  std::string filter_where;
+  double depth_tolerance = 0.02;            ///< mesh-depth and fuzzy: relative depth difference still visible
+  double min_weight = 1e-3;                 ///< |sum w| below this is guarded, not divided by
+  std::string splat_support = "footprint";  ///< footprint: jsinc's support clipped to the principal box
+  /// level0: one sample per texel; pyramid: coarser levels where footprints pass max_footprint;
+  /// auto: level0 unless that passes the sample budget.
+  std::string forward_levels = "auto";
+};
+
+struct Scene {
+  std::string file;
+  CameraSpec camera;
+  Vec3 background = Vec3::Zero();
+  ShadingDesc shading;
+  RenderDesc render;
+  std::vector<ObjectDesc> objects;
+};
+
+/// Applies "a.b.0.c=VALUE" (VALUE parsed as JSON, else taken as a string) to a scene's JSON.
+void apply_override(nlohmann::json& scene, const std::string& assignment);
+
+/// Reads, applies the overrides, parses. InputError with file and JSON pointer on bad input.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene parse_scene(const nlohmann::json& json, const std::string& file);
+/// The same from the file's text (JSON errors as file:line:col), for callers that hold it.
+Scene parse_scene_text(const std::string& text, const std::string& file,
+                       const std::vector<std::string>& overrides = {});
+
+}  // namespace splat

@@ -1,0 +1,49 @@
+#pragma once
+/// The objects of a scene made ready to render: the mesh (loaded or built, transformed to world
+/// space, with its UVs) and the texture (loaded or procedural, with its addressing). Shared by
+/// the backward and (later) the forward renderer.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mesh/camera.hpp"
+#include "core/filter.hpp"
+#include "mesh/raster.hpp"
+#include "splat/scene/scene.hpp"
+#include "mesh/triangle_mesh.hpp"
+
+namespace splat {
+
+struct SceneObject {
+  TriangleMesh mesh;
+  MeshReport report;
+  Texture texture;
+  std::string where;
+};
+
+std::vector<SceneObject> build_objects(const Scene& scene);
+
+/// What both mappings start from: the camera, the filter SPEC in force (the override if given,
+/// else the scene's render.filter), the objects, and the mesh's depth pass, with their times.
+struct PreparedScene {
+  PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where,
+                int threads = 0);
+
+  Camera camera;
+  std::string filter_spec, filter_where;
+  std::unique_ptr<Filter> filter;  ///< made first, so a bad SPEC fails before anything loads
+  std::vector<SceneObject> objects;
+  std::vector<const TriangleMesh*> meshes;  ///< into objects
+  RasterStats raster_stats;
+  GBuffer gbuffer;
+  double setup_seconds = 0, raster_seconds = 0;
+};
+
+/// The part of an object's stats both mappings report: where it came from, its mesh, what
+/// validation dropped, its texture.
+nlohmann::json object_stats(const SceneObject& object);
+
+}  // namespace splat

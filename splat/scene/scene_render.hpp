@@ -1,0 +1,32 @@
+#pragma once
+/// What a render of a scene takes besides the scene, and what it gives: the shaded color and the
+/// per-pixel maps (AOVs) both mappings fill, the forward mapping's sums, and the stats.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/image.hpp"
+#include "splat/scene/scene.hpp"
+
+namespace splat {
+
+struct SceneRenderOptions {
+  std::string filter_spec;   ///< overrides the scene's render.filter when not empty
+  std::string filter_where;  ///< where the spec came from
+  int threads = 0;
+  bool quiet = false;
+};
+
+struct SceneRender {
+  Image color;                   ///< shaded, over the background; alpha = coverage
+  std::vector<float> depth;      ///< camera depth d per pixel; +inf where nothing is seen
+  std::vector<Vec3f> normal;     ///< world-space shading normal; 0 where nothing is seen
+  std::vector<float> weight;     ///< forward only: sum w (leakage = 1 - weight)
+  std::vector<uint32_t> count;   ///< forward only: splats per pixel
+  std::vector<uint8_t> guarded;  ///< forward only: 1 where |sum w| was too small to divide
+  nlohmann::json stats;
+};
+
+}  // namespace splat

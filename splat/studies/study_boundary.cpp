@@ -1,0 +1,217 @@
+/// `splat study boundary SCENE -o DIR` (issue "Studies", point 3): the scene backward, forward
+/// under each normalization policy (normalize as in the paper; alpha coverage, the remedy; none)
+/// and each visibility mode (mesh-depth, fuzzy, none), all with one filter, scored against the
+/// supersampled reference over the interior and the boundary band, and by distance to the
+/// boundary. The forward error's *excess* over backward is what forward mapping adds; the summary
+/// says which share of it lies in the band.
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "splat/render/aov_images.hpp"
+#include "core/boundary.hpp"
+#include "core/distance.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/filter_registry.hpp"
+#include "splat/studies/plot.hpp"
+#include "splat/reference/reference.hpp"
+#include "splat/render/render_scene.hpp"
+#include "splat/forward/splatter.hpp"
+#include "splat/studies/study.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Variant {
+  std::string name;
+  Mapping mapping;
+  std::string normalization, visibility, note;
+};
+
+const std::vector<Variant>& variants() {
+  static const std::vector<Variant> v = {
+      {"backward", Mapping::backward, "", "", "per-pixel resampling"},
+      {"forward-normalize", Mapping::forward, "normalize", "mesh-depth", "the paper: sum w c / sum w"},
+      {"forward-alpha", Mapping::forward, "alpha", "mesh-depth", "remedy: weight as coverage, over the background"},
+      {"forward-none", Mapping::forward, "none", "mesh-depth", "no division: sum w c"},
+      {"forward-clip", Mapping::forward, "normalize", "coverage", "remedy: splats clipped to the mesh's coverage"},
+      {"forward-fuzzy", Mapping::forward, "normalize", "fuzzy", "visibility by depth tolerance only"},
+      {"forward-novis", Mapping::forward, "normalize", "none", "no visibility: every splat lands"},
+  };
+  return v;
+}
+
+double squared_error(const RegionScore& s) {
+  return s.mse * 3.0 * static_cast<double>(s.pixels);
+}
+
+}  // namespace
+
+nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions& o) {
+  Scene scene = load_scene(scene_path, o.sets);
+  std::string filter = o.filter.empty() ? scene.render.filter : o.filter;
+  std::string filter_note;
+  if (!is_splattable(*make_filter(filter, o.filter.empty() ? scene.render.filter_where : "--filter"))) {
+    if (!o.filter.empty()) require_splattable(*make_filter(filter, "--filter"), filter, "--filter");
+    // The scene's own filter cannot be splatted: both mappings use the paper's sinc instead.
+    filter_note = fmt::format(" (the scene's `{}` is backward only)", filter);
+    filter = "jsinc";
+  }
+  fs::create_directories(o.out_dir);
+
+  const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+  const ReferenceRender& ref = reference.render;
+  const int w = ref.color.width(), h = ref.color.height();
+  write_png(o.out_dir / "reference.png", ref.color);
+  const std::vector<uint8_t>& seeds = reference.seeds;
+  const std::vector<float>& distance = reference.distance;
+  {
+    Image band(w, h, Rgba{0, 0, 0, 1});
+    for (size_t i = 0; i < band.pixel_count(); ++i)
+      if (distance[i] <= o.band) band.data()[i] = seeds[i] ? Rgba{1, 1, 0, 1} : Rgba{0.2f, 0.4f, 1, 1};
+    write_png(o.out_dir / "band.png", band);
+  }
+  const Image& ref_display = reference.display;
+
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<Comparison> scores;
+  std::vector<SceneRender> renders;
+  for (const Variant& v : variants()) {
+    Scene s = scene;
+    s.render.mapping = v.mapping;
+    if (!v.normalization.empty()) s.render.normalization = v.normalization;
+    if (!v.visibility.empty()) s.render.visibility = v.visibility;
+    SceneRenderOptions so;
+    so.filter_spec = filter;
+    so.filter_where = "--filter";
+    so.threads = o.threads;
+    so.quiet = o.quiet;
+    SceneRender r = render_scene(s, so);
+    write_png(o.out_dir / (v.name + ".png"), r.color);
+    if (v.mapping == Mapping::forward) {
+      write_false_color((o.out_dir / (v.name + ".weight.png")).string(), r, "weight");
+      write_false_color((o.out_dir / (v.name + ".leakage.png")).string(), r, "leakage");
+    }
+    scores.push_back(compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709));
+    renders.push_back(std::move(r));
+  }
+  // One error scale for every map: the 99.5th percentile of the paper's forward error.
+  const double heat_max = std::max(1e-3, quantile(scores[1].error, 0.995));
+  for (size_t k = 0; k < variants().size(); ++k)
+    write_error_map(o.out_dir / (variants()[k].name + ".error.png"), scores[k], w, h, heat_max);
+
+  // Error by distance: one MSE column per variant.
+  std::string csv = "distance_px,pixels";
+  for (const Variant& v : variants()) csv += "," + v.name;
+  csv += "\n";
+  for (size_t b = 0; b < scores[0].bins.size(); ++b) {
+    csv += fmt::format("{},{}", scores[0].bins[b].lo, scores[0].bins[b].pixels);
+    for (const Comparison& c : scores) csv += fmt::format(",{:.8g}", c.bins[b].mse);
+    csv += "\n";
+  }
+  write_file_atomic((o.out_dir / "error_by_distance.csv").string(), csv);
+  Plot plot;
+  plot.name = "error_by_distance";
+  plot.title = fmt::format("{}: error against the reference by distance to the nearest boundary", scene_path);
+  plot.xlabel = "distance to the nearest coverage or depth edge (px; last bin: 32 and more)";
+  plot.ylabel = "MSE (sRGB values)";
+  plot.settings = {
+      "set logscale y", "set format y '10^{%L}'",
+      fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dashtype 2 lc rgb 'gray'", o.band)};
+  for (size_t k = 0; k < variants().size(); ++k)
+    plot.series.push_back(fmt::format("'error_by_distance.csv' skip 1 using 1:{} with linespoints title '{}'",
+                                      k + 3, variants()[k].name));
+  write_plot(o.out_dir, plot);
+
+  // Summary: where the error lives.
+  const Comparison& back = scores[0];
+  std::string md = fmt::format(
+      "# Boundary study: {}\n\nFilter `{}`{}; reference {}; band: within {} px of a coverage or depth edge "
+      "({} of {} pixels). Scores on sRGB values against the reference; PSNR in dB.\n\n"
+      "| variant | all PSNR | all SSIM | interior PSNR | band PSNR | band SSIM | error in band | excess in "
+      "band | "
+      "leaking px (band / interior) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+      scene_path, filter, filter_note, ref.description, o.band, back.boundary.pixels, back.all.pixels);
+  for (size_t k = 0; k < variants().size(); ++k) {
+    const Variant& v = variants()[k];
+    const Comparison& c = scores[k];
+    const double share = squared_error(c.all) > 0 ? squared_error(c.boundary) / squared_error(c.all) : 0;
+    // The excess over backward: what this mapping adds, and which share of it is in the band.
+    const double excess_all = squared_error(c.all) - squared_error(back.all);
+    const double excess_band = squared_error(c.boundary) - squared_error(back.boundary);
+    const bool has_excess = k > 0 && excess_all > 0;
+    uint64_t leak_band = 0, leak_interior = 0;
+    if (v.mapping == Mapping::forward) {
+      const SceneRender& r = renders[k];
+      for (size_t i = 0; i < r.weight.size(); ++i)
+        if (r.count[i] > 0 && std::abs(1 - r.weight[i]) > 0.05)
+          (distance[i] <= o.band ? leak_band : leak_interior)++;
+    }
+    nlohmann::json row = {
+        {"variant", v.name},
+        {"mapping", to_string(v.mapping)},
+        {"normalization", v.normalization},
+        {"visibility", v.visibility},
+        {"note", v.note},
+        {"scores", c.to_json()},
+        {"error_share_in_band", share},
+        {"excess_over_backward", excess_all / (3.0 * c.all.pixels)},
+        {"excess_share_in_band", has_excess ? nlohmann::json(excess_band / excess_all) : nullptr},
+        {"leaking_pixels_band", leak_band},
+        {"leaking_pixels_interior", leak_interior}};
+    rows.push_back(row);
+    md += fmt::format("| {} | {:.2f} | {:.4f} | {:.2f} | {:.2f} | {:.4f} | {:.0f}% | {} | {} |\n", v.name,
+                      c.all.psnr, c.all.ssim, c.interior.psnr, c.boundary.psnr, c.boundary.ssim, 100 * share,
+                      has_excess ? fmt::format("{:.0f}%", 100 * excess_band / excess_all) : "-",
+                      v.mapping == Mapping::forward ? fmt::format("{} / {}", leak_band, leak_interior) : "-");
+  }
+  const nlohmann::json& paper = rows[1];
+  const nlohmann::json& remedy = rows[2];
+  const nlohmann::json& clip = rows[4];
+  md += fmt::format(
+      "\n*Error in band*: share of the squared error inside the band. *Excess in band*: of the squared error "
+      "a "
+      "variant has beyond backward mapping's, the share inside the band. *Leaking px*: forward pixels whose "
+      "weight sum is off by more than 0.05.\n\n"
+      "Forward mapping as in the paper (`normalize`) adds {:.3g} MSE over backward; {} of that excess lies "
+      "within "
+      "{} px of a boundary. In the band, the remedies score {:.2f} dB (`alpha`: weight as coverage) and "
+      "{:.2f} dB "
+      "(`clip`: splats clipped to the mesh's coverage) against {:.2f} dB for `normalize` and {:.2f} dB "
+      "backward.\n",
+      paper["excess_over_backward"].get<double>(),
+      paper["excess_share_in_band"].is_null()
+          ? std::string("none")
+          : fmt::format("{:.0f}%", 100 * paper["excess_share_in_band"].get<double>()),
+      o.band, remedy["scores"]["boundary"]["psnr_db"].get<double>(),
+      clip["scores"]["boundary"]["psnr_db"].get<double>(),
+      paper["scores"]["boundary"]["psnr_db"].get<double>(), back.boundary.psnr);
+  md +=
+      "\nFiles: `reference.png`, `band.png` (yellow: boundary pixels, blue: band), `<variant>.png`, "
+      "`<variant>.error.png` (one scale, 0 to " +
+      fmt::format("{:.3g}", heat_max) +
+      "), forward `<variant>.weight.png` and `.leakage.png`, `error_by_distance.csv` and `.png` (`.gp` to "
+      "restyle), `summary.json`.\n";
+  nlohmann::json summary = {{"scene", scene_path},
+                            {"filter", filter},
+                            {"reference", ref.description},
+                            {"reference_undersampled_pixels", ref.undersampled_pixels},
+                            {"band_px", o.band},
+                            {"band_pixels", back.boundary.pixels},
+                            {"heat_max", heat_max},
+                            {"variants", rows}};
+  write_file_atomic((o.out_dir / "summary.md").string(), md);
+  write_file_atomic((o.out_dir / "summary.json").string(),
+                    summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  if (!o.quiet) std::cout << md;
+  return summary;
+}
+
+}  // namespace splat

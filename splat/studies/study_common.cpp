@@ -1,0 +1,65 @@
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/boundary.hpp"
+#include "core/color.hpp"
+#include "core/distance.hpp"
+#include "core/false_color.hpp"
+#include "core/image_io.hpp"
+#include "splat/studies/study.hpp"
+
+namespace splat {
+
+StudyReference study_reference(const Scene& scene, int spp, PixelFilter pixel, int threads, bool quiet) {
+  ReferenceOptions ro;
+  ro.spp = spp;
+  ro.pixel = pixel;
+  ro.threads = threads;
+  ro.quiet = quiet;
+  StudyReference r;
+  r.render = render_reference(scene, ro);
+  const int w = r.render.color.width(), h = r.render.color.height();
+  r.display = display_values(r.render.color);
+  r.seeds = boundary_pixels(r.render.covered, r.render.depth, w, h);
+  r.distance = distance_transform(r.seeds, w, h);
+  return r;
+}
+
+Image display_values(const Image& linear) {
+  Image out = linear;
+  for (size_t i = 0; i < out.pixel_count(); ++i)
+    for (int ch = 0; ch < 3; ++ch) out.data()[i][ch] = std::min(1.0f, linear_to_srgb(out.data()[i][ch]));
+  return out;
+}
+
+void write_png(const std::filesystem::path& path, const Image& linear) {
+  WriteOptions wo;
+  wo.channels = 3;
+  write_image(path.string(), linear, wo);
+}
+
+double quantile(std::vector<float> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = static_cast<size_t>(q * (v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+void write_error_map(const std::filesystem::path& path, const Comparison& c, int w, int h, double max) {
+  Image img(w, h, Rgba{0, 0, 0, 1});
+  for (size_t i = 0; i < img.pixel_count(); ++i) img.data()[i] = heat_color(c.error[i] / max);
+  WriteOptions wo;
+  wo.channels = 3;
+  wo.colorspace = ColorSpace::linear;
+  wo.metadata = {{"splat:aov", "error"},
+                 {"splat:range", fmt::format("0 {} (RMS over R, G, B against the reference)", max)}};
+  write_image(path.string(), img, wo);
+}
+
+std::string score_text(const RegionScore& s) {
+  return std::isfinite(s.psnr) ? fmt::format("{:.2f} dB / {:.4f}", s.psnr, s.ssim) : "inf dB / 1";
+}
+
+}  // namespace splat
