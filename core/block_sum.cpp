@@ -4,13 +4,12 @@
 #include <immintrin.h>
 #endif
 
-
 namespace splat {
 
 namespace {
 
-V4 weighted_block_sum_portable(const float* ws, V4* w4, const float* wt, const Rgba* first, size_t stride, int n,
-                 int rows) {
+V4 weighted_block_sum_portable(const float* ws, V4* w4, const float* wt, const Rgba* first, size_t stride,
+                               int n, int rows) {
   for (int i = 0; i < n; ++i) w4[i] = V4::splat(ws[i]);
   V4 acc = V4::zero();
   for (int j = 0; j < rows; ++j)
@@ -109,7 +108,7 @@ __attribute__((target("avx"))) V4 block_sum_pairs(const float* ws, V4* scratch, 
 }
 
 __attribute__((target("avx"))) V4 weighted_block_sum_avx(const float* ws, V4* scratch, const float* wt,
-                                                const Rgba* first, size_t stride, int n, int rows) {
+                                                         const Rgba* first, size_t stride, int n, int rows) {
   switch (n / 2) {
     case 0:
       return block_sum_pairs<0>(ws, scratch, wt, first, stride, n, rows);

@@ -25,5 +25,4 @@ inline V4 weighted_block_sum(const float* ws, V4* scratch, const float* wt, cons
   return weighted_block_sum_builds.active()(ws, scratch, wt, first, stride, n, rows);
 }
 
-
 }  // namespace splat

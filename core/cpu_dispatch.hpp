@@ -27,7 +27,9 @@ template <class Fn>
 class CpuDispatch {
  public:
   CpuDispatch(Fn portable, Isa isa, Fn fast)
-      : m_portable(portable), m_fast(fast), m_isa(isa),
+      : m_portable(portable),
+        m_fast(fast),
+        m_isa(isa),
         m_active(cpu_supports(isa) && !portable_forced() ? fast : portable) {}
 
   /// The build in use.

@@ -47,10 +47,8 @@ double max_footprint(const Params& p) {
 
 std::vector<RegistryEntry<Filter>> entries() {
   std::vector<RegistryEntry<Filter>> e;
-  e.push_back({"jsinc",
-               "the paper's Jacobian-scaled sinc, Eq. 3 (separable along the texture axes)",
-               sinc_params(true),
-               [](const Params& p) -> std::unique_ptr<Filter> {
+  e.push_back({"jsinc", "the paper's Jacobian-scaled sinc, Eq. 3 (separable along the texture axes)",
+               sinc_params(true), [](const Params& p) -> std::unique_ptr<Filter> {
                  JsincKernel k{make_sinc(p),
                                parse_footprint_rule(p.choice("footprint", {"rows", "columns"}), p.where())};
                  std::string d =
@@ -58,10 +56,8 @@ std::vector<RegistryEntry<Filter>> entries() {
                                  p.text("window"), p.text("footprint"), max_footprint(p));
                  return std::make_unique<KernelFilter<JsincKernel>>(d, k, max_footprint(p));
                }});
-  e.push_back({"jsinc-aniso",
-               "the sinc of Eq. 3 turned to the footprint's principal axes (SVD of J)",
-               sinc_params(false),
-               [](const Params& p) -> std::unique_ptr<Filter> {
+  e.push_back({"jsinc-aniso", "the sinc of Eq. 3 turned to the footprint's principal axes (SVD of J)",
+               sinc_params(false), [](const Params& p) -> std::unique_ptr<Filter> {
                  JsincAnisoKernel k{make_sinc(p)};
                  std::string d = fmt::format("jsinc-aniso:radius={},window={},max_footprint={}",
                                              k.k->radius(), p.text("window"), max_footprint(p));
@@ -80,17 +76,18 @@ std::vector<RegistryEntry<Filter>> entries() {
                                      max_footprint(p));
          return std::make_unique<KernelFilter<EwaKernel>>(d, k, max_footprint(p));
        }});
-  e.push_back({"gaussian",
-               "a Gaussian scaled by the Jacobian as Eq. 3 scales the sinc (separable; smooth, blurs)",
-               {{"sigma", 0.5, "standard deviation in texels at footprint 1"},
-                {"cutoff", 3.0, "cut at this many standard deviations (renormalized to integral 1)"},
-                {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
-               [](const Params& p) -> std::unique_ptr<Filter> {
-                 GaussianKernel k{p.number_in("sigma", 0.1, 4), p.number_in("cutoff", 1, 6)};
-                 std::string d = fmt::format("gaussian:sigma={},cutoff={},max_footprint={}", k.sigma, k.cutoff,
-                                             max_footprint(p));
-                 return std::make_unique<KernelFilter<GaussianKernel>>(d, k, max_footprint(p));
-               }});
+  e.push_back(
+      {"gaussian",
+       "a Gaussian scaled by the Jacobian as Eq. 3 scales the sinc (separable; smooth, blurs)",
+       {{"sigma", 0.5, "standard deviation in texels at footprint 1"},
+        {"cutoff", 3.0, "cut at this many standard deviations (renormalized to integral 1)"},
+        {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
+       [](const Params& p) -> std::unique_ptr<Filter> {
+         GaussianKernel k{p.number_in("sigma", 0.1, 4), p.number_in("cutoff", 1, 6)};
+         std::string d =
+             fmt::format("gaussian:sigma={},cutoff={},max_footprint={}", k.sigma, k.cutoff, max_footprint(p));
+         return std::make_unique<KernelFilter<GaussianKernel>>(d, k, max_footprint(p));
+       }});
   e.push_back({"tent",
                "bilinear reconstruction, no prefilter (an aliasing baseline)",
                {},

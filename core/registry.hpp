@@ -60,7 +60,8 @@ class Registry {
     std::string s;
     for (const auto& e : m_entries) {
       s += fmt::format("{:<12} {}\n", e.name, e.help);
-      for (const auto& p : e.params) s += fmt::format("    {:<14} = {:<10} {}\n", p.name, default_text(p), p.help);
+      for (const auto& p : e.params)
+        s += fmt::format("    {:<14} = {:<10} {}\n", p.name, default_text(p), p.help);
     }
     return s;
   }
@@ -69,11 +70,13 @@ class Registry {
   /// column (docs/filters.md holds this table, and a test checks that it still does).
   template <class F>
   std::string describe_markdown(const std::string& tag_header, F&& tag_column) const {
-    std::string s = fmt::format("| name | {} | what it is | parameters (defaults) |\n|---|---|---|---|\n", tag_header);
+    std::string s =
+        fmt::format("| name | {} | what it is | parameters (defaults) |\n|---|---|---|---|\n", tag_header);
     for (const auto& e : m_entries) {
       std::string params;
       for (const auto& p : e.params)
-        params += fmt::format("{}`{}={}`: {}", params.empty() ? "" : "; ", p.name, default_text(p), cell(p.help));
+        params +=
+            fmt::format("{}`{}={}`: {}", params.empty() ? "" : "; ", p.name, default_text(p), cell(p.help));
       s += fmt::format("| `{}` | {} | {} | {} |\n", e.name, tag_column(e), cell(e.help),
                        params.empty() ? "-" : params);
     }

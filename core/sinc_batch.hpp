@@ -34,5 +34,4 @@ inline void sinc_row(const float* table, float table_end, float table_last, floa
 }
 constexpr int kSincRowLanes = 8;
 
-
 }  // namespace splat

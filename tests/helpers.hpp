@@ -7,11 +7,11 @@
 #include <doctest/doctest.h>
 
 #include "core/cpu_dispatch.hpp"
-#include "splat/backward/backward.hpp"
 #include "core/filter_registry.hpp"
 #include "core/homography.hpp"
 #include "core/homography_map.hpp"
 #include "core/texture.hpp"
+#include "splat/backward/backward.hpp"
 
 namespace splat::test {
 
@@ -34,7 +34,8 @@ Image warp(const Image& image, const Homography& h, const std::string& spec, int
 template <class Fn>
 Fn fast_build(const CpuDispatch<Fn>& builds) {
   if (cpu_supports(builds.fast_isa())) return builds.fast();
-  MESSAGE("SKIPPED: this CPU has no " << to_string(builds.fast_isa()) << ": only the portable build was checked");
+  MESSAGE("SKIPPED: this CPU has no " << to_string(builds.fast_isa())
+                                      << ": only the portable build was checked");
   return builds.portable();
 }
 

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "core/block_sum.hpp"
-#include "splat/forward/exact_offsets.hpp"
-#include "helpers.hpp"
 #include "core/kernel1d.hpp"
-#include "splat/forward/polygon_band.hpp"
 #include "core/sinc_batch.hpp"
+#include "helpers.hpp"
+#include "splat/forward/exact_offsets.hpp"
+#include "splat/forward/polygon_band.hpp"
 #include "splat/forward/splat_sums.hpp"
 
 using namespace splat;
@@ -117,10 +117,9 @@ TEST_CASE("weighted_block_sum: the AVX build and the portable build give the sum
       for (int i = 0; i < n; ++i) ws[i] = w4[i].store()[0];
       std::vector<V4> scratch(n);
       const Rgba chosen = fast(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows).store();
-      const Rgba sse2 =
-          weighted_block_sum_builds.portable()(ws.data(), scratch.data(), wt.data(), first, texels.width(), n,
-                                               rows)
-              .store();
+      const Rgba sse2 = weighted_block_sum_builds
+                            .portable()(ws.data(), scratch.data(), wt.data(), first, texels.width(), n, rows)
+                            .store();
       // The reference: the definition, row by row, through weighted_row_sum.
       V4 acc = V4::zero();
       double exact[4] = {0, 0, 0, 0};
@@ -300,9 +299,9 @@ TEST_CASE("jsinc_weights and sinc_row: the build in use gives the portable build
   const float inv_s = 1 / 1.7f, inv_t = 1.0f;
   std::vector<float> a(n), b(n), ra(n), rb(n);
   test::fast_build(jsinc_weights_builds)(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(),
-                                          dt.data(), a.data(), n);
-  jsinc_weights_builds.portable()(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(), dt.data(),
-                                  b.data(), n);
+                                         dt.data(), a.data(), n);
+  jsinc_weights_builds.portable()(k.table(), k.table_end(), k.table_last(), inv_s, inv_t, ds.data(),
+                                  dt.data(), b.data(), n);
   test::fast_build(sinc_row_builds)(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, ra.data(), n);
   sinc_row_builds.portable()(k.table(), k.table_end(), k.table_last(), -3.9f, inv_s, rb.data(), n);
   int mismatches = 0, nonzero = 0;

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "helpers.hpp"
 #include "core/image_io.hpp"
+#include "helpers.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;

@@ -108,7 +108,8 @@ TEST_CASE("docs/filters.md's filter table is the one --filter-table prints from 
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string table = test::read_file(d + "/table.md");
   const std::string doc = test::read_file(SPLAT_SOURCE_DIR "/docs/filters.md");
-  const std::string begin = "<!-- filter-table: splat --filter-table -->\n", end = "<!-- end of filter-table -->";
+  const std::string begin = "<!-- filter-table: splat --filter-table -->\n",
+                    end = "<!-- end of filter-table -->";
   const size_t a = doc.find(begin), b = doc.find(end);
   REQUIRE(a != std::string::npos);
   REQUIRE(b != std::string::npos);
@@ -116,8 +117,8 @@ TEST_CASE("docs/filters.md's filter table is the one --filter-table prints from 
   CHECK(doc.substr(a + begin.size(), b - a - begin.size()) == table);
   // Every entry of the registry has its row, the kernels with both mappings.
   for (const auto& e : filter_registry().entries())
-    CHECK(table.find("| `" + e.name + "` | " + (e.has_tag("forward") ? "backward, forward" : "backward") + " |") !=
-          std::string::npos);
+    CHECK(table.find("| `" + e.name + "` | " + (e.has_tag("forward") ? "backward, forward" : "backward") +
+                     " |") != std::string::npos);
 }
 
 TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are the same bytes") {

@@ -5,8 +5,8 @@
 #include <cstring>
 #include <mutex>
 
-#include "helpers.hpp"
 #include "core/metrics.hpp"
+#include "helpers.hpp"
 
 using namespace splat;
 

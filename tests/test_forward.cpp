@@ -7,11 +7,11 @@
 
 #include <fmt/format.h>
 
-#include "splat/forward/forward_warp.hpp"
 #include "core/filters/kernels.hpp"
-#include "helpers.hpp"
 #include "core/metrics.hpp"
 #include "core/procedural.hpp"
+#include "helpers.hpp"
+#include "splat/forward/forward_warp.hpp"
 
 using namespace splat;
 
@@ -107,8 +107,8 @@ TEST_CASE_TEMPLATE_DEFINE("forward output is bitwise identical for 1 and 2 threa
   const Image in = test::noise_image(96, 96, 3);
   const ForwardWarpResult a = forward(in, perspective(), K::name, 90, 80, 1);
   const ForwardWarpResult b = forward(in, perspective(), K::name, 90, 80, 2);
-  CHECK(std::memcmp(a.splats.color.data(), b.splats.color.data(), a.splats.color.pixel_count() * sizeof(Rgba)) ==
-        0);
+  CHECK(std::memcmp(a.splats.color.data(), b.splats.color.data(),
+                    a.splats.color.pixel_count() * sizeof(Rgba)) == 0);
   CHECK(a.splats.weight == b.splats.weight);
   CHECK(*std::max_element(a.splats.weight.begin(), a.splats.weight.end()) > 0.5);  // it splatted
 }

@@ -6,10 +6,10 @@
 #include <fmt/format.h>
 #include <fstream>
 
-#include "helpers.hpp"
 #include "core/metrics.hpp"
-#include "splat/scene/scene.hpp"
+#include "helpers.hpp"
 #include "splat/render/render_scene.hpp"
+#include "splat/scene/scene.hpp"
 
 using namespace splat;
 

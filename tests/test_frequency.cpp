@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "core/grating.hpp"
-#include "splat/studies/grating_measure.hpp"
 #include "helpers.hpp"
+#include "splat/studies/grating_measure.hpp"
 
 using namespace splat;
 

@@ -4,8 +4,8 @@
 
 #include "core/color.hpp"
 #include "core/error.hpp"
-#include "helpers.hpp"
 #include "core/image_io.hpp"
+#include "helpers.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;

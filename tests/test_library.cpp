@@ -46,4 +46,3 @@ TEST_CASE("splat::version() is the project's version, MAJOR.MINOR.PATCH") {
 }
 
 TEST_SUITE_END();
-

@@ -9,9 +9,9 @@
 #include "core/boundary.hpp"
 #include "core/comparison.hpp"
 #include "core/distance.hpp"
-#include "helpers.hpp"
 #include "core/metrics.hpp"
 #include "core/ssim.hpp"
+#include "helpers.hpp"
 
 using namespace splat;
 

@@ -6,14 +6,14 @@
 
 #include <fmt/format.h>
 
-#include "helpers.hpp"
-#include "splat/backward/mesh_map.hpp"
 #include "core/procedural.hpp"
+#include "helpers.hpp"
 #include "mesh/raster.hpp"
+#include "mesh/shapes.hpp"
+#include "splat/backward/mesh_map.hpp"
+#include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_objects.hpp"
-#include "splat/render/render_scene.hpp"
-#include "mesh/shapes.hpp"
 
 using namespace splat;
 

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "mesh/camera.hpp"
 #include "core/metrics.hpp"
+#include "mesh/camera.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/scene/scene.hpp"
 

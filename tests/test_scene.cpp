@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "helpers.hpp"
 #include "core/image_io.hpp"
+#include "helpers.hpp"
 #include "splat/scene/scene.hpp"
 
 using namespace splat;
@@ -58,7 +58,6 @@ TEST_CASE("bad scene values are errors naming the file and the JSON pointer") {
         "s.json:/camera: camera fov_y_deg must be in (0, 180)");
 }
 
-
 TEST_CASE("--set overrides one value by its dotted path, parsed as JSON") {
   nlohmann::json j = nlohmann::json::parse(kGood);
   apply_override(j, "camera.width=96");
@@ -70,6 +69,5 @@ TEST_CASE("--set overrides one value by its dotted path, parsed as JSON") {
   CHECK_THROWS_AS(apply_override(j, "camera"), UsageError);
   CHECK_THROWS_AS(apply_override(j, "lights.0.color=1"), UsageError);
 }
-
 
 TEST_SUITE_END();

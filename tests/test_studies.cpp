@@ -12,9 +12,9 @@
 
 #include "core/comparison.hpp"
 #include "core/grating.hpp"
-#include "splat/studies/grating_measure.hpp"
-#include "helpers.hpp"
 #include "core/image_io.hpp"
+#include "helpers.hpp"
+#include "splat/studies/grating_measure.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;

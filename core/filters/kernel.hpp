@@ -27,7 +27,8 @@ concept TextureKernel = requires(const K& k, const Mat2& jacobian, const typenam
   { k.half_extent(f) } -> std::convertible_to<Vec2>;
   /// rho at the texture offset (ds, dt).
   { k.weight(f, d, d) } -> std::convertible_to<float>;
-} && (!K::separable || requires(const K& k, const typename K::Footprint& f, float d) {
+}
+&&(!K::separable || requires(const K& k, const typename K::Footprint& f, float d) {
   { k.weight_s(f, d) } -> std::convertible_to<float>;
   { k.weight_t(f, d) } -> std::convertible_to<float>;
 });

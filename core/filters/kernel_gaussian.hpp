@@ -21,18 +21,22 @@ struct GaussianKernel {
   double cutoff = 3.0;  ///< the cut, in standard deviations
 
   struct Footprint {
-    float inv_s, inv_t;      ///< 1 / sigma_s, 1 / sigma_t (the footprint's scales)
-    float a, norm;           ///< g(x) = norm exp(-a x^2) for |x| < reach
-    float reach;             ///< cutoff * sigma
+    float inv_s, inv_t;  ///< 1 / sigma_s, 1 / sigma_t (the footprint's scales)
+    float a, norm;       ///< g(x) = norm exp(-a x^2) for |x| < reach
+    float reach;         ///< cutoff * sigma
     double sigma_s, sigma_t;
   };
 
   Footprint footprint(const Mat2& jacobian) const {
     const AxisFootprint f = axis_footprint(jacobian, FootprintRule::rows);
     const double norm = 1 / (sigma * std::sqrt(2 * M_PI) * std::erf(cutoff / std::sqrt(2.0)));
-    return {static_cast<float>(1 / f.sigma_s), static_cast<float>(1 / f.sigma_t),
-            static_cast<float>(1 / (2 * sigma * sigma)), static_cast<float>(norm),
-            static_cast<float>(cutoff * sigma), f.sigma_s, f.sigma_t};
+    return {static_cast<float>(1 / f.sigma_s),
+            static_cast<float>(1 / f.sigma_t),
+            static_cast<float>(1 / (2 * sigma * sigma)),
+            static_cast<float>(norm),
+            static_cast<float>(cutoff * sigma),
+            f.sigma_s,
+            f.sigma_t};
   }
   double extent(const Footprint& f) const { return std::max(f.sigma_s, f.sigma_t); }
   Vec2 half_extent(const Footprint& f) const { return {f.reach * f.sigma_s, f.reach * f.sigma_t}; }

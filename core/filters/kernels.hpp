@@ -18,7 +18,8 @@
 
 namespace splat {
 
-using SplatKernels = std::tuple<JsincKernel, JsincAnisoKernel, EwaKernel, GaussianKernel, TentKernel, BoxKernel>;
+using SplatKernels =
+    std::tuple<JsincKernel, JsincAnisoKernel, EwaKernel, GaussianKernel, TentKernel, BoxKernel>;
 
 /// f.template operator()<K...>() with K... the list's kernels: the one way the code below (and the
 /// tests) walk the list, without making a kernel.

@@ -1,8 +1,8 @@
 // Loads a scene, renders it by both mappings with splat's own filters, writes the forward render
 // and prints how far it is from the backward one and how much weight leaked.
 //   consumer SCENE.json OUT.png
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <string>
 

@@ -16,8 +16,8 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "splat/scene/scene.hpp"
 #include "splat/render/render_scene.hpp"
+#include "splat/scene/scene.hpp"
 
 extern char** environ;
 

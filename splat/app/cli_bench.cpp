@@ -16,14 +16,14 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
-#include "splat/app/bench_render.hpp"
-#include "splat/app/commands.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/homography.hpp"
 #include "core/image_io.hpp"
 #include "core/metrics.hpp"
 #include "core/procedural.hpp"
+#include "splat/app/bench_render.hpp"
+#include "splat/app/commands.hpp"
 
 namespace splat {
 

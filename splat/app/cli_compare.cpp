@@ -14,12 +14,12 @@
 #include <fmt/format.h>
 
 #include "core/boundary.hpp"
-#include "splat/app/commands.hpp"
 #include "core/comparison.hpp"
 #include "core/distance.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/image_io.hpp"
+#include "splat/app/commands.hpp"
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_objects.hpp"
 #include "splat/studies/study.hpp"

@@ -10,13 +10,13 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include "splat/app/commands.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/image_io.hpp"
+#include "splat/app/commands.hpp"
+#include "splat/app/warp_options.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/scene/scene.hpp"
-#include "splat/app/warp_options.hpp"
 
 namespace splat {
 

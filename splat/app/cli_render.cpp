@@ -10,13 +10,13 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include "splat/render/aov_images.hpp"
-#include "splat/app/commands.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/image_io.hpp"
-#include "splat/scene/scene.hpp"
+#include "splat/app/commands.hpp"
+#include "splat/render/aov_images.hpp"
 #include "splat/render/render_scene.hpp"
+#include "splat/scene/scene.hpp"
 
 namespace splat {
 

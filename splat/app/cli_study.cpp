@@ -4,8 +4,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "splat/app/commands.hpp"
 #include "core/error.hpp"
+#include "splat/app/commands.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/studies/study.hpp"
 
@@ -118,7 +118,8 @@ Command add_study_command(CLI::App& app) {
       take_common(a->sweep_common, a->pixel[1], a->sweep_out, o);
       o.scenes = split_list(a->sweep_scenes);
       o.filters = split_list(a->sweep_filters);
-      for (const std::string& m : split_list(a->sweep_mappings)) o.mappings.push_back(parse_mapping(m, "--mappings"));
+      for (const std::string& m : split_list(a->sweep_mappings))
+        o.mappings.push_back(parse_mapping(m, "--mappings"));
       std::tie(o.shard, o.shards) = parse_shard(a->sweep_shard);
       study_sweep(o);
     } else if (f->parsed()) {

@@ -3,9 +3,9 @@
 
 #include <iostream>
 
-#include "splat/app/commands.hpp"
 #include "core/image_io.hpp"
 #include "core/procedural.hpp"
+#include "splat/app/commands.hpp"
 
 namespace splat {
 

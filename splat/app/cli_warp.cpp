@@ -9,17 +9,17 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include "splat/backward/backward.hpp"
-#include "splat/app/commands.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
-#include "splat/forward/forward_warp.hpp"
 #include "core/homography_map.hpp"
 #include "core/image_io.hpp"
 #include "core/mapping.hpp"
 #include "core/parallel.hpp"
+#include "splat/app/commands.hpp"
 #include "splat/app/warp_options.hpp"
+#include "splat/backward/backward.hpp"
+#include "splat/forward/forward_warp.hpp"
 
 namespace splat {
 

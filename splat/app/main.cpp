@@ -7,10 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "splat/app/commands.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
+#include "splat/app/commands.hpp"
 #include "splat/version.hpp"
 
 int main(int argc, char** argv) {

@@ -2,13 +2,13 @@
 
 #include <tbb/parallel_for.h>
 
-#include "splat/backward/backward.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
-#include "splat/backward/mesh_map.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "mesh/raster.hpp"
+#include "splat/backward/backward.hpp"
+#include "splat/backward/mesh_map.hpp"
 #include "splat/scene/scene_objects.hpp"
 #include "splat/scene/shading.hpp"
 #include "splat/scene/surface_point.hpp"

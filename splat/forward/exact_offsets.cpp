@@ -6,7 +6,6 @@
 #include <immintrin.h>
 #endif
 
-
 namespace splat {
 
 void exact_offsets_portable(const ExactMap& map, const float* __restrict dx, const float* __restrict dy,

@@ -5,8 +5,8 @@
 /// whose image lies on or beyond the horizon (w <= 0 under H^-1) are dropped and counted.
 
 #include "core/homography.hpp"
-#include "splat/forward/splatter.hpp"
 #include "core/texture.hpp"
+#include "splat/forward/splatter.hpp"
 
 namespace splat {
 

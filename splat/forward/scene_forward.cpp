@@ -14,11 +14,11 @@
 #include "core/footprint.hpp"
 #include "core/parallel.hpp"
 #include "mesh/raster.hpp"
-#include "splat/scene/scene_objects.hpp"
 #include "splat/forward/scene_forward.hpp"
-#include "splat/scene/shading.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/forward/surface_samples.hpp"
+#include "splat/scene/scene_objects.hpp"
+#include "splat/scene/shading.hpp"
 
 namespace splat {
 

@@ -9,7 +9,6 @@
 #include <emmintrin.h>
 #endif
 
-
 namespace splat {
 
 namespace {

@@ -13,15 +13,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
-#include "splat/forward/exact_offsets.hpp"
 #include "core/error.hpp"
 #include "core/filters/kernels.hpp"
 #include "core/footprint.hpp"
 #include "core/parallel.hpp"
 #include "core/polygon.hpp"
-#include "splat/forward/polygon_band.hpp"
 #include "core/rounding.hpp"
 #include "core/sinc_batch.hpp"
+#include "splat/forward/exact_offsets.hpp"
+#include "splat/forward/polygon_band.hpp"
 #include "splat/forward/splat_sums.hpp"
 
 namespace splat {

@@ -52,9 +52,15 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
 // One face of one object: its corners in world space and in level-0 texels, the affine map
 // p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
 struct FaceSampler {
-  FaceSampler(const Camera& camera, const Texture& texture, const TriangleMesh& mesh, const SampleOptions& options,
-              JobSamples& out, SampleCounts& counts, bool cull_back_faces)
-      : camera(camera), texture(texture), mesh(mesh), options(options), k(camera.k()), out(out), counts(counts),
+  FaceSampler(const Camera& camera, const Texture& texture, const TriangleMesh& mesh,
+              const SampleOptions& options, JobSamples& out, SampleCounts& counts, bool cull_back_faces)
+      : camera(camera),
+        texture(texture),
+        mesh(mesh),
+        options(options),
+        k(camera.k()),
+        out(out),
+        counts(counts),
         cull_back_faces(cull_back_faces) {}
 
   // Sets the sampler to face f, with a lattice for each of levels + 1 levels; false if the face
@@ -545,7 +551,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         overflow.clear();
         if (plan.object_levels[plan.jobs[ji].object] == 0) SplatList().swap(overflow);
         JobSamples& out = sinks[slot];
-        out = {wave_buffer.data() + share_start[slot], share_start[slot + 1] - share_start[slot], 0, &overflow};
+        out = {wave_buffer.data() + share_start[slot], share_start[slot + 1] - share_start[slot], 0,
+               &overflow};
         sample_job(plan.jobs[ji], objects[plan.jobs[ji].object], camera, options, plan, out, counts, r.maps,
                    made);
         job_counts[slot] = std::move(counts);

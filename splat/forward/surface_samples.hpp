@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "splat/scene/scene_objects.hpp"
 #include "splat/forward/splatter.hpp"
+#include "splat/scene/scene_objects.hpp"
 
 namespace splat {
 

@@ -6,7 +6,8 @@
 namespace splat {
 
 SceneRender render_scene(const Scene& scene, Mapping mapping, const SceneRenderOptions& options) {
-  return mapping == Mapping::forward ? render_scene_forward(scene, options) : render_scene_backward(scene, options);
+  return mapping == Mapping::forward ? render_scene_forward(scene, options)
+                                     : render_scene_backward(scene, options);
 }
 
 }  // namespace splat

@@ -183,7 +183,8 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
   if (root.has("render")) {
     JsonReader re = root.child("render");
     root.mark("render");
-    s.render.mapping = parse_mapping(re.choice("mapping", to_string(s.render.mapping), {"forward", "backward"}), "");
+    s.render.mapping =
+        parse_mapping(re.choice("mapping", to_string(s.render.mapping), {"forward", "backward"}), "");
     s.render.filter = re.text("filter", s.render.filter);
     s.render.filter_where = re.where("filter");
     s.render.visibility =

@@ -7,11 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mesh/camera.hpp"
 #include "core/image_io.hpp"
 #include "core/mapping.hpp"
 #include "core/params.hpp"
 #include "core/texture.hpp"
+#include "mesh/camera.hpp"
 #include "mesh/uv.hpp"
 
 namespace splat {

@@ -3,9 +3,9 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
-#include "mesh/load.hpp"
 #include "core/memory_budget.hpp"
 #include "core/procedural.hpp"
+#include "mesh/load.hpp"
 #include "mesh/shapes.hpp"
 
 namespace splat {

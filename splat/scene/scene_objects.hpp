@@ -9,11 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mesh/camera.hpp"
 #include "core/filter.hpp"
+#include "mesh/camera.hpp"
 #include "mesh/raster.hpp"
-#include "splat/scene/scene.hpp"
 #include "mesh/triangle_mesh.hpp"
+#include "splat/scene/scene.hpp"
 
 namespace splat {
 

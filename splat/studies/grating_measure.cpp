@@ -4,14 +4,14 @@
 
 #include <fmt/format.h>
 
-#include "splat/backward/backward.hpp"
 #include "core/filter_registry.hpp"
-#include "splat/forward/forward_warp.hpp"
 #include "core/grating.hpp"
 #include "core/homography.hpp"
 #include "core/homography_map.hpp"
 #include "core/procedural.hpp"
 #include "core/texture.hpp"
+#include "splat/backward/backward.hpp"
+#include "splat/forward/forward_warp.hpp"
 
 namespace splat {
 

@@ -11,16 +11,16 @@
 
 #include <fmt/format.h>
 
-#include "splat/render/aov_images.hpp"
 #include "core/boundary.hpp"
 #include "core/distance.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
-#include "splat/studies/plot.hpp"
-#include "splat/reference/reference.hpp"
-#include "splat/render/render_scene.hpp"
 #include "splat/forward/splatter.hpp"
+#include "splat/reference/reference.hpp"
+#include "splat/render/aov_images.hpp"
+#include "splat/render/render_scene.hpp"
+#include "splat/studies/plot.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {
@@ -39,9 +39,11 @@ const std::vector<Variant>& variants() {
   static const std::vector<Variant> v = {
       {"backward", Mapping::backward, "", "", "per-pixel resampling"},
       {"forward-normalize", Mapping::forward, "normalize", "mesh-depth", "the paper: sum w c / sum w"},
-      {"forward-alpha", Mapping::forward, "alpha", "mesh-depth", "remedy: weight as coverage, over the background"},
+      {"forward-alpha", Mapping::forward, "alpha", "mesh-depth",
+       "remedy: weight as coverage, over the background"},
       {"forward-none", Mapping::forward, "none", "mesh-depth", "no division: sum w c"},
-      {"forward-clip", Mapping::forward, "normalize", "coverage", "remedy: splats clipped to the mesh's coverage"},
+      {"forward-clip", Mapping::forward, "normalize", "coverage",
+       "remedy: splats clipped to the mesh's coverage"},
       {"forward-fuzzy", Mapping::forward, "normalize", "fuzzy", "visibility by depth tolerance only"},
       {"forward-novis", Mapping::forward, "normalize", "none", "no visibility: every splat lands"},
   };

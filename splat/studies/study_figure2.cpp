@@ -14,9 +14,9 @@
 #include "core/boundary.hpp"
 #include "core/distance.hpp"
 #include "core/files.hpp"
-#include "splat/studies/montage.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
+#include "splat/studies/montage.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {
@@ -99,8 +99,7 @@ nlohmann::json study_figure2(const Figure2Options& o) {
     so.filter_where = "figure2";
     so.threads = o.threads;
     so.quiet = o.quiet;
-    const SceneRender r =
-        render_scene(s, so);
+    const SceneRender r = render_scene(s, so);
     const Comparison c = compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709);
     const std::string stem = fmt::format("{}-{}", e.filter.substr(0, e.filter.find(':')), e.mapping);
     write_png(o.out_dir / (stem + ".png"), r.color);

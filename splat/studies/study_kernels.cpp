@@ -18,11 +18,11 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
-#include "splat/studies/grating_measure.hpp"
 #include "core/image_io.hpp"
 #include "core/kernel1d.hpp"
-#include "splat/studies/plot.hpp"
 #include "splat/forward/splatter.hpp"
+#include "splat/studies/grating_measure.hpp"
+#include "splat/studies/plot.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {

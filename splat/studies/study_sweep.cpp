@@ -19,10 +19,10 @@
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
 #include "core/image_io.hpp"
-#include "splat/studies/montage.hpp"
+#include "splat/forward/splatter.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
-#include "splat/forward/splatter.hpp"
+#include "splat/studies/montage.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {
@@ -190,9 +190,9 @@ nlohmann::json study_sweep(const SweepOptions& o) {
     const Comparison k =
         compare_images(display_values(r.color), ref.display, ref.distance, o.band, Luma::rec709);
     csv += fmt::format("{},\"{}\",\"{}\",{},{:.3f},{:.5f},{:.3f},{:.5f},{:.3f},{:.5f},{:.6g},{},{:.3f},{}\n",
-                       c.index, c.scene, c.filter, to_string(c.mapping), k.all.psnr, k.all.ssim, k.interior.psnr,
-                       k.interior.ssim, k.boundary.psnr, k.boundary.ssim, k.all.mse, k.boundary.pixels,
-                       seconds, cell_image(c));
+                       c.index, c.scene, c.filter, to_string(c.mapping), k.all.psnr, k.all.ssim,
+                       k.interior.psnr, k.interior.ssim, k.boundary.psnr, k.boundary.ssim, k.all.mse,
+                       k.boundary.pixels, seconds, cell_image(c));
     if (!o.quiet)
       std::cerr << fmt::format("sweep: cell {} of {}: {} {} {}: {:.2f} dB\n", c.index + 1, cells.size(),
                                c.scene, c.filter, to_string(c.mapping), k.all.psnr);
