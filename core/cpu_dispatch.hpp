@@ -4,8 +4,8 @@
 /// exact_offsets and add_rows). Each has a portable build, named X_portable, which GCC
 /// vectorizes for SSE2, and one for AVX or AVX2, named X_avx / X_avx2; every build does the same
 /// float operations in the same order (no FMA), so the choice changes speed, never a result.
-/// The build is picked once, when the program loads, and called through one pointer (a wrapper
-/// with a first-call guard cost a tenth of the block sum's own instructions).
+/// The build is picked once, when the program loads, and called through one pointer: no
+/// first-call guard in loops called once per lookup or splat.
 ///
 /// Setting SPLAT_ISA=portable in the environment forces every portable build, so that a whole
 /// run (the tool or the tests) can be checked on the builds any x86-64 machine runs.

@@ -28,7 +28,7 @@ std::vector<ParamInfo> sinc_params(bool with_rule) {
 }
 
 // Tables are shared by every filter of the same (radius, window, beta): building one (its
-// normalizing integral takes 2^16 evaluations) was a fixed cost of every render, a few ms.
+// normalizing integral takes 2^16 evaluations) would be a fixed cost of every filter made.
 std::shared_ptr<const WindowedSinc> make_sinc(const Params& p) {
   const double radius = p.number_in("radius", 0.5, 16);
   const Window window = parse_window(p.choice("window", {"lanczos", "hann", "kaiser", "none"}), p.where());

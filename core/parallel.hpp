@@ -57,8 +57,7 @@ inline void touch_pages(void* p, size_t bytes, int threads) {
 }
 
 /// v = n copies of value, the fresh buffer's pages faulted in from `threads` threads first: a
-/// serial fill of a per-pixel buffer was mostly its first touch (the G-buffer's 8 B a pixel
-/// was all of the raster stage of a plane: 61 ms at 2048^2).
+/// serial fill of a per-pixel buffer is mostly its first touch, which then runs on one core.
 template <class T, class A>
 void assign_touched(std::vector<T, A>& v, size_t n, const T& value, int threads) {
   if (v.capacity() < n) {

@@ -188,8 +188,8 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
       }
     });
   });
-  // Sized first: grown by doubling, the face list's copies into fresh pages took 20 to 30 ms of
-  // this serial loop on the bunny's 69k faces, against 2 ms now.
+  // Sized first: grown by doubling, the face list would be copied into fresh pages inside this
+  // serial loop.
   std::vector<int32_t> drawn;  // setups index of each face id
   const size_t drawn_count =
       std::count_if(setups.begin(), setups.end(), [](const Setup& su) { return su.kind == Setup::drawn; });

@@ -22,8 +22,8 @@ MeshReport validate(TriangleMesh& mesh) {
   r.faces_read = mesh.faces.size();
   // Pass 1: each face's fate. Duplicates by position, not index: readers (OpenMesh among them)
   // re-add a face that would make an edge non-manifold with fresh copies of its vertices. A
-  // face's key is its corners in sorted order; sorting the keys finds the repeats (a std::set
-  // of them took about 35 ms of the bunny's setup), and the first face of each key is kept.
+  // face's key is its corners in sorted order; sorting the keys finds the repeats (no
+  // node per face, as a std::set would allocate), and the first face of each key is kept.
   enum Fate : uint8_t { kept, non_finite, degenerate, duplicate };
   std::vector<Fate> fate(mesh.faces.size(), kept);
   std::vector<std::pair<std::array<double, 9>, size_t>> keys;
@@ -119,8 +119,8 @@ Eigen::Matrix<double, 3, 2> tangent_frame(const TriangleMesh& mesh, size_t f, in
 bool is_closed(const TriangleMesh& mesh) {
   // Positions to ids, so split seam vertices are one (quantized to 1e-9 of the mesh's size:
   // a seam's two copies come from sin and cos of 0 and 2 pi, equal only to rounding); then count
-  // every undirected edge. By sorting, not maps: on the bunny (35k vertices, 105k edges) the
-  // maps' nodes took 60 ms, serial, at the start of every forward render.
+  // every undirected edge. By sorting, not maps: a map's node per vertex and edge is a
+  // serial cost at the start of every forward render.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double quantum = std::max(1e-300, 1e-9 * (hi - lo).norm());

@@ -22,19 +22,10 @@
 
 namespace splat {
 
-SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
-  Stopwatch total;
-  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
-  const Camera& camera = prepared.camera;
-  const Filter& filter = *prepared.filter;
-  require_splattable(filter, prepared.filter_spec, prepared.filter_where);
-  const std::vector<SceneObject>& objects = prepared.objects;
-  GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
-  // Splatting needs only the visible depth: the faces seen go now, not after the render.
-  std::vector<int32_t>().swap(g.face);
-  std::vector<ScreenFace>().swap(g.faces);
+namespace {
 
-  const int w = camera.width(), h = camera.height();
+// The scene's render.* keys as the splatter's options.
+SplatOptions splat_options(const Scene& scene, int threads) {
   SplatOptions so;
   so.visibility = scene.render.visibility == "fuzzy"      ? Visibility::fuzzy
                   : scene.render.visibility == "none"     ? Visibility::none
@@ -46,52 +37,33 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   so.depth_tolerance = scene.render.depth_tolerance;
   so.min_weight = static_cast<float>(scene.render.min_weight);
   so.support = scene.render.splat_support == "kernel" ? SplatSupport::kernel : SplatSupport::footprint;
-  so.threads = resolve_threads(options.threads);
-  const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
-                        static_cast<float>(scene.background.z()), 0.0f};
+  so.threads = resolve_threads(threads);
+  return so;
+}
 
-  // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
-  // never all held: the render keeps one set of per-pixel sums and one wave of samples.
-  Stopwatch sample_clock;
-  SampleOptions sample_options;
-  sample_options.max_footprint = splat_max_footprint(filter);
-  sample_options.pyramid = scene.render.forward_levels == "pyramid" ||
-                           (scene.render.forward_levels == "auto" &&
-                            level0_sample_count(objects) > static_cast<double>(sample_options.budget));
-  sample_options.where = scene.file;
-  SurfaceSamples samples;  // its maps are filled before each wave is splatted
-  Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
-  Splatter splatter(filter, samples.maps, g.depth, w, h, so);
-  double splat_seconds = sums_clock.seconds();
-  uint64_t splat_count = 0;
-  stream_surface_samples(objects, camera, sample_options, options.threads, samples,
-                         [&](std::span<const std::span<const Splat>> parts) {
-                           Stopwatch clock;
-                           for (const auto& part : parts) splat_count += part.size();
-                           splatter.add(parts);
-                           splat_seconds += clock.seconds();
-                         });
-  const std::vector<SampleCounts>& counts = samples.counts;
-  const Mat3 k = camera.k();
-  Stopwatch finish_clock;
-  SplatResult sr = splatter.finish(background);
-  splat_seconds += finish_clock.seconds();
-  const double sample_seconds = sample_clock.seconds() - splat_seconds;
+// Level 0 (one sample per texel) unless the scene asks for the pyramid, or `auto` finds level 0
+// past the sample budget.
+SampleOptions sample_options(const Scene& scene, const Filter& filter,
+                             const std::vector<SceneObject>& objects) {
+  SampleOptions o;
+  o.max_footprint = splat_max_footprint(filter);
+  o.pyramid =
+      scene.render.forward_levels == "pyramid" ||
+      (scene.render.forward_levels == "auto" && level0_sample_count(objects) > static_cast<double>(o.budget));
+  o.where = scene.file;
+  return o;
+}
 
-  // Deferred shading with the splatted normals, identical to the backward renderer's.
-  Stopwatch shade_clock;
-  SceneRender out;
-  out.color = std::move(sr.color);
-  out.depth = std::move(sr.depth);  // sum w d / sum w: where the splats put the surface
-  out.normal = std::move(sr.normal);
-  out.weight = std::move(sr.weight);
-  out.count = std::move(sr.count);
-  out.guarded = std::move(sr.guarded_mask);
-  const Mat3 k_inv = k.inverse();
+// Deferred shading with the splatted normals (docs/design.md section 6), identical to the
+// backward renderer's; under `alpha` the surface color is shaded, then composited again.
+void shade_splats(const Scene& scene, const Camera& camera, const Rgba& background, int threads,
+                  SceneRender& out) {
+  const int w = camera.width(), h = camera.height();
+  const Mat3 k_inv = camera.k().inverse();
   Mat3 to_world;  // camera -> world rotation, from the camera's own map
   for (int c = 0; c < 3; ++c) to_world.col(c) = camera.to_camera(scene.camera.eye + Vec3::Unit(c));
   to_world.transposeInPlace();
-  in_arena(so.threads, [&] {
+  in_arena(threads, [&] {
     tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
@@ -102,7 +74,6 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
         Rgba c = out.color.at(x, y);
         const float alpha = c.a;
         if (scene.render.normalization == "alpha") {
-          // shade the surface color, then composite again over the background
           const Rgba surface{(c.r - (1 - alpha) * background.r) / std::max(alpha, 1e-6f),
                              (c.g - (1 - alpha) * background.g) / std::max(alpha, 1e-6f),
                              (c.b - (1 - alpha) * background.b) / std::max(alpha, 1e-6f), 1};
@@ -117,13 +88,14 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
       }
     });
   });
-  const double shade_seconds = shade_clock.seconds();
+}
 
+// Each object's samples, culled by cause, and pyramid skips, for --stats-json.
+nlohmann::json object_sample_stats(const std::vector<SceneObject>& objects,
+                                   const std::vector<SampleCounts>& counts) {
   nlohmann::json per_object = nlohmann::json::array();
-  uint64_t made = 0;
   for (size_t o = 0; o < objects.size(); ++o) {
     const SampleCounts& c = counts[o];
-    made += c.made;
     nlohmann::json stats = object_stats(objects[o]);
     stats["samples"] = c.made;
     stats["culled"] = {{"outside_texture", c.outside_texture},
@@ -137,6 +109,62 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
     stats["samples_by_level"] = c.by_level;
     per_object.push_back(std::move(stats));
   }
+  return per_object;
+}
+
+}  // namespace
+
+SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
+  Stopwatch total;
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
+  const Camera& camera = prepared.camera;
+  const Filter& filter = *prepared.filter;
+  require_splattable(filter, prepared.filter_spec, prepared.filter_where);
+  const std::vector<SceneObject>& objects = prepared.objects;
+  GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
+  // Splatting needs only the visible depth: the faces seen go now, not after the render.
+  std::vector<int32_t>().swap(g.face);
+  std::vector<ScreenFace>().swap(g.faces);
+
+  const int w = camera.width(), h = camera.height();
+  const SplatOptions so = splat_options(scene, options.threads);
+  const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
+                        static_cast<float>(scene.background.z()), 0.0f};
+
+  // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
+  // never all held: the render keeps one set of per-pixel sums and one wave of samples.
+  Stopwatch sample_clock;
+  const SampleOptions sampling = sample_options(scene, filter, objects);
+  SurfaceSamples samples;  // its maps are filled before each wave is splatted
+  Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
+  Splatter splatter(filter, samples.maps, g.depth, w, h, so);
+  double splat_seconds = sums_clock.seconds();
+  uint64_t splat_count = 0;
+  stream_surface_samples(objects, camera, sampling, options.threads, samples,
+                         [&](std::span<const std::span<const Splat>> parts) {
+                           Stopwatch clock;
+                           for (const auto& part : parts) splat_count += part.size();
+                           splatter.add(parts);
+                           splat_seconds += clock.seconds();
+                         });
+  Stopwatch finish_clock;
+  SplatResult sr = splatter.finish(background);
+  splat_seconds += finish_clock.seconds();
+  const double sample_seconds = sample_clock.seconds() - splat_seconds;
+
+  Stopwatch shade_clock;
+  SceneRender out;
+  out.color = std::move(sr.color);
+  out.depth = std::move(sr.depth);  // sum w d / sum w: where the splats put the surface
+  out.normal = std::move(sr.normal);
+  out.weight = std::move(sr.weight);
+  out.count = std::move(sr.count);
+  out.guarded = std::move(sr.guarded_mask);
+  shade_splats(scene, camera, background, so.threads, out);
+  const double shade_seconds = shade_clock.seconds();
+
+  uint64_t made = 0;
+  for (const SampleCounts& c : samples.counts) made += c.made;
   double weight_sum = 0;
   uint64_t weighted = 0;
   for (size_t i = 0; i < out.weight.size(); ++i)
@@ -149,7 +177,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"min_weight", scene.render.min_weight},
                {"splat_support", scene.render.splat_support},
                {"forward_levels", scene.render.forward_levels},
-               {"forward_pyramid_used", sample_options.pyramid},
+               {"forward_pyramid_used", sampling.pyramid},
                {"splats_clipped", sr.clipped},
                {"size", {w, h}},
                {"threads", so.threads},
@@ -162,7 +190,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"splats_out_of_view", sr.out_of_view},
                {"kernel_evaluations", sr.kernel_evaluations},
                {"guarded_pixels", sr.guarded},
-               {"objects", per_object},
+               {"objects", object_sample_stats(objects, samples.counts)},
                {"seconds",
                 {{"setup", prepared.setup_seconds},
                  {"raster", prepared.raster_seconds},

@@ -29,7 +29,7 @@ namespace splat {
 namespace {
 
 // 64 x 64 pixels: fewer splats cross a tile's edge, where their part in each tile is computed
-// anew (and a clipped one's mass once more before): bunny-text's splat stage 12% faster than at 32.
+// anew (and a clipped one's mass once more before); docs/benchmarks.md has the measurement.
 constexpr int kTile = 64;
 static_assert(kTile % kSumBlock == 0, "a tile owns whole blocks of the sums (add_rows)");
 
@@ -100,7 +100,7 @@ constexpr float kFar = 1e15f;  // squared, still a float; any kernel is zero the
 // the buffers hold whole batches, and the lanes past the last pixel are computed and ignored.
 constexpr int kLanes = 8;
 static_assert((kLanes & (kLanes - 1)) == 0, "whole_lanes rounds up with a mask");
-inline int whole_lanes(int n) {  // n >= 0; the division's sign fix-up cost 59 instructions a splat
+inline int whole_lanes(int n) {  // n >= 0: a mask, without the signed division's fix-up
   return (n + kLanes - 1) & ~(kLanes - 1);
 }
 
@@ -181,8 +181,8 @@ inline float clip_scale(double sum, double det) {
 // What binning needs of a splat, for every splat of a batch. A splat whose support lies in one
 // tile (most: a minified splat is a few pixels wide) is `deferred`: prepared by the thread that
 // splats that tile, just before it does, so its 200-odd prepared bytes never cross between the
-// cores (on two threads prepare() took twice the cycles when a batch's slots were written by
-// one core and read by the other) and take no slot in the batch's buffer.
+// cores (a slot written by one core and read by the other costs a cache miss per line) and take
+// no slot in the batch's buffer.
 template <class K>
 struct Rough {
   const Splat* splat;
@@ -214,22 +214,19 @@ bool rough_box(const K& kernel, const Splat& s, typename K::Footprint& fp, Box& 
   return true;
 }
 
-// Into p, a slot of the batch's buffer reused from batch to batch (or a tile's own): written in
-// place (a returned Prepared was a copy of its 200-odd bytes per splat), so the fields read
-// without a flag set are reset first. fp is the footprint rough_box() computed; a splat its box
-// found out of view never comes here.
+// A screen rectangle being bounded: [x0, x1] x [y0, y1], empty until a point is added.
+struct ScreenBounds {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  void add(double x, double y) {
+    x0 = std::min(x0, x), x1 = std::max(x1, x);
+    y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+};
+
+// The texture-space support around u_k: the kernel's box |du| <= h, cut across the footprint's
+// major axis where the kernel allows it (clip_to_footprint) and the support policy asks.
 template <class K>
-void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
-             int width, int height, Prepared<K>& p, const typename K::Footprint& fp) {
-  p.splat = &s;
-  p.exact = p.depth = p.clip = false;
-  p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
-  Mat2 j;
-  j << s.j11, s.j12, s.j21, s.j22;
-  p.fp = fp;
-  const Vec2 h = kernel.half_extent(p.fp);
-  const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
-  // The texture-space support around u_k: the kernel's box, for jsinc perhaps cut below.
+Polygon texture_support(const Mat2& j, const Vec2& h, SplatSupport support, Prepared<K>& p) {
   Polygon poly;
   poly.push({-h.x(), -h.y()}), poly.push({h.x(), -h.y()}), poly.push({h.x(), h.y()}),
       poly.push({-h.x(), h.y()});
@@ -250,109 +247,140 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
       }
     }
   }
+  return poly;
+}
+
+// The support past the camera's near plane cut off, as the rasterizer cuts a face there: on the
+// face's plane the depth is affine in u (to_screen's last row), so the cut is a line in texture
+// space. Beside the camera a texel's support can reach behind it, where the exact map has no
+// bounded image. False when nothing of the support is in front.
+inline bool cut_at_near_plane(const FaceMap& m, const Splat& s, const Vec2& h, Polygon& poly) {
+  // depth(u_k + du) = d0 + ds du_s + dt du_t, du in this level's texels
+  const double ds = m.to_screen(2, 0) * s.texel, dt = m.to_screen(2, 1) * s.texel;
+  const double d0 = ds * s.u + dt * s.v + m.to_screen(2, 2);
+  auto in_front = [&](const Vec2& du) { return d0 + ds * du.x() + dt * du.y() - m.near; };
+  // The support lies in the box |du| <= h, where the depth is at least d0 - |ds| h_s - |dt| h_t:
+  // one test for nearly every splat, and the corners only for those it does not clear.
+  bool cut = false;
+  if (!(d0 - std::abs(ds) * h.x() - std::abs(dt) * h.y() >= m.near))
+    for (int vi = 0; vi < poly.n; ++vi) cut |= !(in_front(poly.v[vi]) >= 0);
+  if (cut) poly = clip(poly, in_front);
+  return poly.n >= 3;
+}
+
+// The support's corners through the face map m into `exact` and p's polygon; false if one lies
+// behind the camera (the map then has no bounded image of it). Also sets p's exact map: the face
+// map in this level's texels and offset by u_k, rows (S / texel - u_k W, ...), taken about x_k,
+// so near the splat the numerators are small and floats keep them exact.
+template <class K>
+bool map_support(const FaceMap& m, const Splat& s, const Polygon& poly, Prepared<K>& p, ScreenBounds& exact) {
+  bool mapped = true;
+  for (int vi = 0; vi < poly.n; ++vi) {
+    const Vec2& du = poly.v[vi];
+    const Vec3 x = m.to_screen * Vec3((s.u + du.x()) * s.texel, (s.v + du.y()) * s.texel, 1.0);
+    if (!(x.z() > 0)) {
+      mapped = false;
+      break;
+    }
+    exact.add(x.x() / x.z(), x.y() / x.z());
+    p.qx[vi] = static_cast<float>(x.x() / x.z()), p.qy[vi] = static_cast<float>(x.y() / x.z());
+  }
+  // Exact weights past a corner behind the camera may lie outside the first-order polygon.
+  p.n = mapped ? poly.n : 0;
+  Mat3 r;
+  const double per_texel = 1.0 / s.texel;  // exact: a texel is 2^L
+  r.row(0) = m.to_texture.row(0) * per_texel - s.u * m.to_texture.row(2);
+  r.row(1) = m.to_texture.row(1) * per_texel - s.v * m.to_texture.row(2);
+  r.row(2) = m.to_texture.row(2);
+  r.col(2) = r.col(0) * double(s.x) + r.col(1) * double(s.y) + r.col(2);  // r times the shift by x_k
+  for (int c = 0; c < 3; ++c)
+    p.rs[c] = static_cast<float>(r(0, c)), p.rt[c] = static_cast<float>(r(1, c)),
+    p.rw[c] = static_cast<float>(r(2, c));
+  p.exact = true;
+  p.depth = m.has_depth;
+  return mapped;
+}
+
+// The spans pay where the polygon fills less than 3/4 of its box (a rotated footprint): p.n
+// stays, with its edges' slopes, only then.
+template <class K>
+void keep_spans(Prepared<K>& p, const ScreenBounds& box) {
+  if (p.n == 0) return;
+  double area = 0;
+  for (int i = 0, j = p.n - 1; i < p.n; j = i++)
+    area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
+  if (!(std::abs(area) / 2 < 0.75 * (box.x1 - box.x0) * (box.y1 - box.y0))) p.n = 0;
+  for (int i = 0, j = p.n - 1; i < p.n; j = i++)  // the edges' slopes, only for spans kept
+    p.qs[i] = p.qy[i] != p.qy[j] ? (p.qx[i] - p.qx[j]) / (p.qy[i] - p.qy[j]) : 0.0f;
+}
+
+// 1 / the clipped kernel's mass |det J| sum_x w(x) over the pixel lattice the splat lands on (the
+// lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1. A box
+// inside one tile is measured there, from the weights it splats (clip_mass): 0.
+template <class K>
+float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height) {
+  const Box& b = p.box;
+  if (b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height && b.x0 / kTile == (b.x1 - 1) / kTile &&
+      b.y0 / kTile == (b.y1 - 1) / kTile)
+    return 0;
+  double sum = 0;
+  float weight[kTile], depth[kTile];
+  for_each_span(p, p.box.x0, p.box.x1, p.box.y0, p.box.y1, [&](int py, int xa, int xb) {
+    for (int x = xa; x < xb; x += kTile) {
+      const int n = std::min(kTile, xb - x);
+      row_weights(kernel, p, x, py, n, weight, depth);
+      for (int m = 0; m < n; ++m) sum += weight[m];
+    }
+  });
+  return clip_scale(sum, p.det);
+}
+
+// Into p, a slot of the batch's buffer reused from batch to batch (or a tile's own): written in
+// place (a returned Prepared was a copy of its 200-odd bytes per splat), so the fields read
+// without a flag set are reset first. fp is the footprint rough_box() computed; a splat its box
+// found out of view never comes here.
+template <class K>
+void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
+             int width, int height, Prepared<K>& p, const typename K::Footprint& fp) {
+  p.splat = &s;
+  p.exact = p.depth = p.clip = false;
+  p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
+  Mat2 j;
+  j << s.j11, s.j12, s.j21, s.j22;
+  p.fp = fp;
+  const Vec2 h = kernel.half_extent(p.fp);
+  const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
+  Polygon poly = texture_support(j, h, support, p);
   // The screen bounding box of the support: exactly through the face map where the whole
   // support lies in front of the camera, else through A = J^-1 (first order).
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  ScreenBounds exact;
   bool mapped = s.face >= 0;
   if (mapped) {
     const FaceMap& m = maps[s.face];
-    if (m.has_depth && m.near > 0) {
-      // The support past the near plane is cut off, as the rasterizer cuts a face there: on the
-      // face's plane the depth is affine in u (to_screen's last row), so the cut is a line in
-      // texture space. Beside the camera a texel's support can reach behind it, where the exact
-      // map has no bounded image, and its box was the whole view: on plane-checker 27k such
-      // splats, each evaluated at every pixel (7.9G evaluations, nearly all of weight 0).
-      // depth(u_k + du) = d0 + ds du_s + dt du_t, du in this level's texels
-      const double ds = m.to_screen(2, 0) * s.texel, dt = m.to_screen(2, 1) * s.texel;
-      const double d0 = ds * s.u + dt * s.v + m.to_screen(2, 2);
-      auto in_front = [&](const Vec2& du) { return d0 + ds * du.x() + dt * du.y() - m.near; };
-      // The support lies in the box |du| <= h, where the depth is at least d0 - |ds| h_s - |dt| h_t:
-      // one test for nearly every splat, and the corners only for those it does not clear.
-      bool cut = false;
-      if (!(d0 - std::abs(ds) * h.x() - std::abs(dt) * h.y() >= m.near))
-        for (int vi = 0; vi < poly.n; ++vi) cut |= !(in_front(poly.v[vi]) >= 0);
-      if (cut) poly = clip(poly, in_front);
-      if (poly.n < 3) {  // nothing of the support in front of the near plane
-        p.box = {0, 0, 0, 0};
-        return;
-      }
+    if (m.has_depth && m.near > 0 && !cut_at_near_plane(m, s, h, poly)) {
+      p.box = {0, 0, 0, 0};
+      return;
     }
-    for (int vi = 0; vi < poly.n; ++vi) {
-      const Vec2& du = poly.v[vi];
-      const Vec3 x = m.to_screen * Vec3((s.u + du.x()) * s.texel, (s.v + du.y()) * s.texel, 1.0);
-      if (!(x.z() > 0)) {
-        mapped = false;
-        break;
-      }
-      x0 = std::min(x0, x.x() / x.z()), x1 = std::max(x1, x.x() / x.z());
-      y0 = std::min(y0, x.y() / x.z()), y1 = std::max(y1, x.y() / x.z());
-      p.qx[vi] = static_cast<float>(x.x() / x.z()), p.qy[vi] = static_cast<float>(x.y() / x.z());
-    }
-    // Exact weights past a corner behind the camera may lie outside the first-order polygon.
-    p.n = mapped ? poly.n : 0;
-    // The face map, in this level's texels and offset by u_k: rows (S / texel - u_k W, ...).
-    // Taken about x_k, so near the splat the numerators are small and floats keep them exact.
-    Mat3 r;
-    const double per_texel = 1.0 / s.texel;  // exact: a texel is 2^L
-    r.row(0) = m.to_texture.row(0) * per_texel - s.u * m.to_texture.row(2);
-    r.row(1) = m.to_texture.row(1) * per_texel - s.v * m.to_texture.row(2);
-    r.row(2) = m.to_texture.row(2);
-    r.col(2) = r.col(0) * double(s.x) + r.col(1) * double(s.y) + r.col(2);  // r times the shift by x_k
-    for (int c = 0; c < 3; ++c)
-      p.rs[c] = static_cast<float>(r(0, c)), p.rt[c] = static_cast<float>(r(1, c)),
-      p.rw[c] = static_cast<float>(r(2, c));
-    p.exact = true;
-    p.depth = m.has_depth;
+    mapped = map_support(m, s, poly, p, exact);
   }
-  {
-    // The first-order box bounds it too: beyond the face, a grazing face's plane runs on towards
-    // its horizon, where u(x) creeps so slowly that the exact map would paint long streaks from
-    // a plane the surface has already left. Near the sample the two boxes agree.
-    double lx0 = 1e300, ly0 = 1e300, lx1 = -1e300, ly1 = -1e300;
-    for (int vi = 0; vi < poly.n; ++vi) {
-      const Vec2 x = Vec2(s.x, s.y) + a * poly.v[vi];
-      lx0 = std::min(lx0, x.x()), lx1 = std::max(lx1, x.x()), ly0 = std::min(ly0, x.y()),
-      ly1 = std::max(ly1, x.y());
-      if (!p.exact) p.qx[vi] = static_cast<float>(x.x()), p.qy[vi] = static_cast<float>(x.y());
-    }
-    if (!p.exact) p.n = poly.n;
-    if (mapped)
-      x0 = std::max(x0, lx0), x1 = std::min(x1, lx1), y0 = std::max(y0, ly0), y1 = std::min(y1, ly1);
-    else
-      x0 = lx0, x1 = lx1, y0 = ly0, y1 = ly1;
+  // The first-order box bounds it too: beyond the face, a grazing face's plane runs on towards
+  // its horizon, where u(x) creeps so slowly that the exact map would paint long streaks from a
+  // plane the surface has already left. Near the sample the two boxes agree.
+  ScreenBounds first_order;
+  for (int vi = 0; vi < poly.n; ++vi) {
+    const Vec2 x = Vec2(s.x, s.y) + a * poly.v[vi];
+    first_order.add(x.x(), x.y());
+    if (!p.exact) p.qx[vi] = static_cast<float>(x.x()), p.qy[vi] = static_cast<float>(x.y());
   }
-  p.box = {first_pixel(x0), first_pixel(y0), end_pixel(x1), end_pixel(y1)};
-  if (p.n > 0) {
-    // The spans pay where the polygon fills less than 3/4 of its box (a rotated footprint).
-    double area = 0;
-    for (int i = 0, j = p.n - 1; i < p.n; j = i++)
-      area += double(p.qx[j]) * p.qy[i] - double(p.qx[i]) * p.qy[j];
-    if (!(std::abs(area) / 2 < 0.75 * (x1 - x0) * (y1 - y0))) p.n = 0;
-    for (int i = 0, j = p.n - 1; i < p.n; j = i++)  // the edges' slopes, only for spans kept
-      p.qs[i] = p.qy[i] != p.qy[j] ? (p.qx[i] - p.qx[j]) / (p.qy[i] - p.qy[j]) : 0.0f;
-  }
+  if (!p.exact) p.n = poly.n;
+  ScreenBounds box = first_order;
+  if (mapped)
+    box = {std::max(exact.x0, first_order.x0), std::max(exact.y0, first_order.y0),
+           std::min(exact.x1, first_order.x1), std::min(exact.y1, first_order.y1)};
+  p.box = {first_pixel(box.x0), first_pixel(box.y0), end_pixel(box.x1), end_pixel(box.y1)};
+  keep_spans(p, box);
   p.det = std::abs(j.determinant());
-  if (p.clip) {
-    // The clipped kernel's mass, |det J| sum_x w(x) over the pixel lattice the splat lands on
-    // (the lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1.
-    // A box inside one tile is measured there, from the weights it splats (clip_mass).
-    const Box& b = p.box;
-    if (b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height && b.x0 / kTile == (b.x1 - 1) / kTile &&
-        b.y0 / kTile == (b.y1 - 1) / kTile) {
-      p.scale = 0;
-    } else {
-      double sum = 0;
-      float weight[kTile], depth[kTile];
-      for_each_span(p, p.box.x0, p.box.x1, p.box.y0, p.box.y1, [&](int py, int xa, int xb) {
-        for (int x = xa; x < xb; x += kTile) {
-          const int n = std::min(kTile, xb - x);
-          row_weights(kernel, p, x, py, n, weight, depth);
-          for (int m = 0; m < n; ++m) sum += weight[m];
-        }
-      });
-      p.scale = clip_scale(sum, p.det);
-    }
-  }
+  if (p.clip) p.scale = clipped_scale(kernel, p, width, height);
 }
 
 // What a tile's splatting counts, summed over the tiles when the splatter finishes.

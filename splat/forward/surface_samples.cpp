@@ -180,8 +180,8 @@ struct FaceSampler {
   }
 
   // A turned-away face at level 0: its texels are counted as emit() would count them (made, by
-  // level, then outside the texture or back-facing) without being sampled. On bunny-text 72% of
-  // the texels are on faces turned away, and emit() took 8% of the forward's instructions for them.
+  // level, then outside the texture or back-facing) without being sampled. On a closed mesh most
+  // texels seen from outside lie on faces turned away, so this is most of emit()'s calls saved.
   void count_turned_away(int row0, int row1) {
     const Cells c = level0_cells(row0, row1);
     const uint64_t made = count_covered_pixels_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1);
@@ -382,8 +382,8 @@ struct SamplingPlan {
 };
 
 // Faces turned away (on closed meshes) make no samples: known here, so they take no room in a
-// wave (on bunny-text 72% of the texels; waves sized by all texels held a quarter of their
-// samples, and each wave's splatting starts and drains its pipeline of batches).
+// wave (waves sized by all texels would hold a fraction of their samples, and each wave's
+// splatting starts and drains its pipeline of batches).
 void cull_faces(const std::vector<SceneObject>& objects, const Camera& camera, SamplingPlan& plan) {
   for (const SceneObject& o : objects) {
     plan.closed.push_back(is_closed(o.mesh));
@@ -454,9 +454,8 @@ constexpr size_t kWaveJobs = 64;
 // Waves of consecutive jobs, at most kWaveSamples samples each unless one job alone has more
 // (fewer with the pyramid, whose samples the texel area overstates), so the samples in flight
 // take a bounded memory; and each job's share of the wave's one buffer, sized up front to its
-// samples, with a texel more per row for the edges. (A vector per job, each kept from wave to
-// wave while it held at most twice its next job's samples, held 4.2 to 4.5 MB for a wave of 2^15
-// samples, 2.6 MB.)
+// samples, with a texel more per row for the edges (a vector per job, kept from wave to wave,
+// would hold more than the wave in flight).
 void plan_waves(SamplingPlan& plan) {
   constexpr double kWaveSamples = 1 << 15;
   const std::vector<Job>& jobs = plan.jobs;
@@ -542,8 +541,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
       tbb::parallel_for(first, end, [&](size_t ji) {
         const size_t slot = ji - first;
         // The job's counts are held here, on its own task, while it runs: held in the slots'
-        // arrays, neighbouring jobs on two threads wrote the same cache lines at every sample
-        // (the counters, the vectors' ends), and sampling scaled 1.2x.
+        // arrays, neighbouring jobs on two threads would write the same cache lines at every
+        // sample (the counters, the vectors' ends): false sharing.
         SampleCounts counts;
         // At level 0 the job's share of the wave's buffer holds its samples; the pyramid's are
         // fewer than the texels, left to grow in the job's own vector.

@@ -46,6 +46,133 @@ Reconstruction parse_reconstruction(const std::string& name, const std::string& 
   usage_error(where, "unknown reconstruction '{}' (valid: catmull-rom, lanczos4)", name);
 }
 
+namespace {
+
+// Where N x N samples cannot resolve the texture at level 0: more than N texels per pixel along
+// the longer screen axis (|J| columns, Eq. 2); 1 there, else 0.
+std::vector<float> undersampled_pixels(const PreparedScene& prepared,
+                                       const std::vector<std::pair<int, int>>& sizes, int n) {
+  const GBuffer& center = prepared.gbuffer;
+  const int w = prepared.camera.width(), h = prepared.camera.height();
+  std::vector<float> undersampled(static_cast<size_t>(w) * h, 0.0f);
+  const std::vector<Homography> maps = face_homographies(center, prepared.meshes, sizes);
+  for (size_t obj = 0; obj < prepared.objects.size(); ++obj) {
+    const MeshScreenMap map(center, maps, static_cast<int>(obj));
+    std::vector<TexelQuery> q(w);
+    for (int y = 0; y < h; ++y) {
+      map.map_span(y, 0, w, q.data());
+      for (int x = 0; x < w; ++x)
+        if (q[x].valid && std::max(q[x].jacobian.col(0).norm(), q[x].jacobian.col(1).norm()) > n)
+          undersampled[static_cast<size_t>(y) * w + x] = 1.0f;
+    }
+  }
+  return undersampled;
+}
+
+// One stratum's pass: each pixel of the shifted camera's G-buffer g shaded at its center through
+// the exact map, the texture reconstructed there; the background where nothing is hit.
+void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuffer& g,
+                   const std::vector<Homography>& maps, const SupersampleFilter& sampler,
+                   const Rgba& background, int threads, Image& samples) {
+  const int w = samples.width(), h = samples.height();
+  in_arena(threads, [&] {
+    tbb::parallel_for(0, h, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        const int32_t f = g.face_at(x, y);
+        if (f < 0) {
+          samples.at(x, y) = background;
+          continue;
+        }
+        const Vec2 p(x + 0.5, y + 0.5);  // in the shifted camera's pixels
+        const Homography::Mapped m = maps[f].map(p);
+        const ScreenFace& sf = g.faces[f];
+        const SceneObject& obj = prepared.objects[sf.object];
+        if (!(m.w > 0) || !m.u.allFinite()) {
+          samples.at(x, y) = background;
+          continue;
+        }
+        const SurfacePoint sp = surface_point(obj.mesh, sf.face, g.barycentrics(f, p), scene.camera.eye);
+        Rgba c = shade(sampler.reconstruct(obj.texture, m.u), sp.normal, sp.to_viewer, scene.shading);
+        c.a = 1.0f;
+        samples.at(x, y) = c;
+      }
+    });
+  });
+}
+
+// The separable pixel filter's sums over every stratum, in double: a sample at offset o from
+// pixel x's center reaches pixel x + k with weight f(k + o), k in [-reach, reach].
+class PixelFilterSums {
+ public:
+  PixelFilterSums(int width, int height, const SupersampleFilter& sampler)
+      : m_w(width),
+        m_h(height),
+        m_sampler(sampler),
+        m_reach(static_cast<int>(std::ceil(sampler.pixel_radius() + 0.5))),
+        m_sum_wc(static_cast<size_t>(width) * height, {0, 0, 0, 0}),
+        m_rows(m_sum_wc.size()),
+        m_sum_w(m_sum_wc.size(), 0.0),
+        m_rows_w(m_sum_wc.size()) {}
+
+  // Adds one stratum's samples, taken at `offset` from the pixel centers: rows, then columns.
+  void add(const Image& samples, const Vec2& offset, int threads) {
+    const int w = m_w, h = m_h, reach = m_reach, taps = 2 * m_reach + 1;
+    double wx[16], wy[16];
+    for (int t = 0; t < taps; ++t) {
+      // Sample of pixel x + t - reach lies at offset (t - reach) + o from pixel x's center.
+      wx[t] = m_sampler.pixel_weight(t - reach + offset.x());
+      wy[t] = m_sampler.pixel_weight(t - reach + offset.y());
+    }
+    in_arena(threads, [&] {
+      tbb::parallel_for(0, h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+          std::array<double, 4> acc{0, 0, 0, 0};
+          double wsum = 0;
+          for (int t = 0; t < taps; ++t) {
+            const int sx = x + t - reach;
+            if (sx < 0 || sx >= w) continue;
+            const Rgba& c = samples.at(sx, y);
+            for (int ch = 0; ch < 4; ++ch) acc[ch] += wx[t] * c[ch];
+            wsum += wx[t];
+          }
+          m_rows[static_cast<size_t>(y) * w + x] = acc;
+          m_rows_w[static_cast<size_t>(y) * w + x] = wsum;
+        }
+      });
+      tbb::parallel_for(0, h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+          const size_t i = static_cast<size_t>(y) * w + x;
+          for (int t = 0; t < taps; ++t) {
+            const int sy = y + t - reach;
+            if (sy < 0 || sy >= h) continue;
+            const size_t s = static_cast<size_t>(sy) * w + x;
+            for (int ch = 0; ch < 4; ++ch) m_sum_wc[i][ch] += wy[t] * m_rows[s][ch];
+            m_sum_w[i] += wy[t] * m_rows_w[s];
+          }
+        }
+      });
+    });
+  }
+
+  // sum w c / sum w per pixel (0 where no weight reached).
+  Image resolve() const {
+    Image color(m_w, m_h, Image::Uninitialized{});
+    for (size_t i = 0; i < m_sum_w.size(); ++i)
+      for (int ch = 0; ch < 4; ++ch)
+        color.data()[i][ch] = static_cast<float>(m_sum_w[i] != 0 ? m_sum_wc[i][ch] / m_sum_w[i] : 0.0);
+    return color;
+  }
+
+ private:
+  int m_w, m_h;
+  const SupersampleFilter& m_sampler;
+  int m_reach;
+  std::vector<std::array<double, 4>> m_sum_wc, m_rows;
+  std::vector<double> m_sum_w, m_rows_w;
+};
+
+}  // namespace
+
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
   Stopwatch total;
   // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
@@ -72,30 +199,10 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   out.depth = center.depth;
   for (size_t i = 0; i < pixels; ++i) out.covered[i] = center.face[i] >= 0;
 
-  // Where N x N samples cannot resolve the texture at level 0: more than N texels per pixel along
-  // the longer screen axis (|J| columns, Eq. 2).
-  out.undersampled.assign(pixels, 0.0f);
-  {
-    const std::vector<Homography> maps = face_homographies(center, prepared.meshes, sizes);
-    for (size_t obj = 0; obj < prepared.objects.size(); ++obj) {
-      const MeshScreenMap map(center, maps, static_cast<int>(obj));
-      std::vector<TexelQuery> q(w);
-      for (int y = 0; y < h; ++y) {
-        map.map_span(y, 0, w, q.data());
-        for (int x = 0; x < w; ++x)
-          if (q[x].valid && std::max(q[x].jacobian.col(0).norm(), q[x].jacobian.col(1).norm()) > n)
-            out.undersampled[static_cast<size_t>(y) * w + x] = 1.0f;
-      }
-    }
-    for (float u : out.undersampled) out.undersampled_pixels += u > 0;
-  }
+  out.undersampled = undersampled_pixels(prepared, sizes, n);
+  for (float u : out.undersampled) out.undersampled_pixels += u > 0;
 
-  // Separable pixel filter: a sample at offset o from pixel x's center reaches pixel x + k with
-  // weight f(k + o) ... with k in [-reach, reach].
-  const int reach = static_cast<int>(std::ceil(sampler.pixel_radius() + 0.5));
-  const int taps = 2 * reach + 1;
-  std::vector<std::array<double, 4>> sum_wc(pixels, {0, 0, 0, 0}), rows(pixels);
-  std::vector<double> sum_w(pixels, 0.0), rows_w(pixels);
+  PixelFilterSums sums(w, h, sampler);
   Image samples(w, h, Image::Uninitialized{});
   RasterStats raster_stats;
   uint64_t hits = 0, misses = 0;
@@ -113,77 +220,18 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
       if (k == 0) raster_stats = rs;
 
       Stopwatch sample_clock;
-      in_arena(threads, [&] {
-        tbb::parallel_for(0, h, [&](int y) {
-          for (int x = 0; x < w; ++x) {
-            const int32_t f = g.face_at(x, y);
-            if (f < 0) {
-              samples.at(x, y) = background;
-              continue;
-            }
-            const Vec2 p(x + 0.5, y + 0.5);  // in the shifted camera's pixels
-            const Homography::Mapped m = maps[f].map(p);
-            const ScreenFace& sf = g.faces[f];
-            const SceneObject& obj = prepared.objects[sf.object];
-            if (!(m.w > 0) || !m.u.allFinite()) {
-              samples.at(x, y) = background;
-              continue;
-            }
-            const SurfacePoint sp = surface_point(obj.mesh, sf.face, g.barycentrics(f, p), scene.camera.eye);
-            Rgba c = shade(sampler.reconstruct(obj.texture, m.u), sp.normal, sp.to_viewer, scene.shading);
-            c.a = 1.0f;
-            samples.at(x, y) = c;
-          }
-        });
-      });
+      shade_stratum(scene, prepared, g, maps, sampler, background, threads, samples);
       for (size_t i = 0; i < pixels; ++i) (g.face[i] >= 0 ? hits : misses) += 1;
       sample_seconds += sample_clock.seconds();
 
       Stopwatch reduce_clock;
-      double wx[16], wy[16];
-      for (int t = 0; t < taps; ++t) {
-        // Sample of pixel x + t - reach lies at offset (t - reach) + o from pixel x's center.
-        wx[t] = sampler.pixel_weight(t - reach + offset.x());
-        wy[t] = sampler.pixel_weight(t - reach + offset.y());
-      }
-      in_arena(threads, [&] {
-        tbb::parallel_for(0, h, [&](int y) {
-          for (int x = 0; x < w; ++x) {
-            std::array<double, 4> acc{0, 0, 0, 0};
-            double wsum = 0;
-            for (int t = 0; t < taps; ++t) {
-              const int sx = x + t - reach;
-              if (sx < 0 || sx >= w) continue;
-              const Rgba& c = samples.at(sx, y);
-              for (int ch = 0; ch < 4; ++ch) acc[ch] += wx[t] * c[ch];
-              wsum += wx[t];
-            }
-            rows[static_cast<size_t>(y) * w + x] = acc;
-            rows_w[static_cast<size_t>(y) * w + x] = wsum;
-          }
-        });
-        tbb::parallel_for(0, h, [&](int y) {
-          for (int x = 0; x < w; ++x) {
-            const size_t i = static_cast<size_t>(y) * w + x;
-            for (int t = 0; t < taps; ++t) {
-              const int sy = y + t - reach;
-              if (sy < 0 || sy >= h) continue;
-              const size_t s = static_cast<size_t>(sy) * w + x;
-              for (int ch = 0; ch < 4; ++ch) sum_wc[i][ch] += wy[t] * rows[s][ch];
-              sum_w[i] += wy[t] * rows_w[s];
-            }
-          }
-        });
-      });
+      sums.add(samples, offset, threads);
       reduce_seconds += reduce_clock.seconds();
       progress.tick();
     }
   }
 
-  out.color = Image(w, h, Image::Uninitialized{});
-  for (size_t i = 0; i < pixels; ++i)
-    for (int ch = 0; ch < 4; ++ch)
-      out.color.data()[i][ch] = static_cast<float>(sum_w[i] != 0 ? sum_wc[i][ch] / sum_w[i] : 0.0);
+  out.color = sums.resolve();
 
   out.stats = {
       {"reference", out.description},

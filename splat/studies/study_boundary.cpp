@@ -54,62 +54,46 @@ double squared_error(const RegionScore& s) {
   return s.mse * 3.0 * static_cast<double>(s.pixels);
 }
 
-}  // namespace
+// The filter both mappings use: the one asked for, which must splat, or the scene's own; a
+// scene filter that cannot splat gives way to the paper's sinc, said in `note`.
+std::string splattable_filter(const Scene& scene, const StudyOptions& o, std::string& note) {
+  const std::string filter = o.filter.empty() ? scene.render.filter : o.filter;
+  const auto made = make_filter(filter, o.filter.empty() ? scene.render.filter_where : "--filter");
+  if (!o.filter.empty()) require_splattable(*made, filter, "--filter");
+  if (is_splattable(*made)) return filter;
+  note = fmt::format(" (the scene's `{}` is backward only)", filter);
+  return "jsinc";
+}
 
-nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions& o) {
-  Scene scene = load_scene(scene_path, o.sets);
-  std::string filter = o.filter.empty() ? scene.render.filter : o.filter;
-  std::string filter_note;
-  if (!is_splattable(*make_filter(filter, o.filter.empty() ? scene.render.filter_where : "--filter"))) {
-    if (!o.filter.empty()) require_splattable(*make_filter(filter, "--filter"), filter, "--filter");
-    // The scene's own filter cannot be splatted: both mappings use the paper's sinc instead.
-    filter_note = fmt::format(" (the scene's `{}` is backward only)", filter);
-    filter = "jsinc";
+// band.png: the boundary pixels yellow, the rest of the band blue.
+void write_band_image(const fs::path& path, const StudyReference& reference, double band_px) {
+  const int w = reference.render.color.width(), h = reference.render.color.height();
+  Image band(w, h, Rgba{0, 0, 0, 1});
+  for (size_t i = 0; i < band.pixel_count(); ++i)
+    if (reference.distance[i] <= band_px)
+      band.data()[i] = reference.seeds[i] ? Rgba{1, 1, 0, 1} : Rgba{0.2f, 0.4f, 1, 1};
+  write_png(path, band);
+}
+
+// The scene under one variant's mapping, normalization and visibility, with its pictures.
+SceneRender render_variant(const Scene& scene, const Variant& v, const std::string& filter,
+                           const StudyOptions& o) {
+  Scene s = scene;
+  s.render.mapping = v.mapping;
+  if (!v.normalization.empty()) s.render.normalization = v.normalization;
+  if (!v.visibility.empty()) s.render.visibility = v.visibility;
+  SceneRender r = render_scene(s, {filter, "--filter", o.threads, o.quiet});
+  write_png(o.out_dir / (v.name + ".png"), r.color);
+  if (v.mapping == Mapping::forward) {
+    write_false_color((o.out_dir / (v.name + ".weight.png")).string(), r, "weight");
+    write_false_color((o.out_dir / (v.name + ".leakage.png")).string(), r, "leakage");
   }
-  fs::create_directories(o.out_dir);
+  return r;
+}
 
-  const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
-  const ReferenceRender& ref = reference.render;
-  const int w = ref.color.width(), h = ref.color.height();
-  write_png(o.out_dir / "reference.png", ref.color);
-  const std::vector<uint8_t>& seeds = reference.seeds;
-  const std::vector<float>& distance = reference.distance;
-  {
-    Image band(w, h, Rgba{0, 0, 0, 1});
-    for (size_t i = 0; i < band.pixel_count(); ++i)
-      if (distance[i] <= o.band) band.data()[i] = seeds[i] ? Rgba{1, 1, 0, 1} : Rgba{0.2f, 0.4f, 1, 1};
-    write_png(o.out_dir / "band.png", band);
-  }
-  const Image& ref_display = reference.display;
-
-  nlohmann::json rows = nlohmann::json::array();
-  std::vector<Comparison> scores;
-  std::vector<SceneRender> renders;
-  for (const Variant& v : variants()) {
-    Scene s = scene;
-    s.render.mapping = v.mapping;
-    if (!v.normalization.empty()) s.render.normalization = v.normalization;
-    if (!v.visibility.empty()) s.render.visibility = v.visibility;
-    SceneRenderOptions so;
-    so.filter_spec = filter;
-    so.filter_where = "--filter";
-    so.threads = o.threads;
-    so.quiet = o.quiet;
-    SceneRender r = render_scene(s, so);
-    write_png(o.out_dir / (v.name + ".png"), r.color);
-    if (v.mapping == Mapping::forward) {
-      write_false_color((o.out_dir / (v.name + ".weight.png")).string(), r, "weight");
-      write_false_color((o.out_dir / (v.name + ".leakage.png")).string(), r, "leakage");
-    }
-    scores.push_back(compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709));
-    renders.push_back(std::move(r));
-  }
-  // One error scale for every map: the 99.5th percentile of the paper's forward error.
-  const double heat_max = std::max(1e-3, quantile(scores[1].error, 0.995));
-  for (size_t k = 0; k < variants().size(); ++k)
-    write_error_map(o.out_dir / (variants()[k].name + ".error.png"), scores[k], w, h, heat_max);
-
-  // Error by distance: one MSE column per variant.
+// error_by_distance.csv (one MSE column per variant) and its plot.
+void write_error_by_distance(const std::vector<Comparison>& scores, const std::string& scene_path,
+                             const StudyOptions& o) {
   std::string csv = "distance_px,pixels";
   for (const Variant& v : variants()) csv += "," + v.name;
   csv += "\n";
@@ -131,6 +115,71 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
     plot.series.push_back(fmt::format("'error_by_distance.csv' skip 1 using 1:{} with linespoints title '{}'",
                                       k + 3, variants()[k].name));
   write_plot(o.out_dir, plot);
+}
+
+// Variant k's row of summary.json, and its line of the summary's table into md: where its error
+// lives, its excess over backward (what the mapping adds) and its leaking pixels.
+nlohmann::json variant_row(size_t k, const std::vector<Comparison>& scores, const SceneRender& r,
+                           const std::vector<float>& distance, double band_px, std::string& md) {
+  const Variant& v = variants()[k];
+  const Comparison& c = scores[k];
+  const Comparison& back = scores[0];
+  const double share = squared_error(c.all) > 0 ? squared_error(c.boundary) / squared_error(c.all) : 0;
+  const double excess_all = squared_error(c.all) - squared_error(back.all);
+  const double excess_band = squared_error(c.boundary) - squared_error(back.boundary);
+  const bool has_excess = k > 0 && excess_all > 0;
+  uint64_t leak_band = 0, leak_interior = 0;
+  if (v.mapping == Mapping::forward)
+    for (size_t i = 0; i < r.weight.size(); ++i)
+      if (r.count[i] > 0 && std::abs(1 - r.weight[i]) > 0.05)
+        (distance[i] <= band_px ? leak_band : leak_interior)++;
+  md += fmt::format("| {} | {:.2f} | {:.4f} | {:.2f} | {:.2f} | {:.4f} | {:.0f}% | {} | {} |\n", v.name,
+                    c.all.psnr, c.all.ssim, c.interior.psnr, c.boundary.psnr, c.boundary.ssim, 100 * share,
+                    has_excess ? fmt::format("{:.0f}%", 100 * excess_band / excess_all) : "-",
+                    v.mapping == Mapping::forward ? fmt::format("{} / {}", leak_band, leak_interior) : "-");
+  return {{"variant", v.name},
+          {"mapping", to_string(v.mapping)},
+          {"normalization", v.normalization},
+          {"visibility", v.visibility},
+          {"note", v.note},
+          {"scores", c.to_json()},
+          {"error_share_in_band", share},
+          {"excess_over_backward", excess_all / (3.0 * c.all.pixels)},
+          {"excess_share_in_band", has_excess ? nlohmann::json(excess_band / excess_all) : nullptr},
+          {"leaking_pixels_band", leak_band},
+          {"leaking_pixels_interior", leak_interior}};
+}
+
+}  // namespace
+
+nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions& o) {
+  Scene scene = load_scene(scene_path, o.sets);
+  std::string filter_note;
+  const std::string filter = splattable_filter(scene, o, filter_note);
+  fs::create_directories(o.out_dir);
+
+  const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+  const ReferenceRender& ref = reference.render;
+  const int w = ref.color.width(), h = ref.color.height();
+  write_png(o.out_dir / "reference.png", ref.color);
+  const std::vector<float>& distance = reference.distance;
+  write_band_image(o.out_dir / "band.png", reference, o.band);
+  const Image& ref_display = reference.display;
+
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<Comparison> scores;
+  std::vector<SceneRender> renders;
+  for (const Variant& v : variants()) {
+    SceneRender r = render_variant(scene, v, filter, o);
+    scores.push_back(compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709));
+    renders.push_back(std::move(r));
+  }
+  // One error scale for every map: the 99.5th percentile of the paper's forward error.
+  const double heat_max = std::max(1e-3, quantile(scores[1].error, 0.995));
+  for (size_t k = 0; k < variants().size(); ++k)
+    write_error_map(o.out_dir / (variants()[k].name + ".error.png"), scores[k], w, h, heat_max);
+
+  write_error_by_distance(scores, scene_path, o);
 
   // Summary: where the error lives.
   const Comparison& back = scores[0];
@@ -141,39 +190,8 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
       "band | "
       "leaking px (band / interior) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
       scene_path, filter, filter_note, ref.description, o.band, back.boundary.pixels, back.all.pixels);
-  for (size_t k = 0; k < variants().size(); ++k) {
-    const Variant& v = variants()[k];
-    const Comparison& c = scores[k];
-    const double share = squared_error(c.all) > 0 ? squared_error(c.boundary) / squared_error(c.all) : 0;
-    // The excess over backward: what this mapping adds, and which share of it is in the band.
-    const double excess_all = squared_error(c.all) - squared_error(back.all);
-    const double excess_band = squared_error(c.boundary) - squared_error(back.boundary);
-    const bool has_excess = k > 0 && excess_all > 0;
-    uint64_t leak_band = 0, leak_interior = 0;
-    if (v.mapping == Mapping::forward) {
-      const SceneRender& r = renders[k];
-      for (size_t i = 0; i < r.weight.size(); ++i)
-        if (r.count[i] > 0 && std::abs(1 - r.weight[i]) > 0.05)
-          (distance[i] <= o.band ? leak_band : leak_interior)++;
-    }
-    nlohmann::json row = {
-        {"variant", v.name},
-        {"mapping", to_string(v.mapping)},
-        {"normalization", v.normalization},
-        {"visibility", v.visibility},
-        {"note", v.note},
-        {"scores", c.to_json()},
-        {"error_share_in_band", share},
-        {"excess_over_backward", excess_all / (3.0 * c.all.pixels)},
-        {"excess_share_in_band", has_excess ? nlohmann::json(excess_band / excess_all) : nullptr},
-        {"leaking_pixels_band", leak_band},
-        {"leaking_pixels_interior", leak_interior}};
-    rows.push_back(row);
-    md += fmt::format("| {} | {:.2f} | {:.4f} | {:.2f} | {:.2f} | {:.4f} | {:.0f}% | {} | {} |\n", v.name,
-                      c.all.psnr, c.all.ssim, c.interior.psnr, c.boundary.psnr, c.boundary.ssim, 100 * share,
-                      has_excess ? fmt::format("{:.0f}%", 100 * excess_band / excess_all) : "-",
-                      v.mapping == Mapping::forward ? fmt::format("{} / {}", leak_band, leak_interior) : "-");
-  }
+  for (size_t k = 0; k < variants().size(); ++k)
+    rows.push_back(variant_row(k, scores, renders[k], distance, o.band, md));
   const nlohmann::json& paper = rows[1];
   const nlohmann::json& remedy = rows[2];
   const nlohmann::json& clip = rows[4];

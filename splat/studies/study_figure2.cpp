@@ -94,12 +94,7 @@ nlohmann::json study_figure2(const Figure2Options& o) {
     s.render.mapping = parse_mapping(e.mapping.substr(0, e.mapping.find('-')), "");
     if (e.mapping == "forward-alpha") s.render.normalization = "alpha";
     if (e.mapping == "forward-clip") s.render.visibility = "coverage";
-    SceneRenderOptions so;
-    so.filter_spec = e.filter;
-    so.filter_where = "figure2";
-    so.threads = o.threads;
-    so.quiet = o.quiet;
-    const SceneRender r = render_scene(s, so);
+    const SceneRender r = render_scene(s, {e.filter, "figure2", o.threads, o.quiet});
     const Comparison c = compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709);
     const std::string stem = fmt::format("{}-{}", e.filter.substr(0, e.filter.find(':')), e.mapping);
     write_png(o.out_dir / (stem + ".png"), r.color);

@@ -179,12 +179,7 @@ nlohmann::json study_sweep(const SweepOptions& o) {
     Stopwatch clock;
     Scene s = scene;
     s.render.mapping = c.mapping;
-    SceneRenderOptions so;
-    so.filter_spec = c.filter;
-    so.filter_where = "--filters";
-    so.threads = o.threads;
-    so.quiet = o.quiet;
-    const SceneRender r = render_scene(s, so);
+    const SceneRender r = render_scene(s, {c.filter, "--filters", o.threads, o.quiet});
     const double seconds = clock.seconds();
     write_png(o.out_dir / cell_image(c), r.color);
     const Comparison k =
