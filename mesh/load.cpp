@@ -16,11 +16,12 @@
 
 // MeshIO must come before the mesh type (OpenMesh's readers register through it).
 #include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "mesh/triangulate.hpp"
 
 namespace splat {
 
@@ -31,7 +32,9 @@ struct Traits : OpenMesh::DefaultTraits {
   using Normal = OpenMesh::Vec3d;
   using TexCoord2D = OpenMesh::Vec2d;
 };
-using OpenTriMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
+// Polygons as they are in the file: a TriMesh's reader fans them itself and keeps the UVs of
+// one fan triangle only, so a textured quad showed the wrong texels on its other half.
+using OpenPolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 
 // OpenMesh 9's PLY reader walks off its element list on some malformed headers (a `property`
 // before any `element`, found by fuzzing: a crash). So a PLY header is checked here first,
@@ -312,7 +315,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   if (extension == ".ply") check_ply_header(path);
   if (extension == ".obj") check_obj_indices(path);
   if (extension == ".off") check_off_header(path);
-  OpenTriMesh m;
+  OpenPolyMesh m;
   m.request_halfedge_texcoords2D();
   m.request_vertex_texcoords2D();
   m.request_vertex_normals();
@@ -342,25 +345,32 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
     const Vec3 n(vn[0], vn[1], vn[2]);
     vertex_normals = n.allFinite() && n.norm() > 0;
   }
+  // Each polygon triangulated in splat (triangulate.hpp), each triangle with its own corners'
+  // positions, UVs and normals.
+  std::vector<int> idx;
+  std::vector<Vec2> uv;
+  std::vector<Vec3> n, p;
   for (auto f : m.faces()) {
-    std::array<int, 3> idx{};
-    std::array<Vec2, 3> uv{};
-    std::array<Vec3, 3> n{};
-    int k = 0;
+    idx.clear(), uv.clear(), n.clear(), p.clear();
     for (auto h : m.fh_range(f)) {
-      if (k == 3) break;
       const auto v = m.to_vertex_handle(h);
-      idx[k] = v.idx();
+      idx.push_back(v.idx());
       const auto& t = face_uv ? m.texcoord2D(h) : m.texcoord2D(v);
-      uv[k] = Vec2(t[0], t[1]);
+      uv.emplace_back(t[0], t[1]);
       const auto& vn = m.normal(v);
-      n[k] = Vec3(vn[0], vn[1], vn[2]);
-      ++k;
+      n.emplace_back(vn[0], vn[1], vn[2]);
+      p.push_back(mesh.positions[v.idx()]);
     }
-    if (k != 3) continue;
-    mesh.faces.push_back(idx);
-    if (face_uv || vertex_uv) mesh.uvs.push_back(uv);
-    if (vertex_normals) mesh.normals.push_back(n);
+    if (idx.size() < 3) continue;
+    std::vector<std::array<int, 3>> triangles = triangulate_polygon(p);
+    if (triangles.empty())
+      input_error(path, "face {} (a polygon of {} corners) crosses itself: it cannot be triangulated",
+                  f.idx(), idx.size());
+    for (const auto& t : triangles) {
+      mesh.faces.push_back({idx[t[0]], idx[t[1]], idx[t[2]]});
+      if (face_uv || vertex_uv) mesh.uvs.push_back({uv[t[0]], uv[t[1]], uv[t[2]]});
+      if (vertex_normals) mesh.normals.push_back({n[t[0]], n[t[1]], n[t[2]]});
+    }
   }
   MeshReport r = validate(mesh);
   if (mesh.faces.empty())

@@ -8,7 +8,7 @@
 
 namespace splat {
 
-/// Loads, triangulates (OpenMesh does so on read), validates and fills normals. An InputError
+/// Loads, triangulates polygons (triangulate.hpp), validates and fills normals. An InputError
 /// names the file when it is missing, unreadable or has no faces.
 TriangleMesh load_mesh(const std::string& path, MeshReport* report = nullptr);
 

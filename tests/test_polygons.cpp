@@ -1,0 +1,151 @@
+/// Polygons in mesh files: each face of any size keeps its per-corner UVs (OpenMesh's TriMesh
+/// reader kept one fan triangle's only), triangulated by fan (convex) or ear clipping (concave);
+/// a quad renders as its two triangles do, in both mappings.
+
+#include <doctest/doctest.h>
+
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "helpers.hpp"
+#include "mesh/load.hpp"
+#include "mesh/triangulate.hpp"
+#include "splat/render/render_scene.hpp"
+
+using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
+
+namespace {
+
+double triangles_area(const std::vector<Vec3>& p, const std::vector<std::array<int, 3>>& t,
+                      double* smallest) {
+  double sum = 0;
+  *smallest = 1e300;
+  for (const auto& tri : t) {
+    // Signed, in the x-y plane: every triangle must keep the polygon's winding.
+    const Vec3 a = p[tri[1]] - p[tri[0]], b = p[tri[2]] - p[tri[0]];
+    const double area = 0.5 * (a.x() * b.y() - a.y() * b.x());
+    sum += area;
+    *smallest = std::min(*smallest, area);
+  }
+  return sum;
+}
+
+std::string write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Points of the x-z plane (seen from above) with UVs u = (x + 1) / 2, v = 1/2 - z, so the 2 x 1
+// rectangle 1 2 3 4 covers the texture once; then the given OBJ face lines.
+std::string plane_obj(const std::string& faces) {
+  return "v -1 0 -0.5\nv 1 0 -0.5\nv 1 0 0.5\nv -1 0 0.5\nv 0 0 -0.5\nv 0 0 0\nv -1 0 0\nv 0 0 -0.8\n"
+         "vt 0 1\nvt 1 1\nvt 1 0\nvt 0 0\nvt 0.5 1\nvt 0.5 0.5\nvt 0 0.5\nvt 0.5 1.3\n" +
+         faces;
+}
+
+SceneRender render_obj(const std::string& obj, Mapping mapping) {
+  const std::string scene = fmt::format(R"({{
+    "camera": {{"eye": [0, 2.2, 0.9], "target": [0, 0, 0], "fov_y_deg": 45, "width": 96, "height": 72}},
+    "shading": {{"model": "none"}},
+    "render": {{"filter": "jsinc"}},
+    "objects": [{{"mesh": {{"file": "{}"}}, "texture": {{"procedural": "checker", "checks": 6, "size": [64, 64]}},
+                 "address": "clamp"}}]}})",
+                                        obj);
+  SceneRenderOptions o;
+  o.quiet = true;
+  return render_scene(parse_scene_text(scene, obj + ".json"), mapping, o);
+}
+
+}  // namespace
+
+TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area and the winding") {
+  double smallest = 0;
+  // A convex hexagon: the fan from corner 0.
+  std::vector<Vec3> hexagon;
+  for (int i = 0; i < 6; ++i) hexagon.emplace_back(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0);
+  const auto fan = triangulate_polygon(hexagon);
+  REQUIRE(fan.size() == 4);
+  CHECK(fan[0] == std::array<int, 3>{0, 1, 2});
+  CHECK(fan[3] == std::array<int, 3>{0, 4, 5});
+  CHECK(triangles_area(hexagon, fan, &smallest) == doctest::Approx(1.5 * std::sqrt(3.0)).epsilon(1e-12));
+  // An L of area 3, its reflex corner at (1, 1): a fan from (0, 0) would cover (1.5, 1.5).
+  const std::vector<Vec3> l = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}};
+  const auto ears = triangulate_polygon(l);
+  REQUIRE(ears.size() == 4);
+  CHECK(triangles_area(l, ears, &smallest) == doctest::Approx(3.0).epsilon(1e-12));
+  CHECK(smallest > 0);  // every triangle inside, wound as the L
+  // Rotated into 3D and wound the other way round: the same triangles' areas.
+  std::vector<Vec3> l3;
+  for (auto it = l.rbegin(); it != l.rend(); ++it) l3.emplace_back(it->x(), 0.3 * it->y(), it->y());
+  CHECK(triangulate_polygon(l3).size() == 4);
+  // A bowtie crosses itself: refused.
+  CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}).empty());
+  // A pentagram turns left at every corner, yet crosses itself: refused too.
+  std::vector<Vec3> star;
+  for (int i = 0; i < 5; ++i) star.emplace_back(std::cos(i * 4 * M_PI / 5), std::sin(i * 4 * M_PI / 5), 0);
+  CHECK(triangulate_polygon(star).empty());
+  // Collinear corners have no area: fanned into degenerate triangles, which validation drops.
+  CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}).size() == 2);
+}
+
+TEST_CASE("an OBJ quad keeps every corner's UV, and a concave face loads as its ears") {
+  const std::string d = test::temp_folder("polygons");
+  const TriangleMesh quad = load_mesh(write_text(d + "/quad.obj", plane_obj("f 1/1 2/2 3/3 4/4\n")));
+  REQUIRE(quad.face_count() == 2);
+  REQUIRE(quad.has_uvs());
+  for (size_t f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = quad.corner(f, k);
+      CAPTURE(f);
+      CAPTURE(k);
+      CHECK(quad.uvs[f][k].x() == doctest::Approx((p.x() + 1) / 2));
+      CHECK(quad.uvs[f][k].y() == doctest::Approx(0.5 - p.z()));
+    }
+  // The L 5 2 3 4 7 6 (the rectangle less its quarter x < 0, z < 0): four ears, area 1.5.
+  const TriangleMesh l = load_mesh(write_text(d + "/l.obj", plane_obj("f 5/5 2/2 3/3 4/4 7/7 6/6\n")));
+  REQUIRE(l.face_count() == 4);
+  double area = 0;
+  for (size_t f = 0; f < 4; ++f) {
+    const Vec3 a = l.corner(f, 1) - l.corner(f, 0), b = l.corner(f, 2) - l.corner(f, 0);
+    area += 0.5 * a.cross(b).norm();
+    for (int k = 0; k < 3; ++k) CHECK(l.uvs[f][k].y() == doctest::Approx(0.5 - l.corner(f, k).z()));
+  }
+  CHECK(area == doctest::Approx(1.5).epsilon(1e-12));
+  CHECK_THROWS_AS(load_mesh(write_text(d + "/bowtie.obj", plane_obj("f 1/1 3/3 2/2 4/4\n"))), InputError);
+}
+
+TEST_CASE("a quad, a convex n-gon and a concave face render as their triangles do, in both mappings") {
+  const std::string d = test::temp_folder("polygon-renders");
+  struct Case {
+    const char* name;
+    std::string polygon, triangles;
+  };
+  // The triangles given in the file are the ones splat cuts the polygon into (the quad, the
+  // pentagon's fan), or another cut of the same face (the L): the same pixels then map through
+  // the same plane and UVs, so the renders agree to rounding.
+  const std::vector<Case> cases = {
+      {"quad", "f 1/1 2/2 3/3 4/4\n", "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"},
+      {"pentagon", "f 1/1 8/8 2/2 3/3 4/4\n", "f 1/1 8/8 2/2\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"},
+      {"l", "f 5/5 2/2 3/3 4/4 7/7 6/6\n", "f 5/5 2/2 3/3\nf 5/5 3/3 6/6\nf 6/6 3/3 4/4\nf 6/6 4/4 7/7\n"},
+  };
+  for (const Case& c : cases)
+    for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+      CAPTURE(c.name);
+      CAPTURE(to_string(mapping));
+      const SceneRender a =
+          render_obj(write_text(d + "/" + c.name + "-polygon.obj", plane_obj(c.polygon)), mapping);
+      const SceneRender b =
+          render_obj(write_text(d + "/" + c.name + "-triangles.obj", plane_obj(c.triangles)), mapping);
+      size_t covered = 0;
+      for (size_t i = 0; i < a.color.pixel_count(); ++i) covered += a.color.data()[i].a > 0.5f;
+      CHECK(covered > 1500);  // the face fills a good part of the view
+      // Tolerance: a different cut of one plane changes only rounding at the inner edges.
+      CHECK(test::max_abs_diff(a.color, b.color) < (std::string(c.name) == "l" ? 1e-4 : 1e-7));
+    }
+}
+
+TEST_SUITE_END();
