@@ -1,11 +1,15 @@
 #include "mesh/load.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <regex>
 #include <set>
@@ -303,6 +307,36 @@ void check_off_header(const std::string& path) {
   }
 }
 
+// OpenMesh's PLY reader takes a vertex's UV from properties named u, v (or s, t); MeshLab writes
+// texture_u, texture_v, which it ignores: the mesh would have no UVs. Such a file is read from a
+// copy whose header names them u, v, the body byte for byte the same. Returns the path to read
+// and, for a copy, sets `copy` to remove it after.
+std::string ply_with_openmesh_uv_names(const std::string& path, std::string& copy) {
+  std::ifstream in(path, std::ios::binary);
+  std::string header, line;
+  bool renamed = false;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string key, type, name;
+    words >> key >> type >> name;
+    if (key == "property" && (name == "texture_u" || name == "texture_v")) {
+      line = "property " + type + " " + name.substr(8);
+      renamed = true;
+    }
+    header += line + "\n";
+    if (key == "end_header") break;
+  }
+  if (!renamed) return path;
+  static std::atomic<int> copies{0};
+  const std::string body((std::istreambuf_iterator<char>(in)), {});
+  copy = (std::filesystem::temp_directory_path() /
+          fmt::format("splat-{}-{}-{}", static_cast<long>(::getpid()), copies++,
+                      std::filesystem::path(path).filename().string()))
+             .string();
+  std::ofstream(copy, std::ios::binary) << header << body;
+  return copy;
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
@@ -321,8 +355,11 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   m.request_vertex_normals();
   OpenMesh::IO::Options options = OpenMesh::IO::Options::FaceTexCoord |
                                   OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::VertexNormal;
-  if (!OpenMesh::IO::read_mesh(m, path, options))
-    input_error(path, "cannot read mesh (not a valid OBJ, PLY, OFF or STL file)");
+  std::string copy;
+  const std::string read_path = extension == ".ply" ? ply_with_openmesh_uv_names(path, copy) : path;
+  const bool read = OpenMesh::IO::read_mesh(m, read_path, options);
+  if (!copy.empty()) std::filesystem::remove(copy);
+  if (!read) input_error(path, "cannot read mesh (not a valid OBJ, PLY, OFF or STL file)");
   if (m.n_faces() == 0) input_error(path, "mesh has no faces");
 
   TriangleMesh mesh;
