@@ -1,4 +1,5 @@
 #include "core/params.hpp"
+#include "core/suggest.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -90,9 +91,11 @@ Params::Params(const Spec& spec, const std::vector<ParamInfo>& declared)
         std::find_if(declared.begin(), declared.end(), [&](const ParamInfo& p) { return p.name == key; });
     if (it == declared.end()) {
       std::string valid;
-      for (const ParamInfo& p : declared) valid += (valid.empty() ? "" : ", ") + p.name;
-      usage_error(m_where, "unknown parameter '{}' for '{}' (valid: {})", key, m_name,
-                  valid.empty() ? "none" : valid);
+      std::vector<std::string> names;
+      for (const ParamInfo& p : declared)
+        valid += (valid.empty() ? "" : ", ") + p.name, names.push_back(p.name);
+      usage_error(m_where, "unknown parameter '{}' for '{}'{} (valid: {})", key, m_name,
+                  did_you_mean(key, names), valid.empty() ? "none" : valid);
     }
     m_values[key] = v;
   }
@@ -151,7 +154,8 @@ std::string Params::text(const std::string& key) const {
 std::string Params::choice(const std::string& key, const std::vector<std::string>& choices) const {
   std::string s = text(key);
   if (std::find(choices.begin(), choices.end(), s) == choices.end())
-    usage_error(m_where, "{} = '{}' is not one of: {}", place(key), s, fmt::join(choices, ", "));
+    usage_error(m_where, "{} = '{}' is not one of: {}{}", place(key), s, fmt::join(choices, ", "),
+                did_you_mean(s, choices));
   return s;
 }
 

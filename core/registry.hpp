@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/params.hpp"
+#include "core/suggest.hpp"
 
 namespace splat {
 
@@ -43,7 +44,8 @@ class Registry {
       if (e.name == name) return e;
     std::vector<std::string> names;
     for (const auto& e : m_entries) names.push_back(e.name);
-    usage_error(where, "unknown {} '{}' (valid: {})", m_concept, name, fmt::join(names, ", "));
+    usage_error(where, "unknown {} '{}'{} (valid: {})", m_concept, name, did_you_mean(name, names),
+                fmt::join(names, ", "));
   }
 
   /// Parses "name:key=value,..." and creates the object.

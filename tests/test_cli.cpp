@@ -189,4 +189,30 @@ TEST_CASE("bench render --quick reports every goal, with each lookup ratio insid
   }
 }
 
+TEST_CASE("a misspelt subcommand, option, scene key or value gets a 'did you mean'") {
+  const std::string d = test::temp_folder("did-you-mean");
+  const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/torus-checker.json";
+  struct Case {
+    std::string args, says;
+  };
+  const std::vector<Case> cases = {
+      {"rendr " + scene, "rendr, did you mean 'render'?"},
+      {"render " + scene + " --filtr ewa", "--filtr, did you mean '--filter'?"},
+      {"render " + scene + " --set camera.widht=64 -o " + d + "/o.png",
+       "unknown key \"widht\", did you mean 'width'?"},
+      {"render " + scene + " --set render.visibility=fuzy -o " + d + "/o.png", "did you mean 'fuzzy'?"},
+      {"render " + scene + " --filter ewa:cutof=2 -o " + d + "/o.png", "did you mean 'cutoff'?"},
+      // A bad value an override put there blames the override, not the scene file.
+      {"render " + scene + " --set camera.width=wide -o " + d + "/o.png",
+       "splat: --set camera.width=wide: expected a whole number"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.args);
+    const test::RunResult r = test::run_tool(c.args);
+    CHECK(r.exit_code != 0);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.find(c.says) != std::string::npos);
+  }
+}
+
 TEST_SUITE_END();

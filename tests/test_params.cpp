@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "core/suggest.hpp"
+
 #include "core/error.hpp"
 #include "core/filter_registry.hpp"
 #include "core/params.hpp"
@@ -33,9 +35,13 @@ TEST_CASE("bad SPEC strings are usage errors that name the place and list the va
   for (const auto& e : filter_registry().entries()) names += (names.empty() ? "" : ", ") + e.name;
   CHECK(names.rfind("jsinc, jsinc-aniso, ewa, ", 0) == 0);
   CHECK(names.find(", trilinear, oiio, supersample") != std::string::npos);
-  CHECK(message("jsincc") == "--filter: unknown filter 'jsincc' (valid: " + names + ")");
+  CHECK(message("jsincc") ==
+        "--filter: unknown filter 'jsincc', did you mean 'jsinc'? (valid: " + names + ")");
+  CHECK(message("lanczos") == "--filter: unknown filter 'lanczos' (valid: " + names + ")");  // nothing near
   CHECK(message("jsinc:raduis=3") ==
-        "--filter: unknown parameter 'raduis' for 'jsinc' (valid: radius, window, beta, footprint, "
+        "--filter: unknown parameter 'raduis' for 'jsinc', did you mean 'radius'? (valid: radius, window, "
+        "beta, "
+        "footprint, "
         "max_footprint)");
   CHECK(message("jsinc:radius=0") == "--filter: 'radius' of 'jsinc' = 0 is out of range [0.5, 16]");
   CHECK(message("jsinc:radius=abc") == "--filter: 'radius' of 'jsinc' must be a number, got \"abc\"");
@@ -69,6 +75,17 @@ TEST_CASE("the text texture renders DejaVuSans: dark ink covers part of the ligh
   const double covered = ink / t.pixel_count();
   CHECK(covered > 0.05);  // text is there
   CHECK(covered < 0.6);   // and it is text, not a filled page
+}
+
+TEST_CASE("did_you_mean: the one nearest choice within a third of the word's length in edits") {
+  CHECK(edit_distance("raduis", "radius") == 1);  // a transposition is one edit
+  CHECK(edit_distance("Render", "render") == 0);
+  CHECK(edit_distance("", "abc") == 3);
+  CHECK(did_you_mean("rendr", {"render", "warp", "reference"}) == ", did you mean 'render'?");
+  CHECK(did_you_mean("--filtr", {"--filter", "--filters"}) == ", did you mean '--filter'?");
+  CHECK(did_you_mean("xyz", {"render", "warp"}).empty());        // nothing near
+  CHECK(did_you_mean("ab", {"ac", "ad"}).empty());               // two as near: no guess
+  CHECK(did_you_mean("render", {"render", "renders"}).empty());  // the word itself is known
 }
 
 TEST_SUITE_END();

@@ -47,7 +47,8 @@ TEST_CASE("bad scene values are errors naming the file and the JSON pointer") {
         "s.json:/camera/width: expected a whole number, got \"big\"");
   CHECK(scene_error(with("{\"shape\": \"sphere\"}",
                          "{\"shape\": \"sphere\"}, \"uv\": {\"source\": \"sphereical\"}")) ==
-        "s.json:/objects/0/uv/source: unknown value \"sphereical\" (file, planar, spherical, cylindrical)");
+        "s.json:/objects/0/uv/source: unknown value \"sphereical\" (file, planar, spherical, cylindrical), "
+        "did you mean 'spherical'?");
   CHECK(scene_error(with("\"target\": [0, 0, 0]", "\"target\": [0, 0.5, 3]")) ==
         "s.json:/camera: camera eye and target coincide");
   CHECK(scene_error(with("\"objects\": [", "\"objects\": [], \"x\": [")).find("s.json:/objects") == 0);

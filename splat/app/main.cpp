@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -10,8 +11,39 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
+#include "core/suggest.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/version.hpp"
+
+namespace {
+
+// For an argument CLI11 did not expect (a misspelt subcommand or option): the nearest name the
+// command line has at that point, as ", did you mean '...'?" (core/suggest.hpp).
+std::string suggestion(CLI::App& app, const CLI::ParseError& e) {
+  const std::string what = e.what();
+  const std::string marker = "not expected: ";
+  const size_t at = what.find(marker);
+  if (at == std::string::npos) return "";
+  CLI::App* scope = &app;
+  for (CLI::App* sub : app.get_subcommands({}))
+    if (sub->parsed()) scope = sub;
+  for (CLI::App* sub : scope->get_subcommands({}))  // a study's own subcommands
+    if (sub->parsed()) scope = sub;
+  std::vector<std::string> options, subcommands;
+  for (const CLI::Option* o : scope->get_options())
+    for (const std::string& n : o->get_lnames()) options.push_back("--" + n);
+  for (const CLI::App* sub : scope->get_subcommands({})) subcommands.push_back(sub->get_name());
+  // CLI11 lists the unexpected arguments (in no useful order): the first that is near a name.
+  std::istringstream words(what.substr(at + marker.size()));
+  for (std::string word; words >> word;) {
+    if (const size_t eq = word.find('='); eq != std::string::npos) word.resize(eq);
+    const std::string s = splat::did_you_mean(word, word.rfind("-", 0) == 0 ? options : subcommands);
+    if (!s.empty()) return s;
+  }
+  return "";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   splat::remove_temporaries_on_signals();
@@ -47,7 +79,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "splat: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "splat: %s%s (see --help)\n", e.what(), suggestion(app, e).c_str());
     return 2;
   }
 

@@ -1,4 +1,5 @@
 #include "splat/scene/json_reader.hpp"
+#include "core/suggest.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -90,7 +91,8 @@ std::string JsonReader::choice(const std::string& key, const std::string& fallba
                                const std::vector<std::string>& choices) {
   const std::string s = text(key, fallback);
   if (std::find(choices.begin(), choices.end(), s) == choices.end())
-    input_error(where(key), "unknown value \"{}\" ({})", s, fmt::join(choices, ", "));
+    input_error(where(key), "unknown value \"{}\" ({}){}", s, fmt::join(choices, ", "),
+                did_you_mean(s, choices));
   return s;
 }
 
@@ -125,7 +127,9 @@ const nlohmann::json& JsonReader::raw(const std::string& key) {
 
 void JsonReader::finish() const {
   for (const auto& [key, v] : m_value.items())
-    if (!m_read.count(key)) input_error(where(key), "unknown key \"{}\"", key);
+    if (!m_read.count(key))
+      input_error(where(key), "unknown key \"{}\"{}", key,
+                  did_you_mean(key, std::vector<std::string>(m_read.begin(), m_read.end())));
 }
 
 }  // namespace splat

@@ -1,5 +1,6 @@
 #include "splat/scene/scene.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -230,7 +231,25 @@ Scene parse_scene_text(const std::string& text, const std::string& path,
     input_error(fmt::format("{}:{}:{}", path, line, col), "malformed JSON");
   }
   for (const std::string& o : overrides) apply_override(json, o);
-  return parse_scene(json, path);
+  try {
+    return parse_scene(json, path);
+  } catch (const InputError& e) {
+    // A value an override put there is the override's fault, not the file's: blame --set.
+    const std::string prefix = path + ":";
+    if (e.where().rfind(prefix, 0) != 0) throw;
+    const std::string pointer = e.where().substr(prefix.size());
+    for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {
+      std::string set = "/" + o->substr(0, o->find('='));
+      std::replace(set.begin(), set.end(), '.', '/');
+      if (pointer == set || pointer.rfind(set + "/", 0) == 0) {
+        const std::string what = std::string(e.what()).substr(e.where().size() + 2);
+        const std::string where = fmt::format("--set {}", *o);
+        if (dynamic_cast<const UsageError*>(&e)) throw UsageError(where, what);
+        throw InputError(where, what);
+      }
+    }
+    throw;
+  }
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
