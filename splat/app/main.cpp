@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "splat: texture mapping by forward splatting and backward resampling with Jacobian-scaled filters"};
   app.require_subcommand(0, 1);
+  // Every option's --help line shows its default (the value it holds before parsing).
+  app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", "splat " + std::string(splat::version()));
   bool list_filters = false;
   app.add_flag("--list-filters", list_filters, "list the filters with their parameters and defaults");
