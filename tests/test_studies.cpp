@@ -118,7 +118,7 @@ TEST_CASE("study boundary: every promised file, and the forward excess lives in 
   REQUIRE_MESSAGE(r.exit_code == 0, r.err);
   for (const char* f :
        {"reference.png", "band.png", "summary.md", "summary.json", "error_by_distance.csv",
-        "error_by_distance.gp", "error_by_distance.png", "backward.png", "backward.error.png",
+        "error_by_distance.gp", "error_by_distance.png", "index.html", "backward.png", "backward.error.png",
         "forward-normalize.png", "forward-normalize.weight.png", "forward-normalize.leakage.png",
         "forward-alpha.png", "forward-clip.png", "forward-fuzzy.png", "forward-novis.png"})
     CHECK_MESSAGE(fs::exists(fs::path(dir) / f), f);
@@ -194,6 +194,28 @@ TEST_CASE("study figure2: one labeled montage and the scores of every panel") {
     CHECK(p["scores"]["all"]["psnr_db"].get<double>() > 5);
     CHECK(fs::exists(fs::path(dir) / p["image"].get<std::string>()));
   }
+}
+
+TEST_CASE("a study without gnuplot still writes its summary and index.html, and says which plot is missing") {
+  const std::string dir = test::temp_folder("study-no-gnuplot");
+  // PATH without gnuplot: the shell the plot runs in finds none.
+  const std::string cmd = fmt::format(
+      "PATH=/nonexistent {} study boundary {}occlusion.json -o {} --set camera.width=64 --set camera.height=64 "
+      "--spp 2 --quiet > {}/out.txt 2> {}/err.txt",
+      SPLAT_EXE, kScenes, dir, dir, dir);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK_FALSE(fs::exists(fs::path(dir) / "error_by_distance.png"));
+  CHECK(fs::exists(fs::path(dir) / "error_by_distance.gp"));
+  const std::string md = test::read_file(dir + "/summary.md");
+  CHECK(md.find("## Plots not drawn") != std::string::npos);
+  CHECK(md.find("`error_by_distance.png`: gnuplot failed or is not installed") != std::string::npos);
+  CHECK(md.find("| forward-normalize |") != std::string::npos);  // the study's table is all there
+  const std::string html = test::read_file(dir + "/index.html");
+  CHECK(html.find("<!DOCTYPE html>") == 0);
+  CHECK(html.find("<img src=\"forward-normalize.weight.png\"") != std::string::npos);
+  CHECK(html.find("<td>forward-normalize</td>") != std::string::npos);
+  CHECK(html.find("<h2>Plots not drawn</h2>") != std::string::npos);
+  CHECK(html.find("<a href=\"summary.json\">") != std::string::npos);
 }
 
 TEST_SUITE_END();

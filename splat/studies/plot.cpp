@@ -27,7 +27,7 @@ std::string shell_quote(const std::string& text) {
 
 }  // namespace
 
-void write_plot(const fs::path& dir, const Plot& p) {
+std::string write_plot(const fs::path& dir, const Plot& p) {
   std::string gp = fmt::format(
       "# made by splat; restyle and run again with: gnuplot {}.gp\n"
       "set terminal pngcairo size {},{} enhanced font 'DejaVu Sans,11'\n"
@@ -46,9 +46,12 @@ void write_plot(const fs::path& dir, const Plot& p) {
                                       shell_quote(p.name + ".gp"), shell_quote(p.name + ".log"));
   const int status = std::system(cmd.c_str());
   if (status != 0)
-    input_error((dir / (p.name + ".gp")).string(),
-                "gnuplot failed (is gnuplot-nox installed? .ci/setup installs it); see {}.log", p.name);
+    return fmt::format(
+        "`{0}.png`: gnuplot failed or is not installed (Debian's gnuplot-nox; `.ci/setup` installs "
+        "it), see `{0}.log`; `{0}.gp` and its data are written: `gnuplot {0}.gp` draws it",
+        p.name);
   fs::remove(dir / (p.name + ".log"));
+  return "";
 }
 
 }  // namespace splat

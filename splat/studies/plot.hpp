@@ -18,9 +18,10 @@ struct Plot {
   int width = 900, height = 560;
 };
 
-/// Writes DIR/NAME.gp and runs gnuplot on it. InputError if gnuplot is missing or fails (its
-/// messages are in DIR/NAME.log).
-void write_plot(const std::filesystem::path& dir, const Plot& plot);
+/// Writes DIR/NAME.gp and runs gnuplot on it. Returns "" when NAME.png is drawn, else a note
+/// saying why not (gnuplot missing or failing, its messages in DIR/NAME.log), for the study's
+/// summary: a study without its plots still writes everything else.
+[[nodiscard]] std::string write_plot(const std::filesystem::path& dir, const Plot& plot);
 
 /// A gnuplot single-quoted string.
 std::string gnuplot_quote(const std::string& text);

@@ -22,6 +22,7 @@
 #include "splat/render/render_scene.hpp"
 #include "splat/studies/plot.hpp"
 #include "splat/studies/study.hpp"
+#include "splat/studies/summary_page.hpp"
 
 namespace splat {
 
@@ -91,9 +92,9 @@ SceneRender render_variant(const Scene& scene, const Variant& v, const std::stri
   return r;
 }
 
-// error_by_distance.csv (one MSE column per variant) and its plot.
-void write_error_by_distance(const std::vector<Comparison>& scores, const std::string& scene_path,
-                             const StudyOptions& o) {
+// error_by_distance.csv (one MSE column per variant) and its plot; a note if it was not drawn.
+std::string write_error_by_distance(const std::vector<Comparison>& scores, const std::string& scene_path,
+                                    const StudyOptions& o) {
   std::string csv = "distance_px,pixels";
   for (const Variant& v : variants()) csv += "," + v.name;
   csv += "\n";
@@ -114,7 +115,7 @@ void write_error_by_distance(const std::vector<Comparison>& scores, const std::s
   for (size_t k = 0; k < variants().size(); ++k)
     plot.series.push_back(fmt::format("'error_by_distance.csv' skip 1 using 1:{} with linespoints title '{}'",
                                       k + 3, variants()[k].name));
-  write_plot(o.out_dir, plot);
+  return write_plot(o.out_dir, plot);
 }
 
 // Variant k's row of summary.json, and its line of the summary's table into md: where its error
@@ -179,7 +180,8 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
   for (size_t k = 0; k < variants().size(); ++k)
     write_error_map(o.out_dir / (variants()[k].name + ".error.png"), scores[k], w, h, heat_max);
 
-  write_error_by_distance(scores, scene_path, o);
+  std::vector<std::string> notes;
+  if (std::string note = write_error_by_distance(scores, scene_path, o); !note.empty()) notes.push_back(note);
 
   // Summary: where the error lives.
   const Comparison& back = scores[0];
@@ -227,9 +229,10 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
                             {"band_pixels", back.boundary.pixels},
                             {"heat_max", heat_max},
                             {"variants", rows}};
-  write_file_atomic((o.out_dir / "summary.md").string(), md);
   write_file_atomic((o.out_dir / "summary.json").string(),
                     summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  // Last, so that the page lists every file the study wrote.
+  write_summary_page(o.out_dir, "splat study boundary: " + scene_path, md, notes);
   if (!o.quiet) std::cout << md;
   return summary;
 }

@@ -18,6 +18,7 @@
 #include "splat/render/render_scene.hpp"
 #include "splat/studies/montage.hpp"
 #include "splat/studies/study.hpp"
+#include "splat/studies/summary_page.hpp"
 
 namespace splat {
 
@@ -115,13 +116,14 @@ nlohmann::json study_figure2(const Figure2Options& o) {
   md += fmt::format(
       "\nInset: pixels [{}, {}) x [{}, {}) magnified {}x (yellow frame). Montage: `figure2.png`.\n", inset.x0,
       inset.x1, inset.y0, inset.y1, zoom);
-  write_file_atomic((o.out_dir / "summary.md").string(), md);
   nlohmann::json summary = {{"scene", o.scene},
                             {"reference", ref.description},
                             {"inset", {inset.x0, inset.y0, inset.x1, inset.y1}},
                             {"panels", rows}};
   write_file_atomic((o.out_dir / "summary.json").string(),
                     summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  // Last, so that the page lists every file the study wrote.
+  write_summary_page(o.out_dir, "splat study figure2", md, {});
   if (!o.quiet) std::cout << md;
   return summary;
 }

@@ -24,6 +24,7 @@
 #include "splat/studies/grating_measure.hpp"
 #include "splat/studies/plot.hpp"
 #include "splat/studies/study.hpp"
+#include "splat/studies/summary_page.hpp"
 
 namespace splat {
 
@@ -35,7 +36,7 @@ double sinc(double x) {
   return x == 0 ? 1.0 : std::sin(M_PI * x) / (M_PI * x);
 }
 
-void write_fig1(const fs::path& dir) {
+void write_fig1(const fs::path& dir, std::vector<std::string>& notes) {
   const WindowedSinc lanczos3(3, Window::lanczos);
   std::string csv = "x,sinc,lanczos3_sinc,gaussian_exp_m2x2\n";
   for (int k = -400; k <= 400; ++k) {
@@ -52,7 +53,7 @@ void write_fig1(const fs::path& dir) {
   p.series = {"'fig1_profiles.csv' skip 1 using 1:2 with lines lw 2 title 'sinc(x)'",
               "'fig1_profiles.csv' skip 1 using 1:3 with lines lw 2 dt 2 title 'sinc(x) sinc(x/3), |x| < 3'",
               "'fig1_profiles.csv' skip 1 using 1:4 with lines lw 2 title 'exp(-2x^2)'"};
-  write_plot(dir, p);
+  if (std::string note = write_plot(dir, p); !note.empty()) notes.push_back(note);
 
   // Spectra: the sinc's is the box; the Lanczos-windowed one by quadrature; the Gaussian's
   // exp(-pi^2 f^2 / 2) (Fourier transform of exp(-2 x^2), normalized to 1 at f = 0).
@@ -79,7 +80,7 @@ void write_fig1(const fs::path& dir) {
   p.series = {"'fig1_spectra.csv' skip 1 using 1:2 with lines lw 2 title 'sinc'",
               "'fig1_spectra.csv' skip 1 using 1:3 with lines lw 2 dt 2 title 'Lanczos-3 sinc'",
               "'fig1_spectra.csv' skip 1 using 1:4 with lines lw 2 title 'exp(-2x^2)'"};
-  write_plot(dir, p);
+  if (std::string note = write_plot(dir, p); !note.empty()) notes.push_back(note);
 
   // 2D: the separable sinc(s) sinc(t) and the radial exp(-2 r^2), as maps.
   for (const bool gauss : {false, true}) {
@@ -105,7 +106,7 @@ void write_fig1(const fs::path& dir) {
     m.settings = {"set view map", "set size ratio -1", "set cbrange [-0.25:1]",
                   "set palette defined (-0.25 'blue', 0 'white', 1 'red')", "unset key"};
     m.series = {fmt::format("'{}.csv' skip 1 using 1:2:3 with pm3d", name)};
-    write_plot(dir, m);
+    if (std::string note = write_plot(dir, m); !note.empty()) notes.push_back(note);
   }
 }
 
@@ -127,7 +128,8 @@ std::string file_name(const std::string& spec) {
 
 nlohmann::json study_kernels(const KernelStudyOptions& o) {
   fs::create_directories(o.out_dir / "gratings");
-  write_fig1(o.out_dir);
+  std::vector<std::string> notes;  // plots gnuplot could not draw
+  write_fig1(o.out_dir, notes);
 
   std::vector<std::string> filters = o.filters;
   if (filters.empty())
@@ -215,7 +217,7 @@ nlohmann::json study_kernels(const KernelStudyOptions& o) {
       p.series.push_back(fmt::format("'{}.csv' skip 1 using 1:{} with linespoints {}title {}", name, r + 2,
                                      runs[r].second ? "dt 2 " : "",
                                      gnuplot_quote(run_name(runs[r].first, runs[r].second))));
-    write_plot(o.out_dir, p);
+    if (std::string note = write_plot(o.out_dir, p); !note.empty()) notes.push_back(note);
   }
 
   // The table: every case, and a summary per filter, mapping and minification.
@@ -271,6 +273,8 @@ nlohmann::json study_kernels(const KernelStudyOptions& o) {
   nlohmann::json summary = {{"filters", filters}, {"cases", rows}};
   write_file_atomic((o.out_dir / "summary.json").string(),
                     summary.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  // Last, so that the page lists every file the study wrote.
+  write_summary_page(o.out_dir, "splat study kernels", md, notes);
   std::cout << md;
   return summary;
 }

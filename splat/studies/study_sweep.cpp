@@ -24,6 +24,7 @@
 #include "splat/render/render_scene.hpp"
 #include "splat/studies/montage.hpp"
 #include "splat/studies/study.hpp"
+#include "splat/studies/summary_page.hpp"
 
 namespace splat {
 
@@ -140,6 +141,7 @@ nlohmann::json merge(const SweepOptions& o, const std::vector<Cell>& cells) {
   }
   write_file_atomic((o.out_dir / "sweep.csv").string(), csv);
   write_file_atomic((o.out_dir / "sweep.md").string(), md);
+  write_summary_page(o.out_dir, "splat study sweep", md, {});
   write_png(o.out_dir / "montage.png", make_montage(panels, 4));
   if (!o.quiet) std::cout << md;
   return out;
