@@ -136,6 +136,15 @@ void write_raw(const std::string& path, int w, int h, int color_channels, bool f
   spec.attribute("png:compressionLevel", 1);
   spec.attribute("png:filter", 0x20);  // PNG_FILTER_UP
   for (const auto& [k, v] : options.metadata) spec.attribute(k, v);
+  for (const auto& [k, m] : options.matrices) {
+    if (float_format) {
+      spec.attribute(k, OIIO::TypeMatrix44, m.data());
+    } else {
+      std::string text;
+      for (float v : m) text += fmt::format("{}{}", text.empty() ? "" : " ", v);
+      spec.attribute(k, text);
+    }
+  }
   // OIIO's OpenEXR writer stamps the time of writing unless a DateTime is given; a fixed one
   // keeps output byte-identical across runs and thread counts (the render is what differs).
   if (float_format && spec.find_attribute("DateTime") == nullptr)
@@ -205,6 +214,14 @@ void write_image8(const std::string& path, const Image8& image, const WriteOptio
   if (!options.extra.empty()) throw std::logic_error("extra channels need a float format: " + path);
   write_raw(path, image.width, image.height, image.channels, false, encodes_srgb(options, false),
             image.values.data(), options);
+}
+
+std::string read_metadata(const std::string& path, const std::string& name) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return "";
+  const std::string value = in->spec().get_string_attribute(name);
+  in->close();
+  return value;
 }
 
 }  // namespace splat

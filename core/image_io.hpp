@@ -7,6 +7,7 @@
 /// Writing goes to a temporary file in the destination folder, renamed into place on success,
 /// so no half-written file is ever left behind.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,13 @@ struct WriteOptions {
   ColorSpace colorspace = ColorSpace::automatic;
   std::vector<NamedChannel> extra;  ///< only float formats (EXR) can hold these
   std::vector<std::pair<std::string, std::string>> metadata;
+  /// 4x4 matrices, row-major as stored: EXR attributes of type m44f (OpenEXR's worldToCamera and
+  /// worldToNDC, say); elsewhere text of 16 numbers.
+  std::vector<std::pair<std::string, std::array<float, 16>>> matrices;
 };
+
+/// A file's string metadata attribute `name`, "" where it has none (or cannot be opened).
+std::string read_metadata(const std::string& path, const std::string& name);
 
 /// True if the format chosen by the file name stores floats (no sRGB encoding under `auto`).
 bool is_float_format(const std::string& path);

@@ -13,6 +13,9 @@
 #include "core/filter_registry.hpp"
 #include "core/image_io.hpp"
 #include "helpers.hpp"
+#include "splat/version.hpp"
+
+#include <OpenImageIO/imageio.h>
 
 using namespace splat;
 namespace fs = std::filesystem;
@@ -137,6 +140,54 @@ TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are th
     CHECK(test::read_file(a).size() > 10000);
     CHECK(test::read_file(a) == test::read_file(b));
   }
+}
+
+TEST_CASE("a render's file says how it was made, and --scene-from renders it again, byte for byte") {
+  const std::string d = test::temp_folder("provenance");
+  const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/torus-checker.json";
+  for (const char* ext : {"exr", "png"}) {
+    CAPTURE(ext);
+    const std::string a = fmt::format("{}/a.{}", d, ext), b = fmt::format("{}/b.{}", d, ext);
+    REQUIRE(
+        test::run_tool("render " + scene +
+                       " --set camera.width=80 --set camera.height=60 --mapping forward --filter ewa:cutoff=3"
+                       " --quiet -o " +
+                       a)
+            .exit_code == 0);
+    CHECK(read_metadata(a, "Software") == "splat " + std::string(version()));
+    CHECK(read_metadata(a, "splat:mapping") == "forward");
+    CHECK(read_metadata(a, "splat:filter").rfind("ewa:cutoff=3", 0) == 0);
+    CHECK(read_metadata(a, "splat:normalization") == "normalize");
+    CHECK(read_metadata(a, "splat:visibility") == "mesh-depth");
+    const auto json = nlohmann::json::parse(read_metadata(a, "splat:scene_json"));
+    CHECK(json["camera"]["width"] == 80);  // the --set, resolved into the scene
+    CHECK(json["render"]["mapping"] == "forward");
+    CHECK(json["render"]["filter"].get<std::string>().rfind("ewa:cutoff=3", 0) == 0);
+    // Run from another folder: the scene's path is stored absolute.
+    const std::string again =
+        "cd " + d + " && " + SPLAT_EXE + " render --scene-from " + a + " --quiet -o " + b;
+    REQUIRE(std::system(again.c_str()) == 0);
+    CHECK(test::read_file(a) == test::read_file(b));
+  }
+  // The camera as OpenEXR's worldToNDC (row vectors): the torus' center, the target, lands at the
+  // image's center, at z = 1 / its depth.
+  auto in = OIIO::ImageInput::open(d + "/a.exr");
+  REQUIRE(in);
+  float m[16];
+  REQUIRE(in->spec().getattribute("worldToNDC", OIIO::TypeMatrix44, m));
+  CHECK(m[12] / m[15] == doctest::Approx(0.5));
+  CHECK(m[13] / m[15] == doctest::Approx(0.5));
+  CHECK(m[14] / m[15] == doctest::Approx(1 / std::sqrt(2.2 * 2.2 + 2.6 * 2.6)));  // the eye's distance
+  // A file splat render did not write is refused with its name.
+  const test::RunResult r = test::run_tool("render --scene-from " + d + "/nothing.exr -o " + d + "/c.exr");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("nothing.exr") != std::string::npos);
+  REQUIRE(test::run_tool("texture checker:size=[8,8] -o " + d + "/t.png").exit_code == 0);
+  const test::RunResult t = test::run_tool("render --scene-from " + d + "/t.png -o " + d + "/c.exr");
+  CHECK(t.exit_code == 1);
+  CHECK(t.err.find("t.png: carries no splat:scene_json") != std::string::npos);
+  CHECK(test::run_tool("render " + scene + " --scene-from " + d + "/a.exr -o " + d + "/c.exr").exit_code ==
+        2);
 }
 
 TEST_SUITE_END();

@@ -72,8 +72,10 @@ void write_false_color(const std::string& path, const SceneRender& r, const std:
   }
   WriteOptions wo;
   wo.channels = 3;
+  // The values are display codes as they are (not encoded again), and the file says so: tagged
+  // sRGB, not gAMA 1.0 (linear), which other tools would brighten.
   wo.colorspace = ColorSpace::linear;
-  wo.metadata = {{"splat:aov", aov}, {"splat:range", range}};
+  wo.metadata = {{"splat:aov", aov}, {"splat:range", range}, {"oiio:ColorSpace", "sRGB"}};
   write_image(path, img, wo);
 }
 

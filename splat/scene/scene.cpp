@@ -211,11 +211,11 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
   return s;
 }
 
-Scene parse_scene_text(const std::string& text, const std::string& path,
-                       const std::vector<std::string>& overrides) {
-  nlohmann::json json;
+namespace {
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& path) {
   try {
-    json = nlohmann::json::parse(text);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::out_of_range&) {
     // A number too large for a double (406): the parser gives no offset.
     input_error(path, "malformed JSON: a number is out of range");
@@ -230,11 +230,15 @@ Scene parse_scene_text(const std::string& text, const std::string& path,
     }
     input_error(fmt::format("{}:{}:{}", path, line, col), "malformed JSON");
   }
-  for (const std::string& o : overrides) apply_override(json, o);
+}
+
+// The scene of `json` (the overrides already applied to it), a value an override put there
+// blamed on the override, not on the file.
+Scene parse_overridden(const nlohmann::json& json, const std::string& path,
+                       const std::vector<std::string>& overrides) {
   try {
     return parse_scene(json, path);
   } catch (const InputError& e) {
-    // A value an override put there is the override's fault, not the file's: blame --set.
     const std::string prefix = path + ":";
     if (e.where().rfind(prefix, 0) != 0) throw;
     const std::string pointer = e.where().substr(prefix.size());
@@ -252,12 +256,31 @@ Scene parse_scene_text(const std::string& text, const std::string& path,
   }
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_text(const std::string& path) {
   require_readable_file(path);
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_scene_text(ss.str(), path, overrides);
+  return ss.str();
+}
+
+}  // namespace
+
+Scene parse_scene_text(const std::string& text, const std::string& path,
+                       const std::vector<std::string>& overrides) {
+  nlohmann::json json = parse_json_text(text, path);
+  for (const std::string& o : overrides) apply_override(json, o);
+  return parse_overridden(json, path, overrides);
+}
+
+nlohmann::json load_scene_json(const std::string& path, const std::vector<std::string>& overrides) {
+  nlohmann::json json = parse_json_text(read_text(path), path);
+  for (const std::string& o : overrides) apply_override(json, o);
+  return json;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_scene_text(read_text(path), path, overrides);
 }
 
 }  // namespace splat

@@ -71,6 +71,10 @@ struct Scene {
 /// Applies "a.b.0.c=VALUE" (VALUE parsed as JSON, else taken as a string) to a scene's JSON.
 void apply_override(nlohmann::json& scene, const std::string& assignment);
 
+/// The scene file's JSON with the overrides applied: what load_scene parses (InputError with the
+/// file's line and column on malformed JSON).
+nlohmann::json load_scene_json(const std::string& path, const std::vector<std::string>& overrides = {});
+
 /// Reads, applies the overrides, parses. InputError with file and JSON pointer on bad input.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene parse_scene(const nlohmann::json& json, const std::string& file);
