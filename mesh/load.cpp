@@ -25,6 +25,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "mesh/materials.hpp"
 #include "mesh/triangulate.hpp"
 
 namespace splat {
@@ -382,6 +383,23 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
     const Vec3 n(vn[0], vn[1], vn[2]);
     vertex_normals = n.allFinite() && n.norm() > 0;
   }
+  // An OBJ's materials: each f line's usemtl, matched to OpenMesh's faces by their order (one
+  // face per f line, as check_obj_indices has made sure each is one).
+  ObjMaterialUse use;
+  if (extension == ".obj") use = read_obj_material_use(path);
+  if (!use.names.empty()) {
+    if (use.face_material.size() != m.n_faces())
+      input_error(path, "{} faces read for {} 'f' lines: the faces' materials cannot be told apart", m.n_faces(),
+                  use.face_material.size());
+    mesh.materials = use.names;
+    mesh.material_library = use.library;
+    mesh.material_where = use.library_where;
+    for (int& id : use.face_material)
+      if (id < 0) id = static_cast<int>(use.names.size());  // faces before any usemtl
+    if (std::find(use.face_material.begin(), use.face_material.end(), static_cast<int>(use.names.size())) !=
+        use.face_material.end())
+      mesh.materials.push_back("");
+  }
   // Each polygon triangulated in splat (triangulate.hpp), each triangle with its own corners'
   // positions, UVs and normals.
   std::vector<int> idx;
@@ -407,6 +425,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
       mesh.faces.push_back({idx[t[0]], idx[t[1]], idx[t[2]]});
       if (face_uv || vertex_uv) mesh.uvs.push_back({uv[t[0]], uv[t[1]], uv[t[2]]});
       if (vertex_normals) mesh.normals.push_back({n[t[0]], n[t[1]], n[t[2]]});
+      if (!use.names.empty()) mesh.material.push_back(use.face_material[f.idx()]);
     }
   }
   MeshReport r = validate(mesh);

@@ -69,11 +69,13 @@ MeshReport validate(TriangleMesh& mesh) {
     mesh.faces[out] = mesh.faces[f];
     if (mesh.has_uvs()) mesh.uvs[out] = mesh.uvs[f];
     if (!mesh.normals.empty()) mesh.normals[out] = mesh.normals[f];
+    if (!mesh.material.empty()) mesh.material[out] = mesh.material[f];
     ++out;
   }
   mesh.faces.resize(out);
   if (mesh.has_uvs()) mesh.uvs.resize(out);
   if (!mesh.normals.empty()) mesh.normals.resize(out);
+  if (!mesh.material.empty()) mesh.material.resize(out);
   return r;
 }
 

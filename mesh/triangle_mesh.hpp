@@ -17,6 +17,11 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> faces;
   std::vector<std::array<Vec2, 3>> uvs;      ///< per corner; empty if the mesh has none
   std::vector<std::array<Vec3, 3>> normals;  ///< per corner; filled by compute_normals if absent
+  /// Per face, an index into `materials` (OBJ usemtl); empty if the file names no materials.
+  std::vector<int> material;
+  std::vector<std::string> materials;  ///< the names, in order of first use
+  std::string material_library;        ///< the OBJ's mtllib, resolved against its folder
+  std::string material_where;          ///< "x.obj:LINE" of the mtllib line
 
   size_t face_count() const { return faces.size(); }
   bool has_uvs() const { return !uvs.empty(); }

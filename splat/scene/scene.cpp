@@ -127,7 +127,11 @@ ObjectDesc parse_object(JsonReader r, const std::string& file) {
     o.uv.offset = u.vec2("offset", Vec2(0, 0));
     u.finish();
   }
-  {
+  if (!r.has("texture")) {
+    if (!o.mesh.is_file) input_error(r.where("texture"), "required: a shape has no materials of its own");
+    o.texture.from_mesh = true;
+    o.texture.where = r.where("texture");
+  } else {
     JsonReader t = r.child("texture");
     r.mark("texture");
     o.texture.where = t.where();

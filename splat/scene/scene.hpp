@@ -24,6 +24,8 @@ struct MeshSource {
 };
 
 struct TextureSource {
+  /// No texture given: the mesh's own materials (OBJ mtllib/usemtl, their map_Kd or Kd).
+  bool from_mesh = false;
   bool is_file = false;
   std::string file;
   ColorSpace colorspace = ColorSpace::automatic;

@@ -1,14 +1,61 @@
 #include "splat/scene/scene_objects.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
 #include "core/memory_budget.hpp"
 #include "core/procedural.hpp"
 #include "mesh/load.hpp"
+#include "mesh/materials.hpp"
 #include "mesh/shapes.hpp"
 
 namespace splat {
+
+namespace {
+
+// A mesh with materials as one object per material in use, each with its own texture (map_Kd, or
+// a texel of Kd), pyramid and Jacobian scale: the renderers see several textured objects, which
+// share the depth pass as any objects of a scene do.
+void split_by_material(const ObjectDesc& d, SceneObject&& whole, std::vector<SceneObject>& objects) {
+  const TriangleMesh& mesh = whole.mesh;
+  if (mesh.material_library.empty())
+    input_error(d.texture.where, "no texture given and {} names no material library (mtllib)", d.mesh.file);
+  const std::vector<Material> library = read_mtl(mesh.material_library);
+  for (size_t id = 0; id < mesh.materials.size(); ++id) {
+    SceneObject o;
+    o.where = d.where;
+    o.report = whole.report;
+    o.mesh.positions = mesh.positions;
+    for (size_t f = 0; f < mesh.face_count(); ++f) {
+      if (mesh.material[f] != static_cast<int>(id)) continue;
+      o.mesh.faces.push_back(mesh.faces[f]);
+      if (mesh.has_uvs()) o.mesh.uvs.push_back(mesh.uvs[f]);
+      o.mesh.normals.push_back(mesh.normals[f]);
+    }
+    if (o.mesh.faces.empty()) continue;
+    const std::string& name = mesh.materials[id];
+    auto m = std::find_if(library.begin(), library.end(), [&](const Material& x) { return x.name == name; });
+    if (!name.empty() && m == library.end())
+      input_error(mesh.material_where, "usemtl '{}' is not in {}", name, mesh.material_library);
+    Image image;
+    if (m != library.end() && !m->map_kd.empty()) {
+      image = read_image(m->map_kd, ColorSpace::automatic).image;
+    } else {
+      // Kd as a constant texture of 64 x 64 texels (as the `constant` procedural): forward mapping
+      // splats its texels, so a single texel would be one splat for the whole face.
+      const Vec3 kd = m != library.end() ? m->kd : Vec3(1, 1, 1);
+      image =
+          Image(64, 64,
+                Rgba{static_cast<float>(kd.x()), static_cast<float>(kd.y()), static_cast<float>(kd.z()), 1});
+    }
+    o.texture = Texture(std::move(image), d.address);
+    objects.push_back(std::move(o));
+  }
+}
+
+}  // namespace
 
 std::vector<SceneObject> build_objects(const Scene& scene) {
   std::vector<SceneObject> objects;
@@ -26,6 +73,12 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
                   "the mesh has no UVs of its own: use planar, spherical or cylindrical");
     transform(o.mesh, d.scale, d.rotate_deg, d.translate);
     generate_uvs(o.mesh, d.uv);
+    if (d.texture.from_mesh) {
+      if (o.mesh.materials.empty())
+        input_error(d.texture.where, "required: {} names no materials (mtllib, usemtl)", d.mesh.file);
+      split_by_material(d, std::move(o), objects);
+      continue;
+    }
     Image image = d.texture.is_file ? read_image(d.texture.file, d.texture.colorspace).image
                                     : procedural_registry().create(d.texture.procedural)->generate();
     o.texture = Texture(std::move(image), d.address);
