@@ -31,7 +31,8 @@ std::string resolve_beside(const std::string& name, const std::string& file) {
   std::string n = name;
   std::replace(n.begin(), n.end(), '\\', '/');
   const fs::path p(n);
-  return p.is_absolute() ? p.lexically_normal().string() : (fs::path(file).parent_path() / p).lexically_normal().string();
+  return p.is_absolute() ? p.lexically_normal().string()
+                         : (fs::path(file).parent_path() / p).lexically_normal().string();
 }
 
 // map_Kd's file: what follows its options (-o u v w, -s u v w, -t u v w take three numbers;
@@ -92,7 +93,8 @@ std::vector<Material> read_mtl(const std::string& path) {
       if (file.empty()) input_error(where, "map_Kd names no file");
       out.back().map_kd = resolve_beside(file, path);
       out.back().map_where = where;
-      if (!fs::exists(out.back().map_kd)) input_error(where, "map_Kd file '{}' does not exist", out.back().map_kd);
+      if (!fs::exists(out.back().map_kd))
+        input_error(where, "map_Kd file '{}' does not exist", out.back().map_kd);
     }
   }
   return out;

@@ -11,10 +11,10 @@ namespace splat {
 
 struct Material {
   std::string name;
-  Vec3 kd{1, 1, 1};      ///< diffuse colour, linear; the colour where there is no map
-  std::string map_kd;    ///< the texture file, resolved against the MTL's folder; "" if none
-  std::string where;     ///< "x.mtl:LINE" of its newmtl line
-  std::string map_where; ///< "x.mtl:LINE" of its map_Kd line
+  Vec3 kd{1, 1, 1};       ///< diffuse colour, linear; the colour where there is no map
+  std::string map_kd;     ///< the texture file, resolved against the MTL's folder; "" if none
+  std::string where;      ///< "x.mtl:LINE" of its newmtl line
+  std::string map_where;  ///< "x.mtl:LINE" of its map_Kd line
 };
 
 /// The materials of an MTL file, in order. Windows separators (`\`) are taken as `/`, names and

@@ -7,6 +7,7 @@
 #include "core/filter_registry.hpp"
 #include "core/memory_budget.hpp"
 #include "core/procedural.hpp"
+#include "mesh/gltf.hpp"
 #include "mesh/load.hpp"
 #include "mesh/materials.hpp"
 #include "mesh/shapes.hpp"
@@ -55,11 +56,65 @@ void split_by_material(const ObjectDesc& d, SceneObject&& whole, std::vector<Sce
   }
 }
 
+// The meshes of a glTF file's parts as one (for a scene texture that overrides their materials).
+TriangleMesh merged(const std::vector<GltfPart>& parts) {
+  TriangleMesh m;
+  for (const GltfPart& p : parts) {
+    const int base = static_cast<int>(m.positions.size());
+    m.positions.insert(m.positions.end(), p.mesh.positions.begin(), p.mesh.positions.end());
+    for (auto f : p.mesh.faces) m.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+    if (p.mesh.has_uvs()) m.uvs.insert(m.uvs.end(), p.mesh.uvs.begin(), p.mesh.uvs.end());
+    m.normals.insert(m.normals.end(), p.mesh.normals.begin(), p.mesh.normals.end());
+  }
+  if (m.uvs.size() != m.faces.size()) m.uvs.clear();  // a part without UVs: none from the file
+  return m;
+}
+
+// An object's mesh made ready: its UVs checked or generated, moved into the world.
+void place(const ObjectDesc& d, TriangleMesh& mesh) {
+  if (d.uv.source == UvSource::file && !mesh.has_uvs())
+    input_error(d.where + "/uv/source",
+                "the mesh has no UVs of its own: use planar, spherical or cylindrical");
+  transform(mesh, d.scale, d.rotate_deg, d.translate);
+  generate_uvs(mesh, d.uv);
+}
+
+// A glTF file: one object per triangle primitive with its material's base colour and sampler's
+// wrap mode, or, under a scene texture, one object of all of them.
+void gltf_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
+  std::vector<GltfPart> parts = load_gltf(d.mesh.file);
+  if (!d.texture.from_mesh) {
+    SceneObject o;
+    o.where = d.where;
+    o.mesh = merged(parts);
+    for (const GltfPart& p : parts) o.report.faces_read += p.report.faces_read;
+    place(d, o.mesh);
+    Image image = d.texture.is_file ? read_image(d.texture.file, d.texture.colorspace).image
+                                    : procedural_registry().create(d.texture.procedural)->generate();
+    o.texture = Texture(std::move(image), d.address);
+    objects.push_back(std::move(o));
+    return;
+  }
+  for (GltfPart& p : parts) {
+    SceneObject o;
+    o.where = d.where;
+    o.report = p.report;
+    o.mesh = std::move(p.mesh);
+    place(d, o.mesh);
+    o.texture = Texture(std::move(p.base_color), p.address);
+    objects.push_back(std::move(o));
+  }
+}
+
 }  // namespace
 
 std::vector<SceneObject> build_objects(const Scene& scene) {
   std::vector<SceneObject> objects;
   for (const ObjectDesc& d : scene.objects) {
+    if (d.mesh.is_file && is_gltf_file(d.mesh.file)) {
+      gltf_objects(d, objects);
+      continue;
+    }
     SceneObject o;
     o.where = d.where;
     if (d.mesh.is_file) {

@@ -1,0 +1,32 @@
+#pragma once
+/// glTF 2.0 files (`.gltf` with external or embedded buffers, `.glb`) through tinygltf: the
+/// triangle primitives of the default scene's node hierarchy, each in world space with its
+/// TEXCOORD_0 (KHR_texture_transform applied) and its material's base colour
+/// (baseColorTexture times baseColorFactor, or the factor alone) and sampler wrap mode.
+
+#include <string>
+#include <vector>
+
+#include "core/image.hpp"
+#include "core/texture.hpp"
+#include "mesh/triangle_mesh.hpp"
+
+namespace splat {
+
+struct GltfPart {
+  TriangleMesh mesh;  ///< world space; UVs v up, as everywhere in splat
+  Image base_color;   ///< linear RGBA; a 64 x 64 constant where the material has no texture
+  Address address = Address::wrap;
+  std::string where;  ///< "x.gltf: mesh 0, primitive 1"
+  MeshReport report;
+};
+
+/// Every triangle primitive of the file. Bad files (a missing buffer, indices out of range, an
+/// accessor of the wrong type or past its buffer, non-finite values, nodes that contain
+/// themselves, modes other than triangles) are InputErrors naming the file and the part.
+std::vector<GltfPart> load_gltf(const std::string& path);
+
+/// Whether the file name is a glTF file's (.gltf, .glb).
+bool is_gltf_file(const std::string& path);
+
+}  // namespace splat

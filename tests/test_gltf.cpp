@@ -1,0 +1,225 @@
+/// glTF 2.0: .gltf with embedded (base64) and external buffers, .glb; the node hierarchy's
+/// transforms, TEXCOORD_0 with KHR_texture_transform, baseColorTexture times baseColorFactor,
+/// the sampler's wrap; both mappings; bad files refused with one located line.
+
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/image_io.hpp"
+#include "helpers.hpp"
+#include "mesh/gltf.hpp"
+#include "splat/render/render_scene.hpp"
+
+using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
+
+namespace {
+
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    uint32_t n = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) n |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    if (i + 2 < bytes.size()) n |= static_cast<unsigned char>(bytes[i + 2]);
+    out += table[n >> 18 & 63], out += table[n >> 12 & 63];
+    out += i + 1 < bytes.size() ? table[n >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? table[n & 63] : '=';
+  }
+  return out;
+}
+
+template <class T>
+void append(std::string& bytes, const std::vector<T>& values) {
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+}
+
+// A 2 x 1 quad in the x-z plane, child of a node moved by +0.5 in x, with UVs covering [0, 1]^2
+// (glTF's v down), green by its baseColorFactor or, with `texture`, a 2 x 1 red | blue PNG
+// under a sampler of `wrap`. The buffer's bytes are returned in `bin`.
+nlohmann::json quad(const std::string& d, bool texture, int wrap, std::string& bin) {
+  bin.clear();
+  append(bin, std::vector<float>{-1, 0, -0.5f, 1, 0, -0.5f, 1, 0, 0.5f, -1, 0, 0.5f});  // 48 bytes
+  append(bin, std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1});                              // 32
+  append(bin, std::vector<uint16_t>{0, 3, 2, 0, 2, 1});                                 // 12
+  nlohmann::json g = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"translation", {0.5, 0, 0}}, {"children", {1}}}, {{"mesh", 0}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}}}}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", 4},
+         {"type", "VEC3"},
+         {"min", {-1, 0, -0.5}},
+         {"max", {1, 0, 0.5}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+        {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+        {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 32}},
+        {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 12}}}},
+      {"buffers", {{{"byteLength", 92}}}},
+      {"materials", {{{"pbrMetallicRoughness", {{"baseColorFactor", {0, 1, 0, 1}}}}}}}};
+  if (texture) {
+    Image rb(2, 1);
+    rb.at(0, 0) = {1, 0, 0, 1}, rb.at(1, 0) = {0, 0, 1, 1};
+    write_image(d + "/rb.png", rb, {});
+    g["materials"][0]["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", 0}}}};
+    g["textures"] = {{{"source", 0}, {"sampler", 0}}};
+    g["images"] = {{{"uri", "rb.png"}}};
+    g["samplers"] = {{{"wrapS", wrap}, {"wrapT", wrap}}};
+  }
+  return g;
+}
+
+std::string write_gltf(const std::string& path, nlohmann::json g, const std::string& bin,
+                       const std::string& uri) {
+  g["buffers"][0]["uri"] = uri.empty() ? "data:application/octet-stream;base64," + base64(bin) : uri;
+  std::ofstream(path) << g.dump(1);
+  return path;
+}
+
+std::string write_glb(const std::string& path, nlohmann::json g, std::string bin) {
+  std::string json = g.dump();
+  while (json.size() % 4) json += ' ';
+  while (bin.size() % 4) bin += '\0';
+  auto u32 = [](std::string& s, uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); };
+  std::string out;
+  u32(out, 0x46546C67), u32(out, 2), u32(out, static_cast<uint32_t>(12 + 8 + json.size() + 8 + bin.size()));
+  u32(out, static_cast<uint32_t>(json.size())), u32(out, 0x4E4F534A), out += json;
+  u32(out, static_cast<uint32_t>(bin.size())), u32(out, 0x004E4942), out += bin;
+  std::ofstream(path, std::ios::binary) << out;
+  return path;
+}
+
+SceneRender render(const std::string& file, Mapping mapping) {
+  const std::string scene = fmt::format(R"({{
+    "camera": {{"eye": [0.5, 2.4, 0], "target": [0.5, 0, 0], "up": [0, 0, -1], "fov_y_deg": 45, "width": 64,
+               "height": 48}},
+    "shading": {{"model": "none"}}, "objects": [{{"mesh": {{"file": "{}"}}}}]}})",
+                                        file);
+  SceneRenderOptions o;
+  o.quiet = true;
+  return render_scene(parse_scene_text(scene, file + ".json"), mapping, o);
+}
+
+}  // namespace
+
+TEST_CASE("glTF: embedded, external and binary buffers give the same part, moved by its nodes") {
+  const std::string d = test::temp_folder("gltf");
+  std::string bin;
+  const nlohmann::json g = quad(d, false, 10497, bin);
+  std::ofstream(d + "/quad.bin", std::ios::binary) << bin;
+  for (const std::string& file :
+       {write_gltf(d + "/embedded.gltf", g, bin, ""), write_gltf(d + "/external.gltf", g, bin, "quad.bin"),
+        write_glb(d + "/quad.glb", g, bin)}) {
+    CAPTURE(file);
+    const std::vector<GltfPart> parts = load_gltf(file);
+    REQUIRE(parts.size() == 1);
+    const TriangleMesh& m = parts[0].mesh;
+    REQUIRE(m.face_count() == 2);
+    REQUIRE(m.has_uvs());
+    for (size_t f = 0; f < 2; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 p = m.corner(f, k);
+        CHECK(p.x() - 0.5 == doctest::Approx(m.uvs[f][k].x() * 2 - 1));  // the parent node's +0.5
+        CHECK(m.uvs[f][k].y() == doctest::Approx(0.5 - p.z()));          // v flipped to splat's
+      }
+    CHECK(parts[0].base_color.at(0, 0).g == 1.0f);  // baseColorFactor alone
+    CHECK(parts[0].base_color.at(0, 0).r == 0.0f);
+  }
+}
+
+TEST_CASE("glTF base colour texture with its sampler, KHR_texture_transform, in both mappings") {
+  const std::string d = test::temp_folder("gltf-render");
+  std::string bin;
+  nlohmann::json g = quad(d, true, 33071, bin);  // CLAMP_TO_EDGE
+  const std::string file = write_gltf(d + "/rb.gltf", g, bin, "");
+  const std::vector<GltfPart> parts = load_gltf(file);
+  REQUIRE(parts.size() == 1);
+  CHECK(parts[0].address == Address::clamp);
+  for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+    CAPTURE(to_string(mapping));
+    const SceneRender r = render(file, mapping);
+    // The quad fills x 8..56 (24 px a unit); its left half reads the red texel, its right the blue.
+    CHECK(r.color.at(14, 24).r > 0.95f);
+    CHECK(r.color.at(14, 24).b < 0.05f);
+    CHECK(r.color.at(50, 24).b > 0.95f);
+    CHECK(r.color.at(50, 24).r < 0.05f);
+  }
+  // A transform that mirrors u (offset 1, scale -1) swaps the halves.
+  g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+      {"KHR_texture_transform", {{"offset", {1, 0}}, {"scale", {-1, 1}}}}};
+  g["extensionsUsed"] = {"KHR_texture_transform"};
+  const SceneRender mirrored = render(write_gltf(d + "/mirrored.gltf", g, bin, ""), Mapping::backward);
+  CHECK(mirrored.color.at(14, 24).b > 0.95f);
+  CHECK(mirrored.color.at(50, 24).r > 0.95f);
+}
+
+TEST_CASE("bad glTF files: one located line each, never a crash") {
+  const std::string d = test::temp_folder("gltf-bad");
+  std::string bin;
+  const nlohmann::json g = quad(d, false, 10497, bin);
+  struct Case {
+    const char* name;
+    std::function<void(nlohmann::json&)> change;
+    std::string uri, says;
+  };
+  const std::vector<Case> cases = {
+      {"missing-bin", [](nlohmann::json&) {}, "nowhere.bin", "not a readable glTF file"},
+      {"index-range", [&](nlohmann::json& j) { j["accessors"][2]["count"] = 8; }, "",
+       "reach past its buffer view"},
+      {"wrong-type", [](nlohmann::json& j) { j["accessors"][0]["type"] = "VEC2"; }, "",
+       "has 2 components a value, 3 expected"},
+      {"recursive", [](nlohmann::json& j) { j["nodes"][1]["children"] = {0}; }, "", "contains itself"},
+      {"lines", [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["mode"] = 1; }, "",
+       "is not triangles"},
+      {"no-accessor", [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["indices"] = 9; }, "",
+       "indices accessor out of bounds"},
+      {"mirrored",
+       [](nlohmann::json& j) {
+         j["materials"][0]["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", 0}}}};
+         j["textures"] = {{{"source", 0}, {"sampler", 0}}};
+         j["images"] = {{{"uri", "rb.png"}}};
+         j["samplers"] = {{{"wrapS", 33648}, {"wrapT", 33648}}};
+       },
+       "", "MIRRORED_REPEAT"},
+  };
+  write_image(d + "/rb.png", Image(2, 1, Rgba{1, 0, 0, 1}), {});
+  for (const Case& c : cases) {
+    INFO(std::string(c.name));
+    nlohmann::json j = g;
+    c.change(j);
+    const std::string file = write_gltf(d + "/" + c.name + ".gltf", j, bin, c.uri);
+    try {
+      load_gltf(file);
+      FAIL("no error");
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      CHECK(what.rfind(file, 0) == 0);
+      INFO(what);
+      CHECK(what.find(c.says) != std::string::npos);
+      CHECK(what.find('\n') == std::string::npos);
+    }
+  }
+  // A NaN position in the buffer.
+  std::string nan_bin = bin;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&nan_bin[4], &nan, 4);
+  CHECK_THROWS_WITH_AS(load_gltf(write_gltf(d + "/nan.gltf", g, nan_bin, "")),
+                       doctest::Contains("is not finite"), InputError);
+}
+
+TEST_SUITE_END();
