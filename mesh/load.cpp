@@ -338,6 +338,28 @@ std::string ply_with_openmesh_uv_names(const std::string& path, std::string& cop
   return copy;
 }
 
+// MeshLab names a PLY's texture in its header: "comment TextureFile name.png", against the
+// PLY's folder.
+void ply_texture_file(const std::string& path, std::string& file, std::string& where) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int n = 1; std::getline(in, line) && line.rfind("end_header", 0) != 0; ++n) {
+    std::istringstream words(line);
+    std::string key, name;
+    words >> key >> name;
+    if (key != "comment" || name != "TextureFile") continue;
+    std::string rest;
+    std::getline(words, rest);
+    rest.erase(0, rest.find_first_not_of(" \t"));
+    rest.erase(rest.find_last_not_of(" \t\r") + 1);
+    std::replace(rest.begin(), rest.end(), '\\', '/');
+    if (rest.empty()) continue;
+    file = (std::filesystem::path(path).parent_path() / rest).lexically_normal().string();
+    where = fmt::format("{}:{}", path, n);
+    return;
+  }
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
@@ -356,6 +378,8 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   m.request_vertex_normals();
   OpenMesh::IO::Options options = OpenMesh::IO::Options::FaceTexCoord |
                                   OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::VertexNormal;
+  std::string texture_file, texture_where;
+  if (extension == ".ply") ply_texture_file(path, texture_file, texture_where);
   std::string copy;
   const std::string read_path = extension == ".ply" ? ply_with_openmesh_uv_names(path, copy) : path;
   const bool read = OpenMesh::IO::read_mesh(m, read_path, options);
@@ -389,8 +413,8 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   if (extension == ".obj") use = read_obj_material_use(path);
   if (!use.names.empty()) {
     if (use.face_material.size() != m.n_faces())
-      input_error(path, "{} faces read for {} 'f' lines: the faces' materials cannot be told apart", m.n_faces(),
-                  use.face_material.size());
+      input_error(path, "{} faces read for {} 'f' lines: the faces' materials cannot be told apart",
+                  m.n_faces(), use.face_material.size());
     mesh.materials = use.names;
     mesh.material_library = use.library;
     mesh.material_where = use.library_where;
@@ -428,6 +452,8 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
       if (!use.names.empty()) mesh.material.push_back(use.face_material[f.idx()]);
     }
   }
+  mesh.texture_file = texture_file;
+  if (!texture_file.empty()) mesh.material_where = texture_where;
   MeshReport r = validate(mesh);
   if (mesh.faces.empty())
     input_error(path, "mesh has no valid faces ({} read, all degenerate or non-finite)", r.faces_read);

@@ -21,7 +21,8 @@ struct TriangleMesh {
   std::vector<int> material;
   std::vector<std::string> materials;  ///< the names, in order of first use
   std::string material_library;        ///< the OBJ's mtllib, resolved against its folder
-  std::string material_where;          ///< "x.obj:LINE" of the mtllib line
+  std::string material_where;          ///< "x.obj:LINE" of the mtllib line (x.ply:LINE of TextureFile)
+  std::string texture_file;            ///< a PLY's `comment TextureFile` (MeshLab's), resolved
 
   size_t face_count() const { return faces.size(); }
   bool has_uvs() const { return !uvs.empty(); }

@@ -119,4 +119,34 @@ TEST_CASE("a material's missing map names the MTL line; no texture and no materi
                        doctest::Contains("/objects/0/texture: required"), InputError);
 }
 
+TEST_CASE(
+    "a PLY's comment TextureFile is its texture when the scene gives none; a missing one names its line") {
+  const std::string d = test::temp_folder("ply-texture");
+  fs::create_directories(d + "/maps");
+  write_image(d + "/maps/red.png", Image(16, 16, Rgba{1, 0, 0, 1}), {});
+  auto ply =
+      [&](const std::string& name, const std::string& texture) {
+        std::ofstream(d + "/" + name)
+            << "ply\nformat ascii 1.0\ncomment made by a test\ncomment TextureFile " << texture
+            << "\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+               "property float texture_u\nproperty float texture_v\nelement face 1\n"
+               "property list uchar int vertex_indices\nend_header\n"
+               "-1 0 -0.5 0 1\n1 0 -0.5 1 1\n1 0 0.5 1 0\n-1 0 0.5 0 0\n4 3 2 1 0\n";
+        return d + "/" + name;
+      };
+  const std::string good = ply("red.ply", "maps\\red.png");
+  CHECK(load_mesh(good).texture_file == d + "/maps/red.png");
+  for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+    const SceneRender r = render(good, "", mapping);
+    CHECK(r.color.at(32, 24).r > 0.99f);
+    CHECK(r.color.at(32, 24).g < 0.01f);
+  }
+  try {
+    render(ply("gone.ply", "gone.png"), "", Mapping::backward);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) == d + "/gone.ply:4: TextureFile '" + d + "/gone.png' does not exist");
+  }
+}
+
 TEST_SUITE_END();

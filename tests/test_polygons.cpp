@@ -188,44 +188,4 @@ TEST_CASE("PLY UVs as u v, s t or MeshLab's texture_u texture_v give the same me
   }
 }
 
-TEST_CASE("PLY UVs as u v, s t or MeshLab's texture_u texture_v give the same mesh, ASCII and binary") {
-  const std::string d = test::temp_folder("ply-uv");
-  auto ply = [&](const std::string& name, const std::string& u, const std::string& v, bool binary) {
-    std::string header = fmt::format(
-        "ply\nformat {} 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-        "property float {}\nproperty float {}\nelement face 1\nproperty list uchar int vertex_indices\n"
-        "end_header\n",
-        binary ? "binary_little_endian" : "ascii", u, v);
-    const float vertices[4][5] = {{-1, 0, -1, 0, 0}, {1, 0, -1, 1, 0}, {1, 0, 1, 1, 0.5f}, {-1, 0, 1, 0, 0.5f}};
-    std::ofstream out(d + "/" + name, std::ios::binary);
-    out << header;
-    if (binary) {
-      out.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
-      const unsigned char n = 4;
-      const int32_t face[4] = {0, 1, 2, 3};
-      out.write(reinterpret_cast<const char*>(&n), 1);
-      out.write(reinterpret_cast<const char*>(face), sizeof face);
-    } else {
-      for (const auto& p : vertices) out << fmt::format("{} {} {} {} {}\n", p[0], p[1], p[2], p[3], p[4]);
-      out << "4 0 1 2 3\n";
-    }
-    return d + "/" + name;
-  };
-  for (bool binary : {false, true}) {
-    CAPTURE(binary);
-    const TriangleMesh uv = load_mesh(ply("uv.ply", "u", "v", binary));
-    const TriangleMesh st = load_mesh(ply("st.ply", "s", "t", binary));
-    const TriangleMesh meshlab = load_mesh(ply("meshlab.ply", "texture_u", "texture_v", binary));
-    REQUIRE(uv.face_count() == 2);
-    REQUIRE(meshlab.has_uvs());
-    CHECK(meshlab.uvs == uv.uvs);
-    CHECK(st.uvs == uv.uvs);
-    for (size_t f = 0; f < 2; ++f)
-      for (int k = 0; k < 3; ++k) {
-        CHECK(uv.uvs[f][k].x() == doctest::Approx((uv.corner(f, k).x() + 1) / 2));
-        CHECK(uv.uvs[f][k].y() == doctest::Approx((uv.corner(f, k).z() + 1) / 4));
-      }
-  }
-}
-
 TEST_SUITE_END();

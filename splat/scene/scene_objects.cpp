@@ -1,6 +1,7 @@
 #include "splat/scene/scene_objects.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -128,9 +129,18 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
                   "the mesh has no UVs of its own: use planar, spherical or cylindrical");
     transform(o.mesh, d.scale, d.rotate_deg, d.translate);
     generate_uvs(o.mesh, d.uv);
+    if (d.texture.from_mesh && !o.mesh.texture_file.empty()) {
+      if (!std::filesystem::exists(o.mesh.texture_file))
+        input_error(o.mesh.material_where, "TextureFile '{}' does not exist", o.mesh.texture_file);
+      o.texture = Texture(read_image(o.mesh.texture_file, ColorSpace::automatic).image, d.address);
+      objects.push_back(std::move(o));
+      continue;
+    }
     if (d.texture.from_mesh) {
       if (o.mesh.materials.empty())
-        input_error(d.texture.where, "required: {} names no materials (mtllib, usemtl)", d.mesh.file);
+        input_error(d.texture.where,
+                    "required: {} names no materials (OBJ mtllib and usemtl, PLY comment TextureFile)",
+                    d.mesh.file);
       split_by_material(d, std::move(o), objects);
       continue;
     }
