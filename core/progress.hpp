@@ -28,8 +28,10 @@ class Progress {
     const int percent = static_cast<int>(100 * done / std::max<size_t>(1, m_total));
     int last = m_last.load();
     if (percent > last && m_last.compare_exchange_strong(last, percent)) {
-      const double left = elapsed * static_cast<double>(m_total - std::min(done, m_total)) / static_cast<double>(done);
-      std::fprintf(stderr, "\r%s: %3d%%, %.1f s, about %.1f s left   ", m_label.c_str(), percent, elapsed, left);
+      const double left =
+          elapsed * static_cast<double>(m_total - std::min(done, m_total)) / static_cast<double>(done);
+      std::fprintf(stderr, "\r%s: %3d%%, %.1f s, about %.1f s left   ", m_label.c_str(), percent, elapsed,
+                   left);
       std::fflush(stderr);
       m_shown = true;
     }

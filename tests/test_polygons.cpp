@@ -156,7 +156,8 @@ TEST_CASE("PLY UVs as u v, s t or MeshLab's texture_u texture_v give the same me
         "property float {}\nproperty float {}\nelement face 1\nproperty list uchar int vertex_indices\n"
         "end_header\n",
         binary ? "binary_little_endian" : "ascii", u, v);
-    const float vertices[4][5] = {{-1, 0, -1, 0, 0}, {1, 0, -1, 1, 0}, {1, 0, 1, 1, 0.5f}, {-1, 0, 1, 0, 0.5f}};
+    const float vertices[4][5] = {
+        {-1, 0, -1, 0, 0}, {1, 0, -1, 1, 0}, {1, 0, 1, 1, 0.5f}, {-1, 0, 1, 0, 0.5f}};
     std::ofstream out(d + "/" + name, std::ios::binary);
     out << header;
     if (binary) {

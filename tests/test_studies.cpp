@@ -200,7 +200,8 @@ TEST_CASE("a study without gnuplot still writes its summary and index.html, and 
   const std::string dir = test::temp_folder("study-no-gnuplot");
   // PATH without gnuplot: the shell the plot runs in finds none.
   const std::string cmd = fmt::format(
-      "PATH=/nonexistent {} study boundary {}occlusion.json -o {} --set camera.width=64 --set camera.height=64 "
+      "PATH=/nonexistent {} study boundary {}occlusion.json -o {} --set camera.width=64 --set "
+      "camera.height=64 "
       "--spp 2 --quiet > {}/out.txt 2> {}/err.txt",
       SPLAT_EXE, kScenes, dir, dir, dir);
   REQUIRE(std::system(cmd.c_str()) == 0);
