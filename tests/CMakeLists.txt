@@ -19,3 +19,13 @@ foreach(suite unit e2e)
   # A test that could not check what it is for on this machine says "SKIPPED:" (test::fast_build).
   doctest_discover_tests(splat_${suite}_tests PROPERTIES LABELS ${suite} SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endforeach()
+
+# ctest takes a test's name as a CMake list, so a ';' in a doctest name splits it into tests whose
+# filters match nothing and pass without running anything: refused here.
+foreach(_source IN LISTS SPLAT_UNIT_TESTS SPLAT_E2E_TESTS)
+  file(READ ${_source} _text)
+  string(REGEX MATCH "TEST_CASE[A-Z_]*\\([ \n]*\"[^\"]*;[^\"]*\"" _bad "${_text}")
+  if(_bad)
+    message(FATAL_ERROR "${_source}: a test name holds ';', which ctest would split: ${_bad}")
+  endif()
+endforeach()

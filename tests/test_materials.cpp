@@ -55,7 +55,7 @@ SceneRender render(const std::string& obj, const std::string& texture, Mapping m
 
 }  // namespace
 
-TEST_CASE("read_mtl: Kd, map_Kd with options, Windows separators and spaces; usemtl per face") {
+TEST_CASE("read_mtl: Kd, map_Kd with options, Windows separators and spaces, usemtl per face") {
   const std::string d = test::temp_folder("mtl");
   const std::string obj = write_model(d, kMtl);
   const std::vector<Material> m = read_mtl(d + "/two.mtl");
@@ -73,7 +73,7 @@ TEST_CASE("read_mtl: Kd, map_Kd with options, Windows separators and spaces; use
   CHECK(mesh.material_library == d + "/two.mtl");
 }
 
-TEST_CASE("each material's texture on its own faces, in both mappings; a scene texture overrides them") {
+TEST_CASE("each material's texture on its own faces, in both mappings, and a scene texture overrides them") {
   const std::string d = test::temp_folder("mtl-render");
   const std::string obj = write_model(d, kMtl);
   for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
@@ -104,7 +104,7 @@ TEST_CASE("each material's texture on its own faces, in both mappings; a scene t
   }
 }
 
-TEST_CASE("a material's missing map names the MTL line; no texture and no materials is an error") {
+TEST_CASE("a material's missing map names the MTL line, and no texture with no materials is an error") {
   const std::string d = test::temp_folder("mtl-bad");
   const std::string obj =
       write_model(d, "newmtl red paint\nmap_Kd nowhere\\gone.png\nnewmtl green\nKd 0 1 0\n");
@@ -120,7 +120,7 @@ TEST_CASE("a material's missing map names the MTL line; no texture and no materi
 }
 
 TEST_CASE(
-    "a PLY's comment TextureFile is its texture when the scene gives none; a missing one names its line") {
+    "a PLY's comment TextureFile is its texture when the scene gives none, and a missing one names its line") {
   const std::string d = test::temp_folder("ply-texture");
   fs::create_directories(d + "/maps");
   write_image(d + "/maps/red.png", Image(16, 16, Rgba{1, 0, 0, 1}), {});
