@@ -49,6 +49,7 @@ function(splat_add_library name)
 endfunction()
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/splat/version.hpp @ONLY)
+configure_file(cmake/module_paths.hpp.in ${PROJECT_BINARY_DIR}/generated/splat/module_paths.hpp @ONLY)
 
 add_subdirectory(core)
 add_subdirectory(mesh)

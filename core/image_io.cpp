@@ -1,20 +1,23 @@
 #include "core/image_io.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
 
-#include <OpenImageIO/imageio.h>
 #include <tbb/parallel_for.h>
 
 #include "core/color.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "core/io/formats.hpp"
+#include "core/io/oiio_module.hpp"
 
 namespace splat {
 
 namespace fs = std::filesystem;
-namespace OIIO = OIIO_NAMESPACE;
 
 ColorSpace parse_colorspace(const std::string& name, const std::string& where) {
   if (name == "auto") return ColorSpace::automatic;
@@ -23,36 +26,55 @@ ColorSpace parse_colorspace(const std::string& name, const std::string& where) {
   usage_error(where, "unknown colorspace '{}' (valid: auto, linear, srgb)", name);
 }
 
+void check_pixel_budget(const std::string& path, long long width, long long height) {
+  if (static_cast<double>(width) * height > 1 << 28)
+    input_error(path, "image of {}x{} is larger than the 268M-pixel budget", width, height);
+}
+
 namespace {
 
-// OIIO's message, or a plain one where it gives none (a truncated file, say).
-std::string reason(const std::string& oiio_error) {
-  return oiio_error.empty() ? "truncated or not an image of a known format" : oiio_error;
+FilePixels read_file(const std::string& path) {
+  std::optional<FilePixels> pixels;
+  switch (format_of_content(path)) {
+    case FileFormat::png:
+      pixels = read_png(path);
+      break;
+    case FileFormat::jpeg:
+      pixels = read_jpeg(path);
+      break;
+    case FileFormat::tiff:
+      pixels = read_tiff(path);
+      break;
+    case FileFormat::exr:
+      pixels = read_exr(path);
+      break;
+    case FileFormat::other:
+      break;
+  }
+  if (pixels) return std::move(*pixels);
+  FilePixels out;
+  std::string error;
+  if (!oiio::module(path).read(path, out, error)) input_error(path, "{}", error);
+  return out;
 }
 
 }  // namespace
 
 LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
   require_readable_file(path);
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) input_error(path, "cannot read image: {}", reason(OIIO::geterror()));
-  const OIIO::ImageSpec& spec = in->spec();
-  int nc = spec.nchannels;
-  if (spec.width <= 0 || spec.height <= 0 || nc <= 0) input_error(path, "image has no pixels");
-  if (static_cast<double>(spec.width) * spec.height > 1 << 28)
-    input_error(path, "image of {}x{} is larger than the 268M-pixel budget", spec.width, spec.height);
-  bool is_float = spec.format.basetype == OIIO::TypeDesc::FLOAT ||
-                  spec.format.basetype == OIIO::TypeDesc::HALF ||
-                  spec.format.basetype == OIIO::TypeDesc::DOUBLE;
-  std::string declared = spec.get_string_attribute("oiio:ColorSpace");
-  bool decode = colorspace == ColorSpace::srgb || (colorspace == ColorSpace::automatic && !is_float &&
+  const FilePixels file = read_file(path);
+  const int nc = file.channels;
+  const std::string& declared = file.colorspace;
+  bool decode = colorspace == ColorSpace::srgb || (colorspace == ColorSpace::automatic && !file.float_data &&
                                                    declared != "Linear" && declared != "linear");
+  // Straight alpha is multiplied in after decoding, in linear light, so that every filter
+  // averages premultiplied colour.
+  const bool premultiply = !file.associated && (nc == 2 || nc == 4);
 
   LoadedImage out;
-  out.channels = std::min(nc, 4);
+  out.channels = nc;
   out.decoded_srgb = decode;
-  out.image = Image(spec.width, spec.height, Image::Uninitialized{});
-  // Only the first 4 channels are used; extra channels are ignored.
+  out.image = Image(file.width, file.height, Image::Uninitialized{});
   auto convert = [&](const auto* raw, auto dec, auto alpha) {
     tbb::parallel_for(size_t(0), out.image.pixel_count(), [&](size_t i) {
       const auto* p = &raw[i * nc];
@@ -64,24 +86,19 @@ LoadedImage read_image(const std::string& path, ColorSpace colorspace) {
         c.r = dec(p[0]), c.g = dec(p[1]), c.b = dec(p[2]);
         c.a = nc >= 4 ? alpha(p[3]) : 1.0f;
       }
+      if (premultiply) c.r *= c.a, c.g *= c.a, c.b *= c.a;
     });
   };
-  const size_t values = static_cast<size_t>(spec.width) * spec.height * nc;
-  if (spec.format.basetype == OIIO::TypeDesc::UINT8) {
+  if (!file.codes.empty()) {
     // 8-bit: decode through a table of the 256 codes (exact, and 30x faster than pow).
-    std::vector<unsigned char, HugePageAllocator<unsigned char>> raw(values);
-    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, raw.data()))
-      input_error(path, "cannot read image: {}", reason(in->geterror()));
     const float* table = srgb8_to_linear_table();
     convert(
-        raw.data(), [&](unsigned char v) { return decode ? table[v] : v / 255.0f; },
+        file.codes.data(), [&](unsigned char v) { return decode ? table[v] : v / 255.0f; },
         [](unsigned char v) { return v / 255.0f; });
   } else {
-    std::vector<float> raw(values);
-    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data()))
-      input_error(path, "cannot read image: {}", reason(in->geterror()));
     convert(
-        raw.data(), [&](float v) { return decode ? srgb_to_linear(v) : v; }, [](float v) { return v; });
+        file.values.data(), [&](float v) { return decode ? srgb_to_linear(v) : v; },
+        [](float v) { return v; });
   }
   return out;
 }
@@ -99,12 +116,17 @@ bool encodes_srgb(const WriteOptions& options, bool float_format) {
          (options.colorspace == ColorSpace::automatic && !float_format);
 }
 
-// One row of n pixels to 8-bit codes, encoded here (exactly) so that OIIO does no conversion of
-// its own.
+// One row of n pixels to 8-bit codes. Integer files store straight (unassociated) alpha, as PNG
+// requires: colour is divided by alpha in linear light before it is encoded.
 void encode8_row(const Rgba* src, int n, int channels, bool srgb, unsigned char* dst) {
   for (int x = 0; x < n; ++x, dst += channels) {
     const Rgba& c = src[x];
-    auto enc = [&](float v) { return srgb ? linear_to_srgb8(v) : quantize8(v); };
+    const bool alpha = channels == 2 || channels == 4;
+    const float unassociate = alpha && c.a > 0 && c.a != 1 ? 1.0f / c.a : 1.0f;
+    auto enc = [&](float v) {
+      v *= unassociate;
+      return srgb ? linear_to_srgb8(v) : quantize8(v);
+    };
     if (channels <= 2) {
       dst[0] = enc(c.r);
       if (channels == 2) dst[1] = quantize8(c.a);
@@ -115,64 +137,60 @@ void encode8_row(const Rgba* src, int n, int channels, bool srgb, unsigned char*
   }
 }
 
-// The file: its spec (channel names, color space, compression, metadata), written to a temporary
-// name beside `path` and renamed into place.
+// The file, written to a temporary name beside `path` and renamed into place.
 void write_raw(const std::string& path, int w, int h, int color_channels, bool float_format, bool srgb,
                const void* data, const WriteOptions& options) {
+  FileToWrite file;
+  file.width = w, file.height = h, file.color_channels = color_channels;
+  file.float_format = float_format, file.srgb = srgb;
+  file.data = data, file.options = &options;
   const std::string tmp = temporary_path_beside(path);
-  const int nc = color_channels + static_cast<int>(options.extra.size());
-  OIIO::TypeDesc format = float_format ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
-  OIIO::ImageSpec spec(w, h, nc, format);
-  static const char* names[4][4] = {{"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
-  spec.channelnames.clear();
-  for (int c = 0; c < color_channels; ++c) spec.channelnames.push_back(names[color_channels - 1][c]);
-  for (const auto& e : options.extra) spec.channelnames.push_back(e.name);
-  spec.alpha_channel = color_channels == 2 ? 1 : color_channels == 4 ? 3 : -1;
-  spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-  if (float_format) spec.attribute("compression", "zip");
-  // zlib level 1 with libpng's Up row filter instead of level 6 with adaptive filtering (which
-  // tries all five filters on every row): a 2048^2 PNG is written about 3x faster and comes out
-  // within 2% of the default's size on the warp benchmark.
-  spec.attribute("png:compressionLevel", 1);
-  spec.attribute("png:filter", 0x20);  // PNG_FILTER_UP
-  for (const auto& [k, v] : options.metadata) spec.attribute(k, v);
-  for (const auto& [k, m] : options.matrices) {
-    if (float_format) {
-      spec.attribute(k, OIIO::TypeMatrix44, m.data());
-    } else {
-      std::string text;
-      for (float v : m) text += fmt::format("{}{}", text.empty() ? "" : " ", v);
-      spec.attribute(k, text);
+  try {
+    switch (format_of_name(path)) {
+      case FileFormat::png:
+        write_png(path, tmp, file);
+        break;
+      case FileFormat::jpeg:
+        write_jpeg(path, tmp, file);
+        break;
+      case FileFormat::tiff:
+        write_tiff(path, tmp, file);
+        break;
+      case FileFormat::exr:
+        write_exr(path, tmp, file);
+        break;
+      case FileFormat::other: {
+        std::string error;
+        if (!oiio::module(path).write(path, tmp, file, error)) input_error(path, "{}", error);
+      }
     }
-  }
-  // OIIO's OpenEXR writer stamps the time of writing unless a DateTime is given; a fixed one
-  // keeps output byte-identical across runs and thread counts (the render is what differs).
-  if (float_format && spec.find_attribute("DateTime") == nullptr)
-    spec.attribute("DateTime", "1970:01:01 00:00:00");
-
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) input_error(path, "cannot write this format: {}", OIIO::geterror());
-  bool ok = out->open(tmp, spec) && out->write_image(format, data) && out->close();
-  if (!ok) {
-    std::string err = out->geterror();
+  } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    input_error(path, "cannot write image: {}", err);
+    throw;
   }
   move_into_place(tmp, path);
 }
 
 }  // namespace
 
+int stored_channels(const std::string& path, int channels) {
+  channels = std::clamp(channels, 1, 4);
+  if (format_of_name(path) == FileFormat::jpeg) return channels >= 3 ? 3 : 1;
+  return channels;
+}
+
 void write_image(const std::string& path, const Image& image, const WriteOptions& options) {
   const bool float_format = is_float_format(path);
   if (!float_format) {
-    Image8 codes = make_image8(image.width(), image.height(), options);
+    WriteOptions stored = options;
+    stored.channels = stored_channels(path, options.channels);
+    Image8 codes = make_image8(image.width(), image.height(), stored);
     tbb::parallel_for(0, image.height(), [&](int y) {
       encode8_row(image.row(y), image.width(), codes.channels, encodes_srgb(options, false),
                   &codes.values[static_cast<size_t>(y) * image.width() * codes.channels]);
     });
-    write_image8(path, codes, options);
+    write_image8(path, codes, stored);
     return;
   }
   const bool srgb = encodes_srgb(options, true);
@@ -212,16 +230,54 @@ void encode8(const Image& pixels, int x0, int y0, Image8& out, const WriteOption
 void write_image8(const std::string& path, const Image8& image, const WriteOptions& options) {
   if (is_float_format(path)) throw std::logic_error("8-bit codes need an integer format: " + path);
   if (!options.extra.empty()) throw std::logic_error("extra channels need a float format: " + path);
+  if (stored_channels(path, image.channels) != image.channels)
+    throw std::logic_error("this format has no alpha channel: " + path);
   write_raw(path, image.width, image.height, image.channels, false, encodes_srgb(options, false),
             image.values.data(), options);
 }
 
 std::string read_metadata(const std::string& path, const std::string& name) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return "";
-  const std::string value = in->spec().get_string_attribute(name);
-  in->close();
-  return value;
+  std::optional<std::string> value;
+  switch (format_of_content(path)) {
+    case FileFormat::png:
+      value = read_png_text(path, name);
+      break;
+    case FileFormat::exr:
+      value = read_exr_attribute(path, name);
+      break;
+    case FileFormat::jpeg:
+    case FileFormat::tiff:
+      return "";  // they keep none of splat's attributes
+    case FileFormat::other:
+      break;
+  }
+  return value ? *value : oiio::module(path).metadata(path, name);
+}
+
+bool can_write_image(const std::string& path) {
+  return format_of_name(path) != FileFormat::other || oiio::module(path).can_write(path);
+}
+
+FileFormat format_of_name(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (ext == ".png") return FileFormat::png;
+  if (ext == ".jpg" || ext == ".jpeg" || ext == ".jpe") return FileFormat::jpeg;
+  if (ext == ".tif" || ext == ".tiff") return FileFormat::tiff;
+  if (ext == ".exr") return FileFormat::exr;
+  return FileFormat::other;
+}
+
+FileFormat format_of_content(const std::string& path) {
+  unsigned char b[8] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(b), sizeof b);
+  if (in.gcount() < 4) return FileFormat::other;
+  if (std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0) return FileFormat::png;
+  if (b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return FileFormat::jpeg;
+  if (std::memcmp(b, "II*\0", 4) == 0 || std::memcmp(b, "MM\0*", 4) == 0) return FileFormat::tiff;
+  if (b[0] == 0x76 && b[1] == 0x2F && b[2] == 0x31 && b[3] == 0x01) return FileFormat::exr;
+  return FileFormat::other;
 }
 
 }  // namespace splat

@@ -1,5 +1,10 @@
 #pragma once
-/// Image files through OpenImageIO (PNG, EXR, TIFF, JPEG and whatever else OIIO reads).
+/// Image files: PNG, JPEG, TIFF and EXR through their own libraries (core/io/), every other
+/// format OpenImageIO reads or writes through its module, loaded only then (core/io/oiio_module.hpp).
+///
+/// Alpha: images in memory hold premultiplied (associated) colour, as filters need. Files that
+/// store straight alpha (PNG, 8-bit TIFF) are multiplied on load and divided on writing, in
+/// linear light.
 ///
 /// Color: `auto` decodes integer-format files (8- and 16-bit PNG, JPEG, TIFF) from sRGB to linear
 /// on load and encodes integer-format output back; float formats (EXR, float TIFF) are linear.
@@ -50,6 +55,13 @@ std::string read_metadata(const std::string& path, const std::string& name);
 bool is_float_format(const std::string& path);
 
 void write_image(const std::string& path, const Image& image, const WriteOptions& options);
+
+/// True if `path`'s extension names a format splat can write (asking OpenImageIO's module only
+/// for formats other than PNG, JPEG, TIFF and EXR).
+bool can_write_image(const std::string& path);
+
+/// The channels of `channels` (1..4) that `path`'s format stores: a JPEG drops alpha.
+int stored_channels(const std::string& path, int channels);
 
 /// 8-bit codes as an integer format stores them: `channels` interleaved, rows top down. A job
 /// that makes its output tile by tile encodes each tile into one of these (encode8) and writes it

@@ -2,14 +2,10 @@
 
 #include <cmath>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace splat {
-
-namespace OIIO = OIIO_NAMESPACE;
 
 namespace {
 
@@ -68,32 +64,25 @@ class TextTexture : public Procedural {
       : m_size(size), m_text(std::move(text)), m_font_size(font_size), m_ink(ink), m_paper(paper) {}
 
   Image generate() const override {
-    OIIO::ImageBuf buf(OIIO::ImageSpec(m_size.width, m_size.height, 3, OIIO::TypeDesc::FLOAT));
-    const float paper[3] = {m_paper.r, m_paper.g, m_paper.b}, ink[3] = {m_ink.r, m_ink.g, m_ink.b};
-    OIIO::ImageBufAlgo::fill(buf, paper);
+    const Font font("DejaVuSans");
+    std::vector<float> px(static_cast<size_t>(m_size.width) * m_size.height * 3);
+    for (size_t i = 0; i < px.size(); i += 3) px[i] = m_paper.r, px[i + 1] = m_paper.g, px[i + 2] = m_paper.b;
+    const float ink[3] = {m_ink.r, m_ink.g, m_ink.b};
     // Auto size: the text spans about 90% of the width.
     int font_size = static_cast<int>(m_font_size);
     if (font_size <= 0) {
-      OIIO::ROI probe = OIIO::ImageBufAlgo::text_size(m_text, 100, "DejaVuSans");
-      if (!probe.defined() || probe.width() <= 0)
-        input_error("text texture",
-                    "cannot render text: font DejaVuSans not found "
-                    "(install fonts-dejavu-core)");
+      const TextBox probe = font.measure(m_text, 100);
+      if (probe.empty()) input_error("text texture", "cannot render text: DejaVuSans has no glyphs for it");
       font_size = std::max(4, static_cast<int>(100.0 * 0.9 * m_size.width / probe.width()));
     }
-    OIIO::ROI box = OIIO::ImageBufAlgo::text_size(m_text, font_size, "DejaVuSans");
-    if (!box.defined()) input_error("text texture", "cannot render text: font DejaVuSans not found");
     // Lines repeated down the texture, 1.6 line heights apart, centered horizontally.
     const int line = std::max(1, static_cast<int>(1.6 * font_size));
     const int lines = std::max(1, m_size.height / line);
     const int top = (m_size.height - lines * line) / 2 + line / 2;
+    const TextCanvas canvas{px.data(), m_size.width, m_size.height, 3};
     for (int k = 0; k < lines; ++k)
-      OIIO::ImageBufAlgo::render_text(buf, m_size.width / 2, top + k * line, m_text, font_size, "DejaVuSans",
-                                      ink, OIIO::ImageBufAlgo::TextAlignX::Center,
-                                      OIIO::ImageBufAlgo::TextAlignY::Center);
+      font.draw(canvas, m_size.width / 2, top + k * line, m_text, font_size, ink, TextAlign::center);
     Image img(m_size.width, m_size.height);
-    std::vector<float> px(static_cast<size_t>(m_size.width) * m_size.height * 3);
-    buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, px.data());
     for (size_t i = 0; i < img.pixel_count(); ++i)
       img.data()[i] = {px[3 * i], px[3 * i + 1], px[3 * i + 2], 1.0f};
     return img;

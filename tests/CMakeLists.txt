@@ -1,18 +1,23 @@
 include(doctest)
 
-# Two executables, whose test cases ctest labels by their doctest suite: `unit` (the libraries,
-# in process) and `e2e` (those that launch the tool): `ctest -L unit`, `ctest -L e2e`.
+# Three executables, whose test cases ctest labels by their doctest suite: `unit` (the libraries,
+# in process), `e2e` (those that launch the tool) and `oiio` (the libraries against OpenImageIO):
+# `ctest -L unit`, `ctest -L e2e`, `ctest -L oiio`.
 set(SPLAT_UNIT_TESTS
   test_params.cpp test_kernel1d.cpp test_footprint.cpp test_homography.cpp test_image_io.cpp
   test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_mesh.cpp test_raster.cpp
   test_scene.cpp test_forward.cpp test_forward_render.cpp test_metrics.cpp test_reference.cpp
   test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp test_polygons.cpp test_materials.cpp test_gltf.cpp)
-set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp)
+set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp test_oiio_module.cpp)
 
-foreach(suite unit e2e)
+# The own image formats against OpenImageIO itself: the one test executable that links it (a
+# program linking it pays 0.5 s at start, so every other test stays without).
+set(SPLAT_OIIO_TESTS test_image_formats.cpp)
+
+foreach(suite unit e2e oiio)
   string(TOUPPER ${suite} _list)
   add_executable(splat_${suite}_tests test_main.cpp helpers.cpp ${SPLAT_${_list}_TESTS})
-  target_link_libraries(splat_${suite}_tests PRIVATE splat::splat doctest::doctest splat_warnings)
+  target_link_libraries(splat_${suite}_tests PRIVATE splat::splat doctest::doctest OpenEXR::OpenEXR splat_warnings)
   target_compile_definitions(splat_${suite}_tests PRIVATE SPLAT_EXE="$<TARGET_FILE:splat>"
     SPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(splat_${suite}_tests splat)
@@ -20,9 +25,12 @@ foreach(suite unit e2e)
   doctest_discover_tests(splat_${suite}_tests PROPERTIES LABELS ${suite} SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endforeach()
 
+target_link_libraries(splat_oiio_tests PRIVATE OpenImageIO::OpenImageIO)
+
 # ctest takes a test's name as a CMake list, so a ';' in a doctest name splits it into tests whose
 # filters match nothing and pass without running anything: refused here.
-foreach(_source IN LISTS SPLAT_UNIT_TESTS SPLAT_E2E_TESTS)
+
+foreach(_source IN LISTS SPLAT_UNIT_TESTS SPLAT_E2E_TESTS SPLAT_OIIO_TESTS)
   file(READ ${_source} _text)
   string(REGEX MATCH "TEST_CASE[A-Z_]*\\([ \n]*\"[^\"]*;[^\"]*\"" _bad "${_text}")
   if(_bad)

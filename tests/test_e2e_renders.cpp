@@ -15,7 +15,9 @@
 #include "helpers.hpp"
 #include "splat/version.hpp"
 
-#include <OpenImageIO/imageio.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfMatrixAttribute.h>
 
 using namespace splat;
 namespace fs = std::filesystem;
@@ -171,13 +173,13 @@ TEST_CASE("a render's file says how it was made, and --scene-from renders it aga
   }
   // The camera as OpenEXR's worldToNDC (row vectors): the torus' center, the target, lands at the
   // image's center, at z = 1 / its depth.
-  auto in = OIIO::ImageInput::open(d + "/a.exr");
-  REQUIRE(in);
-  float m[16];
-  REQUIRE(in->spec().getattribute("worldToNDC", OIIO::TypeMatrix44, m));
-  CHECK(m[12] / m[15] == doctest::Approx(0.5));
-  CHECK(m[13] / m[15] == doctest::Approx(0.5));
-  CHECK(m[14] / m[15] == doctest::Approx(1 / std::sqrt(2.2 * 2.2 + 2.6 * 2.6)));  // the eye's distance
+  Imf::InputFile in((d + "/a.exr").c_str());
+  const auto* ndc = in.header().findTypedAttribute<Imf::M44fAttribute>("worldToNDC");
+  REQUIRE(ndc);
+  const Imath::M44f& m = ndc->value();
+  CHECK(m[3][0] / m[3][3] == doctest::Approx(0.5));
+  CHECK(m[3][1] / m[3][3] == doctest::Approx(0.5));
+  CHECK(m[3][2] / m[3][3] == doctest::Approx(1 / std::sqrt(2.2 * 2.2 + 2.6 * 2.6)));  // the eye's distance
   // A file splat render did not write is refused with its name.
   const test::RunResult r = test::run_tool("render --scene-from " + d + "/nothing.exr -o " + d + "/c.exr");
   CHECK(r.exit_code == 1);

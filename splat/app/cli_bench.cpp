@@ -23,6 +23,7 @@
 #include "core/metrics.hpp"
 #include "core/procedural.hpp"
 #include "splat/app/bench_render.hpp"
+#include "splat/app/bench_start.hpp"
 #include "splat/app/commands.hpp"
 
 namespace splat {
@@ -201,7 +202,12 @@ Command add_bench_command(CLI::App& app) {
   warp->add_option("--json", o->json, "also write the results to this JSON file");
   warp->add_flag("!--no-peers", o->peers, "time splat only");
   auto render = add_bench_render(bench);
-  return [o, warp, render] { return warp->parsed() ? run_bench(*o) : render(); };
+  auto start = add_bench_start(bench);
+  return [o, warp, render, start] {
+    if (warp->parsed()) return run_bench(*o);
+    const int code = render();
+    return code >= 0 ? code : start();
+  };
 }
 
 }  // namespace splat

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <iostream>
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -33,7 +32,7 @@ struct ReferenceCliOptions {
 };
 
 int run_reference(ReferenceCliOptions o) {
-  if (!OIIO::ImageOutput::create(o.output)) usage_error("-o", "no image format for '{}'", o.output);
+  if (!can_write_image(o.output)) usage_error("-o", "no image format for '{}'", o.output);
   ReferenceOptions ro;
   ro.spp = o.spp;
   ro.pixel = parse_pixel_filter(o.pixel, "--pixel");

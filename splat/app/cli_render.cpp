@@ -7,7 +7,6 @@
 #include <limits>
 #include <sstream>
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -120,7 +119,7 @@ void add_provenance(const SceneSource& src, const Scene& scene, const SceneRende
 }
 
 int run_render(const RenderCliOptions& o) {
-  if (!OIIO::ImageOutput::create(o.output)) usage_error("-o", "no image format for '{}'", o.output);
+  if (!can_write_image(o.output)) usage_error("-o", "no image format for '{}'", o.output);
   const SceneSource src = scene_source(o);
   Scene scene = src.scene;
   if (!o.mapping.empty()) scene.render.mapping = parse_mapping(o.mapping, "--mapping");

@@ -6,7 +6,6 @@
 #include <iostream>
 #include <sstream>
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -40,7 +39,7 @@ std::array<Vec2, 4> parse_corners(const std::string& text) {
 }
 
 void check_writable_format(const std::string& path, const std::string& where) {
-  if (!OIIO::ImageOutput::create(path)) usage_error(where, "no image format for '{}'", path);
+  if (!can_write_image(path)) usage_error(where, "no image format for '{}'", path);
 }
 
 }  // namespace
@@ -91,7 +90,7 @@ int run_warp(const WarpOptions& o) {
   const double load_seconds = load.seconds();
 
   WriteOptions wo;
-  wo.channels = in.channels;
+  wo.channels = stored_channels(o.output, in.channels);
   // auto: the output is encoded the way the input was decoded (docs/design.md section 9), so an input
   // that declares itself linear stays linear; float formats (EXR) are linear in any case.
   wo.colorspace = colorspace == ColorSpace::automatic && !in.decoded_srgb ? ColorSpace::linear : colorspace;

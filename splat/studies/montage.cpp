@@ -2,8 +2,9 @@
 
 #include <algorithm>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include <vector>
+
+#include "core/text.hpp"
 
 namespace splat {
 
@@ -18,10 +19,10 @@ void frame(Image& img, int x0, int y0, int x1, int y1, const Rgba& c) {
 }
 
 // The largest font size up to `size` at which `text` fits in `width` pixels (at least 8).
-int fitting_size(const std::string& text, int size, int width) {
+int fitting_size(const Font& font, const std::string& text, int size, int width) {
   for (; size > 8; --size) {
-    const OIIO::ROI box = OIIO::ImageBufAlgo::text_size(text, size, "DejaVuSans");
-    if (!box.defined() || box.width() <= width) break;
+    const TextBox box = font.measure(text, size);
+    if (box.empty() || box.width() <= width) break;
   }
   return size;
 }
@@ -50,9 +51,10 @@ Image make_montage(const std::vector<Panel>& panels, int columns) {
   columns = std::max(1, std::min<int>(columns, static_cast<int>(panels.size())));
   const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
   const int w = columns * (cw + kGap) + kGap, h = rows * (ch + kStrip + kGap) + kGap;
-  OIIO::ImageBuf buf(OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::FLOAT));
-  const float dark[4] = {0.02f, 0.02f, 0.025f, 1};
-  OIIO::ImageBufAlgo::fill(buf, dark);
+  Image out(w, h, Image::Uninitialized{});
+  std::fill(out.data(), out.data() + out.pixel_count(), Rgba{0.02f, 0.02f, 0.025f, 1});
+  const Font font("DejaVuSans");
+  const TextCanvas canvas{&out.data()[0].r, w, h, 4};
   for (size_t k = 0; k < panels.size(); ++k) {
     const int x0 = kGap + static_cast<int>(k % columns) * (cw + kGap);
     const int y0 = kGap + static_cast<int>(k / columns) * (ch + kStrip + kGap);
@@ -61,19 +63,16 @@ Image make_montage(const std::vector<Panel>& panels, int columns) {
       for (int x = 0; x < img.width(); ++x) {
         Rgba c = img.at(x, y);
         c.a = 1;
-        buf.setpixel(x0 + x, y0 + y, &c.r, 4);
+        out.at(x0 + x, y0 + y) = c;
       }
     const float white[4] = {1, 1, 1, 1}, gray[4] = {0.6f, 0.6f, 0.6f, 1};
     // Shrunk to the cell's width, so labels of narrow panels do not run into their neighbours.
-    OIIO::ImageBufAlgo::render_text(buf, x0 + 4, y0 + img.height() + 4 + kTitleSize, panels[k].title,
-                                    fitting_size(panels[k].title, kTitleSize, cw - 8), "DejaVuSans", white);
+    font.draw(canvas, x0 + 4, y0 + img.height() + 4 + kTitleSize, panels[k].title,
+              fitting_size(font, panels[k].title, kTitleSize, cw - 8), white);
     if (!panels[k].caption.empty())
-      OIIO::ImageBufAlgo::render_text(
-          buf, x0 + 4, y0 + img.height() + 8 + kTitleSize + kCaptionSize, panels[k].caption,
-          fitting_size(panels[k].caption, kCaptionSize, cw - 8), "DejaVuSans", gray);
+      font.draw(canvas, x0 + 4, y0 + img.height() + 8 + kTitleSize + kCaptionSize, panels[k].caption,
+                fitting_size(font, panels[k].caption, kCaptionSize, cw - 8), gray);
   }
-  Image out(w, h, Image::Uninitialized{});
-  buf.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::FLOAT, out.data());
   return out;
 }
 
