@@ -22,12 +22,12 @@ std::vector<std::string> FileToWrite::channel_names() const {
 
 std::vector<std::pair<std::string, std::string>> FileToWrite::attributes() const {
   std::vector<std::pair<std::string, std::string>> out{{"oiio:ColorSpace", srgb ? "sRGB" : "Linear"}};
-  for (const auto& [k, v] : options->metadata) {
-    auto same = std::find_if(out.begin(), out.end(), [&](const auto& a) { return a.first == k; });
+  for (const auto& kv : options->metadata) {
+    auto same = std::find_if(out.begin(), out.end(), [&](const auto& a) { return a.first == kv.first; });
     if (same != out.end())
-      same->second = v;
+      same->second = kv.second;
     else
-      out.emplace_back(k, v);
+      out.push_back(kv);
   }
   return out;
 }

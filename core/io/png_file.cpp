@@ -21,7 +21,10 @@ struct PngErrors {
 
 [[noreturn]] void on_error(png_structp png, png_const_charp message) {
   auto* errors = static_cast<PngErrors*>(png_get_error_ptr(png));
-  std::snprintf(errors->message, sizeof errors->message, "%s", message);
+  // libpng's message for a file that ends early (fread came back short) says little.
+  const bool short_read = std::strcmp(message, "Read Error") == 0;
+  std::snprintf(errors->message, sizeof errors->message, "%s",
+                short_read ? "the file ends early (truncated)" : message);
   png_longjmp(png, 1);
 }
 void on_warning(png_structp, png_const_charp) {}
