@@ -12,6 +12,8 @@ endif()
 string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 include(GNUInstallDirs)
+# The libraries are static and also linked into the Python extension (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # The project's own warnings, on every target of this tree and not passed on to consumers of the
 # installed package. -Wno-restrict: GCC 12 false positives inside std::string (GCC bug 105329).
@@ -54,6 +56,10 @@ configure_file(cmake/module_paths.hpp.in ${PROJECT_BINARY_DIR}/generated/splat/m
 add_subdirectory(core)
 add_subdirectory(mesh)
 add_subdirectory(splat)
+option(SPLAT_PYTHON "build the Python module (pybind11)" ON)
+if(SPLAT_PYTHON)
+  add_subdirectory(splat/python)
+endif()
 
 include(CTest)
 if(SPLAT_FUZZ)

@@ -4,6 +4,7 @@
 #include <mutex>
 #include <tuple>
 
+#include "core/filters/kernel_table.hpp"
 #include "core/filters/kernels.hpp"
 #include "core/filters/oiio_texture.hpp"
 #include "core/filters/supersample.hpp"
@@ -88,6 +89,25 @@ std::vector<RegistryEntry<Filter>> entries() {
              fmt::format("gaussian:sigma={},cutoff={},max_footprint={}", k.sigma, k.cutoff, max_footprint(p));
          return std::make_unique<KernelFilter<GaussianKernel>>(d, k, max_footprint(p));
        }});
+  e.push_back(
+      {"table",
+       "a kernel given by its profile's samples in a file, scaled by J as jsinc (separable) or jsinc-aniso's "
+       "axes (radial)",
+       {{"file", "", "the profile: one sample a line, uniform on [0, radius] texels at footprint 1"},
+        {"radius", 3.0, "the profile's support in texels (its last sample sits there)"},
+        {"shape", "separable",
+         "separable (k(ds) k(dt), as jsinc) or radial (k(|du|) in the footprint's frame)"},
+        {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
+       [](const Params& p) -> std::unique_ptr<Filter> {
+         const std::string file = p.text("file");
+         const double radius = p.number_in("radius", 0.5, 16);
+         const std::string shape = p.choice("shape", {"separable", "radial"});
+         const std::string d = fmt::format("table:file={},radius={},shape={},max_footprint={}", file, radius,
+                                           shape, max_footprint(p));
+         return make_table_filter(file.empty() ? lanczos_profile(radius) : read_profile_file(file), radius,
+                                  parse_table_shape(shape, p.where()), max_footprint(p), d,
+                                  file.empty() ? p.where() : p.where() + ": " + file);
+       }});
   e.push_back({"tent",
                "bilinear reconstruction, no prefilter (an aliasing baseline)",
                {},
@@ -138,11 +158,22 @@ std::vector<RegistryEntry<Filter>> entries() {
   return e;
 }
 
+Registry<Filter>& registry_instance() {
+  static Registry<Filter> registry("filter", entries());
+  return registry;
+}
+
 }  // namespace
 
 const Registry<Filter>& filter_registry() {
-  static const Registry<Filter> registry("filter", entries());
-  return registry;
+  return registry_instance();
+}
+
+void add_registered_filter(RegistryEntry<Filter> entry, const std::string& where) {
+  for (const auto& e : registry_instance().entries())
+    if (e.name == entry.name && !e.has_tag("registered"))
+      usage_error(where, "'{}' is a built-in filter: register the kernel under another name", entry.name);
+  registry_instance().add(std::move(entry));
 }
 
 std::string filter_table_markdown() {

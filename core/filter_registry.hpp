@@ -17,6 +17,10 @@ const Registry<Filter>& filter_registry();
 /// mappings each filter supports: both for the kernels of core/filters/kernels.hpp.
 std::string filter_table_markdown();
 
+/// Adds a filter made at run time (a registered table kernel): replaces an earlier one of the same
+/// name, refuses a built-in one's (UsageError naming `where`).
+void add_registered_filter(RegistryEntry<Filter> entry, const std::string& where);
+
 /// Parses a SPEC such as "jsinc:radius=3,window=lanczos" and creates the filter.
 std::unique_ptr<Filter> make_filter(const std::string& spec, const std::string& where);
 

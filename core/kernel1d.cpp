@@ -46,6 +46,11 @@ double bessel_i0(double x) {
 double WindowedSinc::shape(double x) const {
   double r = std::abs(x) / m_radius;
   if (r >= 1) return 0;
+  if (!m_profile.empty()) {
+    const double t = r * static_cast<double>(m_profile.size() - 1);
+    const size_t i = std::min(static_cast<size_t>(t), m_profile.size() - 2);
+    return m_profile[i] + (t - static_cast<double>(i)) * (m_profile[i + 1] - m_profile[i]);
+  }
   double w = 1;
   switch (m_window) {
     case Window::lanczos:
@@ -74,7 +79,31 @@ WindowedSinc::WindowedSinc(double radius, Window window, double kaiser_beta)
   double sum = shape(-radius) + shape(radius);
   for (int i = 1; i < n; ++i) sum += shape(-radius + i * h) * (i % 2 ? 4 : 2);
   m_integral = sum * h / 3;
+  build_tables();
+}
 
+WindowedSinc::WindowedSinc(std::vector<double> profile, double radius, bool radial, const std::string& where)
+    : m_radius(radius), m_window(Window::none), m_beta(0), m_profile(std::move(profile)), m_radial(radial) {
+  if (m_profile.size() < 2)
+    input_error(where, "a kernel profile needs at least 2 samples, got {}", m_profile.size());
+  if (!(radius >= 0.5 && radius <= 16)) input_error(where, "radius {} is outside [0.5, 16] texels", radius);
+  for (size_t i = 0; i < m_profile.size(); ++i)
+    if (!std::isfinite(m_profile[i])) input_error(where, "profile sample {} is not finite", i);
+  // Simpson over [0, R] with 2^16 intervals of the piecewise-linear profile: even for a
+  // separable factor, 2 pi r for a radial one.
+  const int n = 1 << 16;
+  const double h = radius / n;
+  auto f = [&](double x) { return shape(x) * (radial ? 2 * M_PI * x : 2.0); };
+  double sum = f(0) + f(radius);
+  for (int i = 1; i < n; ++i) sum += f(i * h) * (i % 2 ? 4 : 2);
+  m_integral = sum * h / 3;
+  if (!(m_integral > 0))
+    input_error(where, "the profile's integral is {}, not positive: it cannot be normalized", m_integral);
+  build_tables();
+}
+
+void WindowedSinc::build_tables() {
+  const double radius = m_radius;
   const int samples = static_cast<int>(std::ceil(radius * kSamplesPerUnit));
   m_table.resize(samples + 2);
   for (int i = 0; i <= samples + 1; ++i)
@@ -108,6 +137,9 @@ double WindowedSinc::exact(double x) const {
 }
 
 std::string WindowedSinc::to_string() const {
+  if (!m_profile.empty())
+    return fmt::format("KernelTable(radius={}, samples={}, {})", m_radius, m_profile.size(),
+                       m_radial ? "radial" : "separable");
   return fmt::format("WindowedSinc(radius={}, window={}{})", m_radius, splat::to_string(m_window),
                      m_window == Window::kaiser ? fmt::format(", beta={}", m_beta) : "");
 }

@@ -31,9 +31,20 @@ inline double sinc(double x) {
   return std::sin(px) / px;
 }
 
+class WindowedSinc;
+/// The same table, under the name that fits a kernel given by its samples.
+using KernelTable = WindowedSinc;
+
 class WindowedSinc {
  public:
   WindowedSinc(double radius, Window window, double kaiser_beta = 6.0);
+  /// A kernel given as its profile instead (a table kernel, kernel_table.hpp): `profile` samples
+  /// k uniformly on [0, radius], the first at 0 and the last at the radius, read between them by
+  /// linear interpolation, 0 beyond. Normalized as a separable factor (the integral over
+  /// [-R, R] is 1) or, `radial`, as a radial profile (2 pi times the integral of k(r) r over
+  /// [0, R] is 1). An InputError names `where` if it cannot be a kernel (fewer than 2 samples,
+  /// a value not finite, an integral that is not positive).
+  WindowedSinc(std::vector<double> profile, double radius, bool radial, const std::string& where);
 
   double radius() const { return m_radius; }
   /// Table lookup; zero for |x| >= radius.
@@ -82,9 +93,13 @@ class WindowedSinc {
  private:
   double shape(double x) const;  // sinc(x) w(x/R), unnormalized
 
+  void build_tables();
+
   double m_radius;
   Window m_window;
   double m_beta;
+  std::vector<double> m_profile;  ///< a table kernel's samples on [0, R] (empty: the windowed sinc)
+  bool m_radial = false;
   double m_integral = 1;
   float m_table_end = 0;
   std::vector<float> m_table;

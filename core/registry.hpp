@@ -38,6 +38,15 @@ class Registry {
       : m_concept(std::move(concept_name)), m_entries(std::move(entries)) {}
 
   const std::vector<RegistryEntry<T>>& entries() const { return m_entries; }
+  /// Adds an entry, or replaces the one of its name.
+  void add(RegistryEntry<T> entry) {
+    for (auto& e : m_entries)
+      if (e.name == entry.name) {
+        e = std::move(entry);
+        return;
+      }
+    m_entries.push_back(std::move(entry));
+  }
 
   const RegistryEntry<T>& find(const std::string& name, const std::string& where) const {
     for (const auto& e : m_entries)

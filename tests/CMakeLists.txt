@@ -37,3 +37,15 @@ foreach(_source IN LISTS SPLAT_UNIT_TESTS SPLAT_E2E_TESTS SPLAT_OIIO_TESTS)
     message(FATAL_ERROR "${_source}: a test name holds ';', which ctest would split: ${_bad}")
   endif()
 endforeach()
+
+# The Python module's tests (unittest), one ctest a class, label `python`: run from tests/python
+# (not the repository's root, whose splat/ folder would import as an empty namespace package
+# ahead of nothing else), with build/python on PYTHONPATH.
+if(SPLAT_PYTHON)
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi)
+    add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPLAT_EXE=$<TARGET_FILE:splat>;SPLAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -105,8 +105,8 @@ TEST_CASE("forward: a constant gives the constant on every pixel with weight, an
 
 TEST_CASE_TEMPLATE_DEFINE("forward output is bitwise identical for 1 and 2 threads", K, forward_threads) {
   const Image in = test::noise_image(96, 96, 3);
-  const ForwardWarpResult a = forward(in, perspective(), K::name, 90, 80, 1);
-  const ForwardWarpResult b = forward(in, perspective(), K::name, 90, 80, 2);
+  const ForwardWarpResult a = forward(in, perspective(), kernel_spec<K>(), 90, 80, 1);
+  const ForwardWarpResult b = forward(in, perspective(), kernel_spec<K>(), 90, 80, 2);
   CHECK(std::memcmp(a.splats.color.data(), b.splats.color.data(),
                     a.splats.color.pixel_count() * sizeof(Rgba)) == 0);
   CHECK(a.splats.weight == b.splats.weight);

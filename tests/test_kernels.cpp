@@ -60,7 +60,7 @@ namespace splat::test {
 // same factory as the tool.
 template <class K>
 K registry_kernel() {
-  const auto filter = make_filter(K::name, "test");
+  const auto filter = make_filter(kernel_spec<K>(), "test");
   return dynamic_cast<const KernelFilter<K>&>(*filter).kernel();
 }
 }  // namespace splat::test

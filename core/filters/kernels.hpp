@@ -14,12 +14,13 @@
 #include "core/filters/kernel_gaussian.hpp"
 #include "core/filters/kernel_jsinc.hpp"
 #include "core/filters/kernel_jsinc_aniso.hpp"
+#include "core/filters/kernel_table.hpp"
 #include "core/filters/kernel_tent_box.hpp"
 
 namespace splat {
 
-using SplatKernels =
-    std::tuple<JsincKernel, JsincAnisoKernel, EwaKernel, GaussianKernel, TentKernel, BoxKernel>;
+using SplatKernels = std::tuple<JsincKernel, JsincAnisoKernel, EwaKernel, GaussianKernel, RadialTableKernel,
+                                TentKernel, BoxKernel>;
 
 /// f.template operator()<K...>() with K... the list's kernels: the one way the code below (and the
 /// tests) walk the list, without making a kernel.
@@ -41,6 +42,16 @@ bool visit_kernel_filter(const Filter& f, F&& visit) {
       return false;
     }() || ...);
   });
+}
+
+/// The registry SPEC that makes K's filter with its defaults: K::spec where a kernel shares its
+/// registry entry with another (the radial table kernel is "table:shape=radial"), else K::name.
+template <class K>
+constexpr const char* kernel_spec() {
+  if constexpr (requires { K::spec; })
+    return K::spec;
+  else
+    return K::name;
 }
 
 /// Whether `name` is one of the list's kernels.

@@ -38,6 +38,8 @@ std::vector<std::string> candidates() {
   for (const fs::path& folder : program_folders()) {
     paths.push_back((folder / kModuleBesideBinary).lexically_normal().string());
     paths.push_back((folder / "../lib/splat/splat_oiio.so").lexically_normal().string());
+    // The Python extension, installed in LIBDIR/splat/python/splat/.
+    paths.push_back((folder / "../../splat_oiio.so").lexically_normal().string());
   }
   paths.push_back(kModuleInstalled);
   paths.push_back(kModuleBuilt);

@@ -18,7 +18,8 @@
 #include "splat/app/commands.hpp"
 #include "splat/app/warp_options.hpp"
 #include "splat/backward/backward.hpp"
-#include "splat/forward/forward_warp.hpp"
+#include "splat/forward/splatter.hpp"
+#include "splat/render/warp.hpp"
 
 namespace splat {
 
@@ -47,9 +48,7 @@ void check_writable_format(const std::string& path, const std::string& where) {
 int run_warp(const WarpOptions& o) {
   Stopwatch total;
   const bool forward = parse_mapping(o.mapping, "--mapping") == Mapping::forward;
-  if (o.normalization != "normalize" && o.normalization != "none" && o.normalization != "alpha")
-    usage_error("--normalization", "unknown normalization '{}' (valid: normalize, none, alpha)",
-                o.normalization);
+  check_normalization(o.normalization, "--normalization");
   if (o.homography.empty() == o.corners.empty())
     usage_error("warp", "give exactly one of --homography and --corners");
   const Address address = parse_address(o.address, "--address");
@@ -69,22 +68,7 @@ int run_warp(const WarpOptions& o) {
           ? Homography::fit(parse_corners(o.corners),
                             {Vec2(0, 0), Vec2(in_w, 0), Vec2(in_w, in_h), Vec2(0, in_h)}, "--corners")
           : Homography::parse(o.homography, "--homography");
-  // w = h31 x + h32 y + h33 is affine on the output, so its sign changes inside the output
-  // rectangle iff it differs at the corners: the map's horizon crosses the output, and the far
-  // side maps to points behind the viewer. Usually a mistake (a homography the wrong way round);
-  // --allow-horizon renders it, the far side as border and counted.
-  if (!o.allow_horizon) {
-    const Mat3& m = h.matrix();
-    int positive = 0;
-    for (const Vec2& c : {Vec2(0, 0), Vec2(out_w, 0), Vec2(0, out_h), Vec2(out_w, out_h)})
-      positive += m(2, 0) * c.x() + m(2, 1) * c.y() + m(2, 2) > 0;
-    if (positive != 4)
-      usage_error(o.homography.empty() ? "--corners" : "--homography",
-                  "{}; pass --allow-horizon to render {}",
-                  positive == 0 ? "every output pixel maps behind the viewer (w <= 0 everywhere)"
-                                : "the homography's horizon (w = 0) crosses the output",
-                  positive == 0 ? "it all as border" : "the far side as border");
-  }
+  if (!o.allow_horizon) check_horizon(h, out_w, out_h, o.homography.empty() ? "--corners" : "--homography");
   Texture texture(std::move(in.image), address);
   filter->prepare(texture);
   const double load_seconds = load.seconds();
@@ -98,35 +82,22 @@ int run_warp(const WarpOptions& o) {
 
   Stopwatch filtering;
   const int threads = resolve_threads(o.threads);
-  BackwardResult result;
+  WarpOutput result;
   // A backward warp to an 8-bit format encodes each tile as it is filtered (the filter time
   // includes that): the float image of the output, 16 bytes a pixel, is never made, nor its
   // pages faulted in (a tenth of a 2048^2 warp's time on this project's machine).
   const bool streamed = !forward && !is_float_format(o.output);
   Image8 codes;
-  nlohmann::json forward_stats;
-  if (forward) {
-    SplatOptions so;
-    so.normalization = o.normalization == "none"    ? Normalization::none
-                       : o.normalization == "alpha" ? Normalization::alpha
-                                                    : Normalization::normalize;
-    so.threads = threads;
-    so.support = o.splat_support == "kernel" ? SplatSupport::kernel : SplatSupport::footprint;
-    ForwardWarpResult fw = forward_warp(texture, h, *filter, out_w, out_h, so);
-    result.image = std::move(fw.splats.color);
-    result.stats.lookups = static_cast<uint64_t>(out_w) * out_h;
-    forward_stats = {
-        {"samples", fw.samples},
-        {"culled", {{"beyond_horizon", fw.beyond_horizon}, {"out_of_view", fw.splats.out_of_view}}},
-        {"kernel_evaluations", fw.splats.kernel_evaluations},
-        {"guarded_pixels", fw.splats.guarded}};
-  } else if (streamed) {
+  if (streamed) {
     codes = make_image8(out_w, out_h, wo);
     result.stats = render_backward_tiles(
         texture, HomographyMap(h), *filter, out_w, out_h, threads,
         [&](const Tile& t, const Image& pixels) { encode8(pixels, t.x0, t.y0, codes, wo); });
   } else {
-    result = render_backward(texture, HomographyMap(h), *filter, out_w, out_h, threads);
+    WarpSettings ws;
+    ws.forward = forward, ws.normalization = o.normalization, ws.splat_support = o.splat_support;
+    ws.threads = threads;
+    result = warp_image(texture, h, *filter, out_w, out_h, ws);
   }
   const double filter_seconds = filtering.seconds();
 
@@ -150,7 +121,7 @@ int run_warp(const WarpOptions& o) {
                             {"beyond_horizon", result.stats.invalid},
                             {"mapping", o.mapping},
                             {"filter_stats", result.stats.to_json()},
-                            {"forward", forward_stats},
+                            {"forward", result.forward_stats},
                             {"seconds",
                              {{"load", load_seconds},
                               {"filter", filter_seconds},

@@ -1,0 +1,139 @@
+"""splat: texture mapping by forward splatting and backward resampling, from Python.
+
+Renders and warps come back as numpy float32 arrays (linear values, rows top down), equal bit
+for bit to the channels of the files `splat render` and `splat warp` write. Every call releases
+the GIL while C++ runs and gives the same output for any `threads`. splat's errors raise
+ValueError (FileNotFoundError for a missing file) with the command line's one-line message.
+
+    import splat
+    out = splat.render("scenes/bunny-text.json", mapping="forward", aovs=("weight",))
+    out["color"]     # H x W x 3
+    out["weight"]    # H x W
+    out["stats"]     # the --stats-json dict
+"""
+
+import json as _json
+import os as _os
+
+import numpy as _np
+
+try:
+    from . import _splat
+except ImportError as e:  # the package's folder without its extension: say what to do
+    raise ImportError(
+        "splat: the extension module _splat was not found beside " + __file__ +
+        ": build the project (cmake --build build) and put build/python on PYTHONPATH") from e
+
+__version__ = _splat.__version__
+
+__all__ = ["render", "warp", "reference", "compare", "kernel_profile", "filters", "textures",
+           "register_kernel", "read_exr_channels", "__version__"]
+
+
+def _scene_args(scene):
+    """(text or path, is_text, base folder) for the C++ side: a dict is the scene itself, its
+    relative paths taken from the current folder; anything else is a scene file's path."""
+    if isinstance(scene, dict):
+        return _json.dumps(scene), True, _os.getcwd()
+    return _os.fspath(scene), False, ""
+
+
+def _sets(set):
+    """{"camera.width": 160} -> ["camera.width=160"], the values as JSON (as --set takes them)."""
+    if set is None:
+        return []
+    if isinstance(set, dict):
+        return ["{}={}".format(k, v if isinstance(v, str) else _json.dumps(v)) for k, v in set.items()]
+    return list(set)
+
+
+def render(scene, *, mapping=None, filter=None, set=None, aovs=(), threads=0):
+    """Renders a scene (a path or a dict in the scene format) by its mapping or `mapping`
+    ("backward", "forward"), with its filter or `filter` (a SPEC such as "jsinc:radius=3").
+    `set` overrides keys by dotted path, as --set. Returns a dict: "color" H x W x 3, "alpha"
+    H x W (coverage), each AOV asked for ("depth", "normal" H x W x 3, "alpha"; forward also
+    "weight", "leakage", "count", "guarded"), and "stats"."""
+    if isinstance(aovs, str):
+        aovs = [a for a in aovs.split(",") if a]
+    text, is_text, base = _scene_args(scene)
+    out = _splat.render(text, is_text, base, mapping or "", filter or "", _sets(set), list(aovs), int(threads))
+    out["stats"] = _json.loads(out["stats"])
+    return out
+
+
+def warp(image, homography, *, size=None, filter="jsinc", address="border", mapping="backward",
+         normalization="normalize", threads=0, allow_horizon=False):
+    """Warps `image` (H x W or H x W x C float32, C in 1..4, linear, used as stored) by the 3 x 3
+    `homography` that maps output pixels to input pixels (centers at +0.5, y down), to `size`
+    (W, H; default the input's). Equal to `splat warp IN OUT --colorspace linear` of an EXR."""
+    image = _np.ascontiguousarray(image, dtype=_np.float32)
+    h = _np.asarray(homography, dtype=_np.float64)
+    if h.shape != (3, 3):
+        raise ValueError("homography: expected a 3 x 3 array, got shape {}".format(h.shape))
+    w_out, h_out = (0, 0) if size is None else (int(size[0]), int(size[1]))
+    return _splat.warp(image, h.ravel().tolist(), w_out, h_out, filter, address, mapping, normalization,
+                       int(threads), bool(allow_horizon))
+
+
+def reference(scene, spp=16, *, set=None, pixel="gaussian", recon="catmull-rom", threads=0):
+    """The supersampled reference of a scene (`splat reference`): spp x spp stratified samples per
+    pixel through the exact map. Returns "color", "alpha", "depth", "undersampled", "stats"."""
+    text, is_text, base = _scene_args(scene)
+    out = _splat.reference(text, is_text, base, _sets(set), int(spp), pixel, recon, int(threads))
+    out["stats"] = _json.loads(out["stats"])
+    return out
+
+
+def compare(a, b, *, scene=None, set=None, band_px=4):
+    """Scores image `a` against the reference `b` (arrays H x W x 3 or 4) as `splat compare
+    --json` does: MSE, PSNR and SSIM over all pixels, the interior and the band of `band_px`
+    pixels around the boundaries (of the scene's coverage and depth when `scene` is given, else of
+    an alpha channel), and the error by distance to them."""
+    a = _np.ascontiguousarray(a, dtype=_np.float32)
+    b = _np.ascontiguousarray(b, dtype=_np.float32)
+    if scene is None:
+        text, is_text, base = "", False, ""
+    else:
+        text, is_text, base = _scene_args(scene)
+    return _json.loads(_splat.compare(a, b, text, is_text, base, _sets(set), float(band_px)))
+
+
+def kernel_profile(spec, n=129, *, jacobian=((1, 0), (0, 1))):
+    """The kernel of the filter `spec` at the footprint `jacobian` (texels per pixel), sampled on
+    an n x n grid over its support: "x", "y" (the grid's offsets in texels), "weights" (n x n),
+    "profile" (the weights summed over y: the 1D curve the kernel study plots), "filter"."""
+    j = _np.asarray(jacobian, dtype=_np.float64).ravel().tolist()
+    return _splat.kernel_profile(spec, int(n), j)
+
+
+def read_exr_channels(path):
+    """Every channel of an EXR file, by name ("R", "G", "B", "A", "Z", "N.X", "weight", ...),
+    each H x W float32: a render's or a warp's file as the command line wrote it."""
+    return _splat.read_exr_channels(_os.fspath(path))
+
+
+def filters():
+    """Every filter: name, help, parameters (name, default, help), mappings it supports."""
+    return _json.loads(_splat.filters_json())
+
+
+def textures():
+    """Every procedural texture: name, help, parameters (name, default, help)."""
+    return _json.loads(_splat.textures_json())
+
+
+def register_kernel(name, profile, *, radius, shape="separable", samples=4097):
+    """Registers a kernel under `name`, usable by that name as a filter in render, warp,
+    reference, studies and sweeps, in both mappings. `profile` is a 1D array sampled uniformly on
+    [0, radius] (texels at footprint 1; the first sample at 0, the last at the radius), or a
+    callable that splat samples once at `samples` points. It is normalized to integral 1 and
+    scaled by the Jacobian as `jsinc` ("separable") or along `jsinc-aniso`'s axes ("radial"), and
+    read from a table: no Python runs per pixel."""
+    if callable(profile):
+        r = _np.linspace(0.0, float(radius), int(samples))
+        values = _np.asarray([profile(float(x)) for x in r], dtype=_np.float64)
+    else:
+        values = _np.asarray(profile, dtype=_np.float64)
+    if values.ndim != 1:
+        raise ValueError("register_kernel: profile must be one-dimensional, got shape {}".format(values.shape))
+    _splat.register_kernel(name, values.tolist(), float(radius), shape)

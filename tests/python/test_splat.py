@@ -1,0 +1,237 @@
+"""The Python module against the command line: the same arrays as its files, bit for bit; table
+kernels against the built-in ones; errors; determinism. Run by ctest (label python) from a
+temporary folder, with PYTHONPATH set to build/python and SPLAT_EXE, SPLAT_SOURCE_DIR set."""
+
+import json
+import os
+import subprocess
+import tempfile
+import threading
+import unittest
+
+import numpy as np
+
+import splat
+
+SPLAT = os.environ["SPLAT_EXE"]
+ROOT = os.environ["SPLAT_SOURCE_DIR"]
+SMALL = {"camera.width": 96, "camera.height": 72}
+
+
+def scene(name):
+    return os.path.join(ROOT, "scenes", name + ".json")
+
+
+def cli(*args):
+    r = subprocess.run([SPLAT, *args], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise AssertionError("splat {} failed: {}".format(" ".join(args), r.stderr))
+    return r
+
+
+class RenderEqualsCli(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="splat-py-")
+
+    def check_render(self, name, mapping, aovs):
+        out = os.path.join(self.dir, name + "-" + mapping + ".exr")
+        sets = sum((["--set", "{}={}".format(k, v)] for k, v in SMALL.items()), [])
+        cli("render", scene(name), "--mapping", mapping, "--aov", ",".join(aovs), "-o", out, "--quiet", *sets)
+        ch = splat.read_exr_channels(out)
+        r = splat.render(scene(name), mapping=mapping, set=SMALL, aovs=aovs)
+        for k, c in enumerate("RGB"):
+            self.assertTrue(np.array_equal(r["color"][..., k], ch[c]), c)
+        self.assertTrue(np.array_equal(r["alpha"], ch["A"]))
+        self.assertEqual(r["color"].dtype, np.float32)
+        self.assertEqual(r["color"].shape, (72, 96, 3))
+        names = {"depth": ["Z"], "weight": ["weight"], "leakage": ["leakage"], "count": ["count"],
+                 "normal": ["N.X", "N.Y", "N.Z"]}
+        for a in aovs:
+            if a == "normal":
+                for k, c in enumerate(names[a]):
+                    self.assertTrue(np.array_equal(r["normal"][..., k], ch[c]), c)
+            elif a != "alpha":
+                self.assertTrue(np.array_equal(r[a], ch[names[a][0]], equal_nan=True), a)
+        self.assertEqual(r["stats"]["mapping"] if "mapping" in r["stats"] else mapping, mapping)
+        return r
+
+    def test_backward_render_is_the_cli_exr(self):
+        self.check_render("bunny-text", "backward", ["depth", "normal"])
+
+    def test_forward_render_is_the_cli_exr(self):
+        r = self.check_render("torus-checker", "forward", ["depth", "weight", "leakage", "count"])
+        self.assertGreater(float(r["weight"].max()), 0.5)
+
+    def test_scene_as_a_dict_renders_as_its_file(self):
+        with open(scene("plane-checker")) as f:
+            d = json.load(f)
+        a = splat.render(d, set=SMALL)
+        b = splat.render(scene("plane-checker"), set=SMALL)
+        self.assertTrue(np.array_equal(a["color"], b["color"]))
+
+    def test_any_thread_count_gives_the_same_arrays(self):
+        a = splat.render(scene("occlusion"), mapping="forward", set=SMALL, aovs=("weight",), threads=1)
+        b = splat.render(scene("occlusion"), mapping="forward", set=SMALL, aovs=("weight",), threads=2)
+        self.assertTrue(np.array_equal(a["color"], b["color"]))
+        self.assertTrue(np.array_equal(a["weight"], b["weight"]))
+
+
+class WarpEqualsCli(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="splat-py-")
+        self.input = os.path.join(self.dir, "in.exr")
+        cli("texture", "zoneplate:size=[128,96]", "-o", self.input)
+        ch = splat.read_exr_channels(self.input)
+        self.image = np.stack([ch["R"], ch["G"], ch["B"]], axis=-1)
+        self.h = np.array([[1.7, 0.3, 5.0], [-0.2, 1.4, 3.0], [0.001, 0.002, 1.0]])
+
+    def test_warp_is_the_cli_warp(self):
+        for mapping, flt in (("backward", "jsinc"), ("backward", "ewa"), ("forward", "jsinc-aniso")):
+            with self.subTest(mapping=mapping, filter=flt):
+                out = os.path.join(self.dir, "out.exr")
+                cli("warp", self.input, out, "--homography", " ".join(str(v) for v in self.h.ravel()),
+                    "--size", "80x60", "--filter", flt, "--mapping", mapping, "--colorspace", "linear")
+                ch = splat.read_exr_channels(out)
+                w = splat.warp(self.image, self.h, size=(80, 60), filter=flt, mapping=mapping)
+                self.assertEqual(w.shape, (60, 80, 3))
+                for k, c in enumerate("RGB"):
+                    self.assertTrue(np.array_equal(w[..., k], ch[c]), c)
+
+    def test_gray_and_rgba_keep_their_channels(self):
+        gray = self.image[..., 0].copy()
+        self.assertEqual(splat.warp(gray, np.eye(3)).shape, gray.shape)
+        # jsinc interpolates: the identity gives the image back (to a rounding of the normalization)
+        self.assertLessEqual(float(np.abs(splat.warp(gray, np.eye(3), filter="jsinc") - gray).max()), 2.5e-7)
+        rgba = np.concatenate([self.image, np.ones_like(gray)[..., None]], axis=-1)
+        self.assertEqual(splat.warp(rgba, np.eye(3)).shape, rgba.shape)
+
+
+class TableKernels(unittest.TestCase):
+    """A Lanczos-3 profile registered from Python against jsinc: table accuracy, <= 2e-3."""
+
+    @classmethod
+    def setUpClass(cls):
+        def lanczos3(x):
+            return float(np.sinc(x) * np.sinc(x / 3))
+        splat.register_kernel("py-lanczos3", lanczos3, radius=3)  # a callable, sampled 4097 times
+        r = np.linspace(0, 3, 3001)
+        splat.register_kernel("py-lanczos3-array", np.sinc(r) * np.sinc(r / 3), radius=3)
+
+    def test_registered_kernel_is_a_filter_of_both_mappings(self):
+        f = {e["name"]: e for e in splat.filters()}
+        self.assertEqual(f["py-lanczos3"]["mappings"], ["backward", "forward"])
+
+    def test_lanczos3_profile_warps_as_jsinc(self):
+        img = np.random.default_rng(3).random((64, 64, 3)).astype(np.float32)
+        h = np.array([[2.3, 0.4, 1.0], [-0.3, 1.9, 2.0], [0.002, 0.001, 1.0]])
+        for mapping in ("backward", "forward"):
+            a = splat.warp(img, h, size=(40, 40), filter="jsinc", mapping=mapping)
+            for name in ("py-lanczos3", "py-lanczos3-array"):
+                b = splat.warp(img, h, size=(40, 40), filter=name, mapping=mapping)
+                self.assertLessEqual(float(np.abs(a - b).max()), 2e-3, (mapping, name))
+
+    def test_lanczos3_profile_renders_forward_as_jsinc(self):
+        a = splat.render(scene("torus-checker"), mapping="forward", filter="jsinc", set=SMALL)
+        b = splat.render(scene("torus-checker"), mapping="forward", filter="py-lanczos3", set=SMALL)
+        self.assertLessEqual(float(np.abs(a["color"] - b["color"]).max()), 2e-3)
+
+    def test_the_cli_reads_a_profile_file(self):
+        d = tempfile.mkdtemp(prefix="splat-py-")
+        r = np.linspace(0, 3, 3001)
+        with open(os.path.join(d, "k.txt"), "w") as f:
+            f.write("# Lanczos-3\n" + "\n".join(repr(float(v)) for v in np.sinc(r) * np.sinc(r / 3)) + "\n")
+        cli("texture", "checker:size=[64,64]", "-o", os.path.join(d, "in.exr"))
+        for flt in ("jsinc", "table:file=k.txt,radius=3,shape=separable"):
+            subprocess.run([SPLAT, "warp", "in.exr", flt.split(":")[0] + ".exr", "--homography", "1.5 0.2 0 0.1 1.3 0 0 0 1",
+                            "--filter", flt], cwd=d, check=True)
+        a, b = (splat.read_exr_channels(os.path.join(d, n)) for n in ("jsinc.exr", "table.exr"))
+        self.assertLessEqual(float(np.abs(a["R"] - b["R"]).max()), 2e-3)
+
+    def test_radial_kernel_integrates_to_one(self):
+        splat.register_kernel("py-disc", lambda r: 1.0, radius=1.5, shape="radial")
+        flat = np.full((32, 32), 0.25, np.float32)
+        out = splat.warp(flat, np.diag([2.5, 2.5, 1.0]), size=(8, 8), filter="py-disc", address="clamp")
+        self.assertLessEqual(float(np.abs(out - 0.25).max()), 1e-5)
+
+    def test_bad_profiles_are_value_errors(self):
+        with self.assertRaisesRegex(ValueError, "at least 2 samples"):
+            splat.register_kernel("bad", [1.0], radius=2)
+        with self.assertRaisesRegex(ValueError, "not positive"):
+            splat.register_kernel("bad", [0.0, 0.0, 0.0], radius=2)
+        with self.assertRaisesRegex(ValueError, "built-in filter"):
+            splat.register_kernel("jsinc", [1.0, 0.0], radius=2)
+        with self.assertRaisesRegex(ValueError, "unknown kernel shape 'round'"):
+            splat.register_kernel("bad", [1.0, 0.0], radius=2, shape="round")
+
+
+class ErrorsAndApi(unittest.TestCase):
+    def test_missing_scene_is_file_not_found_with_the_cli_message(self):
+        with self.assertRaises(FileNotFoundError) as e:
+            splat.render("/nowhere/scene.json")
+        self.assertEqual(str(e.exception), "/nowhere/scene.json: no such file")
+
+    def test_bad_values_are_value_errors_of_one_line(self):
+        for call, text in ((lambda: splat.render(scene("plane-checker"), filter="jsnc"), "did you mean 'jsinc'"),
+                           (lambda: splat.render(scene("plane-checker"), set={"camera.width": "wide"}), "--set"),
+                           (lambda: splat.render(scene("plane-checker"), aovs=("weight",)), "forward"),
+                           (lambda: splat.warp(np.zeros((4, 4, 5), np.float32), np.eye(3)), "1 to 4 channels"),
+                           (lambda: splat.warp(np.zeros((4, 4), np.float32), np.eye(2)), "3 x 3")):
+            with self.subTest(text=text):
+                with self.assertRaises(ValueError) as e:
+                    call()
+                self.assertIn(text, str(e.exception))
+                self.assertNotIn("\n", str(e.exception))
+
+    def test_filters_and_textures_list_the_registries(self):
+        f = {e["name"]: e for e in splat.filters()}
+        self.assertEqual(f["jsinc"]["mappings"], ["backward", "forward"])
+        self.assertEqual(f["trilinear"]["mappings"], ["backward"])
+        self.assertEqual({p["name"]: p["default"] for p in f["jsinc"]["parameters"]}["radius"], 3)
+        t = {e["name"] for e in splat.textures()}
+        self.assertTrue({"checker", "zoneplate", "text"} <= t)
+        self.assertRegex(splat.__version__, r"^\d+\.\d+\.\d+$")
+
+    def test_kernel_profile_integrates_to_one(self):
+        p = splat.kernel_profile("jsinc", n=601)
+        dx = float(p["x"][1] - p["x"][0])
+        self.assertAlmostEqual(float(p["profile"].sum()) * dx, 1.0, delta=2e-3)
+        self.assertAlmostEqual(float(p["x"][-1]), 3.0, places=5)
+
+    def test_reference_and_compare_give_the_cli_numbers(self):
+        d = tempfile.mkdtemp(prefix="splat-py-")
+        sets = sum((["--set", "{}={}".format(k, v)] for k, v in SMALL.items()), [])
+        s = scene("occlusion")
+        cli("reference", s, "--spp", "4", "-o", d + "/ref.exr", "--quiet", *sets)
+        cli("render", s, "--mapping", "forward", "-o", d + "/fwd.exr", "--quiet", *sets)
+        ref = splat.reference(s, spp=4, set=SMALL)
+        ch = splat.read_exr_channels(d + "/ref.exr")
+        for k, c in enumerate("RGB"):
+            self.assertTrue(np.array_equal(ref["color"][..., k], ch[c]), c)
+        fwd = splat.render(s, mapping="forward", set=SMALL)
+        mine = splat.compare(fwd["color"], ref["color"], scene=s, set=SMALL)
+        theirs = json.loads(cli("compare", d + "/fwd.exr", d + "/ref.exr", "--scene", s, "--json", *sets).stdout)
+        for region in ("all", "interior", "boundary"):
+            for key in ("pixels", "mse", "psnr_db", "ssim"):
+                self.assertEqual(mine[region][key], theirs[region][key], (region, key))
+        self.assertTrue(mine["has_boundary"])
+
+    def test_the_gil_is_released_while_cpp_runs(self):
+        done = threading.Event()
+        result = {}
+
+        def work():
+            result["r"] = splat.render(scene("bunny-text"), set={"camera.width": 320, "camera.height": 240})
+            done.set()
+
+        t = threading.Thread(target=work)
+        t.start()
+        spins = 0
+        while not done.is_set():
+            spins += 1  # Python runs here only while the render does not hold the GIL
+        t.join()
+        self.assertGreater(spins, 10000)
+        self.assertEqual(result["r"]["color"].shape, (240, 320, 3))
+
+
+if __name__ == "__main__":
+    unittest.main()
