@@ -8,7 +8,8 @@ set(SPLAT_UNIT_TESTS
   test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_mesh.cpp test_raster.cpp
   test_scene.cpp test_forward.cpp test_forward_render.cpp test_metrics.cpp test_reference.cpp
   test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp test_polygons.cpp test_materials.cpp test_gltf.cpp)
-set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp test_oiio_module.cpp)
+set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp test_oiio_module.cpp
+  test_batch_jobs.cpp)
 
 # The own image formats against OpenImageIO itself: the one test executable that links it (a
 # program linking it pays 0.5 s at start, so every other test stays without).
@@ -42,7 +43,7 @@ endforeach()
 # (not the repository's root, whose splat/ folder would import as an empty namespace package
 # ahead of nothing else), with build/python on PYTHONPATH.
 if(SPLAT_PYTHON)
-  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi)
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT

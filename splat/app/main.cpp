@@ -1,5 +1,6 @@
 /// splat: forward and backward texture mapping with Jacobian-scaled filters.
-/// Errors are one line on stderr; exit code 1 for bad input, 2 for bad usage.
+/// Errors are one line on stderr; exit code 1 for bad input, 2 for bad usage. The command line is
+/// parsed and run by run_command_line, which `splat batch` calls once a job in one process.
 
 #include <cstdio>
 #include <iostream>
@@ -45,8 +46,9 @@ std::string suggestion(CLI::App& app, const CLI::ParseError& e) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  splat::remove_temporaries_on_signals();
+namespace splat {
+
+CommandResult run_command_line(const std::vector<std::string>& args) {
   CLI::App app{
       "splat: texture mapping by forward splatting and backward resampling with Jacobian-scaled filters"};
   app.require_subcommand(0, 1);
@@ -71,46 +73,53 @@ int main(int argc, char** argv) {
   add(splat::add_compare_command);
   add(splat::add_study_command);
   add(splat::add_bench_command);
+  add(splat::add_batch_command);
 
+  // CLI11 takes the arguments last first.
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {
-    app.parse(argc, argv);
+    app.parse(reversed);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return {app.exit(e), ""};
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return {app.exit(e), ""};
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return {app.exit(e), ""};
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "splat: %s%s (see --help)\n", e.what(), suggestion(app, e).c_str());
-    return 2;
+    return {2, fmt::format("{}{} (see --help)", e.what(), suggestion(app, e))};
   }
 
   try {
     if (list_filters) {
       std::cout << splat::filter_registry().describe();
-      return 0;
+      return {0, ""};
     }
     if (filter_table) {
       std::cout << splat::filter_table_markdown();
-      return 0;
+      return {0, ""};
     }
     for (auto& [sub, run] : commands)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) return {run(), ""};
     std::cout << app.help();
-    return 2;
+    return {2, ""};
   } catch (const splat::UsageError& e) {
-    std::fprintf(stderr, "splat: %s\n", e.what());
-    return 2;
+    return {2, e.what()};
   } catch (const splat::InputError& e) {
-    std::fprintf(stderr, "splat: %s\n", e.what());
-    return 1;
+    return {1, e.what()};
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "splat: out of memory\n");
-    return 1;
+    return {1, "out of memory"};
   } catch (const std::exception& e) {
     // Nothing should reach here (bad input is an InputError where it is found); if something
     // does, it is still one line and exit 1, never a crash.
-    std::fprintf(stderr, "splat: %s\n", e.what());
-    return 1;
+    return {1, e.what()};
   }
+}
+
+}  // namespace splat
+
+int main(int argc, char** argv) {
+  splat::remove_temporaries_on_signals();
+  const splat::CommandResult r = splat::run_command_line(std::vector<std::string>(argv + 1, argv + argc));
+  if (!r.error.empty()) std::fprintf(stderr, "splat: %s\n", r.error.c_str());
+  return r.code;
 }

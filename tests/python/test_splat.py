@@ -5,6 +5,7 @@ temporary folder, with PYTHONPATH set to build/python and SPLAT_EXE, SPLAT_SOURC
 import json
 import os
 import subprocess
+import sys
 import tempfile
 import threading
 import unittest
@@ -231,6 +232,38 @@ class ErrorsAndApi(unittest.TestCase):
         t.join()
         self.assertGreater(spins, 10000)
         self.assertEqual(result["r"]["color"].shape, (240, 320, 3))
+
+
+class Examples(unittest.TestCase):
+    """Both examples of examples/python run end to end and say what they measured."""
+
+    def run_example(self, *args):
+        env = dict(os.environ)
+        r = subprocess.run([sys.executable, *args], capture_output=True, text=True, env=env,
+                           cwd=tempfile.mkdtemp(prefix="splat-py-"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return r.stdout
+
+    def test_kernel_experiment(self):
+        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "k.png")
+        out = self.run_example(os.path.join(ROOT, "examples/python/kernel_experiment.py"), png)
+        rows = {tuple(l.split(" | ")[0:2]): l for l in out.splitlines() if l.startswith("| ")}
+        self.assertIn(("| jsinc", "0"), rows)
+        self.assertIn(("| jinc-lanczos3", "30"), rows)
+        # The radial kernel's residual at 0.6 cycles per pixel is the same at 0 and 30 degrees.
+        r0 = float(rows[("| jinc-lanczos3", "0")].split(" | ")[3].split()[0])
+        r30 = float(rows[("| jinc-lanczos3", "30")].split(" | ")[3].split()[0])
+        self.assertAlmostEqual(r0, r30, delta=0.01)
+        self.assertGreater(os.path.getsize(png), 10000)
+
+    def test_boundary_study(self):
+        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "b.png")
+        out = self.run_example(os.path.join(ROOT, "examples/python/boundary_study.py"), scene("occlusion"), png)
+        psnr = {l.split()[0]: [float(w) for w in l.replace("dB,", "").split() if w.replace(".", "").isdigit()]
+                for l in out.splitlines() if "PSNR" in l}
+        # all, interior, boundary: the forward's error lives in the band, where it leaks weight.
+        self.assertLess(psnr["forward"][2] + 3, psnr["forward"][1])
+        self.assertGreater(os.path.getsize(png), 10000)
 
 
 if __name__ == "__main__":
