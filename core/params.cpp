@@ -121,13 +121,26 @@ double Params::number(const std::string& key) const {
   return d;
 }
 
+namespace {
+thread_local ParamProbe* t_probe = nullptr;
+}
+
+ParamProbe::ParamProbe() : m_outer(t_probe) {
+  t_probe = this;
+}
+ParamProbe::~ParamProbe() {
+  t_probe = m_outer;
+}
+
 double Params::number_in(const std::string& key, double lo, double hi) const {
+  if (t_probe) t_probe->found[key] = {{"range", {lo, hi}}};
   double d = number(key);
   if (d < lo || d > hi) usage_error(m_where, "{} = {} is out of range [{}, {}]", place(key), d, lo, hi);
   return d;
 }
 
 int Params::integer_in(const std::string& key, int lo, int hi) const {
+  if (t_probe) t_probe->found[key] = {{"range", {lo, hi}}};
   const Json& v = value(key);
   if (!v.is_number_integer() && !(v.is_number() && std::floor(v.get<double>()) == v.get<double>()))
     usage_error(m_where, "{} must be a whole number, got {}", place(key),
@@ -152,6 +165,7 @@ std::string Params::text(const std::string& key) const {
 }
 
 std::string Params::choice(const std::string& key, const std::vector<std::string>& choices) const {
+  if (t_probe) t_probe->found[key] = {{"choices", choices}};
   std::string s = text(key);
   if (std::find(choices.begin(), choices.end(), s) == choices.end())
     usage_error(m_where, "{} = '{}' is not one of: {}{}", place(key), s, fmt::join(choices, ", "),

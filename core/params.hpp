@@ -34,6 +34,21 @@ struct Spec {
   std::string to_string() const;
 };
 
+/// While one lives on a thread, the ranges and choices that Params getters check there are
+/// recorded, by parameter: {"range": [lo, hi]} or {"choices": [...]}. Making an entry with its
+/// defaults under a probe lists its parameters' ranges without declaring them twice.
+class ParamProbe {
+ public:
+  ParamProbe();
+  ~ParamProbe();
+  ParamProbe(const ParamProbe&) = delete;
+  ParamProbe& operator=(const ParamProbe&) = delete;
+  std::map<std::string, Json> found;
+
+ private:
+  ParamProbe* m_outer;
+};
+
 /// Parameter values checked against a declaration list; every getter falls back to the default.
 class Params {
  public:

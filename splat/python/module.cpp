@@ -277,12 +277,31 @@ py::dict kernel_profile(const std::string& spec, int n, const std::vector<double
   return out;
 }
 
+// An entry's parameters with their defaults, and the ranges or choices its factory checks (made
+// once with its defaults under a ParamProbe).
+template <class T>
+nlohmann::json parameters_of(const RegistryEntry<T>& e) {
+  ParamProbe probe;
+  try {
+    Spec spec;
+    spec.name = e.name;
+    spec.where = "probe";
+    (void)e.create(Params(spec, e.params));
+  } catch (const std::exception&) {
+  }
+  nlohmann::json params = nlohmann::json::array();
+  for (const ParamInfo& p : e.params) {
+    nlohmann::json j = {{"name", p.name}, {"default", p.default_value}, {"help", p.help}};
+    if (auto it = probe.found.find(p.name); it != probe.found.end()) j.update(it->second);
+    params.push_back(j);
+  }
+  return params;
+}
+
 std::string filters_json() {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& e : filter_registry().entries()) {
-    nlohmann::json params = nlohmann::json::array();
-    for (const ParamInfo& p : e.params)
-      params.push_back({{"name", p.name}, {"default", p.default_value}, {"help", p.help}});
+    const nlohmann::json params = parameters_of(e);
     nlohmann::json mappings = {"backward"};
     if (e.has_tag("forward")) mappings.push_back("forward");
     list.push_back({{"name", e.name}, {"help", e.help}, {"parameters", params}, {"mappings", mappings}});
@@ -293,9 +312,7 @@ std::string filters_json() {
 std::string textures_json() {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& e : procedural_registry().entries()) {
-    nlohmann::json params = nlohmann::json::array();
-    for (const ParamInfo& p : e.params)
-      params.push_back({{"name", p.name}, {"default", p.default_value}, {"help", p.help}});
+    const nlohmann::json params = parameters_of(e);
     list.push_back({{"name", e.name}, {"help", e.help}, {"parameters", params}});
   }
   return list.dump();

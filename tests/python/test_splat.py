@@ -187,7 +187,10 @@ class ErrorsAndApi(unittest.TestCase):
         f = {e["name"]: e for e in splat.filters()}
         self.assertEqual(f["jsinc"]["mappings"], ["backward", "forward"])
         self.assertEqual(f["trilinear"]["mappings"], ["backward"])
-        self.assertEqual({p["name"]: p["default"] for p in f["jsinc"]["parameters"]}["radius"], 3)
+        jsinc = {p["name"]: p for p in f["jsinc"]["parameters"]}
+        self.assertEqual(jsinc["radius"]["default"], 3)
+        self.assertEqual(jsinc["radius"]["range"], [0.5, 16])
+        self.assertEqual(jsinc["window"]["choices"], ["lanczos", "hann", "kaiser", "none"])
         t = {e["name"] for e in splat.textures()}
         self.assertTrue({"checker", "zoneplate", "text"} <= t)
         self.assertRegex(splat.__version__, r"^\d+\.\d+\.\d+$")
