@@ -13,31 +13,37 @@
 
 namespace splat {
 
+/// J's principal frame with its scales clamped to at least 1, as `jsinc-aniso` and the radial
+/// table kernel (kernel_table.hpp) read it: offsets turned onto e1, e2 and divided by max(S_i, 1).
+struct ClampedAxes {
+  float e1s, e1t, e2s, e2t;  ///< principal texture-space directions
+  float inv1, inv2;          ///< 1 / max(S_i, 1)
+  float norm;                ///< 1 / (max(S1,1) max(S2,1)): integral 1
+  double a1, a2;             ///< max(S_i, 1)
+};
+
+inline ClampedAxes clamped_axes(const Mat2& jacobian) {
+  PrincipalFootprint p = principal_footprint(jacobian);
+  double a1 = std::max(p.s1, 1.0), a2 = std::max(p.s2, 1.0);
+  return {static_cast<float>(p.e1.x()),
+          static_cast<float>(p.e1.y()),
+          static_cast<float>(p.e2.x()),
+          static_cast<float>(p.e2.y()),
+          static_cast<float>(1 / a1),
+          static_cast<float>(1 / a2),
+          static_cast<float>(1 / (a1 * a2)),
+          a1,
+          a2};
+}
+
 struct JsincAnisoKernel {
   std::shared_ptr<const WindowedSinc> k;
 
-  struct Footprint {
-    float e1s, e1t, e2s, e2t;  ///< principal texture-space directions
-    float inv1, inv2;          ///< 1 / max(S_i, 1)
-    float norm;                ///< 1 / (max(S1,1) max(S2,1)): integral 1
-    double a1, a2;             ///< max(S_i, 1)
-  };
+  using Footprint = ClampedAxes;
   static constexpr const char* name = "jsinc-aniso";
   static constexpr bool separable = false;
 
-  Footprint footprint(const Mat2& jacobian) const {
-    PrincipalFootprint p = principal_footprint(jacobian);
-    double a1 = std::max(p.s1, 1.0), a2 = std::max(p.s2, 1.0);
-    return {static_cast<float>(p.e1.x()),
-            static_cast<float>(p.e1.y()),
-            static_cast<float>(p.e2.x()),
-            static_cast<float>(p.e2.y()),
-            static_cast<float>(1 / a1),
-            static_cast<float>(1 / a2),
-            static_cast<float>(1 / (a1 * a2)),
-            a1,
-            a2};
-  }
+  Footprint footprint(const Mat2& jacobian) const { return clamped_axes(jacobian); }
   double extent(const Footprint& f) const { return std::max(f.a1, f.a2); }
   /// Bounding box of the rotated rectangle |e1.du| < R a1, |e2.du| < R a2.
   Vec2 half_extent(const Footprint& f) const {

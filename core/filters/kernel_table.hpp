@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/filter.hpp"
+#include "core/filters/kernel_jsinc_aniso.hpp"
 #include "core/footprint.hpp"
 #include "core/kernel1d.hpp"
 
@@ -24,29 +25,12 @@ namespace splat {
 struct RadialTableKernel {
   std::shared_ptr<const KernelTable> k;
 
-  struct Footprint {
-    float e1s, e1t, e2s, e2t;  ///< principal texture-space directions
-    float inv1, inv2;          ///< 1 / max(S_i, 1)
-    float norm;                ///< 1 / (max(S1, 1) max(S2, 1)): integral 1
-    double a1, a2;             ///< max(S_i, 1)
-  };
+  using Footprint = ClampedAxes;  ///< jsinc-aniso's frame
   static constexpr const char* name = "table";
   static constexpr const char* spec = "table:shape=radial";  ///< the separable shape is jsinc's type
   static constexpr bool separable = false;
 
-  Footprint footprint(const Mat2& jacobian) const {
-    const PrincipalFootprint p = principal_footprint(jacobian);
-    const double a1 = std::max(p.s1, 1.0), a2 = std::max(p.s2, 1.0);
-    return {static_cast<float>(p.e1.x()),
-            static_cast<float>(p.e1.y()),
-            static_cast<float>(p.e2.x()),
-            static_cast<float>(p.e2.y()),
-            static_cast<float>(1 / a1),
-            static_cast<float>(1 / a2),
-            static_cast<float>(1 / (a1 * a2)),
-            a1,
-            a2};
-  }
+  Footprint footprint(const Mat2& jacobian) const { return clamped_axes(jacobian); }
   double extent(const Footprint& f) const { return std::max(f.a1, f.a2); }
   /// Bounding box of the ellipse |S^-1 R^T du| < R.
   Vec2 half_extent(const Footprint& f) const {
