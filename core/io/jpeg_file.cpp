@@ -34,16 +34,23 @@ struct File {
   }
 };
 
-struct Decoder {
-  jpeg_decompress_struct info{};
+// A libjpeg (de)compressor whose errors longjmp to errors.jump, destroyed with it.
+template <class Info, void (*destroy)(Info*)>
+struct Codec {
+  Info info{};
   JpegErrors errors;
-  Decoder() {
+  Codec() {
     info.err = jpeg_std_error(&errors.mgr);
     errors.mgr.error_exit = on_error;
     errors.mgr.emit_message = on_message;
   }
-  ~Decoder() { jpeg_destroy_decompress(&info); }
+  ~Codec() { destroy(&info); }
+  Codec(const Codec&) = delete;
+  Codec& operator=(const Codec&) = delete;
 };
+
+using Decoder = Codec<jpeg_decompress_struct, jpeg_destroy_decompress>;
+using Encoder = Codec<jpeg_compress_struct, jpeg_destroy_compress>;
 
 bool read_header(Decoder& d, std::FILE* f) {
   if (setjmp(d.errors.jump)) return false;
@@ -86,17 +93,6 @@ std::optional<FilePixels> read_jpeg(const std::string& path) {
 }
 
 namespace {
-
-struct Encoder {
-  jpeg_compress_struct info{};
-  JpegErrors errors;
-  Encoder() {
-    info.err = jpeg_std_error(&errors.mgr);
-    errors.mgr.error_exit = on_error;
-    errors.mgr.emit_message = on_message;
-  }
-  ~Encoder() { jpeg_destroy_compress(&info); }
-};
 
 bool encode(Encoder& e, std::FILE* f, const FileToWrite& file, const char* software) {
   if (setjmp(e.errors.jump)) return false;
