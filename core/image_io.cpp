@@ -31,6 +31,17 @@ void check_pixel_budget(const std::string& path, long long width, long long heig
     input_error(path, "image of {}x{} is larger than the 268M-pixel budget", width, height);
 }
 
+void check_claimed_size(const std::string& path, long long width, long long height, int bytes_per_pixel,
+                        double ratio) {
+  std::error_code ec;
+  const double file = static_cast<double>(fs::file_size(path, ec));
+  const double claimed = static_cast<double>(width) * height * bytes_per_pixel;
+  if (!ec && claimed > ratio * file + (1 << 20))
+    input_error(
+        path, "the header claims {}x{} pixels, more than a file of {} bytes can hold (truncated or damaged)",
+        width, height, static_cast<long long>(file));
+}
+
 namespace {
 
 FilePixels read_file(const std::string& path) {

@@ -55,6 +55,8 @@ std::optional<FilePixels> read_exr(const std::string& path) {
     const long long h = static_cast<long long>(window.max.y) - window.min.y + 1;
     if (w <= 0 || h <= 0) input_error(path, "image has no pixels");
     check_pixel_budget(path, w, h);
+    // Every chunk present (the offset table checked against the file) before any allocation.
+    if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
     const std::vector<std::string> names = color_channels(header.channels());
     if (names.empty()) return std::nullopt;
     for (const std::string& n : names)

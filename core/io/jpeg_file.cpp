@@ -86,6 +86,7 @@ std::optional<FilePixels> read_jpeg(const std::string& path) {
   out.height = static_cast<int>(d.info.image_height);
   check_pixel_budget(path, out.width, out.height);
   out.channels = space == JCS_GRAYSCALE ? 1 : 3;
+  check_claimed_size(path, out.width, out.height, out.channels, 1100);
   out.codes.resize(static_cast<size_t>(out.width) * out.height * out.channels);
   if (!read_rows(d, out.codes.data(), static_cast<size_t>(out.width) * out.channels))
     input_error(path, "cannot read image: JPEG: {}", d.errors.message);

@@ -102,6 +102,7 @@ std::optional<FilePixels> read_png(const std::string& path) {
   out.height = static_cast<int>(png_get_image_height(r.png, r.info));
   check_pixel_budget(path, out.width, out.height);
   out.channels = png_get_channels(r.png, r.info);
+  check_claimed_size(path, out.width, out.height, out.channels * png_get_bit_depth(r.png, r.info) / 8, 1100);
   out.associated = out.channels == 1 || out.channels == 3;  // PNG's alpha is never premultiplied
   out.colorspace = colorspace_of(r);
   const bool wide = png_get_bit_depth(r.png, r.info) == 16;

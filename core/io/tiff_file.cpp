@@ -76,6 +76,7 @@ std::optional<FilePixels> read_tiff(const std::string& path) {
   out.width = static_cast<int>(w), out.height = static_cast<int>(h);
   if (w == 0 || h == 0) input_error(path, "image has no pixels");
   check_pixel_budget(path, w, h);
+  check_claimed_size(path, w, h, spp * bits / 8, 3000);
   out.channels = spp;
   out.float_data = format == SAMPLEFORMAT_IEEEFP;
   // An alpha sample is premultiplied only when the file says so (EXTRASAMPLE_ASSOCALPHA).
