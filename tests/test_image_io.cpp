@@ -98,4 +98,38 @@ TEST_CASE("missing and unreadable files are input errors naming the file") {
   CHECK_THROWS_AS(write_image(dir + "/no/such/folder/a.png", Image(2, 2), {}), InputError);
 }
 
+namespace {
+
+uint32_t crc32_of(const std::string& bytes) {
+  uint32_t c = 0xFFFFFFFFu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+}  // namespace
+
+TEST_CASE("a PNG header claiming more pixels than its file can hold is refused before allocating") {
+  const std::string dir = test::temp_folder("claim");
+  WriteOptions wo;
+  wo.channels = 3;
+  write_image(dir + "/a.png", Image(4, 4), wo);
+  std::string png = test::read_file(dir + "/a.png");
+  // IHDR's data starts at byte 16: width and height, big-endian; then its CRC over type + data.
+  for (int k = 0; k < 2; ++k) {
+    const uint32_t v = 16384;
+    for (int b = 0; b < 4; ++b) png[16 + 4 * k + b] = static_cast<char>(v >> (24 - 8 * b));
+  }
+  const uint32_t crc = crc32_of(png.substr(12, 17));
+  for (int b = 0; b < 4; ++b) png[29 + b] = static_cast<char>(crc >> (24 - 8 * b));
+  std::FILE* f = std::fopen((dir + "/big.png").c_str(), "wb");
+  std::fwrite(png.data(), 1, png.size(), f);
+  std::fclose(f);
+  CHECK_THROWS_WITH_AS(read_image(dir + "/big.png", ColorSpace::automatic),
+                       doctest::Contains("the header claims 16384x16384 pixels, more than a file of"),
+                       InputError);
+}
+
 TEST_SUITE_END();
