@@ -131,6 +131,13 @@ TEST_CASE("forward and backward agree in the interior, where the weight sum is a
           json == kPlane ? "plane" : "torus", filter, p, n, 100 * share));
       CHECK(p >= 35.0);
       CHECK(share >= 0.99);
+      // The render's own count of it (a 4 px band from coverage and depth edges): more pixels
+      // than this 8 px interior, nearly the same verdict (EWA's Gaussian reaches past 4 px at the
+      // plane's border: 98.7% there).
+      const auto& iw = f.stats["interior_weight"];
+      CHECK(iw["pixels"].get<uint64_t>() > n);
+      CHECK(iw["pixels"].get<uint64_t>() < inside.size());
+      CHECK(iw["within_0.05"].get<double>() >= 0.985);
     }
   }
 }

@@ -261,6 +261,29 @@ int run_bench_render(const BenchRenderOptions& o) {
   bunny["forward_over_backward_less_setup"] = own2[1] / own2[0];
   out["bunny"] = bunny;
 
+  // The grazing ground plane (issue: forward at the cost of backward): a 4096^2 checker to the
+  // horizon at big^2, both mappings alternating, and the forward's partition of unity inside.
+  {
+    // --quick: a 1024^2 texture, so the smoke test stays short.
+    const std::vector<std::string> small_texture =
+        o.quick ? std::vector<std::string>{"objects.0.texture.size=[1024,1024]"} : std::vector<std::string>{};
+    const std::vector<Run> g =
+        median_runs({render("ground-horizon", big, "backward", "jsinc", 2, small_texture),
+                     render("ground-horizon", big, "forward", "jsinc", 2, small_texture)},
+                    "total", runs, dir, log);
+    const nlohmann::json& iw = g[1].stats["interior_weight"];
+    const double ratio = seconds(g[1], "total") / seconds(g[0], "total");
+    std::cout << fmt::format(
+        "ground-horizon {}^2 ({}^2 texture), 2 threads: backward {:.3f} s, forward {:.3f} s whole: {:.2f}x; "
+        "interior pixels with weight within 0.05 of 1: {:.2f}% of {}\n",
+        big, o.quick ? 1024 : 4096, seconds(g[0], "total"), seconds(g[1], "total"), ratio,
+        100 * iw["within_0.05"].get<double>(), iw["pixels"].get<uint64_t>());
+    out["ground"] = {{"backward_seconds", seconds(g[0], "total")},
+                     {"forward_seconds", seconds(g[1], "total")},
+                     {"forward_over_backward", ratio},
+                     {"interior_weight_within_0.05", iw["within_0.05"]}};
+  }
+
   // 4. Growth: backward time against pixels, forward time against texels, three sizes each.
   //    Each series holds the work per unit fixed: the pixel series scales the texture with the
   //    image (a fixed texture would be minified more on a smaller image, and each pixel's

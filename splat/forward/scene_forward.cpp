@@ -9,6 +9,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/boundary.hpp"
+#include "core/distance.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
 #include "core/footprint.hpp"
@@ -23,6 +25,9 @@
 namespace splat {
 
 namespace {
+
+// Pixels from a coverage or depth edge that are not yet the interior (as `compare --band`).
+constexpr double kInteriorBand = 4;
 
 // The scene's render.* keys as the splatter's options.
 SplatOptions splat_options(const Scene& scene, int threads) {
@@ -169,6 +174,18 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   uint64_t weighted = 0;
   for (size_t i = 0; i < out.weight.size(); ++i)
     if (out.count[i] > 0) weight_sum += out.weight[i], ++weighted;
+  // The partition of unity where it should hold: covered pixels more than 4 px from a coverage
+  // or depth edge (the boundary band of compare and the studies), and the share whose weight is
+  // within 0.05 of 1.
+  std::vector<uint8_t> covered(out.weight.size());
+  for (size_t i = 0; i < covered.size(); ++i) covered[i] = std::isfinite(g.depth[i]);  // face was freed
+  const std::vector<float> edge_distance = distance_transform(boundary_pixels(covered, g.depth, w, h), w, h);
+  uint64_t interior = 0, interior_near_one = 0;
+  for (size_t i = 0; i < covered.size(); ++i)
+    if (covered[i] && edge_distance[i] > kInteriorBand) {
+      ++interior;
+      interior_near_one += std::abs(out.weight[i] - 1.0f) <= 0.05f;
+    }
   out.stats = {{"mapping", "forward"},
                {"filter", filter.to_string()},
                {"visibility", scene.render.visibility},
@@ -185,6 +202,10 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"pixels_covered", prepared.raster_stats.pixels},
                {"pixels_with_weight", weighted},
                {"mean_weight", weighted ? weight_sum / weighted : 0.0},
+               {"interior_weight",
+                {{"band_px", kInteriorBand},
+                 {"pixels", interior},
+                 {"within_0.05", interior ? static_cast<double>(interior_near_one) / interior : 0.0}}},
                {"samples", made},
                {"splats", splat_count},
                {"splats_out_of_view", sr.out_of_view},
