@@ -120,7 +120,8 @@ TEST_CASE("a material's missing map names the MTL line, and no texture with no m
 }
 
 TEST_CASE(
-    "a PLY's comment TextureFile is its texture when the scene gives none, and a missing one names its line") {
+    "a PLY's comment TextureFile is its texture when the scene gives none, and a missing one names its "
+    "line") {
   const std::string d = test::temp_folder("ply-texture");
   fs::create_directories(d + "/maps");
   write_image(d + "/maps/red.png", Image(16, 16, Rgba{1, 0, 0, 1}), {});

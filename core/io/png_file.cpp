@@ -151,9 +151,8 @@ bool write_all(Writer& w, std::FILE* f, const FileToWrite& file, png_text* texts
                                PNG_COLOR_TYPE_RGB_ALPHA};
   png_set_IHDR(w.png, w.info, file.width, file.height, 8, types[file.color_channels - 1], PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // zlib level 1 with the Up row filter instead of level 6 with adaptive filtering (which tries
-  // all five filters on every row): a 2048^2 PNG is written about 3x faster and comes out within
-  // 2% of the default's size on the warp benchmark.
+  // zlib level 1 with the Up row filter, not level 6 with adaptive filtering, which tries all
+  // five filters on every row (docs/image-files.md has the measurement).
   png_set_compression_level(w.png, 1);
   png_set_filter(w.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   if (srgb)

@@ -32,23 +32,6 @@ struct RenderCliOptions {
   bool quiet = false;
 };
 
-std::vector<std::string> parse_aovs(const std::string& text, bool forward) {
-  std::vector<std::string> aovs;
-  std::stringstream ss(text);
-  for (std::string a; std::getline(ss, a, ',');) {
-    if (a.empty()) continue;
-    const bool forward_only = a == "weight" || a == "leakage" || a == "count" || a == "guarded";
-    if (forward_only && !forward)
-      usage_error("--aov", "'{}' is an AOV of forward mapping (--mapping forward)", a);
-    if (!forward_only && a != "depth" && a != "normal" && a != "alpha")
-      usage_error(
-          "--aov",
-          "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count, guarded)", a);
-    aovs.push_back(a);
-  }
-  return aovs;
-}
-
 // The scene to render and its JSON with every override applied: from the scene file, or from a
 // render's own file (--scene-from), whose metadata holds both the JSON and the scene file's path
 // (against which the scene's relative paths resolve).
@@ -124,7 +107,10 @@ int run_render(const RenderCliOptions& o) {
   Scene scene = src.scene;
   if (!o.mapping.empty()) scene.render.mapping = parse_mapping(o.mapping, "--mapping");
   const bool forward = scene.render.mapping == Mapping::forward;
-  const std::vector<std::string> aovs = parse_aovs(o.aov, forward);
+  std::vector<std::string> aov_list;
+  std::stringstream aov_text(o.aov);
+  for (std::string a; std::getline(aov_text, a, ',');) aov_list.push_back(a);
+  const std::vector<std::string> aovs = parse_aovs(aov_list, forward, "--aov");
 
   SceneRenderOptions ro;
   ro.filter_spec = o.filter;
@@ -139,24 +125,7 @@ int run_render(const RenderCliOptions& o) {
   const bool exr = is_float_format(o.output);
   if (exr) {
     wo.channels = 4;
-    for (const std::string& a : aovs) {
-      if (a == "depth") wo.extra.push_back({"Z", r.depth});
-      if (a == "weight") wo.extra.push_back({"weight", r.weight});
-      if (a == "leakage") {
-        std::vector<float> leak(r.weight.size());
-        for (size_t i = 0; i < leak.size(); ++i) leak[i] = 1.0f - r.weight[i];
-        wo.extra.push_back({"leakage", std::move(leak)});
-      }
-      if (a == "count") wo.extra.push_back({"count", std::vector<float>(r.count.begin(), r.count.end())});
-      if (a == "guarded")
-        wo.extra.push_back({"guarded", std::vector<float>(r.guarded.begin(), r.guarded.end())});
-      if (a == "normal")
-        for (int c = 0; c < 3; ++c) {
-          std::vector<float> v(r.normal.size());
-          for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(r.normal[i][c]);
-          wo.extra.push_back({std::string("N.") + "XYZ"[c], std::move(v)});
-        }
-    }
+    wo.extra = aov_channels(r, aovs);
   } else {
     wo.channels = 3;
   }

@@ -26,6 +26,7 @@
 #include "core/procedural.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/reference/reference.hpp"
+#include "splat/render/aov_images.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/render/warp.hpp"
 #include "splat/scene/scene.hpp"
@@ -105,22 +106,14 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
                 const std::string& mapping, const std::string& filter, const std::vector<std::string>& sets,
                 const std::vector<std::string>& aovs, int threads) {
   SceneRender r;
+  std::vector<std::string> checked;
   int w = 0, h = 0;
   {
     py::gil_scoped_release release;
     Scene scene = scene_of(scene_text, is_text, base, sets);
     if (!mapping.empty()) scene.render.mapping = parse_mapping(mapping, "mapping");
     const bool forward = scene.render.mapping == Mapping::forward;
-    for (const std::string& a : aovs) {
-      const bool forward_only = a == "weight" || a == "leakage" || a == "count" || a == "guarded";
-      if (forward_only && !forward)
-        usage_error("aovs", "'{}' is an AOV of forward mapping (mapping='forward')", a);
-      if (!forward_only && a != "depth" && a != "normal" && a != "alpha")
-        usage_error(
-            "aovs",
-            "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count, guarded)",
-            a);
-    }
+    checked = parse_aovs(aovs, forward, "aovs");
     SceneRenderOptions ro;
     ro.filter_spec = filter;
     ro.filter_where = "filter";
@@ -133,21 +126,19 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
   FloatArray rgba = channel_array(r.color, 4);
   out["color"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), py::slice(0, 3, 1))].attr("copy")());
   out["alpha"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), 3)].attr("copy")());
-  for (const std::string& a : aovs) {
-    if (a == "depth") out["depth"] = plane_array(r.depth, w, h);
-    if (a == "weight") out["weight"] = plane_array(r.weight, w, h);
-    if (a == "leakage") {
-      std::vector<float> leak(r.weight.size());
-      for (size_t i = 0; i < leak.size(); ++i) leak[i] = 1.0f - r.weight[i];
-      out["leakage"] = plane_array(leak, w, h);
-    }
-    if (a == "count") out["count"] = plane_array(std::vector<float>(r.count.begin(), r.count.end()), w, h);
-    if (a == "guarded")
-      out["guarded"] = plane_array(std::vector<float>(r.guarded.begin(), r.guarded.end()), w, h);
-    if (a == "normal")
+  // The EXR's channels (aov_channels), under the AOVs' names; normal as one H x W x 3 array.
+  const std::vector<NamedChannel> channels = aov_channels(r, checked);
+  for (size_t k = 0; k < channels.size(); ++k) {
+    const NamedChannel& c = channels[k];
+    if (c.name == "N.X") {
       out["normal"] = make_array({h, w, 3}, [&](float* p) {
-        for (const Vec3f& n : r.normal) *p++ = n[0], *p++ = n[1], *p++ = n[2];
+        for (size_t i = 0; i < c.values.size(); ++i)
+          for (int d = 0; d < 3; ++d) *p++ = channels[k + d].values[i];
       });
+      k += 2;
+    } else {
+      out[py::str(c.name == "Z" ? "depth" : c.name)] = plane_array(c.values, w, h);
+    }
   }
   out["stats"] = r.stats.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return out;

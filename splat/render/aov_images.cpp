@@ -1,5 +1,7 @@
 #include "splat/render/aov_images.hpp"
 
+#include "core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,6 +11,45 @@
 #include "core/image_io.hpp"
 
 namespace splat {
+
+std::vector<std::string> parse_aovs(const std::vector<std::string>& names, bool forward,
+                                    const std::string& where) {
+  std::vector<std::string> aovs;
+  for (const std::string& a : names) {
+    if (a.empty()) continue;
+    const bool forward_only = a == "weight" || a == "leakage" || a == "count" || a == "guarded";
+    if (forward_only && !forward)
+      usage_error(where, "'{}' is an AOV of forward mapping (mapping forward)", a);
+    if (!forward_only && a != "depth" && a != "normal" && a != "alpha")
+      usage_error(
+          where,
+          "unknown AOV '{}' (valid: depth, normal, alpha; forward also weight, leakage, count, guarded)", a);
+    aovs.push_back(a);
+  }
+  return aovs;
+}
+
+std::vector<NamedChannel> aov_channels(const SceneRender& r, const std::vector<std::string>& aovs) {
+  std::vector<NamedChannel> out;
+  for (const std::string& a : aovs) {
+    if (a == "depth") out.push_back({"Z", r.depth});
+    if (a == "weight") out.push_back({"weight", r.weight});
+    if (a == "leakage") {
+      std::vector<float> leak(r.weight.size());
+      for (size_t i = 0; i < leak.size(); ++i) leak[i] = 1.0f - r.weight[i];
+      out.push_back({"leakage", std::move(leak)});
+    }
+    if (a == "count") out.push_back({"count", std::vector<float>(r.count.begin(), r.count.end())});
+    if (a == "guarded") out.push_back({"guarded", std::vector<float>(r.guarded.begin(), r.guarded.end())});
+    if (a == "normal")
+      for (int c = 0; c < 3; ++c) {
+        std::vector<float> v(r.normal.size());
+        for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(r.normal[i][c]);
+        out.push_back({std::string("N.") + "XYZ"[c], std::move(v)});
+      }
+  }
+  return out;
+}
 
 namespace {
 
