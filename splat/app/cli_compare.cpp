@@ -13,15 +13,13 @@
 
 #include <fmt/format.h>
 
-#include "core/boundary.hpp"
 #include "core/comparison.hpp"
-#include "core/distance.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/image_io.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/scene/scene.hpp"
-#include "splat/scene/scene_objects.hpp"
+#include "splat/scene/scene_boundary.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {
@@ -53,28 +51,18 @@ Side load_side(const std::string& path, const std::string& space, bool other_flo
 // Distance to the nearest boundary pixel, from the scene or from an alpha channel.
 std::vector<float> boundary_distance(const CompareOptions& o, const Side& a, const Side& b,
                                      std::string* source) {
-  const int w = b.loaded.image.width(), h = b.loaded.image.height();
-  std::vector<uint8_t> covered(static_cast<size_t>(w) * h);
-  std::vector<float> depth(covered.size(), 1.0f);
   if (!o.scene.empty()) {
-    Scene scene = load_scene(o.scene, o.sets);
-    if (scene.camera.width != w || scene.camera.height != h)
-      input_error(o.scene, "camera is {}x{} but the images are {}x{} (use --set camera.width=...)",
-                  scene.camera.width, scene.camera.height, w, h);
-    const PreparedScene prepared(scene, "", "");
-    for (size_t i = 0; i < covered.size(); ++i) covered[i] = prepared.gbuffer.face[i] >= 0;
-    depth = prepared.gbuffer.depth;
     *source = "scene coverage and depth edges of " + o.scene;
-  } else {
-    const Side* with_alpha = b.loaded.channels % 2 == 0 ? &b : a.loaded.channels % 2 == 0 ? &a : nullptr;
-    if (!with_alpha) {
-      *source = "none (no --scene, no alpha channel)";
-      return {};
-    }
-    for (size_t i = 0; i < covered.size(); ++i) covered[i] = with_alpha->loaded.image.data()[i].a > 0.5f;
-    *source = fmt::format("coverage edges of the alpha channel of {}", with_alpha == &b ? o.b : o.a);
+    return scene_boundary_distance(load_scene(o.scene, o.sets), b.loaded.image.width(),
+                                   b.loaded.image.height(), o.scene);
   }
-  return distance_transform(boundary_pixels(covered, depth, w, h), w, h);
+  const Side* with_alpha = b.loaded.channels % 2 == 0 ? &b : a.loaded.channels % 2 == 0 ? &a : nullptr;
+  if (!with_alpha) {
+    *source = "none (no --scene, no alpha channel)";
+    return {};
+  }
+  *source = fmt::format("coverage edges of the alpha channel of {}", with_alpha == &b ? o.b : o.a);
+  return alpha_boundary_distance(with_alpha->loaded.image);
 }
 
 std::string bins_csv(const Comparison& c) {

@@ -9,8 +9,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/boundary.hpp"
-#include "core/distance.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
 #include "core/footprint.hpp"
@@ -19,6 +17,7 @@
 #include "splat/forward/scene_forward.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/forward/surface_samples.hpp"
+#include "splat/scene/scene_boundary.hpp"
 #include "splat/scene/scene_objects.hpp"
 #include "splat/scene/shading.hpp"
 
@@ -177,12 +176,10 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   // The partition of unity where it should hold: covered pixels more than 4 px from a coverage
   // or depth edge (the boundary band of compare and the studies), and the share whose weight is
   // within 0.05 of 1.
-  std::vector<uint8_t> covered(out.weight.size());
-  for (size_t i = 0; i < covered.size(); ++i) covered[i] = std::isfinite(g.depth[i]);  // face was freed
-  const std::vector<float> edge_distance = distance_transform(boundary_pixels(covered, g.depth, w, h), w, h);
+  const std::vector<float> edge_distance = depth_boundary_distance(g.depth, w, h);
   uint64_t interior = 0, interior_near_one = 0;
-  for (size_t i = 0; i < covered.size(); ++i)
-    if (covered[i] && edge_distance[i] > kInteriorBand) {
+  for (size_t i = 0; i < edge_distance.size(); ++i)
+    if (std::isfinite(g.depth[i]) && edge_distance[i] > kInteriorBand) {
       ++interior;
       interior_near_one += std::abs(out.weight[i] - 1.0f) <= 0.05f;
     }

@@ -14,9 +14,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/boundary.hpp"
 #include "core/comparison.hpp"
-#include "core/distance.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
@@ -30,7 +28,7 @@
 #include "splat/render/render_scene.hpp"
 #include "splat/render/warp.hpp"
 #include "splat/scene/scene.hpp"
-#include "splat/scene/scene_objects.hpp"
+#include "splat/scene/scene_boundary.hpp"
 #include "splat/version.hpp"
 
 namespace py = pybind11;
@@ -208,23 +206,13 @@ std::string compare(const FloatArray& a, const FloatArray& b, const std::string&
   const int w = ib.width(), h = ib.height();
   std::vector<float> distance;
   std::string source = "none (no scene, no alpha channel)";
-  std::vector<uint8_t> covered(static_cast<size_t>(w) * h);
-  std::vector<float> depth(covered.size(), 1.0f);
   if (!scene_text.empty()) {
-    const Scene scene = scene_of(scene_text, is_text, base, sets);
-    if (scene.camera.width != w || scene.camera.height != h)
-      input_error("scene", "camera is {}x{} but the images are {}x{}", scene.camera.width,
-                  scene.camera.height, w, h);
-    const PreparedScene prepared(scene, "", "");
-    for (size_t i = 0; i < covered.size(); ++i) covered[i] = prepared.gbuffer.face[i] >= 0;
-    depth = prepared.gbuffer.depth;
-    distance = distance_transform(boundary_pixels(covered, depth, w, h), w, h);
+    distance = scene_boundary_distance(scene_of(scene_text, is_text, base, sets), w, h, "scene");
     source = "scene coverage and depth edges";
   } else if (cb == 2 || cb == 4 || ca == 2 || ca == 4) {
-    const Image& with_alpha = cb == 2 || cb == 4 ? ib : ia;
-    for (size_t i = 0; i < covered.size(); ++i) covered[i] = with_alpha.data()[i].a > 0.5f;
-    distance = distance_transform(boundary_pixels(covered, depth, w, h), w, h);
-    source = std::string("coverage edges of the alpha channel of ") + (&with_alpha == &ib ? "b" : "a");
+    const bool b_has_alpha = cb == 2 || cb == 4;
+    distance = alpha_boundary_distance(b_has_alpha ? ib : ia);
+    source = std::string("coverage edges of the alpha channel of ") + (b_has_alpha ? "b" : "a");
   }
   const Comparison c = compare_images(ia, ib, distance, band, Luma::rec709);
   nlohmann::json j = c.to_json();
