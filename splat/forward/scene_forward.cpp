@@ -45,15 +45,12 @@ SplatOptions splat_options(const Scene& scene, int threads) {
   return so;
 }
 
-// Level 0 (one sample per texel) unless the scene asks for the pyramid, or `auto` finds level 0
-// past the sample budget.
-SampleOptions sample_options(const Scene& scene, const Filter& filter,
-                             const std::vector<SceneObject>& objects) {
+// The level of detail (the pyramid, blended between levels) unless the scene asks for level 0,
+// one sample per texel.
+SampleOptions sample_options(const Scene& scene, const Filter& filter) {
   SampleOptions o;
   o.max_footprint = splat_max_footprint(filter);
-  o.pyramid =
-      scene.render.forward_levels == "pyramid" ||
-      (scene.render.forward_levels == "auto" && level0_sample_count(objects) > static_cast<double>(o.budget));
+  o.pyramid = scene.render.forward_levels != "level0";
   o.where = scene.file;
   return o;
 }
@@ -138,7 +135,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
   // never all held: the render keeps one set of per-pixel sums and one wave of samples.
   Stopwatch sample_clock;
-  const SampleOptions sampling = sample_options(scene, filter, objects);
+  const SampleOptions sampling = sample_options(scene, filter);
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
   Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
   Splatter splatter(filter, samples.maps, g.depth, w, h, so);

@@ -32,6 +32,9 @@ struct Splat {
   int32_t face;      ///< index into the face maps, -1: none (the local affine map, no depth)
   float u, v;        ///< the texel center, in texels of the sample's level
   float texel;       ///< the level's texel size in level-0 texels (2^L)
+  /// The sample's share of its point where two pyramid levels are blended (the level of detail,
+  /// docs/forward.md): its weights are scaled by it, so the two levels' lattices sum to 1 there.
+  float share = 1;
 };
 
 /// Splats live in huge pages: millions of them, written once (page faults were a fifth of the

@@ -32,6 +32,17 @@ struct JobSamples {
   }
 };
 
+// A job of the sampling: a run of small faces, or a band of rows of one large face, in output order.
+struct Job {
+  size_t object, first_face, end_face;
+  int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
+  bool first_band = true;              ///< the band that stores the face's map
+  bool last_band = true;
+  double samples = 0;  ///< level-0 texel area of its faces sampled at level 0
+  double rows = 0;     ///< level-0 texel rows of those faces: the edges' slack
+  bool lod = false;    ///< has faces sampled from coarser levels too (start > 0)
+};
+
 // True if a face with world corners p is turned away from the eye and wholly in front of the
 // near plane, with a margin: on a closed mesh every sample emit() would make of it is then culled
 // as back-facing. n . (eye - x) is the same at every point x of the face's plane (n is normal to
@@ -47,6 +58,63 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
     if (!(n.dot(eye - c) < -margin) || !(-camera.to_camera(c).z() > camera.spec().near * (1 + 1e-9)))
       return false;
   return true;
+}
+
+// The forward's footprint budget on the pyramid, in multiples of the filter's max_footprint:
+// lod_level() keeps the major axis within it up to an anisotropy s1 / s2 of 128.
+constexpr double kLodBudget = 8;
+
+// The level of detail at a point whose level-0 footprint J has singular values s1 >= s2 (texels
+// per pixel): the continuous level lambda, whose two bracketing levels floor(lambda) and
+// floor(lambda) + 1 are both used (share()). By the major axis, lambda = log2(s1 / m) with
+// m = max_footprint / 2: those levels' footprints are m to 2m = max_footprint and m / 2 to m
+// texels per pixel, and none is clamped. But a grazing or degenerate footprint (s1 >> s2, e.g.
+// at a sphere's pole) would then take a level whose texels are magnified across, and their
+// splats would streak far past the silhouette: so lambda is at most log2(2 s2), where a texel
+// of the finer level spans at most 2 pixels across and one of the coarser 4. The major axis
+// then takes up to s1 / s2 texels per pixel, within the budget kLodBudget max_footprint up to
+// an anisotropy of 128 (the ground plane's far rows: about 30). A bound of 2 pixels for the
+// coarser level kept ground-horizon at 34.9 dB against backward; one of 8 let the sphere's
+// pole streak 10 px past its silhouette. Not bounded to the pyramid's levels.
+double lod_level(const PrincipalFootprint& f, double max_footprint) {
+  return std::min(std::log2(f.s1 / (max_footprint / 2)), std::log2(2 * f.s2));
+}
+
+// The level-0 footprint J = (D pi T)^-1 at world point pw of a face with tangent frame T; s1 and
+// s2 huge where it is singular.
+PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
+                                const Eigen::Matrix<double, 3, 2>& tangent) {
+  const Mat2 a = camera.projection_jacobian(pw) * tangent;
+  if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
+    PrincipalFootprint huge;
+    huge.s1 = huge.s2 = 1e30;
+    return huge;
+  }
+  return principal_footprint(a.inverse());
+}
+
+// The level face f's walk starts from: the coarsest with a share anywhere on the face, from the
+// level at its corners and centroid with half a level to spare (the minification of a plane's
+// perspective map grows with depth, so it peaks at a corner; the margin covers the rest). A
+// face reaching behind the near plane starts at the top. 0: every point of the face is at
+// level 0, sampled by rows as without a pyramid.
+int start_level(const Camera& camera, const SceneObject& object, size_t f, double max_footprint, int top) {
+  if (top == 0) return 0;
+  const int tw = object.texture.width(), th = object.texture.height();
+  const Eigen::Matrix<double, 3, 2> tangent = tangent_frame(object.mesh, f, tw, th);
+  const Vec3 p0 = object.mesh.corner(f, 0);
+  const Vec2 u0 = uv_to_texel(object.mesh.uvs[f][0], tw, th);
+  Vec2 corners[4] = {u0, uv_to_texel(object.mesh.uvs[f][1], tw, th),
+                     uv_to_texel(object.mesh.uvs[f][2], tw, th)};
+  corners[3] = (corners[0] + corners[1] + corners[2]) / 3;
+  double most = -1e300;
+  for (const Vec2& uc : corners) {
+    const Vec3 pw = p0 + tangent * (uc - u0);
+    if (!(-camera.to_camera(pw).z() > camera.spec().near)) return top;
+    most = std::max(most, lod_level(minification(camera, pw, tangent), max_footprint));
+  }
+  if (!std::isfinite(most)) return top;
+  return static_cast<int>(std::clamp(std::ceil(most + 0.5), 0.0, double(top)));
 }
 
 // One face of one object: its corners in world space and in level-0 texels, the affine map
@@ -66,7 +134,7 @@ struct FaceSampler {
   // Sets the sampler to face f, with a lattice for each of levels + 1 levels; false if the face
   // covers no texels (a degenerate chart triangle). plane is left -1 (no face map yet).
   bool start_face(size_t f, int levels) {
-    face = f, plane = -1;
+    face = f, plane = -1, top = levels;
     lattice.clear();
     const int tw = texture.width(), th = texture.height();
     for (int c = 0; c < 3; ++c) {
@@ -95,6 +163,7 @@ struct FaceSampler {
   const SampleOptions& options;
   size_t face = 0;
   int32_t plane = -1;  ///< face map index, -1: none
+  int top = 0;         ///< the coarsest level sampled
   Vec3 p[3], face_normal;
   Vec2 u[3], u_min, u_max;
   Mat2 du_inv;
@@ -144,12 +213,20 @@ struct FaceSampler {
     return Place::in_view;
   }
 
-  // s1 of the level-0 footprint J = (D pi T)^-1 at texture point uc (in front of the camera).
-  double minification_at(const Vec2& uc) const {
-    const Vec3 pw = p[0] + tangent * (uc - u[0]);
-    const Mat2 a = camera.projection_jacobian(pw) * tangent;
-    if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) return 1e30;
-    return principal_footprint(a.inverse()).s1;
+  // The level-0 footprint J = (D pi T)^-1 at texture point uc (in front of the camera).
+  PrincipalFootprint minification_at(const Vec2& uc) const {
+    return minification(camera, p[0] + tangent * (uc - u[0]), tangent);
+  }
+
+  double raw_level(const PrincipalFootprint& f) const { return lod_level(f, options.max_footprint); }
+
+  // The share of level `level` at continuous level lambda: the tent of trilinear MIP mapping,
+  // 1 - |lambda - level| with lambda bounded to [0, top], so at every point the shares of the
+  // two bracketing levels sum to 1, and each level's lattice of kernels, a partition of unity
+  // on its own, carries its share of the weight (docs/forward.md).
+  double share(int level, double lambda) const {
+    lambda = std::clamp(std::isnan(lambda) ? double(top) : lambda, 0.0, double(top));
+    return std::max(0.0, 1 - std::abs(lambda - level));
   }
 
   // True if the texel square [i, i+1) x [j, j+1) of size `texel` (level-0 units) may hold
@@ -195,8 +272,13 @@ struct FaceSampler {
     counts.outside_texture += made - inside, counts.back_facing += inside;
   }
 
-  // The square (i, j) of level `level`, with its corners (place()).
-  void visit(int level, int i, int j, const Corner (&c)[4]) {
+  // How far past a level the walk still looks at its children: the level varies across a
+  // square, and a child whose own level is below the square's has a share there.
+  static constexpr double kDescendMargin = 0.5;
+
+  // The square (i, j) of level `level`, with its corners (place()): its sample with its share
+  // of the level of detail, then, if `descend`, its children where the finer level has a share.
+  void visit(int level, int i, int j, const Corner (&c)[4], bool descend) {
     const double texel = std::ldexp(1.0, level);
     const Place where = place(c);
     if (where == Place::behind || where == Place::off_screen) {
@@ -204,33 +286,72 @@ struct FaceSampler {
       return;
     }
     const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
-    // Refine while the next level would still fit the budget, and across the near plane.
-    if (level > 0 &&
-        (where == Place::straddles_near || minification_at(center) / texel < options.max_footprint / 2)) {
-      // The children's corners are a 3 x 3 grid whose outer four are this square's: each is
-      // projected once (the same point in the same arithmetic: (2 i) (texel / 2) = i texel),
-      // not once for every child that shares it, which made place() a tenth of plane-checker's
-      // forward render.
-      Corner grid[3][3];
-      bool known[3][3] = {};
-      grid[0][0] = c[0], grid[2][0] = c[1], grid[0][2] = c[2], grid[2][2] = c[3];
-      known[0][0] = known[2][0] = known[0][2] = known[2][2] = true;
-      auto at = [&](int a, int b) -> const Corner& {
-        if (!known[a][b]) grid[a][b] = corner(2 * i + a, 2 * j + b, texel / 2), known[a][b] = true;
-        return grid[a][b];
-      };
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di)
-          if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) {
-            const Corner child[4] = {at(di, dj), at(di + 1, dj), at(di, dj + 1), at(di + 1, dj + 1)};
-            visit(level - 1, 2 * i + di, 2 * j + dj, child);
-          }
+    const double lambda = raw_level(minification_at(center));
+    const double t = share(level, lambda);
+    if (t > 0 && lattice[level].covers(i, j)) emit(level, i, j, center, texel, t);
+    // Across the near plane the square's level says nothing of its parts: always refined.
+    if (!descend || level == 0 || !(where == Place::straddles_near || !(lambda >= level + kDescendMargin)))
       return;
-    }
-    if (lattice[level].covers(i, j)) emit(level, i, j, center, texel);
+    // The children's corners are a 3 x 3 grid whose outer four are this square's: each is
+    // projected once (the same point in the same arithmetic: (2 i) (texel / 2) = i texel),
+    // not once for every child that shares it, which made place() a tenth of plane-checker's
+    // forward render.
+    Corner grid[3][3];
+    bool known[3][3] = {};
+    grid[0][0] = c[0], grid[2][0] = c[1], grid[0][2] = c[2], grid[2][2] = c[3];
+    known[0][0] = known[2][0] = known[0][2] = known[2][2] = true;
+    auto at = [&](int a, int b) -> const Corner& {
+      if (!known[a][b]) grid[a][b] = corner(2 * i + a, 2 * j + b, texel / 2), known[a][b] = true;
+      return grid[a][b];
+    };
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di)
+        if (level == 1)
+          leaf(2 * i + di, 2 * j + dj);
+        else if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) {
+          const Corner child[4] = {at(di, dj), at(di + 1, dj), at(di, dj + 1), at(di + 1, dj + 1)};
+          visit(level - 1, 2 * i + di, 2 * j + dj, child, true);
+        }
   }
 
-  void emit(int level, int i, int j, const Vec2& center, double texel) {
+  // A sample's place: barycentrics (1 - a - b, a, b), affine in texture space, its world and
+  // camera points, and (if `projected`) A = D pi T in pixels per texel of its level.
+  struct SamplePoint {
+    Vec3 lambda, pw, pc;
+    Mat2 a;
+    bool projected = false;
+  };
+  SamplePoint sample_point(const Vec2& center) const {
+    SamplePoint x;
+    const Vec2 ab = du_inv * (center - u[0]);
+    x.lambda = Vec3(1 - ab.x() - ab.y(), ab.x(), ab.y());
+    x.pw = x.lambda[0] * p[0] + x.lambda[1] * p[1] + x.lambda[2] * p[2];
+    x.pc = camera.to_camera(x.pw);
+    return x;
+  }
+
+  // A level-0 texel of the walk: it has no children, so only a covered one is looked at (its
+  // corners are not projected, as place() would), one behind the near plane is skipped, and
+  // its share comes from the A its sample needs anyway.
+  void leaf(int i, int j) {
+    if (!lattice[0].covers(i, j)) return;
+    const Vec2 center(i + 0.5, j + 0.5);
+    SamplePoint x = sample_point(center);
+    if (!(-x.pc.z() >= camera.spec().near)) {
+      ++counts.skipped_behind;
+      return;
+    }
+    x.a = camera.projection_jacobian_at(x.pc) * tangent;
+    x.projected = true;
+    PrincipalFootprint f;
+    f.s1 = f.s2 = 1e30;  // singular: emit() counts it
+    if (std::abs(x.a.determinant()) > 1e-12 && x.a.allFinite()) f = principal_footprint(x.a.inverse());
+    const double t = share(0, raw_level(f));
+    if (t > 0) emit(0, i, j, center, 1.0, t, &x);
+  }
+
+  void emit(int level, int i, int j, const Vec2& center, double texel, double share = 1,
+            const SamplePoint* known = nullptr) {
     ++counts.made;
     ++counts.by_level[level];
     const TextureLevel& tl = texture.level(level);
@@ -240,10 +361,8 @@ struct FaceSampler {
       ++counts.outside_texture;
       return;
     }
-    const Vec2 ab = du_inv * (center - u[0]);  // barycentrics (1 - a - b, a, b), affine in texture space
-    const Vec3 lambda(1 - ab.x() - ab.y(), ab.x(), ab.y());
-    const Vec3 pw = lambda[0] * p[0] + lambda[1] * p[1] + lambda[2] * p[2];
-    const Vec3 pc = camera.to_camera(pw);
+    const SamplePoint x = known ? *known : sample_point(center);
+    const Vec3 &lambda = x.lambda, &pw = x.pw, &pc = x.pc;
     if (-pc.z() < camera.spec().near) {
       ++counts.behind;
       return;
@@ -252,13 +371,15 @@ struct FaceSampler {
       ++counts.back_facing;
       return;
     }
-    const Mat2 a = camera.projection_jacobian_at(pc) * tangent * texel;  // A = D pi T: pixels per texel
+    const Mat2 a = x.projected ? x.a : Mat2(camera.projection_jacobian_at(pc) * tangent * texel);
     if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
       ++counts.degenerate;
       return;
     }
     bool clamped = false;
-    const Mat2 jac = clamp_footprint(a.inverse(), options.max_footprint, &clamped);
+    // Without a pyramid the filter's budget, else lod_level()'s.
+    const double budget = options.max_footprint * (top > 0 ? kLodBudget : 1);
+    const Mat2 jac = clamp_footprint(a.inverse(), budget, &clamped);
     counts.footprint_caps += clamped;
     const Vec3 h = k * pc;
     Vec3 n = lambda[0] * mesh.normals[face][0] + lambda[1] * mesh.normals[face][1] +
@@ -273,29 +394,62 @@ struct FaceSampler {
     s.face = plane;
     s.u = static_cast<float>(i + 0.5), s.v = static_cast<float>(j + 0.5);
     s.texel = static_cast<float>(texel);
+    s.share = static_cast<float>(share);
     out.push_back(s);
   }
 
-  // Top-level rows [row0, row1) of the face (texel rows at level 0): a band of it.
-  void run(int levels, int row0, int row1) {
-    if (levels == 0) {  // one sample per covered texel, rasterized by scanlines
-      const Cells c = level0_cells(row0, row1);
+  // The band of rows [row0, row1) of the face at level `band` (INT_MIN, INT_MAX: all of it),
+  // from level `start` (start_level).
+  // Without a pyramid, or where the face starts at level 0, one sample per covered texel,
+  // rasterized by scanlines. Else each level's texels in the band, from the face's start level
+  // down: a level above the band's belongs to the band that holds its first row, and its texels
+  // are each looked at once, without descent; the band level's squares are walked down to
+  // level 0 where the finer levels have a share.
+  void run(int start, int band, const Job& job) {
+    const int row0 = job.row0, row1 = job.row1;
+    const bool whole = row0 == INT_MIN;
+    if (start == 0) {
+      const Cells c =
+          whole ? level0_cells(INT_MIN, INT_MAX) : level0_cells(row0 * (1 << band), row1 * (1 << band));
       for_each_covered_pixel_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1,
                                 [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
       return;
     }
-    const double top = std::ldexp(1.0, levels);
-    const int i0 = static_cast<int>(std::floor(u_min.x() / top)),
-              i1 = static_cast<int>(std::floor(u_max.x() / top));
-    const int j0 = std::max(row0, static_cast<int>(std::floor(u_min.y() / top))),
-              j1 = std::min(row1 - 1, static_cast<int>(std::floor(u_max.y() / top)));
+    const int walked = std::min(start, band);
+    for (int level = start; level > walked; --level) squares(level, band, job, false);
+    squares(walked, band, job, true);
+  }
+
+  // The squares of `level` in the job's band of rows at level `band` (all of them for a whole
+  // face), visited with or without descent. A coarser level's row belongs to the band that
+  // holds its first row (the face's first or last band if that lies before or past them all).
+  void squares(int level, int band, const Job& job, bool descend) {
+    const double size = std::ldexp(1.0, level);
+    int j0 = static_cast<int>(std::floor(u_min.y() / size)),
+        j1 = static_cast<int>(std::floor(u_max.y() / size));
+    if (job.row0 != INT_MIN) {
+      // A finer level's rows [r0 2^k, r1 2^k) with k = band - level; a coarser level's rows j
+      // whose first band row j 2^-k lies in [r0, r1): j in [ceil(r0 2^k), ceil(r1 2^k)).
+      const int64_t lo = level >= band ? ceil_div(job.row0, int64_t{1} << (level - band))
+                                       : int64_t{job.row0} * (int64_t{1} << (band - level));
+      const int64_t hi = level >= band ? ceil_div(job.row1, int64_t{1} << (level - band))
+                                       : int64_t{job.row1} * (int64_t{1} << (band - level));
+      if (!(level > band && job.first_band)) j0 = static_cast<int>(std::max<int64_t>(j0, lo));
+      if (!(level > band && job.last_band)) j1 = static_cast<int>(std::min<int64_t>(j1, hi - 1));
+    }
+    const int i0 = static_cast<int>(std::floor(u_min.x() / size)),
+              i1 = static_cast<int>(std::floor(u_max.x() / size));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i)
-        if (may_overlap(i, j, top)) {
-          const Corner c[4] = {corner(i, j, top), corner(i + 1, j, top), corner(i, j + 1, top),
-                               corner(i + 1, j + 1, top)};
-          visit(levels, i, j, c);
+        if (may_overlap(i, j, size)) {
+          const Corner c[4] = {corner(i, j, size), corner(i + 1, j, size), corner(i, j + 1, size),
+                               corner(i + 1, j + 1, size)};
+          visit(level, i, j, c, descend);
         }
+  }
+
+  static int64_t ceil_div(int64_t a, int64_t b) {  // b > 0
+    return a >= 0 ? (a + b - 1) / b : -((-a) / b);
   }
 };
 
@@ -317,18 +471,6 @@ bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], Face
 }
 
 }  // namespace
-
-double level0_sample_count(const std::vector<SceneObject>& objects) {
-  double area = 0;
-  for (const SceneObject& o : objects)
-    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
-      const int w = o.texture.width(), h = o.texture.height();
-      const Vec2 a = uv_to_texel(o.mesh.uvs[f][0], w, h), b = uv_to_texel(o.mesh.uvs[f][1], w, h),
-                 c = uv_to_texel(o.mesh.uvs[f][2], w, h);
-      area += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-    }
-  return area;
-}
 
 int quadtree_levels(const Texture& texture) {
   int levels = 0;
@@ -360,19 +502,12 @@ double strip_area(const Vec2 t[3], double ya, double yb) {
   return area(p);
 }
 
-// A job of the sampling: a run of small faces, or a band of rows of one large face, in output order.
-struct Job {
-  size_t object, first_face, end_face;
-  int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
-  bool first_band = true;              ///< the band that stores the face's map
-  double samples = 0;                  ///< level-0 texel area of its faces not turned away
-  double rows = 0;                     ///< level-0 texel rows of those faces: the edges' slack
-};
-
 struct SamplingPlan {
   std::vector<int> object_levels;  ///< each object's levels above level 0 (0: level 0 only)
+  std::vector<int> band_levels;    ///< each object's level whose rows its large faces are cut in
   std::vector<char> closed;        ///< per object: a closed mesh, whose faces turned away are culled
   std::vector<char> turned;        ///< per face of every object: culled whole (turned_away)
+  std::vector<int8_t> start;       ///< per face of every object: its start level (start_level)
   std::vector<size_t> map_base;    ///< per object: its first face's index into the face maps
   size_t face_total = 0;
   std::vector<Job> jobs;
@@ -383,20 +518,40 @@ struct SamplingPlan {
 
 // Faces turned away (on closed meshes) make no samples: known here, so they take no room in a
 // wave (waves sized by all texels would hold a fraction of their samples, and each wave's
-// splatting starts and drains its pipeline of batches).
-void cull_faces(const std::vector<SceneObject>& objects, const Camera& camera, SamplingPlan& plan) {
-  for (const SceneObject& o : objects) {
-    plan.closed.push_back(is_closed(o.mesh));
-    for (size_t f = 0; f < o.mesh.face_count(); ++f) {
-      const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
-      plan.turned.push_back(plan.closed.back() && turned_away(camera, p));
-    }
+// splatting starts and drains its pipeline of batches). And each face's start level.
+void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera, const SampleOptions& options,
+                  int threads, SamplingPlan& plan) {
+  size_t total = 0;
+  for (const SceneObject& o : objects) total += o.mesh.face_count();
+  plan.turned.assign(total, 0);
+  plan.start.assign(total, 0);
+  size_t base = 0;
+  for (size_t oi = 0; oi < objects.size(); ++oi) {
+    const SceneObject& o = objects[oi];
+    const bool closed = is_closed(o.mesh);
+    plan.closed.push_back(closed);
+    const int top = plan.object_levels[oi];
+    in_arena(threads, [&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, o.mesh.face_count(), 1024), [&](const auto& range) {
+        for (size_t f = range.begin(); f != range.end(); ++f) {
+          const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
+          plan.turned[base + f] = closed && turned_away(camera, p);
+          if (!plan.turned[base + f])
+            plan.start[base + f] = static_cast<int8_t>(start_level(camera, o, f, options.max_footprint, top));
+        }
+      });
+    });
+    base += o.mesh.face_count();
   }
 }
 
 // Jobs in output order: runs of up to 256 small faces and 2^12 texels, or one band of rows of a
 // large face (a plane of two triangles is otherwise one job on one thread). A run of 256 of
 // bunny-text's faces is 19k texels, more than half a wave, and held up the wave's other thread.
+// The pyramid cuts a large face in rows of level 4: its coarser levels' texels are few (a 4096^2
+// texture has 22k above level 4), each looked at by one band.
+constexpr int kBandLevel = 4;
+
 void plan_jobs(const std::vector<SceneObject>& objects, SamplingPlan& plan) {
   constexpr size_t kFacesPerJob = 256;
   constexpr double kTexelsPerJob = 1 << 12;
@@ -405,44 +560,50 @@ void plan_jobs(const std::vector<SceneObject>& objects, SamplingPlan& plan) {
     plan.map_base.push_back(plan.face_total);
     const TriangleMesh& mesh = objects[o].mesh;
     const Texture& texture = objects[o].texture;
-    const int levels = plan.object_levels[o];
-    // Rows per band at the top level: about 2^14 samples at level 0, so a wave holds a few.
-    const int band = levels == 0 ? std::clamp(16384 / std::max(texture.width(), 1), 1, 64) : 2;
-    const double top = std::ldexp(1.0, levels);
+    // Bands of rows at the band level, of about 2^14 texels at level 0 (so a wave holds a few).
+    const int band_level = std::min(plan.object_levels[o], kBandLevel);
+    plan.band_levels.push_back(band_level);
+    const int band = std::clamp((16384 / std::max(texture.width(), 1)) >> band_level, 1, 64);
+    const double top = std::ldexp(1.0, band_level);
     const size_t n = mesh.face_count();
     size_t run_start = 0;
     double run_texels = 0, run_samples = 0, run_rows = 0;
+    bool run_lod = false;
     for (size_t f = 0; f <= n; ++f) {
       int r0 = 0, r1 = 0;
-      double texels = 0;
+      double texels = 0, lo = 1e300, hi = -1e300;
       Vec2 t[3];
       if (f < n) {
-        double lo = 1e300, hi = -1e300;
         for (int c = 0; c < 3; ++c) {
           t[c] = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height());
-          lo = std::min(lo, t[c].y() / top), hi = std::max(hi, t[c].y() / top);
+          lo = std::min(lo, t[c].y()), hi = std::max(hi, t[c].y());
         }
         texels =
             0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
-        r0 = static_cast<int>(std::max(-1e9, std::floor(lo))) - 1;
-        r1 = static_cast<int>(std::min(1e9, std::ceil(hi))) + 2;
+        // The band rows holding the level-0 rows the face's cells may take (level0_cells).
+        r0 = static_cast<int>(std::floor((std::max(-1e9, std::floor(lo)) - 1) / top));
+        r1 = static_cast<int>(std::floor(std::min(1e9, std::ceil(hi)) / top)) + 1;
       }
-      const bool large = f < n && r1 - r0 > 2 * band;
+      const bool large = f < n && hi - lo > 2 * band * top;  // over two bands' rows
       const bool sampled = f < n && !plan.turned[plan.face_total + f];
+      // Only a face at level 0 throughout has samples known ahead: its texels.
+      const bool lod = sampled && plan.start[plan.face_total + f] > 0, level0 = sampled && !lod;
       if (f == n || large || f - run_start == kFacesPerJob || run_texels + texels > kTexelsPerJob) {
-        if (f > run_start) jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, run_samples, run_rows});
-        run_start = f, run_texels = 0, run_samples = 0, run_rows = 0;
+        if (f > run_start)
+          jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, true, run_samples, run_rows, run_lod});
+        run_start = f, run_texels = 0, run_samples = 0, run_rows = 0, run_lod = false;
       }
       if (large) {
         for (int r = r0; r < r1; r += band) {
           const int rb = std::min(r1, r + band);
-          jobs.push_back({o, f, f + 1, r, rb, r == r0, sampled ? strip_area(t, r * top, rb * top) : 0,
-                          sampled ? (rb - r) * top : 0});
+          jobs.push_back({o, f, f + 1, r, rb, r == r0, rb == r1,
+                          level0 ? strip_area(t, r * top, rb * top) : 0, level0 ? (rb - r) * top : 0, lod});
         }
         run_start = f + 1;
       } else {
         run_texels += texels;
-        if (sampled) run_samples += texels, run_rows += (r1 - r0) * top;
+        if (level0) run_samples += texels, run_rows += (r1 - r0) * top;
+        run_lod |= lod;
       }
     }
     plan.face_total += n;
@@ -452,7 +613,7 @@ void plan_jobs(const std::vector<SceneObject>& objects, SamplingPlan& plan) {
 constexpr size_t kWaveJobs = 64;
 
 // Waves of consecutive jobs, at most kWaveSamples samples each unless one job alone has more
-// (fewer with the pyramid, whose samples the texel area overstates), so the samples in flight
+// (coarser levels' samples reckoned as below), so the samples in flight
 // take a bounded memory; and each job's share of the wave's one buffer, sized up front to its
 // samples, with a texel more per row for the edges (a vector per job, kept from wave to wave,
 // would hold more than the wave in flight).
@@ -462,17 +623,21 @@ void plan_waves(SamplingPlan& plan) {
   plan.wave_start = {0};
   double samples = 0;
   for (size_t ji = 0; ji < jobs.size(); ++ji) {
+    // The samples of a job's faces on coarser levels are not known ahead, and their level-0
+    // texels overstate them many times (ground-horizon: 16.8M texels, 0.86M samples): each such
+    // job counts as an eighth of a wave.
+    const double job_samples = jobs[ji].samples + (jobs[ji].lod ? kWaveSamples / 8 : 0);
     if (ji > plan.wave_start.back() &&
-        (samples + jobs[ji].samples > kWaveSamples || ji - plan.wave_start.back() == kWaveJobs))
+        (samples + job_samples > kWaveSamples || ji - plan.wave_start.back() == kWaveJobs))
       plan.wave_start.push_back(ji), samples = 0;
-    samples += jobs[ji].samples;
+    samples += job_samples;
   }
   plan.wave_start.push_back(jobs.size());
   plan.expected.assign(jobs.size(), 0);
   for (size_t wave = 0; wave + 1 < plan.wave_start.size(); ++wave) {
     size_t total = 0;
     for (size_t ji = plan.wave_start[wave]; ji < plan.wave_start[wave + 1]; ++ji) {
-      if (plan.object_levels[jobs[ji].object] == 0)
+      if (jobs[ji].samples > 0)
         plan.expected[ji] = static_cast<size_t>(jobs[ji].samples * 1.02 + jobs[ji].rows) + 64;
       total += plan.expected[ji];
     }
@@ -500,7 +665,7 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
       if (job.first_band) maps[map_index] = map;
     }
     if (!plan.turned[map_index])
-      s.run(levels, job.row0, job.row1);
+      s.run(plan.start[map_index], plan.band_levels[job.object], job);
     else if (levels == 0)
       s.count_turned_away(job.row0, job.row1);
     else if (job.first_band)  // the pyramid's quadtree is not walked: a face is counted once
@@ -521,7 +686,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   SamplingPlan plan;
   for (const SceneObject& o : objects)
     plan.object_levels.push_back(options.pyramid ? quadtree_levels(o.texture) : 0);
-  cull_faces(objects, camera, plan);
+  survey_faces(objects, camera, options, threads, plan);
   plan_jobs(objects, plan);
   plan_waves(plan);
   r.maps.assign(plan.face_total, FaceMap{});
@@ -544,11 +709,11 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         // arrays, neighbouring jobs on two threads would write the same cache lines at every
         // sample (the counters, the vectors' ends): false sharing.
         SampleCounts counts;
-        // At level 0 the job's share of the wave's buffer holds its samples; the pyramid's are
-        // fewer than the texels, left to grow in the job's own vector.
+        // The job's share of the wave's buffer holds its level-0 faces' samples; those of
+        // faces on coarser levels, not known ahead, grow in the job's own vector.
         SplatList& overflow = job_splats[slot];
         overflow.clear();
-        if (plan.object_levels[plan.jobs[ji].object] == 0) SplatList().swap(overflow);
+        if (!plan.jobs[ji].lod) SplatList().swap(overflow);
         JobSamples& out = sinks[slot];
         out = {wave_buffer.data() + share_start[slot], share_start[slot + 1] - share_start[slot], 0,
                &overflow};

@@ -5,16 +5,16 @@
 /// texel's color, the face's tangent frame T = dp/du. It is projected, x_k = pi(p_k), with
 /// A_k = D pi(p_k) T and J_k = A_k^-1.
 ///
-/// The footprint budget: where a texel's footprint passes the filter's max_footprint, the samples
-/// come from a coarser pyramid level, as backward mapping moves to a level. A quadtree over the
-/// levels starts at the coarsest one and refines a texel while its level-L footprint J_L = J / 2^L
-/// is still below max_footprint / 2, so each point of a chart is sampled at exactly one level
-/// (the children of a texel tile it). A plane receding to the horizon then needs a bounded number
-/// of samples instead of one per level-0 texel. The price is the seam between levels: there two
-/// lattices with kernels of different widths overlap, and the weight sum strays from 1 within a
-/// kernel's reach of it (on the test plane: 80% of interior pixels within 0.05 of 1, against
-/// 100% at level 0). So scenes use it (render.forward_levels "auto") only when level 0 would
-/// pass the sample budget.
+/// The level of detail (docs/forward.md): where a texel's footprint passes the filter's budget,
+/// samples come from coarser pyramid levels, blended as trilinear MIP mapping blends a lookup.
+/// Each point of a chart has a continuous level lambda (lod_level: by the footprint's major axis,
+/// bounded by its minor one), and the two levels that bracket it share it, 1 - |lambda - L|
+/// each (Splat::share). Each level's lattice of kernels sums to 1 on its own, so the shares
+/// keep the sum at 1 across the levels' seams (the plane to the horizon: every interior pixel's
+/// weight within 0.05 of 1). A face starts at the coarsest level with a share on it (level 0
+/// for most, sampled by rows as without a pyramid) and a quadtree refines a texel while the
+/// finer level has a share there, so a plane receding to the horizon needs a bounded number of
+/// samples instead of one per level-0 texel. render.forward_levels "level0" turns it off.
 
 #include <cstdint>
 #include <functional>
@@ -45,7 +45,7 @@ struct SampleCounts {
 
 struct SampleOptions {
   double max_footprint = 16;  ///< the filter's: texels per pixel before a coarser level
-  bool pyramid = false;       ///< false: level 0 only, one sample per texel
+  bool pyramid = false;       ///< false: level 0 only, one sample per texel (the level of detail off)
   double kernel_reach = 8;    ///< a splat's reach in texel sizes on screen (a bound over the kernels)
   uint64_t budget = 48'000'000;
   std::string where;  ///< names the scene in the budget error
@@ -70,9 +70,6 @@ using SampleSink = std::function<void(std::span<const std::span<const Splat>> pa
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                             const SampleOptions& options, int threads, SurfaceSamples& out,
                             const SampleSink& sink);
-
-/// The number of level-0 samples: the UV area in texels of every chart.
-double level0_sample_count(const std::vector<SceneObject>& objects);
 
 /// Levels 0..L usable by the quadtree: both sizes divisible by 2^L, so a level's texels tile the
 /// level-0 lattice exactly (and wrap addressing repeats at every level).

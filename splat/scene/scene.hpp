@@ -56,8 +56,8 @@ struct RenderDesc {
   double depth_tolerance = 0.02;            ///< mesh-depth and fuzzy: relative depth difference still visible
   double min_weight = 1e-3;                 ///< |sum w| below this is guarded, not divided by
   std::string splat_support = "footprint";  ///< footprint: jsinc's support clipped to the principal box
-  /// level0: one sample per texel; pyramid: coarser levels where footprints pass max_footprint;
-  /// auto: level0 unless that passes the sample budget.
+  /// auto and pyramid: the level of detail, coarser pyramid levels blended in where footprints
+  /// pass max_footprint / 2; level0: one sample per texel, footprints clamped to max_footprint.
   std::string forward_levels = "auto";
 };
 
