@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "splat/render/interior_agreement.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -273,15 +274,28 @@ int run_bench_render(const BenchRenderOptions& o) {
                     "total", runs, dir, log);
     const nlohmann::json& iw = g[1].stats["interior_weight"];
     const double ratio = seconds(g[1], "total") / seconds(g[0], "total");
+    // The two images, rendered once more in this process (untimed), against each other inside.
+    std::vector<std::string> sets = {fmt::format("camera.width={}", big), fmt::format("camera.height={}", big)};
+    sets.insert(sets.end(), small_texture.begin(), small_texture.end());
+    const Scene ground = load_scene(scenes + "/ground-horizon.json", sets);
+    SceneRenderOptions ro;
+    ro.quiet = true;
+    ro.threads = 2;
+    const InteriorAgreement a =
+        interior_agreement(render_scene(ground, Mapping::forward, ro), render_scene(ground, Mapping::backward, ro));
     std::cout << fmt::format(
         "ground-horizon {}^2 ({}^2 texture), 2 threads: backward {:.3f} s, forward {:.3f} s whole: {:.2f}x; "
-        "interior pixels with weight within 0.05 of 1: {:.2f}% of {}\n",
+        "interior pixels with weight within 0.05 of 1: {:.2f}% of {}; forward vs backward there {:.2f} dB; "
+        "{} samples, {} by level\n",
         big, o.quick ? 1024 : 4096, seconds(g[0], "total"), seconds(g[1], "total"), ratio,
-        100 * iw["within_0.05"].get<double>(), iw["pixels"].get<uint64_t>());
+        100 * iw["within_0.05"].get<double>(), iw["pixels"].get<uint64_t>(), a.psnr,
+        g[1].stats["samples"].get<uint64_t>(), g[1].stats["objects"][0]["samples_by_level"].dump());
     out["ground"] = {{"backward_seconds", seconds(g[0], "total")},
                      {"forward_seconds", seconds(g[1], "total")},
                      {"forward_over_backward", ratio},
-                     {"interior_weight_within_0.05", iw["within_0.05"]}};
+                     {"interior_weight_within_0.05", iw["within_0.05"]},
+                     {"interior_psnr", a.psnr},
+                     {"samples", g[1].stats["samples"]}};
   }
 
   // 4. Growth: backward time against pixels, forward time against texels, three sizes each.
