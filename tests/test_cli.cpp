@@ -157,11 +157,14 @@ TEST_CASE("bench render --quick reports every goal, with each lookup ratio insid
   REQUIRE(std::system(cmd.c_str()) == 0);
   const auto j = nlohmann::json::parse(test::read_file(d + "/bench.json"));
   REQUIRE(j["backward_lookups"].size() == 5);
-  // The grazing ground plane's row: a forward that splatted its interior.
+  // The grazing ground plane's row: the level of detail keeps its interior's weight at 1 (at level
+  // 0: 94%) and agrees with backward there (37.5 dB at 256^2 with a 1024^2 texture).
   const double ground = j["ground"]["interior_weight_within_0.05"].get<double>();
-  CHECK(ground > 0.5);
+  CHECK(ground >= 0.99);
   CHECK(ground <= 1.0);
   CHECK(j["ground"]["forward_over_backward"].get<double>() > 0);
+  CHECK(j["ground"]["interior_psnr"].get<double>() > 35);
+  CHECK(j["forward_splats_in_view_per_second"].get<double>() > 0);
   // Every filter filters the same pixels of the plane: those it covers, not the background above
   // its horizon (counted once as lookups, they overstated every rate by 1.6x).
   const double lookups = j["backward_lookups"][0]["lookups"].get<double>();

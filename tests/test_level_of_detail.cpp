@@ -95,6 +95,7 @@ TEST_CASE(
   const PreparedScene prepared(s, "jsinc:max_footprint=2", "test");
   SampleOptions o;
   o.max_footprint = splat_max_footprint(*prepared.filter);
+  o.lod_footprint = o.max_footprint / 2;
   o.pyramid = true;
   const SurfaceSamples samples = make_surface_samples(prepared.objects, prepared.camera, o, 2);
   // Each texel of each level is sampled once, with a share in (0, 1].
@@ -125,4 +126,25 @@ TEST_CASE(
                       samples.splats.size(), pairs, worst));
   CHECK(pairs > 1000);
   CHECK(worst < 0.05);
+}
+
+TEST_CASE(
+    "render.lod_footprint moves the levels' blend: fewer samples at 1 texel a pixel, the weight still at 1") {
+  Scene s = parse_scene(nlohmann::json::parse(kPlane), "plane.json");
+  const SceneRender by_default = render(s, "jsinc", Mapping::forward);
+  CHECK(by_default.stats["lod_footprint"] == 8.0);  // max_footprint / 2
+  s.render.lod_footprint = 1;
+  const SceneRender f = render(s, "jsinc", Mapping::forward);
+  const InteriorAgreement a = interior_agreement(f, render(s, "jsinc", Mapping::backward));
+  MESSAGE(
+      fmt::format("lod_footprint 1: {} samples (default: {}), levels {}, weight within 0.05 of 1 on {:.2f}%",
+                  f.stats["samples"].dump(), by_default.stats["samples"].dump(),
+                  f.stats["objects"][0]["samples_by_level"].dump(), 100 * a.weight_near_one));
+  CHECK(f.stats["samples"].get<double>() < 0.6 * by_default.stats["samples"].get<double>());
+  CHECK(a.weight_near_one >= 0.99);
+  // Out of range: one located line.
+  auto j = nlohmann::json::parse(kPlane);
+  j["render"] = {{"lod_footprint", -1}};
+  CHECK_THROWS_WITH_AS(parse_scene(j, "plane.json"), doctest::Contains("plane.json:/render/lod_footprint"),
+                       InputError);
 }

@@ -217,14 +217,18 @@ int run_bench_render(const BenchRenderOptions& o) {
     const Run r = median_run(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2), "splat",
                              runs, dir, log);
     const double splats = r.stats["splats"].get<double>();
+    const double in_view = splats - r.stats["splats_out_of_view"].get<double>();
     const double rate = splats / seconds(r, "splat"),
                  with_sampling = splats / (seconds(r, "splat") + seconds(r, "samples"));
+    // The level of detail culls squares off screen before they are sampled, where level 0 made
+    // their samples and the splatter culled them: the splats in view are the same work.
     std::cout << fmt::format(
         "forward, 2 threads, plane-zoneplate {}^2, jsinc:radius=2: {:.3g} splats in {:.3f} s: "
-        "{:.3g} splats/s ({:.3g}/s with sampling)\n",
-        big / 2, splats, seconds(r, "splat"), rate, with_sampling);
+        "{:.3g} splats/s ({:.3g}/s with sampling); {:.3g} in view: {:.3g}/s\n",
+        big / 2, splats, seconds(r, "splat"), rate, with_sampling, in_view, in_view / seconds(r, "splat"));
     out["forward_splats_per_second"] = rate;
     out["forward_splats_per_second_with_sampling"] = with_sampling;
+    out["forward_splats_in_view_per_second"] = in_view / seconds(r, "splat");
   }
 
   // 2. Forward against backward on bunny-text, the same kernel; 3. 2 threads against 1.
@@ -274,27 +278,16 @@ int run_bench_render(const BenchRenderOptions& o) {
                     "total", runs, dir, log);
     const nlohmann::json& iw = g[1].stats["interior_weight"];
     const double ratio = seconds(g[1], "total") / seconds(g[0], "total");
-    // The two images, rendered once more in this process (untimed), against each other inside.
-    std::vector<std::string> sets = {fmt::format("camera.width={}", big), fmt::format("camera.height={}", big)};
-    sets.insert(sets.end(), small_texture.begin(), small_texture.end());
-    const Scene ground = load_scene(scenes + "/ground-horizon.json", sets);
-    SceneRenderOptions ro;
-    ro.quiet = true;
-    ro.threads = 2;
-    const InteriorAgreement a =
-        interior_agreement(render_scene(ground, Mapping::forward, ro), render_scene(ground, Mapping::backward, ro));
     std::cout << fmt::format(
         "ground-horizon {}^2 ({}^2 texture), 2 threads: backward {:.3f} s, forward {:.3f} s whole: {:.2f}x; "
-        "interior pixels with weight within 0.05 of 1: {:.2f}% of {}; forward vs backward there {:.2f} dB; "
-        "{} samples, {} by level\n",
+        "interior pixels with weight within 0.05 of 1: {:.2f}% of {}; {} samples, {} by level\n",
         big, o.quick ? 1024 : 4096, seconds(g[0], "total"), seconds(g[1], "total"), ratio,
-        100 * iw["within_0.05"].get<double>(), iw["pixels"].get<uint64_t>(), a.psnr,
+        100 * iw["within_0.05"].get<double>(), iw["pixels"].get<uint64_t>(),
         g[1].stats["samples"].get<uint64_t>(), g[1].stats["objects"][0]["samples_by_level"].dump());
     out["ground"] = {{"backward_seconds", seconds(g[0], "total")},
                      {"forward_seconds", seconds(g[1], "total")},
                      {"forward_over_backward", ratio},
                      {"interior_weight_within_0.05", iw["within_0.05"]},
-                     {"interior_psnr", a.psnr},
                      {"samples", g[1].stats["samples"]}};
   }
 
@@ -351,8 +344,23 @@ int run_bench_render(const BenchRenderOptions& o) {
     }
     out["memory"] = mem;
   }
-  // 6. Backward lookups per second per thread. Last: this process's own peak memory is
-  //    inherited by the children it starts, whose rusage would report it.
+  // 6. What takes renders in this process, last: its own peak memory is inherited by the children
+  //    it starts, whose rusage would report it. The ground plane's two images against each other
+  //    inside (the renders of step 3 made once more, untimed).
+  {
+    std::vector<std::string> sets = {fmt::format("camera.width={}", big), fmt::format("camera.height={}", big)};
+    if (o.quick) sets.push_back("objects.0.texture.size=[1024,1024]");
+    const Scene ground = load_scene(scenes + "/ground-horizon.json", sets);
+    SceneRenderOptions ro;
+    ro.quiet = true;
+    ro.threads = 2;
+    const InteriorAgreement a =
+        interior_agreement(render_scene(ground, Mapping::forward, ro), render_scene(ground, Mapping::backward, ro));
+    std::cout << fmt::format("ground-horizon {}^2, inside ({} px): forward vs backward {:.2f} dB\n", big,
+                             a.pixels, a.psnr);
+    out["ground"]["interior_psnr"] = a.psnr;
+  }
+  // Backward lookups per second per thread.
   out["backward_lookups"] = bench_lookups(scenes, big, o.quick ? 1 : 2 * runs + 1);
 
   out["cores"] = std::thread::hardware_concurrency();

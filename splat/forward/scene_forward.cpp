@@ -51,6 +51,7 @@ SampleOptions sample_options(const Scene& scene, const Filter& filter) {
   SampleOptions o;
   o.max_footprint = splat_max_footprint(filter);
   o.pyramid = scene.render.forward_levels != "level0";
+  o.lod_footprint = scene.render.lod_footprint > 0 ? scene.render.lod_footprint : o.max_footprint / 2;
   o.where = scene.file;
   return o;
 }
@@ -189,6 +190,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"splat_support", scene.render.splat_support},
                {"forward_levels", scene.render.forward_levels},
                {"forward_pyramid_used", sampling.pyramid},
+               {"lod_footprint", sampling.lod_footprint},
                {"splats_clipped", sr.clipped},
                {"size", {w, h}},
                {"threads", so.threads},

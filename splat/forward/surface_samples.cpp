@@ -66,18 +66,18 @@ constexpr double kLodBudget = 8;
 
 // The level of detail at a point whose level-0 footprint J has singular values s1 >= s2 (texels
 // per pixel): the continuous level lambda, whose two bracketing levels floor(lambda) and
-// floor(lambda) + 1 are both used (share()). By the major axis, lambda = log2(s1 / m) with
-// m = max_footprint / 2: those levels' footprints are m to 2m = max_footprint and m / 2 to m
-// texels per pixel, and none is clamped. But a grazing or degenerate footprint (s1 >> s2, e.g.
-// at a sphere's pole) would then take a level whose texels are magnified across, and their
-// splats would streak far past the silhouette: so lambda is at most log2(2 s2), where a texel
-// of the finer level spans at most 2 pixels across and one of the coarser 4. The major axis
-// then takes up to s1 / s2 texels per pixel, within the budget kLodBudget max_footprint up to
-// an anisotropy of 128 (the ground plane's far rows: about 30). A bound of 2 pixels for the
-// coarser level kept ground-horizon at 34.9 dB against backward; one of 8 let the sphere's
-// pole streak 10 px past its silhouette. Not bounded to the pyramid's levels.
-double lod_level(const PrincipalFootprint& f, double max_footprint) {
-  return std::min(std::log2(f.s1 / (max_footprint / 2)), std::log2(2 * f.s2));
+// floor(lambda) + 1 are both used (share()). By the major axis, lambda = log2(s1 / m) with m the
+// lod_footprint (by default max_footprint / 2): those levels' footprints are m to 2m (at most
+// max_footprint by default) and m / 2 to m texels per pixel, and none is clamped. But a grazing or degenerate
+// footprint (s1 >> s2, e.g. at a sphere's pole) would then take a level whose texels are magnified across,
+// and their splats would streak far past the silhouette: so lambda is at most log2(2 s2), where a texel of
+// the finer level spans at most 2 pixels across and one of the coarser 4. The major axis then takes up to s1
+// / s2 texels per pixel, within the budget kLodBudget max_footprint up to an anisotropy of 128 (the ground
+// plane's far rows: about 30). A bound of 2 pixels for the coarser level kept ground-horizon at 34.9 dB
+// against backward; one of 8 let the sphere's pole streak 10 px past its silhouette. Not bounded to the
+// pyramid's levels.
+double lod_level(const PrincipalFootprint& f, double lod_footprint) {
+  return std::min(std::log2(f.s1 / lod_footprint), std::log2(2 * f.s2));
 }
 
 // The level-0 footprint J = (D pi T)^-1 at world point pw of a face with tangent frame T; s1 and
@@ -98,7 +98,7 @@ PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
 // perspective map grows with depth, so it peaks at a corner; the margin covers the rest). A
 // face reaching behind the near plane starts at the top. 0: every point of the face is at
 // level 0, sampled by rows as without a pyramid.
-int start_level(const Camera& camera, const SceneObject& object, size_t f, double max_footprint, int top) {
+int start_level(const Camera& camera, const SceneObject& object, size_t f, double lod_footprint, int top) {
   if (top == 0) return 0;
   const int tw = object.texture.width(), th = object.texture.height();
   const Eigen::Matrix<double, 3, 2> tangent = tangent_frame(object.mesh, f, tw, th);
@@ -111,7 +111,7 @@ int start_level(const Camera& camera, const SceneObject& object, size_t f, doubl
   for (const Vec2& uc : corners) {
     const Vec3 pw = p0 + tangent * (uc - u0);
     if (!(-camera.to_camera(pw).z() > camera.spec().near)) return top;
-    most = std::max(most, lod_level(minification(camera, pw, tangent), max_footprint));
+    most = std::max(most, lod_level(minification(camera, pw, tangent), lod_footprint));
   }
   if (!std::isfinite(most)) return top;
   return static_cast<int>(std::clamp(std::ceil(most + 0.5), 0.0, double(top)));
@@ -218,7 +218,7 @@ struct FaceSampler {
     return minification(camera, p[0] + tangent * (uc - u[0]), tangent);
   }
 
-  double raw_level(const PrincipalFootprint& f) const { return lod_level(f, options.max_footprint); }
+  double raw_level(const PrincipalFootprint& f) const { return lod_level(f, options.lod_footprint); }
 
   // The share of level `level` at continuous level lambda: the tent of trilinear MIP mapping,
   // 1 - |lambda - level| with lambda bounded to [0, top], so at every point the shares of the
@@ -537,7 +537,7 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
           const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
           plan.turned[base + f] = closed && turned_away(camera, p);
           if (!plan.turned[base + f])
-            plan.start[base + f] = static_cast<int8_t>(start_level(camera, o, f, options.max_footprint, top));
+            plan.start[base + f] = static_cast<int8_t>(start_level(camera, o, f, options.lod_footprint, top));
         }
       });
     });

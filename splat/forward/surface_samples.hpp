@@ -46,6 +46,7 @@ struct SampleCounts {
 struct SampleOptions {
   double max_footprint = 16;  ///< the filter's: texels per pixel before a coarser level
   bool pyramid = false;       ///< false: level 0 only, one sample per texel (the level of detail off)
+  double lod_footprint = 8;   ///< texels per pixel where the next coarser level starts to share
   double kernel_reach = 8;    ///< a splat's reach in texel sizes on screen (a bound over the kernels)
   uint64_t budget = 48'000'000;
   std::string where;  ///< names the scene in the budget error

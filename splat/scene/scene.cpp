@@ -205,6 +205,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     s.render.splat_support = re.choice("splat_support", s.render.splat_support, {"footprint", "kernel"});
     s.render.forward_levels =
         re.choice("forward_levels", s.render.forward_levels, {"auto", "level0", "pyramid"});
+    s.render.lod_footprint = re.number("lod_footprint", s.render.lod_footprint);
+    if (!(s.render.lod_footprint >= 0 && s.render.lod_footprint <= 1e6))
+      input_error(re.where("lod_footprint"),
+                  "must be in [0, 1e6] (0: the filter's max_footprint / 2), got {}", s.render.lod_footprint);
     re.finish();
   }
   if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";

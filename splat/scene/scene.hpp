@@ -59,6 +59,9 @@ struct RenderDesc {
   /// auto and pyramid: the level of detail, coarser pyramid levels blended in where footprints
   /// pass max_footprint / 2; level0: one sample per texel, footprints clamped to max_footprint.
   std::string forward_levels = "auto";
+  /// The level of detail's footprint (texels per pixel along the major axis) where a coarser
+  /// level starts to share a point; 0: the filter's max_footprint / 2.
+  double lod_footprint = 0;
 };
 
 struct Scene {
