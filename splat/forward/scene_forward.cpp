@@ -46,11 +46,16 @@ SplatOptions splat_options(const Scene& scene, int threads) {
 }
 
 // The level of detail (the pyramid, blended between levels) unless the scene asks for level 0,
-// one sample per texel.
+// one sample per texel; `auto` keeps level 0 under the fuzzy z-buffer, which keeps the nearest
+// surface at each pixel and clears what lies behind it: two levels' splats of one surface, each
+// on its face's plane, differ in depth by more than its tolerance where the surface curves, and
+// a coarse splat cleared the finer one's share (occlusion: 3.6 dB lower inside, holes of no
+// weight at the sphere's poles).
 SampleOptions sample_options(const Scene& scene, const Filter& filter) {
   SampleOptions o;
   o.max_footprint = splat_max_footprint(filter);
-  o.pyramid = scene.render.forward_levels != "level0";
+  o.pyramid = scene.render.forward_levels == "pyramid" ||
+              (scene.render.forward_levels == "auto" && scene.render.visibility != "fuzzy");
   o.lod_footprint = scene.render.lod_footprint > 0 ? scene.render.lod_footprint : o.max_footprint / 2;
   o.where = scene.file;
   return o;

@@ -60,24 +60,28 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
   return true;
 }
 
-// The forward's footprint budget on the pyramid, in multiples of the filter's max_footprint:
-// lod_level() keeps the major axis within it up to an anisotropy s1 / s2 of 128.
+// The forward's footprint budget on the pyramid, in multiples of the filter's max_footprint, for
+// samples that take a share of a coarser level: lod_level() keeps their major axis within it up
+// to an anisotropy s1 / s2 of 90. A sample wholly at level 0 keeps the filter's budget, as
+// without the pyramid: unclamped, the grazing texels at a silhouette (s1 >> s2 <= 1) spread
+// EWA's Gaussians past it (bunny-text's Fig. 2, forward EWA: 0.7 dB lower).
 constexpr double kLodBudget = 8;
 
 // The level of detail at a point whose level-0 footprint J has singular values s1 >= s2 (texels
 // per pixel): the continuous level lambda, whose two bracketing levels floor(lambda) and
 // floor(lambda) + 1 are both used (share()). By the major axis, lambda = log2(s1 / m) with m the
 // lod_footprint (by default max_footprint / 2): those levels' footprints are m to 2m (at most
-// max_footprint by default) and m / 2 to m texels per pixel, and none is clamped. But a grazing or degenerate
-// footprint (s1 >> s2, e.g. at a sphere's pole) would then take a level whose texels are magnified across,
-// and their splats would streak far past the silhouette: so lambda is at most log2(2 s2), where a texel of
-// the finer level spans at most 2 pixels across and one of the coarser 4. The major axis then takes up to s1
-// / s2 texels per pixel, within the budget kLodBudget max_footprint up to an anisotropy of 128 (the ground
-// plane's far rows: about 30). A bound of 2 pixels for the coarser level kept ground-horizon at 34.9 dB
-// against backward; one of 8 let the sphere's pole streak 10 px past its silhouette. Not bounded to the
-// pyramid's levels.
+// max_footprint by default) and m / 2 to m texels per pixel, and none is clamped. But a grazing
+// or degenerate footprint (s1 >> s2, e.g. at a sphere's pole) would then take a level whose
+// texels are magnified across: its splats streak past the silhouette, and the level blurs the
+// texture across (as trilinear MIP mapping, and backward's level choice, blur it). So lambda is
+// at most log2(sqrt(2) s2), where a texel of the finer level spans at most 1.4 pixels across and
+// one of the coarser 2.8; the major axis then takes up to sqrt(2) s1 / s2 texels per pixel. On
+// ground-horizon against `reference --spp 16` this scores higher inside than a bound of 2 or 4
+// pixels, and higher than backward (25.40, 25.13 and 25.03 dB), though it agrees with backward
+// less (36.7 dB; 40.6 dB at 4 pixels). Not bounded to the pyramid's levels.
 double lod_level(const PrincipalFootprint& f, double lod_footprint) {
-  return std::min(std::log2(f.s1 / lod_footprint), std::log2(2 * f.s2));
+  return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
 }
 
 // The level-0 footprint J = (D pi T)^-1 at world point pw of a face with tangent frame T; s1 and
@@ -377,8 +381,8 @@ struct FaceSampler {
       return;
     }
     bool clamped = false;
-    // Without a pyramid the filter's budget, else lod_level()'s.
-    const double budget = options.max_footprint * (top > 0 ? kLodBudget : 1);
+    // The filter's budget, or for a share of the level of detail kLodBudget's.
+    const double budget = options.max_footprint * (top > 0 && (level > 0 || share < 1) ? kLodBudget : 1);
     const Mat2 jac = clamp_footprint(a.inverse(), budget, &clamped);
     counts.footprint_caps += clamped;
     const Vec3 h = k * pc;
