@@ -12,6 +12,13 @@
 
 namespace splat::test {
 
+const char* const kSlantedPlane = R"({
+  "camera": {"eye": [0.1, 1.6, 1.6], "target": [0, 0, -0.2], "fov_y_deg": 45, "width": 160, "height": 120},
+  "shading": {"model": "none"},
+  "objects": [{"mesh": {"shape": "plane", "size": [4, 4]},
+               "texture": {"procedural": "zoneplate", "size": [256, 256]}, "address": "clamp"}]
+})";
+
 Image noise_image(int width, int height, uint32_t seed) {
   Image img(width, height);
   uint32_t state = seed * 747796405u + 2891336453u;

@@ -39,6 +39,10 @@ Fn fast_build(const CpuDispatch<Fn>& builds) {
   return builds.portable();
 }
 
+/// The forward tests' plane: a 256^2 zone plate on a 4 x 4 plane seen at a slant, 160 x 120,
+/// unshaded, clamp addressing (a scene's JSON).
+extern const char* const kSlantedPlane;
+
 /// Largest absolute difference over all channels.
 double max_abs_diff(const Image& a, const Image& b);
 

@@ -21,12 +21,7 @@ Scene scene_from(const std::string& json) {
   return parse_scene(nlohmann::json::parse(json), "test.json");
 }
 
-const char* kPlane = R"({
-  "camera": {"eye": [0.1, 1.6, 1.6], "target": [0, 0, -0.2], "fov_y_deg": 45, "width": 160, "height": 120},
-  "shading": {"model": "none"},
-  "objects": [{"mesh": {"shape": "plane", "size": [4, 4]},
-               "texture": {"procedural": "zoneplate", "size": [256, 256]}, "address": "clamp"}]
-})";
+const char* kPlane = test::kSlantedPlane;
 
 const char* kTorus = R"({
   "camera": {"eye": [0, 2.0, 2.4], "target": [0, 0, 0], "fov_y_deg": 40, "width": 160, "height": 160},

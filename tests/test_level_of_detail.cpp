@@ -25,13 +25,7 @@ TEST_SUITE_BEGIN("unit");
 
 namespace {
 
-// The plane of the forward tests: a 256^2 zone plate seen at a slant, 160 x 120.
-const char* kPlane = R"({
-  "camera": {"eye": [0.1, 1.6, 1.6], "target": [0, 0, -0.2], "fov_y_deg": 45, "width": 160, "height": 120},
-  "shading": {"model": "none"},
-  "objects": [{"mesh": {"shape": "plane", "size": [4, 4]},
-               "texture": {"procedural": "zoneplate", "size": [256, 256]}, "address": "clamp"}]
-})";
+const char* const kPlane = test::kSlantedPlane;
 
 SceneRender render(const Scene& s, const std::string& filter, Mapping mapping) {
   SceneRenderOptions o;
