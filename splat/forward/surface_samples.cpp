@@ -77,9 +77,10 @@ constexpr double kLodBudget = 8;
 // texture across (as trilinear MIP mapping, and backward's level choice, blur it). So lambda is
 // at most log2(sqrt(2) s2), where a texel of the finer level spans at most 1.4 pixels across and
 // one of the coarser 2.8; the major axis then takes up to sqrt(2) s1 / s2 texels per pixel. On
-// ground-horizon against `reference --spp 16` this scores higher inside than a bound of 2 or 4
-// pixels, and higher than backward (25.40, 25.13 and 25.03 dB), though it agrees with backward
-// less (36.7 dB; 40.6 dB at 4 pixels). Not bounded to the pyramid's levels.
+// ground-horizon against `reference --spp 16` inside, this scores 25.40 dB, a bound of 4 pixels
+// 25.13 and backward 25.03; one of 2 pixels 25.45, but it left 1% of the interior's weight off
+// by more than 0.05. It agrees with backward less than 4 pixels do (36.7 dB against 40.6):
+// backward's level follows the major axis. Not bounded to the pyramid's levels.
 double lod_level(const PrincipalFootprint& f, double lod_footprint) {
   return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
 }
