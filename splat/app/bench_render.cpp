@@ -348,14 +348,15 @@ int run_bench_render(const BenchRenderOptions& o) {
   //    it starts, whose rusage would report it. The ground plane's two images against each other
   //    inside (the renders of step 3 made once more, untimed).
   {
-    std::vector<std::string> sets = {fmt::format("camera.width={}", big), fmt::format("camera.height={}", big)};
+    std::vector<std::string> sets = {fmt::format("camera.width={}", big),
+                                     fmt::format("camera.height={}", big)};
     if (o.quick) sets.push_back("objects.0.texture.size=[1024,1024]");
     const Scene ground = load_scene(scenes + "/ground-horizon.json", sets);
     SceneRenderOptions ro;
     ro.quiet = true;
     ro.threads = 2;
-    const InteriorAgreement a =
-        interior_agreement(render_scene(ground, Mapping::forward, ro), render_scene(ground, Mapping::backward, ro));
+    const InteriorAgreement a = interior_agreement(render_scene(ground, Mapping::forward, ro),
+                                                   render_scene(ground, Mapping::backward, ro));
     std::cout << fmt::format("ground-horizon {}^2, inside ({} px): forward vs backward {:.2f} dB\n", big,
                              a.pixels, a.psnr);
     out["ground"]["interior_psnr"] = a.psnr;

@@ -49,8 +49,7 @@ SplatOptions splat_options(const Scene& scene, int threads) {
 // one sample per texel; `auto` keeps level 0 under the fuzzy z-buffer, which keeps the nearest
 // surface at each pixel and clears what lies behind it: two levels' splats of one surface, each
 // on its face's plane, differ in depth by more than its tolerance where the surface curves, and
-// a coarse splat cleared the finer one's share (occlusion: 3.6 dB lower inside, holes of no
-// weight at the sphere's poles).
+// a coarse splat would clear the finer one's share (holes of no weight).
 SampleOptions sample_options(const Scene& scene, const Filter& filter) {
   SampleOptions o;
   o.max_footprint = splat_max_footprint(filter);

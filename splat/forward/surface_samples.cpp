@@ -35,12 +35,12 @@ struct JobSamples {
 // A job of the sampling: a run of small faces, or a band of rows of one large face, in output order.
 struct Job {
   size_t object, first_face, end_face;
-  int row0 = INT_MIN, row1 = INT_MAX;  ///< top-level rows, for a band of one face
+  int row0 = INT_MIN, row1 = INT_MAX;  ///< rows at the object's band level, for a band of one face
   bool first_band = true;              ///< the band that stores the face's map
-  bool last_band = true;
-  double samples = 0;  ///< level-0 texel area of its faces sampled at level 0
-  double rows = 0;     ///< level-0 texel rows of those faces: the edges' slack
-  bool lod = false;    ///< has faces sampled from coarser levels too (start > 0)
+  bool last_band = true;               ///< the band that takes coarser rows past the face's last
+  double samples = 0;                  ///< level-0 texel area of its faces sampled at level 0
+  double rows = 0;                     ///< level-0 texel rows of those faces: the edges' slack
+  bool lod = false;                    ///< has faces sampled from coarser levels too (start > 0)
 };
 
 // True if a face with world corners p is turned away from the eye and wholly in front of the
@@ -63,8 +63,8 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
 // The forward's footprint budget on the pyramid, in multiples of the filter's max_footprint, for
 // samples that take a share of a coarser level: lod_level() keeps their major axis within it up
 // to an anisotropy s1 / s2 of 90. A sample wholly at level 0 keeps the filter's budget, as
-// without the pyramid: unclamped, the grazing texels at a silhouette (s1 >> s2 <= 1) spread
-// EWA's Gaussians past it (bunny-text's Fig. 2, forward EWA: 0.7 dB lower).
+// without the pyramid: unclamped, the grazing texels at a silhouette (s1 >> s2 <= 1) would
+// spread their kernels past it.
 constexpr double kLodBudget = 8;
 
 // The level of detail at a point whose level-0 footprint J has singular values s1 >= s2 (texels
@@ -76,26 +76,29 @@ constexpr double kLodBudget = 8;
 // texels are magnified across: its splats streak past the silhouette, and the level blurs the
 // texture across (as trilinear MIP mapping, and backward's level choice, blur it). So lambda is
 // at most log2(sqrt(2) s2), where a texel of the finer level spans at most 1.4 pixels across and
-// one of the coarser 2.8; the major axis then takes up to sqrt(2) s1 / s2 texels per pixel. On
-// ground-horizon against `reference --spp 16` inside, this scores 25.40 dB, a bound of 4 pixels
-// 25.13 and backward 25.03; one of 2 pixels 25.45, but it left 1% of the interior's weight off
-// by more than 0.05. It agrees with backward less than 4 pixels do (36.7 dB against 40.6):
-// backward's level follows the major axis. Not bounded to the pyramid's levels.
+// one of the coarser 2.8; the major axis then takes up to sqrt(2) s1 / s2 texels per pixel. A
+// looser bound blurs across as backward's level choice does, a tighter one leaves gaps where
+// the major axis passes the budget (docs/forward.md has the measurements). Not bounded to the
+// pyramid's levels.
 double lod_level(const PrincipalFootprint& f, double lod_footprint) {
   return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
 }
 
-// The level-0 footprint J = (D pi T)^-1 at world point pw of a face with tangent frame T; s1 and
-// s2 huge where it is singular.
-PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
-                                const Eigen::Matrix<double, 3, 2>& tangent) {
-  const Mat2 a = camera.projection_jacobian(pw) * tangent;
+// The footprint J = A^-1 of A = D pi T (pixels per texel); s1 and s2 huge where A is singular
+// (emit() culls such a sample as degenerate).
+PrincipalFootprint footprint_of(const Mat2& a) {
   if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
     PrincipalFootprint huge;
     huge.s1 = huge.s2 = 1e30;
     return huge;
   }
   return principal_footprint(a.inverse());
+}
+
+// The level-0 footprint at world point pw of a face with tangent frame T.
+PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
+                                const Eigen::Matrix<double, 3, 2>& tangent) {
+  return footprint_of(camera.projection_jacobian(pw) * tangent);
 }
 
 // The level face f's walk starts from: the coarsest with a share anywhere on the face, from the
@@ -348,10 +351,7 @@ struct FaceSampler {
     }
     x.a = camera.projection_jacobian_at(x.pc) * tangent;
     x.projected = true;
-    PrincipalFootprint f;
-    f.s1 = f.s2 = 1e30;  // singular: emit() counts it
-    if (std::abs(x.a.determinant()) > 1e-12 && x.a.allFinite()) f = principal_footprint(x.a.inverse());
-    const double t = share(0, raw_level(f));
+    const double t = share(0, raw_level(footprint_of(x.a)));
     if (t > 0) emit(0, i, j, center, 1.0, t, &x);
   }
 
@@ -403,9 +403,8 @@ struct FaceSampler {
     out.push_back(s);
   }
 
-  // The band of rows [row0, row1) of the face at level `band` (INT_MIN, INT_MAX: all of it),
-  // from level `start` (start_level).
-  // Without a pyramid, or where the face starts at level 0, one sample per covered texel,
+  // The job's band of rows of the face at level `band` (INT_MIN, INT_MAX: all of it). Without a
+  // pyramid, or where the face starts at level 0 (start_level), one sample per covered texel,
   // rasterized by scanlines. Else each level's texels in the band, from the face's start level
   // down: a level above the band's belongs to the band that holds its first row, and its texels
   // are each looked at once, without descent; the band level's squares are walked down to
