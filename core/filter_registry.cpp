@@ -42,6 +42,25 @@ std::shared_ptr<const WindowedSinc> make_sinc(const Params& p) {
   return table;
 }
 
+// jinc's radial profiles, shared as the sinc tables are.
+std::shared_ptr<const KernelTable> make_jinc_table(double radius, double cutoff, Window window, double beta,
+                                                   const std::string& where) {
+  static std::mutex mutex;
+  static std::map<std::tuple<double, double, int, double>, std::shared_ptr<const KernelTable>> tables;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& table = tables[{radius, cutoff, static_cast<int>(window), window == Window::kaiser ? beta : 0.0}];
+  if (!table)
+    table =
+        std::make_shared<const KernelTable>(jinc_profile(radius, cutoff, window, beta), radius, true, where);
+  return table;
+}
+
+// jinc's interpolant at unit scale: jsinc's default sinc.
+std::shared_ptr<const WindowedSinc> lanczos3() {
+  static const auto table = std::make_shared<const WindowedSinc>(3, Window::lanczos);
+  return table;
+}
+
 double max_footprint(const Params& p) {
   return p.number_in("max_footprint", 1, 1e6);
 }
@@ -64,6 +83,27 @@ std::vector<RegistryEntry<Filter>> entries() {
                                              k.k->radius(), p.text("window"), max_footprint(p));
                  return std::make_unique<KernelFilter<JsincAnisoKernel>>(d, k, max_footprint(p));
                }});
+  e.push_back(
+      {"jinc",
+       "the radial 2D low-pass (jinc) in the footprint's principal frame; interpolating Lanczos-3 at unit "
+       "scale",
+       {{"radius", 6.0, "support of the profile in texels at footprint 1 (|x| < radius)"},
+        {"window", "lanczos", "window of the jinc: lanczos (the jinc's own), hann, kaiser, none"},
+        {"beta", 6.0, "Kaiser window shape (window=kaiser only)"},
+        {"cutoff_scale", 1.1, "the pass band's disc, in units of 1/2 cycle per pixel: jinc(cutoff_scale r)"},
+        {"hand_over", 1.5,
+         "footprint scale from which the jinc alone filters (Lanczos-3 at 1 and below, a blend between)"},
+        {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}},
+       [](const Params& p) -> std::unique_ptr<Filter> {
+         const double radius = p.number_in("radius", 1, 16), cutoff = p.number_in("cutoff_scale", 0.25, 4);
+         const double beta = p.number_in("beta", 0, 40), hand_over = p.number_in("hand_over", 1.01, 16);
+         const Window window =
+             parse_window(p.choice("window", {"lanczos", "hann", "kaiser", "none"}), p.where());
+         JincKernel k{make_jinc_table(radius, cutoff, window, beta, p.where()), lanczos3(), hand_over};
+         std::string d = fmt::format("jinc:radius={},window={},cutoff_scale={},hand_over={},max_footprint={}",
+                                     radius, p.text("window"), cutoff, hand_over, max_footprint(p));
+         return std::make_unique<KernelFilter<JincKernel>>(d, k, max_footprint(p));
+       }});
   e.push_back(
       {"ewa",
        "elliptical weighted average Gaussian, V = (J J^T + I)/4 (Heckbert; Zwicker et al.)",

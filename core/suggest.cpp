@@ -25,17 +25,17 @@ int edit_distance(std::string_view a, std::string_view b) {
 
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& choices) {
   const int limit = std::max<int>(1, static_cast<int>(word.size()) / 3);
-  int best = limit + 1, ties = 0;
-  const std::string* nearest = nullptr;
+  int best = limit + 1;
+  std::vector<const std::string*> nearest;  // in the choices' order
   for (const std::string& c : choices) {
     const int d = edit_distance(word, c);
-    if (d < best)
-      best = d, nearest = &c, ties = 1;
-    else if (d == best)
-      ++ties;
+    if (d < best) best = d, nearest.clear();
+    if (d == best) nearest.push_back(&c);
   }
-  if (!nearest || ties > 1 || best == 0) return "";
-  return fmt::format(", did you mean '{}'?", *nearest);
+  // Two as near are both named ("jsnc": jsinc or jinc); more would be a list, not a guess.
+  if (nearest.empty() || nearest.size() > 2 || best == 0) return "";
+  if (nearest.size() == 2) return fmt::format(", did you mean '{}' or '{}'?", *nearest[0], *nearest[1]);
+  return fmt::format(", did you mean '{}'?", *nearest[0]);
 }
 
 }  // namespace splat

@@ -12,7 +12,8 @@ namespace splat {
 int edit_distance(std::string_view a, std::string_view b);
 
 /// ", did you mean 'NEAREST'?" when one choice is within a third of the word's length in edits
-/// (at least one edit), and nearer than any other; else "".
+/// (at least one edit) and nearer than any other; ", did you mean 'A' or 'B'?" when two are as
+/// near; else "".
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& choices);
 
 }  // namespace splat

@@ -26,7 +26,7 @@ TEST_CASE("the registry's forward capability is the kernel list, and only it") {
     forward += in_list;
   }
   CHECK(forward == std::tuple_size_v<SplatKernels>);
-  CHECK(kernel_names_in_words() == "jsinc, jsinc-aniso, ewa, gaussian, table, tent or box");
+  CHECK(kernel_names_in_words() == "jsinc, jsinc-aniso, jinc, ewa, gaussian, table, tent or box");
 }
 
 TEST_CASE("a backward-only filter is refused by forward mapping with the list in words") {

@@ -33,7 +33,7 @@ TEST_CASE("bad SPEC strings are usage errors that name the place and list the va
   // The valid names are the registry's, in its order: the kernel list's first, then the others.
   std::string names;
   for (const auto& e : filter_registry().entries()) names += (names.empty() ? "" : ", ") + e.name;
-  CHECK(names.rfind("jsinc, jsinc-aniso, ewa, ", 0) == 0);
+  CHECK(names.rfind("jsinc, jsinc-aniso, jinc, ewa, ", 0) == 0);
   CHECK(names.find(", trilinear, oiio, supersample") != std::string::npos);
   CHECK(message("jsincc") ==
         "--filter: unknown filter 'jsincc', did you mean 'jsinc'? (valid: " + names + ")");
@@ -77,15 +77,16 @@ TEST_CASE("the text texture renders DejaVuSans: dark ink covers part of the ligh
   CHECK(covered < 0.6);   // and it is text, not a filled page
 }
 
-TEST_CASE("did_you_mean: the one nearest choice within a third of the word's length in edits") {
+TEST_CASE("did_you_mean: the one or two nearest choices within a third of the word's length in edits") {
   CHECK(edit_distance("raduis", "radius") == 1);  // a transposition is one edit
   CHECK(edit_distance("Render", "render") == 0);
   CHECK(edit_distance("", "abc") == 3);
   CHECK(did_you_mean("rendr", {"render", "warp", "reference"}) == ", did you mean 'render'?");
   CHECK(did_you_mean("--filtr", {"--filter", "--filters"}) == ", did you mean '--filter'?");
-  CHECK(did_you_mean("xyz", {"render", "warp"}).empty());        // nothing near
-  CHECK(did_you_mean("ab", {"ac", "ad"}).empty());               // two as near: no guess
-  CHECK(did_you_mean("render", {"render", "renders"}).empty());  // the word itself is known
+  CHECK(did_you_mean("xyz", {"render", "warp"}).empty());                     // nothing near
+  CHECK(did_you_mean("ab", {"ac", "ad"}) == ", did you mean 'ac' or 'ad'?");  // two as near: both
+  CHECK(did_you_mean("ab", {"ac", "ad", "ae"}).empty());                      // three: no guess
+  CHECK(did_you_mean("render", {"render", "renders"}).empty());               // the word itself is known
 }
 
 TEST_SUITE_END();

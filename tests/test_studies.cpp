@@ -189,7 +189,7 @@ TEST_CASE("study figure2: one labeled montage and the scores of every panel") {
   CHECK(fs::exists(dir + "/figure2.png"));
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  CHECK(s["panels"].size() == 7);
+  CHECK(s["panels"].size() == 9);
   for (const auto& p : s["panels"]) {
     CHECK(p["scores"]["all"]["psnr_db"].get<double>() > 5);
     CHECK(fs::exists(fs::path(dir) / p["image"].get<std::string>()));

@@ -91,13 +91,21 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
       }
     }
   } else {
-    texels += static_cast<uint64_t>(ni) * nj;
     for (int j = 0; j < nj; ++j) {
       const float dt = static_cast<float>(j0 + j + 0.5 - ut);
+      // The row's texels: the whole box, or the kernel's own span of the row (row_span).
+      int ia = 0, ib = ni - 1;
+      if constexpr (requires(float lo, float hi) { kernel.row_span(fp, dt, lo, hi); }) {
+        float lo, hi;
+        if (!kernel.row_span(fp, dt, lo, hi)) continue;
+        ia = std::max(ia, ceil_int(us - 0.5 + lo) - i0), ib = std::min(ib, floor_int(us - 0.5 + hi) - i0);
+        if (ib < ia) continue;
+      }
+      texels += static_cast<uint64_t>(ib - ia + 1);
       const int row_index = clipped ? (j0 + j >= cj0 && j0 + j <= cj1 ? j0 + j : -1)
                                     : resolve_index(j0 + j, level.height, address);
       const Rgba* row = row_index < 0 ? nullptr : &level.at(0, row_index);
-      for (int i = 0; i < ni; ++i) {
+      for (int i = ia; i <= ib; ++i) {
         const float w = kernel.weight(fp, static_cast<float>(i0 + i + 0.5 - us), dt);
         if (w == 0.0f) continue;
         weight_sum += w;

@@ -37,6 +37,8 @@ concept TextureKernel = requires(const K& k, const Mat2& jacobian, const typenam
 ///   row_weights_s / row_weights_t (f, d0, w, n): a gather's row of weights, batched (gather.hpp);
 ///   batch_weights (f, ds, dt, w, n): rho at n offsets into w, n rounded up to a whole number of
 ///     8-lane steps, for the splatter (splatter.cpp);
+///   row_span (f, dt, lo, hi): the offsets ds of texture row dt where a non-separable rho may be
+///     non-zero, so a gather skips the rest of its box (jinc's ellipse; gather.hpp);
 ///   static constexpr bool clip_to_footprint: the axis-aligned support of a rotated anisotropic
 ///     footprint reaches far along the magnified direction, so the splatter may cut it across the
 ///     footprint's major axis (render.splat_support: footprint).

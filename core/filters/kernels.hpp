@@ -12,6 +12,7 @@
 #include "core/filters/kernel_ewa.hpp"
 #include "core/filters/kernel_filter.hpp"
 #include "core/filters/kernel_gaussian.hpp"
+#include "core/filters/kernel_jinc.hpp"
 #include "core/filters/kernel_jsinc.hpp"
 #include "core/filters/kernel_jsinc_aniso.hpp"
 #include "core/filters/kernel_table.hpp"
@@ -19,8 +20,8 @@
 
 namespace splat {
 
-using SplatKernels = std::tuple<JsincKernel, JsincAnisoKernel, EwaKernel, GaussianKernel, RadialTableKernel,
-                                TentKernel, BoxKernel>;
+using SplatKernels = std::tuple<JsincKernel, JsincAnisoKernel, JincKernel, EwaKernel, GaussianKernel,
+                                RadialTableKernel, TentKernel, BoxKernel>;
 
 /// f.template operator()<K...>() with K... the list's kernels: the one way the code below (and the
 /// tests) walk the list, without making a kernel.
@@ -59,7 +60,7 @@ inline bool is_kernel_name(const std::string& name) {
   return apply_kernel_types([&]<class... K>() { return ((name == K::name) || ...); });
 }
 
-/// "jsinc, jsinc-aniso, ewa, gaussian, tent or box": the list in words, for messages.
+/// "jsinc, jsinc-aniso, jinc, ewa, gaussian, table, tent or box": the list in words, for messages.
 inline std::string kernel_names_in_words() {
   return apply_kernel_types([]<class... K>() {
     std::string s;

@@ -266,6 +266,29 @@ int run_bench_render(const BenchRenderOptions& o) {
   bunny["forward_over_backward_less_setup"] = own2[1] / own2[0];
   out["bunny"] = bunny;
 
+  // The radial kernel's cost: bunny-text backward with jinc against jsinc-aniso, whose axes it
+  // shares, and OIIO's TextureSystem, 2 threads, filter stage and whole render.
+  {
+    const std::vector<std::string> kernels = {"jsinc-aniso", "jinc", "oiio"};
+    std::vector<std::vector<std::string>> cases;
+    for (const std::string& f : kernels) cases.push_back(render("bunny-text", big, "backward", f, 2));
+    const std::vector<Run> k = median_runs(cases, "filter", runs, dir, log);
+    std::cout << fmt::format(
+        "\n| bunny-text {}^2 backward, 2 threads | filter stage (s) | whole (s) | filter vs jsinc-aniso |\n"
+        "|---|---:|---:|---:|\n",
+        big);
+    nlohmann::json costs;
+    for (size_t i = 0; i < kernels.size(); ++i) {
+      const double ratio = seconds(k[i], "filter") / seconds(k[0], "filter");
+      std::cout << fmt::format("| `{}` | {:.3f} | {:.3f} | {:.2f}x |\n", kernels[i], seconds(k[i], "filter"),
+                               seconds(k[i], "total"), ratio);
+      costs[kernels[i]] = {{"filter_seconds", seconds(k[i], "filter")},
+                           {"total_seconds", seconds(k[i], "total")},
+                           {"filter_over_jsinc_aniso", ratio}};
+    }
+    out["bunny_backward_kernels"] = costs;
+  }
+
   // The grazing ground plane (issue: forward at the cost of backward): a 4096^2 checker to the
   // horizon at big^2, both mappings alternating, and the forward's partition of unity inside.
   {

@@ -39,7 +39,7 @@ struct BenchOptions {
   std::string dir = "out/bench-warp";
   std::string texture = "zoneplate";
   std::string json;
-  std::vector<std::string> filters = {"jsinc", "jsinc-aniso", "ewa", "trilinear", "oiio"};
+  std::vector<std::string> filters = {"jsinc", "jsinc-aniso", "jinc", "ewa", "trilinear", "oiio"};
   bool peers = true;
 };
 
@@ -168,6 +168,13 @@ int run_bench(const BenchOptions& o) {
                     {"psnr", c.psnr},
                     {"command", c.command}});
   }
+  // The radial kernel's cost against the separable one whose axes it shares (its goal: <= 3x).
+  double aniso = 0, jinc = 0;
+  for (const Contender& c : contenders) {
+    if (c.tool == "splat" && c.filter == "jsinc-aniso") aniso = c.median;
+    if (c.tool == "splat" && c.filter == "jinc") jinc = c.median;
+  }
+  if (aniso > 0 && jinc > 0) std::cout << fmt::format("\njinc / jsinc-aniso: {:.2f}x\n", jinc / aniso);
   std::cout << fmt::format(
       "\nreference {} took {:.1f} s. Ratios are wall time over the peer's, all on {} cores.\n", ref_spec,
       ref_seconds, std::thread::hardware_concurrency());

@@ -1,7 +1,8 @@
 /// `splat study figure2 -o DIR` (issue "Studies", point 6): the paper's Fig. 2 on bunny-text.
 /// MIP-map (trilinear), EWA and the Jacobian sinc, backward and forward (trilinear has no
 /// forward form: it is a lookup, not a kernel one can splat), and the sinc forward under the two
-/// remedies of the boundary study (alpha coverage; splats clipped to coverage), beside the supersampled
+/// remedies of the boundary study (alpha coverage; splats clipped to coverage), and the radial `jinc`
+/// both ways (docs/filters.md), beside the supersampled
 /// reference; each panel labeled with its PSNR / SSIM against the reference, all and in the
 /// boundary band, and a zoomed inset of the same region: the window of the reference with the
 /// most detail (largest luminance gradient energy) on the surface.
@@ -76,7 +77,9 @@ nlohmann::json study_figure2(const Figure2Options& o) {
                                       {"EWA, forward", "ewa", "forward"},
                                       {"Jacobian sinc, forward", "jsinc:radius=3", "forward"},
                                       {"Jacobian sinc, forward, alpha", "jsinc:radius=3", "forward-alpha"},
-                                      {"Jacobian sinc, forward, clipped", "jsinc:radius=3", "forward-clip"}};
+                                      {"Jacobian sinc, forward, clipped", "jsinc:radius=3", "forward-clip"},
+                                      {"Radial jinc, backward", "jinc", "backward"},
+                                      {"Radial jinc, forward", "jinc", "forward"}};
   std::vector<Panel> panels;
   Image ref_panel = ref.color;
   add_inset(ref_panel, inset, zoom);
