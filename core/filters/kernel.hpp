@@ -13,6 +13,13 @@
 
 namespace splat {
 
+/// A support turned to the footprint: rho is 0 outside |e1.du| <= r1, |e2.du| <= r2 (e1, e2
+/// orthonormal). For a thin footprint at an angle it is far smaller than its bounding box.
+struct TurnedSupport {
+  Vec2 e1, e2;
+  double r1, r2;
+};
+
 template <class K>
 concept TextureKernel = requires(const K& k, const Mat2& jacobian, const typename K::Footprint& f, float d) {
   /// The registry's name of the filter made of this kernel ("jsinc").
@@ -39,6 +46,10 @@ concept TextureKernel = requires(const K& k, const Mat2& jacobian, const typenam
 ///     8-lane steps, for the splatter (splatter.cpp);
 ///   row_span (f, dt, lo, hi): the offsets ds of texture row dt where a non-separable rho may be
 ///     non-zero, so a gather skips the rest of its box (jinc's ellipse; gather.hpp);
+///   turned_support (f) -> TurnedSupport: the support as a turned rectangle, which the splatter
+///     maps to the screen instead of the bounding box (jsinc-aniso, jinc, radial tables: the box
+///     of a thin diagonal footprint is many times its area, and through the exact face map its
+///     corners can reach far past the surface);
 ///   static constexpr bool clip_to_footprint: the axis-aligned support of a rotated anisotropic
 ///     footprint reaches far along the magnified direction, so the splatter may cut it across the
 ///     footprint's major axis (render.splat_support: footprint).

@@ -90,6 +90,15 @@ struct JincKernel {
     }
     return h;
   }
+  /// The ellipse's rectangle in its axes, grown to hold L's square while L has a share.
+  TurnedSupport turned_support(const Footprint& f) const {
+    TurnedSupport s = turned_axes_support(f.axes, f.t > 0 ? f.radius : 0.0);
+    if (f.t < 1) {
+      const double l = std::sqrt(2.0) * interpolant->radius() / f.inv_sigma;
+      s.r1 = std::max(s.r1, l), s.r2 = std::max(s.r2, l);
+    }
+    return s;
+  }
   float weight(const Footprint& f, float ds, float dt) const {
     float w = 0;
     if (f.t > 0) {

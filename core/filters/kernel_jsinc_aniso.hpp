@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/filters/kernel.hpp"
 #include "core/footprint.hpp"
 #include "core/kernel1d.hpp"
 
@@ -36,6 +37,11 @@ inline ClampedAxes clamped_axes(const Mat2& jacobian) {
           a2};
 }
 
+/// The rectangle |e_i.du| <= r a_i: the support of a profile of radius r in these axes.
+inline TurnedSupport turned_axes_support(const ClampedAxes& f, double r) {
+  return {Vec2(f.e1s, f.e1t), Vec2(f.e2s, f.e2t), r * f.a1, r * f.a2};
+}
+
 struct JsincAnisoKernel {
   std::shared_ptr<const WindowedSinc> k;
 
@@ -51,6 +57,7 @@ struct JsincAnisoKernel {
     return {r * (f.a1 * std::abs(f.e1s) + f.a2 * std::abs(f.e2s)),
             r * (f.a1 * std::abs(f.e1t) + f.a2 * std::abs(f.e2t))};
   }
+  TurnedSupport turned_support(const Footprint& f) const { return turned_axes_support(f, k->radius()); }
   float weight(const Footprint& f, float ds, float dt) const {
     return (*k)((f.e1s * ds + f.e1t * dt) * f.inv1) * (*k)((f.e2s * ds + f.e2t * dt) * f.inv2) * f.norm;
   }

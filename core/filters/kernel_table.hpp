@@ -37,6 +37,7 @@ struct RadialTableKernel {
     const double r = k->radius();
     return {r * std::hypot(f.a1 * f.e1s, f.a2 * f.e2s), r * std::hypot(f.a1 * f.e1t, f.a2 * f.e2t)};
   }
+  TurnedSupport turned_support(const Footprint& f) const { return turned_axes_support(f, k->radius()); }
   float weight(const Footprint& f, float ds, float dt) const {
     const float x1 = (f.e1s * ds + f.e1t * dt) * f.inv1, x2 = (f.e2s * ds + f.e2t * dt) * f.inv2;
     return (*k)(std::sqrt(x1 * x1 + x2 * x2)) * f.norm;

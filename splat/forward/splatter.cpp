@@ -207,8 +207,14 @@ bool rough_box(const K& kernel, const Splat& s, typename K::Footprint& fp, Box& 
   const double det = std::abs(double(s.j11) * s.j22 - double(s.j12) * s.j21);
   if (!(det > 0) || !std::isfinite(det)) return false;
   // |A| h + 1 with A = J^-1 = adj(J) / det J
-  const double ex = (std::abs(double(s.j22)) * h.x() + std::abs(double(s.j12)) * h.y()) / det + 1;
-  const double ey = (std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y()) / det + 1;
+  double ex = (std::abs(double(s.j22)) * h.x() + std::abs(double(s.j12)) * h.y()) / det + 1;
+  double ey = (std::abs(double(s.j21)) * h.x() + std::abs(double(s.j11)) * h.y()) / det + 1;
+  if constexpr (requires { kernel.turned_support(fp); }) {
+    // The turned rectangle's image, |A e1| r1 + |A e2| r2 (texture_support's polygon).
+    const TurnedSupport t = kernel.turned_support(fp);
+    const Vec2 a1 = j.inverse() * (t.r1 * t.e1), a2 = j.inverse() * (t.r2 * t.e2);
+    ex = std::abs(a1.x()) + std::abs(a2.x()) + 1, ey = std::abs(a1.y()) + std::abs(a2.y()) + 1;
+  }
   if (!std::isfinite(ex) || !std::isfinite(ey)) return false;
   box = {first_pixel(s.x - ex), first_pixel(s.y - ey), end_pixel(s.x + ex), end_pixel(s.y + ey)};
   return true;
@@ -223,11 +229,19 @@ struct ScreenBounds {
   }
 };
 
-// The texture-space support around u_k: the kernel's box |du| <= h, cut across the footprint's
-// major axis where the kernel allows it (clip_to_footprint) and the support policy asks.
+// The texture-space support around u_k: the kernel's turned rectangle where it has one, else its
+// box |du| <= h, cut across the footprint's major axis where the kernel allows it
+// (clip_to_footprint) and the support policy asks.
 template <class K>
-Polygon texture_support(const Mat2& j, const Vec2& h, SplatSupport support, Prepared<K>& p) {
+Polygon texture_support(const K& kernel, const Mat2& j, const Vec2& h, SplatSupport support, Prepared<K>& p) {
   Polygon poly;
+  if constexpr (requires { kernel.turned_support(p.fp); }) {
+    // The support's own rectangle, turned to the footprint (kernel.hpp).
+    const TurnedSupport t = kernel.turned_support(p.fp);
+    for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+      poly.push(a * t.r1 * t.e1 + b * t.r2 * t.e2);
+    return poly;
+  }
   poly.push({-h.x(), -h.y()}), poly.push({h.x(), -h.y()}), poly.push({h.x(), h.y()}),
       poly.push({-h.x(), h.y()});
   if constexpr (requires { requires K::clip_to_footprint; }) {
@@ -350,14 +364,16 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   p.fp = fp;
   const Vec2 h = kernel.half_extent(p.fp);
   const Mat2 a = j.inverse();  // A = J^-1, pixels per texel
-  Polygon poly = texture_support(j, h, support, p);
+  Polygon poly = texture_support(kernel, j, h, support, p);
+  Vec2 reach(0, 0);  // the polygon's bounding box, for the near plane's quick test
+  for (int vi = 0; vi < poly.n; ++vi) reach = reach.cwiseMax(poly.v[vi].cwiseAbs());
   // The screen bounding box of the support: exactly through the face map where the whole
   // support lies in front of the camera, else through A = J^-1 (first order).
   ScreenBounds exact;
   bool mapped = s.face >= 0;
   if (mapped) {
     const FaceMap& m = maps[s.face];
-    if (m.has_depth && m.near > 0 && !cut_at_near_plane(m, s, h, poly)) {
+    if (m.has_depth && m.near > 0 && !cut_at_near_plane(m, s, reach, poly)) {
       p.box = {0, 0, 0, 0};
       return;
     }
