@@ -2,7 +2,8 @@
 /// docs/design.md section 7 measured through the renderer, gain at 0.15 .. 0.45 cycles per output
 /// pixel and aliasing residual at 0.6 .. 0.9, on the eight cases of the peers' table. A cell is
 /// won when |1 - gain| is at most the better peer's plus 0.005 (so an overshoot counts against
-/// it) and the residual at most the better peer's plus 0.005.
+/// it) and the residual at most the better peer's plus 0.005. Also the hand-over to Lanczos-3, the
+/// forward splat, and the turned support that jinc's splats share with jsinc-aniso's.
 
 #include <doctest/doctest.h>
 
@@ -14,6 +15,8 @@
 #include "core/filter_registry.hpp"
 #include "core/filters/kernel_filter.hpp"
 #include "core/filters/kernel_jinc.hpp"
+#include "splat/render/render_scene.hpp"
+#include "splat/scene/scene.hpp"
 #include "splat/studies/grating_measure.hpp"
 
 using namespace splat;
@@ -229,6 +232,44 @@ TEST_CASE("jinc's forward splat keeps the backward gather's response") {
                       stop.residual));
   CHECK(pass.gain == doctest::Approx(1.0).epsilon(0.02));
   CHECK(stop.residual < 0.20);
+}
+
+TEST_CASE("turned kernels splat their turned support: nothing lands in the sky above a sphere's pole") {
+  // occlusion at 512^2: the sphere's top (its pole faces, seen at a graze, with thin diagonal
+  // footprints) ends at row 80. Splatting a footprint's bounding box, the exact face map took
+  // its far corners past the pole's tangent plane: 160 to 640 splats on every pixel of row 10
+  // (weight ~0.005, painted grey by normalize) for jinc and jsinc-aniso:radius=6.
+  const Scene s = load_scene(std::string(SPLAT_SOURCE_DIR) + "/scenes/occlusion.json", {});
+  for (const char* spec : {"jinc", "jsinc-aniso:radius=6"}) {
+    CAPTURE(spec);
+    SceneRenderOptions o;
+    o.filter_spec = spec;
+    o.quiet = true;
+    const SceneRender r = render_scene(s, Mapping::forward, o);
+    const int w = r.color.width();
+    uint64_t splats = 0;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < w; ++x) splats += r.count[static_cast<size_t>(y) * w + x];
+    CHECK(splats == 0);
+    CHECK(r.color.at(w / 2, 10).r == 0.0f);  // the black background
+  }
+}
+
+TEST_CASE("jsinc-aniso's forward leaves torus-checker's background untouched at 160 x 120") {
+  // The same flaw at the default radius: the bounding boxes of the torus's grazing footprints
+  // put 9,600 to 11,500 splats on each 10 x 10 corner of the frame, and normalize painted them.
+  const Scene s = load_scene(std::string(SPLAT_SOURCE_DIR) + "/scenes/torus-checker.json",
+                             {"camera.width=160", "camera.height=120"});
+  SceneRenderOptions o;
+  o.filter_spec = "jsinc-aniso";
+  o.quiet = true;
+  const SceneRender r = render_scene(s, Mapping::forward, o);
+  uint64_t corners = 0;
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x)
+      for (const auto& [cx, cy] : {std::pair{x, y}, {159 - x, y}, {x, 119 - y}, {159 - x, 119 - y}})
+        corners += r.count[static_cast<size_t>(cy) * 160 + cx];
+  CHECK(corners == 0);
 }
 
 TEST_SUITE_END();

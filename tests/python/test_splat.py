@@ -238,7 +238,7 @@ class ErrorsAndApi(unittest.TestCase):
 
 
 class Examples(unittest.TestCase):
-    """Both examples of examples/python run end to end and say what they measured."""
+    """The examples of examples/python run end to end and say what they measured."""
 
     def run_example(self, *args):
         env = dict(os.environ)
@@ -257,6 +257,16 @@ class Examples(unittest.TestCase):
         r0 = float(rows[("| jinc-lanczos3", "0")].split(" | ")[3].split()[0])
         r30 = float(rows[("| jinc-lanczos3", "30")].split(" | ")[3].split()[0])
         self.assertAlmostEqual(r0, r30, delta=0.01)
+        self.assertGreater(os.path.getsize(png), 10000)
+
+    def test_peer_gratings(self):
+        # The two cases where the separable kernels lose cells, against oiiotool and ImageMagick.
+        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "g.png")
+        out = self.run_example(os.path.join(ROOT, "examples/python/peer_gratings.py"), "--quick", png)
+        self.assertIn("jinc: 14 of 14 cells won", out)
+        self.assertIn("jsinc-aniso: 11 of 14 cells won", out)
+        row = [l for l in out.splitlines() if l.startswith("| minify 2, 30 deg | jsinc-aniso |")][0]
+        self.assertEqual(row.split(" | ")[6], "0.428*")  # the residual at 0.6: aliased
         self.assertGreater(os.path.getsize(png), 10000)
 
     def test_boundary_study(self):
