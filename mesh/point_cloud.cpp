@@ -1,0 +1,545 @@
+#include "mesh/point_cloud.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <queue>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+#include <Eigen/Eigenvalues>
+#include <nanoflann.hpp>
+
+#include "core/color.hpp"
+#include "core/error.hpp"
+#include "core/files.hpp"
+
+namespace splat {
+
+namespace {
+
+// ---- PLY: the header, then the vertex element's scalar properties, ASCII or binary ----
+
+enum class PlyType { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
+
+bool parse_type(const std::string& name, PlyType& t) {
+  static const std::map<std::string, PlyType> types = {
+      {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+      {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
+      {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+      {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+      {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
+      {"float64", PlyType::float64}};
+  const auto it = types.find(name);
+  if (it == types.end()) return false;
+  t = it->second;
+  return true;
+}
+
+int type_size(PlyType t) {
+  switch (t) {
+    case PlyType::int8:
+    case PlyType::uint8:
+      return 1;
+    case PlyType::int16:
+    case PlyType::uint16:
+      return 2;
+    case PlyType::int32:
+    case PlyType::uint32:
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
+  }
+  return 0;
+}
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::float32;
+  bool list = false;
+  PlyType count_type = PlyType::uint8;
+};
+
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+enum class PlyFormat { ascii, little, big };
+
+struct PlyHeader {
+  PlyFormat format = PlyFormat::ascii;
+  std::vector<PlyElement> elements;
+  int body_line = 0;  ///< the first line after end_header (ASCII)
+};
+
+PlyHeader read_ply_header(const std::string& path, std::istream& in) {
+  PlyHeader h;
+  std::string line;
+  bool format = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string where = fmt::format("{}:{}", path, n);
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (n == 1) {
+      if (key != "ply") input_error(where, "not a PLY file (its first line is not 'ply')");
+      continue;
+    }
+    if (key.empty() || key == "comment" || key == "obj_info") continue;
+    if (key == "end_header") {
+      if (!format || h.elements.empty()) input_error(where, "PLY header without a format or an element");
+      h.body_line = n + 1;
+      return h;
+    }
+    if (key == "format") {
+      std::string kind, version;
+      words >> kind >> version;
+      if (kind == "ascii")
+        h.format = PlyFormat::ascii;
+      else if (kind == "binary_little_endian")
+        h.format = PlyFormat::little;
+      else if (kind == "binary_big_endian")
+        h.format = PlyFormat::big;
+      else
+        input_error(where, "unknown PLY format '{}'", kind);
+      if (version != "1.0") input_error(where, "PLY version '{}' (only 1.0 exists)", version);
+      format = true;
+    } else if (key == "element") {
+      PlyElement e;
+      if (!(words >> e.name >> e.count) || e.count < 0)
+        input_error(where, "expected 'element NAME COUNT' with a count of 0 or more");
+      h.elements.push_back(e);
+    } else if (key == "property") {
+      if (h.elements.empty()) input_error(where, "a property before any element");
+      PlyProperty p;
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type;
+        words >> count_type >> type;
+        p.list = true;
+        if (!parse_type(count_type, p.count_type)) input_error(where, "unknown PLY type '{}'", count_type);
+      }
+      if (!parse_type(type, p.type)) input_error(where, "unknown PLY type '{}'", type);
+      if (!(words >> p.name)) input_error(where, "expected 'property TYPE NAME'");
+      h.elements.back().properties.push_back(p);
+    } else {
+      input_error(where, "unknown PLY header keyword '{}'", key);
+    }
+  }
+  input_error(path, "PLY header without end_header");
+}
+
+// One value of type t from a binary body, widened to double.
+double read_binary(std::istream& in, PlyType t, bool big_endian) {
+  unsigned char b[8];
+  const int n = type_size(t);
+  in.read(reinterpret_cast<char*>(b), n);
+  if (!in) return std::nan("");
+  if (big_endian != (std::endian::native == std::endian::big)) std::reverse(b, b + n);
+  switch (t) {
+    case PlyType::int8:
+      return static_cast<int8_t>(b[0]);
+    case PlyType::uint8:
+      return b[0];
+    case PlyType::int16: {
+      int16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::uint16: {
+      uint16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::int32: {
+      int32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::uint32: {
+      uint32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::float32: {
+      float v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::float64: {
+      double v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
+  }
+  return std::nan("");
+}
+
+// The body's values one at a time, ASCII or binary, with the place of the last one read for
+// messages; false when the body ends (a count past the data).
+class PlyBody {
+ public:
+  PlyBody(const std::string& path, std::istream& in, const PlyHeader& h)
+      : m_path(path), m_in(in), m_format(h.format), m_line(h.body_line - 1) {}
+  bool next(PlyType t, double& v) {
+    if (m_format != PlyFormat::ascii) {
+      v = read_binary(m_in, t, m_format == PlyFormat::big);
+      return static_cast<bool>(m_in);
+    }
+    std::string word;
+    while (!(m_words >> word)) {
+      std::string line;
+      if (!std::getline(m_in, line)) return false;
+      ++m_line;
+      m_words = std::istringstream(line);
+    }
+    char* end = nullptr;
+    v = std::strtod(word.c_str(), &end);
+    if (*end != '\0') input_error(where(), "'{}' is not a number", word);
+    return true;
+  }
+  std::string where() const {
+    return m_format == PlyFormat::ascii ? fmt::format("{}:{}", m_path, m_line) : m_path;
+  }
+
+ private:
+  const std::string& m_path;
+  std::istream& m_in;
+  PlyFormat m_format;
+  int m_line;
+  std::istringstream m_words;
+};
+
+// Which vertex property fills which field, by name.
+struct VertexLayout {
+  int x = -1, y = -1, z = -1, nx = -1, ny = -1, nz = -1, r = -1, g = -1, b = -1, radius = -1;
+  std::string radius_name;
+  PlyType color_type = PlyType::uint8;
+};
+
+VertexLayout vertex_layout(const std::string& path, const PlyElement& e) {
+  VertexLayout l;
+  for (size_t i = 0; i < e.properties.size(); ++i) {
+    const PlyProperty& p = e.properties[i];
+    if (p.list) input_error(path, "the vertex element's property '{}' is a list", p.name);
+    const int k = static_cast<int>(i);
+    const std::string& n = p.name;
+    if (n == "x")
+      l.x = k;
+    else if (n == "y")
+      l.y = k;
+    else if (n == "z")
+      l.z = k;
+    else if (n == "nx")
+      l.nx = k;
+    else if (n == "ny")
+      l.ny = k;
+    else if (n == "nz")
+      l.nz = k;
+    else if (n == "red" || n == "r")
+      l.r = k, l.color_type = p.type;
+    else if (n == "green" || n == "g")
+      l.g = k;
+    else if (n == "blue" || n == "b")
+      l.b = k;
+    // The disc's radius under its usual names; the first found wins.
+    else if ((n == "radius" || n == "psz" || n == "scale") && l.radius < 0)
+      l.radius = k, l.radius_name = n;
+  }
+  if (l.x < 0 || l.y < 0 || l.z < 0) input_error(path, "the vertex element has no x, y and z");
+  if ((l.nx < 0) != (l.ny < 0) || (l.nx < 0) != (l.nz < 0))
+    input_error(path, "the vertex element has some of nx, ny, nz but not all three");
+  if ((l.r < 0) != (l.g < 0) || (l.r < 0) != (l.b < 0))
+    input_error(path, "the vertex element has some of red, green, blue but not all three");
+  return l;
+}
+
+// 8- and 16-bit colors are sRGB-encoded, as 8-bit textures are; float colors are linear.
+float decode_color(double v, PlyType t) {
+  switch (t) {
+    case PlyType::uint8:
+      return srgb_to_linear(static_cast<float>(v / 255));
+    case PlyType::uint16:
+      return srgb_to_linear(static_cast<float>(v / 65535));
+    default:
+      return static_cast<float>(v);
+  }
+}
+
+PointCloud read_ply_cloud(const std::string& path, PointCloudReport& report, bool& has_normals,
+                          bool& has_radii) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) input_error(path, "cannot read the point cloud");
+  const PlyHeader h = read_ply_header(path, in);
+  report.format = h.format == PlyFormat::ascii    ? "ply ascii"
+                  : h.format == PlyFormat::little ? "ply binary_little_endian"
+                                                  : "ply binary_big_endian";
+  PlyBody body(path, in, h);
+  PointCloud cloud;
+  bool seen_vertex = false;
+  for (const PlyElement& e : h.elements) {
+    if (e.name != "vertex") {
+      if (seen_vertex) break;  // later elements (faces of a mesh) are not the cloud's
+      for (long long item = 0; item < e.count; ++item)
+        for (const PlyProperty& p : e.properties) {
+          double count = 1, v = 0;
+          if (p.list && (!body.next(p.count_type, count) || !(count >= 0 && count <= 1e6)))
+            input_error(body.where(), "element '{}' {}: a list count past the body or out of range", e.name,
+                        item);
+          for (long long c = 0; c < static_cast<long long>(count); ++c)
+            if (!body.next(p.type, v))
+              input_error(body.where(), "the PLY body ends inside element '{}'", e.name);
+        }
+      continue;
+    }
+    seen_vertex = true;
+    const VertexLayout l = vertex_layout(path, e);
+    has_normals = l.nx >= 0, has_radii = l.radius >= 0;
+    if (l.r >= 0)
+      report.colors = l.color_type == PlyType::uint8 || l.color_type == PlyType::uint16
+                          ? fmt::format("{}, sRGB", l.color_type == PlyType::uint8 ? "uchar" : "ushort")
+                          : "float, linear";
+    if (has_radii) report.radii = l.radius_name;
+    // Each count is checked against the bytes left before anything is reserved.
+    const auto bytes = static_cast<long long>(std::filesystem::file_size(path));
+    if (e.count > bytes)
+      input_error(path, "the header's {} vertices cannot fit in a file of {} bytes", e.count, bytes);
+    cloud.position.reserve(e.count);
+    std::vector<double> v(e.properties.size());
+    for (long long i = 0; i < e.count; ++i) {
+      for (size_t k = 0; k < v.size(); ++k)
+        if (!body.next(e.properties[k].type, v[k]))
+          input_error(body.where(), "the PLY body ends at vertex {} of the {} its header counts", i, e.count);
+      const std::string where = fmt::format("{}: vertex {}", body.where(), i);
+      const Vec3 p(v[l.x], v[l.y], v[l.z]);
+      if (!p.allFinite()) input_error(where, "a coordinate that is not finite");
+      cloud.position.push_back(p);
+      if (has_normals) {
+        const Vec3 n(v[l.nx], v[l.ny], v[l.nz]);
+        if (!n.allFinite() || !(n.norm() > 1e-12)) input_error(where, "a zero or non-finite normal");
+        cloud.normal.push_back(n.normalized());
+      }
+      if (l.r >= 0) {
+        const Vec3f c(decode_color(v[l.r], l.color_type), decode_color(v[l.g], l.color_type),
+                      decode_color(v[l.b], l.color_type));
+        if (!c.allFinite() || c.minCoeff() < 0) input_error(where, "a color that is negative or not finite");
+        cloud.color.push_back(c);
+      }
+      if (has_radii) {
+        const double r = v[l.radius];
+        if (!(std::isfinite(r) && r > 0)) input_error(where, "a radius ({}) that is not positive", r);
+        cloud.radius.push_back(r);
+      }
+    }
+  }
+  if (!seen_vertex) input_error(path, "the PLY file has no vertex element");
+  return cloud;
+}
+
+// XYZ: "x y z" or "x y z nx ny nz" a line ('#' comments).
+PointCloud read_xyz_cloud(const std::string& path, PointCloudReport& report, bool& has_normals) {
+  std::ifstream in(path);
+  if (!in) input_error(path, "cannot read the point cloud");
+  report.format = "xyz";
+  PointCloud cloud;
+  std::string line;
+  int columns = -1;
+  for (int n = 1; std::getline(in, line); ++n) {
+    std::istringstream words(line);
+    std::vector<double> v;
+    std::string w;
+    while (words >> w) {
+      if (w[0] == '#') break;
+      char* end = nullptr;
+      v.push_back(std::strtod(w.c_str(), &end));
+      if (*end != '\0') input_error(fmt::format("{}:{}", path, n), "'{}' is not a number", w);
+    }
+    if (v.empty()) continue;
+    const std::string where = fmt::format("{}:{}", path, n);
+    if (v.size() != 3 && v.size() != 6)
+      input_error(where, "expected x y z or x y z nx ny nz, got {} numbers", v.size());
+    if (columns < 0) columns = static_cast<int>(v.size());
+    if (static_cast<int>(v.size()) != columns)
+      input_error(where, "{} numbers where the first line had {}", v.size(), columns);
+    const Vec3 p(v[0], v[1], v[2]);
+    if (!p.allFinite()) input_error(where, "a coordinate that is not finite");
+    cloud.position.push_back(p);
+    if (columns == 6) {
+      const Vec3 nrm(v[3], v[4], v[5]);
+      if (!nrm.allFinite() || !(nrm.norm() > 1e-12)) input_error(where, "a zero or non-finite normal");
+      cloud.normal.push_back(nrm.normalized());
+    }
+  }
+  has_normals = columns == 6;
+  return cloud;
+}
+
+// ---- the k nearest neighbours ----
+
+struct CloudAdaptor {
+  const std::vector<Vec3>& p;
+  size_t kdtree_get_point_count() const { return p.size(); }
+  double kdtree_get_pt(size_t i, size_t d) const { return p[i][static_cast<int>(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
+                                                   CloudAdaptor, 3, uint32_t>;
+
+// For each point its k nearest others (itself excluded), nearest first, ties by index: the same
+// lists for any thread count.
+std::vector<std::vector<uint32_t>> nearest_neighbours(const std::vector<Vec3>& p, int k,
+                                                      std::vector<std::vector<double>>* distances = nullptr) {
+  const CloudAdaptor adaptor{p};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  const size_t n = p.size(), want = std::min<size_t>(k + 1, n);
+  std::vector<std::vector<uint32_t>> out(n);
+  if (distances) distances->assign(n, {});
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    std::vector<uint32_t> index(want);
+    std::vector<double> d2(want);
+    const size_t found = tree.knnSearch(p[i].data(), want, index.data(), d2.data());
+    std::vector<std::pair<double, uint32_t>> sorted;
+    for (size_t j = 0; j < found; ++j)
+      if (index[j] != i) sorted.emplace_back(d2[j], index[j]);
+    std::sort(sorted.begin(), sorted.end());
+    sorted.resize(std::min<size_t>(sorted.size(), k));
+    for (const auto& [dist2, j] : sorted) {
+      out[i].push_back(j);
+      if (distances) (*distances)[i].push_back(std::sqrt(dist2));
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> estimate_normals(const std::vector<Vec3>& p, int k) {
+  const auto nbr = nearest_neighbours(p, k);
+  const size_t n = p.size();
+  std::vector<Vec3> normal(n);
+  // The neighbourhood's plane: its covariance's least eigenvector.
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    Vec3 mean = p[i];
+    for (uint32_t j : nbr[i]) mean += p[j];
+    mean /= static_cast<double>(nbr[i].size() + 1);
+    Mat3 c = (p[i] - mean) * (p[i] - mean).transpose();
+    for (uint32_t j : nbr[i]) c += (p[j] - mean) * (p[j] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(c);
+    normal[i] = eig.eigenvectors().col(0).normalized();
+  });
+  // One orientation for all (Hoppe et al. 1992): from the point of largest x, whose normal is
+  // turned to +x (outwards), along the neighbour graph's tree of most parallel normals (Prim's,
+  // the edge cost 1 - |n_i . n_j|), each normal turned to agree with its parent's.
+  std::vector<char> done(n, 0);
+  size_t seed = 0;
+  for (size_t i = 1; i < n; ++i)
+    if (p[i].x() > p[seed].x()) seed = i;
+  using Edge = std::tuple<double, uint32_t, uint32_t>;  // cost, to, from
+  std::priority_queue<Edge, std::vector<Edge>, std::greater<Edge>> queue;
+  for (size_t start = seed, components = 0; components < n; ++components) {
+    if (normal[start].x() < 0) normal[start] = -normal[start];
+    done[start] = 1;
+    auto push = [&](uint32_t i) {
+      for (uint32_t j : nbr[i])
+        if (!done[j]) queue.emplace(1 - std::abs(normal[i].dot(normal[j])), j, i);
+    };
+    push(static_cast<uint32_t>(start));
+    while (!queue.empty()) {
+      const auto [cost, j, from] = queue.top();
+      queue.pop();
+      if (done[j]) continue;
+      done[j] = 1;
+      if (normal[j].dot(normal[from]) < 0) normal[j] = -normal[j];
+      push(j);
+    }
+    // A part of the cloud the graph does not reach starts again from its own outermost point.
+    start = n;
+    for (size_t i = 0; i < n; ++i)
+      if (!done[i] && (start == n || p[i].x() > p[start].x())) start = i;
+    if (start == n) break;
+  }
+  return normal;
+}
+
+std::vector<double> estimate_radii(const std::vector<Vec3>& p, int k) {
+  std::vector<std::vector<double>> d;
+  nearest_neighbours(p, k, &d);
+  std::vector<double> r(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    double sum = 0;
+    for (double x : d[i]) sum += x;
+    r[i] = d[i].empty() ? 0 : sum / static_cast<double>(d[i].size());
+  }
+  return r;
+}
+
+PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_out) {
+  PointCloudReport report;
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  bool has_normals = false, has_radii = false;
+  PointCloud cloud;
+  if (extension == ".ply")
+    cloud = read_ply_cloud(path, report, has_normals, has_radii);
+  else if (extension == ".xyz")
+    cloud = read_xyz_cloud(path, report, has_normals);
+  else
+    input_error(path, "not a point cloud file (valid: .ply, .xyz)");
+  if (cloud.size() == 0) input_error(path, "the point cloud has no points");
+  if ((!has_normals || !has_radii) && cloud.size() < 3)
+    input_error(path, "{} point(s): too few to estimate {} from neighbours", cloud.size(),
+                has_normals ? "radii" : "normals");
+  if (!has_normals) {
+    cloud.normal = estimate_normals(cloud.position);
+    report.normals = fmt::format("estimated (k = {})", kNormalNeighbours);
+  }
+  if (!has_radii) {
+    cloud.radius = estimate_radii(cloud.position);
+    report.radii = fmt::format("spacing (k = {})", kRadiusNeighbours);
+    for (size_t i = 0; i < cloud.size(); ++i)
+      if (!(cloud.radius[i] > 0))
+        input_error(fmt::format("{}: vertex {}", path, i),
+                    "its neighbours coincide with it: no spacing to size its disc");
+  }
+  if (cloud.color.empty()) cloud.color.assign(cloud.size(), Vec3f(1, 1, 1));
+  if (report_out) *report_out = report;
+  return cloud;
+}
+
+void write_point_cloud_ply(const std::string& path, const PointCloud& c) {
+  std::string out = fmt::format(
+      "ply\nformat binary_little_endian 1.0\ncomment splat points\nelement vertex {}\n"
+      "property float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+      "property float nz\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "property float radius\nend_header\n",
+      c.size());
+  auto put = [&](auto v) {
+    char b[sizeof(v)];
+    std::memcpy(b, &v, sizeof(v));
+    if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(v));
+    out.append(b, sizeof(v));
+  };
+  for (size_t i = 0; i < c.size(); ++i) {
+    for (int a = 0; a < 3; ++a) put(static_cast<float>(c.position[i][a]));
+    for (int a = 0; a < 3; ++a) put(static_cast<float>(c.normal[i][a]));
+    for (int a = 0; a < 3; ++a) put(linear_to_srgb8(c.color[i][a]));
+    put(static_cast<float>(c.radius[i]));
+  }
+  write_file_atomic(path, out);
+}
+
+}  // namespace splat

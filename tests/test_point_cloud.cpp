@@ -1,0 +1,230 @@
+/// Surfel clouds read from PLY and XYZ files (mesh/point_cloud.hpp): the properties each format
+/// holds, the estimates of what it lacks, and the one-line refusal of what cannot be a cloud.
+
+#include <doctest/doctest.h>
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+
+#include "core/color.hpp"
+#include "core/error.hpp"
+#include "helpers.hpp"
+#include "mesh/load.hpp"
+#include "mesh/point_cloud.hpp"
+
+using namespace splat;
+
+TEST_SUITE_BEGIN("unit");
+
+namespace {
+
+std::string write_text(const std::string& name, const std::string& text) {
+  const std::string path = test::temp_folder("point-cloud") + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+const char* const kAsciiHeader =
+    "ply\nformat ascii 1.0\ncomment three surfels\nelement vertex 3\nproperty float x\nproperty float y\n"
+    "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nproperty uchar red\n"
+    "property uchar green\nproperty uchar blue\nproperty float radius\nend_header\n";
+const char* const kAsciiBody = "0 0 0 0 0 2 255 128 0 0.5\n1 0 0 0 0 1 0 0 0 0.25\n0 1 0 1 0 0 10 20 30 1\n";
+
+// The three surfels of kAsciiBody as a binary PLY of the given byte order, doubles for x y z.
+std::string binary_ply(bool big) {
+  std::string s = fmt::format(
+      "ply\nformat binary_{}_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nproperty float nx\nproperty float ny\nproperty float nz\nproperty uchar red\n"
+      "property uchar green\nproperty uchar blue\nproperty float radius\nend_header\n",
+      big ? "big" : "little");
+  auto put = [&](auto v) {
+    char b[sizeof(v)];
+    std::memcpy(b, &v, sizeof(v));
+    if (big != (std::endian::native == std::endian::big)) std::reverse(b, b + sizeof(v));
+    s.append(b, sizeof(v));
+  };
+  const double xyz[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const float n[3][3] = {{0, 0, 2}, {0, 0, 1}, {1, 0, 0}}, r[3] = {0.5f, 0.25f, 1};
+  const unsigned char c[3][3] = {{255, 128, 0}, {0, 0, 0}, {10, 20, 30}};
+  for (int i = 0; i < 3; ++i) {
+    for (double v : xyz[i]) put(v);
+    for (float v : n[i]) put(v);
+    for (unsigned char v : c[i]) put(v);
+    put(r[i]);
+  }
+  return s;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_point_cloud(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("a PLY cloud's positions, normals, sRGB colors and radii, ASCII and binary alike") {
+  PointCloudReport report;
+  const PointCloud a = read_point_cloud(write_text("a.ply", std::string(kAsciiHeader) + kAsciiBody), &report);
+  REQUIRE(a.size() == 3);
+  CHECK(report.format == "ply ascii");
+  CHECK(report.normals == "file");
+  CHECK(report.colors == "uchar, sRGB");
+  CHECK(report.radii == "radius");
+  CHECK(a.position[1] == Vec3(1, 0, 0));
+  CHECK(a.normal[0] == Vec3(0, 0, 1));  // normalized
+  CHECK(a.color[0].x() == 1.0f);
+  CHECK(a.color[0].y() == doctest::Approx(srgb_to_linear(128.0f / 255)).epsilon(1e-6));
+  CHECK(a.color[0].y() == doctest::Approx(0.2158).epsilon(1e-3));  // decoded, not 0.502
+  CHECK(a.radius[2] == 1.0);
+  for (const bool big : {false, true}) {
+    CAPTURE(big);
+    const PointCloud b = read_point_cloud(write_text(big ? "be.ply" : "le.ply", binary_ply(big)), &report);
+    CHECK(report.format == (big ? "ply binary_big_endian" : "ply binary_little_endian"));
+    REQUIRE(b.size() == 3);
+    for (size_t i = 0; i < 3; ++i) {
+      CHECK(b.position[i] == a.position[i]);
+      CHECK((b.normal[i] - a.normal[i]).norm() < 1e-7);
+      CHECK(b.color[i] == a.color[i]);
+      CHECK(b.radius[i] == a.radius[i]);
+    }
+  }
+}
+
+TEST_CASE("float colors are linear, and a cloud without colors is white") {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nproperty float psz\n";
+  PointCloudReport report;
+  const PointCloud c = read_point_cloud(
+      write_text("f.ply", head + "property float red\nproperty float green\nproperty float blue\nend_header\n"
+                                 "0 0 0 0 1 0 0.1 0.5 0.25 2\n"),
+      &report);
+  CHECK(report.colors == "float, linear");
+  CHECK(report.radii == "psz");
+  CHECK(c.color[0] == Vec3f(0.5f, 0.25f, 2.0f));
+  const PointCloud w = read_point_cloud(write_text("w.ply", head + "end_header\n0 0 0 0 1 0 0.1\n"), &report);
+  CHECK(report.colors == "white");
+  CHECK(w.color[0] == Vec3f(1, 1, 1));
+}
+
+TEST_CASE("normals estimated from the neighbours lie along a sphere's radius, all outwards") {
+  // 2,000 points of a unit sphere (a Fibonacci lattice, spacing about 0.08), no normals.
+  std::string xyz;
+  const int n = 2000;
+  std::vector<Vec3> p;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2 * i + 1.0) / n, r = std::sqrt(1 - z * z), a = i * M_PI * (3 - std::sqrt(5.0));
+    p.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    xyz += fmt::format("{:.9f} {:.9f} {:.9f}\n", p.back().x(), p.back().y(), p.back().z());
+  }
+  PointCloudReport report;
+  const PointCloud c = read_point_cloud(write_text("sphere.xyz", xyz), &report);
+  CHECK(report.format == "xyz");
+  CHECK(report.normals == "estimated (k = 12)");
+  CHECK(report.radii == "spacing (k = 8)");
+  double worst = 1, inward = 0;
+  for (int i = 0; i < n; ++i) {
+    const double d = c.normal[i].dot(p[i].normalized());
+    worst = std::min(worst, std::abs(d));
+    inward += d < 0;
+  }
+  CHECK(worst > std::cos(5 * M_PI / 180));  // within 5 degrees of the radius
+  CHECK(inward == 0);                       // one orientation, outwards
+  // The spacing: a Fibonacci sphere of n points has about sqrt(4 pi / n) = 0.079 between them.
+  double mean = 0;
+  for (double r : c.radius) mean += r / n;
+  CHECK(mean == doctest::Approx(1.2 * std::sqrt(4 * M_PI / n)).epsilon(0.15));
+}
+
+TEST_CASE("the bunny's vertices get normals that agree with its faces, all turned outwards") {
+  // The Stanford bunny of glmark2-data, 34,835 vertices without normals, as a cloud: each
+  // estimated normal against its vertex's area-weighted face normal (the mesh winds outwards).
+  const TriangleMesh mesh = load_mesh("/usr/share/glmark2/models/bunny.obj");
+  std::vector<Vec3> face_normal(mesh.positions.size(), Vec3::Zero());
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const Vec3 n = (mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0));
+    for (int k = 0; k < 3; ++k) face_normal[mesh.faces[f][k]] += n;
+  }
+  const std::vector<Vec3> n = estimate_normals(mesh.positions);
+  size_t outwards = 0, within_20 = 0, used = 0;
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (face_normal[i].norm() == 0) continue;  // a vertex no face uses
+    const double d = n[i].dot(face_normal[i].normalized());
+    ++used, outwards += d > 0, within_20 += std::abs(d) > std::cos(20 * M_PI / 180);
+  }
+  REQUIRE(used > 34000);
+  MESSAGE(fmt::format("bunny: {} of {} normals outwards, {} within 20 degrees", outwards, used, within_20));
+  CHECK(outwards == used);
+  CHECK(within_20 >= 0.99 * used);
+}
+
+TEST_CASE("radii from the spacing of a square lattice: the mean of the 8 nearest, 1.21 h") {
+  std::vector<Vec3> p;
+  const double h = 0.1;
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) p.emplace_back(i * h, j * h, 0);
+  const std::vector<double> r = estimate_radii(p);
+  CHECK(r[10 * 20 + 10] == doctest::Approx(h * (4 + 4 * std::sqrt(2.0)) / 8).epsilon(1e-9));
+}
+
+TEST_CASE("a written cloud reads back the same, to float precision and 8-bit sRGB") {
+  PointCloud c;
+  c.position = {Vec3(0.5, -1, 2), Vec3(3, 4, 5)};
+  c.normal = {Vec3(0, 0, 1), Vec3(0.6, 0.8, 0)};
+  c.color = {Vec3f(0.2158f, 1, 0), Vec3f(0.5f, 0.5f, 0.5f)};
+  c.radius = {0.125, 2};
+  const std::string path = test::temp_folder("point-cloud") + "/out.ply";
+  write_point_cloud_ply(path, c);
+  const PointCloud d = read_point_cloud(path);
+  REQUIRE(d.size() == 2);
+  for (size_t i = 0; i < 2; ++i) {
+    CHECK((d.position[i] - c.position[i]).norm() < 1e-6);
+    CHECK((d.normal[i] - c.normal[i]).norm() < 1e-6);
+    CHECK((d.color[i] - c.color[i]).cwiseAbs().maxCoeff() < 0.01f);  // one 8-bit sRGB step
+    CHECK(d.radius[i] == c.radius[i]);
+  }
+}
+
+TEST_CASE("what cannot be a cloud is refused in one line that names the file and the vertex") {
+  const std::string head = kAsciiHeader;
+  const struct {
+    const char* name;
+    std::string text, message;
+  } cases[] = {
+      {"empty.ply",
+       "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
+       "end_header\n",
+       "the point cloud has no points"},
+      {"nan.ply", head + "0 0 0 0 0 1 1 1 1 1\nnan 0 0 0 0 1 1 1 1 1\n0 1 0 1 0 0 1 1 1 1\n",
+       "vertex 1: a coordinate that is not finite"},
+      {"zero-normal.ply", head + "0 0 0 0 0 0 1 1 1 1\n", "vertex 0: a zero or non-finite normal"},
+      {"negative-radius.ply", head + "0 0 0 0 0 1 1 1 1 1\n1 0 0 0 0 1 1 1 1 -0.5\n",
+       "vertex 1: a radius (-0.5) that is not positive"},
+      {"short.ply", head + "0 0 0 0 0 1 1 1 1 1\n1 0 0 0 0 1 1 1 1 1\n",
+       "the PLY body ends at vertex 2 of the 3 its header counts"},
+      {"short-binary.ply", binary_ply(false).substr(0, binary_ply(false).size() - 5),
+       "the PLY body ends at vertex 2 of the 3 its header counts"},
+      {"no-z.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
+       "the vertex element has no x, y and z"},
+      {"word.ply", head + "0 0 zero 0 0 1 1 1 1 1\n", "'zero' is not a number"},
+      {"two.xyz", "0 0 0\n1 0 0\n", "2 point(s): too few to estimate normals from neighbours"},
+      {"four.xyz", "0 0 0\n1 0 0 5\n", ":2: expected x y z or x y z nx ny nz, got 4 numbers"},
+      {"cloud.txt", "0 0 0\n", "not a point cloud file (valid: .ply, .xyz)"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.name);
+    const std::string path = write_text(c.name, c.text);
+    const std::string e = error_of(path);
+    CHECK(e.find(path) == 0);  // the file, first
+    CHECK(e.find(c.message) != std::string::npos);
+    CHECK(e.find('\n') == std::string::npos);
+  }
+}
+
+TEST_SUITE_END();
