@@ -289,7 +289,8 @@ PointCloud read_ply_cloud(const std::string& path, PointCloudReport& report, boo
   bool seen_vertex = false;
   for (const PlyElement& e : h.elements) {
     if (e.name != "vertex") {
-      if (seen_vertex) break;  // later elements (faces of a mesh) are not the cloud's
+      if (seen_vertex) break;              // later elements (faces of a mesh) are not the cloud's
+      if (e.properties.empty()) continue;  // items of no bytes: nothing to skip
       for (long long item = 0; item < e.count; ++item)
         for (const PlyProperty& p : e.properties) {
           double count = 1, v = 0;
@@ -503,17 +504,22 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_ou
   if ((!has_normals || !has_radii) && cloud.size() < 3)
     input_error(path, "{} point(s): too few to estimate {} from neighbours", cloud.size(),
                 has_normals ? "radii" : "normals");
+  // An estimate can fail where the file is valid: coordinates near a double's range square to
+  // infinity, and coincident points have no spacing. Refused, never rendered.
   if (!has_normals) {
     cloud.normal = estimate_normals(cloud.position);
     report.normals = fmt::format("estimated (k = {})", kNormalNeighbours);
+    for (size_t i = 0; i < cloud.size(); ++i)
+      if (!cloud.normal[i].allFinite())
+        input_error(fmt::format("{}: vertex {}", path, i), "no normal can be estimated from its neighbours");
   }
   if (!has_radii) {
     cloud.radius = estimate_radii(cloud.position);
     report.radii = fmt::format("spacing (k = {})", kRadiusNeighbours);
     for (size_t i = 0; i < cloud.size(); ++i)
-      if (!(cloud.radius[i] > 0))
+      if (!(cloud.radius[i] > 0 && std::isfinite(cloud.radius[i])))
         input_error(fmt::format("{}: vertex {}", path, i),
-                    "its neighbours coincide with it: no spacing to size its disc");
+                    "its neighbours coincide with it or lie out of range: no spacing to size its disc");
   }
   if (cloud.color.empty()) cloud.color.assign(cloud.size(), Vec3f(1, 1, 1));
   if (report_out) *report_out = report;

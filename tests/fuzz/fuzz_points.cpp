@@ -1,0 +1,33 @@
+/// libFuzzer target: point clouds through their reader and the neighbour estimates. The first
+/// byte picks the format ('p' PLY, 'x' XYZ, others by their parity); the rest is the file. Bad
+/// input must end in InputError, nothing else, and a cloud read must be whole and finite.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "mesh/point_cloud.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  const bool ply = data[0] == 'p' || (data[0] != 'x' && data[0] % 2 == 0);
+  const std::string path = "/tmp/splat-fuzz-points-" + std::to_string(::getpid()) + (ply ? ".ply" : ".xyz");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+  }
+  try {
+    const splat::PointCloud c = splat::read_point_cloud(path);
+    if (c.normal.size() != c.size() || c.color.size() != c.size() || c.radius.size() != c.size())
+      std::abort();
+    for (size_t i = 0; i < c.size(); ++i)
+      if (!c.position[i].allFinite() || !c.normal[i].allFinite() || !(c.radius[i] > 0)) std::abort();
+  } catch (const splat::InputError&) {
+  }
+  ::unlink(path.c_str());
+  return 0;
+}
