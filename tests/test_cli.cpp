@@ -10,6 +10,7 @@
 
 #include "core/image_io.hpp"
 #include "helpers.hpp"
+#include "mesh/point_cloud.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;
@@ -221,6 +222,23 @@ TEST_CASE("a misspelt subcommand, option, scene key or value gets a 'did you mea
     CHECK(count_lines(r.err) == 1);
     CHECK(r.err.find(c.says) != std::string::npos);
   }
+}
+
+TEST_CASE("splat points samples a scene's mesh into a cloud that reads back whole") {
+  const std::string d = test::temp_folder("cli-points");
+  const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-text.json";
+  const test::RunResult ok = test::run_tool("points " + scene + " -o " + d + "/bunny.ply");
+  REQUIRE_MESSAGE(ok.exit_code == 0, ok.err);
+  CHECK(ok.err.find("points: 34835 surfels from object 0") != std::string::npos);
+  const PointCloud c = read_point_cloud(d + "/bunny.ply");
+  CHECK(c.size() == 34835);
+  const test::RunResult bad = test::run_tool("points " + scene + " -o " + d + "/bunny.txt");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("does not end in .ply") != std::string::npos);
+  const test::RunResult object = test::run_tool("points " + scene + " -o " + d + "/b.ply --object 3");
+  CHECK(object.exit_code == 2);
+  CHECK(object.err.find("has 1 object(s): 3 is not one") != std::string::npos);
+  CHECK(!fs::exists(d + "/b.ply"));
 }
 
 TEST_SUITE_END();

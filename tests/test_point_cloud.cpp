@@ -12,6 +12,8 @@
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
+#include "splat/scene/scene.hpp"
+#include "splat/scene/scene_points.hpp"
 
 using namespace splat;
 
@@ -161,6 +163,30 @@ TEST_CASE("the bunny's vertices get normals that agree with its faces, all turne
   MESSAGE(fmt::format("bunny: {} of {} normals outwards, {} within 20 degrees", outwards, used, within_20));
   CHECK(outwards == used);
   CHECK(within_20 >= 0.99 * used);
+}
+
+TEST_CASE("surfels from a textured mesh: one a vertex, outward normals, the texture's mean over each disc") {
+  // A 64^2 checker of 16 checks (4 texels each) on a unit plane of 11 x 11 vertices, 0.1 (6.4
+  // texels) apart.
+  const Scene s = parse_scene_text(
+      R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+          "objects": [{"mesh": {"shape": "plane", "size": [1, 1], "segments": [10, 10]},
+                       "texture": {"procedural": "checker", "checks": 16, "size": [64, 64]}}]})",
+      "points.json");
+  const std::vector<SceneObject> objects = build_objects(s);
+  const PointCloud c = surfels_from_object(objects[0]);
+  REQUIRE(c.size() == 121);
+  double mean = 0, spread = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    CHECK(c.normal[i].dot(objects[0].mesh.normals[0][0]) > 0.999);
+    mean += c.color[i].x() / c.size();
+  }
+  for (size_t i = 0; i < c.size(); ++i) spread = std::max(spread, std::abs(c.color[i].x() - mean));
+  // Inside, 8 neighbours at 0.1 and 0.14: the disc's radius is 0.121, its diameter 15 texels
+  // over checks of 4: each color is near the checker's mean, 0.5, not a check's 0 or 1.
+  CHECK(c.radius[60] == doctest::Approx(0.1 * (4 + 4 * std::sqrt(2.0)) / 8).epsilon(1e-6));
+  CHECK(mean == doctest::Approx(0.5).epsilon(0.05));
+  CHECK(spread < 0.2);
 }
 
 TEST_CASE("radii from the spacing of a square lattice: the mean of the 8 nearest, 1.21 h") {
