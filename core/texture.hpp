@@ -53,8 +53,9 @@ class Texture {
   /// Builds the pyramid (each level a 2x2 box average of the one below, down to 1x1).
   Texture(Image image, Address address);
 
-  int width() const { return m_levels[0].width; }
-  int height() const { return m_levels[0].height; }
+  /// 0 for a texture of no levels (a point cloud's object has none).
+  int width() const { return m_levels.empty() ? 0 : m_levels[0].width; }
+  int height() const { return m_levels.empty() ? 0 : m_levels[0].height; }
   Address address() const { return m_address; }
   int level_count() const { return static_cast<int>(m_levels.size()); }
   const TextureLevel& level(int l) const { return m_levels[l]; }

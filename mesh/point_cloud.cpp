@@ -18,6 +18,7 @@
 #include "core/color.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "mesh/triangle_mesh.hpp"
 
 namespace splat {
 
@@ -480,11 +481,7 @@ std::vector<double> estimate_radii(const std::vector<Vec3>& p, int k) {
   std::vector<std::vector<double>> d;
   nearest_neighbours(p, k, &d);
   std::vector<double> r(p.size());
-  for (size_t i = 0; i < p.size(); ++i) {
-    double sum = 0;
-    for (double x : d[i]) sum += x;
-    r[i] = d[i].empty() ? 0 : sum / static_cast<double>(d[i].size());
-  }
+  for (size_t i = 0; i < p.size(); ++i) r[i] = d[i].empty() ? 0 : d[i].back();
   return r;
 }
 
@@ -524,6 +521,13 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_ou
   if (cloud.color.empty()) cloud.color.assign(cloud.size(), Vec3f(1, 1, 1));
   if (report_out) *report_out = report;
   return cloud;
+}
+
+void transform(PointCloud& c, double scale, const Vec3& rotate_deg, const Vec3& translate) {
+  const Mat3 r = rotation_from_degrees(rotate_deg);
+  for (Vec3& p : c.position) p = r * (p * scale) + translate;
+  for (Vec3& n : c.normal) n = (r * n).normalized() * (scale < 0 ? -1.0 : 1.0);
+  for (double& x : c.radius) x *= std::abs(scale);
 }
 
 void write_point_cloud_ply(const std::string& path, const PointCloud& c) {

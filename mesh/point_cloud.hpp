@@ -26,11 +26,11 @@ struct PointCloudReport {
   std::string format;            ///< "ply ascii", "ply binary_little_endian", "xyz"
   std::string normals = "file";  ///< "file" or "estimated (k = 12)"
   std::string colors = "white";  ///< "uchar, sRGB", "float, linear" or "white"
-  std::string radii;             ///< the property read ("radius", "psz", "scale") or "spacing (k = 8)"
+  std::string radii;             ///< the property read ("radius", "psz", "scale") or "spacing (k = 6)"
 };
 
-/// Neighbours for the estimates: 12 for a normal's plane, 8 for the spacing.
-constexpr int kNormalNeighbours = 12, kRadiusNeighbours = 8;
+/// Neighbours for the estimates: 12 for a normal's plane, the 6th nearest for the spacing.
+constexpr int kNormalNeighbours = 12, kRadiusNeighbours = 6;
 
 /// Reads path (.ply or .xyz) and completes what it lacks. An InputError names the file and the
 /// line or vertex of anything that cannot be a cloud: no points, a coordinate, normal, color or
@@ -41,10 +41,15 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report = 
 /// Unit normals from the k nearest neighbours, oriented consistently (see the header).
 std::vector<Vec3> estimate_normals(const std::vector<Vec3>& position, int k = kNormalNeighbours);
 
-/// Radii from the spacing: the mean distance to the k nearest neighbours. On a surface sampled
-/// with spacing h on a square lattice that is 1.21 h, so the discs overlap their neighbours'
-/// (docs/points.md).
+/// Radii from the spacing: the distance to the k-th nearest neighbour. On a square lattice of
+/// spacing h that is sqrt(2) h, on a hexagonal one h: the discs overlap their neighbours', and a
+/// kernel as wide as the radius leaves no pixel of a surface's interior below weight 0.5 on the
+/// bunny's vertices, where the mean distance to the 8 nearest left 191 (docs/points.md).
 std::vector<double> estimate_radii(const std::vector<Vec3>& position, int k = kRadiusNeighbours);
+
+/// Into the world as a scene object's transform moves a mesh: p -> R (s p) + t, normals turned
+/// (and flipped by a negative scale), radii times |s|.
+void transform(PointCloud& cloud, double scale, const Vec3& rotate_deg, const Vec3& translate);
 
 /// A binary little-endian PLY of the cloud: x y z nx ny nz (float), red green blue (uchar,
 /// sRGB-encoded), radius (float). Written whole or not at all.

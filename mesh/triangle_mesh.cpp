@@ -93,11 +93,15 @@ void compute_normals(TriangleMesh& mesh) {
     }
 }
 
-void transform(TriangleMesh& mesh, double scale, const Vec3& rotate_deg, const Vec3& translate) {
+Mat3 rotation_from_degrees(const Vec3& rotate_deg) {
   const Vec3 rad = rotate_deg * M_PI / 180;
-  const Mat3 r = (Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rad.y(), Vec3::UnitY()) *
-                  Eigen::AngleAxisd(rad.x(), Vec3::UnitX()))
-                     .toRotationMatrix();
+  return (Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rad.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rad.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+void transform(TriangleMesh& mesh, double scale, const Vec3& rotate_deg, const Vec3& translate) {
+  const Mat3 r = rotation_from_degrees(rotate_deg);
   for (Vec3& p : mesh.positions) p = r * (p * scale) + translate;
   for (auto& corners : mesh.normals)
     for (Vec3& n : corners) n = (r * n).normalized();

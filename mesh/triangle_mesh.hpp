@@ -51,6 +51,8 @@ bool is_closed(const TriangleMesh& mesh);
 void compute_normals(TriangleMesh& mesh);
 
 /// p' = R p s + t, with R = Rz Ry Rx (rotate about x, then y, then z; degrees); normals by R.
+/// The scene's rotation of an object: about z, then y, then x (rotate_deg's order of application is x, y, z).
+Mat3 rotation_from_degrees(const Vec3& rotate_deg);
 void transform(TriangleMesh& mesh, double scale, const Vec3& rotate_deg, const Vec3& translate);
 
 /// Per-face tangent frame T = dp/du (3x2, world units per texel) for a texture of the given

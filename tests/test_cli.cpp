@@ -232,6 +232,9 @@ TEST_CASE("splat points samples a scene's mesh into a cloud that reads back whol
   CHECK(ok.err.find("points: 34835 surfels from object 0") != std::string::npos);
   const PointCloud c = read_point_cloud(d + "/bunny.ply");
   CHECK(c.size() == 34835);
+  // scenes/bunny-points.ply is this command's output, and stays so.
+  CHECK(test::read_file(d + "/bunny.ply") ==
+        test::read_file(std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-points.ply"));
   const test::RunResult bad = test::run_tool("points " + scene + " -o " + d + "/bunny.txt");
   CHECK(bad.exit_code == 2);
   CHECK(bad.err.find("does not end in .ply") != std::string::npos);

@@ -12,7 +12,9 @@
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
+#include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
+#include "splat/scene/scene_boundary.hpp"
 #include "splat/scene/scene_points.hpp"
 
 using namespace splat;
@@ -128,7 +130,7 @@ TEST_CASE("normals estimated from the neighbours lie along a sphere's radius, al
   const PointCloud c = read_point_cloud(write_text("sphere.xyz", xyz), &report);
   CHECK(report.format == "xyz");
   CHECK(report.normals == "estimated (k = 12)");
-  CHECK(report.radii == "spacing (k = 8)");
+  CHECK(report.radii == "spacing (k = 6)");
   double worst = 1, inward = 0;
   for (int i = 0; i < n; ++i) {
     const double d = c.normal[i].dot(p[i].normalized());
@@ -137,10 +139,12 @@ TEST_CASE("normals estimated from the neighbours lie along a sphere's radius, al
   }
   CHECK(worst > std::cos(5 * M_PI / 180));  // within 5 degrees of the radius
   CHECK(inward == 0);                       // one orientation, outwards
-  // The spacing: a Fibonacci sphere of n points has about sqrt(4 pi / n) = 0.079 between them.
+  // The spacing: a Fibonacci sphere of n points is nearly hexagonal, sqrt(4 pi / n) = 0.079 of
+  // area per point's side; its 6th nearest lies about 1.3 of that away.
   double mean = 0;
   for (double r : c.radius) mean += r / n;
-  CHECK(mean == doctest::Approx(1.2 * std::sqrt(4 * M_PI / n)).epsilon(0.15));
+  MESSAGE("Fibonacci sphere: mean radius " << mean);
+  CHECK(mean == doctest::Approx(1.3 * std::sqrt(4 * M_PI / n)).epsilon(0.05));
 }
 
 TEST_CASE("the bunny's vertices get normals that agree with its faces, all turned outwards") {
@@ -182,20 +186,101 @@ TEST_CASE("surfels from a textured mesh: one a vertex, outward normals, the text
     mean += c.color[i].x() / c.size();
   }
   for (size_t i = 0; i < c.size(); ++i) spread = std::max(spread, std::abs(c.color[i].x() - mean));
-  // Inside, 8 neighbours at 0.1 and 0.14: the disc's radius is 0.121, its diameter 15 texels
-  // over checks of 4: each color is near the checker's mean, 0.5, not a check's 0 or 1.
-  CHECK(c.radius[60] == doctest::Approx(0.1 * (4 + 4 * std::sqrt(2.0)) / 8).epsilon(1e-6));
+  // Inside, the 6th nearest at 0.141: the disc's diameter is 18 texels over checks of 4, so each
+  // color is near the checker's mean, 0.5, not a check's 0 or 1.
+  CHECK(c.radius[60] == doctest::Approx(0.1 * std::sqrt(2.0)).epsilon(1e-6));
   CHECK(mean == doctest::Approx(0.5).epsilon(0.05));
   CHECK(spread < 0.2);
 }
 
-TEST_CASE("radii from the spacing of a square lattice: the mean of the 8 nearest, 1.21 h") {
+TEST_CASE("the bunny as a surfel cloud: no holes, the mesh's silhouette and shading, any thread count") {
+  // The bunny mesh under a white texture, rendered backward, against the cloud `splat points`
+  // makes of it (one surfel a vertex, radii the 6th neighbour's distance, white), splatted
+  // forward with ewa:
+  // the colours are white on both sides, so what is compared is coverage and shading.
+  const std::string camera =
+      R"("camera": {"eye": [0.45, 0.5, 3.9], "target": [0.02, -0.06, 0], "fov_y_deg": 40, "width": 512,
+                    "height": 512, "near": 0.01}, "shading": {"model": "lambert", "light_dir": [0.3, 0.8, 0.5],
+                    "ambient": 0.25}, "render": {"filter": "ewa"})";
+  const Scene mesh_scene =
+      parse_scene_text("{" + camera +
+                           R"(, "objects": [{"mesh": {"file": "/usr/share/glmark2/models/bunny.obj"},
+                            "uv": {"source": "spherical"},
+                            "texture": {"procedural": "constant", "color": [1, 1, 1]}}]})",
+                       "bunny-mesh.json");
+  const std::string cloud_file = test::temp_folder("bunny-cloud") + "/bunny.ply";
+  write_point_cloud_ply(cloud_file, surfels_from_object(build_objects(mesh_scene)[0]));
+  const Scene cloud_scene = parse_scene_text(
+      "{" + camera + R"(, "objects": [{"points": {"file": ")" + cloud_file + R"("}}]})", "bunny-points.json");
+  SceneRenderOptions o;
+  o.quiet = true;
+  const SceneRender mesh = render_scene(mesh_scene, Mapping::backward, o);
+  o.threads = 1;
+  const SceneRender one = render_scene(cloud_scene, Mapping::forward, o);
+  o.threads = 2;
+  const SceneRender cloud = render_scene(cloud_scene, Mapping::forward, o);
+  CHECK(test::max_abs_diff(one.color, cloud.color) == 0.0);
+  CHECK(one.weight == cloud.weight);
+
+  const int w = 512, h = 512;
+  const std::vector<float> edge = depth_boundary_distance(mesh.depth, w, h);
+  uint64_t both = 0, either = 0, interior = 0, holes = 0;
+  double se = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const bool m = std::isfinite(mesh.depth[i]), c = cloud.count[i] > 0 && cloud.weight[i] >= 0.5f;
+      both += m && c, either += m || c;
+      if (!m || edge[i] <= 4) continue;
+      ++interior;
+      holes += cloud.weight[i] < 0.5f;
+      const double d = cloud.color.at(x, y).g - mesh.color.at(x, y).g;
+      se += d * d;
+    }
+  const double iou = static_cast<double>(both) / either, psnr = 10 * std::log10(interior / se);
+  MESSAGE(
+      fmt::format("bunny cloud: coverage IoU {:.4f}; interior {} px, {} below weight 0.5, shading {:.2f} dB",
+                  iou, interior, holes, psnr));
+  CHECK(iou >= 0.97);
+  CHECK(holes == 0);
+  CHECK(psnr >= 26);
+}
+
+TEST_CASE("a points object takes no texture, and the renderers of meshes refuse it by name") {
+  const std::string cloud = write_text("c.xyz", "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0 0 0 1\n");
+  const std::string head = R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "width": 32, "height": 32},
+                                "objects": [{"points": {"file": ")" +
+                           cloud + "\"}";
+  try {
+    parse_scene_text(head + R"(, "texture": {"procedural": "checker"}}]})", "t.json");
+    FAIL("a points object took a texture");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) ==
+          "t.json:/objects/0/texture: a points object has no texture: its surfels carry their colors");
+  }
+  const Scene s = parse_scene_text(head + "}]}", "p.json");
+  SceneRenderOptions o;
+  o.quiet = true;
+  try {
+    render_scene(s, Mapping::backward, o);
+    FAIL("backward mapping rendered a cloud");
+  } catch (const UsageError& e) {
+    CHECK(std::string(e.what()) ==
+          "p.json:/objects/0/points: backward mapping renders meshes only: render the point cloud with "
+          "--mapping forward");
+  }
+  const SceneRender r = render_scene(s, Mapping::forward, o);
+  CHECK(r.stats["objects"][0]["points"] == 4);
+  CHECK(r.stats["objects"][0]["radii"] == "spacing (k = 6)");
+}
+
+TEST_CASE("radii from the spacing of a square lattice: the 6th nearest, sqrt(2) h") {
   std::vector<Vec3> p;
   const double h = 0.1;
   for (int j = 0; j < 20; ++j)
     for (int i = 0; i < 20; ++i) p.emplace_back(i * h, j * h, 0);
   const std::vector<double> r = estimate_radii(p);
-  CHECK(r[10 * 20 + 10] == doctest::Approx(h * (4 + 4 * std::sqrt(2.0)) / 8).epsilon(1e-9));
+  CHECK(r[10 * 20 + 10] == doctest::Approx(h * std::sqrt(2.0)).epsilon(1e-9));
 }
 
 TEST_CASE("a written cloud reads back the same, to float precision and 8-bit sRGB") {

@@ -16,6 +16,7 @@
 namespace splat {
 
 SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options) {
+  require_meshes_only(scene, "backward mapping");
   Stopwatch total;
   PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
   const Camera& camera = prepared.camera;

@@ -17,6 +17,7 @@
 #include "splat/forward/scene_forward.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/forward/surface_samples.hpp"
+#include "splat/forward/surfel_samples.hpp"
 #include "splat/scene/scene_boundary.hpp"
 #include "splat/scene/scene_objects.hpp"
 #include "splat/scene/shading.hpp"
@@ -137,6 +138,12 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
 
+  // Point clouds' discs join the meshes' depth pass (visibility splatting), so clouds and meshes
+  // hide one another.
+  Stopwatch surfel_depth_clock;
+  surfel_depth_pass(objects, camera, g.depth);
+  const double surfel_depth_seconds = surfel_depth_clock.seconds();
+
   // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
   // never all held: the render keeps one set of per-pixel sums and one wave of samples.
   Stopwatch sample_clock;
@@ -153,6 +160,13 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                            splatter.add(parts);
                            splat_seconds += clock.seconds();
                          });
+  auto to_splatter = [&](std::span<const std::span<const Splat>> parts) {
+    Stopwatch clock;
+    for (const auto& part : parts) splat_count += part.size();
+    splatter.add(parts);
+    splat_seconds += clock.seconds();
+  };
+  stream_surfels(objects, camera, sampling, samples.maps, samples.counts, to_splatter);
   Stopwatch finish_clock;
   SplatResult sr = splatter.finish(background);
   splat_seconds += finish_clock.seconds();
@@ -214,7 +228,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"objects", object_sample_stats(objects, samples.counts)},
                {"seconds",
                 {{"setup", prepared.setup_seconds},
-                 {"raster", prepared.raster_seconds},
+                 {"raster", prepared.raster_seconds + surfel_depth_seconds},
                  {"samples", sample_seconds},
                  {"splat", splat_seconds},
                  {"shade", shade_seconds},

@@ -457,8 +457,8 @@ struct FaceSampler {
   }
 };
 
-// The face's exact map (Eq. 1): with M = K [P0 P1 P2] (camera space) and U its corners' texels,
-// (s w, t w, w) = [U; 1] M^-1 (x, y, 1), and w = 1 / depth.
+}  // namespace
+
 bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], FaceMap& map) {
   Mat3 m, uv;
   for (int c = 0; c < 3; ++c) {
@@ -473,8 +473,6 @@ bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], Face
   map.near = camera.spec().near;
   return map.to_texture.allFinite() && map.to_screen.allFinite();
 }
-
-}  // namespace
 
 int quadtree_levels(const Texture& texture) {
   int levels = 0;
@@ -689,7 +687,7 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
                             const SampleSink& sink) {
   SamplingPlan plan;
   for (const SceneObject& o : objects)
-    plan.object_levels.push_back(options.pyramid ? quadtree_levels(o.texture) : 0);
+    plan.object_levels.push_back(options.pyramid && !o.is_points ? quadtree_levels(o.texture) : 0);
   survey_faces(objects, camera, options, threads, plan);
   plan_jobs(objects, plan);
   plan_waves(plan);

@@ -72,6 +72,11 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
                             const SampleOptions& options, int threads, SurfaceSamples& out,
                             const SampleSink& sink);
 
+/// The exact map of a plane through p with texel coordinates u at its three points (Eq. 1): with
+/// M = K [P0 P1 P2] (camera space) and U the points' texels, (s w, t w, w) = [U; 1] M^-1 (x, y, 1),
+/// and w = 1 / depth. False if the points or their texels are degenerate.
+bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], FaceMap& map);
+
 /// Levels 0..L usable by the quadtree: both sizes divisible by 2^L, so a level's texels tile the
 /// level-0 lattice exactly (and wrap addressing repeats at every level).
 int quadtree_levels(const Texture& texture);

@@ -174,6 +174,7 @@ class PixelFilterSums {
 }  // namespace
 
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
+  require_meshes_only(scene, "the reference");
   Stopwatch total;
   // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
   // samples and G-buffer (24), the center pass and the outputs (about 40).

@@ -91,7 +91,20 @@ Spec spec_from(JsonReader& r, const std::string& kind) {
 ObjectDesc parse_object(JsonReader r, const std::string& file) {
   ObjectDesc o;
   o.where = r.where();
-  {
+  if (r.has("points")) {
+    // A cloud carries its own colors and its surfels' frames: nothing to texture or unwrap.
+    for (const char* key : {"mesh", "uv", "texture", "address"})
+      if (r.has(key))
+        input_error(r.where(key), "a points object has no {}: its surfels carry their colors", key);
+    JsonReader c = r.child("points");
+    r.mark("points");
+    o.points.given = true;
+    o.points.where = c.where();
+    o.points.file = resolve(c.text("file", ""), file);
+    if (c.text("file", "").empty()) input_error(c.where("file"), "required: the cloud's file (.ply or .xyz)");
+    c.finish();
+  }
+  if (!o.points.given) {
     JsonReader m = r.child("mesh");
     r.mark("mesh");
     o.mesh.where = m.where();
@@ -112,6 +125,10 @@ ObjectDesc parse_object(JsonReader r, const std::string& file) {
     o.rotate_deg = t.vec3("rotate_deg", Vec3::Zero());
     o.translate = t.vec3("translate", Vec3::Zero());
     t.finish();
+  }
+  if (o.points.given) {
+    r.finish();
+    return o;
   }
   if (r.has("uv")) {
     JsonReader u = r.child("uv");

@@ -33,8 +33,16 @@ struct TextureSource {
   std::string where;
 };
 
+/// A surfel cloud (docs/points.md): `"points": {"file": "x.ply"}` in place of a mesh.
+struct PointsSource {
+  bool given = false;
+  std::string file;  ///< resolved against the scene's folder
+  std::string where;
+};
+
 struct ObjectDesc {
   MeshSource mesh;
+  PointsSource points;  ///< given: the object is a cloud, and mesh, uv, texture and address are unused
   double scale = 1;
   Vec3 rotate_deg = Vec3::Zero(), translate = Vec3::Zero();
   UvSpec uv;

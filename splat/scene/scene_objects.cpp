@@ -112,6 +112,15 @@ void gltf_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
 std::vector<SceneObject> build_objects(const Scene& scene) {
   std::vector<SceneObject> objects;
   for (const ObjectDesc& d : scene.objects) {
+    if (d.points.given) {
+      SceneObject o;
+      o.where = d.where;
+      o.is_points = true;
+      o.cloud = read_point_cloud(d.points.file, &o.cloud_report);
+      transform(o.cloud, d.scale, d.rotate_deg, d.translate);
+      objects.push_back(std::move(o));
+      continue;
+    }
     if (d.mesh.is_file && is_gltf_file(d.mesh.file)) {
       gltf_objects(d, objects);
       continue;
@@ -175,7 +184,21 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
   raster_seconds = raster.seconds();
 }
 
+void require_meshes_only(const Scene& scene, const std::string& what) {
+  for (const ObjectDesc& d : scene.objects)
+    if (d.points.given)
+      usage_error(d.points.where, "{} renders meshes only: render the point cloud with --mapping forward",
+                  what);
+}
+
 nlohmann::json object_stats(const SceneObject& o) {
+  if (o.is_points)
+    return {{"where", o.where},
+            {"points", o.cloud.size()},
+            {"format", o.cloud_report.format},
+            {"normals", o.cloud_report.normals},
+            {"colors", o.cloud_report.colors},
+            {"radii", o.cloud_report.radii}};
   return {{"where", o.where},
           {"mesh", o.mesh.to_string()},
           {"faces_read", o.report.faces_read},

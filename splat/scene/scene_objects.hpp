@@ -11,6 +11,7 @@
 
 #include "core/filter.hpp"
 #include "mesh/camera.hpp"
+#include "mesh/point_cloud.hpp"
 #include "mesh/raster.hpp"
 #include "mesh/triangle_mesh.hpp"
 #include "splat/scene/scene.hpp"
@@ -18,10 +19,14 @@
 namespace splat {
 
 struct SceneObject {
-  TriangleMesh mesh;
+  TriangleMesh mesh;  ///< empty for a cloud
   MeshReport report;
-  Texture texture;
+  Texture texture;  ///< none for a cloud
   std::string where;
+  /// A points object (docs/points.md): the surfels in world space, and what their file held.
+  bool is_points = false;
+  PointCloud cloud;
+  PointCloudReport cloud_report;
 };
 
 std::vector<SceneObject> build_objects(const Scene& scene);
@@ -41,6 +46,10 @@ struct PreparedScene {
   GBuffer gbuffer;
   double setup_seconds = 0, raster_seconds = 0;
 };
+
+/// A usage error at the first points object of the scene, for the renderers that draw meshes only
+/// (backward mapping, the reference): `what` names the renderer.
+void require_meshes_only(const Scene& scene, const std::string& what);
 
 /// The part of an object's stats both mappings report: where it came from, its mesh, what
 /// validation dropped, its texture.

@@ -1,0 +1,139 @@
+#include "splat/forward/surfel_samples.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/footprint.hpp"
+
+namespace splat {
+
+namespace {
+
+// An orthonormal frame of the plane normal to n.
+std::pair<Vec3, Vec3> plane_frame(const Vec3& n) {
+  const Vec3 axis = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = n.cross(axis).normalized();
+  return {e1, n.cross(e1)};
+}
+
+// The surfel's plane map in units of its radius, centred on it; false if the plane is seen
+// edge-on or degenerate.
+bool surfel_map(const Camera& camera, const Vec3& c, const Vec3& e1, const Vec3& e2, double h, FaceMap& map) {
+  const Vec3 p[3] = {c, c + h * e1, c + h * e2};
+  const Vec2 u[3] = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)};
+  return face_map(camera, p, u, map);
+}
+
+bool front_facing(const Camera& camera, const Vec3& c, const Vec3& n) {
+  return n.dot(camera.spec().eye - c) > 0;
+}
+
+}  // namespace
+
+void surfel_depth_pass(const std::vector<SceneObject>& objects, const Camera& camera,
+                       std::vector<float>& depth) {
+  const int w = camera.width(), h = camera.height();
+  const double near = camera.spec().near, reach = 1;  // the disc, in radii
+  for (const SceneObject& o : objects) {
+    if (!o.is_points) continue;
+    const PointCloud& cloud = o.cloud;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const Vec3& c = cloud.position[i];
+      if (!front_facing(camera, c, cloud.normal[i]) || -camera.to_camera(c).z() < near) continue;
+      const auto [e1, e2] = plane_frame(cloud.normal[i]);
+      FaceMap map;
+      if (!surfel_map(camera, c, e1, e2, cloud.radius[i], map)) continue;
+      // The disc's screen box: its square's corners, all in front of the camera, else skipped
+      // (a disc around the camera's own plane is left to the splats' near-plane cut).
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+      bool in_front = true;
+      for (const double a : {-reach, reach})
+        for (const double b : {-reach, reach}) {
+          const Vec3 x = map.to_screen * Vec3(a, b, 1);
+          if (!(x.z() > 0)) in_front = false;
+          x0 = std::min(x0, x.x() / x.z()), x1 = std::max(x1, x.x() / x.z());
+          y0 = std::min(y0, x.y() / x.z()), y1 = std::max(y1, x.y() / x.z());
+        }
+      if (!in_front) continue;
+      const int px0 = std::max(0, static_cast<int>(std::floor(x0))),
+                px1 = std::min(w - 1, static_cast<int>(x1));
+      const int py0 = std::max(0, static_cast<int>(std::floor(y0))),
+                py1 = std::min(h - 1, static_cast<int>(y1));
+      for (int y = py0; y <= py1; ++y)
+        for (int x = px0; x <= px1; ++x) {
+          const Vec3 s = map.to_texture * Vec3(x + 0.5, y + 0.5, 1);  // (u w, v w, w), w = 1 / depth
+          if (!(s.z() > 0)) continue;
+          const double u = s.x() / s.z(), v = s.y() / s.z();
+          if (u * u + v * v > reach * reach) continue;
+          float& d = depth[static_cast<size_t>(y) * w + x];
+          d = std::min(d, static_cast<float>(1 / s.z()));
+        }
+    }
+  }
+}
+
+void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camera,
+                    const SampleOptions& options, std::vector<FaceMap>& maps,
+                    std::vector<SampleCounts>& counts, const SampleSink& sink) {
+  constexpr size_t kWave = 1 << 15;
+  SplatList wave;
+  wave.reserve(kWave);
+  auto flush = [&] {
+    if (wave.empty()) return;
+    const std::span<const Splat> part(wave.data(), wave.size());
+    sink(std::span<const std::span<const Splat>>(&part, 1));
+    wave.clear();
+  };
+  const Mat3 k = camera.k();
+  for (size_t o = 0; o < objects.size(); ++o) {
+    if (!objects[o].is_points) continue;
+    const PointCloud& cloud = objects[o].cloud;
+    SampleCounts& n = counts[o];
+    if (n.by_level.empty()) n.by_level.assign(1, 0);
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      ++n.made;
+      const Vec3& c = cloud.position[i];
+      const Vec3 pc = camera.to_camera(c);
+      if (-pc.z() < camera.spec().near) {
+        ++n.behind;
+        continue;
+      }
+      if (!front_facing(camera, c, cloud.normal[i])) {
+        ++n.back_facing;
+        continue;
+      }
+      const double h = cloud.radius[i];
+      const auto [e1, e2] = plane_frame(cloud.normal[i]);
+      Eigen::Matrix<double, 3, 2> t;
+      t << h * e1, h * e2;
+      const Mat2 a = camera.projection_jacobian_at(pc) * t;  // pixels per radius
+      FaceMap map;
+      if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite() || !surfel_map(camera, c, e1, e2, h, map)) {
+        ++n.degenerate;
+        continue;
+      }
+      ++n.by_level[0];
+      bool clamped = false;
+      const Mat2 jac = clamp_footprint(a.inverse(), options.max_footprint, &clamped);
+      n.footprint_caps += clamped;
+      const Vec3 x = k * pc;
+      Splat s{};
+      s.x = static_cast<float>(x.x() / x.z()), s.y = static_cast<float>(x.y() / x.z());
+      s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
+      s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
+      const Vec3f& color = cloud.color[i];
+      s.color = {color.x(), color.y(), color.z(), 1};
+      const Vec3& nrm = cloud.normal[i];
+      s.nx = static_cast<float>(nrm.x()), s.ny = static_cast<float>(nrm.y()),
+      s.nz = static_cast<float>(nrm.z());
+      s.face = static_cast<int32_t>(maps.size());
+      maps.push_back(map);
+      s.u = 0, s.v = 0, s.texel = 1, s.share = 1;
+      wave.push_back(s);
+      if (wave.size() == kWave) flush();
+    }
+  }
+  flush();
+}
+
+}  // namespace splat
