@@ -128,7 +128,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const Filter& filter = *prepared.filter;
   require_splattable(filter, prepared.filter_spec, prepared.filter_where);
   const std::vector<SceneObject>& objects = prepared.objects;
-  GBuffer& g = prepared.gbuffer;  // the depth pass: mesh-depth visibility, and coverage
+  GBuffer& g = prepared.gbuffer;  // the depth pass (clouds' discs in it): mesh-depth visibility, and coverage
   // Splatting needs only the visible depth: the faces seen go now, not after the render.
   std::vector<int32_t>().swap(g.face);
   std::vector<ScreenFace>().swap(g.faces);
@@ -137,12 +137,6 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const SplatOptions so = splat_options(scene, options.threads);
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
-
-  // Point clouds' discs join the meshes' depth pass (visibility splatting), so clouds and meshes
-  // hide one another.
-  Stopwatch surfel_depth_clock;
-  surfel_depth_pass(objects, camera, g.depth);
-  const double surfel_depth_seconds = surfel_depth_clock.seconds();
 
   // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
   // never all held: the render keeps one set of per-pixel sums and one wave of samples.
@@ -228,7 +222,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"objects", object_sample_stats(objects, samples.counts)},
                {"seconds",
                 {{"setup", prepared.setup_seconds},
-                 {"raster", prepared.raster_seconds + surfel_depth_seconds},
+                 {"raster", prepared.raster_seconds},
                  {"samples", sample_seconds},
                  {"splat", splat_seconds},
                  {"shade", shade_seconds},

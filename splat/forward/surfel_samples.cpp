@@ -30,48 +30,6 @@ bool front_facing(const Camera& camera, const Vec3& c, const Vec3& n) {
 
 }  // namespace
 
-void surfel_depth_pass(const std::vector<SceneObject>& objects, const Camera& camera,
-                       std::vector<float>& depth) {
-  const int w = camera.width(), h = camera.height();
-  const double near = camera.spec().near, reach = 1;  // the disc, in radii
-  for (const SceneObject& o : objects) {
-    if (!o.is_points) continue;
-    const PointCloud& cloud = o.cloud;
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      const Vec3& c = cloud.position[i];
-      if (!front_facing(camera, c, cloud.normal[i]) || -camera.to_camera(c).z() < near) continue;
-      const auto [e1, e2] = plane_frame(cloud.normal[i]);
-      FaceMap map;
-      if (!surfel_map(camera, c, e1, e2, cloud.radius[i], map)) continue;
-      // The disc's screen box: its square's corners, all in front of the camera, else skipped
-      // (a disc around the camera's own plane is left to the splats' near-plane cut).
-      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-      bool in_front = true;
-      for (const double a : {-reach, reach})
-        for (const double b : {-reach, reach}) {
-          const Vec3 x = map.to_screen * Vec3(a, b, 1);
-          if (!(x.z() > 0)) in_front = false;
-          x0 = std::min(x0, x.x() / x.z()), x1 = std::max(x1, x.x() / x.z());
-          y0 = std::min(y0, x.y() / x.z()), y1 = std::max(y1, x.y() / x.z());
-        }
-      if (!in_front) continue;
-      const int px0 = std::max(0, static_cast<int>(std::floor(x0))),
-                px1 = std::min(w - 1, static_cast<int>(x1));
-      const int py0 = std::max(0, static_cast<int>(std::floor(y0))),
-                py1 = std::min(h - 1, static_cast<int>(y1));
-      for (int y = py0; y <= py1; ++y)
-        for (int x = px0; x <= px1; ++x) {
-          const Vec3 s = map.to_texture * Vec3(x + 0.5, y + 0.5, 1);  // (u w, v w, w), w = 1 / depth
-          if (!(s.z() > 0)) continue;
-          const double u = s.x() / s.z(), v = s.y() / s.z();
-          if (u * u + v * v > reach * reach) continue;
-          float& d = depth[static_cast<size_t>(y) * w + x];
-          d = std::min(d, static_cast<float>(1 / s.z()));
-        }
-    }
-  }
-}
-
 void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camera,
                     const SampleOptions& options, std::vector<FaceMap>& maps,
                     std::vector<SampleCounts>& counts, const SampleSink& sink) {

@@ -8,21 +8,15 @@
 /// normalization and the shading are the texels' own.
 ///
 /// Visibility splatting (Pfister et al. 2000; Botsch et al. 2004's first pass): each front-facing
-/// disc, |u| <= 1, writes its exact depth into the depth pass (the nearest at each
-/// pixel, beside the meshes' own), and the splats then count within render.depth_tolerance of it:
-/// the epsilon of the z-buffer is the tolerance, relative to the depth.
+/// disc writes its exact depth (the ray-disc hit, mesh/surfel_raster.hpp) into the depth pass
+/// (PreparedScene), the nearest at each pixel beside the meshes' own, and the splats then count
+/// within render.depth_tolerance of it: the z-buffer's epsilon is the tolerance, relative to depth.
 
 #include <vector>
 
 #include "splat/forward/surface_samples.hpp"
 
 namespace splat {
-
-/// The nearest front-facing disc of every points object at each pixel center, into `depth`
-/// (camera depth, +inf where none; kept where a mesh is nearer). One thread: a minimum is the
-/// same in any order, and the pass is a small part of a render.
-void surfel_depth_pass(const std::vector<SceneObject>& objects, const Camera& camera,
-                       std::vector<float>& depth);
 
 /// The splats of every points object, in order (objects, surfels), to `sink` in waves; their face
 /// maps appended to `maps` before each wave; culls (behind the near plane, back-facing,

@@ -13,6 +13,7 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "mesh/raster.hpp"
+#include "mesh/surfel_raster.hpp"
 #include "splat/backward/mesh_map.hpp"
 #include "splat/scene/scene_objects.hpp"
 #include "splat/scene/shading.hpp"
@@ -69,16 +70,44 @@ std::vector<float> undersampled_pixels(const PreparedScene& prepared,
   return undersampled;
 }
 
+// The nearest disc of every points object (the ray-disc hits of mesh/surfel_raster.hpp); empty
+// sizes if the scene has none.
+SurfelRaster surfels_seen(const PreparedScene& prepared, const Camera& camera, int threads) {
+  SurfelRaster r;
+  for (size_t o = 0; o < prepared.objects.size(); ++o) {
+    if (!prepared.objects[o].is_points) continue;
+    if (r.depth.empty()) r = empty_surfel_raster(camera);
+    rasterize_surfels(camera, prepared.objects[o].cloud, static_cast<int32_t>(o), r, threads);
+  }
+  return r;
+}
+
 // One stratum's pass: each pixel of the shifted camera's G-buffer g shaded at its center through
-// the exact map, the texture reconstructed there; the background where nothing is hit.
-void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuffer& g,
-                   const std::vector<Homography>& maps, const SupersampleFilter& sampler,
-                   const Rgba& background, int threads, Image& samples) {
+// the exact map, the texture reconstructed there; where a surfel's disc is nearer (s), its color
+// shaded at its normal; the background where nothing is hit.
+void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuffer& g, const SurfelRaster& s,
+                   const Camera& camera, const std::vector<Homography>& maps,
+                   const SupersampleFilter& sampler, const Rgba& background, int threads, Image& samples) {
   const int w = samples.width(), h = samples.height();
+  const Mat3 k_inv = camera.k().inverse();
+  Mat3 to_world;  // camera -> world rotation, from the camera's own map
+  for (int c = 0; c < 3; ++c) to_world.col(c) = camera.to_camera(scene.camera.eye + Vec3::Unit(c));
+  to_world.transposeInPlace();
   in_arena(threads, [&] {
     tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         const int32_t f = g.face_at(x, y);
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (!s.depth.empty() && s.surfel[i] >= 0 && !(g.depth[i] <= s.depth[i])) {
+          const PointCloud& cloud = prepared.objects[s.object[i]].cloud;
+          const Vec3f& albedo = cloud.color[s.surfel[i]];
+          const Vec3 to_viewer = -(to_world * (k_inv * Vec3(x + 0.5, y + 0.5, 1))).normalized();
+          Rgba c = shade({albedo.x(), albedo.y(), albedo.z(), 1}, cloud.normal[s.surfel[i]], to_viewer,
+                         scene.shading);
+          c.a = 1.0f;
+          samples.at(x, y) = c;
+          continue;
+        }
         if (f < 0) {
           samples.at(x, y) = background;
           continue;
@@ -174,7 +203,6 @@ class PixelFilterSums {
 }  // namespace
 
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
-  require_meshes_only(scene, "the reference");
   Stopwatch total;
   // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
   // samples and G-buffer (24), the center pass and the outputs (about 40).
@@ -199,6 +227,12 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   out.covered.resize(pixels);
   out.depth = center.depth;
   for (size_t i = 0; i < pixels; ++i) out.covered[i] = center.face[i] >= 0;
+  const SurfelRaster center_surfels = surfels_seen(prepared, prepared.camera, threads);
+  for (size_t i = 0; i < pixels && !center_surfels.depth.empty(); ++i)
+    if (center_surfels.surfel[i] >= 0) {
+      out.covered[i] = 1;
+      out.depth[i] = std::min(out.depth[i], center_surfels.depth[i]);
+    }
 
   out.undersampled = undersampled_pixels(prepared, sizes, n);
   for (float u : out.undersampled) out.undersampled_pixels += u > 0;
@@ -215,14 +249,17 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
       const Vec2 offset((a + stratum_jitter(2 * k)) / n - 0.5, (b + stratum_jitter(2 * k + 1)) / n - 0.5);
       Stopwatch raster_clock;
       RasterStats rs;
-      const GBuffer g = rasterize(prepared.camera.shifted(offset), prepared.meshes, rs);
+      const Camera shifted = prepared.camera.shifted(offset);
+      const GBuffer g = rasterize(shifted, prepared.meshes, rs);
+      const SurfelRaster surfels = surfels_seen(prepared, shifted, threads);
       const std::vector<Homography> maps = face_homographies(g, prepared.meshes, sizes);
       raster_seconds += raster_clock.seconds();
       if (k == 0) raster_stats = rs;
 
       Stopwatch sample_clock;
-      shade_stratum(scene, prepared, g, maps, sampler, background, threads, samples);
-      for (size_t i = 0; i < pixels; ++i) (g.face[i] >= 0 ? hits : misses) += 1;
+      shade_stratum(scene, prepared, g, surfels, shifted, maps, sampler, background, threads, samples);
+      for (size_t i = 0; i < pixels; ++i)
+        (g.face[i] >= 0 || (!surfels.surfel.empty() && surfels.surfel[i] >= 0) ? hits : misses) += 1;
       sample_seconds += sample_clock.seconds();
 
       Stopwatch reduce_clock;

@@ -32,7 +32,8 @@ struct SceneObject {
 std::vector<SceneObject> build_objects(const Scene& scene);
 
 /// What both mappings start from: the camera, the filter SPEC in force (the override if given,
-/// else the scene's render.filter), the objects, and the mesh's depth pass, with their times.
+/// else the scene's render.filter), the objects, and the depth pass (the meshes' raster, with
+/// point clouds' nearest discs in its depths), with their times.
 struct PreparedScene {
   PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where,
                 int threads = 0);
@@ -47,8 +48,8 @@ struct PreparedScene {
   double setup_seconds = 0, raster_seconds = 0;
 };
 
-/// A usage error at the first points object of the scene, for the renderers that draw meshes only
-/// (backward mapping, the reference): `what` names the renderer.
+/// A usage error at the first points object of the scene, for a renderer that draws meshes only
+/// (backward mapping): `what` names the renderer.
 void require_meshes_only(const Scene& scene, const std::string& what);
 
 /// The part of an object's stats both mappings report: where it came from, its mesh, what

@@ -1,0 +1,31 @@
+#pragma once
+/// The nearest surfel disc at each pixel center (docs/points.md): the ray through the center of
+/// pixel (x, y) against every front-facing disc |q - c| <= r on the plane n.(q - c) = 0, the
+/// nearest hit kept. The forward renderer's visibility splatting takes its depth; the reference
+/// takes its surfel, per stratum, as it takes a mesh's visible face.
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/camera.hpp"
+#include "mesh/point_cloud.hpp"
+
+namespace splat {
+
+struct SurfelRaster {
+  int width = 0, height = 0;
+  std::vector<float> depth;     ///< d = -z in camera space; +inf where no disc is hit
+  std::vector<int32_t> object;  ///< the index given with the cloud, -1 where none
+  std::vector<int32_t> surfel;  ///< the surfel's index in its cloud
+};
+
+/// An empty raster of the camera's size.
+SurfelRaster empty_surfel_raster(const Camera& camera);
+
+/// Adds the cloud's discs (tagged `object`) to the raster, a nearer hit replacing a farther one;
+/// at equal depth the earlier object and surfel stay, so the raster is the same for any order of
+/// rows. Discs facing away or reaching behind the near plane are left out.
+void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t object, SurfelRaster& raster,
+                       int threads = 0);
+
+}  // namespace splat
