@@ -12,6 +12,7 @@
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
+#include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_boundary.hpp"
@@ -272,6 +273,46 @@ TEST_CASE("a points object takes no texture, and the renderers of meshes refuse 
   const SceneRender r = render_scene(s, Mapping::forward, o);
   CHECK(r.stats["objects"][0]["points"] == 4);
   CHECK(r.stats["objects"][0]["radii"] == "spacing (k = 6)");
+}
+
+TEST_CASE("a cloud and a mesh hide one another, and the reference supersamples the cloud's discs") {
+  // A white sphere's cloud (splat points of a 64 x 32 sphere) at the origin, a red plane facing
+  // the camera at z = -0.5 behind it, and the same plane moved to z = +2, in front of it.
+  const std::string camera =
+      R"("camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov_y_deg": 40, "width": 128, "height": 128},
+         "shading": {"model": "none"}, "render": {"filter": "ewa"})";
+  const Scene sphere = parse_scene_text(
+      "{" + camera + R"(, "objects": [{"mesh": {"shape": "sphere", "radius": 1, "segments": [64, 32]},
+          "uv": {"source": "spherical"}, "texture": {"procedural": "constant", "color": [1, 1, 1]}}]})",
+      "sphere.json");
+  const std::string cloud = test::temp_folder("cloud-and-mesh") + "/sphere.ply";
+  write_point_cloud_ply(cloud, surfels_from_object(build_objects(sphere)[0]));
+  auto scene = [&](double plane_z) {
+    return parse_scene_text("{" + camera + R"(, "objects": [{"points": {"file": ")" + cloud + R"("}},
+            {"mesh": {"shape": "plane", "size": [6, 6]}, "texture": {"procedural": "constant", "color": [1, 0, 0]},
+             "transform": {"rotate_deg": [90, 0, 0], "translate": [0, 0, )" +
+                                std::to_string(plane_z) + "]}}]}",
+                            "mixed.json");
+  };
+  SceneRenderOptions o;
+  o.quiet = true;
+  const SceneRender behind = render_scene(scene(-0.5), Mapping::forward, o);
+  const SceneRender front = render_scene(scene(2.0), Mapping::forward, o);
+  const Rgba center = behind.color.at(64, 64), corner = behind.color.at(4, 4),
+             hidden = front.color.at(64, 64);
+  CHECK(center.g == doctest::Approx(1.0).epsilon(0.02));  // the cloud, in front of the plane
+  CHECK(corner.r == doctest::Approx(1.0).epsilon(0.02));  // the plane around it
+  CHECK(corner.g == doctest::Approx(0.0).epsilon(0.02));
+  CHECK(hidden.g == doctest::Approx(0.0).epsilon(0.02));  // the plane, in front of the cloud
+  CHECK(hidden.r == doctest::Approx(1.0).epsilon(0.02));
+  // The reference of the cloud in front: its discs, white, where the splats are.
+  ReferenceOptions ro;
+  ro.spp = 4;
+  ro.quiet = true;
+  const ReferenceRender ref = render_reference(scene(-0.5), ro);
+  CHECK(ref.color.at(64, 64).g == doctest::Approx(1.0).epsilon(0.02));
+  CHECK(ref.color.at(4, 4).g == doctest::Approx(0.0).epsilon(0.02));
+  CHECK(ref.covered[64 * 128 + 64] == 1);
 }
 
 TEST_CASE("radii from the spacing of a square lattice: the 6th nearest, sqrt(2) h") {

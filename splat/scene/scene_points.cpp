@@ -1,6 +1,8 @@
 #include "splat/scene/scene_points.hpp"
 
+#include <array>
 #include <cmath>
+#include <map>
 
 #include "core/filter_registry.hpp"
 #include "core/filters/kernel_filter.hpp"
@@ -33,11 +35,28 @@ PointCloud surfels_from_object(const SceneObject& object) {
       used[v] = 1;
     }
   }
+  // A seam or a pole repeats a position under several vertices (a sphere's pole, 64 times): one
+  // surfel for each position, the first vertex's UV, the normals of all its faces.
+  std::map<std::array<double, 3>, size_t> first;
+  std::vector<size_t> kept;
+  for (size_t v = 0; v < n; ++v) {
+    if (!used[v]) continue;
+    const Vec3& p = mesh.positions[v];
+    const auto [it, fresh] = first.try_emplace({p.x(), p.y(), p.z()}, v);
+    if (fresh) {
+      kept.push_back(v);
+    } else {
+      normal[it->second] += normal[v];
+      world_area[it->second] += world_area[v], texel_area[it->second] += texel_area[v];
+    }
+  }
   PointCloud cloud;
-  for (size_t v = 0; v < n; ++v)
-    if (used[v] && normal[v].norm() > 0) {
+  std::vector<size_t> source;  // the vertex of each surfel
+  for (size_t v : kept)
+    if (normal[v].norm() > 0) {
       cloud.position.push_back(mesh.positions[v]);
       cloud.normal.push_back(normal[v].normalized());
+      source.push_back(v);
     }
   cloud.radius = estimate_radii(cloud.position);
   // The color: jsinc over the disc, J = (disc diameter in texels) I.
@@ -46,13 +65,12 @@ PointCloud surfels_from_object(const SceneObject& object) {
   const auto& jsinc = dynamic_cast<const KernelFilter<JsincKernel>&>(*filter);
   GatherScratch scratch;
   FilterStats stats;
-  for (size_t v = 0, i = 0; v < n; ++v) {
-    if (!(used[v] && normal[v].norm() > 0)) continue;
+  for (size_t i = 0; i < source.size(); ++i) {
+    const size_t v = source[i];
     const double texels_per_unit = world_area[v] > 0 ? std::sqrt(texel_area[v] / world_area[v]) : 0;
     const double footprint = std::max(1.0, 2 * cloud.radius[i] * texels_per_unit);
     const Rgba c = jsinc.filter_one(texture, uv[v], footprint * Mat2::Identity(), scratch, stats);
     cloud.color.emplace_back(std::max(c.r, 0.0f), std::max(c.g, 0.0f), std::max(c.b, 0.0f));
-    ++i;
   }
   return cloud;
 }
