@@ -227,8 +227,29 @@ int run_bench_render(const BenchRenderOptions& o) {
         "{:.3g} splats/s ({:.3g}/s with sampling); {:.3g} in view: {:.3g}/s\n",
         big / 2, splats, seconds(r, "splat"), rate, with_sampling, in_view, in_view / seconds(r, "splat"));
     out["forward_splats_per_second"] = rate;
+    out["forward_splat_evaluations_per_second"] =
+        r.stats["kernel_evaluations"].get<double>() / seconds(r, "splat");
     out["forward_splats_per_second_with_sampling"] = with_sampling;
     out["forward_splats_in_view_per_second"] = in_view / seconds(r, "splat");
+  }
+
+  // Surfels per second (docs/points.md): the bunny as its cloud of 34,835 surfels, the same
+  // splatter, 2 threads, beside the texels' rate above.
+  {
+    const Run r =
+        median_run(render("bunny-points", big, "forward", "jsinc:radius=2", 2), "splat", runs, dir, log);
+    const double splats = r.stats["splats"].get<double>();
+    const double rate = splats / seconds(r, "splat");
+    const double evaluations = r.stats["kernel_evaluations"].get<double>() / seconds(r, "splat");
+    // A surfel of the bunny spans many more pixels than a minified texel: the kernel's
+    // evaluations per second compare the two paths' work.
+    std::cout << fmt::format(
+        "forward, 2 threads, bunny-points {}^2, jsinc:radius=2: {:.3g} surfels in {:.3f} s: {:.3g} "
+        "surfels/s, "
+        "{:.3g} kernel evaluations/s\n",
+        big, splats, seconds(r, "splat"), rate, evaluations);
+    out["forward_surfels_per_second"] = rate;
+    out["forward_surfel_evaluations_per_second"] = evaluations;
   }
 
   // 2. Forward against backward on bunny-text, the same kernel; 3. 2 threads against 1.
