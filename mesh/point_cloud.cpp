@@ -485,6 +485,17 @@ std::vector<double> estimate_radii(const std::vector<Vec3>& p, int k) {
   return r;
 }
 
+std::vector<double> estimate_areas(const std::vector<Vec3>& p, int k) {
+  std::vector<std::vector<double>> d;
+  nearest_neighbours(p, k, &d);
+  std::vector<double> a(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double dk = d[i].empty() ? 0 : d[i].back();
+    a[i] = M_PI * dk * dk / (static_cast<double>(d[i].size()) - 0.5);
+  }
+  return a;
+}
+
 PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_out) {
   PointCloudReport report;
   std::string extension = std::filesystem::path(path).extension().string();
@@ -519,6 +530,12 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_ou
                     "its neighbours coincide with it or lie out of range: no spacing to size its disc");
   }
   if (cloud.color.empty()) cloud.color.assign(cloud.size(), Vec3f(1, 1, 1));
+  // Where no density can be had (a lone point, or neighbours coinciding with it), the splat
+  // weighs as its disc's own unit, r^2.
+  cloud.area = estimate_areas(cloud.position);
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (!(cloud.area[i] > 0 && std::isfinite(cloud.area[i])))
+      cloud.area[i] = cloud.radius[i] * cloud.radius[i];
   if (report_out) *report_out = report;
   return cloud;
 }
@@ -528,6 +545,7 @@ void transform(PointCloud& c, double scale, const Vec3& rotate_deg, const Vec3& 
   for (Vec3& p : c.position) p = r * (p * scale) + translate;
   for (Vec3& n : c.normal) n = (r * n).normalized() * (scale < 0 ? -1.0 : 1.0);
   for (double& x : c.radius) x *= std::abs(scale);
+  for (double& x : c.area) x *= scale * scale;
 }
 
 void write_point_cloud_ply(const std::string& path, const PointCloud& c) {

@@ -18,6 +18,9 @@ struct PointCloud {
   std::vector<Vec3> normal;    ///< unit length
   std::vector<Vec3f> color;    ///< linear RGB
   std::vector<double> radius;  ///< the disc's radius, in the file's units
+  /// The surface's area per point, pi d^2 / 15.5 with d the distance to the 16th nearest: what
+  /// one surfel's splat stands for, so that its kernel's weight is scaled to it (docs/points.md).
+  std::vector<double> area;
   size_t size() const { return position.size(); }
 };
 
@@ -26,11 +29,12 @@ struct PointCloudReport {
   std::string format;            ///< "ply ascii", "ply binary_little_endian", "xyz"
   std::string normals = "file";  ///< "file" or "estimated (k = 12)"
   std::string colors = "white";  ///< "uchar, sRGB", "float, linear" or "white"
-  std::string radii;             ///< the property read ("radius", "psz", "scale") or "spacing (k = 6)"
+  std::string radii;             ///< the property read ("radius", "psz", "scale") or "spacing (k = 12)"
 };
 
-/// Neighbours for the estimates: 12 for a normal's plane, the 6th nearest for the spacing.
-constexpr int kNormalNeighbours = 12, kRadiusNeighbours = 6;
+/// Neighbours for the estimates: 12 for a normal's plane, the 12th nearest for the radius, the
+/// 16th for the density.
+constexpr int kNormalNeighbours = 12, kRadiusNeighbours = 12, kAreaNeighbours = 16;
 
 /// Reads path (.ply or .xyz) and completes what it lacks. An InputError names the file and the
 /// line or vertex of anything that cannot be a cloud: no points, a coordinate, normal, color or
@@ -41,14 +45,21 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report = 
 /// Unit normals from the k nearest neighbours, oriented consistently (see the header).
 std::vector<Vec3> estimate_normals(const std::vector<Vec3>& position, int k = kNormalNeighbours);
 
-/// Radii from the spacing: the distance to the k-th nearest neighbour. On a square lattice of
-/// spacing h that is sqrt(2) h, on a hexagonal one h: the discs overlap their neighbours', and a
-/// kernel as wide as the radius leaves no pixel of a surface's interior below weight 0.5 on the
-/// bunny's vertices, where the mean distance to the 8 nearest left 191 (docs/points.md).
+/// Radii from the spacing: the distance to the k-th nearest neighbour, 2 spacings on a square
+/// lattice and sqrt(3) on a hexagonal one. The kernel is as wide as the radius and weighted by the
+/// point's share of the area (estimate_areas), so the weights sum to about 1; kernels this wide
+/// bridge a sparse sampling's gaps: on the bunny's vertices no interior pixel is left below
+/// weight 0.5, where the 6th nearest left 54 and the 10th 2 (docs/points.md).
 std::vector<double> estimate_radii(const std::vector<Vec3>& position, int k = kRadiusNeighbours);
 
+/// The area per point: pi d_k^2 / (k - 1/2), d_k the distance to the k-th nearest (the disc of
+/// radius d_k holds the point, its k - 1 nearer neighbours and about half of those at d_k: on a
+/// square lattice the estimate is 1.01 of the cell, on a hexagonal one 0.94, on a Fibonacci
+/// sphere the areas sum to the sphere's within 1%).
+std::vector<double> estimate_areas(const std::vector<Vec3>& position, int k = kAreaNeighbours);
+
 /// Into the world as a scene object's transform moves a mesh: p -> R (s p) + t, normals turned
-/// (and flipped by a negative scale), radii times |s|.
+/// (and flipped by a negative scale), radii times |s|, areas times s^2.
 void transform(PointCloud& cloud, double scale, const Vec3& rotate_deg, const Vec3& translate);
 
 /// A binary little-endian PLY of the cloud: x y z nx ny nz (float), red green blue (uchar,

@@ -131,7 +131,7 @@ TEST_CASE("normals estimated from the neighbours lie along a sphere's radius, al
   const PointCloud c = read_point_cloud(write_text("sphere.xyz", xyz), &report);
   CHECK(report.format == "xyz");
   CHECK(report.normals == "estimated (k = 12)");
-  CHECK(report.radii == "spacing (k = 6)");
+  CHECK(report.radii == "spacing (k = 12)");
   double worst = 1, inward = 0;
   for (int i = 0; i < n; ++i) {
     const double d = c.normal[i].dot(p[i].normalized());
@@ -140,12 +140,17 @@ TEST_CASE("normals estimated from the neighbours lie along a sphere's radius, al
   }
   CHECK(worst > std::cos(5 * M_PI / 180));  // within 5 degrees of the radius
   CHECK(inward == 0);                       // one orientation, outwards
-  // The spacing: a Fibonacci sphere of n points is nearly hexagonal, sqrt(4 pi / n) = 0.079 of
-  // area per point's side; its 6th nearest lies about 1.3 of that away.
-  double mean = 0;
+  // The spacing: a Fibonacci sphere of n points is nearly hexagonal, sqrt(4 pi / n) = 0.079 the
+  // side of a point's area; its 12th nearest lies 2.0 of that away (a hexagonal lattice's, sqrt(3)
+  // spacings of 1.07 sides: 1.86). The areas sum to the sphere's, 4 pi, within 2%.
+  const double side = std::sqrt(4 * M_PI / n);
+  double mean = 0, area = 0;
   for (double r : c.radius) mean += r / n;
-  MESSAGE("Fibonacci sphere: mean radius " << mean);
-  CHECK(mean == doctest::Approx(1.3 * std::sqrt(4 * M_PI / n)).epsilon(0.05));
+  for (double a : c.area) area += a;
+  MESSAGE("Fibonacci sphere: mean radius " << mean / side << " sides, area " << area / (4 * M_PI)
+                                           << " of 4 pi");
+  CHECK(std::abs(mean / side - 2.0) < 0.05);
+  CHECK(std::abs(area / (4 * M_PI) - 1) < 0.02);
 }
 
 TEST_CASE("the bunny's vertices get normals that agree with its faces, all turned outwards") {
@@ -187,16 +192,16 @@ TEST_CASE("surfels from a textured mesh: one a vertex, outward normals, the text
     mean += c.color[i].x() / c.size();
   }
   for (size_t i = 0; i < c.size(); ++i) spread = std::max(spread, std::abs(c.color[i].x() - mean));
-  // Inside, the 6th nearest at 0.141: the disc's diameter is 18 texels over checks of 4, so each
+  // Inside, the 12th nearest at 0.2: the disc's diameter is 26 texels over checks of 4, so each
   // color is near the checker's mean, 0.5, not a check's 0 or 1.
-  CHECK(c.radius[60] == doctest::Approx(0.1 * std::sqrt(2.0)).epsilon(1e-6));
+  CHECK(c.radius[60] / 0.2 == doctest::Approx(1.0).epsilon(1e-6));
   CHECK(mean == doctest::Approx(0.5).epsilon(0.05));
   CHECK(spread < 0.2);
 }
 
 TEST_CASE("the bunny as a surfel cloud: no holes, the mesh's silhouette and shading, any thread count") {
   // The bunny mesh under a white texture, rendered backward, against the cloud `splat points`
-  // makes of it (one surfel a vertex, radii the 6th neighbour's distance, white), splatted
+  // makes of it (one surfel a vertex, radii the 12th neighbour's distance, white), splatted
   // forward with ewa:
   // the colours are white on both sides, so what is compared is coverage and shading.
   const std::string camera =
@@ -272,7 +277,7 @@ TEST_CASE("a points object takes no texture, and the renderers of meshes refuse 
   }
   const SceneRender r = render_scene(s, Mapping::forward, o);
   CHECK(r.stats["objects"][0]["points"] == 4);
-  CHECK(r.stats["objects"][0]["radii"] == "spacing (k = 6)");
+  CHECK(r.stats["objects"][0]["radii"] == "spacing (k = 12)");
 }
 
 TEST_CASE("a cloud and a mesh hide one another, and the reference supersamples the cloud's discs") {
@@ -315,13 +320,15 @@ TEST_CASE("a cloud and a mesh hide one another, and the reference supersamples t
   CHECK(ref.covered[64 * 128 + 64] == 1);
 }
 
-TEST_CASE("radii from the spacing of a square lattice: the 6th nearest, sqrt(2) h") {
+TEST_CASE("radii and areas from the spacing of a square lattice: the 12th nearest, 2 h, and 1.01 h^2") {
   std::vector<Vec3> p;
   const double h = 0.1;
   for (int j = 0; j < 20; ++j)
     for (int i = 0; i < 20; ++i) p.emplace_back(i * h, j * h, 0);
   const std::vector<double> r = estimate_radii(p);
-  CHECK(r[10 * 20 + 10] == doctest::Approx(h * std::sqrt(2.0)).epsilon(1e-9));
+  CHECK(r[10 * 20 + 10] / (2 * h) == doctest::Approx(1.0).epsilon(1e-9));
+  // The 16th nearest at sqrt(5) h: pi 5 h^2 / 15.5, 1.01 h^2.
+  CHECK(estimate_areas(p)[10 * 20 + 10] / (M_PI * 5 * h * h / 15.5) == doctest::Approx(1.0).epsilon(1e-9));
 }
 
 TEST_CASE("a written cloud reads back the same, to float precision and 8-bit sRGB") {

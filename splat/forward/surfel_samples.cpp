@@ -86,7 +86,9 @@ void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camer
       s.nz = static_cast<float>(nrm.z());
       s.face = static_cast<int32_t>(maps.size());
       maps.push_back(map);
-      s.u = 0, s.v = 0, s.texel = 1, s.share = 1;
+      // The kernel integrates to 1 over the disc's r^2 units of area; the surfel stands for its
+      // area per point, so its weight is scaled to that: a cloud's weights then sum to about 1.
+      s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(cloud.area[i] / (h * h));
       wave.push_back(s);
       if (wave.size() == kWave) flush();
     }

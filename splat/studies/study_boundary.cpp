@@ -51,6 +51,24 @@ const std::vector<Variant>& variants() {
   return v;
 }
 
+// The variants a scene has: a point cloud has no backward mapping (docs/points.md), so its study
+// is of the forward variants against the reference alone.
+std::vector<Variant> study_variants(const Scene& scene) {
+  std::vector<Variant> v = variants();
+  for (const ObjectDesc& d : scene.objects)
+    if (d.points.given) {
+      v.erase(v.begin());
+      break;
+    }
+  return v;
+}
+
+size_t index_of(const std::vector<Variant>& vs, const std::string& name) {
+  for (size_t k = 0; k < vs.size(); ++k)
+    if (vs[k].name == name) return k;
+  return 0;
+}
+
 double squared_error(const RegionScore& s) {
   return s.mse * 3.0 * static_cast<double>(s.pixels);
 }
@@ -93,10 +111,10 @@ SceneRender render_variant(const Scene& scene, const Variant& v, const std::stri
 }
 
 // error_by_distance.csv (one MSE column per variant) and its plot; a note if it was not drawn.
-std::string write_error_by_distance(const std::vector<Comparison>& scores, const std::string& scene_path,
-                                    const StudyOptions& o) {
+std::string write_error_by_distance(const std::vector<Variant>& vs, const std::vector<Comparison>& scores,
+                                    const std::string& scene_path, const StudyOptions& o) {
   std::string csv = "distance_px,pixels";
-  for (const Variant& v : variants()) csv += "," + v.name;
+  for (const Variant& v : vs) csv += "," + v.name;
   csv += "\n";
   for (size_t b = 0; b < scores[0].bins.size(); ++b) {
     csv += fmt::format("{},{}", scores[0].bins[b].lo, scores[0].bins[b].pixels);
@@ -112,23 +130,26 @@ std::string write_error_by_distance(const std::vector<Comparison>& scores, const
   plot.settings = {
       "set logscale y", "set format y '10^{%L}'",
       fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dashtype 2 lc rgb 'gray'", o.band)};
-  for (size_t k = 0; k < variants().size(); ++k)
+  for (size_t k = 0; k < vs.size(); ++k)
     plot.series.push_back(fmt::format("'error_by_distance.csv' skip 1 using 1:{} with linespoints title '{}'",
-                                      k + 3, variants()[k].name));
+                                      k + 3, vs[k].name));
   return write_plot(o.out_dir, plot);
 }
 
 // Variant k's row of summary.json, and its line of the summary's table into md: where its error
 // lives, its excess over backward (what the mapping adds) and its leaking pixels.
-nlohmann::json variant_row(size_t k, const std::vector<Comparison>& scores, const SceneRender& r,
-                           const std::vector<float>& distance, double band_px, std::string& md) {
-  const Variant& v = variants()[k];
+// Without a backward variant (a cloud), no excess.
+nlohmann::json variant_row(size_t k, const std::vector<Variant>& vs, const std::vector<Comparison>& scores,
+                           const SceneRender& r, const std::vector<float>& distance, double band_px,
+                           std::string& md) {
+  const Variant& v = vs[k];
   const Comparison& c = scores[k];
+  const bool has_backward = vs[0].mapping == Mapping::backward;
   const Comparison& back = scores[0];
   const double share = squared_error(c.all) > 0 ? squared_error(c.boundary) / squared_error(c.all) : 0;
-  const double excess_all = squared_error(c.all) - squared_error(back.all);
-  const double excess_band = squared_error(c.boundary) - squared_error(back.boundary);
-  const bool has_excess = k > 0 && excess_all > 0;
+  const double excess_all = has_backward ? squared_error(c.all) - squared_error(back.all) : 0;
+  const double excess_band = has_backward ? squared_error(c.boundary) - squared_error(back.boundary) : 0;
+  const bool has_excess = has_backward && k > 0 && excess_all > 0;
   uint64_t leak_band = 0, leak_interior = 0;
   if (v.mapping == Mapping::forward)
     for (size_t i = 0; i < r.weight.size(); ++i)
@@ -138,17 +159,18 @@ nlohmann::json variant_row(size_t k, const std::vector<Comparison>& scores, cons
                     c.all.psnr, c.all.ssim, c.interior.psnr, c.boundary.psnr, c.boundary.ssim, 100 * share,
                     has_excess ? fmt::format("{:.0f}%", 100 * excess_band / excess_all) : "-",
                     v.mapping == Mapping::forward ? fmt::format("{} / {}", leak_band, leak_interior) : "-");
-  return {{"variant", v.name},
-          {"mapping", to_string(v.mapping)},
-          {"normalization", v.normalization},
-          {"visibility", v.visibility},
-          {"note", v.note},
-          {"scores", c.to_json()},
-          {"error_share_in_band", share},
-          {"excess_over_backward", excess_all / (3.0 * c.all.pixels)},
-          {"excess_share_in_band", has_excess ? nlohmann::json(excess_band / excess_all) : nullptr},
-          {"leaking_pixels_band", leak_band},
-          {"leaking_pixels_interior", leak_interior}};
+  return {
+      {"variant", v.name},
+      {"mapping", to_string(v.mapping)},
+      {"normalization", v.normalization},
+      {"visibility", v.visibility},
+      {"note", v.note},
+      {"scores", c.to_json()},
+      {"error_share_in_band", share},
+      {"excess_over_backward", has_backward ? nlohmann::json(excess_all / (3.0 * c.all.pixels)) : nullptr},
+      {"excess_share_in_band", has_excess ? nlohmann::json(excess_band / excess_all) : nullptr},
+      {"leaking_pixels_band", leak_band},
+      {"leaking_pixels_interior", leak_interior}};
 }
 
 }  // namespace
@@ -170,18 +192,22 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
   nlohmann::json rows = nlohmann::json::array();
   std::vector<Comparison> scores;
   std::vector<SceneRender> renders;
-  for (const Variant& v : variants()) {
+  const std::vector<Variant> vs = study_variants(scene);
+  const bool has_backward = vs[0].mapping == Mapping::backward;
+  for (const Variant& v : vs) {
     SceneRender r = render_variant(scene, v, filter, o);
     scores.push_back(compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709));
     renders.push_back(std::move(r));
   }
   // One error scale for every map: the 99.5th percentile of the paper's forward error.
-  const double heat_max = std::max(1e-3, quantile(scores[1].error, 0.995));
-  for (size_t k = 0; k < variants().size(); ++k)
-    write_error_map(o.out_dir / (variants()[k].name + ".error.png"), scores[k], w, h, heat_max);
+  const size_t paper_k = index_of(vs, "forward-normalize");
+  const double heat_max = std::max(1e-3, quantile(scores[paper_k].error, 0.995));
+  for (size_t k = 0; k < vs.size(); ++k)
+    write_error_map(o.out_dir / (vs[k].name + ".error.png"), scores[k], w, h, heat_max);
 
   std::vector<std::string> notes;
-  if (std::string note = write_error_by_distance(scores, scene_path, o); !note.empty()) notes.push_back(note);
+  if (std::string note = write_error_by_distance(vs, scores, scene_path, o); !note.empty())
+    notes.push_back(note);
 
   // Summary: where the error lives.
   const Comparison& back = scores[0];
@@ -192,29 +218,35 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
       "band | "
       "leaking px (band / interior) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
       scene_path, filter, filter_note, ref.description, o.band, back.boundary.pixels, back.all.pixels);
-  for (size_t k = 0; k < variants().size(); ++k)
-    rows.push_back(variant_row(k, scores, renders[k], distance, o.band, md));
-  const nlohmann::json& paper = rows[1];
-  const nlohmann::json& remedy = rows[2];
-  const nlohmann::json& clip = rows[4];
+  for (size_t k = 0; k < vs.size(); ++k)
+    rows.push_back(variant_row(k, vs, scores, renders[k], distance, o.band, md));
+  const nlohmann::json& paper = rows[paper_k];
+  const nlohmann::json& remedy = rows[index_of(vs, "forward-alpha")];
+  const nlohmann::json& clip = rows[index_of(vs, "forward-clip")];
   md += fmt::format(
       "\n*Error in band*: share of the squared error inside the band. *Excess in band*: of the squared error "
       "a "
       "variant has beyond backward mapping's, the share inside the band. *Leaking px*: forward pixels whose "
       "weight sum is off by more than 0.05.\n\n"
-      "Forward mapping as in the paper (`normalize`) adds {:.3g} MSE over backward; {} of that excess lies "
-      "within "
-      "{} px of a boundary. In the band, the remedies score {:.2f} dB (`alpha`: weight as coverage) and "
-      "{:.2f} dB "
-      "(`clip`: splats clipped to the mesh's coverage) against {:.2f} dB for `normalize` and {:.2f} dB "
-      "backward.\n",
-      paper["excess_over_backward"].get<double>(),
-      paper["excess_share_in_band"].is_null()
-          ? std::string("none")
-          : fmt::format("{:.0f}%", 100 * paper["excess_share_in_band"].get<double>()),
-      o.band, remedy["scores"]["boundary"]["psnr_db"].get<double>(),
+      "{}"
+      "In the band, the remedies score {:.2f} dB (`alpha`: weight as coverage) and {:.2f} dB (`clip`: splats "
+      "clipped to the coverage) against {:.2f} dB for `normalize`{}.\n",
+      has_backward
+          ? fmt::format(
+                "Forward mapping as in the paper (`normalize`) adds {:.3g} MSE over backward; {} of that "
+                "excess lies within {} px of a boundary. ",
+                paper["excess_over_backward"].get<double>(),
+                paper["excess_share_in_band"].is_null()
+                    ? std::string("none")
+                    : fmt::format("{:.0f}%", 100 * paper["excess_share_in_band"].get<double>()),
+                o.band)
+          : std::string(
+                "The scene holds a point cloud, which has no backward mapping: its forward variants are "
+                "scored against the reference alone. "),
+      remedy["scores"]["boundary"]["psnr_db"].get<double>(),
       clip["scores"]["boundary"]["psnr_db"].get<double>(),
-      paper["scores"]["boundary"]["psnr_db"].get<double>(), back.boundary.psnr);
+      paper["scores"]["boundary"]["psnr_db"].get<double>(),
+      has_backward ? fmt::format(" and {:.2f} dB backward", back.boundary.psnr) : std::string());
   md +=
       "\nFiles: `reference.png`, `band.png` (yellow: boundary pixels, blue: band), `<variant>.png`, "
       "`<variant>.error.png` (one scale, 0 to " +
