@@ -219,4 +219,21 @@ TEST_CASE("a study without gnuplot still writes its summary and index.html, and 
   CHECK(html.find("<a href=\"summary.json\">") != std::string::npos);
 }
 
+TEST_CASE("study boundary on a point cloud: its forward variants against the reference alone") {
+  const std::string dir = test::temp_folder("study-boundary-points");
+  const test::RunResult r = test::run_tool(fmt::format(
+      "study boundary {}bunny-points.json --set camera.width=96 --set camera.height=96 --spp 2 -o {} --quiet",
+      kScenes, dir));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  REQUIRE(s["variants"].size() == 6);
+  for (const auto& v : s["variants"]) {
+    CHECK(v["mapping"] == "forward");
+    CHECK(v["excess_over_backward"].is_null());
+  }
+  CHECK(s["variants"][0]["scores"]["interior"]["psnr_db"].get<double>() > 20);
+  CHECK(!fs::exists(dir + "/backward.png"));
+}
+
 TEST_SUITE_END();
