@@ -269,6 +269,21 @@ class Examples(unittest.TestCase):
         self.assertEqual(row.split(" | ")[6], "0.428*")  # the residual at 0.6: aliased
         self.assertGreater(os.path.getsize(png), 10000)
 
+    def test_scan_cloud(self):
+        # A scan-like cloud with its own normals and point sizes, splatted through the module.
+        folder = tempfile.mkdtemp(prefix="splat-py-")
+        ply = os.path.join(folder, "scan.ply")
+        out = self.run_example(os.path.join(ROOT, "examples/python/scan_cloud.py"), ply, "20000")
+        self.assertIn("20000 points", out)
+        scene = os.path.join(folder, "scan.json")
+        with open(scene, "w") as f:
+            json.dump({"camera": {"eye": [0.45, 0.5, 3.9], "target": [0.02, -0.06, 0], "width": 128, "height": 128},
+                       "objects": [{"points": {"file": ply}}]}, f)
+        r = splat.render(scene, mapping="forward", aovs=("weight",))
+        covered = r["weight"] > 0.5
+        self.assertGreater(covered.mean(), 0.2)  # the bunny fills a fifth of the frame and more
+        self.assertLess(abs(float(np.median(r["weight"][covered])) - 1), 0.2)  # weights about 1
+
     def test_boundary_study(self):
         png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "b.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/boundary_study.py"), scene("occlusion"), png)
