@@ -199,34 +199,28 @@ TEST_CASE("surfels from a textured mesh: one a vertex, outward normals, the text
   CHECK(spread < 0.2);
 }
 
-TEST_CASE("the bunny as a surfel cloud: no holes, the mesh's silhouette and shading, any thread count") {
-  // The bunny mesh under a white texture, rendered backward, against the cloud `splat points`
-  // makes of it (one surfel a vertex, radii the 12th neighbour's distance, white), splatted
-  // forward with ewa:
-  // the colours are white on both sides, so what is compared is coverage and shading.
-  const std::string camera =
-      R"("camera": {"eye": [0.45, 0.5, 3.9], "target": [0.02, -0.06, 0], "fov_y_deg": 40, "width": 512,
-                    "height": 512, "near": 0.01}, "shading": {"model": "lambert", "light_dir": [0.3, 0.8, 0.5],
-                    "ambient": 0.25}, "render": {"filter": "ewa"})";
-  const Scene mesh_scene =
-      parse_scene_text("{" + camera +
-                           R"(, "objects": [{"mesh": {"file": "/usr/share/glmark2/models/bunny.obj"},
-                            "uv": {"source": "spherical"},
-                            "texture": {"procedural": "constant", "color": [1, 1, 1]}}]})",
-                       "bunny-mesh.json");
-  const std::string cloud_file = test::temp_folder("bunny-cloud") + "/bunny.ply";
-  write_point_cloud_ply(cloud_file, surfels_from_object(build_objects(mesh_scene)[0]));
-  const Scene cloud_scene = parse_scene_text(
-      "{" + camera + R"(, "objects": [{"points": {"file": ")" + cloud_file + R"("}}]})", "bunny-points.json");
+TEST_CASE("the shipped bunny cloud: no holes, the mesh's silhouette and shading, any thread count") {
+  // scenes/bunny-points.json (the cloud `splat points` makes of bunny-text: one surfel a vertex,
+  // radii the 12th neighbour's distance, the text's colors) splatted forward with ewa, against
+  // the bunny mesh under a white texture rendered backward. The surfels' color is divided out:
+  // the cloud rendered again unshaded gives each pixel's albedo, and lit / albedo its shading.
+  const std::string scenes = std::string(SPLAT_SOURCE_DIR) + "/scenes/";
+  const Scene cloud_scene = load_scene(scenes + "bunny-points.json", {});
+  const Scene albedo_scene = load_scene(scenes + "bunny-points.json", {"shading.model=\"none\""});
+  const Scene mesh_scene = load_scene(
+      scenes + "bunny-text.json",
+      {"objects.0.texture={\"procedural\": \"constant\", \"color\": [1, 1, 1]}", "render.filter=\"ewa\""});
   SceneRenderOptions o;
   o.quiet = true;
   const SceneRender mesh = render_scene(mesh_scene, Mapping::backward, o);
+  const SceneRender albedo = render_scene(albedo_scene, Mapping::forward, o);
   o.threads = 1;
   const SceneRender one = render_scene(cloud_scene, Mapping::forward, o);
   o.threads = 2;
   const SceneRender cloud = render_scene(cloud_scene, Mapping::forward, o);
   CHECK(test::max_abs_diff(one.color, cloud.color) == 0.0);
   CHECK(one.weight == cloud.weight);
+  CHECK(cloud.stats["objects"][0]["points"] == 34835);
 
   const int w = 512, h = 512;
   const std::vector<float> edge = depth_boundary_distance(mesh.depth, w, h);
@@ -240,7 +234,8 @@ TEST_CASE("the bunny as a surfel cloud: no holes, the mesh's silhouette and shad
       if (!m || edge[i] <= 4) continue;
       ++interior;
       holes += cloud.weight[i] < 0.5f;
-      const double d = cloud.color.at(x, y).g - mesh.color.at(x, y).g;
+      const float a = albedo.color.at(x, y).g;
+      const double d = (a > 0.05f ? cloud.color.at(x, y).g / a : 0.0) - mesh.color.at(x, y).g;
       se += d * d;
     }
   const double iou = static_cast<double>(both) / either, psnr = 10 * std::log10(interior / se);
