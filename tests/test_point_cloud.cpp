@@ -6,12 +6,14 @@
 #include <bit>
 #include <cstring>
 #include <fstream>
+#include <numeric>
 
 #include "core/color.hpp"
 #include "core/error.hpp"
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
+#include "mesh/surfel_tree.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
@@ -379,6 +381,112 @@ TEST_CASE("what cannot be a cloud is refused in one line that names the file and
     CHECK(e.find(c.message) != std::string::npos);
     CHECK(e.find('\n') == std::string::npos);
   }
+}
+
+TEST_CASE("a cloud's tree: each level partitions the one below and keeps its area") {
+  // A jittered 200 x 200 lattice on the unit square, spacing 0.005.
+  PointCloud c;
+  uint32_t state = 1;
+  auto jitter = [&] { return ((state = state * 1664525u + 1013904223u) >> 8) / double(1 << 24) - 0.5; };
+  for (int j = 0; j < 200; ++j)
+    for (int i = 0; i < 200; ++i)
+      c.position.emplace_back((i + 0.3 * jitter()) * 0.005, (j + 0.3 * jitter()) * 0.005, 0);
+  c.normal.assign(c.size(), Vec3(0, 0, 1));
+  c.color.assign(c.size(), Vec3f(0.5f, 0.25f, 1));
+  c.radius = estimate_radii(c.position);
+  c.area = estimate_areas(c.position);
+  const SurfelTree t = build_surfel_tree(c);
+  REQUIRE(t.level_count() >= 4);
+  std::vector<uint32_t> seen(c.size(), 0);
+  for (uint32_t i : t.leaf_order) ++seen[i];
+  CHECK(std::count(seen.begin(), seen.end(), 1u) == static_cast<long>(c.size()));  // a permutation
+  const double total = std::accumulate(c.area.begin(), c.area.end(), 0.0);
+  for (int l = 1; l < t.level_count(); ++l) {
+    CAPTURE(l);
+    const PointCloud& level = t.levels[l - 1];
+    const size_t below = l == 1 ? c.size() : t.levels[l - 2].size();
+    // Each node's children are a range of the level below; the ranges cover it once.
+    std::vector<std::pair<uint32_t, uint32_t>> ranges = t.children[l - 1];
+    std::sort(ranges.begin(), ranges.end());
+    uint32_t next = 0;
+    bool partition = true;
+    for (const auto& [first, last] : ranges) {
+      partition = partition && first == next && last > first;
+      next = last;
+    }
+    CHECK(partition);
+    CHECK(next == below);
+    // A node's area is its children's.
+    const std::vector<double>& child_area = l == 1 ? c.area : t.levels[l - 2].area;
+    double worst = 0;
+    for (size_t i = 0; i < level.size(); ++i) {
+      const auto [first, last] = t.children[l - 1][i];
+      double sum = 0;
+      for (uint32_t k = first; k < last; ++k) sum += child_area[l == 1 ? t.leaf_order[k] : k];
+      worst = std::max(worst, std::abs(sum / level.area[i] - 1));
+    }
+    CHECK(worst < 1e-9);
+    CHECK(level.size() * 3 <= below * 2);  // each level at most two thirds of the one below
+    const double sum = std::accumulate(level.area.begin(), level.area.end(), 0.0);
+    CHECK(std::abs(sum / total - 1) < 1e-9);
+    double color_error = 0;  // a mean of equal colors, to float rounding
+    for (size_t i = 0; i < level.size(); ++i)
+      color_error =
+          std::max(color_error, double((level.color[i] - Vec3f(0.5f, 0.25f, 1)).cwiseAbs().maxCoeff()));
+    CHECK(color_error < 1e-6);
+  }
+}
+
+TEST_CASE("the level of detail merges a cloud much denser than the pixels, and keeps its image") {
+  // The bunny's faces sampled at 4 points each (278,664 points, 8 a vertex), splatted at 12 x 12
+  // pixels: some 2,000 surfels a pixel, with the level of detail and without.
+  const TriangleMesh mesh = load_mesh("/usr/share/glmark2/models/bunny.obj");
+  PointCloud c;
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const Vec3 a = mesh.corner(f, 0), b = mesh.corner(f, 1), d = mesh.corner(f, 2);
+    const Vec3 cross = (b - a).cross(d - a);
+    if (!(cross.norm() > 1e-12)) continue;  // the bunny has degenerate faces: no points there
+    const Vec3 n = cross.normalized();
+    const Vec3 weights[4] = {Vec3(1, 1, 1) / 3, Vec3(4, 1, 1) / 6, Vec3(1, 4, 1) / 6, Vec3(1, 1, 4) / 6};
+    for (const Vec3& w : weights) {
+      c.position.push_back(w.x() * a + w.y() * b + w.z() * d);
+      c.normal.push_back(n);
+    }
+  }
+  const std::string file = test::temp_folder("cloud-lod") + "/dense.ply";
+  c.color.assign(c.size(), Vec3f(1, 1, 1));
+  c.radius = estimate_radii(c.position);
+  write_point_cloud_ply(file, c);
+  auto render = [&](int size, const char* levels) {
+    const Scene s = parse_scene_text(
+        fmt::format(R"({{"camera": {{"eye": [0.45, 0.5, 3.9], "target": [0.02, -0.06, 0], "width": {0},
+                        "height": {0}}}, "render": {{"filter": "ewa", "forward_levels": "{1}"}},
+                        "objects": [{{"points": {{"file": "{2}"}}}}]}})",
+                    size, levels, file),
+        "dense.json");
+    SceneRenderOptions o;
+    o.quiet = true;
+    return render_scene(s, Mapping::forward, o);
+  };
+  const SceneRender lod = render(12, "auto"), flat = render(12, "level0");
+  const double made = lod.stats["splats"].get<double>(), all = flat.stats["splats"].get<double>();
+  // Inside the surface (both weights at least 0.8): at 12 x 12, the silhouette's pixels, where
+  // normalize divides small sums, would be most of the picture.
+  double se = 0;
+  int inside = 0;
+  for (size_t i = 0; i < lod.color.pixel_count(); ++i) {
+    if (!(lod.weight[i] >= 0.8f && flat.weight[i] >= 0.8f)) continue;
+    const double d = lod.color.data()[i].g - flat.color.data()[i].g;
+    se += d * d, ++inside;
+  }
+  const double psnr = 10 * std::log10(inside / std::max(se, 1e-30));
+  MESSAGE(
+      fmt::format("dense cloud at 12^2: {} splats with the level of detail, {} without, {:.2f} dB apart over "
+                  "{} inside pixels, by level {}",
+                  made, all, psnr, inside, lod.stats["objects"][0]["samples_by_level"].dump()));
+  CHECK(inside >= 30);
+  CHECK(made < 0.5 * all);
+  CHECK(psnr > 30);
 }
 
 TEST_SUITE_END();

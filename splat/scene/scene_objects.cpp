@@ -119,6 +119,7 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
       o.is_points = true;
       o.cloud = read_point_cloud(d.points.file, &o.cloud_report);
       transform(o.cloud, d.scale, d.rotate_deg, d.translate);
+      o.tree = build_surfel_tree(o.cloud);
       objects.push_back(std::move(o));
       continue;
     }

@@ -13,6 +13,7 @@
 #include "mesh/camera.hpp"
 #include "mesh/point_cloud.hpp"
 #include "mesh/raster.hpp"
+#include "mesh/surfel_tree.hpp"
 #include "mesh/triangle_mesh.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -27,6 +28,7 @@ struct SceneObject {
   bool is_points = false;
   PointCloud cloud;
   PointCloudReport cloud_report;
+  SurfelTree tree;  ///< the cloud's level of detail
 };
 
 std::vector<SceneObject> build_objects(const Scene& scene);
