@@ -6,7 +6,9 @@
 /// oriented consistently by propagating across the neighbour graph from the outermost point,
 /// which faces outwards; the radius from the spacing.
 
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/linalg.hpp"
@@ -48,8 +50,7 @@ std::vector<Vec3> estimate_normals(const std::vector<Vec3>& position, int k = kN
 /// Radii from the spacing: the distance to the k-th nearest neighbour, 2 spacings on a square
 /// lattice and sqrt(3) on a hexagonal one. The kernel is as wide as the radius and weighted by the
 /// point's share of the area (estimate_areas), so the weights sum to about 1; kernels this wide
-/// bridge a sparse sampling's gaps: on the bunny's vertices no interior pixel is left below
-/// weight 0.5, where the 6th nearest left 54 and the 10th 2 (docs/points.md).
+/// bridge a sparse sampling's gaps, which a narrower one leaves below weight 0.5 (docs/points.md).
 std::vector<double> estimate_radii(const std::vector<Vec3>& position, int k = kRadiusNeighbours);
 
 /// The area per point: pi d_k^2 / (k - 1/2), d_k the distance to the k-th nearest (the disc of
@@ -57,6 +58,14 @@ std::vector<double> estimate_radii(const std::vector<Vec3>& position, int k = kR
 /// square lattice the estimate is 1.01 of the cell, on a hexagonal one 0.94, on a Fibonacci
 /// sphere the areas sum to the sphere's within 1%).
 std::vector<double> estimate_areas(const std::vector<Vec3>& position, int k = kAreaNeighbours);
+
+/// An orthonormal frame (e1, e2) of the plane normal to n: a surfel's tangent axes, the same for
+/// its splat, its depth pass and its reference.
+inline std::pair<Vec3, Vec3> surfel_frame(const Vec3& n) {
+  const Vec3 axis = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = n.cross(axis).normalized();
+  return {e1, n.normalized().cross(e1)};
+}
 
 /// Into the world as a scene object's transform moves a mesh: p -> R (s p) + t, normals turned
 /// (and flipped by a negative scale), radii times |s|, areas times s^2.

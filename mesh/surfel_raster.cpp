@@ -37,8 +37,7 @@ void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t ob
     const Vec3 n = camera.to_camera(cloud.position[i] + cloud.normal[i]) - c;
     if (!(n.dot(-c) > 0)) return;  // facing away from the eye (the camera's origin)
     const double r = cloud.radius[i];
-    const Vec3 axis = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
-    const Vec3 e1 = n.cross(axis).normalized(), e2 = n.normalized().cross(e1);
+    const auto [e1, e2] = surfel_frame(n);
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
     for (const double a : {-r, r})
       for (const double b : {-r, r}) {
@@ -88,6 +87,17 @@ void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t ob
   } else {
     rows();
   }
+}
+
+SurfelRaster rasterize_clouds(const Camera& camera, const std::vector<const PointCloud*>& clouds,
+                              int threads) {
+  SurfelRaster r;
+  for (size_t o = 0; o < clouds.size(); ++o) {
+    if (!clouds[o]) continue;
+    if (r.depth.empty()) r = empty_surfel_raster(camera);
+    rasterize_surfels(camera, *clouds[o], static_cast<int32_t>(o), r, threads);
+  }
+  return r;
 }
 
 }  // namespace splat

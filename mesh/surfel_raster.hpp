@@ -28,4 +28,9 @@ SurfelRaster empty_surfel_raster(const Camera& camera);
 void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t object, SurfelRaster& raster,
                        int threads = 0);
 
+/// Every cloud of `clouds` (pointers, null for an object that is none), tagged by its index;
+/// an empty raster (no pixels) if there is none.
+SurfelRaster rasterize_clouds(const Camera& camera, const std::vector<const PointCloud*>& clouds,
+                              int threads = 0);
+
 }  // namespace splat

@@ -10,13 +10,6 @@ namespace splat {
 
 namespace {
 
-// An orthonormal frame of the plane normal to n.
-std::pair<Vec3, Vec3> plane_frame(const Vec3& n) {
-  const Vec3 axis = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 e1 = n.cross(axis).normalized();
-  return {e1, n.cross(e1)};
-}
-
 // The surfel's plane map in units of its radius, centred on it; false if the plane is seen
 // edge-on or degenerate.
 bool surfel_map(const Camera& camera, const Vec3& c, const Vec3& e1, const Vec3& e2, double h, FaceMap& map) {
@@ -59,7 +52,7 @@ void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camer
       const Vec3& p = c.position[i];
       const Vec3 pc = camera.to_camera(p);
       const double h = c.radius[i];
-      const auto [e1, e2] = plane_frame(c.normal[i]);
+      const auto [e1, e2] = surfel_frame(c.normal[i]);
       Eigen::Matrix<double, 3, 2> t;
       t << h * e1, h * e2;
       if (level > 0) {

@@ -70,18 +70,6 @@ std::vector<float> undersampled_pixels(const PreparedScene& prepared,
   return undersampled;
 }
 
-// The nearest disc of every points object (the ray-disc hits of mesh/surfel_raster.hpp); empty
-// sizes if the scene has none.
-SurfelRaster surfels_seen(const PreparedScene& prepared, const Camera& camera, int threads) {
-  SurfelRaster r;
-  for (size_t o = 0; o < prepared.objects.size(); ++o) {
-    if (!prepared.objects[o].is_points) continue;
-    if (r.depth.empty()) r = empty_surfel_raster(camera);
-    rasterize_surfels(camera, prepared.objects[o].cloud, static_cast<int32_t>(o), r, threads);
-  }
-  return r;
-}
-
 // One stratum's pass: each pixel of the shifted camera's G-buffer g shaded at its center through
 // the exact map, the texture reconstructed there; where a surfel's disc is nearer (s), its color
 // shaded at its normal; the background where nothing is hit.
@@ -227,7 +215,8 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   out.covered.resize(pixels);
   out.depth = center.depth;
   for (size_t i = 0; i < pixels; ++i) out.covered[i] = center.face[i] >= 0;
-  const SurfelRaster center_surfels = surfels_seen(prepared, prepared.camera, threads);
+  const std::vector<const PointCloud*> clouds = object_clouds(prepared.objects);
+  const SurfelRaster center_surfels = rasterize_clouds(prepared.camera, clouds, threads);
   for (size_t i = 0; i < pixels && !center_surfels.depth.empty(); ++i)
     if (center_surfels.surfel[i] >= 0) {
       out.covered[i] = 1;
@@ -251,7 +240,7 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
       RasterStats rs;
       const Camera shifted = prepared.camera.shifted(offset);
       const GBuffer g = rasterize(shifted, prepared.meshes, rs);
-      const SurfelRaster surfels = surfels_seen(prepared, shifted, threads);
+      const SurfelRaster surfels = rasterize_clouds(shifted, clouds, threads);
       const std::vector<Homography> maps = face_homographies(g, prepared.meshes, sizes);
       raster_seconds += raster_clock.seconds();
       if (k == 0) raster_stats = rs;

@@ -185,15 +185,16 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
   gbuffer = rasterize(camera, meshes, raster_stats, threads);
   // Point clouds' discs join the depth pass (visibility splatting, docs/points.md): the nearest
   // ray-disc hit where it is nearer than the meshes; the face stays -1 there.
-  SurfelRaster surfels;
-  for (size_t o = 0; o < objects.size(); ++o)
-    if (objects[o].is_points) {
-      if (surfels.depth.empty()) surfels = empty_surfel_raster(camera);
-      rasterize_surfels(camera, objects[o].cloud, static_cast<int32_t>(o), surfels, threads);
-    }
+  const SurfelRaster surfels = rasterize_clouds(camera, object_clouds(objects), threads);
   for (size_t i = 0; i < surfels.depth.size(); ++i)
     gbuffer.depth[i] = std::min(gbuffer.depth[i], surfels.depth[i]);
   raster_seconds = raster.seconds();
+}
+
+std::vector<const PointCloud*> object_clouds(const std::vector<SceneObject>& objects) {
+  std::vector<const PointCloud*> clouds;
+  for (const SceneObject& o : objects) clouds.push_back(o.is_points ? &o.cloud : nullptr);
+  return clouds;
 }
 
 void require_meshes_only(const Scene& scene, const std::string& what) {

@@ -50,6 +50,9 @@ struct PreparedScene {
   double setup_seconds = 0, raster_seconds = 0;
 };
 
+/// Each object's cloud, null where it is a mesh: for rasterize_clouds.
+std::vector<const PointCloud*> object_clouds(const std::vector<SceneObject>& objects);
+
 /// A usage error at the first points object of the scene, for a renderer that draws meshes only
 /// (backward mapping): `what` names the renderer.
 void require_meshes_only(const Scene& scene, const std::string& what);
