@@ -18,6 +18,7 @@
 #include "core/color.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "mesh/point_cloud_text.hpp"
 #include "mesh/triangle_mesh.hpp"
 
 namespace splat {
@@ -348,44 +349,6 @@ PointCloud read_ply_cloud(const std::string& path, PointCloudReport& report, boo
   return cloud;
 }
 
-// XYZ: "x y z" or "x y z nx ny nz" a line ('#' comments).
-PointCloud read_xyz_cloud(const std::string& path, PointCloudReport& report, bool& has_normals) {
-  std::ifstream in(path);
-  if (!in) input_error(path, "cannot read the point cloud");
-  report.format = "xyz";
-  PointCloud cloud;
-  std::string line;
-  int columns = -1;
-  for (int n = 1; std::getline(in, line); ++n) {
-    std::istringstream words(line);
-    std::vector<double> v;
-    std::string w;
-    while (words >> w) {
-      if (w[0] == '#') break;
-      char* end = nullptr;
-      v.push_back(std::strtod(w.c_str(), &end));
-      if (*end != '\0') input_error(fmt::format("{}:{}", path, n), "'{}' is not a number", w);
-    }
-    if (v.empty()) continue;
-    const std::string where = fmt::format("{}:{}", path, n);
-    if (v.size() != 3 && v.size() != 6)
-      input_error(where, "expected x y z or x y z nx ny nz, got {} numbers", v.size());
-    if (columns < 0) columns = static_cast<int>(v.size());
-    if (static_cast<int>(v.size()) != columns)
-      input_error(where, "{} numbers where the first line had {}", v.size(), columns);
-    const Vec3 p(v[0], v[1], v[2]);
-    if (!p.allFinite()) input_error(where, "a coordinate that is not finite");
-    cloud.position.push_back(p);
-    if (columns == 6) {
-      const Vec3 nrm(v[3], v[4], v[5]);
-      if (!nrm.allFinite() || !(nrm.norm() > 1e-12)) input_error(where, "a zero or non-finite normal");
-      cloud.normal.push_back(nrm.normalized());
-    }
-  }
-  has_normals = columns == 6;
-  return cloud;
-}
-
 // ---- the k nearest neighbours ----
 
 struct CloudAdaptor {
@@ -505,9 +468,11 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_ou
   if (extension == ".ply")
     cloud = read_ply_cloud(path, report, has_normals, has_radii);
   else if (extension == ".xyz")
-    cloud = read_xyz_cloud(path, report, has_normals);
+    cloud = detail::read_xyz_cloud(path, report, has_normals);
+  else if (extension == ".obj")
+    cloud = detail::read_obj_cloud(path, report, has_normals);
   else
-    input_error(path, "not a point cloud file (valid: .ply, .xyz)");
+    input_error(path, "not a point cloud file (valid: .ply, .xyz, .obj)");
   if (cloud.size() == 0) input_error(path, "the point cloud has no points");
   if ((!has_normals || !has_radii) && cloud.size() < 3)
     input_error(path, "{} point(s): too few to estimate {} from neighbours", cloud.size(),

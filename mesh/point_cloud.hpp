@@ -1,7 +1,7 @@
 #pragma once
 /// Surfel clouds (docs/points.md): points with a normal, a color and a radius, the discs that
 /// surface splatting renders (Zwicker et al. 2001; Pfister et al. 2000). Read from PLY (ASCII and
-/// binary) or XYZ files; what a file lacks is estimated from each point's k nearest neighbours:
+/// binary), XYZ or OBJ (its points: vertices without faces) files; what a file lacks is estimated from each point's k nearest neighbours:
 /// the normal from the covariance of the neighbourhood (its least eigenvector, Hoppe et al. 1992),
 /// oriented consistently by propagating across the neighbour graph from the outermost point,
 /// which faces outwards; the radius from the spacing.
@@ -28,7 +28,7 @@ struct PointCloud {
 
 /// What a cloud's file held and what was estimated, for a render's stats.
 struct PointCloudReport {
-  std::string format;            ///< "ply ascii", "ply binary_little_endian", "xyz"
+  std::string format;            ///< "ply ascii", "ply binary_little_endian", "xyz", "obj"
   std::string normals = "file";  ///< "file" or "estimated (k = 12)"
   std::string colors = "white";  ///< "uchar, sRGB", "float, linear" or "white"
   std::string radii;             ///< the property read ("radius", "psz", "scale") or "spacing (k = 12)"
@@ -38,7 +38,7 @@ struct PointCloudReport {
 /// 16th for the density.
 constexpr int kNormalNeighbours = 12, kRadiusNeighbours = 12, kAreaNeighbours = 16;
 
-/// Reads path (.ply or .xyz) and completes what it lacks. An InputError names the file and the
+/// Reads path (.ply, .xyz or .obj) and completes what it lacks. An InputError names the file and the
 /// line or vertex of anything that cannot be a cloud: no points, a coordinate, normal, color or
 /// radius that is not finite, a zero normal, a negative radius, a body shorter than its header's
 /// count, fewer than 3 points where a normal or radius must be estimated.

@@ -1,4 +1,4 @@
-/// Surfel clouds read from PLY and XYZ files (mesh/point_cloud.hpp): the properties each format
+/// Surfel clouds read from PLY, XYZ and OBJ files (mesh/point_cloud.hpp): the properties each format
 /// holds, the estimates of what it lacks, and the one-line refusal of what cannot be a cloud.
 
 #include <doctest/doctest.h>
@@ -100,6 +100,38 @@ TEST_CASE("a PLY cloud's positions, normals, sRGB colors and radii, ASCII and bi
       CHECK(b.radius[i] == a.radius[i]);
     }
   }
+}
+
+TEST_CASE("an OBJ's points: vertices with sRGB colors, normals one per vertex, p elements choosing them") {
+  const std::string path = write_text("points.obj",
+                                      "# three points\nmtllib none.mtl\no cloud\n"
+                                      "v 0 0 0 1 0.5 0\nv 1 0 0 0 0 0\nv 0 1 0 0.25 0.5 1\n"
+                                      "vn 0 0 2\nvn 0 0 1\nvn 1 0 0\n");
+  PointCloudReport report;
+  const PointCloud c = read_point_cloud(path, &report);
+  REQUIRE(c.size() == 3);
+  CHECK(report.format == "obj");
+  CHECK(report.normals == "file");
+  CHECK(report.colors == "float, sRGB");
+  CHECK(c.position[2].isApprox(Vec3(0, 1, 0)));
+  CHECK(c.normal[0].isApprox(Vec3(0, 0, 1)));
+  CHECK(c.normal[2].isApprox(Vec3(1, 0, 0)));
+  CHECK(c.color[0].x() == doctest::Approx(1).epsilon(1e-6));
+  CHECK(c.color[0].y() == doctest::Approx(srgb_to_linear(0.5f)).epsilon(1e-6));  // 0.214
+  CHECK(c.color[2].x() == doctest::Approx(srgb_to_linear(0.25f)).epsilon(1e-6));
+  CHECK(c.radius[0] > 0);  // from the spacing
+  // `p` elements pick the points, 1-based or counted back from the last vertex; a file without
+  // colors or normals is white, with normals estimated.
+  const std::string picked =
+      write_text("picked.obj", "v 0 0 0\nv 9 9 9\nv 1 0 0\nv 0 1 0\nv 1 1 0\np 1 -3\np -2 5\n");
+  const PointCloud p = read_point_cloud(picked, &report);
+  REQUIRE(p.size() == 4);
+  CHECK(p.position[1].isApprox(Vec3(1, 0, 0)));
+  CHECK(p.position[2].isApprox(Vec3(0, 1, 0)));
+  CHECK(p.position[3].isApprox(Vec3(1, 1, 0)));
+  CHECK(report.normals.find("estimated") == 0);
+  CHECK(std::abs(p.normal[0].z()) == doctest::Approx(1).epsilon(1e-9));
+  CHECK(p.color[3] == Vec3f(1, 1, 1));
 }
 
 TEST_CASE("float colors are linear, and a cloud without colors is white") {
@@ -371,7 +403,14 @@ TEST_CASE("what cannot be a cloud is refused in one line that names the file and
       {"word.ply", head + "0 0 zero 0 0 1 1 1 1 1\n", "'zero' is not a number"},
       {"two.xyz", "0 0 0\n1 0 0\n", "2 point(s): too few to estimate normals from neighbours"},
       {"four.xyz", "0 0 0\n1 0 0 5\n", ":2: expected x y z or x y z nx ny nz, got 4 numbers"},
-      {"cloud.txt", "0 0 0\n", "not a point cloud file (valid: .ply, .xyz)"},
+      {"cloud.txt", "0 0 0\n", "not a point cloud file (valid: .ply, .xyz, .obj)"},
+      {"face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+       ":4: a face: this file has faces or lines, which a \"mesh\" object reads"},
+      {"normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\n",
+       ":5: 2 normals for 3 vertices: without faces, normals pair with vertices in order only if one each"},
+      {"point.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1 4\n", ":4: point 4 names no vertex read so far (3 of them)"},
+      {"color.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 2 0\n", ":2: a color component (2) outside [0, 1]"},
+      {"half-colored.obj", "v 0 0 0 1 0 0\nv 1 0 0\n", ":2: a vertex without a color where the first had one"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.name);

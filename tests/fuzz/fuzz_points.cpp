@@ -1,5 +1,6 @@
 /// libFuzzer target: point clouds through their reader and the neighbour estimates. The first
-/// byte picks the format ('p' PLY, 'x' XYZ, others by their parity); the rest is the file. Bad
+/// byte picks the format ('p' PLY, 'x' XYZ, 'o' OBJ, others by their value mod 3); the rest is
+/// the file. Bad
 /// input must end in InputError, nothing else, and a cloud read must be whole and finite.
 #include <unistd.h>
 
@@ -14,8 +15,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  const bool ply = data[0] == 'p' || (data[0] != 'x' && data[0] % 2 == 0);
-  const std::string path = "/tmp/splat-fuzz-points-" + std::to_string(::getpid()) + (ply ? ".ply" : ".xyz");
+  const char* const extensions[3] = {".ply", ".xyz", ".obj"};
+  const int format = data[0] == 'p' ? 0 : data[0] == 'x' ? 1 : data[0] == 'o' ? 2 : data[0] % 3;
+  const std::string path = "/tmp/splat-fuzz-points-" + std::to_string(::getpid()) + extensions[format];
   {
     std::ofstream out(path, std::ios::binary);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
