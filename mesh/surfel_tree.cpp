@@ -17,20 +17,40 @@ int lean(const Vec3& n) {
   return 2 * a + (n[a] < 0);
 }
 
+// A cell (x, y, z, offset to unsigned so that the order of the integers is kept) and a lean.
+using Key = std::array<uint64_t, 4>;
+
+// The cells' Morton (Z-curve) order, without interleaving bits: the axis whose coordinates differ
+// in the highest bit decides (Chan's comparison). Neighbouring cells come near one another, so
+// the walk's runs of nodes are compact patches (sorted by x, then y, then z, a run is a thin
+// column). Within a cell, by lean.
+bool morton_less(const Key& a, const Key& b) {
+  int axis = 0;
+  uint64_t highest = 0;
+  for (int k = 0; k < 3; ++k) {
+    const uint64_t x = a[k] ^ b[k];
+    if (highest < x && highest < (highest ^ x)) highest = x, axis = k;
+  }
+  return highest == 0 ? a[3] < b[3] : a[axis] < b[axis];
+}
+
 // Level `fine` grouped by cells of `cell`: the groups' members contiguous in `order`, each group
 // merged into one node of `coarse`; ranges[i] are group i's members as positions in `order`.
 void merge_level(const PointCloud& fine, double cell, double kappa, std::vector<uint32_t>& order,
                  PointCloud& coarse, std::vector<std::pair<uint32_t, uint32_t>>& ranges) {
-  using Key = std::array<int64_t, 4>;
   std::vector<Key> key(fine.size());
   for (size_t i = 0; i < fine.size(); ++i) {
     const Vec3 c = (fine.position[i] / cell).array().floor();
-    key[i] = {static_cast<int64_t>(c.x()), static_cast<int64_t>(c.y()), static_cast<int64_t>(c.z()),
-              lean(fine.normal[i])};
+    auto coordinate = [](double v) {
+      return static_cast<uint64_t>(static_cast<int64_t>(v)) ^ (uint64_t(1) << 63);
+    };
+    key[i] = {coordinate(c.x()), coordinate(c.y()), coordinate(c.z()),
+              static_cast<uint64_t>(lean(fine.normal[i]))};
   }
   order.resize(fine.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return morton_less(key[a], key[b]); });
   coarse = PointCloud{};
   ranges.clear();
   for (size_t s = 0; s < order.size();) {
@@ -85,11 +105,20 @@ SurfelTree build_surfel_tree(const PointCloud& cloud, int max_levels) {
   std::vector<PointCloud> levels;
   std::vector<std::vector<std::pair<uint32_t, uint32_t>>> ranges;
   std::vector<std::vector<uint32_t>> orders;
-  for (int l = 0; l < max_levels; ++l) {
+  double cell = base;
+  for (int l = 0; l < max_levels; ++l, cell *= 2) {
     PointCloud coarse;
     std::vector<uint32_t> order;
     std::vector<std::pair<uint32_t, uint32_t>> r;
-    merge_level(current, base * std::ldexp(1.0, l), kappa, order, coarse, r);
+    merge_level(current, cell, kappa, order, coarse, r);
+    // Radii below the spacing (a file's own, one texel's say) leave about a point per cell of
+    // the first level: its cells widen by octaves until they group some, so that they stay
+    // whole multiples of the radius (a lattice's cells then align with its rows, which a width
+    // taken from the area, 1.007 spacings on a square lattice, does not: it beats with them).
+    while (l == 0 && coarse.size() * 3 > current.size() * 2 && cell < 16 * base) {
+      cell *= 2;
+      merge_level(current, cell, kappa, order, coarse, r);
+    }
     if (coarse.size() * 3 > current.size() * 2 || coarse.size() < 16) break;
     orders.push_back(order);
     ranges.push_back(r);

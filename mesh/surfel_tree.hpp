@@ -1,7 +1,8 @@
 #pragma once
 /// A cloud's level of detail (docs/points.md): the surfels merged, level by level, into coarser
 /// ones, as the texture pyramid merges texels. Level l + 1 groups level l's nodes by a grid of cell
-/// 2^l times the cloud's median radius and by the axis their normal leans to most (so the two
+/// 2^l times the cloud's median radius (wider where the radii are below the spacing) and by the
+/// axis their normal leans to most (so the two
 /// sides of a thin part stay apart); a group becomes one surfel of the group's total area, its
 /// area-weighted position, normal and color, and a radius sqrt(kappa A) with kappa the leaves'
 /// median r^2 / A (so a node is as wide for its area as a leaf is). A renderer walks down from the

@@ -524,8 +524,83 @@ TEST_CASE("the level of detail merges a cloud much denser than the pixels, and k
                   "{} inside pixels, by level {}",
                   made, all, psnr, inside, lod.stats["objects"][0]["samples_by_level"].dump()));
   CHECK(inside >= 30);
-  CHECK(made < 0.5 * all);
+  // About half: where two levels share a point both are splatted.
+  CHECK(made < 0.55 * all);
   CHECK(psnr > 30);
+}
+
+TEST_CASE("the cloud's levels blend: no seam where the level changes, the weight as level 0's") {
+  // A 4 x 16 checkered ground of 200 x 800 surfels (spacing 0.02, radii from it) to near the
+  // horizon, at render.lod_footprint 0.5: levels 0 to 3 meet across the picture.
+  PointCloud c;
+  for (int j = 0; j < 800; ++j)
+    for (int i = 0; i < 200; ++i) {
+      const Vec3 p(-2 + 0.02 * (i + 0.5), 0, -14 + 0.02 * (j + 0.5));
+      c.position.push_back(p);
+      c.normal.emplace_back(0, 1, 0);
+      const bool odd = (i / 25 + j / 25) % 2;
+      c.color.push_back(odd ? Vec3f(0.8f, 0.6f, 0.05f) : Vec3f(0.02f, 0.05f, 0.35f));
+    }
+  c.radius = estimate_radii(c.position);
+  const std::string file = test::temp_folder("cloud-seam") + "/ground.ply";
+  write_point_cloud_ply(file, c);
+  auto render = [&](const char* levels, int threads = 2) {
+    const Scene s = parse_scene_text(
+        fmt::format(
+            R"({{"camera": {{"eye": [0, 2.2, 2.6], "target": [0, 0, -6], "fov_y_deg": 50, "width": 160,
+                        "height": 120}}, "shading": {{"model": "none"}},
+                        "render": {{"filter": "ewa", "forward_levels": "{}", "lod_footprint": 0.5}},
+                        "objects": [{{"points": {{"file": "{}"}}}}]}})",
+            levels, file),
+        "ground.json");
+    SceneRenderOptions o;
+    o.quiet = true;
+    o.threads = threads;
+    return render_scene(s, Mapping::forward, o);
+  };
+  const SceneRender lod = render("auto"), flat = render("level0");
+  // The tree's walk runs in parallel parts, handed on in order: the same image on one thread.
+  const SceneRender one = render("auto", 1);
+  CHECK(test::max_abs_diff(one.color, lod.color) == 0.0);
+  CHECK(one.weight == lod.weight);
+  const auto levels = lod.stats["objects"][0]["samples_by_level"];
+  CHECK(levels.at(1).get<double>() > 10000);
+  CHECK(levels.at(2).get<double>() > 1000);
+  CHECK(levels.at(3).get<double>() > 10);
+  // Each row's mean weight over the ground's inside (both weights at least 0.5) and its jump
+  // from the row above: a level cut without a blend shows as a row off by 0.02 to 0.05 (0.07
+  // row to row: a hard cut at the same footprint measured so), a blend follows level 0's own
+  // ripple (0.020, the lattice beating with the pixels).
+  const int w = lod.color.width(), h = lod.color.height();
+  double lowest = 1e9, highest = 0, jump = 0, flat_jump = 0, previous = 0, flat_previous = 0;
+  int rows = 0;
+  for (int y = 0; y < h; ++y) {
+    double sum = 0, flat_sum = 0;
+    int n = 0;
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (!(lod.weight[i] >= 0.5f && flat.weight[i] >= 0.5f)) continue;
+      sum += lod.weight[i], flat_sum += flat.weight[i], ++n;
+    }
+    if (n < 10) continue;
+    const double mean = sum / n, flat_mean = flat_sum / n;
+    lowest = std::min(lowest, mean), highest = std::max(highest, mean);
+    if (rows++ > 0) {
+      jump = std::max(jump, std::abs(mean - previous));
+      flat_jump = std::max(flat_jump, std::abs(flat_mean - flat_previous));
+    }
+    previous = mean, flat_previous = flat_mean;
+  }
+  MESSAGE(
+      fmt::format("ground cloud: {} splats with the levels {}, {} at level 0; rows' mean weight {:.3f} to "
+                  "{:.3f}, largest jump between rows {:.4f} (level 0: {:.4f}) over {} rows",
+                  lod.stats["splats"].get<double>(), levels.dump(), flat.stats["splats"].get<double>(),
+                  lowest, highest, jump, flat_jump, rows));
+  CHECK(rows > 60);
+  CHECK(lowest > 0.98);
+  CHECK(highest < 1.03);
+  CHECK(jump < flat_jump + 0.005);
+  CHECK(lod.stats["splats"].get<double>() < 0.7 * flat.stats["splats"].get<double>());
 }
 
 TEST_SUITE_END();

@@ -160,7 +160,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
     splatter.add(parts);
     splat_seconds += clock.seconds();
   };
-  stream_surfels(objects, camera, sampling, samples.maps, samples.counts, to_splatter);
+  stream_surfels(objects, camera, sampling, options.threads, samples.maps, samples.counts, to_splatter);
   Stopwatch finish_clock;
   SplatResult sr = splatter.finish(background);
   splat_seconds += finish_clock.seconds();

@@ -3,126 +3,265 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "core/footprint.hpp"
+#include "core/parallel.hpp"
 #include "mesh/surfel_tree.hpp"
+#include "splat/forward/level_of_detail.hpp"
 
 namespace splat {
 
 namespace {
 
-// The surfel's plane map in units of its radius, centred on it; false if the plane is seen
-// edge-on or degenerate.
-bool surfel_map(const Camera& camera, const Vec3& c, const Vec3& e1, const Vec3& e2, double h, FaceMap& map) {
-  const Vec3 p[3] = {c, c + h * e1, c + h * e2};
-  const Vec2 u[3] = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)};
-  return face_map(camera, p, u, map);
+// The surfel's plane in units of its radius, centred on it, to the screen: the point (u, v) of
+// the plane, c + h (u e1 + v e2), lands at to_screen (u, v, 1) in homogeneous pixels whose third
+// coordinate is its depth. It is face_map's (Eq. 1) for the plane's points c, c + h e1, c + h e2
+// and the texels (0, 0), (1, 0), (0, 1), in closed form: [m1 - m0, m2 - m0, m0] with m the
+// points' K-projections.
+Mat3 surfel_to_screen(const Camera& camera, const Mat3& k, const Vec3& pc, const Vec3& c, const Vec3& e1,
+                      const Vec3& e2, double h) {
+  const Vec3 m0 = k * pc, m1 = k * camera.to_camera(c + h * e1), m2 = k * camera.to_camera(c + h * e2);
+  Mat3 m;
+  m << m1 - m0, m2 - m0, m0;
+  return m;
 }
 
 bool front_facing(const Camera& camera, const Vec3& c, const Vec3& n) {
   return n.dot(camera.spec().eye - c) > 0;
 }
 
+// Whether the splat of a surfel lies off screen by more than any kernel could reach: the texels'
+// test (surface_samples.cpp, FaceSampler::place) on the square of one radius about its center,
+// the surfel's texel; never where part of it is behind the near plane.
+bool off_screen(const Camera& camera, const Mat3& to_screen, double kernel_reach) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const double a : {-0.5, 0.5})
+    for (const double b : {-0.5, 0.5}) {
+      const Vec3 q = to_screen * Vec3(a, b, 1);
+      if (!(q.z() >= camera.spec().near)) return false;
+      x0 = std::min(x0, q.x() / q.z()), x1 = std::max(x1, q.x() / q.z());
+      y0 = std::min(y0, q.y() / q.z()), y1 = std::max(y1, q.y() / q.z());
+    }
+  const double reach = kernel_reach * std::max({x1 - x0, y1 - y0, 1.0}) + 2;
+  return x1 < -reach || y1 < -reach || x0 > camera.width() + reach || y0 > camera.height() + reach;
+}
+
+}  // namespace
+
+namespace {
+
+// One object's walk: its cloud, its tree, and what the level of detail needs.
+struct SurfelWalk {
+  const Camera& camera;
+  const SampleOptions& options;
+  const PointCloud& cloud;
+  const SurfelTree& tree;
+  Mat3 k;
+  int top;  // the tree's top level in use (0: the cloud alone)
+
+  // Where one part of the walk puts its splats, their face maps (indexed from 0 within the
+  // part) and its counts.
+  struct Out {
+    SplatList splats;
+    std::vector<FaceMap> maps;
+    SampleCounts counts;
+  };
+
+  // Node i of `level` (0: the cloud) splatted with `rho` of its weight; returns the part of
+  // `rho` its children are to carry. The level of detail is the texels' (level_of_detail.hpp)
+  // with a node's radius as the texel, seen face-on: a node stands for a curved patch whose
+  // children face many ways, so its own tilt says nothing of theirs (a grazing node at a
+  // silhouette, judged by its tilt, would take a level that blurs across it). lambda =
+  // lod_level of a footprint of depth / (f r) radii per pixel on both axes is how many levels
+  // coarser than the node it wants. The node takes share 1 + lambda of what reaches it for
+  // -1 < lambda < 0 (the texels' 1 - |lambda' - L|, lambda' = L + lambda), all of it for
+  // lambda >= 0 and none for lambda <= -1; its children, about half as wide, have lambda about
+  // one more and take nearly all of the rest. The shares along each path from a root to a leaf
+  // sum to 1, so each leaf's area is splatted once.
+  double visit(int level, uint32_t i, double rho, Out& out) const {
+    const PointCloud& c = level == 0 ? cloud : tree.levels[level - 1];
+    SampleCounts& n = out.counts;
+    const Vec3& p = c.position[i];
+    const Vec3 pc = camera.to_camera(p);
+    const double h = c.radius[i];
+    const bool ahead = -pc.z() >= camera.spec().near;
+    double share = 1;
+    if (level > 0) {
+      // Behind the near plane, only the leaves are culled: a node there may have children
+      // ahead of it.
+      PrincipalFootprint face_on;
+      face_on.s1 = face_on.s2 = -pc.z() / (camera.focal() * h);
+      share = ahead ? std::clamp(1 + lod_level(face_on, options.lod_footprint), 0.0, 1.0) : 0;
+      if (!(share > 0)) return rho;
+    }
+    const double rest = rho * (1 - share);
+    ++n.made;
+    if (!ahead) {
+      ++n.behind;
+      return rest;
+    }
+    if (!front_facing(camera, p, c.normal[i])) {
+      ++n.back_facing;
+      return rest;
+    }
+    const auto [e1, e2] = surfel_frame(c.normal[i]);
+    FaceMap map;
+    map.to_screen = surfel_to_screen(camera, k, pc, p, e1, e2, h);
+    if (off_screen(camera, map.to_screen, options.kernel_reach)) {
+      ++n.skipped_off_screen;
+      return rest;
+    }
+    // A = D pi T (pixels per radius), the homography's derivative at the center: with (x w, y w, w)
+    // = to_screen (u, v, 1), d(x, y)/d(u, v) = (to_screen's top rows - (x, y) its last) / w.
+    const Mat3& m = map.to_screen;
+    const double w = m(2, 2), cx = m(0, 2) / w, cy = m(1, 2) / w;
+    Mat2 a;
+    a << (m(0, 0) - cx * m(2, 0)) / w, (m(0, 1) - cx * m(2, 1)) / w, (m(1, 0) - cy * m(2, 0)) / w,
+        (m(1, 1) - cy * m(2, 1)) / w;
+    // The plane seen edge-on or degenerate: no map, as face_map finds.
+    const bool plane = std::abs((map.to_screen / map.to_screen.cwiseAbs().maxCoeff()).determinant()) > 1e-14;
+    if (plane) map.to_texture = map.to_screen.inverse();
+    map.has_depth = true, map.near = camera.spec().near;
+    if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite() || !plane || !map.to_texture.allFinite() ||
+        !map.to_screen.allFinite()) {
+      ++n.degenerate;
+      return rest;
+    }
+    ++n.by_level[level];
+    bool clamped = false;
+    // The filter's budget, at every level (not the texels' kLodBudget: a node's level is chosen
+    // face-on, so it needs no more, and a grazing splat's support, s1 radii along its major
+    // axis, would reach its plane's horizon).
+    const Mat2 jac = clamp_footprint(a.inverse(), options.max_footprint, &clamped);
+    n.footprint_caps += clamped;
+    Splat s{};
+    s.x = static_cast<float>(cx), s.y = static_cast<float>(cy);
+    s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
+    s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
+    const Vec3f& color = c.color[i];
+    s.color = {color.x(), color.y(), color.z(), 1};
+    const Vec3& nrm = c.normal[i];
+    s.nx = static_cast<float>(nrm.x()), s.ny = static_cast<float>(nrm.y()),
+    s.nz = static_cast<float>(nrm.z());
+    s.face = static_cast<int32_t>(out.maps.size());
+    out.maps.push_back(map);
+    // The kernel integrates to 1 over the disc's r^2 units of area; the surfel stands for its
+    // area per point, so its weight is scaled to that: a cloud's weights then sum to about 1.
+    s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(rho * share * c.area[i] / (h * h));
+    out.splats.push_back(s);
+    return rest;
+  }
+
+  struct Visit {
+    int level;
+    uint32_t i;  // in the tree's order (level 0: an index into leaf_order)
+    double rho;
+  };
+
+  // Visits v and queues its children with what it leaves them, in their stored order.
+  void step(const Visit& v, Out& out, std::vector<Visit>& children) const {
+    const double rest = visit(v.level, v.level == 0 && top > 0 ? tree.leaf_order[v.i] : v.i, v.rho, out);
+    if (v.level == 0 || !(rest > 0)) return;
+    const auto [first, last] = tree.children[v.level - 1][v.i];
+    for (uint32_t c = first; c < last; ++c) children.push_back({v.level - 1, c, rest});
+  }
+
+  // v's subtree, depth first, children in their stored order: a fixed order of splats.
+  void walk(const Visit& v, Out& out) const {
+    std::vector<Visit> stack = {v}, children;
+    while (!stack.empty()) {
+      const Visit w = stack.back();
+      stack.pop_back();
+      children.clear();
+      step(w, out, children);
+      stack.insert(stack.end(), children.rbegin(), children.rend());
+    }
+  }
+};
+
 }  // namespace
 
 void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camera,
-                    const SampleOptions& options, std::vector<FaceMap>& maps,
+                    const SampleOptions& options, int threads, std::vector<FaceMap>& maps,
                     std::vector<SampleCounts>& counts, const SampleSink& sink) {
-  constexpr size_t kWave = 1 << 15;
+  // The tree's top levels are walked on one thread, level by level, down to a level of at least
+  // kFrontier nodes (or the leaves); that level's subtrees then in waves of about kWave leaves,
+  // each wave walked in kParts parts in parallel into their own lists and handed on in order:
+  // the same splats, in the same order, for any thread count. A part takes runs of nodes of
+  // about kRun leaves, the wave's runs dealt to the parts in turn: the splatter cuts the wave
+  // into batches of consecutive splats and splats a batch's tiles in parallel, so a batch should
+  // meet tiles enough for both threads but not every tile of the wave. One part's compact patch
+  // of small splats fell on a few tiles (12% slower on a plane of texel-sized surfels); nodes
+  // dealt one by one spread each batch over every tile (10% slower on bunny-points).
+  constexpr size_t kFrontier = 4096, kWave = 1 << 17, kParts = 128, kRun = 256;
+  // The sink splats a wave before it returns, so a wave's maps are dropped after it: the maps in
+  // hand are one wave's, however large the cloud.
   SplatList wave;
-  wave.reserve(kWave);
-  auto flush = [&] {
-    if (wave.empty()) return;
-    const std::span<const Splat> part(wave.data(), wave.size());
-    sink(std::span<const std::span<const Splat>>(&part, 1));
+  auto hand_on = [&](std::span<SurfelWalk::Out> parts, SampleCounts& count) {
+    const size_t base = maps.size();
+    std::vector<size_t> offset(parts.size() + 1, base);
+    for (size_t q = 0; q < parts.size(); ++q) offset[q + 1] = offset[q] + parts[q].maps.size();
+    maps.resize(offset.back());
+    in_arena(threads, [&] {
+      tbb::parallel_for(size_t(0), parts.size(), [&](size_t q) {
+        for (Splat& s : parts[q].splats) s.face += static_cast<int32_t>(offset[q]);
+        std::copy(parts[q].maps.begin(), parts[q].maps.end(), maps.begin() + static_cast<long>(offset[q]));
+      });
+    });
+    // One list for the splatter (one span of it splatted faster than a part's each).
     wave.clear();
+    for (SurfelWalk::Out& out : parts) {
+      count.merge(out.counts);
+      wave.insert(wave.end(), out.splats.begin(), out.splats.end());
+    }
+    const std::span<const Splat> all(wave.data(), wave.size());
+    sink(std::span<const std::span<const Splat>>(&all, 1));
+    maps.resize(base);
   };
-  const Mat3 k = camera.k();
   for (size_t o = 0; o < objects.size(); ++o) {
     if (!objects[o].is_points) continue;
-    const PointCloud& cloud = objects[o].cloud;
     const SurfelTree& tree = objects[o].tree;
-    SampleCounts& n = counts[o];
-    n.by_level.assign(tree.level_count(), 0);
-    // Node i of `level` (0: the cloud), its splat if it makes one; `descend` is set, with no
-    // splat, when the level of detail wants its children instead: its footprint is less
-    // minified than lod_footprint (radii per pixel) and it has children.
-    auto visit = [&](int level, uint32_t i, bool& descend) {
-      const PointCloud& c = level == 0 ? cloud : tree.levels[level - 1];
-      descend = false;
-      const Vec3& p = c.position[i];
-      const Vec3 pc = camera.to_camera(p);
-      const double h = c.radius[i];
-      const auto [e1, e2] = surfel_frame(c.normal[i]);
-      Eigen::Matrix<double, 3, 2> t;
-      t << h * e1, h * e2;
-      if (level > 0) {
-        // An inner node: its own splat only where its radius spans under 1 / lod_footprint of a
-        // pixel, judged at its center, nearer the camera than its plane's horizon or not.
-        const double depth = -pc.z();
-        const double pixels = depth > 0 ? camera.focal() * h / depth : 1e300;
-        if (!(pixels * options.lod_footprint <= 1)) {
-          descend = true;
-          return;
-        }
-      }
-      ++n.made;
-      if (-pc.z() < camera.spec().near) {
-        ++n.behind;
-        return;
-      }
-      if (!front_facing(camera, p, c.normal[i])) {
-        ++n.back_facing;
-        return;
-      }
-      const Mat2 a = camera.projection_jacobian_at(pc) * t;  // pixels per radius
-      FaceMap map;
-      if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite() || !surfel_map(camera, p, e1, e2, h, map)) {
-        ++n.degenerate;
-        return;
-      }
-      ++n.by_level[level];
-      bool clamped = false;
-      const Mat2 jac = clamp_footprint(a.inverse(), options.max_footprint, &clamped);
-      n.footprint_caps += clamped;
-      const Vec3 x = k * pc;
-      Splat s{};
-      s.x = static_cast<float>(x.x() / x.z()), s.y = static_cast<float>(x.y() / x.z());
-      s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
-      s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
-      const Vec3f& color = c.color[i];
-      s.color = {color.x(), color.y(), color.z(), 1};
-      const Vec3& nrm = c.normal[i];
-      s.nx = static_cast<float>(nrm.x()), s.ny = static_cast<float>(nrm.y()),
-      s.nz = static_cast<float>(nrm.z());
-      s.face = static_cast<int32_t>(maps.size());
-      maps.push_back(map);
-      // The kernel integrates to 1 over the disc's r^2 units of area; the surfel stands for its
-      // area per point, so its weight is scaled to that: a cloud's weights then sum to about 1.
-      s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(c.area[i] / (h * h));
-      wave.push_back(s);
-      if (wave.size() == kWave) flush();
-    };
     const int top = options.pyramid ? tree.level_count() - 1 : 0;
-    if (top == 0) {
-      bool descend = false;
-      for (size_t i = 0; i < cloud.size(); ++i) visit(0, static_cast<uint32_t>(i), descend);
-      continue;
+    const SurfelWalk walk{camera, options, objects[o].cloud, tree, camera.k(), top};
+    counts[o].by_level.assign(tree.level_count(), 0);
+    auto fresh = [&] {
+      SurfelWalk::Out out;
+      out.counts.by_level.assign(tree.level_count(), 0);
+      return out;
+    };
+    std::vector<SurfelWalk::Visit> frontier;
+    const size_t roots = top == 0 ? objects[o].cloud.size() : tree.levels[top - 1].size();
+    for (size_t r = 0; r < roots; ++r) frontier.push_back({top, static_cast<uint32_t>(r), 1});
+    SurfelWalk::Out upper = fresh();
+    while (frontier.size() < kFrontier && !frontier.empty() && frontier[0].level > 0) {
+      std::vector<SurfelWalk::Visit> next;
+      for (const SurfelWalk::Visit& v : frontier) walk.step(v, upper, next);
+      frontier = std::move(next);
     }
-    // Depth first from each root, children in their stored order: a fixed order of splats.
-    std::vector<std::pair<int, uint32_t>> stack;
-    for (uint32_t r = static_cast<uint32_t>(tree.levels[top - 1].size()); r-- > 0;)
-      stack.emplace_back(top, r);
-    while (!stack.empty()) {
-      const auto [level, i] = stack.back();
-      stack.pop_back();
-      bool descend = false;
-      visit(level, level == 0 ? tree.leaf_order[i] : i, descend);
-      if (!descend) continue;
-      const auto [first, last] = tree.children[level - 1][i];
-      for (uint32_t c = last; c-- > first;) stack.emplace_back(level - 1, c);
+    hand_on(std::span<SurfelWalk::Out>(&upper, 1), counts[o]);
+    // A node of level l has about 4^l leaves below it.
+    const int level = frontier.empty() ? 0 : frontier[0].level;
+    const size_t per_wave = std::max<size_t>(kParts, kWave >> std::min(2 * level, 16));
+    const size_t run = std::max<size_t>(1, kRun >> std::min(2 * level, 8));
+    // The parts' lists are kept from wave to wave: their storage is allocated (and its pages
+    // faulted in) once.
+    std::vector<SurfelWalk::Out> parts(kParts);
+    for (size_t first = 0; first < frontier.size(); first += per_wave) {
+      const size_t last = std::min(frontier.size(), first + per_wave);
+      in_arena(threads, [&] {
+        tbb::parallel_for(size_t(0), kParts, [&](size_t q) {
+          SurfelWalk::Out& out = parts[q];
+          out.splats.clear(), out.maps.clear();
+          out.counts = SampleCounts{};
+          out.counts.by_level.assign(tree.level_count(), 0);
+          for (size_t r = first + q * run; r < last; r += kParts * run)
+            for (size_t v = r; v < std::min(last, r + run); ++v) walk.walk(frontier[v], out);
+        });
+      });
+      hand_on(parts, counts[o]);
     }
   }
-  flush();
 }
 
 }  // namespace splat

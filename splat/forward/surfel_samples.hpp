@@ -2,7 +2,7 @@
 /// Surfels to splats (docs/points.md): a surfel is a disc on its tangent plane, and its splat is a
 /// texel's, on that plane. With e1, e2 an orthonormal frame of the plane and h the surfel's
 /// radius, the plane's coordinates u = ((p - c).e1, (p - c).e2) / h play the texel lattice's
-/// part (a kernel as wide as the disc: estimate_radii's radius is the spacing to the 6th nearest
+/// part (a kernel as wide as the disc: estimate_radii's radius is the spacing to the 12th nearest
 /// neighbour, so neighbouring kernels overlap): the kernel, the exact homography of the plane
 /// (face_map), the Jacobian J = (D pi T)^-1 with T = h [e1 e2], the near-plane cut, the
 /// normalization and the shading are the texels' own.
@@ -18,11 +18,13 @@
 
 namespace splat {
 
-/// The splats of every points object, in order (objects, surfels), to `sink` in waves; their face
-/// maps appended to `maps` before each wave; culls (behind the near plane, back-facing,
-/// degenerate) and footprint caps counted in counts[object].
+/// The splats of every points object, in order (objects, the tree's roots depth first), to `sink`
+/// in waves made on `threads` threads (the same for any count); their face maps appended to
+/// `maps` before each wave and removed after it (`sink` must be done with a wave when it
+/// returns, as the splatter is); culls (behind the near plane, back-facing, off screen, degenerate)
+/// and footprint caps counted in counts[object].
 void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camera,
-                    const SampleOptions& options, std::vector<FaceMap>& maps,
+                    const SampleOptions& options, int threads, std::vector<FaceMap>& maps,
                     std::vector<SampleCounts>& counts, const SampleSink& sink);
 
 }  // namespace splat
