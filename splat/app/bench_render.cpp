@@ -16,6 +16,8 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "core/procedural.hpp"
+#include "mesh/point_cloud.hpp"
 #include "splat/render/interior_agreement.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
@@ -186,6 +188,34 @@ nlohmann::json bench_lookups(const std::string& scenes, int size, int rounds) {
   return lookups;
 }
 
+// plane-zoneplate's plane as a cloud of its texture's texels: a surfel at each texel's center,
+// its color, the plane's normal and a radius of one texel spacing, so that each surfel's splat
+// is its texel's (the same kernel over the same pixels). Returns the scene that renders it.
+std::string write_texel_cloud(const std::string& scenes, const std::string& dir, size_t& surfels) {
+  const std::string where = scenes + "/plane-zoneplate.json";
+  nlohmann::json scene = nlohmann::json::parse(std::ifstream(where));
+  const nlohmann::json& object = scene["objects"][0];
+  const int n = object["texture"]["size"][0].get<int>();
+  const double side = object["mesh"]["size"][0].get<double>(), h = side / n;
+  const Image texture = make_procedural(fmt::format("zoneplate:size=[{0},{0}]", n), where);
+  PointCloud c;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      // The plane's u runs along +x and v along +z over [0, 1]; texel (i, j) is centred at
+      // ((i + 1/2) / n, (j + 1/2) / n).
+      c.position.emplace_back((i + 0.5) * h - side / 2, 0, (j + 0.5) * h - side / 2);
+      c.normal.emplace_back(0, 1, 0);
+      const Rgba& t = texture.at(i, j);
+      c.color.emplace_back(t.r, t.g, t.b);
+      c.radius.push_back(h);
+    }
+  surfels = c.size();
+  write_point_cloud_ply(dir + "/plane-cloud.ply", c);
+  scene["objects"] = nlohmann::json::array({{{"points", {{"file", dir + "/plane-cloud.ply"}}}}});
+  write_file_atomic(dir + "/plane-cloud.json", scene.dump(2));
+  return dir + "/plane-cloud.json";
+}
+
 int run_bench_render(const BenchRenderOptions& o) {
   fs::create_directories(o.dir);
   const std::string dir = fs::absolute(o.dir).string(), log = dir + "/bench.log";
@@ -231,25 +261,6 @@ int run_bench_render(const BenchRenderOptions& o) {
         r.stats["kernel_evaluations"].get<double>() / seconds(r, "splat");
     out["forward_splats_per_second_with_sampling"] = with_sampling;
     out["forward_splats_in_view_per_second"] = in_view / seconds(r, "splat");
-  }
-
-  // Surfels per second (docs/points.md): the bunny as its cloud of 34,835 surfels, the same
-  // splatter, 2 threads, beside the texels' rate above.
-  {
-    const Run r =
-        median_run(render("bunny-points", big, "forward", "jsinc:radius=2", 2), "splat", runs, dir, log);
-    const double splats = r.stats["splats"].get<double>();
-    const double rate = splats / seconds(r, "splat");
-    const double evaluations = r.stats["kernel_evaluations"].get<double>() / seconds(r, "splat");
-    // A surfel of the bunny spans many more pixels than a minified texel: the kernel's
-    // evaluations per second compare the two paths' work.
-    std::cout << fmt::format(
-        "forward, 2 threads, bunny-points {}^2, jsinc:radius=2: {:.3g} surfels in {:.3f} s: {:.3g} "
-        "surfels/s, "
-        "{:.3g} kernel evaluations/s\n",
-        big, splats, seconds(r, "splat"), rate, evaluations);
-    out["forward_surfels_per_second"] = rate;
-    out["forward_surfel_evaluations_per_second"] = evaluations;
   }
 
   // 2. Forward against backward on bunny-text, the same kernel; 3. 2 threads against 1.
@@ -388,6 +399,58 @@ int run_bench_render(const BenchRenderOptions& o) {
     }
     out["memory"] = mem;
   }
+  // Surfels per second (docs/points.md), the same splatter, 2 threads, beside the texels' rate
+  // of step 1: plane-zoneplate's texels as a cloud (each splat its texel's, the same level of
+  // detail's threshold), and the bunny as its cloud of 34,835 surfels. After step 5: the cloud
+  // is made in this process, whose peak memory its children would report as theirs.
+  {
+    size_t surfels = 0;
+    const std::string cloud = write_texel_cloud(scenes, dir, surfels);
+    const std::vector<std::string> texel_args =
+        render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2);
+    std::vector<std::string> cloud_args = texel_args;
+    cloud_args[1] = cloud;
+    // The texels again, taking turns with the cloud run by run, the same work: the splats in
+    // view and the kernel evaluations of the two.
+    const std::vector<Run> both = median_runs({texel_args, cloud_args}, "splat", runs, dir, log);
+    auto in_view = [](const Run& r) {
+      return r.stats["splats"].get<double>() - r.stats["splats_out_of_view"].get<double>();
+    };
+    const Run& t = both[0];
+    const Run& r = both[1];
+    const double rate = in_view(r) / seconds(r, "splat"),
+                 with_sampling = in_view(r) / (seconds(r, "splat") + seconds(r, "samples"));
+    const double texels = in_view(t) / seconds(t, "splat"),
+                 texels_with_sampling = in_view(t) / (seconds(t, "splat") + seconds(t, "samples"));
+    std::cout << fmt::format(
+        "forward, 2 threads, plane-zoneplate's {:.3g} texels as surfels {}^2, jsinc:radius=2: {:.3g} in view "
+        "in {:.3f} s ({:.3g} kernel evaluations, {:.3f}x the texels'): {:.3g} surfels/s, {:.2f}x the texels' "
+        "{:.3g}/s; {:.3g}/s with sampling, {:.2f}x the texels' {:.3g}/s\n",
+        static_cast<double>(surfels), big / 2, in_view(r), seconds(r, "splat"),
+        r.stats["kernel_evaluations"].get<double>(),
+        r.stats["kernel_evaluations"].get<double>() / t.stats["kernel_evaluations"].get<double>(), rate,
+        rate / texels, texels, with_sampling, with_sampling / texels_with_sampling, texels_with_sampling);
+    out["forward_texel_cloud_surfels_per_second"] = rate;
+    out["forward_texel_cloud_over_texels"] = rate / texels;
+    out["forward_texel_cloud_over_texels_with_sampling"] = with_sampling / texels_with_sampling;
+  }
+  {
+    const Run r =
+        median_run(render("bunny-points", big, "forward", "jsinc:radius=2", 2), "splat", runs, dir, log);
+    const double splats = r.stats["splats"].get<double>();
+    const double rate = splats / seconds(r, "splat");
+    const double evaluations = r.stats["kernel_evaluations"].get<double>() / seconds(r, "splat");
+    // A surfel of the bunny spans many more pixels than a minified texel: the kernel's
+    // evaluations per second compare the two paths' work.
+    std::cout << fmt::format(
+        "forward, 2 threads, bunny-points {}^2, jsinc:radius=2: {:.3g} surfels in {:.3f} s: {:.3g} "
+        "surfels/s, {:.3g} kernel evaluations/s ({:.2f}x the texels')\n",
+        big, splats, seconds(r, "splat"), rate, evaluations,
+        evaluations / out["forward_splat_evaluations_per_second"].get<double>());
+    out["forward_surfels_per_second"] = rate;
+    out["forward_surfel_evaluations_per_second"] = evaluations;
+  }
+
   // 6. What takes renders in this process, last: its own peak memory is inherited by the children
   //    it starts, whose rusage would report it. The ground plane's two images against each other
   //    inside (the renders of step 3 made once more, untimed).
