@@ -47,10 +47,6 @@ bool off_screen(const Camera& camera, const Mat3& to_screen, double kernel_reach
   return x1 < -reach || y1 < -reach || x0 > camera.width() + reach || y0 > camera.height() + reach;
 }
 
-}  // namespace
-
-namespace {
-
 // One object's walk: its cloud, its tree, and what the level of detail needs.
 struct SurfelWalk {
   const Camera& camera;
@@ -71,8 +67,8 @@ struct SurfelWalk {
   // Node i of `level` (0: the cloud) splatted with `rho` of its weight; returns the part of
   // `rho` its children are to carry. The level of detail is the texels' (level_of_detail.hpp)
   // with a node's radius as the texel, seen face-on: a node stands for a curved patch whose
-  // children face many ways, so its own tilt says nothing of theirs (a grazing node at a
-  // silhouette, judged by its tilt, would take a level that blurs across it). lambda =
+  // children face many ways, so its own tilt says nothing of theirs (judged by its tilt, a
+  // grazing node at a silhouette took a coarse level whose splat reached far past it). lambda =
   // lod_level of a footprint of depth / (f r) radii per pixel on both axes is how many levels
   // coarser than the node it wants. The node takes share 1 + lambda of what reaches it for
   // -1 < lambda < 0 (the texels' 1 - |lambda' - L|, lambda' = L + lambda), all of it for
