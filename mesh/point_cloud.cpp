@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <queue>
 #include <sstream>
@@ -364,71 +365,99 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
                                                    CloudAdaptor, 3, uint32_t>;
 
 // For each point its k nearest others (itself excluded), nearest first, ties by index: the same
-// lists for any thread count.
-std::vector<std::vector<uint32_t>> nearest_neighbours(const std::vector<Vec3>& p, int k,
-                                                      std::vector<std::vector<double>>* distances = nullptr) {
+// lists for any thread count. One search serves every estimate: a point's first k' <= k are its
+// k' nearest.
+struct Neighbours {
+  size_t k = 0;
+  std::vector<uint32_t> index;   ///< point i's j-th nearest at i * k + j
+  std::vector<double> distance;  ///< and its distance
+  std::vector<uint32_t> count;   ///< how many point i has (k, or fewer in a small cloud)
+  // Point i's first min(k', count) neighbours, as [first, first + n).
+  size_t n(size_t i, size_t k_wanted) const { return std::min<size_t>(count[i], k_wanted); }
+};
+
+Neighbours nearest_neighbours(const std::vector<Vec3>& p, int k) {
   const CloudAdaptor adaptor{p};
   KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
-  const size_t n = p.size(), want = std::min<size_t>(k + 1, n);
-  std::vector<std::vector<uint32_t>> out(n);
-  if (distances) distances->assign(n, {});
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+  Neighbours nb;
+  nb.k = static_cast<size_t>(std::max(k, 0));
+  const size_t n = p.size(), want = std::min<size_t>(nb.k + 1, n);
+  nb.index.resize(n * nb.k);
+  nb.distance.resize(n * nb.k);
+  nb.count.resize(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& range) {
     std::vector<uint32_t> index(want);
     std::vector<double> d2(want);
-    const size_t found = tree.knnSearch(p[i].data(), want, index.data(), d2.data());
     std::vector<std::pair<double, uint32_t>> sorted;
-    for (size_t j = 0; j < found; ++j)
-      if (index[j] != i) sorted.emplace_back(d2[j], index[j]);
-    std::sort(sorted.begin(), sorted.end());
-    sorted.resize(std::min<size_t>(sorted.size(), k));
-    for (const auto& [dist2, j] : sorted) {
-      out[i].push_back(j);
-      if (distances) (*distances)[i].push_back(std::sqrt(dist2));
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      const size_t found = tree.knnSearch(p[i].data(), want, index.data(), d2.data());
+      sorted.clear();
+      for (size_t j = 0; j < found; ++j)
+        if (index[j] != i) sorted.emplace_back(d2[j], index[j]);
+      std::sort(sorted.begin(), sorted.end());
+      nb.count[i] = static_cast<uint32_t>(std::min(sorted.size(), nb.k));
+      for (size_t j = 0; j < nb.count[i]; ++j) {
+        nb.index[i * nb.k + j] = sorted[j].second;
+        nb.distance[i * nb.k + j] = std::sqrt(sorted[j].first);
+      }
     }
   });
-  return out;
+  return nb;
 }
 
-}  // namespace
-
-std::vector<Vec3> estimate_normals(const std::vector<Vec3>& p, int k) {
-  const auto nbr = nearest_neighbours(p, k);
+// Unit normals from each point's first k neighbours, oriented (see the header).
+std::vector<Vec3> normals_from(const std::vector<Vec3>& p, const Neighbours& nb, size_t k) {
   const size_t n = p.size();
   std::vector<Vec3> normal(n);
   // The neighbourhood's plane: its covariance's least eigenvector.
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    const uint32_t* nbr = nb.index.data() + i * nb.k;
+    const size_t m = nb.n(i, k);
     Vec3 mean = p[i];
-    for (uint32_t j : nbr[i]) mean += p[j];
-    mean /= static_cast<double>(nbr[i].size() + 1);
+    for (size_t j = 0; j < m; ++j) mean += p[nbr[j]];
+    mean /= static_cast<double>(m + 1);
     Mat3 c = (p[i] - mean) * (p[i] - mean).transpose();
-    for (uint32_t j : nbr[i]) c += (p[j] - mean) * (p[j] - mean).transpose();
+    for (size_t j = 0; j < m; ++j) c += (p[nbr[j]] - mean) * (p[nbr[j]] - mean).transpose();
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(c);
     normal[i] = eig.eigenvectors().col(0).normalized();
   });
   // One orientation for all (Hoppe et al. 1992): from the point of largest x, whose normal is
   // turned to +x (outwards), along the neighbour graph's tree of most parallel normals (Prim's,
-  // the edge cost 1 - |n_i . n_j|), each normal turned to agree with its parent's.
+  // the edge cost 1 - |n_i . n_j|, ties by the points' indices), each normal turned to agree with
+  // its parent's. Each point keeps its cheapest edge to the tree so far, and the queue holds a
+  // point again only when that edge improves: a twelfth of the pushes of queueing every edge,
+  // the same tree.
   std::vector<char> done(n, 0);
+  std::vector<double> best(n, std::numeric_limits<double>::infinity());
+  std::vector<uint32_t> parent(n, 0);
   size_t seed = 0;
   for (size_t i = 1; i < n; ++i)
     if (p[i].x() > p[seed].x()) seed = i;
-  using Edge = std::tuple<double, uint32_t, uint32_t>;  // cost, to, from
-  std::priority_queue<Edge, std::vector<Edge>, std::greater<Edge>> queue;
+  using Entry = std::pair<double, uint32_t>;  // cost, point
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
   for (size_t start = seed, components = 0; components < n; ++components) {
     if (normal[start].x() < 0) normal[start] = -normal[start];
     done[start] = 1;
     auto push = [&](uint32_t i) {
-      for (uint32_t j : nbr[i])
-        if (!done[j]) queue.emplace(1 - std::abs(normal[i].dot(normal[j])), j, i);
+      const uint32_t* nbr = nb.index.data() + i * nb.k;
+      for (size_t j = 0; j < nb.n(i, k); ++j) {
+        const uint32_t to = nbr[j];
+        if (done[to]) continue;
+        const double cost = 1 - std::abs(normal[i].dot(normal[to]));
+        if (cost < best[to] || (cost == best[to] && i < parent[to])) {
+          if (cost < best[to]) queue.emplace(cost, to);
+          best[to] = cost, parent[to] = i;
+        }
+      }
     };
     push(static_cast<uint32_t>(start));
     while (!queue.empty()) {
-      const auto [cost, j, from] = queue.top();
+      const auto [cost, j] = queue.top();
       queue.pop();
-      if (done[j]) continue;
+      if (done[j] || cost != best[j]) continue;  // a stale entry: j has a cheaper one
       done[j] = 1;
-      if (normal[j].dot(normal[from]) < 0) normal[j] = -normal[j];
+      if (normal[j].dot(normal[parent[j]]) < 0) normal[j] = -normal[j];
       push(j);
     }
     // A part of the cloud the graph does not reach starts again from its own outermost point.
@@ -440,23 +469,39 @@ std::vector<Vec3> estimate_normals(const std::vector<Vec3>& p, int k) {
   return normal;
 }
 
-std::vector<double> estimate_radii(const std::vector<Vec3>& p, int k) {
-  std::vector<std::vector<double>> d;
-  nearest_neighbours(p, k, &d);
-  std::vector<double> r(p.size());
-  for (size_t i = 0; i < p.size(); ++i) r[i] = d[i].empty() ? 0 : d[i].back();
+// The distance to each point's k-th nearest (0 without neighbours).
+std::vector<double> radii_from(const Neighbours& nb, size_t k) {
+  std::vector<double> r(nb.count.size());
+  for (size_t i = 0; i < r.size(); ++i) {
+    const size_t m = nb.n(i, k);
+    r[i] = m == 0 ? 0 : nb.distance[i * nb.k + m - 1];
+  }
   return r;
 }
 
-std::vector<double> estimate_areas(const std::vector<Vec3>& p, int k) {
-  std::vector<std::vector<double>> d;
-  nearest_neighbours(p, k, &d);
-  std::vector<double> a(p.size());
-  for (size_t i = 0; i < p.size(); ++i) {
-    const double dk = d[i].empty() ? 0 : d[i].back();
-    a[i] = M_PI * dk * dk / (static_cast<double>(d[i].size()) - 0.5);
+// pi d_k^2 / (k - 1/2) (see estimate_areas).
+std::vector<double> areas_from(const Neighbours& nb, size_t k) {
+  std::vector<double> a(nb.count.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const size_t m = nb.n(i, k);
+    const double dk = m == 0 ? 0 : nb.distance[i * nb.k + m - 1];
+    a[i] = M_PI * dk * dk / (static_cast<double>(m) - 0.5);
   }
   return a;
+}
+
+}  // namespace
+
+std::vector<Vec3> estimate_normals(const std::vector<Vec3>& p, int k) {
+  return normals_from(p, nearest_neighbours(p, k), static_cast<size_t>(k));
+}
+
+std::vector<double> estimate_radii(const std::vector<Vec3>& p, int k) {
+  return radii_from(nearest_neighbours(p, k), static_cast<size_t>(k));
+}
+
+std::vector<double> estimate_areas(const std::vector<Vec3>& p, int k) {
+  return areas_from(nearest_neighbours(p, k), static_cast<size_t>(k));
 }
 
 PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_out) {
@@ -479,15 +524,19 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_ou
                 has_normals ? "radii" : "normals");
   // An estimate can fail where the file is valid: coordinates near a double's range square to
   // infinity, and coincident points have no spacing. Refused, never rendered.
+  // One search for every estimate: the most neighbours any needs.
+  const Neighbours nb = nearest_neighbours(
+      cloud.position,
+      std::max({kAreaNeighbours, has_normals ? 0 : kNormalNeighbours, has_radii ? 0 : kRadiusNeighbours}));
   if (!has_normals) {
-    cloud.normal = estimate_normals(cloud.position);
+    cloud.normal = normals_from(cloud.position, nb, kNormalNeighbours);
     report.normals = fmt::format("estimated (k = {})", kNormalNeighbours);
     for (size_t i = 0; i < cloud.size(); ++i)
       if (!cloud.normal[i].allFinite())
         input_error(fmt::format("{}: vertex {}", path, i), "no normal can be estimated from its neighbours");
   }
   if (!has_radii) {
-    cloud.radius = estimate_radii(cloud.position);
+    cloud.radius = radii_from(nb, kRadiusNeighbours);
     report.radii = fmt::format("spacing (k = {})", kRadiusNeighbours);
     for (size_t i = 0; i < cloud.size(); ++i)
       if (!(cloud.radius[i] > 0 && std::isfinite(cloud.radius[i])))
@@ -497,7 +546,7 @@ PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_ou
   if (cloud.color.empty()) cloud.color.assign(cloud.size(), Vec3f(1, 1, 1));
   // Where no density can be had (a lone point, or neighbours coinciding with it), the splat
   // weighs as its disc's own unit, r^2.
-  cloud.area = estimate_areas(cloud.position);
+  cloud.area = areas_from(nb, kAreaNeighbours);
   for (size_t i = 0; i < cloud.size(); ++i)
     if (!(cloud.area[i] > 0 && std::isfinite(cloud.area[i])))
       cloud.area[i] = cloud.radius[i] * cloud.radius[i];
