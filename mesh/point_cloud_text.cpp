@@ -1,5 +1,6 @@
 #include "mesh/point_cloud_text.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -107,13 +108,13 @@ PointCloud read_obj_cloud(const std::string& path, PointCloudReport& report, boo
     } else if (tag == "p") {
       const std::vector<double> v = numbers(words, where);
       for (double x : v) {
-        const long i = static_cast<long>(x);
-        const long count = static_cast<long>(all.size());
-        // 1-based, or negative: counted back from the last vertex read so far.
-        const long k = i > 0 ? i - 1 : count + i;
-        if (!(static_cast<double>(i) == x) || i == 0 || k < 0 || k >= count)
-          input_error(where, "point {} names no vertex read so far ({} of them)", x, count);
-        points.push_back(k);
+        // 1-based, or negative: counted back from the last vertex read so far. In doubles, exact
+        // for any count, so that no index is converted before it is known to be one.
+        const double count = static_cast<double>(all.size());
+        const double k = x > 0 ? x - 1 : count + x;
+        if (!(x == std::floor(x)) || x == 0 || !(k >= 0 && k < count))
+          input_error(where, "point {} names no vertex read so far ({} of them)", x, all.size());
+        points.push_back(static_cast<long>(k));
       }
     } else if (tag == "f" || tag == "l") {
       input_error(where, "a {}: this file has faces or lines, which a \"mesh\" object reads",

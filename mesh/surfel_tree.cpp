@@ -41,8 +41,10 @@ void merge_level(const PointCloud& fine, double cell, double kappa, std::vector<
   std::vector<Key> key(fine.size());
   for (size_t i = 0; i < fine.size(); ++i) {
     const Vec3 c = (fine.position[i] / cell).array().floor();
+    // Clamped into int64's range first: a file's radii may be tiny beside its coordinates.
     auto coordinate = [](double v) {
-      return static_cast<uint64_t>(static_cast<int64_t>(v)) ^ (uint64_t(1) << 63);
+      return static_cast<uint64_t>(static_cast<int64_t>(std::clamp(v, -4.0e18, 4.0e18))) ^
+             (uint64_t(1) << 63);
     };
     key[i] = {coordinate(c.x()), coordinate(c.y()), coordinate(c.z()),
               static_cast<uint64_t>(lean(fine.normal[i]))};
