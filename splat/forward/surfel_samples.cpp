@@ -58,10 +58,23 @@ struct SurfelWalk {
 
   // Where one part of the walk puts its splats, their face maps (indexed from 0 within the
   // part) and its counts.
+  struct Visit {
+    int level;
+    uint32_t i;  // in the tree's order (level 0: an index into leaf_order)
+    double rho;
+  };
   struct Out {
     SplatList splats;
     std::vector<FaceMap> maps;
     SampleCounts counts;
+    std::vector<Visit> stack, children;  // walk()'s, kept so that a walk allocates nothing
+
+    // Empty, its storage kept, counting levels 0 .. levels - 1.
+    void reset(int levels) {
+      splats.clear(), maps.clear();
+      counts = SampleCounts{};
+      counts.by_level.assign(levels, 0);
+    }
   };
 
   // Node i of `level` (0: the cloud) splatted with `rho` of its weight; returns the part of
@@ -149,12 +162,6 @@ struct SurfelWalk {
     return rest;
   }
 
-  struct Visit {
-    int level;
-    uint32_t i;  // in the tree's order (level 0: an index into leaf_order)
-    double rho;
-  };
-
   // Visits v and queues its children with what it leaves them, in their stored order.
   void step(const Visit& v, Out& out, std::vector<Visit>& children) const {
     const double rest = visit(v.level, v.level == 0 && top > 0 ? tree.leaf_order[v.i] : v.i, v.rho, out);
@@ -165,13 +172,13 @@ struct SurfelWalk {
 
   // v's subtree, depth first, children in their stored order: a fixed order of splats.
   void walk(const Visit& v, Out& out) const {
-    std::vector<Visit> stack = {v}, children;
-    while (!stack.empty()) {
-      const Visit w = stack.back();
-      stack.pop_back();
-      children.clear();
-      step(w, out, children);
-      stack.insert(stack.end(), children.rbegin(), children.rend());
+    out.stack.assign(1, v);
+    while (!out.stack.empty()) {
+      const Visit w = out.stack.back();
+      out.stack.pop_back();
+      out.children.clear();
+      step(w, out, out.children);
+      out.stack.insert(out.stack.end(), out.children.rbegin(), out.children.rend());
     }
   }
 };
@@ -187,9 +194,9 @@ void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camer
   // the same splats, in the same order, for any thread count. A part takes runs of nodes of
   // about kRun leaves, the wave's runs dealt to the parts in turn: the splatter cuts the wave
   // into batches of consecutive splats and splats a batch's tiles in parallel, so a batch should
-  // meet tiles enough for both threads but not every tile of the wave. One part's compact patch
-  // of small splats fell on a few tiles (12% slower on a plane of texel-sized surfels); nodes
-  // dealt one by one spread each batch over every tile (10% slower on bunny-points).
+  // meet tiles enough for both threads but not every tile of the wave: one part's compact patch
+  // of small splats falls on a few tiles, and nodes dealt one by one spread each batch over
+  // every tile, which each batch then loads (docs/points.md has the measurements).
   constexpr size_t kFrontier = 4096, kWave = 1 << 17, kParts = 128, kRun = 256;
   // The sink splats a wave before it returns, so a wave's maps are dropped after it: the maps in
   // hand are one wave's, however large the cloud.
@@ -205,7 +212,7 @@ void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camer
         std::copy(parts[q].maps.begin(), parts[q].maps.end(), maps.begin() + static_cast<long>(offset[q]));
       });
     });
-    // One list for the splatter (one span of it splatted faster than a part's each).
+    // One list for the splatter: one span, not a part's each, so that its batches are whole.
     wave.clear();
     for (SurfelWalk::Out& out : parts) {
       count.merge(out.counts);
@@ -221,15 +228,11 @@ void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camer
     const int top = options.pyramid ? tree.level_count() - 1 : 0;
     const SurfelWalk walk{camera, options, objects[o].cloud, tree, camera.k(), top};
     counts[o].by_level.assign(tree.level_count(), 0);
-    auto fresh = [&] {
-      SurfelWalk::Out out;
-      out.counts.by_level.assign(tree.level_count(), 0);
-      return out;
-    };
     std::vector<SurfelWalk::Visit> frontier;
     const size_t roots = top == 0 ? objects[o].cloud.size() : tree.levels[top - 1].size();
     for (size_t r = 0; r < roots; ++r) frontier.push_back({top, static_cast<uint32_t>(r), 1});
-    SurfelWalk::Out upper = fresh();
+    SurfelWalk::Out upper;
+    upper.reset(tree.level_count());
     while (frontier.size() < kFrontier && !frontier.empty() && frontier[0].level > 0) {
       std::vector<SurfelWalk::Visit> next;
       for (const SurfelWalk::Visit& v : frontier) walk.step(v, upper, next);
@@ -248,9 +251,7 @@ void stream_surfels(const std::vector<SceneObject>& objects, const Camera& camer
       in_arena(threads, [&] {
         tbb::parallel_for(size_t(0), kParts, [&](size_t q) {
           SurfelWalk::Out& out = parts[q];
-          out.splats.clear(), out.maps.clear();
-          out.counts = SampleCounts{};
-          out.counts.by_level.assign(tree.level_count(), 0);
+          out.reset(tree.level_count());
           for (size_t r = first + q * run; r < last; r += kParts * run)
             for (size_t v = r; v < std::min(last, r + run); ++v) walk.walk(frontier[v], out);
         });
