@@ -1,10 +1,10 @@
 #pragma once
 /// Surfel clouds (docs/points.md): points with a normal, a color and a radius, the discs that
 /// surface splatting renders (Zwicker et al. 2001; Pfister et al. 2000). Read from PLY (ASCII and
-/// binary), XYZ or OBJ (its points: vertices without faces) files; what a file lacks is estimated from each point's k nearest neighbours:
-/// the normal from the covariance of the neighbourhood (its least eigenvector, Hoppe et al. 1992),
-/// oriented consistently by propagating across the neighbour graph from the outermost point,
-/// which faces outwards; the radius from the spacing.
+/// binary), XYZ or OBJ (its points: vertices without faces) files; what a file lacks is estimated from each
+/// point's k nearest neighbours: the normal from the covariance of the neighbourhood (its least eigenvector,
+/// Hoppe et al. 1992), oriented consistently by propagating across the neighbour graph from the outermost
+/// point, which faces outwards; the radius from the spacing.
 
 #include <cmath>
 #include <string>

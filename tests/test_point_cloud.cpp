@@ -408,13 +408,15 @@ TEST_CASE("what cannot be a cloud is refused in one line that names the file and
        ":4: a face: this file has faces or lines, which a \"mesh\" object reads"},
       {"normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\n",
        ":5: 2 normals for 3 vertices: without faces, normals pair with vertices in order only if one each"},
-      {"point.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1 4\n", ":4: point 4 names no vertex read so far (3 of them)"},
+      {"point.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1 4\n",
+       ":4: point 4 names no vertex read so far (3 of them)"},
       // Past any integer: refused before it is converted (the fuzzer's find).
       {"huge-point.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1e300\n",
        ":4: point 1e+300 names no vertex read so far (3 of them)"},
       {"fraction-point.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1.5\n", ":4: point 1.5 names no vertex"},
       {"color.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 2 0\n", ":2: a color component (2) outside [0, 1]"},
-      {"half-colored.obj", "v 0 0 0 1 0 0\nv 1 0 0\n", ":2: a vertex without a color where the first had one"},
+      {"half-colored.obj", "v 0 0 0 1 0 0\nv 1 0 0\n",
+       ":2: a vertex without a color where the first had one"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.name);
