@@ -57,6 +57,10 @@ Texture::Texture(Image image, Address address) : m_address(address) {
   base.width = image.width();
   base.height = image.height();
   base.texels = image.release_pixels();
+  m_uniform = !base.texels.empty() && std::all_of(base.texels.begin(), base.texels.end(), [&](const Rgba& t) {
+    const Rgba& a = base.texels[0];
+    return t.r == a.r && t.g == a.g && t.b == a.b && t.a == a.a;
+  });
   m_levels.push_back(std::move(base));
   while (m_levels.back().width > 1 || m_levels.back().height > 1)
     m_levels.push_back(downsample(m_levels.back(), width(), height()));

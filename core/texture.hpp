@@ -61,12 +61,16 @@ class Texture {
   const TextureLevel& level(int l) const { return m_levels[l]; }
   /// The level-0 image (for filters that build their own structures, e.g. OIIO's).
   Image level0_image() const;
+  /// True if every texel holds the same value (a constant material: OBJ `Kd` alone, a glTF
+  /// factor alone): then every level, and every point between texels, has that value.
+  bool is_uniform() const { return m_uniform; }
 
   std::string to_string() const;
 
  private:
   std::vector<TextureLevel> m_levels;
   Address m_address = Address::border;
+  bool m_uniform = false;
 };
 
 }  // namespace splat
