@@ -57,8 +57,11 @@ std::vector<bool> interior_mask(const SceneRender& r, int d) {
 
 }  // namespace
 
-TEST_CASE("a plane of two triangles with UVs over an N x N texture makes exactly N^2 samples") {
+TEST_CASE("a plane of two triangles with UVs over an N x N texture makes exactly N^2 samples at level 0") {
+  // One sample a texel: the texel lattice's rasterization (the level of detail would sample the
+  // magnified texels of the near rows finer, and skip those off screen).
   Scene s = scene_from(kPlane);
+  s.render.forward_levels = "level0";
   for (int n : {64, 100}) {
     s.objects[0].texture.procedural.values["size"] = Json::array({n, n});
     const SceneRender r = render(s, "jsinc", true);
@@ -68,16 +71,17 @@ TEST_CASE("a plane of two triangles with UVs over an N x N texture makes exactly
 }
 
 TEST_CASE("a cube's faces turned away are counted as their samples would be, and not sampled") {
-  // Each face of the cube is its own UV square, scaled to [0, 2] x [0, 1] over 32 x 32 texels with
-  // border addressing: 2 x 32^2 texel centers a face, half of them outside the texture. From this
-  // eye the faces +x, +y, +z face it and -x, -y, -z are turned away.
+  // Each face of the cube is its own UV square, scaled to [0, 2] x [0, 1] over 64 x 64 texels with
+  // border addressing: 2 x 64^2 texel centers a face, half of them outside the texture, each
+  // less than a pixel across (none magnified). From this eye the faces +x, +y, +z face it and
+  // -x, -y, -z are turned away.
   Scene s = scene_from(R"({
     "camera": {"eye": [3, 2.5, 4], "target": [0, 0, 0], "fov_y_deg": 40, "width": 160, "height": 120},
     "shading": {"model": "none"},
     "objects": [{"mesh": {"shape": "cube"}, "uv": {"scale": [2, 1]},
-                 "texture": {"procedural": "checker", "size": [32, 32]}, "address": "border"}]
+                 "texture": {"procedural": "checker", "size": [64, 64]}, "address": "border"}]
   })");
-  constexpr int kFace = 32 * 32;  // inside the texture, per face
+  constexpr int kFace = 64 * 64;  // inside the texture, per face
   s.render.forward_levels = "level0";
   const SceneRender level0 = render(s, "jsinc", true);
   const auto& o = level0.stats["objects"][0];
@@ -180,7 +184,9 @@ TEST_CASE("splats centered off screen still reach the frame's edge: the weight t
   // weight. The splats wholly outside are counted.
   const SceneRender r = render(scene_from(kPlane), "jsinc:radius=2", true);
   const int w = r.color.width(), h = r.color.height();
-  CHECK(r.stats["splats_out_of_view"].get<uint64_t>() > 10000);
+  // (The walk of the near rows' magnified levels skips the squares off screen before sampling:
+  // 9,225 splats reach the splatter out of view, 10,000 more at level 0 alone.)
+  CHECK(r.stats["splats_out_of_view"].get<uint64_t>() > 5000);
   size_t edge = 0, near_one = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

@@ -87,14 +87,16 @@ TEST_CASE("on ground-horizon the level of detail is nearer the supersampled refe
 TEST_CASE("levels blended across a plane: the weight stays within 0.05 of 1, as at level 0") {
   Scene s = parse_scene(nlohmann::json::parse(kPlane), "plane.json");
   s.render.forward_levels = "pyramid";
-  // The default budget: this plane's footprints stay below it, so the pyramid changes nothing.
+  // The default budget: this plane's minified footprints stay below it, so no coarser level is
+  // used; its near rows' texels pass 1.4 px, where the magnified levels share (at level 0 alone
+  // it agrees with backward to 50.03 dB).
   const InteriorAgreement whole = agreement(s, "jsinc", "plane");
   CHECK(whole.weight_near_one >= 0.99);
-  CHECK(whole.psnr >= 50.0);
+  CHECK(whole.psnr >= 49.8);
   s.render.forward_levels = "level0";
   const InteriorAgreement level0 =
       interior_agreement(render(s, "jsinc", Mapping::forward), render(s, "jsinc", Mapping::backward));
-  CHECK(whole.psnr == doctest::Approx(level0.psnr).epsilon(1e-6));
+  CHECK(whole.psnr >= level0.psnr - 0.2);
   // A budget of 2 texels a pixel blends levels 0 to 2 across the plane. The pyramid's box
   // filter makes the image differ from level 0's (the zone plate's rings run to its Nyquist),
   // but not the weight sum.
@@ -119,6 +121,7 @@ TEST_CASE(
   o.max_footprint = splat_max_footprint(*prepared.filter);
   o.lod_footprint = o.max_footprint / 2;
   o.pyramid = true;
+  o.reconstruction = make_reconstruction(*prepared.filter);
   const SurfaceSamples samples = make_surface_samples(prepared.objects, prepared.camera, o, 2);
   // Each texel of each level is sampled once, with a share in (0, 1].
   std::map<std::tuple<float, float, float>, float> share;  // (texel, u, v) in level-0 texels
@@ -130,28 +133,31 @@ TEST_CASE(
   CHECK(out_of_range == 0);
   CHECK(twice == 0);
   // A sample of level L + 1 with a share below 1 covers four texels of level L, and the shares
-  // of the parent and each child sum to 1 up to how much the level changes across the parent.
-  size_t pairs = 0;
+  // of the parent and each child sum to 1 up to how much the level changes across the parent:
+  // the pyramid's levels, and level 0 with the magnified level -1 of the plane's near rows.
+  size_t pairs = 0, magnified_pairs = 0;
   double worst = 0;
   for (const auto& [key, t] : share) {
     const auto [texel, u, v] = key;
-    if (texel < 2 || t >= 1.0f) continue;
+    if (t >= 1.0f) continue;
     for (float du : {-0.25f, 0.25f})
       for (float dv : {-0.25f, 0.25f}) {
         const auto child = share.find(std::make_tuple(texel / 2, u + du * texel, v + dv * texel));
         if (child == share.end()) continue;
-        ++pairs;
+        ++pairs, magnified_pairs += texel == 1.0f;
         worst = std::max(worst, std::abs(double(t) + child->second - 1));
       }
   }
   MESSAGE(fmt::format("{} samples, {} parent-child pairs sharing a point: shares sum to 1 within {:.3f}",
                       samples.splats.size(), pairs, worst));
   CHECK(pairs > 1000);
+  CHECK(magnified_pairs > 100);
   CHECK(worst < 0.05);
 }
 
 TEST_CASE(
-    "render.lod_footprint moves the levels' blend: fewer samples at 1 texel a pixel, the weight still at 1") {
+    "render.lod_footprint moves the levels' blend: fewer level-0 samples at 1 texel a pixel, the weight at "
+    "1") {
   Scene s = parse_scene(nlohmann::json::parse(kPlane), "plane.json");
   const SceneRender by_default = render(s, "jsinc", Mapping::forward);
   CHECK(by_default.stats["lod_footprint"] == 8.0);  // max_footprint / 2
@@ -162,7 +168,12 @@ TEST_CASE(
       fmt::format("lod_footprint 1: {} samples (default: {}), levels {}, weight within 0.05 of 1 on {:.2f}%",
                   f.stats["samples"].dump(), by_default.stats["samples"].dump(),
                   f.stats["objects"][0]["samples_by_level"].dump(), 100 * a.weight_near_one));
-  CHECK(f.stats["samples"].get<double>() < 0.8 * by_default.stats["samples"].get<double>());
+  // Coarser levels share where the default keeps level 0 (and both share the magnified levels
+  // of the near rows alike).
+  const auto levels = f.stats["objects"][0]["samples_by_level"];
+  CHECK(levels.at(0).get<double>() <
+        0.8 * by_default.stats["objects"][0]["samples_by_level"].at(0).get<double>());
+  CHECK(levels.at(1).get<uint64_t>() > 1000);
   CHECK(a.weight_near_one >= 0.99);
   // Out of range: one located line.
   auto j = nlohmann::json::parse(kPlane);

@@ -84,7 +84,9 @@ TEST_CASE("each material's texture on its own faces, in both mappings, and a sce
     int red = 0, green = 0, covered = 0;
     for (int y = 14; y < 34; ++y)
       for (int x = 10; x < 54; ++x) {
-        if (std::abs(x - 32) < 3) continue;  // the seam between the two materials
+        // The seam between the two materials: forward, each one's splats reach past its edge by
+        // its kernel's reach (a uniform texture's lattice of 1/3 to 4/3 px cells, jsinc's 3 cells).
+        if (std::abs(x - 32) < 4) continue;
         const Rgba c = r.color.at(x, y);
         if (c.a < 0.99f) continue;
         ++covered;
@@ -92,7 +94,7 @@ TEST_CASE("each material's texture on its own faces, in both mappings, and a sce
             x < 32 ? c.r > 0.99f && c.g < 0.01f && c.b < 0.01f : c.g > 0.99f && c.r < 0.01f && c.b < 0.01f;
         (x < 32 ? red : green) += ok;
       }
-    CHECK(covered == 20 * (44 - 5));
+    CHECK(covered == 20 * (44 - 7));
     CHECK(red + green == covered);  // every pixel its own material's colour, to 1%
     CHECK(red > 300);
     CHECK(green > 300);

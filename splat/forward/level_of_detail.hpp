@@ -35,6 +35,73 @@ inline double lod_level(const PrincipalFootprint& f, double lod_footprint) {
   return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
 }
 
+/// Magnification (docs/forward.md, "Every scale"): where a texel's image is longer than about a
+/// pixel across, a face is sampled on a finer lattice than its texels, level L < 0 of texel size
+/// 2^L, so that a sample's kernel, about a lattice cell wide, spans about a pixel. At level
+/// lambda the lattice cell's longest image is 2^lambda / s2 pixels; the rule aims it at
+/// kMagnifiedSpacing, so the two levels that share a point have cells of 1/3 to 4/3 px and a
+/// reconstruction kernel of radius 3 cells reaches at most 4 px past the last sample (the
+/// leakage at a silhouette stays the few pixels the paper studies).
+constexpr double kMagnifiedSpacing = 2.0 / 3;
+/// The finest level a face is sampled at: a texel magnified 4096 times.
+constexpr int kFinestLevel = -12;
+
+/// The level of a lattice whose cells' longest image is kMagnifiedSpacing pixels, but no finer
+/// than one whose cells take lod_footprint along the major axis: where a texel is magnified
+/// one way and minified the other (a sliver of a UV chart, a grazing close-up), the cells at
+/// lambda stay at most lod_footprint / kMagnifiedSpacing a pixel (an isotropic footprint:
+/// kMagnifiedSpacing^-2) instead of growing with the anisotropy s1 / s2.
+inline double screen_spacing_level(const PrincipalFootprint& f, double lod_footprint) {
+  return std::max(std::log2(kMagnifiedSpacing * f.s2), std::log2(f.s1 / lod_footprint));
+}
+
+/// The level of detail of a texel sample at every scale: lod_level where the texture is
+/// minified (lambda >= 0, the levels of the pyramid), else the magnified levels' rule, whose
+/// levels lie below 0 once a texel's image passes sqrt(2) pixels across (s2 < 1 / sqrt(2)). The
+/// two meet at 0 with no jump: the ramp 3 log2(sqrt(2) s2) takes lambda from 0 at a texel of
+/// 1.4 px to the spacing rule at 2 px, so a face that runs from minified to magnified has no
+/// seam (the shares of the two bracketing levels sum to 1 throughout) and a texel up to 1.4 px
+/// across (the shipped scenes' minified texels) keeps one sample, as without the rule.
+inline double texel_level(const PrincipalFootprint& f, double lod_footprint) {
+  const double minified = lod_level(f, lod_footprint);
+  if (minified >= 0) return minified;
+  const double ramp = 3 * std::log2(std::sqrt(2.0) * f.s2);
+  return std::min(0.0, std::max(ramp, screen_spacing_level(f, lod_footprint)));
+}
+
+/// A uniform texture's level (Texture::is_uniform): it has nothing to filter, so its lattice
+/// needs only the screen's density, at any scale, unbounded above: cells whose longest image is
+/// a pixel (the kernel of a cell then reaches as far as a minified texel's, its radius in
+/// pixels), no finer than lod_footprint along the major axis. On its faces' chart of screen
+/// pixels (surface_samples.cpp, own_chart) that is level 0 about, one sample a covered pixel
+/// however its UVs run (a constant material over UVs of +-1000 repeats makes as many as one
+/// over [0, 1]).
+inline double uniform_level(const PrincipalFootprint& f, double lod_footprint) {
+  return std::max(std::log2(f.s2), std::log2(f.s1 / lod_footprint));
+}
+
+/// The Jacobian a magnified level's sample (texel 2^L < 1 level-0 texel) is splatted with, from
+/// its own J (texels of its level per pixel). Its color is the texture already reconstructed
+/// by the filter's kernel of one texel (TextureReconstruction), so along an axis where the
+/// texture is magnified (s < 1 level-0 texel per pixel) the splat need only reconstruct its
+/// own lattice: the kernel of one of its texels, not of a pixel, which would low-pass the
+/// texture once more (a windowed sinc's roll-off twice: 0.25 dB from backward on a zone plate
+/// at 1.5 px a texel). Along a minified axis (s >= 1) it keeps the footprint, the prefilter.
+/// Between, the width w (level-0 texels) runs from the lattice's texel at s = 1/2 to s at
+/// s = 1 (w = max(2^L, 2 s - 1)), so no seam where s passes 1; never wider than s, so the
+/// first-order box of the support still holds its exact image.
+inline Mat2 magnified_jacobian(const Mat2& j, double texel) {
+  const PrincipalFootprint f = principal_footprint(j);
+  auto factor = [&](double s) {  // s in this level's texels; w / s with s0 = s texel
+    const double s0 = s * texel;
+    if (!(s0 > 0) || s0 >= 1) return 1.0;
+    return std::min(s0, std::max(texel, 2 * s0 - 1)) / s0;
+  };
+  Mat2 u;
+  u << f.e1, f.e2;
+  return u * Vec2(factor(f.s1), factor(f.s2)).asDiagonal() * u.transpose() * j;
+}
+
 /// The footprint J = A^-1 of A = D pi T (pixels per texel); s1 and s2 huge where A is singular
 /// (the samplers cull such a sample as degenerate).
 inline PrincipalFootprint footprint_of(const Mat2& a) {

@@ -11,6 +11,7 @@
 
 #include "core/files.hpp"
 #include "core/filter_registry.hpp"
+#include "core/filters/kernels.hpp"
 #include "core/footprint.hpp"
 #include "core/parallel.hpp"
 #include "mesh/raster.hpp"
@@ -58,6 +59,11 @@ SampleOptions sample_options(const Scene& scene, const Filter& filter) {
               (scene.render.forward_levels == "auto" && scene.render.visibility != "fuzzy");
   o.lod_footprint = scene.render.lod_footprint > 0 ? scene.render.lod_footprint : o.max_footprint / 2;
   o.where = scene.file;
+  if (o.pyramid) o.reconstruction = make_reconstruction(filter);
+  visit_kernel_filter(filter, [&](const auto& kf) {
+    using K = std::decay_t<decltype(kf.kernel())>;
+    o.surfel_spacing = !std::is_same_v<K, EwaKernel> && !std::is_same_v<K, GaussianKernel>;
+  });
   return o;
 }
 
@@ -113,7 +119,16 @@ nlohmann::json object_sample_stats(const std::vector<SceneObject>& objects,
     stats["pyramid_skipped"] = {{"behind_near_plane", c.skipped_behind},
                                 {"off_screen", c.skipped_off_screen},
                                 {"back_facing_faces", c.skipped_back_facing}};
-    stats["samples_by_level"] = c.by_level;
+    // Levels past the pyramid's top (a uniform or wrapped texture's) and magnified levels, as
+    // far as any holds a sample.
+    auto used = [](std::vector<uint64_t> v) {
+      while (v.size() > 1 && v.back() == 0) v.pop_back();
+      return v;
+    };
+    stats["samples_by_level"] = used(c.by_level);
+    std::vector<uint64_t> below = used(c.below_level0);
+    if (below.size() == 1 && below[0] == 0) below.clear();
+    stats["samples_below_level0"] = below;  // levels -1, -2, ...: texels of 2^L, magnified
     per_object.push_back(std::move(stats));
   }
   return per_object;
@@ -204,6 +219,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"forward_pyramid_used", sampling.pyramid},
                {"lod_footprint", sampling.lod_footprint},
                {"splats_clipped", sr.clipped},
+               {"splats_cut_to_face", sr.cut_to_face},
                {"size", {w, h}},
                {"threads", so.threads},
                {"pixels", static_cast<uint64_t>(w) * h},

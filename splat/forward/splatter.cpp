@@ -51,6 +51,8 @@ struct Prepared {
   float h2 = 0;               ///< half width kept across the major axis, texels
   float scale = 1;            ///< 1 / the clipped support's mass; 0: measured where splatted
   double det = 1;             ///< |det J|
+  bool cut = false;           ///< cut to the face's image grown by the reach (FaceMap::edge)
+  float edge[3][3];           ///< with `cut`: the grown edges a x + b y + c >= 0 (pixels)
   int n = 0;                  ///< corners of the support's screen polygon; 0: none, use the box
   float qx[8], qy[8];         ///< the polygon, convex (a projective map keeps lines straight)
   float qs[8];                ///< dx/dy of its edge into corner i (0 for a level edge)
@@ -73,11 +75,31 @@ inline int end_pixel(T hi) {
 // rotated, anisotropic footprint the bounding box is several times the polygon.
 constexpr float kSpanMargin = 0.05f;
 
+// A splat cut to its face's neighbourhood (prepare): of row py's pixels [xa, xb), those whose
+// centers lie within every grown edge of the face's screen triangle, a x + b y + c >= 0.
+template <class K>
+inline bool cut_span(const Prepared<K>& p, int py, int& xa, int& xb) {
+  const float y = py + 0.5f;
+  for (int e = 0; e < 3; ++e) {
+    const float a = p.edge[e][0], v = p.edge[e][1] * y + p.edge[e][2];  // a x + v >= 0
+    if (a > 0)
+      xa = std::max(xa, first_pixel(-v / a));
+    else if (a < 0)
+      xb = std::min(xb, end_pixel(-v / a));
+    else if (v < 0)
+      return false;
+  }
+  return xa < xb;
+}
+
 template <class K, class F>
 inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, F&& f) {
   if (p.n == 0) {
     if (x0 < x1)
-      for (int py = y0; py < y1; ++py) f(py, x0, x1);
+      for (int py = y0; py < y1; ++py) {
+        int xa = x0, xb = x1;
+        if (!p.cut || cut_span(p, py, xa, xb)) f(py, xa, xb);
+      }
     return;
   }
   const PolygonBand band(p.qx, p.qy, p.qs, p.n);
@@ -86,9 +108,8 @@ inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, 
     float xl, xr;
     if (!band.extent(py + 0.5f - kSpanMargin, py + 0.5f + kSpanMargin, xl, xr)) continue;
     // centers px + 0.5 in [xl - margin, xr + margin]
-    const int xa = std::max(x0, first_pixel(xl - kSpanMargin)),
-              xb = std::min(x1, end_pixel(xr + kSpanMargin));
-    if (xa < xb) f(py, xa, xb);
+    int xa = std::max(x0, first_pixel(xl - kSpanMargin)), xb = std::min(x1, end_pixel(xr + kSpanMargin));
+    if (xa < xb && (!p.cut || cut_span(p, py, xa, xb))) f(py, xa, xb);
   }
 }
 
@@ -190,6 +211,7 @@ struct Rough {
   Box box;  ///< to bin by: deferred, the first-order box; else the prepared box (empty: out of view)
   bool deferred = false;
   bool clip = false;  ///< not deferred: the prepared splat's support is clipped
+  bool cut = false;   ///< not deferred: cut to its face's image
 };
 
 // The first-order screen box of the splat's whole support, a pixel wider for rounding: it holds
@@ -245,7 +267,10 @@ Polygon texture_support(const K& kernel, const Mat2& j, const Vec2& h, SplatSupp
   poly.push({-h.x(), -h.y()}), poly.push({h.x(), -h.y()}), poly.push({h.x(), h.y()}),
       poly.push({-h.x(), h.y()});
   if constexpr (requires { requires K::clip_to_footprint; }) {
-    if (support == SplatSupport::footprint) {
+    // A magnified level's sample (texel < 1) is splatted with the Jacobian of its lattice's
+    // reconstruction along the magnified axes, not its own (magnified_jacobian): the clip's mass,
+    // measured against |det J|, would be off; its support is a few of its texels, a pixel or so.
+    if (support == SplatSupport::footprint && !(p.splat->texel < 1)) {
       const PrincipalFootprint pf = principal_footprint(j);
       // Across the major axis, keep the footprint's own aspect: the box's reach along e1 times
       // max(s2, 1) / max(s1, 1). An isotropic or axis-aligned footprint is left whole.
@@ -332,10 +357,10 @@ void keep_spans(Prepared<K>& p, const ScreenBounds& box) {
 // lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1. A box
 // inside one tile is measured there, from the weights it splats (clip_mass): 0.
 template <class K>
-float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height) {
+float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height, bool defer = true) {
   const Box& b = p.box;
-  if (b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height && b.x0 / kTile == (b.x1 - 1) / kTile &&
-      b.y0 / kTile == (b.y1 - 1) / kTile)
+  if (defer && b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height &&
+      b.x0 / kTile == (b.x1 - 1) / kTile && b.y0 / kTile == (b.y1 - 1) / kTile)
     return 0;
   double sum = 0;
   float weight[kTile], depth[kTile];
@@ -355,7 +380,7 @@ float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height
 // found out of view never comes here.
 template <class K>
 void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, SplatSupport support,
-             int width, int height, Prepared<K>& p, const typename K::Footprint& fp) {
+             double face_reach, int width, int height, Prepared<K>& p, const typename K::Footprint& fp) {
   p.splat = &s;
   p.exact = p.depth = p.clip = false;
   p.e2x = 0, p.e2y = 1, p.h2 = 0, p.scale = 1, p.det = 1, p.n = 0;
@@ -396,12 +421,37 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   p.box = {first_pixel(box.x0), first_pixel(box.y0), end_pixel(box.x1), end_pixel(box.y1)};
   keep_spans(p, box);
   p.det = std::abs(j.determinant());
-  if (p.clip) p.scale = clipped_scale(kernel, p, width, height);
+  // Cut to the face's image grown by the kernel's reach: its box to the grown bounding box,
+  // its rows to the grown triangle (cut_span) where a corner of the box lies outside it. The
+  // weight a cut splat carries is its kernel's over the whole support (a clipped one's mass
+  // measured before the cut), so what lands near the face is what would have landed uncut.
+  p.cut = false;
+  bool cut = false;
+  Box near_face = p.box;
+  if (s.face >= 0 && maps[s.face].has_image) {
+    const FaceMap& m = maps[s.face];
+    near_face = {first_pixel(m.x0 - face_reach), first_pixel(m.y0 - face_reach), end_pixel(m.x1 + face_reach),
+                 end_pixel(m.y1 + face_reach)};
+    cut = near_face.x0 > p.box.x0 || near_face.y0 > p.box.y0 || near_face.x1 < p.box.x1 ||
+          near_face.y1 < p.box.y1;
+    for (int e = 0; e < 3; ++e) {
+      p.edge[e][0] = static_cast<float>(m.edge[e][0]), p.edge[e][1] = static_cast<float>(m.edge[e][1]);
+      p.edge[e][2] = static_cast<float>(m.edge[e][2] + face_reach);
+      for (const double x : {p.box.x0 + 0.5, p.box.x1 - 0.5})
+        for (const double y : {p.box.y0 + 0.5, p.box.y1 - 0.5})
+          cut |= m.edge[e][0] * x + m.edge[e][1] * y + m.edge[e][2] + face_reach < 0;
+    }
+  }
+  if (p.clip) p.scale = clipped_scale(kernel, p, width, height, !cut);
+  if (!cut) return;
+  p.cut = true;
+  p.box = {std::max(p.box.x0, near_face.x0), std::max(p.box.y0, near_face.y0),
+           std::min(p.box.x1, near_face.x1), std::min(p.box.y1, near_face.y1)};
 }
 
 // What a tile's splatting counts, summed over the tiles when the splatter finishes.
 struct TileCounts {
-  uint64_t evaluations = 0, clipped = 0, out_of_view = 0;
+  uint64_t evaluations = 0, clipped = 0, out_of_view = 0, cut_to_face = 0;
 };
 
 // Adds the prepared splat's part in the tile to the sums.
@@ -467,9 +517,9 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
 // deferred ones prepared here.
 template <class K>
 void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepared, const uint32_t* first,
-                const uint32_t* last, const std::vector<FaceMap>& maps, SplatSupport support, int width,
-                int height, const Sums& sums, const Tile& tile, const SplatOptions& o,
-                TileCounts& tile_counts) {
+                const uint32_t* last, const std::vector<FaceMap>& maps, SplatSupport support,
+                double face_reach, int width, int height, const Sums& sums, const Tile& tile,
+                const SplatOptions& o, TileCounts& tile_counts) {
   // Counted here and stored once: the tiles' counts share cache lines, and a store per splat
   // into a line the other thread's tile was also storing into cost a miss each time.
   TileCounts counts = tile_counts;
@@ -480,8 +530,9 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
       splat_one(kernel, prepared[*it], sums, tile, o, counts);
       continue;
     }
-    prepare(kernel, *r.splat, maps, support, width, height, local, r.fp);
+    prepare(kernel, *r.splat, maps, support, face_reach, width, height, local, r.fp);
     counts.clipped += local.clip;
+    counts.cut_to_face += local.cut;
     const Box& b = local.box;
     if (std::min(b.x1, width) <= std::max(b.x0, 0) || std::min(b.y1, height) <= std::max(b.y0, 0))
       ++counts.out_of_view;
@@ -572,7 +623,7 @@ struct Splatter::Impl {
   void bin(const R& rough, Bins& b) {
     b.start.assign(tiles.size() + 1, 0);
     for (const auto& p : rough) {
-      r.clipped += p.clip;
+      r.clipped += p.clip, r.cut_to_face += p.cut;
       if (!for_each_tile(p.box, [&](int t) { ++b.start[t + 1]; })) ++r.out_of_view;
     }
     b.active.clear();
@@ -610,7 +661,16 @@ template <class K>
 struct KernelSplatter final : Splatter::Impl {
   KernelSplatter(const K& kernel, const std::vector<FaceMap>& maps, const std::vector<float>& visible_depth,
                  int width, int height, const SplatOptions& o)
-      : Impl(maps, visible_depth, width, height, o), kernel(kernel) {}
+      : Impl(maps, visible_depth, width, height, o), kernel(kernel), face_reach(reach_past_face(kernel)) {}
+
+  // How far past its face's image a splat may reach, in pixels: twice the kernel's reach at a
+  // unit footprint, plus a pixel. A sample of the level of detail spans at most 2 px along
+  // its longest axis (texel_level: a level-0 texel of the magnified ramp), and a minified one's
+  // kernel reaches its unit reach in pixels, so only supports that reach farther, the streaks
+  // of sliver UVs, are cut.
+  static double reach_past_face(const K& kernel) {
+    return 2 * kernel.half_extent(kernel.footprint(Mat2::Identity())).maxCoeff() + 1;
+  }
 
   // Splats go through in batches of at most kBatch, two in flight: while the tiles splat one
   // batch, the next is prepared, so the threads stay busy when a batch lands on few tiles (a
@@ -668,8 +728,8 @@ struct KernelSplatter final : Splatter::Impl {
             for (size_t a = range.begin(); a != range.end(); ++a) {
               const uint32_t t = b.active[a];
               splat_tile(kernel, buffer.rough.data(), buffer.prepared.data(), b.index.data() + b.start[t],
-                         b.index.data() + b.start[t + 1], maps, o.support, width, height, s, tiles[t], o,
-                         counts[t]);
+                         b.index.data() + b.start[t + 1], maps, o.support, face_reach, width, height, s,
+                         tiles[t], o, counts[t]);
             }
           },
           tbb::simple_partitioner());
@@ -699,16 +759,16 @@ struct KernelSplatter final : Splatter::Impl {
       const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
                 y1 = std::min(b.y1, height);
       if (x1 <= x0 || y1 <= y0) {  // out of view: its prepared box would be too
-        rough.box = {0, 0, 0, 0}, rough.clip = false;
+        rough.box = {0, 0, 0, 0}, rough.clip = rough.cut = false;
         return;
       }
       if (x0 / kTile == (x1 - 1) / kTile && y0 / kTile == (y1 - 1) / kTile) {
-        rough.box = {x0, y0, x1, y1}, rough.deferred = true, rough.clip = false;
+        rough.box = {x0, y0, x1, y1}, rough.deferred = true, rough.clip = rough.cut = false;
         return;
       }
     }
-    prepare(kernel, s, maps, o.support, width, height, slot, rough.fp);
-    rough.box = slot.box, rough.clip = slot.clip;
+    prepare(kernel, s, maps, o.support, face_reach, width, height, slot, rough.fp);
+    rough.box = slot.box, rough.clip = slot.clip, rough.cut = slot.cut;
   }
 
   struct Buffer {
@@ -718,6 +778,7 @@ struct KernelSplatter final : Splatter::Impl {
   };
 
   const K kernel;
+  const double face_reach;
   std::vector<Batch> batches;  ///< reused by every add(), as are the buffers
   Buffer buffers[2];
 };
@@ -771,7 +832,8 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
   });
   for (uint64_t g : guarded) r.guarded += g;
   for (const TileCounts& c : counts)
-    r.kernel_evaluations += c.evaluations, r.clipped += c.clipped, r.out_of_view += c.out_of_view;
+    r.kernel_evaluations += c.evaluations, r.clipped += c.clipped, r.out_of_view += c.out_of_view,
+        r.cut_to_face += c.cut_to_face;
   return std::move(r);
 }
 

@@ -11,6 +11,7 @@
 /// so the result is bitwise identical for any thread count.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -50,6 +51,14 @@ struct FaceMap {
   /// With a depth: the camera's near plane. A splat's support is cut to the part of the face's
   /// plane at least this deep, as the rasterizer cuts the faces.
   double near = 0;
+  /// A mesh face's own image, its corners' screen triangle (pixels), where it lies wholly in
+  /// front of the camera; else none. A splat's support is cut to it grown by the kernel's
+  /// reach (docs/forward.md, "Splats stay near their surface"): a texel of a sliver UV triangle
+  /// spans hundreds of pixels along the sliver, and its kernel would otherwise streak its color
+  /// from the face to the image's border.
+  bool has_image = false;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< with has_image: the bounding box
+  double edge[3][3] = {};  ///< with has_image: its edges a x + b y + c >= 0 inside, |(a, b)| = 1
 };
 
 /// mesh_depth: a splat counts at a pixel within depth_tolerance of the depth pass there, or where
@@ -85,7 +94,8 @@ struct SplatResult {
   std::vector<float> depth;           ///< sum w d / sum w over splats with a depth plane; +inf elsewhere
   std::vector<uint8_t> guarded_mask;  ///< 1 where splats landed but |sum w| was too small to divide
   uint64_t kernel_evaluations = 0, guarded = 0, out_of_view = 0;
-  uint64_t clipped = 0;  ///< splats whose support `footprint` clipped
+  uint64_t clipped = 0;      ///< splats whose support `footprint` clipped
+  uint64_t cut_to_face = 0;  ///< splats whose support reached past their face's image and was cut
 };
 
 /// Splats given in their global order, in as many calls to add() as suit the caller: a renderer

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <climits>
 #include <cmath>
+#include <limits>
 
 #include <tbb/parallel_for.h>
 
@@ -61,60 +62,207 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
   return true;
 }
 
+// Whether a texture's faces take a chart of their own: a uniform texture under clamp or wrap
+// has its one value at every point, so where its UVs put a face does not matter, and any
+// affine chart of the face samples it alike. Neither UVs spanning thousands of repeats nor
+// degenerate ones (every corner at one UV, as a constant material's may be) then change the
+// samples.
+bool own_chart(const Texture& texture) {
+  return texture.is_uniform() && texture.address() != Address::border;
+}
+
+// A uniform face's chart: the world plane of the two axes its normal leans least on
+// (triplanar), each axis scaled by a power of two so that a texel spans about a pixel along it
+// at the face's nearest corner. So its lattice at level 0 is about one sample a covered pixel,
+// sampled by rows, also on a grazing face (a chart of square cells would be foreshortened
+// there, several samples a pixel); and coplanar faces whose scales round alike share one
+// lattice and one map of their plane, so their weights agree across their edges (a chart of
+// each face's own, its screen image say, left them 10% off along every edge: two affine maps
+// of one plane differ off their common edge). A face across the near plane or reaching 64 px
+// past the view, or whose texels' images vary by more than 4 times, keeps 1024 texels a world
+// unit and the level of detail
+// (uniform_level), so the far part of a face to the horizon is not sampled at its near part's
+// density. `by_rows` says which.
+struct OwnChart {
+  int a = 0, b = 2;        ///< the world axes kept
+  Vec2 scale{1024, 1024};  ///< texels a world unit along each
+  bool scaled = false;     ///< scaled to the screen (every corner in front)
+  bool single = false;     ///< its texels' images vary by at most 2 times: level 0 alone
+  bool in_view = false;    ///< and within the view: sampled by rows
+  int extent = 0;          ///< the level of one square holding the face (a walk's start)
+};
+OwnChart own_chart_of(const TriangleMesh& mesh, const Camera& camera, size_t f) {
+  const Vec3 p[3] = {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)};
+  const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]).cwiseAbs();
+  const int drop = n.x() >= n.y() && n.x() >= n.z() ? 0 : n.y() >= n.z() ? 1 : 2;
+  OwnChart c;
+  c.a = drop == 0 ? 1 : 0, c.b = drop == 2 ? 1 : 2;
+  // T = dp/dw for the unscaled chart w = (p_a, p_b), then each corner's pixels a world unit
+  // along the two axes, |D pi T e|.
+  Mat2 dw;
+  dw << p[1][c.a] - p[0][c.a], p[2][c.a] - p[0][c.a], p[1][c.b] - p[0][c.b], p[2][c.b] - p[0][c.b];
+  if (!(std::abs(dw.determinant()) > 0)) return c;
+  Eigen::Matrix<double, 3, 2> dp;
+  dp << p[1] - p[0], p[2] - p[0];
+  const Eigen::Matrix<double, 3, 2> t = dp * dw.inverse();
+  Vec2 most(0, 0), least(1e300, 1e300);
+  bool in_view = true;
+  for (const Vec3& q : p) {
+    const Vec3 pc = camera.to_camera(q);
+    if (!(-pc.z() > camera.spec().near)) return c;
+    // Rows of a face's whole chart: only for faces within the view, grown by a margin (a face
+    // running far past it, beside the camera say, is walked, and its squares off screen culled).
+    const Vec3 h = camera.k() * pc;
+    const double x = h.x() / h.z(), y = h.y() / h.z(), margin = 64;
+    in_view &= x > -margin && y > -margin && x < camera.width() + margin && y < camera.height() + margin;
+    const Eigen::Matrix<double, 2, 2> a = camera.projection_jacobian_at(pc) * t;
+    const Vec2 px(a.col(0).norm(), a.col(1).norm());
+    most = most.cwiseMax(px), least = least.cwiseMin(px);
+  }
+  if (!(least.x() > 0 && least.y() > 0) || !most.allFinite()) return c;
+  // The power of two nearest the geometric mean of the corners' pixels a unit: within a
+  // factor 2 of each corner's where they vary by at most 2 times (2^0.5 from the rounding).
+  c.scale = Vec2(std::exp2(std::clamp(std::round(0.5 * std::log2(most.x() * least.x())), -60.0, 60.0)),
+                 std::exp2(std::clamp(std::round(0.5 * std::log2(most.y() * least.y())), -60.0, 60.0)));
+  c.scaled = true;
+  c.single = most.x() <= 2 * least.x() && most.y() <= 2 * least.y();
+  c.in_view = c.single && in_view;
+  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const Vec3& q : p) {
+    const Vec2 u = Vec2(q[c.a], q[c.b]).cwiseProduct(c.scale);
+    lo = lo.cwiseMin(u), hi = hi.cwiseMax(u);
+  }
+  c.extent =
+      static_cast<int>(std::clamp(std::ceil(std::log2(std::max((hi - lo).maxCoeff(), 1.0))) + 1, 0.0, 30.0));
+  return c;
+}
+
+// Face f's corners in level-0 texels (its UVs', or its own chart's) and T = dp/du.
+// Returns whether it is an own chart at level 0 alone (OwnChart::single).
+bool face_chart(const SceneObject& object, const Camera& camera, size_t f, Vec2 (&u)[3],
+                Eigen::Matrix<double, 3, 2>* tangent) {
+  const TriangleMesh& mesh = object.mesh;
+  const int tw = object.texture.width(), th = object.texture.height();
+  if (!own_chart(object.texture)) {
+    for (int c = 0; c < 3; ++c) u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
+    if (tangent) *tangent = tangent_frame(mesh, f, tw, th);
+    return false;
+  }
+  const OwnChart chart = own_chart_of(mesh, camera, f);
+  const Vec3 p[3] = {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)};
+  for (int c = 0; c < 3; ++c) u[c] = Vec2(p[c][chart.a], p[c][chart.b]).cwiseProduct(chart.scale);
+  if (!tangent) return chart.single;
+  // p(u) = p0 + T (u - u0): T [u1 - u0, u2 - u0] = [p1 - p0, p2 - p0]; zero where degenerate.
+  Mat2 du;
+  du << u[1] - u[0], u[2] - u[0];
+  Eigen::Matrix<double, 3, 2> dp;
+  dp << p[1] - p[0], p[2] - p[0];
+  *tangent = std::abs(du.determinant()) > 1e-300 ? Eigen::Matrix<double, 3, 2>(dp * du.inverse())
+                                                 : Eigen::Matrix<double, 3, 2>::Zero();
+  return chart.single;
+}
+
 // The level-0 footprint at world point pw of a face with tangent frame T.
 PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
                                 const Eigen::Matrix<double, 3, 2>& tangent) {
   return footprint_of(camera.projection_jacobian(pw) * tangent);
 }
 
-// The level face f's walk starts from: the coarsest with a share anywhere on the face, from the
-// level at its corners and centroid with half a level to spare (the minification of a plane's
-// perspective map grows with depth, so it peaks at a corner; the margin covers the rest). A
-// face reaching behind the near plane starts at the top. 0: every point of the face is at
-// level 0, sampled by rows as without a pyramid.
-int start_level(const Camera& camera, const SceneObject& object, size_t f, double lod_footprint, int top) {
-  if (top == 0) return 0;
-  const int tw = object.texture.width(), th = object.texture.height();
-  const Eigen::Matrix<double, 3, 2> tangent = tangent_frame(object.mesh, f, tw, th);
+// The level from which every texel of a texture's levels has one value, its mean: the pyramid's
+// top where it is one texel under wrap (sample_levels), else none (a huge number).
+double mean_level(const Texture& texture) {
+  const int top = quadtree_levels(texture);
+  const TextureLevel& l = texture.level(top);
+  return texture.address() == Address::wrap && l.width == 1 && l.height == 1 ? top : 1e9;
+}
+
+// The continuous level at a point of a face whose texture is `uniform` or not. Past the mean's
+// level a texture is as good as uniform, and takes the uniform rule, reached by a steep ramp so
+// the level has no jump: a wrapped texture minified past one repeat a pixel makes a few samples
+// a pixel, not the pyramid's dozens.
+double sample_level(const PrincipalFootprint& f, double lod_footprint, bool uniform, double mean) {
+  if (uniform) return uniform_level(f, lod_footprint);
+  const double level = texel_level(f, lod_footprint);
+  if (!(level > mean)) return level;
+  return std::max(mean, std::min(uniform_level(f, lod_footprint), mean + 4 * (level - mean)));
+}
+
+// The levels face f's walk runs over: from the coarsest with a share anywhere on the face down
+// to the finest, from the level at its corners and centroid with half a level to spare (the
+// minification of a plane's perspective map grows with depth, so it peaks at a corner; the
+// margin covers the rest). A face reaching behind the near plane starts at the top and goes
+// as fine as its corners in front ask. {0, 0}: every point of the face is at level 0, sampled
+// by rows as without a pyramid.
+struct LevelRange {
+  int start = 0, finest = 0;
+};
+LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f,
+                       const SampleOptions& options, int top) {
+  if (!options.pyramid) return {};
+  const bool uniform = object.texture.is_uniform();
+  if (own_chart(object.texture)) {
+    // Scaled to the screen, level 0 alone: by rows within the view, else walked down from a
+    // square holding the face, its squares off screen culled.
+    const OwnChart c = own_chart_of(object.mesh, camera, f);
+    if (c.in_view) return {};
+    if (c.single) return {std::min(c.extent, top), 0};
+  }
+  Vec2 chart[3];
+  Eigen::Matrix<double, 3, 2> tangent;
+  face_chart(object, camera, f, chart, &tangent);
   const Vec3 p0 = object.mesh.corner(f, 0);
-  const Vec2 u0 = uv_to_texel(object.mesh.uvs[f][0], tw, th);
-  Vec2 corners[4] = {u0, uv_to_texel(object.mesh.uvs[f][1], tw, th),
-                     uv_to_texel(object.mesh.uvs[f][2], tw, th)};
-  corners[3] = (corners[0] + corners[1] + corners[2]) / 3;
-  double most = -1e300;
+  const Vec2 u0 = chart[0];
+  const Vec2 corners[4] = {chart[0], chart[1], chart[2], (chart[0] + chart[1] + chart[2]) / 3};
+  double most = -1e300, least = 1e300;
+  bool straddles = false;
   for (const Vec2& uc : corners) {
     const Vec3 pw = p0 + tangent * (uc - u0);
-    if (!(-camera.to_camera(pw).z() > camera.spec().near)) return top;
-    most = std::max(most, lod_level(minification(camera, pw, tangent), lod_footprint));
+    if (!(-camera.to_camera(pw).z() > camera.spec().near)) {
+      straddles = true;
+      continue;
+    }
+    const double level = sample_level(minification(camera, pw, tangent), options.lod_footprint, uniform,
+                                      mean_level(object.texture));
+    most = std::max(most, level), least = std::min(least, level);
   }
-  if (!std::isfinite(most)) return top;
-  return static_cast<int>(std::clamp(std::ceil(most + 0.5), 0.0, double(top)));
+  LevelRange r;
+  r.start = straddles || !std::isfinite(most)
+                ? top
+                : static_cast<int>(std::clamp(std::ceil(most + 0.5), double(kFinestLevel), double(top)));
+  // Levels below the finest have no share on the face: not enumerated (a face wholly at coarse
+  // levels, a constant material over UVs of many repeats, has no finer lattice walked). A face
+  // across the near plane is magnified without bound near it: its walk may go to the finest.
+  r.finest =
+      straddles || !std::isfinite(least)
+          ? kFinestLevel
+          : static_cast<int>(std::clamp(std::floor(least - 0.5), double(kFinestLevel), double(r.start)));
+  return r;
 }
 
 // One face of one object: its corners in world space and in level-0 texels, the affine map
 // p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
 struct FaceSampler {
-  FaceSampler(const Camera& camera, const Texture& texture, const TriangleMesh& mesh,
-              const SampleOptions& options, JobSamples& out, SampleCounts& counts, bool cull_back_faces)
+  FaceSampler(const Camera& camera, const SceneObject& object, const SampleOptions& options, JobSamples& out,
+              SampleCounts& counts, bool cull_back_faces)
       : camera(camera),
-        texture(texture),
-        mesh(mesh),
+        object(object),
+        texture(object.texture),
+        mesh(object.mesh),
         options(options),
         k(camera.k()),
         out(out),
         counts(counts),
-        cull_back_faces(cull_back_faces) {}
+        cull_back_faces(cull_back_faces),
+        mean(mean_level(object.texture)) {}
 
-  // Sets the sampler to face f, with a lattice for each of levels + 1 levels; false if the face
-  // covers no texels (a degenerate chart triangle). plane is left -1 (no face map yet).
-  bool start_face(size_t f, int levels) {
-    face = f, plane = -1, top = levels;
+  // Sets the sampler to face f of an object sampled at levels up to `levels`, walked from
+  // level `start` down to `finest` (face_levels), with a lattice for each of those; false if
+  // the face covers no texels (a degenerate chart triangle). plane is left -1 (no face map yet).
+  bool start_face(size_t f, int levels, int start, int finest_level) {
+    face = f, plane = -1, top = levels, finest = finest_level, start_level = std::max(start, finest_level);
     lattice.clear();
-    const int tw = texture.width(), th = texture.height();
-    for (int c = 0; c < 3; ++c) {
-      p[c] = mesh.corner(f, c);
-      u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
-    }
+    level0_only = face_chart(object, camera, f, u, &tangent);
+    for (int c = 0; c < 3; ++c) p[c] = mesh.corner(f, c);
     Mat2 du;
     du << u[1] - u[0], u[2] - u[0];
     if (!(std::abs(du.determinant()) > 1e-12)) return false;
@@ -123,8 +271,7 @@ struct FaceSampler {
     face_normal = (p[1] - p[0]).cross(p[2] - p[0]);
     u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
     u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
-    tangent = tangent_frame(mesh, f, tw, th);
-    for (int l = 0; l <= levels; ++l) {
+    for (int l = finest; l <= std::max(start, finest); ++l) {
       const double scale = std::ldexp(1.0, -l);
       lattice.emplace_back(u[0] * scale, u[1] * scale, u[2] * scale);
     }
@@ -132,22 +279,27 @@ struct FaceSampler {
   }
 
   const Camera& camera;
+  const SceneObject& object;
   const Texture& texture;
   const TriangleMesh& mesh;
   const SampleOptions& options;
   size_t face = 0;
-  int32_t plane = -1;  ///< face map index, -1: none
-  int top = 0;         ///< the coarsest level sampled
+  int32_t plane = -1;        ///< face map index, -1: none
+  int top = 0;               ///< the coarsest level sampled
+  int finest = 0;            ///< the finest level walked, negative where the face is magnified
+  int start_level = 0;       ///< the coarsest level walked
+  bool level0_only = false;  ///< a uniform face on its chart scaled to the screen (OwnChart)
   Vec3 p[3], face_normal;
   Vec2 u[3], u_min, u_max;
   Mat2 du_inv;
   double orientation = 0;  ///< det [u1 - u0, u2 - u0]: which side of each edge is inside
   Eigen::Matrix<double, 3, 2> tangent;
-  std::vector<LatticeTriangle> lattice;  ///< per level
+  std::vector<LatticeTriangle> lattice;  ///< per level from `finest` up
   Mat3 k;
   JobSamples& out;
   SampleCounts& counts;
   bool cull_back_faces = true;  ///< only on closed meshes: an open one shows its back (inside)
+  double mean = 1e9;            ///< mean_level of the texture
 
   enum class Place { behind, off_screen, straddles_near, in_view };
 
@@ -156,13 +308,37 @@ struct FaceSampler {
   struct Corner {
     bool in_front = false;
     double x = 0, y = 0;
+    Vec3 pc = Vec3::Zero();  ///< camera space
   };
   Corner corner(int i, int j, double texel) const {
     const Vec2 uc(i * texel, j * texel);
     const Vec3 pc = camera.to_camera(p[0] + tangent * (uc - u[0]));
-    if (!(-pc.z() >= camera.spec().near)) return {};
+    if (!(-pc.z() >= camera.spec().near)) return {false, 0, 0, pc};
     const Vec3 h = k * pc;
-    return {true, h.x() / h.z(), h.y() / h.z()};
+    return {true, h.x() / h.z(), h.y() / h.z(), pc};
+  }
+
+  // Whether the part in front of the near plane of a square across it may reach the view: its
+  // corners in front and its edges' crossings of the near plane, projected (a convex polygon in
+  // front of the camera projects to the hull of its corners'), grown by `margin` pixels.
+  bool front_part_in_view(const Corner (&c)[4], double margin) const {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    auto add = [&](const Vec3& pc) {
+      const Vec3 h = k * pc;
+      x0 = std::min(x0, h.x() / h.z()), x1 = std::max(x1, h.x() / h.z());
+      y0 = std::min(y0, h.y() / h.z()), y1 = std::max(y1, h.y() / h.z());
+    };
+    const double near = camera.spec().near;
+    constexpr int kRing[4] = {0, 1, 3, 2};  // the corners (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)
+    for (int e = 0; e < 4; ++e) {
+      const Corner &a = c[kRing[e]], &b = c[kRing[(e + 1) % 4]];
+      if (a.in_front) add(a.pc);
+      if (a.in_front != b.in_front) {
+        const double t = (-near - a.pc.z()) / (b.pc.z() - a.pc.z());
+        add(a.pc + t * (b.pc - a.pc));
+      }
+    }
+    return !(x1 < -margin || y1 < -margin || x0 > camera.width() + margin || y0 > camera.height() + margin);
   }
 
   // Where a texel square lies, from its corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1):
@@ -192,14 +368,17 @@ struct FaceSampler {
     return minification(camera, p[0] + tangent * (uc - u[0]), tangent);
   }
 
-  double raw_level(const PrincipalFootprint& f) const { return lod_level(f, options.lod_footprint); }
+  double raw_level(const PrincipalFootprint& f) const {
+    return level0_only ? 0 : sample_level(f, options.lod_footprint, texture.is_uniform(), mean);
+  }
 
   // The share of level `level` at continuous level lambda: the tent of trilinear MIP mapping,
-  // 1 - |lambda - level| with lambda bounded to [0, top], so at every point the shares of the
-  // two bracketing levels sum to 1, and each level's lattice of kernels, a partition of unity
-  // on its own, carries its share of the weight (docs/forward.md).
+  // 1 - |lambda - level| with lambda bounded to the levels walked, [finest, start], so at every
+  // point the shares of the two bracketing levels sum to 1, and each level's lattice of
+  // kernels, a partition of unity on its own, carries its share of the weight (docs/forward.md).
   double share(int level, double lambda) const {
-    lambda = std::clamp(std::isnan(lambda) ? double(top) : lambda, 0.0, double(top));
+    lambda =
+        std::clamp(std::isnan(lambda) ? double(start_level) : lambda, double(finest), double(start_level));
     return std::max(0.0, 1 - std::abs(lambda - level));
   }
 
@@ -262,10 +441,17 @@ struct FaceSampler {
     const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
     const double lambda = raw_level(minification_at(center));
     const double t = share(level, lambda);
-    if (t > 0 && lattice[level].covers(i, j)) emit(level, i, j, center, texel, t);
-    // Across the near plane the square's level says nothing of its parts: always refined.
-    if (!descend || level == 0 || !(where == Place::straddles_near || !(lambda >= level + kDescendMargin)))
-      return;
+    if (t > 0 && lattice[level - finest].covers(i, j)) emit(level, i, j, center, texel, t);
+    if (!descend || level == finest) return;
+    // Across the near plane the square's level says nothing of its parts: refined down to
+    // level 0 always, and past it (the magnified levels, where a line across a face has 4096
+    // squares a texel at the finest) only where its part in front may reach the view and its
+    // center's level asks for it.
+    const bool refine = where == Place::straddles_near
+                            ? level > 0 || (front_part_in_view(c, options.kernel_reach + 2) &&
+                                            !(lambda >= level + kDescendMargin))
+                            : !(lambda >= level + kDescendMargin);
+    if (!refine) return;
     // The children's corners are a 3 x 3 grid whose outer four are this square's: each is
     // projected once (the same point in the same arithmetic: (2 i) (texel / 2) = i texel),
     // not once for every child that shares it, which made place() a tenth of plane-checker's
@@ -280,7 +466,7 @@ struct FaceSampler {
     };
     for (int dj = 0; dj < 2; ++dj)
       for (int di = 0; di < 2; ++di)
-        if (level == 1)
+        if (level == finest + 1)
           leaf(2 * i + di, 2 * j + dj);
         else if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) {
           const Corner child[4] = {at(di, dj), at(di + 1, dj), at(di, dj + 1), at(di + 1, dj + 1)};
@@ -304,31 +490,31 @@ struct FaceSampler {
     return x;
   }
 
-  // A level-0 texel of the walk: it has no children, so only a covered one is looked at (its
-  // corners are not projected, as place() would), one behind the near plane is skipped, and
-  // its share comes from the A its sample needs anyway.
+  // A texel of the walk's finest level: it has no children, so only a covered one is looked
+  // at (its corners are not projected, as place() would), one behind the near plane is skipped,
+  // and its share comes from the A its sample needs anyway.
   void leaf(int i, int j) {
     if (!lattice[0].covers(i, j)) return;
-    const Vec2 center(i + 0.5, j + 0.5);
+    const double texel = std::ldexp(1.0, finest);
+    const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
     SamplePoint x = sample_point(center);
     if (!(-x.pc.z() >= camera.spec().near)) {
       ++counts.skipped_behind;
       return;
     }
-    x.a = camera.projection_jacobian_at(x.pc) * tangent;
+    const Mat2 a0 = camera.projection_jacobian_at(x.pc) * tangent;  // pixels per level-0 texel
+    x.a = a0 * texel;
     x.projected = true;
-    const double t = share(0, raw_level(footprint_of(x.a)));
-    if (t > 0) emit(0, i, j, center, 1.0, t, &x);
+    const double t = share(finest, raw_level(footprint_of(a0)));
+    if (t > 0) emit(finest, i, j, center, texel, t, &x);
   }
 
   void emit(int level, int i, int j, const Vec2& center, double texel, double share = 1,
             const SamplePoint* known = nullptr) {
     ++counts.made;
-    ++counts.by_level[level];
-    const TextureLevel& tl = texture.level(level);
-    const int ri = resolve_index(i, tl.width, texture.address()),
-              rj = resolve_index(j, tl.height, texture.address());
-    if (ri < 0 || rj < 0) {  // border addressing: there is no texel here
+    counts.count_level(level);
+    Rgba color;
+    if (!texel_color(level, i, j, center, color)) {  // border addressing: there is no texel here
       ++counts.outside_texture;
       return;
     }
@@ -349,8 +535,10 @@ struct FaceSampler {
     }
     bool clamped = false;
     // The filter's budget, or for a share of the level of detail kLodBudget's.
-    const double budget = options.max_footprint * (top > 0 && (level > 0 || share < 1) ? kLodBudget : 1);
-    const Mat2 jac = clamp_footprint(a.inverse(), budget, &clamped);
+    const double budget =
+        options.max_footprint * ((top > 0 || finest < 0) && (level != 0 || share < 1) ? kLodBudget : 1);
+    Mat2 jac = clamp_footprint(a.inverse(), budget, &clamped);
+    if (level < 0) jac = magnified_jacobian(jac, texel);
     counts.footprint_caps += clamped;
     const Vec3 h = k * pc;
     Vec3 n = lambda[0] * mesh.normals[face][0] + lambda[1] * mesh.normals[face][1] +
@@ -360,7 +548,7 @@ struct FaceSampler {
     s.x = static_cast<float>(h.x() / h.z()), s.y = static_cast<float>(h.y() / h.z());
     s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
     s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
-    s.color = tl.at(ri, rj);
+    s.color = color;
     s.nx = static_cast<float>(n.x()), s.ny = static_cast<float>(n.y()), s.nz = static_cast<float>(n.z());
     s.face = plane;
     s.u = static_cast<float>(i + 0.5), s.v = static_cast<float>(j + 0.5);
@@ -369,23 +557,57 @@ struct FaceSampler {
     out.push_back(s);
   }
 
+  // The color of texel (i, j) of `level`, centered at `center` (level-0 texels): the pyramid's
+  // texel at levels 0 and up (past the top, the one value every texel there has: sample_levels),
+  // the texture reconstructed at the center on the magnified levels; false where border
+  // addressing has no texel.
+  bool texel_color(int level, int i, int j, const Vec2& center, Rgba& color) const {
+    const Address address = texture.address();
+    if (level < 0) {
+      if (address == Address::border &&
+          (resolve_index(static_cast<int>(std::floor(center.x())), texture.width(), address) < 0 ||
+           resolve_index(static_cast<int>(std::floor(center.y())), texture.height(), address) < 0))
+        return false;
+      if (options.reconstruction) {
+        color = options.reconstruction->at(texture, center);
+        return true;
+      }
+      // Without a reconstruction, the texel that holds the point (nearest-texel magnification).
+      const TextureLevel& l0 = texture.level(0);
+      const int ri = resolve_index(static_cast<int>(std::floor(center.x())), l0.width, address),
+                rj = resolve_index(static_cast<int>(std::floor(center.y())), l0.height, address);
+      if (ri < 0 || rj < 0) return false;
+      color = l0.at(ri, rj);
+      return true;
+    }
+    if (texture.is_uniform() && address != Address::border) {
+      color = texture.level(0).at(0, 0);
+      return true;
+    }
+    const TextureLevel& tl = texture.level(std::min(level, texture.level_count() - 1));
+    const int ri = resolve_index(i, tl.width, address), rj = resolve_index(j, tl.height, address);
+    if (ri < 0 || rj < 0) return false;
+    color = tl.at(ri, rj);
+    return true;
+  }
+
   // The job's band of rows of the face at level `band` (INT_MIN, INT_MAX: all of it). Without a
-  // pyramid, or where the face starts at level 0 (start_level), one sample per covered texel,
-  // rasterized by scanlines. Else each level's texels in the band, from the face's start level
-  // down: a level above the band's belongs to the band that holds its first row, and its texels
-  // are each looked at once, without descent; the band level's squares are walked down to
-  // level 0 where the finer levels have a share.
+  // pyramid, or where the face lies wholly at level 0 (face_levels), one sample per covered
+  // texel, rasterized by scanlines. Else each level's texels in the band, from the face's start
+  // level down: a level above the band's belongs to the band that holds its first row, and its
+  // texels are each looked at once, without descent; the band level's squares (or the finest
+  // level's, if coarser) are walked down to the finest level where the finer levels have a share.
   void run(int start, int band, const Job& job) {
     const int row0 = job.row0, row1 = job.row1;
     const bool whole = row0 == INT_MIN;
-    if (start == 0) {
+    if (start == 0 && finest == 0) {
       const Cells c =
           whole ? level0_cells(INT_MIN, INT_MAX) : level0_cells(row0 * (1 << band), row1 * (1 << band));
       for_each_covered_pixel_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1,
                                 [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
       return;
     }
-    const int walked = std::min(start, band);
+    const int walked = std::max(std::min(start, band), finest);
     for (int level = start; level > walked; --level) squares(level, band, job, false);
     squares(walked, band, job, true);
   }
@@ -437,7 +659,35 @@ bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], Face
   map.to_screen = map.to_texture.inverse();
   map.has_depth = true;
   map.near = camera.spec().near;
+  // The face's image (FaceMap::edge), where it lies in front.
+  bool in_front = true;
+  Vec2 q[3];
+  for (int c = 0; c < 3; ++c) {
+    const Vec3& h = m.col(c);
+    q[c] = Vec2(h.x() / h.z(), h.y() / h.z());
+    in_front &= h.z() >= map.near && q[c].allFinite();
+  }
+  const double twice_area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+  if (in_front && twice_area != 0) {
+    map.has_image = true;
+    map.x0 = std::min({q[0].x(), q[1].x(), q[2].x()}), map.x1 = std::max({q[0].x(), q[1].x(), q[2].x()});
+    map.y0 = std::min({q[0].y(), q[1].y(), q[2].y()}), map.y1 = std::max({q[0].y(), q[1].y(), q[2].y()});
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 a = q[e], b = q[(e + 1) % 3], d = b - a;
+      // inside: the side of the third corner, (d x (x - a)) sign(area) >= 0, as a unit normal
+      const double sign = twice_area > 0 ? 1 : -1, len = d.norm();
+      const double na = -d.y() * sign / len, nb = d.x() * sign / len;
+      map.edge[e][0] = na, map.edge[e][1] = nb, map.edge[e][2] = -(na * a.x() + nb * a.y());
+    }
+  }
   return map.to_texture.allFinite() && map.to_screen.allFinite();
+}
+
+int sample_levels(const Texture& texture) {
+  const int levels = quadtree_levels(texture);
+  if (own_chart(texture)) return kCoarsestLevel;
+  const TextureLevel& top = texture.level(levels);
+  return texture.address() == Address::wrap && top.width == 1 && top.height == 1 ? kCoarsestLevel : levels;
 }
 
 int quadtree_levels(const Texture& texture) {
@@ -475,7 +725,8 @@ struct SamplingPlan {
   std::vector<int> band_levels;    ///< each object's level whose rows its large faces are cut in
   std::vector<char> closed;        ///< per object: a closed mesh, whose faces turned away are culled
   std::vector<char> turned;        ///< per face of every object: culled whole (turned_away)
-  std::vector<int8_t> start;       ///< per face of every object: its start level (start_level)
+  std::vector<int8_t> start;       ///< per face of every object: its start level (face_levels)
+  std::vector<int8_t> finest;      ///< per face of every object: its finest level (face_levels)
   std::vector<size_t> map_base;    ///< per object: its first face's index into the face maps
   size_t face_total = 0;
   std::vector<Job> jobs;
@@ -493,6 +744,7 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
   for (const SceneObject& o : objects) total += o.mesh.face_count();
   plan.turned.assign(total, 0);
   plan.start.assign(total, 0);
+  plan.finest.assign(total, 0);
   size_t base = 0;
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const SceneObject& o = objects[oi];
@@ -504,8 +756,10 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
         for (size_t f = range.begin(); f != range.end(); ++f) {
           const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
           plan.turned[base + f] = closed && turned_away(camera, p);
-          if (!plan.turned[base + f])
-            plan.start[base + f] = static_cast<int8_t>(start_level(camera, o, f, options.lod_footprint, top));
+          if (plan.turned[base + f]) continue;
+          const LevelRange r = face_levels(camera, o, f, options, top);
+          plan.start[base + f] = static_cast<int8_t>(r.start),
+                            plan.finest[base + f] = static_cast<int8_t>(r.finest);
         }
       });
     });
@@ -520,7 +774,7 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
 // texture has 22k above level 4), each looked at by one band.
 constexpr int kBandLevel = 4;
 
-void plan_jobs(const std::vector<SceneObject>& objects, SamplingPlan& plan) {
+void plan_jobs(const std::vector<SceneObject>& objects, const Camera& camera, SamplingPlan& plan) {
   constexpr size_t kFacesPerJob = 256;
   constexpr double kTexelsPerJob = 1 << 12;
   std::vector<Job>& jobs = plan.jobs;
@@ -538,32 +792,35 @@ void plan_jobs(const std::vector<SceneObject>& objects, SamplingPlan& plan) {
     double run_texels = 0, run_samples = 0, run_rows = 0;
     bool run_lod = false;
     for (size_t f = 0; f <= n; ++f) {
-      int r0 = 0, r1 = 0;
+      int r0 = 0, r1 = 0, face_band = band;
       double texels = 0, lo = 1e300, hi = -1e300;
       Vec2 t[3];
       if (f < n) {
-        for (int c = 0; c < 3; ++c) {
-          t[c] = uv_to_texel(mesh.uvs[f][c], texture.width(), texture.height());
-          lo = std::min(lo, t[c].y()), hi = std::max(hi, t[c].y());
-        }
+        face_chart(objects[o], camera, f, t, nullptr);
+        for (int c = 0; c < 3; ++c) lo = std::min(lo, t[c].y()), hi = std::max(hi, t[c].y());
+        // A face whose finest level is coarser than the band level has 2^-(finest - band) of
+        // its rows there: its bands are as many times taller, so each holds about as many samples.
+        face_band = band << std::clamp(plan.finest[plan.face_total + f] - band_level, 0, 20);
         texels =
             0.5 * std::abs((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
         // The band rows holding the level-0 rows the face's cells may take (level0_cells).
         r0 = static_cast<int>(std::floor((std::max(-1e9, std::floor(lo)) - 1) / top));
         r1 = static_cast<int>(std::floor(std::min(1e9, std::ceil(hi)) / top)) + 1;
       }
-      const bool large = f < n && hi - lo > 2 * band * top;  // over two bands' rows
+      const bool large = f < n && hi - lo > 2.0 * face_band * top;  // over two bands' rows
       const bool sampled = f < n && !plan.turned[plan.face_total + f];
       // Only a face at level 0 throughout has samples known ahead: its texels.
-      const bool lod = sampled && plan.start[plan.face_total + f] > 0, level0 = sampled && !lod;
+      const bool lod = sampled &&
+                       (plan.start[plan.face_total + f] != 0 || plan.finest[plan.face_total + f] != 0),
+                 level0 = sampled && !lod;
       if (f == n || large || f - run_start == kFacesPerJob || run_texels + texels > kTexelsPerJob) {
         if (f > run_start)
           jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, true, run_samples, run_rows, run_lod});
         run_start = f, run_texels = 0, run_samples = 0, run_rows = 0, run_lod = false;
       }
       if (large) {
-        for (int r = r0; r < r1; r += band) {
-          const int rb = std::min(r1, r + band);
+        for (int r = r0; r < r1; r += face_band) {
+          const int rb = std::min(r1, r + face_band);
           jobs.push_back({o, f, f + 1, r, rb, r == r0, rb == r1,
                           level0 ? strip_area(t, r * top, rb * top) : 0, level0 ? (rb - r) * top : 0, lod});
         }
@@ -620,13 +877,14 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
                 std::atomic<uint64_t>& made) {
   const int levels = plan.object_levels[job.object];
   counts.by_level.assign(levels + 1, 0);
+  counts.below_level0.assign(-kFinestLevel, 0);
   // One sampler for the job's faces, set anew for each: so its per-level lattice keeps its
   // buffer (a fresh vector for every face was a malloc per face).
-  FaceSampler s(camera, object.texture, object.mesh, options, out, counts, plan.closed[job.object] != 0);
+  FaceSampler s(camera, object, options, out, counts, plan.closed[job.object] != 0);
   for (size_t f = job.first_face; f < job.end_face; ++f) {
     const size_t before = counts.made;
-    if (!s.start_face(f, levels)) continue;
     const size_t map_index = plan.map_base[job.object] + f;
+    if (!s.start_face(f, levels, plan.start[map_index], plan.finest[map_index])) continue;
     FaceMap map;
     if (face_map(camera, s.p, s.u, map)) {
       s.plane = static_cast<int32_t>(map_index);
@@ -653,9 +911,9 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
                             const SampleSink& sink) {
   SamplingPlan plan;
   for (const SceneObject& o : objects)
-    plan.object_levels.push_back(options.pyramid && !o.is_points ? quadtree_levels(o.texture) : 0);
+    plan.object_levels.push_back(options.pyramid && !o.is_points ? sample_levels(o.texture) : 0);
   survey_faces(objects, camera, options, threads, plan);
-  plan_jobs(objects, plan);
+  plan_jobs(objects, camera, plan);
   plan_waves(plan);
   r.maps.assign(plan.face_total, FaceMap{});
   r.counts.assign(objects.size(), SampleCounts{});

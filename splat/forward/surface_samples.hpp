@@ -18,11 +18,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "splat/forward/splatter.hpp"
+#include "splat/forward/texture_reconstruction.hpp"
 #include "splat/scene/scene_objects.hpp"
 
 namespace splat {
@@ -32,6 +34,7 @@ struct SampleCounts {
   uint64_t skipped_behind = 0, skipped_off_screen = 0;  ///< texel squares never sampled (any level)
   uint64_t skipped_back_facing = 0;                     ///< the pyramid's: faces turned away, never sampled
   std::vector<uint64_t> by_level;                       ///< samples made at each pyramid level
+  std::vector<uint64_t> below_level0;  ///< samples of the magnified levels -1, -2, ... (texel 2^L)
 
   void merge(const SampleCounts& o) {
     made += o.made, behind += o.behind, back_facing += o.back_facing;
@@ -40,15 +43,23 @@ struct SampleCounts {
     skipped_back_facing += o.skipped_back_facing;
     if (by_level.size() < o.by_level.size()) by_level.resize(o.by_level.size(), 0);
     for (size_t l = 0; l < o.by_level.size(); ++l) by_level[l] += o.by_level[l];
+    if (below_level0.size() < o.below_level0.size()) below_level0.resize(o.below_level0.size(), 0);
+    for (size_t l = 0; l < o.below_level0.size(); ++l) below_level0[l] += o.below_level0[l];
   }
+  void count_level(int level) { ++(level >= 0 ? by_level[level] : below_level0[-1 - level]); }
 };
 
 struct SampleOptions {
   double max_footprint = 16;  ///< the filter's: texels per pixel before a coarser level
-  bool pyramid = false;       ///< false: level 0 only, one sample per texel (the level of detail off)
-  double lod_footprint = 8;   ///< texels per pixel where the next coarser level starts to share
-  double kernel_reach = 8;    ///< a splat's reach in texel sizes on screen (a bound over the kernels)
+  /// false: level 0 only, one sample per texel (the level of detail off, and no magnified levels)
+  bool pyramid = false;
+  double lod_footprint = 8;  ///< texels per pixel where the next coarser level starts to share
+  double kernel_reach = 8;   ///< a splat's reach in texel sizes on screen (a bound over the kernels)
   uint64_t budget = 48'000'000;
+  /// Surfels: the kernel's unit is the spacing (interpolating kernels), else the radius.
+  bool surfel_spacing = true;
+  /// The magnified levels' colors (texture_reconstruction.hpp); null: the texel holding the point.
+  std::shared_ptr<const TextureReconstruction> reconstruction;
   std::string where;  ///< names the scene in the budget error
 };
 
@@ -80,5 +91,13 @@ bool face_map(const Camera& camera, const Vec3 (&p)[3], const Vec2 (&u)[3], Face
 /// Levels 0..L usable by the quadtree: both sizes divisible by 2^L, so a level's texels tile the
 /// level-0 lattice exactly (and wrap addressing repeats at every level).
 int quadtree_levels(const Texture& texture);
+
+/// The coarsest level the forward samples a texture at: quadtree_levels, or kCoarsestLevel where
+/// every level past the pyramid's top has one known value: a uniform texture's (clamp or wrap),
+/// or a wrapped texture's mean where the top is one texel (a texel of 2^L >= the texture's size,
+/// aligned to it, spans whole periods). So the repeats of a wrapped texture do not multiply the
+/// samples: a face takes the level its footprint asks for, however many repeats it spans.
+int sample_levels(const Texture& texture);
+constexpr int kCoarsestLevel = 24;
 
 }  // namespace splat
