@@ -93,6 +93,7 @@ struct SurfelWalk {
     SampleCounts& n = out.counts;
     const Vec3& p = c.position[i];
     const Vec3 pc = camera.to_camera(p);
+    // The node's radius judges its level (as it bounds its disc); its lattice unit is below.
     const double h = c.radius[i];
     const bool ahead = -pc.z() >= camera.spec().near;
     double share = 1;
@@ -115,8 +116,15 @@ struct SurfelWalk {
       return rest;
     }
     const auto [e1, e2] = surfel_frame(c.normal[i]);
+    // The kernel's unit on the surfel's plane: for the interpolating kernels its spacing, the
+    // square root of its area per point (a square lattice's spacing), not its radius, which is
+    // some 2 spacings (the 12th neighbour's distance, so the discs overlap and hide what lies
+    // behind): sized by the radius, jsinc's 3 units reached 6 spacings past the cloud's last
+    // surfels, a halo around its silhouette. The smoothing kernels (ewa, gaussian) keep the
+    // radius: their Gaussian of half a unit needs the overlap to cover an irregular cloud.
+    const double unit = options.surfel_spacing ? std::sqrt(c.area[i]) : h;
     FaceMap map;
-    map.to_screen = surfel_to_screen(camera, k, pc, p, e1, e2, h);
+    map.to_screen = surfel_to_screen(camera, k, pc, p, e1, e2, unit);
     if (off_screen(camera, map.to_screen, options.kernel_reach)) {
       ++n.skipped_off_screen;
       return rest;
@@ -157,7 +165,7 @@ struct SurfelWalk {
     out.maps.push_back(map);
     // The kernel integrates to 1 over the disc's r^2 units of area; the surfel stands for its
     // area per point, so its weight is scaled to that: a cloud's weights then sum to about 1.
-    s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(rho * share * c.area[i] / (h * h));
+    s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(rho * share * c.area[i] / (unit * unit));
     out.splats.push_back(s);
     return rest;
   }
