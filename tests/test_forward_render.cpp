@@ -184,9 +184,9 @@ TEST_CASE("splats centered off screen still reach the frame's edge: the weight t
   // weight. The splats wholly outside are counted.
   const SceneRender r = render(scene_from(kPlane), "jsinc:radius=2", true);
   const int w = r.color.width(), h = r.color.height();
-  // (The walk of the near rows' magnified levels skips the squares off screen before sampling:
-  // 9,225 splats reach the splatter out of view, 10,000 more at level 0 alone.)
-  CHECK(r.stats["splats_out_of_view"].get<uint64_t>() > 5000);
+  // (The plane's near corner asks for a magnified level, so it is walked, and its squares off
+  // screen are skipped before sampling: 4,832 splats reach the splatter out of view.)
+  CHECK(r.stats["splats_out_of_view"].get<uint64_t>() > 2000);
   size_t edge = 0, near_one = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

@@ -88,15 +88,14 @@ TEST_CASE("levels blended across a plane: the weight stays within 0.05 of 1, as 
   Scene s = parse_scene(nlohmann::json::parse(kPlane), "plane.json");
   s.render.forward_levels = "pyramid";
   // The default budget: this plane's minified footprints stay below it, so no coarser level is
-  // used; its near rows' texels pass 1.4 px, where the magnified levels share (at level 0 alone
-  // it agrees with backward to 50.03 dB).
+  // used, and its near rows' texels stay below the 2 px where the magnified levels start.
   const InteriorAgreement whole = agreement(s, "jsinc", "plane");
   CHECK(whole.weight_near_one >= 0.99);
-  CHECK(whole.psnr >= 49.8);
+  CHECK(whole.psnr >= 50.0);
   s.render.forward_levels = "level0";
   const InteriorAgreement level0 =
       interior_agreement(render(s, "jsinc", Mapping::forward), render(s, "jsinc", Mapping::backward));
-  CHECK(whole.psnr >= level0.psnr - 0.2);
+  CHECK(whole.psnr == doctest::Approx(level0.psnr).epsilon(1e-6));
   // A budget of 2 texels a pixel blends levels 0 to 2 across the plane. The pyramid's box
   // filter makes the image differ from level 0's (the zone plate's rings run to its Nyquist),
   // but not the weight sum.
@@ -133,9 +132,9 @@ TEST_CASE(
   CHECK(out_of_range == 0);
   CHECK(twice == 0);
   // A sample of level L + 1 with a share below 1 covers four texels of level L, and the shares
-  // of the parent and each child sum to 1 up to how much the level changes across the parent:
-  // the pyramid's levels, and level 0 with the magnified level -1 of the plane's near rows.
-  size_t pairs = 0, magnified_pairs = 0;
+  // of the parent and each child sum to 1 up to how much the level changes across the parent
+  // (the magnified levels' pairs: test_every_scale.cpp).
+  size_t pairs = 0;
   double worst = 0;
   for (const auto& [key, t] : share) {
     const auto [texel, u, v] = key;
@@ -144,14 +143,13 @@ TEST_CASE(
       for (float dv : {-0.25f, 0.25f}) {
         const auto child = share.find(std::make_tuple(texel / 2, u + du * texel, v + dv * texel));
         if (child == share.end()) continue;
-        ++pairs, magnified_pairs += texel == 1.0f;
+        ++pairs;
         worst = std::max(worst, std::abs(double(t) + child->second - 1));
       }
   }
   MESSAGE(fmt::format("{} samples, {} parent-child pairs sharing a point: shares sum to 1 within {:.3f}",
                       samples.splats.size(), pairs, worst));
   CHECK(pairs > 1000);
-  CHECK(magnified_pairs > 100);
   CHECK(worst < 0.05);
 }
 

@@ -281,6 +281,40 @@ TEST_CASE("the shipped bunny cloud: no holes, the mesh's silhouette and shading,
   CHECK(psnr >= 26);
 }
 
+TEST_CASE(
+    "the bunny's vertex cloud at the default filter keeps the mesh's silhouette: its kernel's unit is the "
+    "spacing") {
+  // scenes/bunny-points.json with jsinc, the tool's default filter: its kernel reaches 3 units,
+  // a surfel's spacing (the square root of its area per point) where its radius (the 12th
+  // neighbour's distance, some 2 spacings) was a halo of 3 radii. Coverage: pixels of weight
+  // at least 1% (alpha's 0.01); the figures at 0.1% are printed beside.
+  const std::string scenes = std::string(SPLAT_SOURCE_DIR) + "/scenes/";
+  const Scene cloud_scene = load_scene(scenes + "bunny-points.json", {"render.filter=\"jsinc\""});
+  const Scene mesh_scene = load_scene(
+      scenes + "bunny-text.json", {"objects.0.texture={\"procedural\": \"constant\", \"color\": [1, 1, 1]}"});
+  SceneRenderOptions o;
+  o.quiet = true;
+  const SceneRender mesh = render_scene(mesh_scene, Mapping::backward, o);
+  const SceneRender cloud = render_scene(cloud_scene, Mapping::forward, o);
+  auto iou = [&](float least, uint64_t* outside) {
+    uint64_t both = 0, either = 0;
+    *outside = 0;
+    for (size_t i = 0; i < mesh.depth.size(); ++i) {
+      const bool m = std::isfinite(mesh.depth[i]), c = cloud.count[i] > 0 && cloud.weight[i] >= least;
+      both += m && c, either += m || c, *outside += c && !m;
+    }
+    return static_cast<double>(both) / either;
+  };
+  uint64_t outside = 0, outside_fine = 0;
+  const double coverage = iou(0.01f, &outside), fine = iou(1e-3f, &outside_fine);
+  MESSAGE(fmt::format(
+      "bunny vertex cloud, jsinc: IoU {:.4f} at weight 0.01 ({} px outside the mesh), {:.4f} at 1e-3 "
+      "({} px)",
+      coverage, outside, fine, outside_fine));
+  CHECK(coverage >= 0.97);
+  CHECK(fine >= 0.95);  // the radius as the unit: 0.925
+}
+
 TEST_CASE("a points object takes no texture, and the renderers of meshes refuse it by name") {
   const std::string cloud = write_text("c.xyz", "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0 0 0 1\n");
   const std::string head = R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "width": 32, "height": 32},

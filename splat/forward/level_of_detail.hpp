@@ -35,8 +35,8 @@ inline double lod_level(const PrincipalFootprint& f, double lod_footprint) {
   return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
 }
 
-/// Magnification (docs/forward.md, "Every scale"): where a texel's image is longer than about a
-/// pixel across, a face is sampled on a finer lattice than its texels, level L < 0 of texel size
+/// Magnification (docs/forward.md, "Every scale"): where a texel's image is longer than 2 pixels
+/// across, a face is sampled on a finer lattice than its texels, level L < 0 of texel size
 /// 2^L, so that a sample's kernel, about a lattice cell wide, spans about a pixel. At level
 /// lambda the lattice cell's longest image is 2^lambda / s2 pixels; the rule aims it at
 /// kMagnifiedSpacing, so the two levels that share a point have cells of 1/3 to 4/3 px and a
@@ -57,15 +57,17 @@ inline double screen_spacing_level(const PrincipalFootprint& f, double lod_footp
 
 /// The level of detail of a texel sample at every scale: lod_level where the texture is
 /// minified (lambda >= 0, the levels of the pyramid), else the magnified levels' rule, whose
-/// levels lie below 0 once a texel's image passes sqrt(2) pixels across (s2 < 1 / sqrt(2)). The
-/// two meet at 0 with no jump: the ramp 3 log2(sqrt(2) s2) takes lambda from 0 at a texel of
-/// 1.4 px to the spacing rule at 2 px, so a face that runs from minified to magnified has no
-/// seam (the shares of the two bracketing levels sum to 1 throughout) and a texel up to 1.4 px
-/// across (the shipped scenes' minified texels) keeps one sample, as without the rule.
+/// levels lie below 0 once a texel's image passes 2 pixels across (s2 < 1/2). The two meet at 0
+/// with no jump: the ramp 3 log2(2 s2) takes lambda from 0 at a texel of 2 px to the spacing
+/// rule at 3.5 px, so a face that runs from minified to magnified has no seam (the shares of the
+/// two bracketing levels sum to 1 throughout). A texel up to 2 px across keeps one sample: a
+/// finer level's samples, their color reconstructed and then splatted, blur a magnified texture
+/// by half a cell more than backward's one reconstruction (starting at 1.4 px, occlusion with
+/// jinc lost 0.23 dB inside), and such a texel's kernel reaches 3 of its 2 px.
 inline double texel_level(const PrincipalFootprint& f, double lod_footprint) {
   const double minified = lod_level(f, lod_footprint);
   if (minified >= 0) return minified;
-  const double ramp = 3 * std::log2(std::sqrt(2.0) * f.s2);
+  const double ramp = 3 * std::log2(2 * f.s2);
   return std::min(0.0, std::max(ramp, screen_spacing_level(f, lod_footprint)));
 }
 

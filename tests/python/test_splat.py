@@ -284,6 +284,17 @@ class Examples(unittest.TestCase):
         self.assertGreater(covered.mean(), 0.2)  # the bunny fills a fifth of the frame and more
         self.assertLess(abs(float(np.median(r["weight"][covered])) - 1), 0.2)  # weights about 1
 
+    def test_every_scale(self):
+        # The magnification series, quick: a 16^2 and a 256^2 checker, forward against backward.
+        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "e.png")
+        out = self.run_example(os.path.join(ROOT, "examples/python/every_scale.py"), png, "--quick")
+        rows = [l.split(" | ") for l in out.splitlines() if l.startswith("| 16^2") or l.startswith("| 256^2")]
+        self.assertEqual(len(rows), 2)
+        for r in rows:
+            self.assertGreaterEqual(float(r[2].split()[0]), 40)  # dB inside
+            self.assertLess(float(r[3].rstrip("%")), 0.1)  # % of the image painted past 4 px
+        self.assertGreater(os.path.getsize(png), 10000)
+
     def test_boundary_study(self):
         png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "b.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/boundary_study.py"), scene("occlusion"), png)
