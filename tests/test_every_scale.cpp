@@ -156,7 +156,10 @@ TEST_CASE(
       "{} samples, {} magnified parent-child pairs sharing a point: shares sum to 1 within {:.3f}",
       samples.splats.size(), pairs, worst));
   CHECK(pairs > 10000);
-  CHECK(worst < 0.05);
+  // Within the band of a face's edges (raw_level), the level runs back to 0 over R texels: up to
+  // |lambda| / R levels a texel, so a parent's share and its child's, a quarter cell apart, may
+  // differ from summing to 1 by more than over the pyramid's slow change (0.015).
+  CHECK(worst < 0.1);
 }
 
 namespace {

@@ -71,6 +71,17 @@ inline double texel_level(const PrincipalFootprint& f, double lod_footprint) {
   return std::min(0.0, std::max(ramp, screen_spacing_level(f, lod_footprint)));
 }
 
+/// The finest level a texel sample at footprint f may share, with half a level to spare (for
+/// how the level varies over a face): texel_level's magnified rule before it is bounded by 0,
+/// so a texel of 1 px (the rule at 3) is sure to need no magnified level, one of 1.9 px (0.2)
+/// may.
+inline int finest_texel_level(const PrincipalFootprint& f, double lod_footprint) {
+  const double minified = lod_level(f, lod_footprint);
+  if (minified >= 0) return static_cast<int>(std::max(0.0, std::floor(minified - 0.5)));
+  const double magnified = std::max(3 * std::log2(2 * f.s2), screen_spacing_level(f, lod_footprint));
+  return static_cast<int>(std::min(0.0, std::floor(magnified - 0.5)));
+}
+
 /// A uniform texture's level (Texture::is_uniform): it has nothing to filter, so its lattice
 /// needs only the screen's density, at any scale, unbounded above: cells whose longest image is
 /// a pixel (the kernel of a cell then reaches as far as a minified texel's, its radius in

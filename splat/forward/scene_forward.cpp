@@ -63,6 +63,8 @@ SampleOptions sample_options(const Scene& scene, const Filter& filter) {
   visit_kernel_filter(filter, [&](const auto& kf) {
     using K = std::decay_t<decltype(kf.kernel())>;
     o.surfel_spacing = !std::is_same_v<K, EwaKernel> && !std::is_same_v<K, GaussianKernel>;
+    const K& kernel = kf.kernel();
+    o.reconstruction_reach = kernel.half_extent(kernel.footprint(Mat2::Identity())).maxCoeff();
   });
   return o;
 }

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include <tbb/parallel_for.h>
 
@@ -162,6 +163,50 @@ bool face_chart(const SceneObject& object, const Camera& camera, size_t f, Vec2 
   return chart.single;
 }
 
+// Per face, which of its edges (bit e: corners e, e + 1) bound a band of the magnified levels
+// (FaceSampler::raw_level): all but an edge shared with a coplanar face that has the same UVs at
+// both its corners, across which the texel lattice and the face map run on unchanged (the
+// diagonal of a quad). By sorting the edges, as is_closed does.
+std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
+  const size_t n = mesh.face_count();
+  std::vector<uint8_t> open(n, 7);
+  if (!mesh.has_uvs()) return open;
+  struct Edge {
+    int a, b;  // vertex indices, a < b
+    uint32_t face;
+    uint8_t e;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * n);
+  for (size_t f = 0; f < n; ++f)
+    for (uint8_t e = 0; e < 3; ++e) {
+      const int a = mesh.faces[f][e], b = mesh.faces[f][(e + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), static_cast<uint32_t>(f), e});
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
+  });
+  auto normal = [&](size_t f) {
+    return Vec3((mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0)));
+  };
+  auto uv_at = [&](size_t f, int vertex) {
+    for (int c = 0; c < 3; ++c)
+      if (mesh.faces[f][c] == vertex) return mesh.uvs[f][c];
+    return Vec2(Vec2::Constant(std::nan("")));
+  };
+  for (size_t i = 0; i + 1 < edges.size(); ++i) {
+    const Edge &x = edges[i], &y = edges[i + 1];
+    if (x.a != y.a || x.b != y.b || (i + 2 < edges.size() && edges[i + 2].a == x.a && edges[i + 2].b == x.b))
+      continue;  // not shared, or by more than two faces
+    const Vec3 nx = normal(x.face), ny = normal(y.face);
+    const bool coplanar = nx.dot(ny) >= (1 - 1e-9) * nx.norm() * ny.norm();
+    const bool same_uvs =
+        uv_at(x.face, x.a) == uv_at(y.face, x.a) && uv_at(x.face, x.b) == uv_at(y.face, x.b);
+    if (coplanar && same_uvs) open[x.face] &= ~(1 << x.e), open[y.face] &= ~(1 << y.e);
+  }
+  return open;
+}
+
 // The level-0 footprint at world point pw of a face with tangent frame T.
 PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
                                 const Eigen::Matrix<double, 3, 2>& tangent) {
@@ -214,6 +259,7 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
   const Vec2 u0 = chart[0];
   const Vec2 corners[4] = {chart[0], chart[1], chart[2], (chart[0] + chart[1] + chart[2]) / 3};
   double most = -1e300, least = 1e300;
+  int finest = INT_MAX;
   bool straddles = false;
   for (const Vec2& uc : corners) {
     const Vec3 pw = p0 + tangent * (uc - u0);
@@ -221,9 +267,12 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
       straddles = true;
       continue;
     }
-    const double level = sample_level(minification(camera, pw, tangent), options.lod_footprint, uniform,
-                                      mean_level(object.texture));
+    const PrincipalFootprint fp = minification(camera, pw, tangent);
+    const double level = sample_level(fp, options.lod_footprint, uniform, mean_level(object.texture));
     most = std::max(most, level), least = std::min(least, level);
+    // Half a level to spare; about level 0, the magnified rule's own margin (finest_texel_level).
+    finest = std::min(finest, uniform || level >= 0.5 ? static_cast<int>(std::floor(level - 0.5))
+                                                      : finest_texel_level(fp, options.lod_footprint));
   }
   LevelRange r;
   r.start = straddles || !std::isfinite(most)
@@ -232,10 +281,7 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
   // Levels below the finest have no share on the face: not enumerated (a face wholly at coarse
   // levels, a constant material over UVs of many repeats, has no finer lattice walked). A face
   // across the near plane is magnified without bound near it: its walk may go to the finest.
-  r.finest =
-      straddles || !std::isfinite(least)
-          ? kFinestLevel
-          : static_cast<int>(std::clamp(std::floor(least - 0.5), double(kFinestLevel), double(r.start)));
+  r.finest = straddles || !std::isfinite(least) ? kFinestLevel : std::clamp(finest, kFinestLevel, r.start);
   return r;
 }
 
@@ -258,7 +304,8 @@ struct FaceSampler {
   // Sets the sampler to face f of an object sampled at levels up to `levels`, walked from
   // level `start` down to `finest` (face_levels), with a lattice for each of those; false if
   // the face covers no texels (a degenerate chart triangle). plane is left -1 (no face map yet).
-  bool start_face(size_t f, int levels, int start, int finest_level) {
+  bool start_face(size_t f, int levels, int start, int finest_level, uint8_t open_edges = 7) {
+    open = open_edges;
     face = f, plane = -1, top = levels, finest = finest_level, start_level = std::max(start, finest_level);
     lattice.clear();
     level0_only = face_chart(object, camera, f, u, &tangent);
@@ -268,6 +315,10 @@ struct FaceSampler {
     if (!(std::abs(du.determinant()) > 1e-12)) return false;
     du_inv = du.inverse();
     orientation = du.determinant();
+    for (int e = 0; e < 3; ++e) {  // inward unit normals of the edges, in texture space
+      const Vec2 d = u[(e + 1) % 3] - u[e];
+      edge_normal[e] = Vec2(-d.y(), d.x()) * (orientation > 0 ? 1 : -1) / std::max(d.norm(), 1e-300);
+    }
     face_normal = (p[1] - p[0]).cross(p[2] - p[0]);
     u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
     u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
@@ -292,6 +343,8 @@ struct FaceSampler {
   Vec3 p[3], face_normal;
   Vec2 u[3], u_min, u_max;
   Mat2 du_inv;
+  Vec2 edge_normal[3];     ///< inward unit normals of the edges u[e] -> u[e + 1]
+  uint8_t open = 7;        ///< the edges that bound the magnified band (open_edges)
   double orientation = 0;  ///< det [u1 - u0, u2 - u0]: which side of each edge is inside
   Eigen::Matrix<double, 3, 2> tangent;
   std::vector<LatticeTriangle> lattice;  ///< per level from `finest` up
@@ -368,8 +421,29 @@ struct FaceSampler {
     return minification(camera, p[0] + tangent * (uc - u[0]), tangent);
   }
 
-  double raw_level(const PrincipalFootprint& f) const {
-    return level0_only ? 0 : sample_level(f, options.lod_footprint, texture.is_uniform(), mean);
+  // The level at texture point uc with level-0 footprint f. A magnified texel whose kernel's
+  // support (its reconstruction reach R, in texels) lies inside its own face needs no finer
+  // level: there the face's map is exact, and the level-0 lattice of kernels is backward's own
+  // reconstruction at every pixel (a plane's interior agrees with backward to 1e-13 at 8 px a
+  // texel). The magnified levels are for the band within the kernel's reach of a face's edges,
+  // where a silhouette, a border or the next face's plane begins (a curved mesh's facets: all
+  // of them); from R to 2 R texels inside, the level runs back to 0, so the shares stay
+  // continuous.
+  double raw_level(const PrincipalFootprint& f, const Vec2& uc) const {
+    if (level0_only) return 0;
+    const double level = sample_level(f, options.lod_footprint, texture.is_uniform(), mean);
+    if (!(level < 0) || texture.is_uniform()) return level;
+    const double reach = options.reconstruction_reach;
+    const double inside = std::clamp((edge_distance(uc) - reach) / reach, 0.0, 1.0);
+    return level * (1 - inside);
+  }
+
+  // The distance of texture point uc to the nearest of the face's edges, in level-0 texels.
+  double edge_distance(const Vec2& uc) const {
+    double d = 1e300;
+    for (int e = 0; e < 3; ++e)
+      if (open & (1 << e)) d = std::min(d, edge_normal[e].dot(uc - u[e]));
+    return d;
   }
 
   // The share of level `level` at continuous level lambda: the tent of trilinear MIP mapping,
@@ -439,7 +513,7 @@ struct FaceSampler {
       return;
     }
     const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
-    const double lambda = raw_level(minification_at(center));
+    const double lambda = raw_level(minification_at(center), center);
     const double t = share(level, lambda);
     if (t > 0 && lattice[level - finest].covers(i, j)) emit(level, i, j, center, texel, t);
     if (!descend || level == finest) return;
@@ -464,10 +538,14 @@ struct FaceSampler {
       if (!known[a][b]) grid[a][b] = corner(2 * i + a, 2 * j + b, texel / 2), known[a][b] = true;
       return grid[a][b];
     };
+    // Children of level 0 wholly past the magnified band (raw_level: the level is exactly 0
+    // there) are leaves, as where the face is not magnified at all.
+    const int leaves =
+        level == finest + 1 || (level == 1 && finest < 0 && past_band(center, texel)) ? level - 1 : INT_MIN;
     for (int dj = 0; dj < 2; ++dj)
       for (int di = 0; di < 2; ++di)
-        if (level == finest + 1)
-          leaf(2 * i + di, 2 * j + dj);
+        if (leaves != INT_MIN)
+          leaf(leaves, 2 * i + di, 2 * j + dj);
         else if (may_overlap(2 * i + di, 2 * j + dj, texel / 2)) {
           const Corner child[4] = {at(di, dj), at(di + 1, dj), at(di, dj + 1), at(di + 1, dj + 1)};
           visit(level - 1, 2 * i + di, 2 * j + dj, child, true);
@@ -490,12 +568,12 @@ struct FaceSampler {
     return x;
   }
 
-  // A texel of the walk's finest level: it has no children, so only a covered one is looked
+  // A texel of `level`, the walk's finest there: it has no children, so only a covered one is looked
   // at (its corners are not projected, as place() would), one behind the near plane is skipped,
   // and its share comes from the A its sample needs anyway.
-  void leaf(int i, int j) {
-    if (!lattice[0].covers(i, j)) return;
-    const double texel = std::ldexp(1.0, finest);
+  void leaf(int level, int i, int j) {
+    if (!lattice[level - finest].covers(i, j)) return;
+    const double texel = std::ldexp(1.0, level);
     const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
     SamplePoint x = sample_point(center);
     if (!(-x.pc.z() >= camera.spec().near)) {
@@ -505,8 +583,14 @@ struct FaceSampler {
     const Mat2 a0 = camera.projection_jacobian_at(x.pc) * tangent;  // pixels per level-0 texel
     x.a = a0 * texel;
     x.projected = true;
-    const double t = share(finest, raw_level(footprint_of(a0)));
-    if (t > 0) emit(finest, i, j, center, texel, t, &x);
+    const double t = share(level, raw_level(footprint_of(a0), center));
+    if (t > 0) emit(level, i, j, center, texel, t, &x);
+  }
+
+  // Whether the square of size `texel` about `center` lies wholly where the magnified band has
+  // run back to level 0 (raw_level), with a texel to spare.
+  bool past_band(const Vec2& center, double texel) const {
+    return edge_distance(center) >= 2 * options.reconstruction_reach + texel;
   }
 
   void emit(int level, int i, int j, const Vec2& center, double texel, double share = 1,
@@ -727,6 +811,7 @@ struct SamplingPlan {
   std::vector<char> turned;        ///< per face of every object: culled whole (turned_away)
   std::vector<int8_t> start;       ///< per face of every object: its start level (face_levels)
   std::vector<int8_t> finest;      ///< per face of every object: its finest level (face_levels)
+  std::vector<uint8_t> open;       ///< per face of every object: open_edges
   std::vector<size_t> map_base;    ///< per object: its first face's index into the face maps
   size_t face_total = 0;
   std::vector<Job> jobs;
@@ -750,6 +835,9 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
     const SceneObject& o = objects[oi];
     const bool closed = is_closed(o.mesh);
     plan.closed.push_back(closed);
+    const std::vector<uint8_t> open =
+        options.pyramid ? open_edges(o.mesh) : std::vector<uint8_t>(o.mesh.face_count(), 7);
+    plan.open.insert(plan.open.end(), open.begin(), open.end());
     const int top = plan.object_levels[oi];
     in_arena(threads, [&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, o.mesh.face_count(), 1024), [&](const auto& range) {
@@ -884,7 +972,8 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
   for (size_t f = job.first_face; f < job.end_face; ++f) {
     const size_t before = counts.made;
     const size_t map_index = plan.map_base[job.object] + f;
-    if (!s.start_face(f, levels, plan.start[map_index], plan.finest[map_index])) continue;
+    if (!s.start_face(f, levels, plan.start[map_index], plan.finest[map_index], plan.open[map_index]))
+      continue;
     FaceMap map;
     if (face_map(camera, s.p, s.u, map)) {
       s.plane = static_cast<int32_t>(map_index);

@@ -53,8 +53,9 @@ struct SampleOptions {
   double max_footprint = 16;  ///< the filter's: texels per pixel before a coarser level
   /// false: level 0 only, one sample per texel (the level of detail off, and no magnified levels)
   bool pyramid = false;
-  double lod_footprint = 8;  ///< texels per pixel where the next coarser level starts to share
-  double kernel_reach = 8;   ///< a splat's reach in texel sizes on screen (a bound over the kernels)
+  double lod_footprint = 8;         ///< texels per pixel where the next coarser level starts to share
+  double kernel_reach = 8;          ///< a splat's reach in texel sizes on screen (a bound over the kernels)
+  double reconstruction_reach = 3;  ///< the kernel's half extent at a unit footprint, texels
   uint64_t budget = 48'000'000;
   /// Surfels: the kernel's unit is the spacing (interpolating kernels), else the radius.
   bool surfel_spacing = true;
