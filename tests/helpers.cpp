@@ -1,5 +1,8 @@
 #include "helpers.hpp"
 
+#include "splat/forward/splatter.hpp"
+#include "splat/scene/scene_objects.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -85,6 +88,16 @@ std::string temp_folder(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+SurfaceSamples forward_samples(const Scene& scene, const std::string& filter) {
+  const PreparedScene prepared(scene, filter, "test");
+  SampleOptions o;
+  o.max_footprint = splat_max_footprint(*prepared.filter);
+  o.lod_footprint = o.max_footprint / 2;
+  o.pyramid = true;
+  o.reconstruction = make_reconstruction(*prepared.filter);
+  return make_surface_samples(prepared.objects, prepared.camera, o, 2);
 }
 
 }  // namespace splat::test

@@ -12,6 +12,8 @@
 #include "core/homography_map.hpp"
 #include "core/texture.hpp"
 #include "splat/backward/backward.hpp"
+#include "splat/forward/surface_samples.hpp"
+#include "splat/scene/scene.hpp"
 
 namespace splat::test {
 
@@ -42,6 +44,10 @@ Fn fast_build(const CpuDispatch<Fn>& builds) {
 /// The forward tests' plane: a 256^2 zone plate on a 4 x 4 plane seen at a slant, 160 x 120,
 /// unshaded, clamp addressing (a scene's JSON).
 extern const char* const kSlantedPlane;
+
+/// A scene's forward samples at the level of detail, as a render with `filter` makes them (its
+/// max_footprint, lod_footprint half of it, its reconstruction), on 2 threads.
+SurfaceSamples forward_samples(const Scene& scene, const std::string& filter);
 
 /// Largest absolute difference over all channels.
 double max_abs_diff(const Image& a, const Image& b);

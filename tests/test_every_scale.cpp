@@ -121,16 +121,9 @@ TEST_CASE(
 TEST_CASE(
     "the magnified levels blend as the pyramid's: each sub-texel once, a parent's share and its "
     "children's summing to 1") {
-  const Scene s = series_scene(16);
-  const PreparedScene prepared(s, "jsinc", "test");
-  SampleOptions o;
-  o.max_footprint = splat_max_footprint(*prepared.filter);
-  o.lod_footprint = o.max_footprint / 2;
-  o.pyramid = true;
-  o.reconstruction = make_reconstruction(*prepared.filter);
-  const SurfaceSamples samples = make_surface_samples(prepared.objects, prepared.camera, o, 2);
-  // (object, texel, u, v) in level-0 texels: the sphere's faces each have their own lattice
-  // (face-local rows), so a key holds the face too.
+  const SurfaceSamples samples = test::forward_samples(series_scene(16), "jsinc");
+  // (face, texel, u, v) in level-0 texels: a face's magnified levels are its own (its band
+  // depends on its edges), so a key holds the face.
   std::map<std::tuple<int32_t, float, float, float>, float> share;
   size_t twice = 0, out_of_range = 0;
   for (const Splat& k : samples.splats) {

@@ -114,14 +114,8 @@ TEST_CASE("levels blended across a plane: the weight stays within 0.05 of 1, as 
 
 TEST_CASE(
     "the two levels that bracket a point share it: a coarse sample's share and its children's sum to 1") {
-  Scene s = parse_scene(nlohmann::json::parse(kPlane), "plane.json");
-  const PreparedScene prepared(s, "jsinc:max_footprint=2", "test");
-  SampleOptions o;
-  o.max_footprint = splat_max_footprint(*prepared.filter);
-  o.lod_footprint = o.max_footprint / 2;
-  o.pyramid = true;
-  o.reconstruction = make_reconstruction(*prepared.filter);
-  const SurfaceSamples samples = make_surface_samples(prepared.objects, prepared.camera, o, 2);
+  const SurfaceSamples samples = test::forward_samples(
+      parse_scene(nlohmann::json::parse(kPlane), "plane.json"), "jsinc:max_footprint=2");
   // Each texel of each level is sampled once, with a share in (0, 1].
   std::map<std::tuple<float, float, float>, float> share;  // (texel, u, v) in level-0 texels
   size_t out_of_range = 0, twice = 0;
