@@ -247,3 +247,48 @@ TEST_CASE("a texel of a sliver UV triangle spans hundreds of pixels, and its spl
   // The cut's rule: three times jsinc's 3 texels of reach at a unit footprint, and a pixel.
   CHECK(out.farthest <= 3 * 3 + 1 + 2);
 }
+
+TEST_CASE(
+    "a magnified surfel is sampled finer: its cloud's silhouette is its discs' and a few cells, not its "
+    "kernel's") {
+  // A 24 x 24 lattice of surfels over [-1, 1]^2, seen close (some 20 px apart), a checker of
+  // 2 x 2 surfels; against the plane mesh it stands for.
+  const std::string d = test::temp_folder("every-scale-cloud");
+  {
+    std::ofstream ply(d + "/lattice.ply");
+    ply << "ply\nformat ascii 1.0\nelement vertex 576\nproperty float x\nproperty float y\nproperty float z\n"
+           "property float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nproperty uchar "
+           "green\n"
+           "property uchar blue\nend_header\n";
+    for (int j = 0; j < 24; ++j)
+      for (int i = 0; i < 24; ++i) {
+        const int c = (i / 2 + j / 2) % 2 ? 255 : 30;
+        ply << fmt::format("{} 0 {} 0 1 0 {} {} {}\n", (i + 0.5) / 12 - 1, (j + 0.5) / 12 - 1, c, c, c);
+      }
+  }
+  const char* camera =
+      R"("camera": {"eye": [0, 1.2, 1.6], "target": [0, 0, 0], "fov_y_deg": 45, "width": 480, "height": 360},
+    "shading": {"model": "none"})";
+  const Scene cloud = parse_scene_text(
+      fmt::format(R"({{{}, "objects": [{{"points": {{"file": "{}/lattice.ply"}}}}]}})", camera, d),
+      d + "/cloud.json");
+  const Scene plane = parse_scene_text(
+      fmt::format(
+          R"({{{}, "objects": [{{"mesh": {{"shape": "plane", "size": [2, 2]}}, "texture": {{"procedural": "constant"}}}}]}})",
+          camera),
+      d + "/plane.json");
+  const SceneRender f = render(cloud, Mapping::forward, 1), mesh = render(plane, Mapping::backward);
+  const Spill out = spill(f, mesh, 4);
+  const auto& below = f.stats["objects"][0]["samples_below_level0"];
+  MESSAGE(fmt::format(
+      "magnified cloud: {} samples ({} below level 0 by level), painted past 4 px {:.3f}%, farthest "
+      "{:.1f} px",
+      f.stats["samples"].dump(), below.dump(), 100 * out.share, out.farthest));
+  CHECK(below.size() >= 4);
+  // One surfel a splat: 13.1% of the image painted past 4 px, farthest 76 px (jsinc's 3 units of
+  // 20 px); now the discs' 0.75 units and 3 cells of up to 2.7 px.
+  CHECK(out.share < 0.02);
+  CHECK(out.farthest < 16);
+  const SceneRender two = render(cloud, Mapping::forward, 2);
+  CHECK(test::max_abs_diff(f.color, two.color) == 0.0);
+}

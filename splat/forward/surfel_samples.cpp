@@ -47,6 +47,11 @@ bool off_screen(const Camera& camera, const Mat3& to_screen, double kernel_reach
   return x1 < -reach || y1 < -reach || x0 > camera.width() + reach || y0 > camera.height() + reach;
 }
 
+// A magnified surfel's disc, in units of its spacing: a square lattice's points all lie within
+// 1/sqrt(2) of one of its surfels, so discs of 0.75 leave no gaps on it and overlap by 0.77 of a
+// cell (their colors blend there); an irregular cloud's spacing follows its local density.
+constexpr double kCellRadius = 0.75;
+
 // One object's walk: its cloud, its tree, and what the level of detail needs.
 struct SurfelWalk {
   const Camera& camera;
@@ -74,6 +79,7 @@ struct SurfelWalk {
       splats.clear(), maps.clear();
       counts = SampleCounts{};
       counts.by_level.assign(levels, 0);
+      counts.below_level0.assign(-kFinestLevel, 0);
     }
   };
 
@@ -165,9 +171,68 @@ struct SurfelWalk {
     out.maps.push_back(map);
     // The kernel integrates to 1 over the disc's r^2 units of area; the surfel stands for its
     // area per point, so its weight is scaled to that: a cloud's weights then sum to about 1.
-    s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(rho * share * c.area[i] / (unit * unit));
-    out.splats.push_back(s);
+    const double weight = rho * share * c.area[i] / (unit * unit);
+    // Magnified (its face-on footprint, depth / (f unit) units a pixel, at texel_level below 0):
+    // the surfel's disc is sampled finer, as a magnified texel is (magnified()).
+    PrincipalFootprint face_on;
+    face_on.s1 = face_on.s2 = -pc.z() / (camera.focal() * unit);
+    // One level coarser than a texel's: cells of 2/3 to 8/3 px; a surfel's color is constant
+    // over its disc, so finer cells would add samples and nothing else.
+    const double lambda =
+        options.pyramid ? std::min(0.0, texel_level(face_on, options.lod_footprint) + 1) : 0;
+    const double level0 = std::clamp(1 + lambda, 0.0, 1.0);  // level 0's share, 1 - |lambda - 0|
+    if (level0 > 0) {
+      s.u = 0, s.v = 0, s.texel = 1, s.share = static_cast<float>(weight * level0);
+      out.splats.push_back(s);
+    }
+    if (lambda < 0) {
+      const int finer = std::max(kFinestLevel, static_cast<int>(std::floor(lambda)));
+      for (const int l : {finer, finer + 1})
+        if (l < 0)
+          magnified(l, std::max(0.0, 1 - std::abs(std::max(lambda, double(kFinestLevel)) - l)), weight, s,
+                    map.to_screen, out);
+    }
     return rest;
+  }
+
+  // A magnified surfel's samples at level l < 0: the points of the lattice of cells 2^l units
+  // within kCellRadius of its center, each with the surfel's color, its share t of the level's
+  // part and an even part of the surfel's weight. Their kernels are about a cell, so a magnified
+  // surfel's leakage past the cloud's silhouette is its disc and a few cells, not its kernel's 3
+  // units (a lattice of surfels 20 px apart: 60 px of halo). `s` is the surfel's own splat (its
+  // normal, color, face map), `m` its plane's map to the screen in units.
+  void magnified(int l, double t, double weight, Splat s, const Mat3& m, Out& out) const {
+    if (!(t > 0)) return;
+    const double cell = std::ldexp(1.0, l), r = kCellRadius;
+    const int n = static_cast<int>(std::ceil(r / cell));
+    const size_t first = out.splats.size();
+    for (int j = -n; j < n; ++j)
+      for (int i = -n; i < n; ++i) {
+        const double u = (i + 0.5) * cell, v = (j + 0.5) * cell;
+        if (u * u + v * v > r * r) continue;
+        const Vec3 q = m * Vec3(u, v, 1);
+        if (!(q.z() > 0)) continue;
+        const double x = q.x() / q.z(), y = q.y() / q.z();
+        // A = d(x, y)/d(u, v) at the point (the homography's derivative), in pixels per cell.
+        Mat2 a;
+        a << (m(0, 0) - x * m(2, 0)) / q.z(), (m(0, 1) - x * m(2, 1)) / q.z(),
+            (m(1, 0) - y * m(2, 0)) / q.z(), (m(1, 1) - y * m(2, 1)) / q.z();
+        a *= cell;
+        if (!(std::abs(a.determinant()) > 1e-12)) continue;
+        const Mat2 jac = a.inverse();
+        s.x = static_cast<float>(x), s.y = static_cast<float>(y);
+        s.j11 = static_cast<float>(jac(0, 0)), s.j12 = static_cast<float>(jac(0, 1));
+        s.j21 = static_cast<float>(jac(1, 0)), s.j22 = static_cast<float>(jac(1, 1));
+        s.u = static_cast<float>(i + 0.5), s.v = static_cast<float>(j + 0.5),
+        s.texel = static_cast<float>(cell);
+        out.splats.push_back(s);
+      }
+    const size_t count = out.splats.size() - first;
+    // The lattice's kernels sum to 1 at each point of the disc: its count of cells' area.
+    const float each = static_cast<float>(weight * t / (std::max<size_t>(count, 1) * cell * cell));
+    for (size_t k = first; k < out.splats.size(); ++k) out.splats[k].share = each;
+    out.counts.made += count;
+    out.counts.below_level0[-1 - l] += count;
   }
 
   // Visits v and queues its children with what it leaves them, in their stored order.
