@@ -62,8 +62,8 @@ inline double screen_spacing_level(const PrincipalFootprint& f, double lod_footp
 /// rule at 3.5 px, so a face that runs from minified to magnified has no seam (the shares of the
 /// two bracketing levels sum to 1 throughout). A texel up to 2 px across keeps one sample: a
 /// finer level's samples, their color reconstructed and then splatted, blur a magnified texture
-/// by half a cell more than backward's one reconstruction (starting at 1.4 px, occlusion with
-/// jinc lost 0.23 dB inside), and such a texel's kernel reaches 3 of its 2 px.
+/// by half a cell more than backward's one reconstruction (docs/forward.md, "Why 2 px"), and
+/// such a texel's kernel reaches 3 of its 2 px.
 inline double texel_level(const PrincipalFootprint& f, double lod_footprint) {
   const double minified = lod_level(f, lod_footprint);
   if (minified >= 0) return minified;
@@ -98,8 +98,8 @@ inline double uniform_level(const PrincipalFootprint& f, double lod_footprint) {
 /// by the filter's kernel of one texel (TextureReconstruction), so along an axis where the
 /// texture is magnified (s < 1 level-0 texel per pixel) the splat need only reconstruct its
 /// own lattice: the kernel of one of its texels, not of a pixel, which would low-pass the
-/// texture once more (a windowed sinc's roll-off twice: 0.25 dB from backward on a zone plate
-/// at 1.5 px a texel). Along a minified axis (s >= 1) it keeps the footprint, the prefilter.
+/// texture once more (a windowed sinc's roll-off twice). Along a minified axis (s >= 1) it keeps
+/// the footprint, the prefilter.
 /// Between, the width w (level-0 texels) runs from the lattice's texel at s = 1/2 to s at
 /// s = 1 (w = max(2^L, 2 s - 1)), so no seam where s passes 1; never wider than s, so the
 /// first-order box of the support still holds its exact image.

@@ -423,9 +423,8 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   p.det = std::abs(j.determinant());
   // Cut to the face's image grown by the kernel's reach: its box to the grown bounding box,
   // its rows to the grown triangle (cut_span) where a corner of the box lies outside it. A cut
-  // splat that is also clipped has its mass measured over what it keeps, as any clip's (over
-  // the whole support, a sliver's hundreds of pixels cost bunny-text's splat stage 0.2 s, and
-  // changed no figure).
+  // splat that is also clipped has its mass measured over what it keeps, as any clip's: over
+  // the whole support it would evaluate a sliver's hundreds of pixels for the weight of a few.
   p.cut = false;
   bool cut = false;
   Box near_face = p.box;

@@ -73,17 +73,17 @@ bool own_chart(const Texture& texture) {
 }
 
 // A uniform face's chart: the world plane of the two axes its normal leans least on
-// (triplanar), each axis scaled by a power of two so that a texel spans about a pixel along it
-// at the face's nearest corner. So its lattice at level 0 is about one sample a covered pixel,
-// sampled by rows, also on a grazing face (a chart of square cells would be foreshortened
-// there, several samples a pixel); and coplanar faces whose scales round alike share one
-// lattice and one map of their plane, so their weights agree across their edges (a chart of
-// each face's own, its screen image say, left them 10% off along every edge: two affine maps
-// of one plane differ off their common edge). A face across the near plane or reaching 64 px
-// past the view, or whose texels' images vary by more than 4 times, keeps 1024 texels a world
-// unit and the level of detail
-// (uniform_level), so the far part of a face to the horizon is not sampled at its near part's
-// density. `by_rows` says which.
+// (triplanar), each axis scaled by the power of two nearest the geometric mean of the pixels a
+// world unit at its corners, so a texel spans about a pixel along it. Where that varies by at
+// most 2 times over the face its level-0 lattice is about one sample a covered pixel (`single`,
+// sampled by rows where the face lies within the view grown by 64 px, `in_view`, else walked
+// with its squares off screen culled), also on a grazing face, where square cells would be
+// foreshortened to several a pixel. Coplanar faces whose scales round alike share one lattice
+// and one map of their plane, so their weights agree across their edges, as a chart of each
+// face's own (its screen image, say) would not: two affine maps of one plane differ off their
+// common edge. A face across the near plane keeps 1024 texels a world unit, and one whose scale
+// varies more takes the level of detail on its scaled chart (uniform_level), so the far part of
+// a face to the horizon is not sampled at its near part's density.
 struct OwnChart {
   int a = 0, b = 2;        ///< the world axes kept
   Vec2 scale{1024, 1024};  ///< texels a world unit along each
@@ -424,11 +424,10 @@ struct FaceSampler {
   // The level at texture point uc with level-0 footprint f. A magnified texel whose kernel's
   // support (its reconstruction reach R, in texels) lies inside its own face needs no finer
   // level: there the face's map is exact, and the level-0 lattice of kernels is backward's own
-  // reconstruction at every pixel (a plane's interior agrees with backward to 1e-13 at 8 px a
-  // texel). The magnified levels are for the band within the kernel's reach of a face's edges,
-  // where a silhouette, a border or the next face's plane begins (a curved mesh's facets: all
-  // of them); from R to 2 R texels inside, the level runs back to 0, so the shares stay
-  // continuous.
+  // reconstruction at every pixel (the same sum of the same texels' weights). The magnified levels are for
+  // the band within the kernel's reach of a face's edges, where a silhouette, a border or the next face's
+  // plane begins (a curved mesh's facets: all of them); from R to 2 R texels inside, the level runs back to
+  // 0, so the shares stay continuous.
   double raw_level(const PrincipalFootprint& f, const Vec2& uc) const {
     if (level0_only) return 0;
     const double level = sample_level(f, options.lod_footprint, texture.is_uniform(), mean);

@@ -199,7 +199,7 @@ struct SurfelWalk {
   // within kCellRadius of its center, each with the surfel's color, its share t of the level's
   // part and an even part of the surfel's weight. Their kernels are about a cell, so a magnified
   // surfel's leakage past the cloud's silhouette is its disc and a few cells, not its kernel's 3
-  // units (a lattice of surfels 20 px apart: 60 px of halo). `s` is the surfel's own splat (its
+  // units, each many pixels. `s` is the surfel's own splat (its
   // normal, color, face map), `m` its plane's map to the screen in units.
   void magnified(int l, double t, double weight, Splat s, const Mat3& m, Out& out) const {
     if (!(t > 0)) return;
