@@ -357,10 +357,10 @@ void keep_spans(Prepared<K>& p, const ScreenBounds& box) {
 // lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1. A box
 // inside one tile is measured there, from the weights it splats (clip_mass): 0.
 template <class K>
-float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height, bool defer = true) {
+float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height) {
   const Box& b = p.box;
-  if (defer && b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height &&
-      b.x0 / kTile == (b.x1 - 1) / kTile && b.y0 / kTile == (b.y1 - 1) / kTile)
+  if (b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height && b.x0 / kTile == (b.x1 - 1) / kTile &&
+      b.y0 / kTile == (b.y1 - 1) / kTile)
     return 0;
   double sum = 0;
   float weight[kTile], depth[kTile];
@@ -442,11 +442,12 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
           cut |= m.edge[e][0] * x + m.edge[e][1] * y + m.edge[e][2] + face_reach < 0;
     }
   }
-  if (p.clip) p.scale = clipped_scale(kernel, p, width, height, !cut);
-  if (!cut) return;
-  p.cut = true;
-  p.box = {std::max(p.box.x0, near_face.x0), std::max(p.box.y0, near_face.y0),
-           std::min(p.box.x1, near_face.x1), std::min(p.box.y1, near_face.y1)};
+  if (cut) {
+    p.cut = true;
+    p.box = {std::max(p.box.x0, near_face.x0), std::max(p.box.y0, near_face.y0),
+             std::min(p.box.x1, near_face.x1), std::min(p.box.y1, near_face.y1)};
+  }
+  if (p.clip) p.scale = clipped_scale(kernel, p, width, height);
 }
 
 // What a tile's splatting counts, summed over the tiles when the splatter finishes.

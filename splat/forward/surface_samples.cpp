@@ -139,20 +139,20 @@ OwnChart own_chart_of(const TriangleMesh& mesh, const Camera& camera, size_t f) 
 }
 
 // Face f's corners in level-0 texels (its UVs', or its own chart's) and T = dp/du.
-// Returns whether it is an own chart at level 0 alone (OwnChart::single).
-bool face_chart(const SceneObject& object, const Camera& camera, size_t f, Vec2 (&u)[3],
-                Eigen::Matrix<double, 3, 2>* tangent) {
+// Returns the own chart, or a default one (OwnChart::single false) for a texture's UVs.
+OwnChart face_chart(const SceneObject& object, const Camera& camera, size_t f, Vec2 (&u)[3],
+                    Eigen::Matrix<double, 3, 2>* tangent) {
   const TriangleMesh& mesh = object.mesh;
   const int tw = object.texture.width(), th = object.texture.height();
   if (!own_chart(object.texture)) {
     for (int c = 0; c < 3; ++c) u[c] = uv_to_texel(mesh.uvs[f][c], tw, th);
     if (tangent) *tangent = tangent_frame(mesh, f, tw, th);
-    return false;
+    return {};
   }
   const OwnChart chart = own_chart_of(mesh, camera, f);
   const Vec3 p[3] = {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)};
   for (int c = 0; c < 3; ++c) u[c] = Vec2(p[c][chart.a], p[c][chart.b]).cwiseProduct(chart.scale);
-  if (!tangent) return chart.single;
+  if (!tangent) return chart;
   // p(u) = p0 + T (u - u0): T [u1 - u0, u2 - u0] = [p1 - p0, p2 - p0]; zero where degenerate.
   Mat2 du;
   du << u[1] - u[0], u[2] - u[0];
@@ -160,7 +160,7 @@ bool face_chart(const SceneObject& object, const Camera& camera, size_t f, Vec2 
   dp << p[1] - p[0], p[2] - p[0];
   *tangent = std::abs(du.determinant()) > 1e-300 ? Eigen::Matrix<double, 3, 2>(dp * du.inverse())
                                                  : Eigen::Matrix<double, 3, 2>::Zero();
-  return chart.single;
+  return chart;
 }
 
 // Per face, which of its edges (bit e: corners e, e + 1) bound a band of the magnified levels
@@ -245,16 +245,14 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
                        const SampleOptions& options, int top) {
   if (!options.pyramid) return {};
   const bool uniform = object.texture.is_uniform();
-  if (own_chart(object.texture)) {
-    // Scaled to the screen, level 0 alone: by rows within the view, else walked down from a
-    // square holding the face, its squares off screen culled.
-    const OwnChart c = own_chart_of(object.mesh, camera, f);
-    if (c.in_view) return {};
-    if (c.single) return {std::min(c.extent, top), 0};
-  }
   Vec2 chart[3];
   Eigen::Matrix<double, 3, 2> tangent;
-  face_chart(object, camera, f, chart, &tangent);
+  const OwnChart own = face_chart(object, camera, f, chart, &tangent);
+  // A uniform face scaled to the screen at level 0 alone: by rows within the view, else walked
+  // down from a square holding the face, its squares off screen culled.
+  if (own.in_view) return {};
+  if (own.single) return {std::min(own.extent, top), 0};
+  const double mean = mean_level(object.texture);
   const Vec3 p0 = object.mesh.corner(f, 0);
   const Vec2 u0 = chart[0];
   const Vec2 corners[4] = {chart[0], chart[1], chart[2], (chart[0] + chart[1] + chart[2]) / 3};
@@ -268,7 +266,7 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
       continue;
     }
     const PrincipalFootprint fp = minification(camera, pw, tangent);
-    const double level = sample_level(fp, options.lod_footprint, uniform, mean_level(object.texture));
+    const double level = sample_level(fp, options.lod_footprint, uniform, mean);
     most = std::max(most, level), least = std::min(least, level);
     // Half a level to spare; about level 0, the magnified rule's own margin (finest_texel_level).
     finest = std::min(finest, uniform || level >= 0.5 ? static_cast<int>(std::floor(level - 0.5))
@@ -308,7 +306,7 @@ struct FaceSampler {
     open = open_edges;
     face = f, plane = -1, top = levels, finest = finest_level, start_level = std::max(start, finest_level);
     lattice.clear();
-    level0_only = face_chart(object, camera, f, u, &tangent);
+    level0_only = face_chart(object, camera, f, u, &tangent).single;
     for (int c = 0; c < 3; ++c) p[c] = mesh.corner(f, c);
     Mat2 du;
     du << u[1] - u[0], u[2] - u[0];

@@ -27,6 +27,17 @@ Mat3 surfel_to_screen(const Camera& camera, const Mat3& k, const Vec3& pc, const
   return m;
 }
 
+// The derivative d(x, y)/d(u, v) (pixels per unit) of the plane's map to the screen at (u, v):
+// with (x w, y w, w) = m (u, v, 1), (m's top rows - (x, y) its last row) / w; (x, y) and w there.
+Mat2 screen_jacobian(const Mat3& m, double u, double v, double& x, double& y, double& w) {
+  const Vec3 q = m * Vec3(u, v, 1);
+  w = q.z(), x = q.x() / w, y = q.y() / w;
+  Mat2 a;
+  a << (m(0, 0) - x * m(2, 0)) / w, (m(0, 1) - x * m(2, 1)) / w, (m(1, 0) - y * m(2, 0)) / w,
+      (m(1, 1) - y * m(2, 1)) / w;
+  return a;
+}
+
 bool front_facing(const Camera& camera, const Vec3& c, const Vec3& n) {
   return n.dot(camera.spec().eye - c) > 0;
 }
@@ -135,13 +146,9 @@ struct SurfelWalk {
       ++n.skipped_off_screen;
       return rest;
     }
-    // A = D pi T (pixels per radius), the homography's derivative at the center: with (x w, y w, w)
-    // = to_screen (u, v, 1), d(x, y)/d(u, v) = (to_screen's top rows - (x, y) its last) / w.
-    const Mat3& m = map.to_screen;
-    const double w = m(2, 2), cx = m(0, 2) / w, cy = m(1, 2) / w;
-    Mat2 a;
-    a << (m(0, 0) - cx * m(2, 0)) / w, (m(0, 1) - cx * m(2, 1)) / w, (m(1, 0) - cy * m(2, 0)) / w,
-        (m(1, 1) - cy * m(2, 1)) / w;
+    // A = D pi T (pixels per unit), the homography's derivative at the center.
+    double cx, cy, w;
+    const Mat2 a = screen_jacobian(map.to_screen, 0, 0, cx, cy, w);
     // The plane seen edge-on or degenerate: no map, as face_map finds.
     const bool plane = std::abs((map.to_screen / map.to_screen.cwiseAbs().maxCoeff()).determinant()) > 1e-14;
     if (plane) map.to_texture = map.to_screen.inverse();
@@ -210,13 +217,9 @@ struct SurfelWalk {
       for (int i = -n; i < n; ++i) {
         const double u = (i + 0.5) * cell, v = (j + 0.5) * cell;
         if (u * u + v * v > r * r) continue;
-        const Vec3 q = m * Vec3(u, v, 1);
-        if (!(q.z() > 0)) continue;
-        const double x = q.x() / q.z(), y = q.y() / q.z();
-        // A = d(x, y)/d(u, v) at the point (the homography's derivative), in pixels per cell.
-        Mat2 a;
-        a << (m(0, 0) - x * m(2, 0)) / q.z(), (m(0, 1) - x * m(2, 1)) / q.z(),
-            (m(1, 0) - y * m(2, 0)) / q.z(), (m(1, 1) - y * m(2, 1)) / q.z();
+        double x, y, w;
+        Mat2 a = screen_jacobian(m, u, v, x, y, w);
+        if (!(w > 0)) continue;
         a *= cell;
         if (!(std::abs(a.determinant()) > 1e-12)) continue;
         const Mat2 jac = a.inverse();
