@@ -43,7 +43,7 @@ concept TextureKernel = requires(const K& k, const Mat2& jacobian, const typenam
 /// Optional members a kernel may add, detected where they are used:
 ///   row_weights_s / row_weights_t (f, d0, w, n): a gather's row of weights, batched (gather.hpp);
 ///   batch_weights (f, ds, dt, w, n): rho at n offsets into w, n rounded up to a whole number of
-///     8-lane steps, for the splatter (splatter.cpp);
+///     8-lane steps, for the splatter (splat_weights.hpp);
 ///   row_span (f, dt, lo, hi): the offsets ds of texture row dt where a non-separable rho may be
 ///     non-zero, so a gather skips the rest of its box (jinc's ellipse; gather.hpp);
 ///   turned_support (f) -> TurnedSupport: the support as a turned rectangle, which the splatter
