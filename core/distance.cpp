@@ -1,5 +1,6 @@
 #include "core/distance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -40,29 +41,39 @@ void squared_distance_1d(const std::vector<double>& f, std::vector<double>& d, s
 }  // namespace
 
 std::vector<float> distance_transform(const std::vector<uint8_t>& seeds, int w, int h) {
-  std::vector<double> grid(static_cast<size_t>(w) * h);
+  std::vector<float> out(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
   bool any = false;
-  for (size_t i = 0; i < grid.size(); ++i) {
-    grid[i] = seeds[i] ? 0.0 : kFar;
-    any = any || seeds[i];
-  }
-  std::vector<float> out(grid.size(), std::numeric_limits<float>::infinity());
+  for (uint8_t s : seeds) any = any || s;
   if (!any) return out;
   const int n = std::max(w, h);
   std::vector<double> f(n), d(n), z(n + 1);
   std::vector<int> v(n);
+  // The columns' squared distances are integers, exact in a float below 2^24 (4096 px), so up
+  // to that they wait in the output itself (a double grid was 8 bytes a pixel more at the
+  // forward render's peak); past it in a grid of doubles. A seedless column's kFar becomes the
+  // nearest float, which still loses to any seeded column in the rows' pass.
+  std::vector<double> grid;
+  const bool in_place = static_cast<double>(h) * h < double(1 << 24);
+  if (!in_place) grid.resize(out.size());
   for (int x = 0; x < w; ++x) {
     f.resize(h), d.resize(h);
-    for (int y = 0; y < h; ++y) f[y] = grid[static_cast<size_t>(y) * w + x];
+    for (int y = 0; y < h; ++y) f[y] = seeds[static_cast<size_t>(y) * w + x] ? 0.0 : kFar;
     squared_distance_1d(f, d, v, z);
-    for (int y = 0; y < h; ++y) grid[static_cast<size_t>(y) * w + x] = d[y];
+    for (int y = 0; y < h; ++y) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (in_place)
+        out[i] = static_cast<float>(d[y]);
+      else
+        grid[i] = d[y];
+    }
   }
   for (int y = 0; y < h; ++y) {
-    f.assign(grid.begin() + static_cast<std::ptrdiff_t>(y) * w,
-             grid.begin() + static_cast<std::ptrdiff_t>(y + 1) * w);
+    const size_t row = static_cast<size_t>(y) * w;
+    f.resize(w);
+    for (int x = 0; x < w; ++x) f[x] = in_place ? double(out[row + x]) : grid[row + x];
     d.resize(w);
     squared_distance_1d(f, d, v, z);
-    for (int x = 0; x < w; ++x) out[static_cast<size_t>(y) * w + x] = static_cast<float>(std::sqrt(d[x]));
+    for (int x = 0; x < w; ++x) out[row + x] = static_cast<float>(std::sqrt(d[x]));
   }
   return out;
 }

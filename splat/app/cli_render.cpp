@@ -117,6 +117,7 @@ int run_render(const RenderCliOptions& o) {
   ro.filter_where = "--filter";
   ro.threads = o.threads;
   ro.quiet = o.quiet;
+  ro.planes = planes_for_aovs(aovs);
   SceneRender r = render_scene(scene, ro);
 
   Stopwatch writing;

@@ -82,7 +82,7 @@ void shade_splats(const Scene& scene, const Camera& camera, const Rgba& backgrou
     tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
-        if (out.count[i] == 0 || out.normal[i].squaredNorm() == 0) continue;
+        if (!out.landed[i] || out.normal[i].squaredNorm() == 0) continue;
         // The ray through the pixel center: to_viewer = -direction (exactly (eye - p) / |eye - p|).
         const Vec3 ray = to_world * (k_inv * Vec3(x + 0.5, y + 0.5, 1));  // from the eye into the scene
         const Vec3 to_viewer = -ray.normalized();
@@ -151,7 +151,12 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   std::vector<ScreenFace>().swap(g.faces);
 
   const int w = camera.width(), h = camera.height();
-  const SplatOptions so = splat_options(scene, options.threads);
+  SplatOptions so = splat_options(scene, options.threads);
+  // Normals for shading (and for `alpha`, whose compositing shade_splats redoes), else on request.
+  const bool shaded = scene.shading.model != "none" || scene.render.normalization == "alpha";
+  so.sum_normal = options.planes.normal || shaded;
+  so.sum_depth = options.planes.depth;
+  so.count = options.planes.count;
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
 
@@ -190,8 +195,9 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   out.normal = std::move(sr.normal);
   out.weight = std::move(sr.weight);
   out.count = std::move(sr.count);
+  out.landed = std::move(sr.landed);
   out.guarded = std::move(sr.guarded_mask);
-  shade_splats(scene, camera, background, so.threads, out);
+  if (shaded) shade_splats(scene, camera, background, so.threads, out);  // `none` returns the color
   const double shade_seconds = shade_clock.seconds();
 
   uint64_t made = 0;
@@ -199,7 +205,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   double weight_sum = 0;
   uint64_t weighted = 0;
   for (size_t i = 0; i < out.weight.size(); ++i)
-    if (out.count[i] > 0) weight_sum += out.weight[i], ++weighted;
+    if (out.landed[i]) weight_sum += out.weight[i], ++weighted;
   // The partition of unity where it should hold: covered pixels more than 4 px from a coverage
   // or depth edge (the boundary band of compare and the studies), and the share whose weight is
   // within 0.05 of 1.

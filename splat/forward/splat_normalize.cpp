@@ -21,17 +21,20 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
       thread_local std::vector<float> scratch;
       scratch.resize(4 * static_cast<size_t>(width));
       unblock_row(reinterpret_cast<float*>(r.color.row(y)), width, 4, scratch.data());
-      unblock_row(r.normal[static_cast<size_t>(y) * width].data(), width, 3, scratch.data());
+      if (o.sum_normal) unblock_row(r.normal[static_cast<size_t>(y) * width].data(), width, 3, scratch.data());
       for (int x = 0; x < width; ++x) {
         const size_t i = static_cast<size_t>(y) * width + x;
         const Rgba wc = r.color.at(x, y);
         const float w = r.weight[i];
-        Vec3f& n = r.normal[i];
-        n = n.norm() > 0 ? Vec3f(n.normalized()) : Vec3f::Zero();
-        r.depth[i] = w > 0 && r.depth[i] > 0 ? r.depth[i] / w : std::numeric_limits<float>::infinity();
+        if (o.sum_normal) {
+          Vec3f& n = r.normal[i];
+          n = n.norm() > 0 ? Vec3f(n.normalized()) : Vec3f::Zero();
+        }
+        if (o.sum_depth)
+          r.depth[i] = w > 0 && r.depth[i] > 0 ? r.depth[i] / w : std::numeric_limits<float>::infinity();
         Rgba c = background;
         c.a = 0;
-        if (r.count[i] > 0) {
+        if (r.landed[i]) {
           const bool divide = std::abs(w) >= o.min_weight;
           if (!divide) ++guarded[y], r.guarded_mask[i] = 1;
           Rgba normalized{};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -31,8 +32,9 @@ inline void add_tested(const Sums& sums, int x, int y, float w, float d, const S
 struct SumRow {
   int xa, xb, y;
   const float *weight, *depth;
-  float *w, *wd, *colors, *normals;
-  uint32_t* count;
+  float *w, *wd, *colors, *normals;  ///< wd and normals null when not kept
+  uint8_t* landed;
+  uint32_t* count;  ///< null when not kept
   const float* visible;
 };
 inline SumRow sum_row(const Sums& sums, const SplatRows& rows, int r, int& k) {
@@ -44,13 +46,36 @@ inline SumRow sum_row(const Sums& sums, const SplatRows& rows, int r, int& k) {
                  rows.weight + k,
                  rows.depth + k,
                  sums.w + i,
-                 sums.wd + i,
+                 sums.wd ? sums.wd + i : nullptr,
                  sums.wc + 4 * i,
-                 sums.wn + 3 * i,
-                 sums.count + i,
+                 sums.wn ? sums.wn + 3 * i : nullptr,
+                 sums.landed + i,
+                 sums.count ? sums.count + i : nullptr,
                  sums.visible + i};
   k += std::max(xb - xa, 0);
   return q;
+}
+
+// kLanded<N>[m]: N bytes, byte l 1 where bit l of the lane mask m is set; or'd into `landed`.
+template <int N, class T>
+constexpr auto landed_bytes() {
+  struct Table {
+    T v[1 << N];
+  } t{};
+  for (int m = 0; m < (1 << N); ++m)
+    for (int l = 0; l < N; ++l)
+      if (m >> l & 1) t.v[m] |= T(1) << (8 * l);
+  return t;
+}
+constexpr auto kLanded4 = landed_bytes<4, uint32_t>();
+constexpr auto kLanded8 = landed_bytes<8, uint64_t>();
+
+template <class T>
+inline void mark_landed(uint8_t* p, T bytes) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  v |= bytes;
+  std::memcpy(p, &v, sizeof v);
 }
 
 }  // namespace
@@ -110,22 +135,28 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
         const __m128 fails = _mm_or_ps(_mm_and_ps(finite, off), _mm_andnot_ps(finite, coverage));
         keep = _mm_andnot_ps(_mm_and_ps(_mm_cmpgt_ps(d, zero), fails), keep);
       }
-      if (_mm_movemask_ps(keep) == 0) continue;
+      const int kept = _mm_movemask_ps(keep);
+      if (kept == 0) continue;
       const __m128 w = _mm_and_ps(w0, keep);
       add4(q.w + x, w);
-      add4(q.wd + x, _mm_and_ps(_mm_mul_ps(w, d), keep));
+      mark_landed(q.landed + x, kLanded4.v[kept]);
+      if (q.wd) add4(q.wd + x, _mm_and_ps(_mm_mul_ps(w, d), keep));
       // The product before the mask: a kept pixel of weight w and color inf adds inf, a missed one 0.
       float* c = q.colors + blocked_offset(x, 0, 4, sums.width);
       add4(c, _mm_and_ps(_mm_mul_ps(w, r), keep));
       add4(c + kSumBlock, _mm_and_ps(_mm_mul_ps(w, g), keep));
       add4(c + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, b), keep));
       add4(c + 3 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, a), keep));
-      float* n = q.normals + blocked_offset(x, 0, 3, sums.width);
-      add4(n, _mm_and_ps(_mm_mul_ps(w, nx), keep));
-      add4(n + kSumBlock, _mm_and_ps(_mm_mul_ps(w, ny), keep));
-      add4(n + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, nz), keep));
-      __m128i* count = reinterpret_cast<__m128i*>(q.count + x);
-      _mm_storeu_si128(count, _mm_sub_epi32(_mm_loadu_si128(count), _mm_castps_si128(keep)));
+      if (q.normals) {
+        float* n = q.normals + blocked_offset(x, 0, 3, sums.width);
+        add4(n, _mm_and_ps(_mm_mul_ps(w, nx), keep));
+        add4(n + kSumBlock, _mm_and_ps(_mm_mul_ps(w, ny), keep));
+        add4(n + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, nz), keep));
+      }
+      if (q.count) {
+        __m128i* count = reinterpret_cast<__m128i*>(q.count + x);
+        _mm_storeu_si128(count, _mm_sub_epi32(_mm_loadu_si128(count), _mm_castps_si128(keep)));
+      }
     }
     for (; x < xb; ++x) add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
   }
@@ -184,21 +215,27 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
         const __m256 fails = _mm256_or_ps(_mm256_and_ps(finite, off), _mm256_andnot_ps(finite, coverage));
         keep = _mm256_andnot_ps(_mm256_and_ps(_mm256_cmp_ps(d, zero, _CMP_GT_OQ), fails), keep);
       }
-      if (_mm256_movemask_ps(keep) == 0) continue;
+      const int kept = _mm256_movemask_ps(keep);
+      if (kept == 0) continue;
       const __m256 w = _mm256_and_ps(w0, keep);
       add8(q.w + x, w);
-      add8(q.wd + x, _mm256_and_ps(_mm256_mul_ps(w, d), keep));
+      mark_landed(q.landed + x, kLanded8.v[kept]);
+      if (q.wd) add8(q.wd + x, _mm256_and_ps(_mm256_mul_ps(w, d), keep));
       float* c = q.colors + 4 * x;  // the block's channels, 8 floats each
       add8(c, _mm256_and_ps(_mm256_mul_ps(w, r), keep));
       add8(c + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, g), keep));
       add8(c + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, b), keep));
       add8(c + 3 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, a), keep));
-      float* n = q.normals + 3 * x;
-      add8(n, _mm256_and_ps(_mm256_mul_ps(w, nx), keep));
-      add8(n + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, ny), keep));
-      add8(n + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, nz), keep));
-      __m256i* count = reinterpret_cast<__m256i*>(q.count + x);
-      _mm256_storeu_si256(count, _mm256_sub_epi32(_mm256_loadu_si256(count), _mm256_castps_si256(keep)));
+      if (q.normals) {
+        float* n = q.normals + 3 * x;
+        add8(n, _mm256_and_ps(_mm256_mul_ps(w, nx), keep));
+        add8(n + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, ny), keep));
+        add8(n + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, nz), keep));
+      }
+      if (q.count) {
+        __m256i* count = reinterpret_cast<__m256i*>(q.count + x);
+        _mm256_storeu_si256(count, _mm256_sub_epi32(_mm256_loadu_si256(count), _mm256_castps_si256(keep)));
+      }
     }
     for (int x = std::max(xa, whole); x < xb; ++x)
       add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);

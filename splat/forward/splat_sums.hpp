@@ -32,9 +32,11 @@ inline int blocked_offset(int x, int c, int channels, int width) {
 /// four channels took a shuffle and a store), and unlike whole rows of one channel, which put
 /// the channels of a pixel a multiple of 4 KB apart at widths such as 1024 and so in one set
 /// of the L1 cache, a block keeps a pixel's channels within 128 bytes.
+/// Count, normal and depth are kept only when asked for (SplatOptions): null otherwise.
 struct Sums {
   float* wc;  ///< blocked sum w c, 4 channels
   float* w;
+  uint8_t* landed;  ///< 1 where a splat contributed
   uint32_t* count;
   float* wn;  ///< blocked sum w n, 3 channels
   float* wd;
@@ -64,17 +66,23 @@ inline void add_pixel(const Sums& sums, int x, int y, float w, float d, const Sp
       *sums.color(3, x, y) += w * s.a;
   const size_t i = sums.index(x, y);
   sums.w[i] += w;
-  *sums.normal(0, x, y) += w * s.nx, *sums.normal(1, x, y) += w * s.ny, *sums.normal(2, x, y) += w * s.nz;
-  sums.wd[i] += w * d;
-  ++sums.count[i];
+  sums.landed[i] = 1;
+  if (sums.wn)
+    *sums.normal(0, x, y) += w * s.nx, *sums.normal(1, x, y) += w * s.ny, *sums.normal(2, x, y) += w * s.nz;
+  if (sums.wd) sums.wd[i] += w * d;
+  if (sums.count) ++sums.count[i];
 }
 
-/// Sets pixel (x, y)'s sums to zero (the fuzzy z-buffer, where a nearer surface arrives).
+/// Sets pixel (x, y)'s sums to zero (the fuzzy z-buffer, where a nearer surface arrives). `landed`
+/// stays: the nearer splat's add follows.
 inline void clear_pixel(const Sums& sums, int x, int y) {
   for (int c = 0; c < 4; ++c) *sums.color(c, x, y) = 0;
-  for (int c = 0; c < 3; ++c) *sums.normal(c, x, y) = 0;
+  if (sums.wn)
+    for (int c = 0; c < 3; ++c) *sums.normal(c, x, y) = 0;
   const size_t i = sums.index(x, y);
-  sums.w[i] = 0, sums.count[i] = 0, sums.wd[i] = 0;
+  sums.w[i] = 0;
+  if (sums.count) sums.count[i] = 0;
+  if (sums.wd) sums.wd[i] = 0;
 }
 
 /// One splat's part in a tile: rows y0 to y0 + rows - 1, row r's pixels [xa[r], xb[r]) (none

@@ -47,9 +47,10 @@ struct Splatter::Impl {
       tbb::parallel_for(0, height, [&](int y) { std::fill_n(r.color.row(y), width, Rgba{}); });
     });
     assign_touched(r.weight, n, 0.0f, o.threads);
-    assign_touched(r.count, n, 0u, o.threads);
-    assign_touched(r.normal, n, Vec3f(Vec3f::Zero()), o.threads);
-    assign_touched(r.depth, n, 0.0f, o.threads);
+    assign_touched(r.landed, n, uint8_t{0}, o.threads);
+    if (o.count) assign_touched(r.count, n, 0u, o.threads);
+    if (o.sum_normal) assign_touched(r.normal, n, Vec3f(Vec3f::Zero()), o.threads);
+    if (o.sum_depth) assign_touched(r.depth, n, 0.0f, o.threads);
     if (o.visibility == Visibility::fuzzy)
       assign_touched(z, n, std::numeric_limits<float>::infinity(), o.threads);
   }
@@ -58,9 +59,10 @@ struct Splatter::Impl {
   Sums sums() {
     return {reinterpret_cast<float*>(r.color.data()),
             r.weight.data(),
-            r.count.data(),
-            r.normal.data()->data(),
-            r.depth.data(),
+            r.landed.data(),
+            o.count ? r.count.data() : nullptr,
+            o.sum_normal ? r.normal.data()->data() : nullptr,
+            o.sum_depth ? r.depth.data() : nullptr,
             z.empty() ? nullptr : z.data(),
             visible_depth.data(),
             width};

@@ -117,6 +117,7 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
     ro.filter_where = "filter";
     ro.threads = threads;
     ro.quiet = true;
+    ro.planes = planes_for_aovs(checked);
     r = render_scene(scene, ro);
     w = r.color.width(), h = r.color.height();
   }

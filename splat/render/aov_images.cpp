@@ -29,6 +29,11 @@ std::vector<std::string> parse_aovs(const std::vector<std::string>& names, bool 
   return aovs;
 }
 
+RenderPlanes planes_for_aovs(const std::vector<std::string>& aovs) {
+  auto asks = [&](const char* name) { return std::find(aovs.begin(), aovs.end(), name) != aovs.end(); };
+  return {asks("depth"), asks("normal"), asks("count")};
+}
+
 std::vector<NamedChannel> aov_channels(const SceneRender& r, const std::vector<std::string>& aovs) {
   std::vector<NamedChannel> out;
   for (const std::string& a : aovs) {
@@ -89,7 +94,7 @@ void write_false_color(const std::string& path, const SceneRender& r, const std:
   } else if (aov == "weight" || aov == "leakage") {
     // Centered on weight 1 (leakage 0): blue where weight is missing, red where it is in excess.
     for (size_t i = 0; i < img.pixel_count(); ++i)
-      if (r.count[i] > 0) img.data()[i] = diverging(r.weight[i], 1.0, 0.5);
+      if (r.landed[i]) img.data()[i] = diverging(r.weight[i], 1.0, 0.5);
     range = aov == "weight" ? "0.5 1.5 (weight: blue 0.5, white 1, red 1.5; black: no splat)"
                             : "-0.5 0.5 (leakage = 1 - weight: red -0.5, white 0, blue 0.5; black: no splat)";
   } else if (aov == "guarded") {

@@ -17,6 +17,9 @@ std::vector<std::string> parse_aovs(const std::vector<std::string>& names, bool 
 
 /// The float channels of the AOVs `aovs` (alpha excepted: it is the image's own A), named as an
 /// EXR stores them: Z, N.X N.Y N.Z, weight, leakage (1 - weight), count, guarded.
+/// The planes a render must keep for these AOVs (parse_aovs' names): depth, normal, count.
+RenderPlanes planes_for_aovs(const std::vector<std::string>& aovs);
+
 std::vector<NamedChannel> aov_channels(const SceneRender& render, const std::vector<std::string>& aovs);
 
 /// Writes `aov` of `render` to `path` (PNG) in false color; linear values, stored as they are.

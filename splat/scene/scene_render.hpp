@@ -12,11 +12,20 @@
 
 namespace splat {
 
+/// The per-pixel planes a render keeps beside color and weight. A forward render sums each into
+/// its own buffer at every pixel a splat reaches (bytes a pixel and adds a splat's pixel), so
+/// the CLI and the Python module keep only those their AOVs ask for (planes_for_aovs); shading
+/// keeps the normals it needs either way. A plane not kept is left empty in SceneRender.
+struct RenderPlanes {
+  bool depth = true, normal = true, count = true;
+};
+
 struct SceneRenderOptions {
   std::string filter_spec;   ///< overrides the scene's render.filter when not empty
   std::string filter_where;  ///< where the spec came from
   int threads = 0;
   bool quiet = false;
+  RenderPlanes planes;
 };
 
 struct SceneRender {
@@ -25,6 +34,7 @@ struct SceneRender {
   std::vector<Vec3f> normal;     ///< world-space shading normal; 0 where nothing is seen
   std::vector<float> weight;     ///< forward only: sum w (leakage = 1 - weight)
   std::vector<uint32_t> count;   ///< forward only: splats per pixel
+  std::vector<uint8_t> landed;   ///< forward only: 1 where a splat contributed (count > 0)
   std::vector<uint8_t> guarded;  ///< forward only: 1 where |sum w| was too small to divide
   nlohmann::json stats;
 };

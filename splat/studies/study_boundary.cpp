@@ -153,7 +153,7 @@ nlohmann::json variant_row(size_t k, const std::vector<Variant>& vs, const std::
   uint64_t leak_band = 0, leak_interior = 0;
   if (v.mapping == Mapping::forward)
     for (size_t i = 0; i < r.weight.size(); ++i)
-      if (r.count[i] > 0 && std::abs(1 - r.weight[i]) > 0.05)
+      if (r.landed[i] && std::abs(1 - r.weight[i]) > 0.05)
         (distance[i] <= band_px ? leak_band : leak_interior)++;
   md += fmt::format("| {} | {:.2f} | {:.4f} | {:.2f} | {:.2f} | {:.4f} | {:.0f}% | {} | {} |\n", v.name,
                     c.all.psnr, c.all.ssim, c.interior.psnr, c.boundary.psnr, c.boundary.ssim, 100 * share,
