@@ -12,10 +12,14 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <tbb/parallel_for.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "core/filter_registry.hpp"
+#include "core/filters/kernels.hpp"
+#include "core/parallel.hpp"
 #include "core/procedural.hpp"
 #include "mesh/point_cloud.hpp"
 #include "splat/render/interior_agreement.hpp"
@@ -32,6 +36,7 @@ namespace {
 
 struct BenchRenderOptions {
   std::string dir = "out/bench-render", json;
+  std::string baseline;  ///< another build's splat, for the splatter's figures before and after
   int runs = 3;
   bool quick = false;
 };
@@ -48,12 +53,21 @@ std::string self_path() {
   return ec ? std::string("splat") : p.string();
 }
 
-// Runs `splat ARGS --stats-json FILE --quiet` as a child, with its wall time and peak RSS.
+// A case run by another build's executable: its arguments after "exe:PATH".
+std::vector<std::string> with_exe(const std::string& exe, std::vector<std::string> args) {
+  args.insert(args.begin(), "exe:" + exe);
+  return args;
+}
+
+// Runs `splat ARGS --stats-json FILE --quiet` as a child (this build, or the one of a leading
+// "exe:PATH"), with its wall time and peak RSS.
 Run run_splat(const std::vector<std::string>& args, const std::string& dir, const std::string& log) {
   static int counter = 0;
   const std::string stats = fmt::format("{}/stats-{}.json", dir, counter++);
   std::vector<std::string> argv = {self_path()};
-  argv.insert(argv.end(), args.begin(), args.end());
+  auto first = args.begin();
+  if (first != args.end() && first->starts_with("exe:")) argv[0] = (first++)->substr(4);
+  argv.insert(argv.end(), first, args.end());
   for (const char* a : {"--stats-json", stats.c_str(), "--quiet"}) argv.push_back(a);
   std::vector<char*> cargv;
   for (std::string& a : argv) cargv.push_back(a.data());
@@ -188,6 +202,51 @@ nlohmann::json bench_lookups(const std::string& scenes, int size, int rounds) {
   return lookups;
 }
 
+// The bare-loop bound of the splatter (the limit this machine allows its splats): the kernel's
+// batched evaluations alone, `per_splat` of them a splat (rounded up to whole batches of 8, as
+// the splatter evaluates them) at a unit footprint's offsets one pixel apart, on `threads`
+// threads, with nothing else: no setup, no offsets through a face map, no sums. Evaluations a
+// second; 0 for a kernel without batched evaluations.
+double bare_loop_evaluations_per_second(const std::string& spec, double per_splat, int threads) {
+  const std::unique_ptr<Filter> filter = make_filter(spec, "bench");
+  double rate = 0;
+  visit_kernel_filter(*filter, [&](const auto& kf) {
+    const auto& kernel = kf.kernel();
+    using K = std::decay_t<decltype(kernel)>;
+    if constexpr (requires(const typename K::Footprint& fp, const float* d, float* w) {
+                    kernel.batch_weights(fp, d, d, w, 8);
+                  }) {
+      const auto fp = kernel.footprint(Mat2::Identity());
+      const int k = (static_cast<int>(std::ceil(per_splat)) + 7) / 8 * 8;
+      const int side = static_cast<int>(std::ceil(std::sqrt(double(k))));
+      std::vector<float> ds(k), dt(k);
+      for (int m = 0; m < k; ++m)  // the pixel centers of the support's box, off the splat's center
+        ds[m] = static_cast<float>(m % side - side / 2 + 0.3),
+        dt[m] = static_cast<float>(m / side - side / 2 - 0.2);
+      constexpr int kSplats = 1 << 21;
+      std::vector<double> sums(kSplats / 4096, 0.0);
+      Stopwatch clock;
+      in_arena(threads, [&] {
+        tbb::parallel_for(0, static_cast<int>(sums.size()), [&](int chunk) {
+          alignas(32) float w[4096];
+          double sum = 0;
+          for (int i = 0; i < 4096; ++i) {
+            kernel.batch_weights(fp, ds.data(), dt.data(), w, k);
+            sum += w[i % k];  // a use of the weights, so the loop is not optimized away
+          }
+          sums[chunk] = sum;
+        });
+      });
+      const double seconds = clock.seconds();
+      double total = 0;
+      for (double v : sums) total += v;
+      if (!(total > 0)) throw std::logic_error("bare loop: no weight");
+      rate = double(kSplats) * k / seconds;
+    }
+  });
+  return rate;
+}
+
 // plane-zoneplate's plane as a cloud of its texture's texels: a surfel at each texel's center,
 // its color, the plane's normal and a radius of one texel spacing, so that each surfel's splat
 // is its texel's (the same kernel over the same pixels). Returns the scene that renders it.
@@ -242,25 +301,69 @@ int run_bench_render(const BenchRenderOptions& o) {
       "bench render: {} run(s) per case, medians (lookups: the best of {} rounds); log: {}\n", runs,
       o.quick ? 1 : 2 * runs + 1, log);
 
-  // 1. Forward splats per second, 2 threads, radius-2 jsinc footprints on a minified plane.
+  // This build and, with --baseline, another one: the splatter's cases run by both, taking turns
+  // run by run, so the figures before and after come from one run of the machine.
+  std::vector<std::string> exes = {self_path()};
+  if (!o.baseline.empty()) exes.push_back(fs::absolute(o.baseline).string());
+  auto build_name = [&](size_t b) { return b == 0 ? std::string("this build") : "baseline " + exes[b]; };
+
+  // 1. The splatter on small splats: plane-zoneplate's minified plane, radius-2 jsinc footprints,
+  //    2 threads and 1. Splats in view a second, kernel evaluations a second and a splat; the
+  //    bare-loop bound (the same number of evaluations a splat with nothing else,
+  //    bare_loop_evaluations_per_second) as splats a second; and the setup a splat: one thread's
+  //    time a splat less its evaluations at the bare loop's one-thread rate.
   {
-    const Run r = median_run(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2), "splat",
-                             runs, dir, log);
-    const double splats = r.stats["splats"].get<double>();
-    const double in_view = splats - r.stats["splats_out_of_view"].get<double>();
-    const double rate = splats / seconds(r, "splat"),
-                 with_sampling = splats / (seconds(r, "splat") + seconds(r, "samples"));
-    // The level of detail culls squares off screen before they are sampled, where level 0 made
-    // their samples and the splatter culled them: the splats in view are the same work.
+    std::vector<std::vector<std::string>> cases;
+    for (const std::string& exe : exes)
+      for (int threads : {2, 1})
+        cases.push_back(
+            with_exe(exe, render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", threads)));
+    const std::vector<Run> runs_of = median_runs(cases, "splat", runs, dir, log);
+    auto in_view = [](const Run& r) {
+      return r.stats["splats"].get<double>() - r.stats["splats_out_of_view"].get<double>();
+    };
+    const double per_splat = runs_of[0].stats["kernel_evaluations"].get<double>() / in_view(runs_of[0]);
+    const double bare2 = bare_loop_evaluations_per_second("jsinc:radius=2", per_splat, 2),
+                 bare1 = bare_loop_evaluations_per_second("jsinc:radius=2", per_splat, 1);
     std::cout << fmt::format(
-        "forward, 2 threads, plane-zoneplate {}^2, jsinc:radius=2: {:.3g} splats in {:.3f} s: "
-        "{:.3g} splats/s ({:.3g}/s with sampling); {:.3g} in view: {:.3g}/s\n",
-        big / 2, splats, seconds(r, "splat"), rate, with_sampling, in_view, in_view / seconds(r, "splat"));
-    out["forward_splats_per_second"] = rate;
-    out["forward_splat_evaluations_per_second"] =
-        r.stats["kernel_evaluations"].get<double>() / seconds(r, "splat");
-    out["forward_splats_per_second_with_sampling"] = with_sampling;
-    out["forward_splats_in_view_per_second"] = in_view / seconds(r, "splat");
+        "\n| plane-zoneplate {}^2, jsinc:radius=2 | splats in view / s (2 threads) | kernel evaluations / s "
+        "| "
+        "evaluations a splat | setup ns a splat (1 thread) | 2-thread speed-up | bare-loop bound, splats / s "
+        "| "
+        "bound / rate |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+        big / 2);
+    nlohmann::json splatter = nlohmann::json::array();
+    for (size_t b = 0; b < exes.size(); ++b) {
+      const Run& two = runs_of[2 * b];
+      const Run& one = runs_of[2 * b + 1];
+      const double n = in_view(two), evaluations = two.stats["kernel_evaluations"].get<double>();
+      const double rate = n / seconds(two, "splat"), eval_rate = evaluations / seconds(two, "splat");
+      const double each = evaluations / n;
+      const double setup_ns = 1e9 * (seconds(one, "splat") / n - each / bare1);
+      const double bound = bare2 / each;
+      const double speedup = seconds(one, "splat") / seconds(two, "splat");
+      std::cout << fmt::format("| {} | {:.3g} | {:.3g} | {:.1f} | {:.0f} | {:.2f}x | {:.3g} | {:.2f}x |\n",
+                               build_name(b), rate, eval_rate, each, setup_ns, speedup, bound, bound / rate);
+      splatter.push_back({{"build", exes[b]},
+                          {"splats_in_view_per_second", rate},
+                          {"kernel_evaluations_per_second", eval_rate},
+                          {"evaluations_per_splat", each},
+                          {"setup_ns_per_splat_1_thread", setup_ns},
+                          {"speedup_2_threads", speedup},
+                          {"bare_loop_splats_per_second", bound},
+                          {"bound_over_rate", bound / rate}});
+      if (b == 0) {
+        const double splats = two.stats["splats"].get<double>();
+        out["forward_splats_per_second"] = splats / seconds(two, "splat");
+        out["forward_splat_evaluations_per_second"] = eval_rate;
+        out["forward_splats_per_second_with_sampling"] =
+            splats / (seconds(two, "splat") + seconds(two, "samples"));
+        out["forward_splats_in_view_per_second"] = rate;
+      }
+    }
+    std::cout << fmt::format("bare loop: {:.3g} evaluations / s on 2 threads, {:.3g} on 1\n", bare2, bare1);
+    out["splatter"] = splatter;
+    out["bare_loop_evaluations_per_second"] = {{"threads_2", bare2}, {"thread_1", bare1}};
   }
 
   // 2. Forward against backward on bunny-text, the same kernel; 3. 2 threads against 1.
@@ -271,9 +374,10 @@ int run_bench_render(const BenchRenderOptions& o) {
       big);
   double t2[2] = {0, 0}, own2[2] = {0, 0};  // whole renders, and less the setup they share
   std::vector<std::vector<std::string>> bunny_cases;
-  for (const char* mapping : {"backward", "forward"})
-    for (int threads : {1, 2})
-      bunny_cases.push_back(render("bunny-text", big, mapping, "jsinc:radius=3", threads));
+  for (const std::string& exe : exes)
+    for (const char* mapping : {"backward", "forward"})
+      for (int threads : {1, 2})
+        bunny_cases.push_back(with_exe(exe, render("bunny-text", big, mapping, "jsinc:radius=3", threads)));
   const std::vector<Run> bunny_runs = median_runs(bunny_cases, "total", runs, dir, log);
   for (int m = 0; m < 2; ++m) {
     const std::string mapping = m ? "forward" : "backward";
@@ -294,6 +398,15 @@ int run_bench_render(const BenchRenderOptions& o) {
   // so the ratio of their own work is printed beside it.
   std::cout << fmt::format("forward / backward (2 threads, whole render): {:.2f}x; less setup: {:.2f}x\n",
                            t2[1] / t2[0], own2[1] / own2[0]);
+  for (size_t b = 1; b < exes.size(); ++b) {  // the baseline's figures, in one line
+    auto own = [&](const Run& r) { return seconds(r, "total") - seconds(r, "setup"); };
+    const Run* r = &bunny_runs[4 * b];
+    std::cout << fmt::format(
+        "{}: forward / backward (2 threads) {:.2f}x whole, {:.2f}x less setup; speed-up backward {:.2f}x, "
+        "forward {:.2f}x; forward peak RSS {:.0f} MB\n",
+        build_name(b), seconds(r[3], "total") / seconds(r[1], "total"), own(r[3]) / own(r[1]),
+        own(r[0]) / own(r[1]), own(r[2]) / own(r[3]), r[3].max_rss_kb / 1024.0);
+  }
   bunny["forward_over_backward"] = t2[1] / t2[0];
   bunny["forward_over_backward_less_setup"] = own2[1] / own2[0];
   out["bunny"] = bunny;
@@ -331,6 +444,14 @@ int run_bench_render(const BenchRenderOptions& o) {
         median_runs({render("ground-horizon", big, "backward", "jsinc", 2, small_texture),
                      render("ground-horizon", big, "forward", "jsinc", 2, small_texture)},
                     "total", runs, dir, log);
+    for (size_t b = 1; b < exes.size(); ++b) {
+      const std::vector<Run> gb = median_runs(
+          {with_exe(exes[b], render("ground-horizon", big, "backward", "jsinc", 2, small_texture)),
+           with_exe(exes[b], render("ground-horizon", big, "forward", "jsinc", 2, small_texture))},
+          "total", runs, dir, log);
+      std::cout << fmt::format("{}: ground-horizon forward / backward {:.2f}x whole\n", build_name(b),
+                               seconds(gb[1], "total") / seconds(gb[0], "total"));
+    }
     const nlohmann::json& iw = g[1].stats["interior_weight"];
     const double ratio = seconds(g[1], "total") / seconds(g[0], "total");
     std::cout << fmt::format(
@@ -487,6 +608,9 @@ std::function<int()> add_bench_render(CLI::App* bench) {
   sub->add_option("--runs", o->runs, "runs of each case (median reported)")->check(CLI::Range(1, 50));
   sub->add_option("--json", o->json, "also write the results to this JSON file");
   sub->add_flag("--quick", o->quick, "one run per case at a quarter of the sizes (a smoke test)");
+  sub->add_option("--baseline", o->baseline,
+                  "another build's splat: the splatter's cases run by both, taking turns (before and after)")
+      ->check(CLI::ExistingFile);
   return [o, sub] { return sub->parsed() ? run_bench_render(*o) : -1; };
 }
 

@@ -47,10 +47,7 @@ void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Ti
   offsets(p, s, dx, dy, k, ds, dt, depth);
   offset_weights(kernel, p, ds, dt, weight, k);
   counts.evaluations += k;
-  double sum = 0;
-  if (!(p.scale > 0))
-    for (int m = 0; m < k; ++m) sum += weight[m];
-  const float scale = (p.scale > 0 ? p.scale : clip_scale(sum, p.det)) * s.share;
+  const float scale = (p.scale > 0 ? p.scale : clip_scale(lattice_sum(weight, k), p.det)) * s.share;
   // Pass 2: the sums, a block of a row at a time (add_rows); the fuzzy z-buffer's pixel by pixel.
   float* __restrict zbuf = sums.z;
   SplatAdd add{s.color.r, s.color.g, s.color.b, s.color.a, s.nx, s.ny, s.nz};

@@ -79,6 +79,18 @@ inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, i
   offset_weights(kernel, p, ds, dt, weight, n);
 }
 
+// sum w[m] for m < n, in double: four running sums (m mod 4), then (s0 + s1) + (s2 + s3). One
+// sum was a chain of dependent adds, four cycles each, on a clipped splat's 80-odd weights; a
+// float scale made from the double sum rounds alike either way but once in ~10^8 splats.
+inline double lattice_sum(const float* w, int n) {
+  double s[4] = {0, 0, 0, 0};
+  int m = 0;
+  for (; m + 4 <= n; m += 4)
+    for (int l = 0; l < 4; ++l) s[l] += w[m + l];
+  for (int l = 0; m < n; ++m, ++l) s[l] += w[m];
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
 // 1 / the clipped kernel's mass |det J| sum_x w(x) over the pixel lattice the splat lands on (the
 // lattice sum of the whole kernel is 1 / |det J|), so the splat still carries weight 1. A box
 // inside one tile is measured there, from the weights it splats (clip_mass): 0.
@@ -94,7 +106,7 @@ float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height
     for (int x = xa; x < xb; x += kTile) {
       const int n = std::min(kTile, xb - x);
       row_weights(kernel, p, x, py, n, weight, depth);
-      for (int m = 0; m < n; ++m) sum += weight[m];
+      sum += lattice_sum(weight, n);
     }
   });
   return clip_scale(sum, p.det);
