@@ -11,6 +11,11 @@ endif()
 # -O3 in Release (CMake's default is -O2); no -march so the binary runs on any x86-64 machine.
 string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
+# No errno from the math functions: GCC then emits sqrtsd alone, without the test and call into
+# libm it keeps for a negative argument (every splat's principal footprint takes three). The
+# same IEEE operations, so the same bytes; this tree's targets only, not the package's users.
+add_compile_options(-fno-math-errno)
+
 include(GNUInstallDirs)
 # The libraries are static and also linked into the Python extension (a shared object).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)

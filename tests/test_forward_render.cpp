@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <fmt/format.h>
+#include <bit>
+#include <cstring>
 #include <fstream>
 
 #include "core/metrics.hpp"
@@ -255,6 +257,35 @@ TEST_CASE("leakage lies along silhouettes, occlusion edges and borders, nowhere 
                     name, leaking, far, farthest, covered_far));
     CHECK(leaking > 50);                           // the edges do leak
     CHECK(double(far) <= 0.01 * double(leaking));  // and only the edges
+  }
+}
+
+TEST_CASE("a forward render keeps only the planes asked for, with the same color and weight bytes") {
+  // The torus is shaded (its normals are kept either way); under `none` shading the normals go too.
+  for (const char* shading : {"lambert", "none"}) {
+    Scene s = scene_from(kTorus);
+    s.shading.model = shading;
+    SceneRenderOptions all, bare;
+    all.quiet = bare.quiet = true;
+    bare.planes = {false, false, false};
+    const SceneRender a = render_scene(s, Mapping::forward, all), b = render_scene(s, Mapping::forward, bare);
+    INFO("shading " << shading);
+    REQUIRE(a.color.pixel_count() == b.color.pixel_count());
+    size_t differ = 0, landed = 0, landed_uncounted = 0;
+    for (size_t i = 0; i < a.weight.size(); ++i) {
+      const Rgba &p = a.color.data()[i], &q = b.color.data()[i];
+      differ += std::memcmp(&p, &q, sizeof p) != 0 || std::bit_cast<uint32_t>(a.weight[i]) !=
+                                                          std::bit_cast<uint32_t>(b.weight[i]);
+      landed += b.landed[i];
+      landed_uncounted += (b.landed[i] != 0) != (a.count[i] > 0);
+    }
+    CHECK(differ == 0);
+    CHECK(landed_uncounted == 0);  // landed is count > 0
+    CHECK(landed > a.weight.size() / 4);
+    CHECK(b.count.empty());
+    CHECK(b.depth.empty());
+    CHECK(b.normal.empty() == (std::string(shading) == "none"));
+    CHECK(a.normal.size() == a.weight.size());
   }
 }
 
