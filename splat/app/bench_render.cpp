@@ -59,14 +59,33 @@ std::vector<std::string> with_exe(const std::string& exe, std::vector<std::strin
   return args;
 }
 
+// A case whose stages take turns (SPLAT_STAGES=serial): its `splat` seconds are the splatter's
+// alone, not shared with the next wave's sampling.
+std::vector<std::string> serial(std::vector<std::string> args) {
+  args.insert(args.begin(), "stages:serial");
+  return args;
+}
+
 // Runs `splat ARGS --stats-json FILE --quiet` as a child (this build, or the one of a leading
-// "exe:PATH"), with its wall time and peak RSS.
+// "exe:PATH"; with "stages:serial", SPLAT_STAGES=serial), with its wall time and peak RSS.
 Run run_splat(const std::vector<std::string>& args, const std::string& dir, const std::string& log) {
   static int counter = 0;
   const std::string stats = fmt::format("{}/stats-{}.json", dir, counter++);
   std::vector<std::string> argv = {self_path()};
   auto first = args.begin();
-  if (first != args.end() && first->starts_with("exe:")) argv[0] = (first++)->substr(4);
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  for (; first != args.end(); ++first) {
+    if (first->starts_with("exe:"))
+      argv[0] = first->substr(4);
+    else if (*first == "stages:serial")
+      env_strings.push_back("SPLAT_STAGES=serial");
+    else
+      break;
+  }
+  std::vector<char*> envp;
+  for (std::string& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
   argv.insert(argv.end(), first, args.end());
   for (const char* a : {"--stats-json", stats.c_str(), "--quiet"}) argv.push_back(a);
   std::vector<char*> cargv;
@@ -78,7 +97,7 @@ Run run_splat(const std::vector<std::string>& args, const std::string& dir, cons
   posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   Stopwatch clock;
   pid_t pid = 0;
-  if (posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), environ) != 0)
+  if (posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), envp.data()) != 0)
     input_error(log, "cannot start {}", argv[0]);
   int status = 0;
   rusage usage{};
@@ -317,7 +336,7 @@ int run_bench_render(const BenchRenderOptions& o) {
     for (const std::string& exe : exes)
       for (int threads : {2, 1})
         cases.push_back(
-            with_exe(exe, render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", threads)));
+            with_exe(exe, serial(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", threads))));
     const std::vector<Run> runs_of = median_runs(cases, "splat", runs, dir, log);
     auto in_view = [](const Run& r) {
       return r.stats["splats"].get<double>() - r.stats["splats_out_of_view"].get<double>();
@@ -481,9 +500,9 @@ int run_bench_render(const BenchRenderOptions& o) {
     px.push_back(double(s) * s);
   }
   for (int t : {big / 4, big / 2, big}) {
-    texel_cases.push_back(
+    texel_cases.push_back(serial(
         render("torus-checker", 256, "forward", "jsinc:radius=2", 2,
-               {fmt::format("objects.0.texture.size=[{},{}]", t, t), "render.forward_levels=\"level0\""}));
+               {fmt::format("objects.0.texture.size=[{},{}]", t, t), "render.forward_levels=\"level0\""})));
     tx.push_back(double(t) * t);
   }
   for (const Run& r : median_runs(pixel_cases, "filter", runs, dir, log))
@@ -528,9 +547,9 @@ int run_bench_render(const BenchRenderOptions& o) {
     size_t surfels = 0;
     const std::string cloud = write_texel_cloud(scenes, dir, surfels);
     const std::vector<std::string> texel_args =
-        render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2);
+        serial(render("plane-zoneplate", big / 2, "forward", "jsinc:radius=2", 2));
     std::vector<std::string> cloud_args = texel_args;
-    cloud_args[1] = cloud;
+    cloud_args[2] = cloud;  // after "stages:serial" and "render"
     // The texels again, taking turns with the cloud run by run, the same work: the splats in
     // view and the kernel evaluations of the two.
     const std::vector<Run> both = median_runs({texel_args, cloud_args}, "splat", runs, dir, log);

@@ -4,10 +4,13 @@
 #include <atomic>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string_view>
 #include <tuple>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "core/error.hpp"
 #include "core/footprint.hpp"
@@ -992,6 +995,14 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
 
 }  // namespace
 
+bool serial_stages() {
+  static const bool serial = [] {
+    const char* v = std::getenv("SPLAT_STAGES");
+    return v && std::string_view(v) == "serial";
+  }();
+  return serial;
+}
+
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                             const SampleOptions& options, int threads, SurfaceSamples& r,
                             const SampleSink& sink) {
@@ -1003,18 +1014,29 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   plan_waves(plan);
   r.maps.assign(plan.face_total, FaceMap{});
   r.counts.assign(objects.size(), SampleCounts{});
-  SplatList wave_buffer(plan.most);  // allocated once: a fresh buffer's first touch is slow here
+  // Two waves in flight: while the sink takes wave w (the splatter, tile-parallel), wave w + 1 is
+  // sampled into the other buffers, so neither stage's last, unbalanced tasks leave a thread idle.
+  // The sink gets the waves in order, one at a time; a wave's maps are written before it is
+  // sampled further (each face's by its first band), so the sink reads no map being written.
+  struct Wave {
+    SplatList buffer;                   // allocated once: a fresh buffer's first touch is slow here
+    std::vector<JobSamples> sinks;      // the jobs' shares of the buffer
+    std::vector<SplatList> job_splats;  // past a job's share, and the pyramid's
+    std::vector<std::span<const Splat>> parts;
+  };
+  Wave waves[2];
+  for (Wave& w : waves) w.buffer.resize(plan.most), w.sinks.resize(kWaveJobs), w.job_splats.resize(kWaveJobs);
   std::vector<size_t> share_start(kWaveJobs + 1);
-  std::vector<JobSamples> sinks(kWaveJobs);
-  std::vector<SplatList> job_splats(kWaveJobs);  // past a job's share, and the pyramid's
   std::vector<SampleCounts> job_counts(kWaveJobs);
-  std::vector<std::span<const Splat>> parts;
   std::atomic<uint64_t> made{0};
-  for (size_t wave = 0; wave + 1 < plan.wave_start.size(); ++wave) {
-    const size_t first = plan.wave_start[wave], end = plan.wave_start[wave + 1];
-    for (size_t ji = first; ji < end; ++ji)
-      share_start[ji - first + 1] = share_start[ji - first] + plan.expected[ji];
-    in_arena(threads, [&] {
+  const size_t wave_count = plan.wave_start.size() - 1;
+  in_arena(threads, [&] {
+    tbb::task_group sinking;  // the sink of the wave before the one being sampled
+    for (size_t wave = 0; wave < wave_count; ++wave) {
+      Wave& wv = waves[wave % 2];
+      const size_t first = plan.wave_start[wave], end = plan.wave_start[wave + 1];
+      for (size_t ji = first; ji < end; ++ji)
+        share_start[ji - first + 1] = share_start[ji - first] + plan.expected[ji];
       tbb::parallel_for(first, end, [&](size_t ji) {
         const size_t slot = ji - first;
         // The job's counts are held here, on its own task, while it runs: held in the slots'
@@ -1023,31 +1045,35 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         SampleCounts counts;
         // The job's share of the wave's buffer holds its level-0 faces' samples; those of
         // faces on coarser levels, not known ahead, grow in the job's own vector.
-        SplatList& overflow = job_splats[slot];
+        SplatList& overflow = wv.job_splats[slot];
         overflow.clear();
         if (!plan.jobs[ji].lod) SplatList().swap(overflow);
-        JobSamples& out = sinks[slot];
-        out = {wave_buffer.data() + share_start[slot], share_start[slot + 1] - share_start[slot], 0,
-               &overflow};
+        JobSamples& out = wv.sinks[slot];
+        out = {wv.buffer.data() + share_start[slot], share_start[slot + 1] - share_start[slot], 0, &overflow};
         sample_job(plan.jobs[ji], objects[plan.jobs[ji].object], camera, options, plan, out, counts, r.maps,
                    made);
         job_counts[slot] = std::move(counts);
       });
-    });
-    parts.clear();
-    for (size_t ji = first; ji < end; ++ji) {
-      // The job's samples in the order made: its share, then what passed it.
-      const JobSamples& out = sinks[ji - first];
-      if (out.size > 0) parts.emplace_back(out.share, out.size);
-      if (!job_splats[ji - first].empty())
-        parts.emplace_back(job_splats[ji - first].data(), job_splats[ji - first].size());
-      r.counts[plan.jobs[ji].object].merge(job_counts[ji - first]);
+      sinking.wait();  // wave - 1 is splatted: its buffers are free, and the sink is in order
+      wv.parts.clear();
+      for (size_t ji = first; ji < end; ++ji) {
+        // The job's samples in the order made: its share, then what passed it.
+        const JobSamples& out = wv.sinks[ji - first];
+        if (out.size > 0) wv.parts.emplace_back(out.share, out.size);
+        if (!wv.job_splats[ji - first].empty())
+          wv.parts.emplace_back(wv.job_splats[ji - first].data(), wv.job_splats[ji - first].size());
+        r.counts[plan.jobs[ji].object].merge(job_counts[ji - first]);
+      }
+      // A slot this wave left idle lets its buffer go: kept, the idle slots held more samples
+      // than the wave in flight.
+      for (size_t q = end - first; q < wv.job_splats.size(); ++q) SplatList().swap(wv.job_splats[q]);
+      if (serial_stages())
+        sink(wv.parts);
+      else
+        sinking.run([&sink, &wv] { sink(wv.parts); });
     }
-    sink(parts);
-    // A slot this wave left idle lets its buffer go: kept, the idle slots held more samples
-    // than the wave in flight.
-    for (size_t q = end - first; q < job_splats.size(); ++q) SplatList().swap(job_splats[q]);
-  }
+    sinking.wait();
+  });
 }
 
 }  // namespace splat

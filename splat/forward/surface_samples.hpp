@@ -79,7 +79,13 @@ using SampleSink = std::function<void(std::span<const std::span<const Splat>> pa
 
 /// The same samples streamed: sink gets each wave (about 2^15 samples) as it is made and `out`
 /// gets no splats, so the samples in flight take a bounded memory. out.maps is sized first and
-/// a wave's maps are filled before sink sees it.
+/// a wave's maps are filled before sink sees it. The sink of one wave runs while the next is
+/// sampled (in order, one call at a time), unless serial_stages(): it must not touch out.counts
+/// or the maps of faces not yet sampled.
+/// SPLAT_STAGES=serial in the environment: sampling and the sink take turns instead, so each
+/// stage's seconds are its own (`splat bench render` times the splatter so).
+bool serial_stages();
+
 void stream_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,
                             const SampleOptions& options, int threads, SurfaceSamples& out,
                             const SampleSink& sink);
