@@ -459,18 +459,19 @@ int run_bench_render(const BenchRenderOptions& o) {
     // --quick: a 1024^2 texture, so the smoke test stays short.
     const std::vector<std::string> small_texture =
         o.quick ? std::vector<std::string>{"objects.0.texture.size=[1024,1024]"} : std::vector<std::string>{};
-    const std::vector<Run> g =
-        median_runs({render("ground-horizon", big, "backward", "jsinc", 2, small_texture),
-                     render("ground-horizon", big, "forward", "jsinc", 2, small_texture)},
-                    "total", runs, dir, log);
-    for (size_t b = 1; b < exes.size(); ++b) {
-      const std::vector<Run> gb = median_runs(
-          {with_exe(exes[b], render("ground-horizon", big, "backward", "jsinc", 2, small_texture)),
-           with_exe(exes[b], render("ground-horizon", big, "forward", "jsinc", 2, small_texture))},
-          "total", runs, dir, log);
-      std::cout << fmt::format("{}: ground-horizon forward / backward {:.2f}x whole\n", build_name(b),
-                               seconds(gb[1], "total") / seconds(gb[0], "total"));
-    }
+    // Every build's two cases in one set, taking turns run by run.
+    std::vector<std::vector<std::string>> ground_cases;
+    for (const std::string& exe : exes)
+      for (const char* mapping : {"backward", "forward"})
+        ground_cases.push_back(
+            with_exe(exe, render("ground-horizon", big, mapping, "jsinc", 2, small_texture)));
+    const std::vector<Run> all_ground = median_runs(ground_cases, "total", runs, dir, log);
+    const std::vector<Run> g(all_ground.begin(), all_ground.begin() + 2);
+    for (size_t b = 1; b < exes.size(); ++b)
+      std::cout << fmt::format("{}: ground-horizon backward {:.3f} s, forward {:.3f} s whole: {:.2f}x\n",
+                               build_name(b), seconds(all_ground[2 * b], "total"),
+                               seconds(all_ground[2 * b + 1], "total"),
+                               seconds(all_ground[2 * b + 1], "total") / seconds(all_ground[2 * b], "total"));
     const nlohmann::json& iw = g[1].stats["interior_weight"];
     const double ratio = seconds(g[1], "total") / seconds(g[0], "total");
     std::cout << fmt::format(
