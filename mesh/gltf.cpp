@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include <fmt/format.h>
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 #include "core/color.hpp"
 #include "core/error.hpp"
@@ -197,6 +199,37 @@ Image base_color(const tinygltf::Model& model, int material, Address& address, V
   return out;
 }
 
+const char* mode_name(int mode) {
+  switch (mode) {
+    case TINYGLTF_MODE_POINTS:
+      return "points";
+    case TINYGLTF_MODE_LINE:
+      return "lines";
+    case TINYGLTF_MODE_LINE_LOOP:
+      return "a line loop";
+    case TINYGLTF_MODE_LINE_STRIP:
+      return "a line strip";
+    default:
+      return "not a glTF mode";
+  }
+}
+
+// A strip's or fan's indices as the triangles they stand for, in the glTF 2.0 specification's
+// order (section 3.7.2.1): strip triangle i is (v_i, v_{i + 1 + i % 2}, v_{i + 2 - i % 2}), so
+// every other one turns back to keep the winding; fan triangle i is (v_{i + 1}, v_{i + 2}, v_0).
+// A strip's degenerate joins (a repeated index) become degenerate triangles, which the mesh's
+// validation drops and counts.
+std::vector<size_t> triangle_list(int mode, const std::vector<size_t>& v) {
+  std::vector<size_t> out;
+  for (size_t i = 0; i + 2 < v.size(); ++i) {
+    if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+      out.insert(out.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
+    else
+      out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
+  }
+  return out;
+}
+
 struct Reader {
   const tinygltf::Model& model;
   std::string path;
@@ -222,8 +255,11 @@ struct Reader {
     for (size_t p = 0; p < m.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = m.primitives[p];
       const std::string where = fmt::format("{}: mesh {}, primitive {}", path, index, p);
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
-        input_error(where, "mode {} is not triangles (4)", prim.mode);
+      const int mode = prim.mode == -1 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN)
+        input_error(where, "mode {} ({}) is not a surface; splat reads triangles, strips and fans (4, 5, 6)",
+                    mode, mode_name(mode));
       auto attribute = [&](const char* name) {
         auto it = prim.attributes.find(name);
         return it == prim.attributes.end() ? -1 : it->second;
@@ -256,7 +292,9 @@ struct Reader {
       } else {
         for (size_t i = 0; i < count; ++i) idx.push_back(i);
       }
-      if (idx.size() % 3 != 0) input_error(where, "{} indices are not whole triangles", idx.size());
+      if (mode == TINYGLTF_MODE_TRIANGLES && idx.size() % 3 != 0)
+        input_error(where, "{} indices are not whole triangles", idx.size());
+      if (mode != TINYGLTF_MODE_TRIANGLES) idx = triangle_list(mode, idx);
       GltfPart part;
       part.where = where;
       Vec2 uv_offset;
@@ -297,6 +335,32 @@ struct Reader {
 
 }  // namespace
 
+namespace {
+
+// glTF 1.0 (2015) keys its objects by name where 2.0 lists them: tinygltf refuses it or reads it
+// as an empty 2.0 file, and either way the file is named for what it is. A .glb says its version in its
+// header (1: the KHR_binary_glTF container of 1.0); a .gltf in asset.version.
+void refuse_gltf1(const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string version;
+  if (binary) {
+    char header[8] = {};
+    in.read(header, 8);
+    uint32_t v = 0;
+    std::memcpy(&v, header + 4, 4);
+    if (in && std::memcmp(header, "glTF", 4) == 0 && v == 1) version = "1";
+  } else {
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_object() && j.contains("asset") && j["asset"].is_object() && j["asset"].contains("version") &&
+        j["asset"]["version"].is_string())
+      version = j["asset"]["version"].get<std::string>();
+  }
+  if (version.starts_with("1"))
+    input_error(path, "glTF 1.0: splat reads glTF 2.0 (convert it, e.g. with Blender or gltf-pipeline)");
+}
+
+}  // namespace
+
 bool is_gltf_file(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
@@ -313,6 +377,7 @@ std::vector<GltfPart> load_gltf(const std::string& path) {
   const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) {
+    refuse_gltf1(path, ext == ".glb");
     std::string first = err.substr(0, err.find('\n'));
     first.erase(first.find_last_not_of(" \r\n") + 1);
     input_error(path, "not a readable glTF file: {}", first.empty() ? "tinygltf gave no reason" : first);
@@ -327,7 +392,10 @@ std::vector<GltfPart> load_gltf(const std::string& path) {
     for (size_t n = 0; n < model.nodes.size(); ++n) roots.push_back(static_cast<int>(n));
   }
   for (int n : roots) r.node(n, Matrix4::Identity());
-  if (r.parts.empty()) input_error(path, "holds no triangle primitives");
+  if (r.parts.empty()) {
+    refuse_gltf1(path, ext == ".glb");
+    input_error(path, "holds no triangle primitives");
+  }
   return std::move(r.parts);
 }
 

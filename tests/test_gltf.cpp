@@ -168,6 +168,59 @@ TEST_CASE("glTF base colour texture with its sampler, KHR_texture_transform, in 
   CHECK(mirrored.color.at(50, 24).r > 0.95f);
 }
 
+TEST_CASE("glTF triangle strips and fans render the same bytes as their triangles listed") {
+  const std::string d = test::temp_folder("gltf-strips");
+  std::string bin;
+  const nlohmann::json textured = quad(d, true, 33071, bin);
+  const std::string vertices = bin.substr(0, 80);  // positions and UVs; the indices follow
+  // The quad's corners 0 1 2 3 (see quad()): a strip 0 3 1 2 is (0 3 1) (3 2 1), a fan 0 3 2 1 is
+  // (3 2 0) (2 1 0), in the specification's order; each against the same triangles listed.
+  auto file = [&](const std::string& name, int mode, const std::vector<uint16_t>& indices) {
+    nlohmann::json g = textured;
+    std::string b = vertices;
+    append(b, indices);
+    g["meshes"][0]["primitives"][0]["mode"] = mode;
+    g["accessors"][2]["count"] = indices.size();
+    g["bufferViews"][2]["byteLength"] = 2 * indices.size();
+    g["buffers"][0]["byteLength"] = b.size();
+    return write_gltf(d + "/" + name + ".gltf", g, b, "");
+  };
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {file("strip", 5, {0, 3, 1, 2}), file("strip-listed", 4, {0, 3, 1, 3, 2, 1})},
+      {file("fan", 6, {0, 3, 2, 1}), file("fan-listed", 4, {3, 2, 0, 2, 1, 0})}};
+  for (const auto& [packed, listed] : pairs) {
+    CAPTURE(packed);
+    REQUIRE(load_gltf(packed)[0].mesh.face_count() == 2);
+    for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+      const SceneRender a = render(packed, mapping), b = render(listed, mapping);
+      REQUIRE(a.color.pixel_count() == b.color.pixel_count());
+      CHECK(std::memcmp(a.color.data(), b.color.data(), a.color.pixel_count() * sizeof(Rgba)) == 0);
+      CHECK(a.color.at(14, 24).r > 0.95f);  // the quad is there: its red half
+      CHECK(a.color.at(50, 24).b > 0.95f);
+    }
+  }
+}
+
+TEST_CASE("a glTF 1.0 file is refused by name, as .gltf and as .glb") {
+  const std::string d = test::temp_folder("gltf-1");
+  const nlohmann::json v1 = {{"asset", {{"version", "1.0"}}},
+                             {"meshes", {{"box", {{"primitives", nlohmann::json::array()}}}}}};
+  const std::string text = d + "/old.gltf";
+  std::ofstream(text) << v1.dump();
+  // The 1.0 binary container (KHR_binary_glTF): magic, version 1, length, content length, format 0.
+  std::string json = v1.dump(), glb;
+  auto u32 = [](std::string& s, uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(glb, 0x46546C67), u32(glb, 1), u32(glb, static_cast<uint32_t>(20 + json.size()));
+  u32(glb, static_cast<uint32_t>(json.size())), u32(glb, 0), glb += json;
+  const std::string binary = d + "/old.glb";
+  std::ofstream(binary, std::ios::binary) << glb;
+  for (const std::string& f : {text, binary}) {
+    CAPTURE(f);
+    CHECK_THROWS_WITH_AS(load_gltf(f), doctest::Contains((f + ": glTF 1.0: splat reads glTF 2.0").c_str()),
+                         InputError);
+  }
+}
+
 TEST_CASE("bad glTF files: one located line each, never a crash") {
   const std::string d = test::temp_folder("gltf-bad");
   std::string bin;
@@ -185,7 +238,7 @@ TEST_CASE("bad glTF files: one located line each, never a crash") {
        "has 2 components a value, 3 expected"},
       {"recursive", [](nlohmann::json& j) { j["nodes"][1]["children"] = {0}; }, "", "contains itself"},
       {"lines", [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["mode"] = 1; }, "",
-       "is not triangles"},
+       "mode 1 (lines) is not a surface"},
       {"no-accessor", [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["indices"] = 9; }, "",
        "indices accessor out of bounds"},
       {"mirrored",
