@@ -156,8 +156,11 @@ void check_ply_header(const std::string& path) {
       if (!(words >> name) || words >> rest)
         input_error(where, "malformed PLY header: expected 'property TYPE NAME'");
       elements.back().properties.emplace_back(list, name);
-    } else {
-      input_error(where, "malformed PLY header: unknown keyword '{}'", key);
+    } else if (!key.empty()) {
+      // A line of no PLY keyword ("Created by ..." from some exporters): other readers skip it,
+      // and so does this one, reading it as a comment (ply_for_openmesh).
+      if (!(key[0] >= 'A' && key[0] <= 'Z') && !(key[0] >= 'a' && key[0] <= 'z'))
+        input_error(where, "malformed PLY header: unknown keyword '{}'", key);
     }
     if (n > 100000) break;
   }
@@ -309,10 +312,13 @@ void check_off_header(const std::string& path) {
 }
 
 // OpenMesh's PLY reader takes a vertex's UV from properties named u, v (or s, t); MeshLab writes
-// texture_u, texture_v, which it ignores: the mesh would have no UVs. Such a file is read from a
-// copy whose header names them u, v, the body byte for byte the same. Returns the path to read
-// and, for a copy, sets `copy` to remove it after.
-std::string ply_with_openmesh_uv_names(const std::string& path, std::string& copy) {
+// texture_u, texture_v, which it ignores: the mesh would have no UVs. And it reads a header word by
+// word, so a line of no keyword (check_ply_header lets one pass) derails it. Such a file is read
+// from a copy whose header names the UVs u, v and makes those lines comments, the body byte for
+// byte the same. Returns the path to read and, for a copy, sets `copy` to remove it after.
+std::string ply_for_openmesh(const std::string& path, std::string& copy) {
+  static const std::set<std::string> keywords = {"ply",     "format",   "element",   "property",
+                                                 "comment", "obj_info", "end_header"};
   std::ifstream in(path, std::ios::binary);
   std::string header, line;
   bool renamed = false;
@@ -322,6 +328,9 @@ std::string ply_with_openmesh_uv_names(const std::string& path, std::string& cop
     words >> key >> type >> name;
     if (key == "property" && (name == "texture_u" || name == "texture_v")) {
       line = "property " + type + " " + name.substr(8);
+      renamed = true;
+    } else if (!key.empty() && !keywords.count(key)) {
+      line = "comment " + line;
       renamed = true;
     }
     header += line + "\n";
@@ -381,7 +390,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::string texture_file, texture_where;
   if (extension == ".ply") ply_texture_file(path, texture_file, texture_where);
   std::string copy;
-  const std::string read_path = extension == ".ply" ? ply_with_openmesh_uv_names(path, copy) : path;
+  const std::string read_path = extension == ".ply" ? ply_for_openmesh(path, copy) : path;
   const bool read = OpenMesh::IO::read_mesh(m, read_path, options);
   if (!copy.empty()) std::filesystem::remove(copy);
   if (!read) input_error(path, "cannot read mesh (not a valid OBJ, PLY, OFF or STL file)");

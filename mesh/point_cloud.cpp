@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -135,9 +136,10 @@ PlyHeader read_ply_header(const std::string& path, std::istream& in) {
       if (!parse_type(type, p.type)) input_error(where, "unknown PLY type '{}'", type);
       if (!(words >> p.name)) input_error(where, "expected 'property TYPE NAME'");
       h.elements.back().properties.push_back(p);
-    } else {
+    } else if (!std::isalpha(static_cast<unsigned char>(key[0]))) {
       input_error(where, "unknown PLY header keyword '{}'", key);
     }
+    // else a line of no keyword ("Created by ..." from some exporters), skipped as other readers do
   }
   input_error(path, "PLY header without end_header");
 }

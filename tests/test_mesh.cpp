@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "helpers.hpp"
 #include "mesh/load.hpp"
+#include "mesh/point_cloud.hpp"
 #include "mesh/shapes.hpp"
 #include "mesh/uv.hpp"
 
@@ -148,6 +149,23 @@ TEST_CASE("OFF, STL and PLY files load through OpenMesh") {
   CHECK(ply.face_count() == 1);
   std::ofstream(d + "/bad.off") << "OFF\n4 2 0\n0 0 0\n";
   CHECK_THROWS_AS(load_mesh(d + "/bad.off"), InputError);
+}
+
+TEST_CASE("a PLY header line of no keyword (an exporter's 'Created by ...') is skipped, as other readers do") {
+  const std::string d = test::temp_folder("ply-created");
+  std::ofstream(d + "/t.ply")
+      << "ply\nformat ascii 1.0\nCreated by SomeExporter 2.1 element\nelement vertex 3\nproperty float x\n"
+         "property float y\nproperty float z\nproperty float u\nproperty float v\nelement face 1\n"
+         "property list uchar int vertex_indices\nend_header\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n";
+  const TriangleMesh m = load_mesh(d + "/t.ply");
+  REQUIRE(m.face_count() == 1);
+  CHECK(m.has_uvs());  // nothing after the line is lost
+  CHECK(m.corner(0, 1).x() == doctest::Approx(1));
+  const PointCloud c = read_point_cloud(d + "/t.ply");
+  CHECK(c.size() == 3);
+  // A line that is no word at all is still refused, with its place.
+  std::ofstream(d + "/bad.ply") << "ply\nformat ascii 1.0\n1 2 3\nelement vertex 0\nend_header\n";
+  CHECK_THROWS_WITH_AS(load_mesh(d + "/bad.ply"), doctest::Contains("bad.ply:3"), InputError);
 }
 
 TEST_CASE("transforms apply scale, then rotations about x, y, z in that order, then translation") {
