@@ -371,6 +371,23 @@ void ply_texture_file(const std::string& path, std::string& file, std::string& w
 
 }  // namespace
 
+// A text file saved as UTF-16 (Windows tools' "Unicode"): OpenMesh finds no line it knows in it and
+// the mesh would have no faces. Told by its byte order mark, or by a NUL in every other byte.
+void refuse_utf16(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char b[8] = {};
+  in.read(b, sizeof b);
+  const std::streamsize n = in.gcount();
+  const auto u = [&](int i) { return static_cast<unsigned char>(b[i]); };
+  bool utf16 = n >= 2 && ((u(0) == 0xFF && u(1) == 0xFE) || (u(0) == 0xFE && u(1) == 0xFF));
+  if (n == 8) {
+    bool odd = true, even = true;
+    for (int i = 0; i < 8; ++i) (i % 2 ? odd : even) &= u(i) == 0;
+    utf16 = utf16 || odd || even;
+  }
+  if (utf16) input_error(path, "UTF-16 text: splat reads mesh files as ASCII or UTF-8 (save it so)");
+}
+
 TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   require_readable_file(path);
   // OpenMesh writes its own warnings to stderr; errors here are one line of ours.
@@ -378,6 +395,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   omlog().disable();
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  if (extension == ".obj" || extension == ".off" || extension == ".ply") refuse_utf16(path);
   if (extension == ".ply") check_ply_header(path);
   if (extension == ".obj") check_obj_indices(path);
   if (extension == ".off") check_off_header(path);
@@ -394,6 +412,11 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   const bool read = OpenMesh::IO::read_mesh(m, read_path, options);
   if (!copy.empty()) std::filesystem::remove(copy);
   if (!read) input_error(path, "cannot read mesh (not a valid OBJ, PLY, OFF or STL file)");
+  if (m.n_faces() == 0 && m.n_vertices() > 0)
+    input_error(
+        path,
+        "{} vertices and no faces: a point cloud is an object {{\"points\": {{\"file\": ...}}}}, not a mesh",
+        m.n_vertices());
   if (m.n_faces() == 0) input_error(path, "mesh has no faces");
 
   TriangleMesh mesh;

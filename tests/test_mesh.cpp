@@ -151,7 +151,8 @@ TEST_CASE("OFF, STL and PLY files load through OpenMesh") {
   CHECK_THROWS_AS(load_mesh(d + "/bad.off"), InputError);
 }
 
-TEST_CASE("a PLY header line of no keyword (an exporter's 'Created by ...') is skipped, as other readers do") {
+TEST_CASE(
+    "a PLY header line of no keyword (an exporter's 'Created by ...') is skipped, as other readers do") {
   const std::string d = test::temp_folder("ply-created");
   std::ofstream(d + "/t.ply")
       << "ply\nformat ascii 1.0\nCreated by SomeExporter 2.1 element\nelement vertex 3\nproperty float x\n"
@@ -166,6 +167,27 @@ TEST_CASE("a PLY header line of no keyword (an exporter's 'Created by ...') is s
   // A line that is no word at all is still refused, with its place.
   std::ofstream(d + "/bad.ply") << "ply\nformat ascii 1.0\n1 2 3\nelement vertex 0\nend_header\n";
   CHECK_THROWS_WITH_AS(load_mesh(d + "/bad.ply"), doctest::Contains("bad.ply:3"), InputError);
+}
+
+TEST_CASE("a UTF-16 mesh file, and a mesh file of points alone, are refused with what to do") {
+  const std::string d = test::temp_folder("mesh-refusals");
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::string le = "\xFF\xFE", le_bare;  // with its byte order mark, and without
+  for (char c : obj) le += c, le += '\0', le_bare += c, le_bare += '\0';
+  std::ofstream(d + "/bom.obj", std::ios::binary) << le;
+  std::ofstream(d + "/bare.obj", std::ios::binary) << le_bare;
+  for (const char* f : {"/bom.obj", "/bare.obj"})
+    CHECK_THROWS_WITH_AS(load_mesh(d + f),
+                         doctest::Contains("UTF-16 text: splat reads mesh files as ASCII or UTF-8"),
+                         InputError);
+  std::ofstream(d + "/points.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  std::ofstream(d + "/points.ply") << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                      "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n";
+  CHECK_THROWS_WITH_AS(load_mesh(d + "/points.obj"),
+                       doctest::Contains("3 vertices and no faces: a point cloud"), InputError);
+  CHECK_THROWS_WITH_AS(load_mesh(d + "/points.ply"), doctest::Contains("\"points\""), InputError);
+  std::ofstream(d + "/t.obj") << obj;  // the same text as UTF-8 reads
+  CHECK(load_mesh(d + "/t.obj").face_count() == 1);
 }
 
 TEST_CASE("transforms apply scale, then rotations about x, y, z in that order, then translation") {
