@@ -21,6 +21,7 @@ Command add_compare_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
 Command add_batch_command(CLI::App& app);
 Command add_points_command(CLI::App& app);
+Command add_scene_command(CLI::App& app);
 
 /// A command's exit code and, when it failed, its one-line error (without "splat: ").
 struct CommandResult {

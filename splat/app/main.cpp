@@ -75,6 +75,7 @@ CommandResult run_command_line(const std::vector<std::string>& args) {
   add(splat::add_bench_command);
   add(splat::add_batch_command);
   add(splat::add_points_command);
+  add(splat::add_scene_command);
 
   // CLI11 takes the arguments last first.
   std::vector<std::string> reversed(args.rbegin(), args.rend());

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "splat/scene/json_reader.hpp"
+#include "splat/scene/model_scene.hpp"
 
 namespace splat {
 
@@ -291,6 +292,12 @@ std::string read_text(const std::string& path) {
 
 }  // namespace
 
+// A scene file's JSON, or the scene that frames a model file (model_scene.hpp).
+nlohmann::json scene_json_of_file(const std::string& path, bool say) {
+  if (is_model_file(path)) return model_scene_json(path, say);
+  return parse_json_text(read_text(path), path);
+}
+
 Scene parse_scene_text(const std::string& text, const std::string& path,
                        const std::vector<std::string>& overrides) {
   nlohmann::json json = parse_json_text(text, path);
@@ -299,13 +306,15 @@ Scene parse_scene_text(const std::string& text, const std::string& path,
 }
 
 nlohmann::json load_scene_json(const std::string& path, const std::vector<std::string>& overrides) {
-  nlohmann::json json = parse_json_text(read_text(path), path);
+  nlohmann::json json = scene_json_of_file(path, false);
   for (const std::string& o : overrides) apply_override(json, o);
   return json;
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  return parse_scene_text(read_text(path), path, overrides);
+  nlohmann::json json = scene_json_of_file(path, true);
+  for (const std::string& o : overrides) apply_override(json, o);
+  return parse_overridden(json, path, overrides);
 }
 
 }  // namespace splat
