@@ -233,7 +233,9 @@ std::vector<size_t> triangle_list(int mode, const std::vector<size_t>& v) {
 struct Reader {
   const tinygltf::Model& model;
   std::string path;
+  bool meshes = true;  // false: the cameras alone
   std::vector<GltfPart> parts;
+  std::vector<std::pair<int, Matrix4>> cameras;  // camera index and its node's world matrix, in node order
   std::set<int> on_path;  // the nodes between the root and the one being read
 
   void node(int index, const Matrix4& parent) {
@@ -243,7 +245,8 @@ struct Reader {
     if (!on_path.insert(index).second) input_error(where, "contains itself (its children lead back to it)");
     const tinygltf::Node& n = model.nodes[index];
     const Matrix4 world = parent * local_matrix(n, where);
-    if (n.mesh >= 0) mesh(n.mesh, world);
+    if (meshes && n.mesh >= 0) mesh(n.mesh, world);
+    if (n.camera >= 0) cameras.emplace_back(n.camera, world);
     for (int c : n.children) node(c, world);
     on_path.erase(index);
   }
@@ -367,10 +370,12 @@ bool is_gltf_file(const std::string& path) {
   return ext == ".gltf" || ext == ".glb";
 }
 
-std::vector<GltfPart> load_gltf(const std::string& path) {
+namespace {
+
+// The file's default scene walked from its roots (every node where it has no scene).
+void read_gltf(const std::string& path, tinygltf::Model& model, Reader& r) {
   require_readable_file(path);
   tinygltf::TinyGLTF loader;
-  tinygltf::Model model;
   std::string err, warn;
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
@@ -382,7 +387,6 @@ std::vector<GltfPart> load_gltf(const std::string& path) {
     first.erase(first.find_last_not_of(" \r\n") + 1);
     input_error(path, "not a readable glTF file: {}", first.empty() ? "tinygltf gave no reason" : first);
   }
-  Reader r{model, path, {}, {}};
   std::vector<int> roots;
   if (!model.scenes.empty()) {
     const int s = model.defaultScene >= 0 ? model.defaultScene : 0;
@@ -392,11 +396,57 @@ std::vector<GltfPart> load_gltf(const std::string& path) {
     for (size_t n = 0; n < model.nodes.size(); ++n) roots.push_back(static_cast<int>(n));
   }
   for (int n : roots) r.node(n, Matrix4::Identity());
-  if (r.parts.empty()) {
+  if (r.meshes && r.parts.empty()) {
     refuse_gltf1(path, ext == ".glb");
     input_error(path, "holds no triangle primitives");
   }
+}
+
+}  // namespace
+
+std::vector<GltfPart> load_gltf(const std::string& path) {
+  tinygltf::Model model;
+  Reader r{model, path};
+  read_gltf(path, model, r);
   return std::move(r.parts);
+}
+
+size_t gltf_camera_count(const std::string& path) {
+  tinygltf::Model model;
+  Reader r{model, path, false};
+  read_gltf(path, model, r);
+  return r.cameras.size();
+}
+
+GltfCamera load_gltf_camera(const std::string& path, int index) {
+  tinygltf::Model model;
+  Reader r{model, path, false};
+  read_gltf(path, model, r);
+  if (index < 0 || index >= static_cast<int>(r.cameras.size()))
+    input_error(path, "has {} camera node(s) in its scene: no camera {}", r.cameras.size(), index);
+  const auto& [c, world] = r.cameras[index];
+  const std::string where = fmt::format("{}: camera {}", path, c);
+  if (c >= static_cast<int>(model.cameras.size())) input_error(where, "does not exist");
+  const tinygltf::Camera& cam = model.cameras[c];
+  if (cam.type != "perspective")
+    input_error(where, "is {}: splat's camera is a perspective pinhole", cam.type.empty() ? "untyped" : cam.type);
+  const tinygltf::PerspectiveCamera& p = cam.perspective;
+  if (!(p.yfov > 0 && p.yfov < 3.14159) || !(p.znear > 0))
+    input_error(where, "yfov {} or znear {} out of range", p.yfov, p.znear);
+  // A camera looks down its node's -z with +y up (glTF 2.0, section 3.10.1); the node's scale,
+  // if any, changes no direction but is taken out of them.
+  GltfCamera g;
+  const Eigen::Matrix3d rotation = world.block<3, 3>(0, 0);
+  g.eye = world.block<3, 1>(0, 3);
+  const Vec3 forward = -rotation.col(2), up = rotation.col(1);
+  if (!(forward.norm() > 0) || !(up.norm() > 0) || !forward.allFinite() || !up.allFinite())
+    input_error(where, "its node's matrix has no direction");
+  g.target = g.eye + forward.normalized();
+  g.up = up.normalized();
+  g.fov_y_deg = p.yfov * 180 / 3.14159265358979323846;
+  g.near = p.znear;
+  g.aspect = p.aspectRatio > 0 ? p.aspectRatio : 0;
+  return g;
 }
 
 }  // namespace splat

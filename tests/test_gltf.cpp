@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -15,6 +16,7 @@
 #include "helpers.hpp"
 #include "mesh/gltf.hpp"
 #include "splat/render/render_scene.hpp"
+#include "splat/scene/model_scene.hpp"
 
 using namespace splat;
 
@@ -199,6 +201,54 @@ TEST_CASE("glTF triangle strips and fans render the same bytes as their triangle
       CHECK(a.color.at(50, 24).b > 0.95f);
     }
   }
+}
+
+TEST_CASE("a glTF camera node renders what the file says: the quad's halves at their pixels") {
+  const std::string d = test::temp_folder("gltf-camera");
+  std::string bin;
+  nlohmann::json g = quad(d, true, 33071, bin);
+  // The camera of render() above, as a node: at (0.5, 2.4, 0), turned -90 degrees about x so its
+  // -z looks down -y with its +y along -z; 45 degrees of vertical field of view, 4:3.
+  const double h = std::sqrt(0.5);
+  g["scenes"][0]["nodes"] = {0, 2};
+  g["nodes"].push_back({{"camera", 0}, {"translation", {0.5, 2.4, 0}}, {"rotation", {-h, 0, 0, h}}});
+  g["cameras"] = {
+      {{"type", "perspective"},
+       {"perspective",
+        {{"yfov", 45 * 3.14159265358979323846 / 180}, {"aspectRatio", 64.0 / 48}, {"znear", 0.01}}}}};
+  const std::string file = write_gltf(d + "/camera.gltf", g, bin, "");
+  CHECK(gltf_camera_count(file) == 1);
+  const GltfCamera c = load_gltf_camera(file, 0);
+  CHECK(c.eye.isApprox(Vec3(0.5, 2.4, 0)));
+  CHECK((c.target - c.eye).isApprox(Vec3(0, -1, 0)));
+  CHECK(c.up.isApprox(Vec3(0, 0, -1)));
+  const std::string scene = fmt::format(
+      R"({{"camera": {{"from": "{}", "height": 48}}, "shading": {{"model": "none"}},
+          "objects": [{{"mesh": {{"file": "{}"}}}}]}})",
+      file, file);
+  SceneRenderOptions o;
+  o.quiet = true;
+  const Scene s = parse_scene_text(scene, d + "/s.json");
+  CHECK(s.camera.width == 64);  // from the aspect ratio
+  for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+    const SceneRender from_file = render_scene(s, mapping, o), by_hand = render(file, mapping);
+    CHECK(from_file.color.at(14, 24).r > 0.95f);  // the red half where render() puts it
+    CHECK(from_file.color.at(50, 24).b > 0.95f);  // the blue half
+    CHECK(from_file.color.at(2, 2).a == 0.0f);    // and nothing at the corner
+    float most = 0;
+    for (size_t i = 0; i < by_hand.color.pixel_count(); ++i)
+      most = std::max(most, std::abs(by_hand.color.data()[i].r - from_file.color.data()[i].r));
+    CHECK(most < 1e-3f);  // the quaternion's rounding only
+  }
+  // The model alone takes its first camera.
+  const nlohmann::json alone = model_scene_json(file, false);
+  CHECK(alone["camera"]["from"] == "camera.gltf");
+  // An orthographic camera, and one past the count, are refused by name.
+  g["cameras"][0] = {{"type", "orthographic"},
+                     {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.01}, {"zfar", 10}}}};
+  const std::string ortho = write_gltf(d + "/ortho.gltf", g, bin, "");
+  CHECK_THROWS_WITH_AS(load_gltf_camera(ortho, 0), doctest::Contains("is orthographic"), InputError);
+  CHECK_THROWS_WITH_AS(load_gltf_camera(file, 1), doctest::Contains("no camera 1"), InputError);
 }
 
 TEST_CASE("a glTF 1.0 file is refused by name, as .gltf and as .glb") {

@@ -118,7 +118,12 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     else if (!materials)
       note("no materials: a checker on its UVs");
   }
-  scene["camera"] = framing_camera(bounds, path);
+  if (is_gltf_file(path) && gltf_camera_count(path) > 0) {
+    scene["camera"] = {{"from", name}, {"index", 0}};  // the file's own first camera
+    note("its first camera");
+  } else {
+    scene["camera"] = framing_camera(bounds, path);
+  }
   scene["objects"] = nlohmann::json::array({object});
   return scene;
 }

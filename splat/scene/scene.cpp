@@ -1,12 +1,14 @@
 #include "splat/scene/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "mesh/gltf.hpp"
 #include "splat/scene/json_reader.hpp"
 #include "splat/scene/model_scene.hpp"
 
@@ -181,12 +183,24 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     JsonReader c = root.child("camera");
     root.mark("camera");
     CameraSpec& cam = s.camera;
+    double aspect = 0;  // a glTF camera's width / height
+    if (c.has("from")) {
+      // A glTF file's camera node (its index in the default scene's node order), which the other
+      // keys given beside it override; its aspect ratio, if it has one, sets the width.
+      const std::string from = resolve(c.text("from", ""), file);
+      if (!is_gltf_file(from)) input_error(c.where("from"), "a glTF 2.0 file (.gltf, .glb) with a camera");
+      const GltfCamera g = load_gltf_camera(from, c.integer("index", 0, 0, 1 << 20));
+      cam.eye = g.eye, cam.target = g.target, cam.up = g.up, cam.fov_y_deg = g.fov_y_deg, cam.near = g.near;
+      aspect = g.aspect;
+    }
     cam.eye = c.vec3("eye", cam.eye);
     cam.target = c.vec3("target", cam.target);
     cam.up = c.vec3("up", cam.up);
     cam.fov_y_deg = c.number("fov_y_deg", cam.fov_y_deg);
     cam.width = c.integer("width", cam.width, 1, 16384);
     cam.height = c.integer("height", cam.height, 1, 16384);
+    if (aspect > 0 && !c.has("width"))
+      cam.width = std::clamp(static_cast<int>(std::lround(cam.height * aspect)), 1, 16384);
     cam.near = c.number("near", cam.near);
     c.finish();
     Camera(cam, c.where());  // validates
