@@ -13,7 +13,8 @@ Address parse_address(const std::string& name, const std::string& where) {
   if (name == "border") return Address::border;
   if (name == "clamp") return Address::clamp;
   if (name == "wrap") return Address::wrap;
-  usage_error(where, "unknown address mode '{}' (valid: border, clamp, wrap)", name);
+  if (name == "mirror") return Address::mirror;
+  usage_error(where, "unknown address mode '{}' (valid: border, clamp, wrap, mirror)", name);
 }
 
 std::string to_string(Address a) {
@@ -24,8 +25,20 @@ std::string to_string(Address a) {
       return "clamp";
     case Address::wrap:
       return "wrap";
+    case Address::mirror:
+      return "mirror";
   }
   return "?";
+}
+
+Addressing parse_addressing(const std::string& text, const std::string& where) {
+  const size_t comma = text.find(',');
+  if (comma == std::string::npos) return Addressing(parse_address(text, where));
+  return {parse_address(text.substr(0, comma), where), parse_address(text.substr(comma + 1), where)};
+}
+
+std::string to_string(const Addressing& a) {
+  return a.s == a.t ? to_string(a.s) : fmt::format("[{}, {}]", to_string(a.s), to_string(a.t));
 }
 
 namespace {
@@ -52,7 +65,7 @@ TextureLevel downsample(const TextureLevel& fine, int base_w, int base_h) {
 
 }  // namespace
 
-Texture::Texture(Image image, Address address) : m_address(address) {
+Texture::Texture(Image image, Addressing address) : m_address(address) {
   TextureLevel base;
   base.width = image.width();
   base.height = image.height();

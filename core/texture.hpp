@@ -12,10 +12,27 @@
 
 namespace splat {
 
-/// What a texel index outside [0, size) reads (docs/design.md section 3).
-enum class Address { border, clamp, wrap };
+/// What a texel index outside [0, size) reads (docs/design.md section 3): nothing (transparent
+/// black), the nearest edge texel, the texture repeated, or repeated mirrored (every other copy
+/// turned over, glTF's MIRRORED_REPEAT: indices -1 and n read texels 0 and n - 1).
+enum class Address { border, clamp, wrap, mirror };
 Address parse_address(const std::string& name, const std::string& where);
 std::string to_string(Address a);
+
+/// An address mode per axis: s along a row (the texel's column index), t across rows.
+struct Addressing {
+  Address s = Address::border, t = Address::border;
+  Addressing() = default;
+  Addressing(Address both) : s(both), t(both) {}  // one mode for both axes
+  Addressing(Address s, Address t) : s(s), t(t) {}
+  bool operator==(const Addressing&) const = default;
+  bool any(Address a) const { return s == a || t == a; }
+  bool both(Address a) const { return s == a && t == a; }
+};
+/// "wrap" where both axes agree, else "[mirror, clamp]".
+std::string to_string(const Addressing& a);
+/// One mode for both axes ("wrap"), or two, s then t ("mirror,clamp").
+Addressing parse_addressing(const std::string& text, const std::string& where);
 
 /// Resolves an index against a size: the in-range index, or -1 for `border` outside.
 inline int resolve_index(int i, int n, Address a) {
@@ -29,6 +46,11 @@ inline int resolve_index(int i, int n, Address a) {
       int m = i % n;
       return m < 0 ? m + n : m;
     }
+    case Address::mirror: {
+      int m = i % (2 * n);
+      if (m < 0) m += 2 * n;
+      return m < n ? m : 2 * n - 1 - m;
+    }
   }
   return -1;
 }
@@ -40,8 +62,8 @@ struct TextureLevel {
 
   const Rgba& at(int i, int j) const { return texels[static_cast<size_t>(j) * width + i]; }
   /// Texel with addressing; `border` reads transparent black.
-  Rgba fetch(int i, int j, Address a) const {
-    int ri = resolve_index(i, width, a), rj = resolve_index(j, height, a);
+  Rgba fetch(int i, int j, const Addressing& a) const {
+    int ri = resolve_index(i, width, a.s), rj = resolve_index(j, height, a.t);
     if (ri < 0 || rj < 0) return {};
     return at(ri, rj);
   }
@@ -51,12 +73,12 @@ class Texture {
  public:
   Texture() = default;
   /// Builds the pyramid (each level a 2x2 box average of the one below, down to 1x1).
-  Texture(Image image, Address address);
+  Texture(Image image, Addressing address);
 
   /// 0 for a texture of no levels (a point cloud's object has none).
   int width() const { return m_levels.empty() ? 0 : m_levels[0].width; }
   int height() const { return m_levels.empty() ? 0 : m_levels[0].height; }
-  Address address() const { return m_address; }
+  const Addressing& address() const { return m_address; }
   int level_count() const { return static_cast<int>(m_levels.size()); }
   const TextureLevel& level(int l) const { return m_levels[l]; }
   /// The level-0 image (for filters that build their own structures, e.g. OIIO's).
@@ -69,7 +91,7 @@ class Texture {
 
  private:
   std::vector<TextureLevel> m_levels;
-  Address m_address = Address::border;
+  Addressing m_address;
   bool m_uniform = false;
 };
 

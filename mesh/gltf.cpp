@@ -129,7 +129,7 @@ Matrix4 local_matrix(const tinygltf::Node& n, const std::string& where) {
 
 // The base colour of a material as a linear texture: its baseColorTexture (8- or 16-bit, sRGB
 // decoded) times baseColorFactor, else the factor on 64 x 64 texels; and the sampler's wrap.
-Image base_color(const tinygltf::Model& model, int material, Address& address, Vec2(&uv_offset),
+Image base_color(const tinygltf::Model& model, int material, Addressing& address, Vec2(&uv_offset),
                  Mat2& uv_linear, const std::string& where) {
   Rgba factor{1, 1, 1, 1};
   uv_offset = Vec2::Zero(), uv_linear = Mat2::Identity();
@@ -150,13 +150,14 @@ Image base_color(const tinygltf::Model& model, int material, Address& address, V
     if (texture.sampler >= static_cast<int>(model.samplers.size()))
       input_error(where, "sampler {} does not exist", texture.sampler);
     const tinygltf::Sampler& s = model.samplers[texture.sampler];
-    if (s.wrapS != s.wrapT)
-      input_error(where, "sampler {}: wrapS and wrapT differ; splat has one address mode a texture",
-                  texture.sampler);
-    if (s.wrapS == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT)
-      input_error(where, "sampler {}: MIRRORED_REPEAT is not an address mode of splat (wrap, clamp, border)",
-                  texture.sampler);
-    address = s.wrapS == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE ? Address::clamp : Address::wrap;
+    // wrapS runs along u, splat's s; wrapT along v, splat's t (v turned over, t = (1 - v) H, which
+    // every one of the three modes is symmetric under).
+    auto mode = [](int wrap) {
+      return wrap == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? Address::clamp
+             : wrap == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Address::mirror
+                                                             : Address::wrap;
+    };
+    address = Addressing(mode(s.wrapS), mode(s.wrapT));
   }
   // KHR_texture_transform: uv' = offset + R(rotation) S(scale) uv, in glTF's UV space.
   auto ext = pbr.baseColorTexture.extensions.find("KHR_texture_transform");

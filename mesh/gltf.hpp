@@ -16,7 +16,7 @@ namespace splat {
 struct GltfPart {
   TriangleMesh mesh;  ///< world space; UVs v up, as everywhere in splat
   Image base_color;   ///< linear RGBA; a 64 x 64 constant where the material has no texture
-  Address address = Address::wrap;
+  Addressing address{Address::wrap};  ///< the sampler's wrapS, wrapT
   std::string where;  ///< "x.gltf: mesh 0, primitive 1"
   MeshReport report;
 };

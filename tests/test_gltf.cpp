@@ -170,6 +170,40 @@ TEST_CASE("glTF base colour texture with its sampler, KHR_texture_transform, in 
   CHECK(mirrored.color.at(50, 24).r > 0.95f);
 }
 
+TEST_CASE("a glTF sampler mirrored along s and clamped along t, as Khronos's BoxTextured has it") {
+  const std::string d = test::temp_folder("gltf-mirror");
+  std::string bin;
+  nlohmann::json g = quad(d, true, 33071, bin);
+  g["samplers"][0] = {{"wrapS", 33648}, {"wrapT", 33071}};  // MIRRORED_REPEAT, CLAMP_TO_EDGE
+  // u runs 0 to 2 across the quad: its right half is the texture's mirrored copy.
+  std::string wide = bin;
+  const std::vector<float> uv = {0, 0, 2, 0, 2, 1, 0, 1};
+  std::memcpy(&wide[48], uv.data(), 32);
+  const std::string file = write_gltf(d + "/mirror.gltf", g, wide, "");
+  REQUIRE(load_gltf(file)[0].address == Addressing(Address::mirror, Address::clamp));
+  // The same quad with the same image and the modes given by hand in the scene.
+  const std::string by_hand = fmt::format(R"({{
+    "camera": {{"eye": [0.5, 2.4, 0], "target": [0.5, 0, 0], "up": [0, 0, -1], "fov_y_deg": 45, "width": 64,
+               "height": 48}},
+    "shading": {{"model": "none"}},
+    "objects": [{{"mesh": {{"file": "{}"}}, "texture": {{"file": "{}/rb.png"}}, "address": ["mirror", "clamp"]}}]}})",
+                                          file, d);
+  SceneRenderOptions o;
+  o.quiet = true;
+  for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+    CAPTURE(to_string(mapping));
+    const SceneRender r = render(file, mapping);
+    // u = 0.25, 0.75, 1.25, 1.75 at x = 14, 26, 38, 50: red, blue, then blue, red (wrap: red, blue)
+    CHECK(r.color.at(14, 24).r > 0.95f);
+    CHECK(r.color.at(26, 24).b > 0.95f);
+    CHECK(r.color.at(38, 24).b > 0.95f);
+    CHECK(r.color.at(50, 24).r > 0.95f);
+    const SceneRender h = render_scene(parse_scene_text(by_hand, d + "/by-hand.json"), mapping, o);
+    REQUIRE(h.color.pixel_count() == r.color.pixel_count());
+    CHECK(std::memcmp(h.color.data(), r.color.data(), r.color.pixel_count() * sizeof(Rgba)) == 0);
+  }
+}
+
 TEST_CASE("glTF triangle strips and fans render the same bytes as their triangles listed") {
   const std::string d = test::temp_folder("gltf-strips");
   std::string bin;
@@ -291,14 +325,6 @@ TEST_CASE("bad glTF files: one located line each, never a crash") {
        "mode 1 (lines) is not a surface"},
       {"no-accessor", [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["indices"] = 9; }, "",
        "indices accessor out of bounds"},
-      {"mirrored",
-       [](nlohmann::json& j) {
-         j["materials"][0]["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", 0}}}};
-         j["textures"] = {{{"source", 0}, {"sampler", 0}}};
-         j["images"] = {{{"uri", "rb.png"}}};
-         j["samplers"] = {{{"wrapS", 33648}, {"wrapT", 33648}}};
-       },
-       "", "MIRRORED_REPEAT"},
   };
   write_image(d + "/rb.png", Image(2, 1, Rgba{1, 0, 0, 1}), {});
   for (const Case& c : cases) {

@@ -57,6 +57,16 @@ TEST_CASE("bad scene values are errors naming the file and the JSON pointer") {
   CHECK(scene_error(R"({"objects": []})") == "s.json:/objects: a scene needs at least one object");
   CHECK(scene_error(R"({"camera": {"fov_y_deg": 180}, "objects": [{}]})") ==
         "s.json:/camera: camera fov_y_deg must be in (0, 180)");
+  const std::string texture = "\"texture\": {\"procedural\": \"checker\", \"size\": [64, 64]}";
+  CHECK(scene_error(with(texture, texture + ", \"address\": [\"mirror\", \"clamp\"]")) == "no error");
+  CHECK(scene_error(with(texture, texture + ", \"address\": \"mirror\"")) == "no error");
+  CHECK(scene_error(with(texture, texture + ", \"address\": [\"mirror\"]")) ==
+        "s.json:/objects/0/address: [s, t]: two address modes, not 1");
+  CHECK(scene_error(with(texture, texture + ", \"address\": [\"wrap\", \"mirrored\"]")) ==
+        "s.json:/objects/0/address/1: \"mirrored\" is not an address mode (border, clamp, wrap, mirror)");
+  const Scene both = parse_scene(
+      nlohmann::json::parse(with(texture, texture + ", \"address\": [\"mirror\", \"clamp\"]")), "s.json");
+  CHECK(both.objects[0].address == Addressing(Address::mirror, Address::clamp));
 }
 
 TEST_CASE("--set overrides one value by its dotted path, parsed as JSON") {

@@ -17,6 +17,24 @@ TEST_CASE("addressing: border reads -1, clamp the edge, wrap the period") {
   CHECK(resolve_index(5, 8, Address::border) == 5);
 }
 
+TEST_CASE("addressing: mirror turns every other copy over, and each axis has its own mode") {
+  const int expected[] = {1, 0, 0, 1, 2, 3, 3, 2, 1, 0, 0, 1};  // indices -2 .. 9 of a size of 4
+  for (int i = -2; i < 10; ++i) CHECK(resolve_index(i, 4, Address::mirror) == expected[i + 2]);
+  CHECK(resolve_index(-8, 4, Address::mirror) == 0);  // a whole period (8) away
+  CHECK(resolve_index(15, 4, Address::mirror) == 0);
+  Image img(4, 2);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 4; ++i) img.at(i, j) = {static_cast<float>(i), static_cast<float>(j), 0, 1};
+  const Texture t(img, Addressing(Address::mirror, Address::border));
+  CHECK(t.level(0).fetch(-1, 1, t.address()).r == 0.0f);  // mirrored along s ...
+  CHECK(t.level(0).fetch(5, 0, t.address()).r == 2.0f);
+  CHECK(t.level(0).fetch(1, 2, t.address()).a == 0.0f);  // ... border along t
+  CHECK(to_string(t.address()) == "[mirror, border]");
+  CHECK(to_string(Addressing(Address::wrap)) == "wrap");
+  CHECK(parse_addressing("mirror,clamp", "test") == Addressing(Address::mirror, Address::clamp));
+  CHECK(parse_addressing("wrap", "test") == Addressing(Address::wrap));
+}
+
 TEST_CASE("the pyramid box-averages 2x2 blocks down to 1x1, keeping the mean") {
   Image img(8, 4);
   for (int j = 0; j < 4; ++j)

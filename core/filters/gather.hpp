@@ -29,8 +29,8 @@ struct GatherScratch {
 constexpr float kMinWeightSum = 1e-6f;
 
 template <class K>
-Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel& level, Address address,
-            double us, double ut, GatherScratch& scratch, uint64_t& texels) {
+Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel& level,
+            const Addressing& address, double us, double ut, GatherScratch& scratch, uint64_t& texels) {
   Vec2 h = kernel.half_extent(fp);
   // A footprint wider than the whole level (only at the coarsest level, or a degenerate map)
   // is cut to twice the level, where every addressing mode has long since repeated itself.
@@ -42,14 +42,16 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
   const int ni = i1 - i0 + 1, nj = j1 - j0 + 1;
   const bool inside = i0 >= 0 && i1 < level.width && j0 >= 0 && j1 < level.height;
   // Under `border` the texels outside the level are black: they add weight, not color, so the
-  // color loops run over the part of the box inside the level only (a contiguous block).
-  const bool clipped = inside || address == Address::border;
+  // color loops run over the part of the box inside the level only (a contiguous block). With
+  // `border` on one axis alone, the box is resolved per texel, and a row or column that resolves
+  // to none (-1) adds weight only.
+  const bool clipped = inside || address.both(Address::border);
   const int ci0 = std::max(i0, 0), ci1 = std::min(i1, level.width - 1);
   const int cj0 = std::max(j0, 0), cj1 = std::min(j1, level.height - 1);
   if (clipped && (ci1 < ci0 || cj1 < cj0)) return {};  // the support lies wholly outside
   if (!clipped) {
     scratch.column.resize(ni);
-    for (int i = 0; i < ni; ++i) scratch.column[i] = resolve_index(i0 + i, level.width, address);
+    for (int i = 0; i < ni; ++i) scratch.column[i] = resolve_index(i0 + i, level.width, address.s);
   }
 
   V4 acc = V4::zero();
@@ -83,10 +85,16 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
       texels += static_cast<uint64_t>(ni) * nj;
       const int* column = scratch.column.data();
       for (int j = 0; j < nj; ++j) {
-        if (wt[j] == 0.0f) continue;
-        const Rgba* row = &level.at(0, resolve_index(j0 + j, level.height, address));
+        const int rj = resolve_index(j0 + j, level.height, address.t);
+        if (wt[j] == 0.0f || rj < 0) continue;
+        const Rgba* row = &level.at(0, rj);
         V4 racc = V4::zero();
-        for (int i = 0; i < ni; ++i) racc = racc + V4::splat(ws[i]) * V4::load(row[column[i]]);
+        if (address.s == Address::border) {
+          for (int i = 0; i < ni; ++i)
+            if (column[i] >= 0) racc = racc + V4::splat(ws[i]) * V4::load(row[column[i]]);
+        } else {
+          for (int i = 0; i < ni; ++i) racc = racc + V4::splat(ws[i]) * V4::load(row[column[i]]);
+        }
         acc = acc + V4::splat(wt[j]) * racc;
       }
     }
@@ -103,7 +111,7 @@ Rgba gather(const K& kernel, const typename K::Footprint& fp, const TextureLevel
       }
       texels += static_cast<uint64_t>(ib - ia + 1);
       const int row_index = clipped ? (j0 + j >= cj0 && j0 + j <= cj1 ? j0 + j : -1)
-                                    : resolve_index(j0 + j, level.height, address);
+                                    : resolve_index(j0 + j, level.height, address.t);
       const Rgba* row = row_index < 0 ? nullptr : &level.at(0, row_index);
       for (int i = ia; i <= ib; ++i) {
         const float w = kernel.weight(fp, static_cast<float>(i0 + i + 0.5 - us), dt);

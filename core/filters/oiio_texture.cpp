@@ -44,7 +44,10 @@ void OiioTextureFilter::prepare(const Texture& texture) {
   state->options.trilinear = m_mip == "trilinear";
   state->options.interpolation = m_interp == "bilinear" ? 0 : m_interp == "bicubic" ? 1 : 2;
   state->options.anisotropic = m_anisotropic;
-  state->options.wrap = texture.address() == Address::wrap ? 2 : texture.address() == Address::clamp ? 1 : 0;
+  auto wrap = [](Address a) {
+    return a == Address::mirror ? 3 : a == Address::wrap ? 2 : a == Address::clamp ? 1 : 0;
+  };
+  state->options.wrap = wrap(texture.address().s), state->options.wrap_t = wrap(texture.address().t);
   state->path =
       (fs::temp_directory_path() / fmt::format("splat-oiio-{}-{}.exr", ::getpid(), counter++)).string();
   const Image img = texture.level0_image();

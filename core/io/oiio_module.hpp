@@ -21,7 +21,8 @@ struct LookupOptions {
   bool trilinear = false;  ///< else OIIO's anisotropic MIP mode
   int interpolation = 2;   ///< 0 bilinear, 1 bicubic, 2 smart bicubic
   int anisotropic = 32;
-  int wrap = 0;  ///< 0 black, 1 clamp, 2 periodic
+  int wrap = 0;    ///< along s: 0 black, 1 clamp, 2 periodic, 3 mirror
+  int wrap_t = 0;  ///< along t, the same
 };
 
 /// A MIP-mapped texture file opened by a TextureSystem of its own.

@@ -72,7 +72,14 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
 // degenerate ones (every corner at one UV, as a constant material's may be) then change the
 // samples.
 bool own_chart(const Texture& texture) {
-  return texture.is_uniform() && texture.address() != Address::border;
+  return texture.is_uniform() && !texture.address().any(Address::border);
+}
+
+// Whether the texture repeats along both axes (wrap or mirror): then a pyramid's top of one texel
+// holds the value of every texel of every coarser level too.
+bool repeats(const Texture& texture) {
+  auto r = [](Address a) { return a == Address::wrap || a == Address::mirror; };
+  return r(texture.address().s) && r(texture.address().t);
 }
 
 // A uniform face's chart: the world plane of the two axes its normal leans least on
@@ -217,11 +224,11 @@ PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
 }
 
 // The level from which every texel of a texture's levels has one value, its mean: the pyramid's
-// top where it is one texel under wrap (sample_levels), else none (a huge number).
+// top where it is one texel under wrap or mirror (sample_levels), else none (a huge number).
 double mean_level(const Texture& texture) {
   const int top = quadtree_levels(texture);
   const TextureLevel& l = texture.level(top);
-  return texture.address() == Address::wrap && l.width == 1 && l.height == 1 ? top : 1e9;
+  return repeats(texture) && l.width == 1 && l.height == 1 ? top : 1e9;
 }
 
 // The continuous level at a point of a face whose texture is `uniform` or not. Past the mean's
@@ -489,12 +496,16 @@ struct FaceSampler {
   void count_turned_away(int row0, int row1) {
     const Cells c = level0_cells(row0, row1);
     const uint64_t made = count_covered_pixels_in(u[0], u[1], u[2], c.i0, c.j0, c.i1, c.j1);
-    // Only border addressing has texel centers outside the texture: those past its edges.
+    // Only border addressing has texel centers outside the texture: those past its edges, along
+    // the axes it addresses so.
+    const Addressing& a = texture.address();
     const uint64_t inside =
-        texture.address() != Address::border
+        !a.any(Address::border)
             ? made
-            : count_covered_pixels_in(u[0], u[1], u[2], std::max(c.i0, 0), std::max(c.j0, 0),
-                                      std::min(c.i1, texture.width()), std::min(c.j1, texture.height()));
+            : count_covered_pixels_in(u[0], u[1], u[2], a.s == Address::border ? std::max(c.i0, 0) : c.i0,
+                                      a.t == Address::border ? std::max(c.j0, 0) : c.j0,
+                                      a.s == Address::border ? std::min(c.i1, texture.width()) : c.i1,
+                                      a.t == Address::border ? std::min(c.j1, texture.height()) : c.j1);
     counts.made += made, counts.by_level[0] += made;
     counts.outside_texture += made - inside, counts.back_facing += inside;
   }
@@ -646,11 +657,11 @@ struct FaceSampler {
   // the texture reconstructed at the center on the magnified levels; false where border
   // addressing has no texel.
   bool texel_color(int level, int i, int j, const Vec2& center, Rgba& color) const {
-    const Address address = texture.address();
+    const Addressing& address = texture.address();
     if (level < 0) {
-      if (address == Address::border &&
-          (resolve_index(static_cast<int>(std::floor(center.x())), texture.width(), address) < 0 ||
-           resolve_index(static_cast<int>(std::floor(center.y())), texture.height(), address) < 0))
+      if (address.any(Address::border) &&
+          (resolve_index(static_cast<int>(std::floor(center.x())), texture.width(), address.s) < 0 ||
+           resolve_index(static_cast<int>(std::floor(center.y())), texture.height(), address.t) < 0))
         return false;
       if (options.reconstruction) {
         color = options.reconstruction->at(texture, center);
@@ -658,18 +669,18 @@ struct FaceSampler {
       }
       // Without a reconstruction, the texel that holds the point (nearest-texel magnification).
       const TextureLevel& l0 = texture.level(0);
-      const int ri = resolve_index(static_cast<int>(std::floor(center.x())), l0.width, address),
-                rj = resolve_index(static_cast<int>(std::floor(center.y())), l0.height, address);
+      const int ri = resolve_index(static_cast<int>(std::floor(center.x())), l0.width, address.s),
+                rj = resolve_index(static_cast<int>(std::floor(center.y())), l0.height, address.t);
       if (ri < 0 || rj < 0) return false;
       color = l0.at(ri, rj);
       return true;
     }
-    if (texture.is_uniform() && address != Address::border) {
+    if (texture.is_uniform() && !address.any(Address::border)) {
       color = texture.level(0).at(0, 0);
       return true;
     }
     const TextureLevel& tl = texture.level(std::min(level, texture.level_count() - 1));
-    const int ri = resolve_index(i, tl.width, address), rj = resolve_index(j, tl.height, address);
+    const int ri = resolve_index(i, tl.width, address.s), rj = resolve_index(j, tl.height, address.t);
     if (ri < 0 || rj < 0) return false;
     color = tl.at(ri, rj);
     return true;
@@ -771,7 +782,7 @@ int sample_levels(const Texture& texture) {
   const int levels = quadtree_levels(texture);
   if (own_chart(texture)) return kCoarsestLevel;
   const TextureLevel& top = texture.level(levels);
-  return texture.address() == Address::wrap && top.width == 1 && top.height == 1 ? kCoarsestLevel : levels;
+  return repeats(texture) && top.width == 1 && top.height == 1 ? kCoarsestLevel : levels;
 }
 
 int quadtree_levels(const Texture& texture) {

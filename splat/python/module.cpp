@@ -162,7 +162,7 @@ FloatArray warp(const FloatArray& image, const std::vector<double>& homography, 
     std::unique_ptr<Filter> filter = make_filter(filter_spec, "filter");
     if (forward) require_splattable(*filter, filter_spec, "filter");
     if (!allow_horizon) check_horizon(h, out_w, out_h, "homography");
-    Texture texture(std::move(input), parse_address(address, "address"));
+    Texture texture(std::move(input), parse_addressing(address, "address"));
     filter->prepare(texture);
     WarpSettings ws;
     ws.forward = forward, ws.normalization = normalization, ws.threads = threads;

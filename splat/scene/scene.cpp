@@ -91,6 +91,22 @@ Spec spec_from(JsonReader& r, const std::string& kind) {
   return s;
 }
 
+// `address`: one mode for both axes, or [s, t].
+Addressing parse_object_address(JsonReader& r) {
+  if (!r.has("address")) return Addressing(Address::wrap);
+  r.mark("address");
+  const nlohmann::json& v = r.value()["address"];
+  const std::string where = r.where("address");
+  auto mode = [](const nlohmann::json& x, const std::string& at) {
+    for (const Address a : {Address::border, Address::clamp, Address::wrap, Address::mirror})
+      if (x.is_string() && x.get<std::string>() == to_string(a)) return a;
+    input_error(at, "{} is not an address mode (border, clamp, wrap, mirror)", x.dump());
+  };
+  if (!v.is_array()) return Addressing(mode(v, where));
+  if (v.size() != 2) input_error(where, "[s, t]: two address modes, not {}", v.size());
+  return {mode(v[0], where + "/0"), mode(v[1], where + "/1")};
+}
+
 ObjectDesc parse_object(JsonReader r, const std::string& file) {
   ObjectDesc o;
   o.where = r.where();
@@ -167,7 +183,7 @@ ObjectDesc parse_object(JsonReader r, const std::string& file) {
       o.texture.procedural = spec_from(t, "procedural");  // its parameters are checked by the registry
     }
   }
-  o.address = parse_address(r.choice("address", "wrap", {"border", "clamp", "wrap"}), r.where("address"));
+  o.address = parse_object_address(r);
   r.finish();
   return o;
 }

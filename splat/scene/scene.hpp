@@ -47,7 +47,7 @@ struct ObjectDesc {
   Vec3 rotate_deg = Vec3::Zero(), translate = Vec3::Zero();
   UvSpec uv;
   TextureSource texture;
-  Address address = Address::wrap;
+  Addressing address{Address::wrap};  ///< one mode, or [s, t]
   std::string where;
 };
 

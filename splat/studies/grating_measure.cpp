@@ -42,7 +42,7 @@ GratingMeasure measure_grating(const std::string& spec, const Mat2& m, const Vec
                       "mean=0.5",
                       size, size, f_in.norm(), std::atan2(f_in.y(), f_in.x()) * 180 / M_PI, kAmplitude),
           "grating"),
-      Address::clamp);
+      Addressing(Address::clamp));
   Mat3 h = Mat3::Identity();
   h.topLeftCorner<2, 2>() = m;
   h.topRightCorner<2, 1>() = b;

@@ -39,9 +39,13 @@ class OiioTextureFile : public TextureFile {
                      : o.interpolation == 1 ? OIIO::TextureOpt::InterpBicubic
                                             : OIIO::TextureOpt::InterpSmartBicubic;
     opt.anisotropic = o.anisotropic;
-    opt.swrap = opt.twrap = o.wrap == 2   ? OIIO::TextureOpt::WrapPeriodic
-                            : o.wrap == 1 ? OIIO::TextureOpt::WrapClamp
-                                          : OIIO::TextureOpt::WrapBlack;
+    auto wrap = [](int w) {
+      return w == 3   ? OIIO::TextureOpt::WrapMirror
+             : w == 2 ? OIIO::TextureOpt::WrapPeriodic
+             : w == 1 ? OIIO::TextureOpt::WrapClamp
+                      : OIIO::TextureOpt::WrapBlack;
+    };
+    opt.swrap = wrap(o.wrap), opt.twrap = wrap(o.wrap_t);
     auto* info = static_cast<OIIO::TextureSystem::Perthread*>(thread);
     for (int k = 0; k < n; ++k, q += 6, rgba += 4) {
       rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0;
