@@ -15,6 +15,7 @@
 #include "splat/app/commands.hpp"
 #include "splat/app/warp_options.hpp"
 #include "splat/reference/reference.hpp"
+#include "splat/scene/model_scene.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {
@@ -40,7 +41,7 @@ int run_reference(ReferenceCliOptions o) {
   ro.threads = o.threads;
   ro.quiet = o.quiet;
 
-  if (fs::path(o.input).extension() != ".json") {
+  if (fs::path(o.input).extension() != ".json" && !is_model_file(o.input)) {
     // A warp: the same job as `splat warp` with the reference as its filter.
     if (!o.sets.empty()) usage_error("--set", "--set applies to scene files, not to warps of '{}'", o.input);
     o.warp.input = o.input;
