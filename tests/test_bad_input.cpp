@@ -76,7 +76,7 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"m5.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n", "render {d}/s5.json -o {d}/o.png",
        1, "m5.stl"},
       {"m6.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "render {d}/s6.json -o {d}/o.png", 1,
-       "m6.obj: mesh has no faces"},
+       "m6.obj: 3 vertices and no faces: a point cloud is an object {\"points\""},
       {"m7.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv inf 1 1\nf 1 2 3\nf 2 3 4\n",
        "render {d}/s7.json -o {d}/o.png", 1, "m7.obj"},
       {"m8.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "render {d}/s8.json -o {d}/o.png", 1, "m8.obj"},

@@ -49,7 +49,7 @@ TEST_CASE("bad input gives one line on stderr, exit 1 or 2, and writes nothing")
       {"warp " + in + " " + out, 2, "exactly one of --homography and --corners"},
       {"warp " + in + " " + out + " --corners \"0,0 1,1 2,2 3,3\"", 2, "do not determine a homography"},
       {"warp " + in + " " + out + " --size 0x10" + id, 2, "size 0x10"},
-      {"warp " + in + " " + out + " --address mirror" + id, 2, "unknown address mode"},
+      {"warp " + in + " " + out + " --address mirrored" + id, 2, "unknown address mode"},
       {"warp " + in + " " + out + " --colorspace rgb" + id, 2, "unknown colorspace"},
       {"warp " + in + " " + d + "/out.xyz" + id, 2, "no image format"},
       {"warp " + in + " " + d + "/no/dir/out.png" + id, 1, "does not exist"},
