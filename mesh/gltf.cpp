@@ -237,7 +237,7 @@ struct Reader {
   bool meshes = true;  // false: the cameras alone
   std::vector<GltfPart> parts;
   std::vector<std::pair<int, Matrix4>> cameras;  // camera index and its node's world matrix, in node order
-  std::set<int> on_path;  // the nodes between the root and the one being read
+  std::set<int> on_path;                         // the nodes between the root and the one being read
 
   void node(int index, const Matrix4& parent) {
     if (index < 0 || index >= static_cast<int>(model.nodes.size()))
@@ -280,7 +280,21 @@ struct Reader {
                            where);
       if (attribute("NORMAL") >= 0)
         nrm = read_accessor(model, attribute("NORMAL"), 3, {TINYGLTF_COMPONENT_TYPE_FLOAT}, where);
-      if ((!uv.empty() && uv.size() / 2 != count) || (!nrm.empty() && nrm.size() / 3 != count))
+      // COLOR_0: linear RGB or RGBA (its alpha is not read), float or normalized integers.
+      std::vector<double> col;
+      int col_width = 3;
+      if (attribute("COLOR_0") >= 0) {
+        const int a = attribute("COLOR_0");
+        if (a < static_cast<int>(model.accessors.size()) &&
+            tinygltf::GetNumComponentsInType(model.accessors[a].type) == 4)
+          col_width = 4;
+        col = read_accessor(model, a, col_width,
+                            {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                            where);
+      }
+      if ((!uv.empty() && uv.size() / 2 != count) || (!nrm.empty() && nrm.size() / 3 != count) ||
+          (!col.empty() && col.size() / col_width != count))
         input_error(where, "its attributes have different counts");
       std::vector<size_t> idx;
       if (prim.indices >= 0) {
@@ -320,6 +334,12 @@ struct Reader {
             c[k] = Vec2(g.x(), 1 - g.y());  // glTF's v runs down the image; splat's up (t = (1 - v) H)
           }
           mesh.uvs.push_back(c);
+        }
+        if (!col.empty()) {
+          std::array<Vec3, 3> c;
+          for (int k = 0; k < 3; ++k)
+            c[k] = Vec3(col[col_width * f[k]], col[col_width * f[k] + 1], col[col_width * f[k] + 2]);
+          mesh.colors.push_back(c);
         }
         if (!nrm.empty()) {
           std::array<Vec3, 3> c;
@@ -430,7 +450,8 @@ GltfCamera load_gltf_camera(const std::string& path, int index) {
   if (c >= static_cast<int>(model.cameras.size())) input_error(where, "does not exist");
   const tinygltf::Camera& cam = model.cameras[c];
   if (cam.type != "perspective")
-    input_error(where, "is {}: splat's camera is a perspective pinhole", cam.type.empty() ? "untyped" : cam.type);
+    input_error(where, "is {}: splat's camera is a perspective pinhole",
+                cam.type.empty() ? "untyped" : cam.type);
   const tinygltf::PerspectiveCamera& p = cam.perspective;
   if (!(p.yfov > 0 && p.yfov < 3.14159) || !(p.znear > 0))
     input_error(where, "yfov {} or znear {} out of range", p.yfov, p.znear);

@@ -23,6 +23,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include "core/color.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "mesh/materials.hpp"
@@ -36,6 +37,7 @@ struct Traits : OpenMesh::DefaultTraits {
   using Point = OpenMesh::Vec3d;
   using Normal = OpenMesh::Vec3d;
   using TexCoord2D = OpenMesh::Vec2d;
+  using Color = OpenMesh::Vec3f;  ///< read as display values in [0, 1] (a PLY's bytes / 255)
 };
 // Polygons as they are in the file: a TriMesh's reader fans them itself and keeps the UVs of
 // one fan triangle only, so a textured quad showed the wrong texels on its other half.
@@ -403,8 +405,10 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   m.request_halfedge_texcoords2D();
   m.request_vertex_texcoords2D();
   m.request_vertex_normals();
+  m.request_vertex_colors();
   OpenMesh::IO::Options options = OpenMesh::IO::Options::FaceTexCoord |
-                                  OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::VertexNormal;
+                                  OpenMesh::IO::Options::VertexTexCoord |
+                                  OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexColor;
   std::string texture_file, texture_where;
   if (extension == ".ply") ply_texture_file(path, texture_file, texture_where);
   std::string copy;
@@ -439,6 +443,15 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
     const Vec3 n(vn[0], vn[1], vn[2]);
     vertex_normals = n.allFinite() && n.norm() > 0;
   }
+  // Vertex colours (OBJ `v x y z r g b`, PLY red green blue) are display values, as a PLY
+  // cloud's are (point_cloud.hpp): decoded from sRGB to linear, as textures are.
+  const bool vertex_colors = !stl && options.vertex_has_color();
+  std::vector<Vec3> color;
+  if (vertex_colors)
+    for (auto v : m.vertices()) {
+      const auto& c = m.color(v);
+      color.emplace_back(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]));
+    }
   // An OBJ's materials: each f line's usemtl, matched to OpenMesh's faces by their order (one
   // face per f line, as check_obj_indices has made sure each is one).
   ObjMaterialUse use;
@@ -481,6 +494,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
       mesh.faces.push_back({idx[t[0]], idx[t[1]], idx[t[2]]});
       if (face_uv || vertex_uv) mesh.uvs.push_back({uv[t[0]], uv[t[1]], uv[t[2]]});
       if (vertex_normals) mesh.normals.push_back({n[t[0]], n[t[1]], n[t[2]]});
+      if (vertex_colors) mesh.colors.push_back({color[idx[t[0]]], color[idx[t[1]]], color[idx[t[2]]]});
       if (!use.names.empty()) mesh.material.push_back(use.face_material[f.idx()]);
     }
   }

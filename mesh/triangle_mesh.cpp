@@ -36,6 +36,7 @@ MeshReport validate(TriangleMesh& mesh) {
                 mesh.positions[idx[k]].allFinite();
       if (mesh.has_uvs()) finite &= mesh.uvs[f][k].allFinite();
       if (!mesh.normals.empty()) finite &= mesh.normals[f][k].allFinite();
+      if (mesh.has_colors()) finite &= mesh.colors[f][k].allFinite();
     }
     if (!finite) {
       fate[f] = non_finite;
@@ -69,12 +70,14 @@ MeshReport validate(TriangleMesh& mesh) {
     mesh.faces[out] = mesh.faces[f];
     if (mesh.has_uvs()) mesh.uvs[out] = mesh.uvs[f];
     if (!mesh.normals.empty()) mesh.normals[out] = mesh.normals[f];
+    if (mesh.has_colors()) mesh.colors[out] = mesh.colors[f];
     if (!mesh.material.empty()) mesh.material[out] = mesh.material[f];
     ++out;
   }
   mesh.faces.resize(out);
   if (mesh.has_uvs()) mesh.uvs.resize(out);
   if (!mesh.normals.empty()) mesh.normals.resize(out);
+  if (mesh.has_colors()) mesh.colors.resize(out);
   if (!mesh.material.empty()) mesh.material.resize(out);
   return r;
 }

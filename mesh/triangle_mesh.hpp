@@ -17,6 +17,9 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> faces;
   std::vector<std::array<Vec2, 3>> uvs;      ///< per corner; empty if the mesh has none
   std::vector<std::array<Vec3, 3>> normals;  ///< per corner; filled by compute_normals if absent
+  /// Per corner, linear RGB: the file's vertex colours (OBJ `v x y z r g b`, PLY red green blue,
+  /// glTF COLOR_0); empty if it has none. A surface point's colour is the texture's times them.
+  std::vector<std::array<Vec3, 3>> colors;
   /// Per face, an index into `materials` (OBJ usemtl); empty if the file names no materials.
   std::vector<int> material;
   std::vector<std::string> materials;  ///< the names, in order of first use
@@ -26,6 +29,7 @@ struct TriangleMesh {
 
   size_t face_count() const { return faces.size(); }
   bool has_uvs() const { return !uvs.empty(); }
+  bool has_colors() const { return !colors.empty(); }
   Vec3 corner(size_t f, int k) const { return positions[faces[f][k]]; }
   std::string to_string() const;
 };

@@ -7,7 +7,7 @@ set(SPLAT_UNIT_TESTS
   test_params.cpp test_kernel1d.cpp test_footprint.cpp test_homography.cpp test_image_io.cpp
   test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_jinc.cpp test_point_cloud.cpp test_mesh.cpp test_raster.cpp
   test_scene.cpp test_forward.cpp test_forward_render.cpp test_metrics.cpp test_reference.cpp
-  test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp test_polygons.cpp test_materials.cpp test_gltf.cpp test_model_scene.cpp
+  test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp test_polygons.cpp test_materials.cpp test_gltf.cpp test_model_scene.cpp test_vertex_colors.cpp
   test_level_of_detail.cpp test_every_scale.cpp)
 set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp test_oiio_module.cpp
   test_batch_jobs.cpp)

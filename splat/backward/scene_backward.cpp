@@ -90,7 +90,9 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         const TriangleMesh& mesh = *meshes[sf.object];
         const SurfacePoint sp =
             surface_point(mesh, sf.face, g.barycentrics(f, Vec2(x + 0.5, y + 0.5)), scene.camera.eye);
-        Rgba c = shade(out.color.at(x, y), sp.normal, sp.to_viewer, scene.shading);
+        Rgba albedo_here = out.color.at(x, y);
+        if (mesh.has_colors()) albedo_here = vertex_colored(albedo_here, sp.color);
+        Rgba c = shade(albedo_here, sp.normal, sp.to_viewer, scene.shading);
         c.a = 1.0f;
         out.color.at(x, y) = c;
         out.normal[i] = sp.normal.cast<float>();

@@ -18,6 +18,7 @@
 #include "core/polygon.hpp"
 #include "mesh/raster.hpp"
 #include "splat/forward/level_of_detail.hpp"
+#include "splat/scene/surface_point.hpp"
 
 namespace splat {
 
@@ -636,6 +637,9 @@ struct FaceSampler {
     if (level < 0) jac = magnified_jacobian(jac, texel);
     counts.footprint_caps += clamped;
     const Vec3 h = k * pc;
+    if (mesh.has_colors())  // the texture's colour times the vertex colour there (surface_point.hpp)
+      color = vertex_colored(color, lambda[0] * mesh.colors[face][0] + lambda[1] * mesh.colors[face][1] +
+                                        lambda[2] * mesh.colors[face][2]);
     Vec3 n = lambda[0] * mesh.normals[face][0] + lambda[1] * mesh.normals[face][1] +
              lambda[2] * mesh.normals[face][2];
     n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3(face_normal.normalized());

@@ -109,7 +109,9 @@ void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuf
           continue;
         }
         const SurfacePoint sp = surface_point(obj.mesh, sf.face, g.barycentrics(f, p), scene.camera.eye);
-        Rgba c = shade(sampler.reconstruct(obj.texture, m.u), sp.normal, sp.to_viewer, scene.shading);
+        Rgba texel = sampler.reconstruct(obj.texture, m.u);
+        if (obj.mesh.has_colors()) texel = vertex_colored(texel, sp.color);
+        Rgba c = shade(texel, sp.normal, sp.to_viewer, scene.shading);
         c.a = 1.0f;
         samples.at(x, y) = c;
       }

@@ -106,6 +106,11 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
       for (int k = 0; k < 3; ++k) bounds.add(mesh.positions[f[k]]);
     object = {{"mesh", {{"file", name}}}};
     const bool materials = !mesh.materials.empty() || !mesh.texture_file.empty();
+    if (!materials && mesh.has_colors()) {  // its vertex colours alone (build_objects)
+      scene["camera"] = framing_camera(bounds, path);
+      scene["objects"] = nlohmann::json::array({object});
+      return scene;
+    }
     if (!mesh.has_uvs()) object["uv"] = {{"source", "spherical"}};
     // 16 squares a side, light grey and slate blue: both stand apart from the black background.
     if (!materials)

@@ -35,6 +35,7 @@ void split_by_material(const ObjectDesc& d, SceneObject&& whole, std::vector<Sce
       if (mesh.material[f] != static_cast<int>(id)) continue;
       o.mesh.faces.push_back(mesh.faces[f]);
       if (mesh.has_uvs()) o.mesh.uvs.push_back(mesh.uvs[f]);
+      if (mesh.has_colors()) o.mesh.colors.push_back(mesh.colors[f]);
       o.mesh.normals.push_back(mesh.normals[f]);
     }
     if (o.mesh.faces.empty()) continue;
@@ -69,16 +70,28 @@ TriangleMesh merged(const std::vector<GltfPart>& parts) {
     m.normals.insert(m.normals.end(), p.mesh.normals.begin(), p.mesh.normals.end());
   }
   if (m.uvs.size() != m.faces.size()) m.uvs.clear();  // a part without UVs: none from the file
+  // Colours where any part has them: white corners for the parts without (times the texture).
+  if (std::any_of(parts.begin(), parts.end(), [](const GltfPart& p) { return p.mesh.has_colors(); }))
+    for (const GltfPart& p : parts) {
+      if (p.mesh.has_colors())
+        m.colors.insert(m.colors.end(), p.mesh.colors.begin(), p.mesh.colors.end());
+      else
+        m.colors.resize(m.colors.size() + p.mesh.face_count(), {Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3(1, 1, 1)});
+    }
   return m;
 }
 
 // An object's mesh made ready: its UVs checked or generated, moved into the world.
-void place(const ObjectDesc& d, TriangleMesh& mesh) {
-  if (d.uv.source == UvSource::file && !mesh.has_uvs())
+// A uniform texture (a glTF factor alone) reads alike through any chart: a mesh without UVs then
+// gets planar ones.
+void place(const ObjectDesc& d, TriangleMesh& mesh, bool uniform_texture = false) {
+  UvSpec uv = d.uv;
+  if (uniform_texture && uv.source == UvSource::file && !mesh.has_uvs()) uv.source = UvSource::planar;
+  if (uv.source == UvSource::file && !mesh.has_uvs())
     input_error(d.where + "/uv/source",
                 "the mesh has no UVs of its own: use planar, spherical or cylindrical");
   transform(mesh, d.scale, d.rotate_deg, d.translate);
-  generate_uvs(mesh, d.uv);
+  generate_uvs(mesh, uv);
 }
 
 // A glTF file: one object per triangle primitive with its material's base colour and sampler's
@@ -102,8 +115,8 @@ void gltf_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
     o.where = d.where;
     o.report = p.report;
     o.mesh = std::move(p.mesh);
-    place(d, o.mesh);
     o.texture = Texture(std::move(p.base_color), p.address);
+    place(d, o.mesh, o.texture.is_uniform());
     objects.push_back(std::move(o));
   }
 }
@@ -135,11 +148,22 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
       o.mesh = std::move(*shape_registry().create(d.mesh.shape));
       o.report.faces_read = o.mesh.face_count();
     }
-    if (d.uv.source == UvSource::file && !o.mesh.has_uvs())
+    // A mesh of vertex colours alone (no texture, no materials) renders its colours: the texture
+    // is a white constant, which any chart samples alike, so without UVs a planar one serves.
+    const bool colors_alone =
+        d.texture.from_mesh && o.mesh.has_colors() && o.mesh.materials.empty() && o.mesh.texture_file.empty();
+    UvSpec uv = d.uv;
+    if (colors_alone && uv.source == UvSource::file && !o.mesh.has_uvs()) uv.source = UvSource::planar;
+    if (uv.source == UvSource::file && !o.mesh.has_uvs())
       input_error(d.where + "/uv/source",
                   "the mesh has no UVs of its own: use planar, spherical or cylindrical");
     transform(o.mesh, d.scale, d.rotate_deg, d.translate);
-    generate_uvs(o.mesh, d.uv);
+    generate_uvs(o.mesh, uv);
+    if (colors_alone) {
+      o.texture = Texture(Image(64, 64, Rgba{1, 1, 1, 1}), d.address);
+      objects.push_back(std::move(o));
+      continue;
+    }
     if (d.texture.from_mesh && !o.mesh.texture_file.empty()) {
       if (!std::filesystem::exists(o.mesh.texture_file))
         input_error(o.mesh.material_where, "TextureFile '{}' does not exist", o.mesh.texture_file);
