@@ -295,6 +295,19 @@ class Examples(unittest.TestCase):
             self.assertLess(float(r[3].rstrip("%")), 0.1)  # % of the image painted past 4 px
         self.assertGreater(os.path.getsize(png), 10000)
 
+    def test_model_files(self):
+        # Five model files rendered alone (the montage of docs/scene-format.md), quick: each framed.
+        folder = tempfile.mkdtemp(prefix="splat-py-")
+        png = os.path.join(folder, "m.png")
+        out = self.run_example(os.path.join(ROOT, "examples/python/model_files.py"), folder, png, "--quick")
+        rows = [l.split(" | ") for l in out.splitlines() if l.startswith("| ") and "%" in l]
+        self.assertGreaterEqual(len(rows), 8)  # box, colored, part, strip (and the bunny) x 2 mappings
+        for r in rows:
+            share = float(r[2].rstrip("% |"))
+            self.assertGreater(share, 10, r)
+            self.assertLess(share, 70, r)
+        self.assertGreater(os.path.getsize(png), 10000)
+
     def test_boundary_study(self):
         png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "b.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/boundary_study.py"), scene("occlusion"), png)
