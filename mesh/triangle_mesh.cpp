@@ -82,6 +82,17 @@ MeshReport validate(TriangleMesh& mesh) {
   return r;
 }
 
+bool inward_wound(const TriangleMesh& mesh) {
+  // About the centroid of the vertices, so a mesh far from the origin keeps its digits.
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : mesh.positions) c += p;
+  if (!mesh.positions.empty()) c /= static_cast<double>(mesh.positions.size());
+  double volume = 0;
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    volume += (mesh.corner(f, 0) - c).dot((mesh.corner(f, 1) - c).cross(mesh.corner(f, 2) - c));
+  return volume < 0;
+}
+
 void compute_normals(TriangleMesh& mesh) {
   std::vector<Vec3> vn(mesh.positions.size(), Vec3::Zero());
   for (size_t f = 0; f < mesh.faces.size(); ++f) {

@@ -51,6 +51,11 @@ MeshReport validate(TriangleMesh& mesh);
 /// seen from outside it.
 bool is_closed(const TriangleMesh& mesh);
 
+/// True if a closed mesh's faces are wound inwards (clockwise seen from outside): its signed
+/// volume, sum p0 . (p1 x p2) / 6 over the faces, is negative. Such files are common (a mirrored
+/// export); the forward's culling of faces turned away then keeps the inside instead.
+bool inward_wound(const TriangleMesh& mesh);
+
 /// Area-weighted vertex normals written to every corner (for meshes without normals).
 void compute_normals(TriangleMesh& mesh);
 

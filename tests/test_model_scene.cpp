@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "helpers.hpp"
+#include "mesh/load.hpp"
 #include "mesh/shapes.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/model_scene.hpp"
@@ -158,6 +159,50 @@ TEST_CASE("a point-cloud model renders forward, and a model of no extent is refu
   CHECK(c["render"]["mapping"] == "forward");
   std::ofstream(d + "/flat.obj") << "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n";
   CHECK_THROWS_AS(model_scene_json(d + "/flat.obj", false), InputError);
+}
+
+TEST_CASE("a closed mesh wound inside out renders forward as it does wound outwards") {
+  // The torus with its UVs, once as made (outwards) and once with every face's winding turned.
+  const std::string d = test::temp_folder("model-scene-inward");
+  const TriangleMesh m = std::move(*shape_registry().create("torus:segments=[48,16]", "test"));
+  for (const bool inward : {false, true}) {
+    std::ofstream out(d + (inward ? "/in.obj" : "/out.obj"));
+    for (const Vec3& p : m.positions) out << fmt::format("v {} {} {}\n", p.x(), p.y(), p.z());
+    for (size_t f = 0; f < m.face_count(); ++f)
+      for (int k = 0; k < 3; ++k) out << fmt::format("vt {} {}\n", m.uvs[f][k].x(), m.uvs[f][k].y());
+    for (size_t f = 0; f < m.face_count(); ++f) {
+      const int a = static_cast<int>(3 * f) + 1;
+      const auto& v = m.faces[f];
+      if (inward)
+        out << fmt::format("f {}/{} {}/{} {}/{}\n", v[0] + 1, a, v[2] + 1, a + 2, v[1] + 1, a + 1);
+      else
+        out << fmt::format("f {}/{} {}/{} {}/{}\n", v[0] + 1, a, v[1] + 1, a + 1, v[2] + 1, a + 2);
+    }
+  }
+  CHECK(!inward_wound(load_mesh(d + "/out.obj")));
+  CHECK(inward_wound(load_mesh(d + "/in.obj")));
+  auto scene = [&](const char* file) {
+    return parse_scene_text(
+        fmt::format(R"({{"camera": {{"eye": [0, 2.0, 2.4], "target": [0, 0, 0], "width": 96,
+        "height": 96}}, "shading": {{"model": "none"}}, "objects": [{{"mesh": {{"file": "{}"}},
+        "texture": {{"procedural": "checker", "size": [128, 128]}}}}]}})",
+                    file),
+        d + "/s.json");
+  };
+  SceneRenderOptions o;
+  o.quiet = true;
+  const SceneRender out = render_scene(scene("out.obj"), Mapping::forward, o);
+  const SceneRender in = render_scene(scene("in.obj"), Mapping::forward, o);
+  double differ = 0;
+  size_t covered = 0;
+  for (size_t i = 0; i < out.color.pixel_count(); ++i) {
+    differ += std::abs(out.color.data()[i].r - in.color.data()[i].r);
+    covered += in.color.data()[i].a > 0;
+  }
+  differ /= out.color.pixel_count();
+  INFO("mean |outward - inward| " << differ);
+  CHECK(differ < 0.002);  // the same surface seen: culling by the winding kept the inside before
+  CHECK(covered > out.color.pixel_count() / 5);
 }
 
 TEST_SUITE_END();

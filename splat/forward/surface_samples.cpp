@@ -55,8 +55,9 @@ struct Job {
 // as back-facing. n . (eye - x) is the same at every point x of the face's plane (n is normal to
 // it), so the corners' values differ from a sample's only by rounding; the margin is far above
 // that, and a face within it (near edge-on, or at the near plane) is left to the per-sample tests.
-bool turned_away(const Camera& camera, const Vec3 (&p)[3]) {
-  const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+// A mesh wound inside out (inward_wound) has its faces' fronts on the other side.
+bool turned_away(const Camera& camera, const Vec3 (&p)[3], bool inside_out) {
+  const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]) * (inside_out ? -1.0 : 1.0);
   const Vec3& eye = camera.spec().eye;
   double reach = eye.norm();
   for (const Vec3& c : p) reach = std::max(reach, c.norm());
@@ -298,7 +299,7 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
 // p(u) = p0 + T (u - u0) between them, and its triangle on each level's lattice.
 struct FaceSampler {
   FaceSampler(const Camera& camera, const SceneObject& object, const SampleOptions& options, JobSamples& out,
-              SampleCounts& counts, bool cull_back_faces)
+              SampleCounts& counts, bool cull_back_faces, bool inside_out)
       : camera(camera),
         object(object),
         texture(object.texture),
@@ -308,6 +309,7 @@ struct FaceSampler {
         out(out),
         counts(counts),
         cull_back_faces(cull_back_faces),
+        inside_out(inside_out),
         mean(mean_level(object.texture)) {}
 
   // Sets the sampler to face f of an object sampled at levels up to `levels`, walked from
@@ -328,7 +330,7 @@ struct FaceSampler {
       const Vec2 d = u[(e + 1) % 3] - u[e];
       edge_normal[e] = Vec2(-d.y(), d.x()) * (orientation > 0 ? 1 : -1) / std::max(d.norm(), 1e-300);
     }
-    face_normal = (p[1] - p[0]).cross(p[2] - p[0]);
+    face_normal = (p[1] - p[0]).cross(p[2] - p[0]) * (inside_out ? -1.0 : 1.0);
     u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
     u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
     for (int l = finest; l <= std::max(start, finest); ++l) {
@@ -361,6 +363,7 @@ struct FaceSampler {
   JobSamples& out;
   SampleCounts& counts;
   bool cull_back_faces = true;  ///< only on closed meshes: an open one shows its back (inside)
+  bool inside_out = false;      ///< a closed mesh wound inwards: its faces' fronts face in
   double mean = 1e9;            ///< mean_level of the texture
 
   enum class Place { behind, off_screen, straddles_near, in_view };
@@ -823,6 +826,7 @@ struct SamplingPlan {
   std::vector<int> object_levels;  ///< each object's levels above level 0 (0: level 0 only)
   std::vector<int> band_levels;    ///< each object's level whose rows its large faces are cut in
   std::vector<char> closed;        ///< per object: a closed mesh, whose faces turned away are culled
+  std::vector<char> inside_out;    ///< per object: closed, and wound inwards (inward_wound)
   std::vector<char> turned;        ///< per face of every object: culled whole (turned_away)
   std::vector<int8_t> start;       ///< per face of every object: its start level (face_levels)
   std::vector<int8_t> finest;      ///< per face of every object: its finest level (face_levels)
@@ -849,7 +853,9 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const SceneObject& o = objects[oi];
     const bool closed = is_closed(o.mesh);
+    const bool inside_out = closed && inward_wound(o.mesh);
     plan.closed.push_back(closed);
+    plan.inside_out.push_back(inside_out);
     const std::vector<uint8_t> open =
         options.pyramid ? open_edges(o.mesh) : std::vector<uint8_t>(o.mesh.face_count(), 7);
     plan.open.insert(plan.open.end(), open.begin(), open.end());
@@ -858,7 +864,7 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
       tbb::parallel_for(tbb::blocked_range<size_t>(0, o.mesh.face_count(), 1024), [&](const auto& range) {
         for (size_t f = range.begin(); f != range.end(); ++f) {
           const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
-          plan.turned[base + f] = closed && turned_away(camera, p);
+          plan.turned[base + f] = closed && turned_away(camera, p, inside_out);
           if (plan.turned[base + f]) continue;
           const LevelRange r = face_levels(camera, o, f, options, top);
           plan.start[base + f] = static_cast<int8_t>(r.start),
@@ -984,7 +990,8 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
   counts.below_level0.assign(-kFinestLevel, 0);
   // One sampler for the job's faces, set anew for each: so its per-level lattice keeps its
   // buffer (a fresh vector for every face was a malloc per face).
-  FaceSampler s(camera, object, options, out, counts, plan.closed[job.object] != 0);
+  FaceSampler s(camera, object, options, out, counts, plan.closed[job.object] != 0,
+                plan.inside_out[job.object] != 0);
   for (size_t f = job.first_face; f < job.end_face; ++f) {
     const size_t before = counts.made;
     const size_t map_index = plan.map_base[job.object] + f;
