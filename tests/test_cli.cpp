@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -242,6 +243,37 @@ TEST_CASE("splat points samples a scene's mesh into a cloud that reads back whol
   CHECK(object.exit_code == 2);
   CHECK(object.err.find("has 1 object(s): 3 is not one") != std::string::npos);
   CHECK(!fs::exists(d + "/b.ply"));
+}
+
+TEST_CASE("a model file alone on the command line: render, scene, reference and study take it") {
+  const std::string d = test::temp_folder("cli-model");
+  // A tetrahedron with no UVs and no materials: splat's checker on spherical UVs, said on stderr.
+  {
+    std::ofstream obj(d + "/t.obj");
+    obj << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  }
+  const std::string small = " --set camera.width=64 --set camera.height=48";
+  const test::RunResult r = test::run_tool("render " + d + "/t.obj -o " + d + "/a.png" + small);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("t.obj: no UVs and no materials: a checker on spherical UVs") != std::string::npos);
+  fs::create_directories(d + "/scenes");
+  REQUIRE(test::run_tool("scene " + d + "/t.obj -o " + d + "/scenes/t.json").exit_code == 0);
+  const nlohmann::json scene = nlohmann::json::parse(test::read_file(d + "/scenes/t.json"));
+  CHECK(scene["objects"][0]["mesh"]["file"] == "../t.obj");
+  REQUIRE(test::run_tool("render " + d + "/scenes/t.json -o " + d + "/b.png" + small).exit_code == 0);
+  // The same pixels (the files' provenance names their own sources).
+  const Image a = read_image(d + "/a.png", ColorSpace::linear).image,
+              b = read_image(d + "/b.png", ColorSpace::linear).image;
+  REQUIRE(a.pixel_count() == b.pixel_count());
+  CHECK(std::memcmp(a.data(), b.data(), a.pixel_count() * sizeof(Rgba)) == 0);
+  size_t covered = 0;
+  for (size_t i = 0; i < a.pixel_count(); ++i) covered += a.data()[i].r > 0.01f || a.data()[i].b > 0.01f;
+  CHECK(covered > a.pixel_count() / 10);
+  CHECK(test::run_tool("reference " + d + "/t.obj --spp 1 -o " + d + "/r.exr" + small).exit_code == 0);
+  CHECK(test::run_tool("study boundary " + d + "/t.obj -o " + d + "/study" + small).exit_code == 0);
+  CHECK(fs::exists(d + "/study/summary.json"));
+  // Not a model: a scene subcommand's refusal.
+  CHECK(test::run_tool("scene " + d + "/a.png -o " + d + "/x.json").exit_code == 2);
 }
 
 TEST_SUITE_END();
