@@ -14,10 +14,10 @@
 namespace splat {
 
 struct GltfPart {
-  TriangleMesh mesh;  ///< world space; UVs v up, as everywhere in splat
-  Image base_color;   ///< linear RGBA; a 64 x 64 constant where the material has no texture
+  TriangleMesh mesh;                  ///< world space; UVs v up, as everywhere in splat
+  Image base_color;                   ///< linear RGBA; a 64 x 64 constant where the material has no texture
   Addressing address{Address::wrap};  ///< the sampler's wrapS, wrapT
-  std::string where;  ///< "x.gltf: mesh 0, primitive 1"
+  std::string where;                  ///< "x.gltf: mesh 0, primitive 1"
   MeshReport report;
 };
 

@@ -274,8 +274,8 @@ TEST_CASE("a forward render keeps only the planes asked for, with the same color
     size_t differ = 0, landed = 0, landed_uncounted = 0;
     for (size_t i = 0; i < a.weight.size(); ++i) {
       const Rgba &p = a.color.data()[i], &q = b.color.data()[i];
-      differ += std::memcmp(&p, &q, sizeof p) != 0 || std::bit_cast<uint32_t>(a.weight[i]) !=
-                                                          std::bit_cast<uint32_t>(b.weight[i]);
+      differ += std::memcmp(&p, &q, sizeof p) != 0 ||
+                std::bit_cast<uint32_t>(a.weight[i]) != std::bit_cast<uint32_t>(b.weight[i]);
       landed += b.landed[i];
       landed_uncounted += (b.landed[i] != 0) != (a.count[i] > 0);
     }

@@ -159,8 +159,9 @@ Command add_warp_command(CLI::App& app) {
          "forward jsinc: footprint (support cut across anisotropic footprints) or kernel (the whole box)")
       ->check(CLI::IsMember({"footprint", "kernel"}));
   sub->add_option("--filter", o->filter, "filter SPEC, e.g. jsinc:radius=3 (see --list-filters)");
-  sub->add_option("--address", o->address,
-                  "outside the input: border (black), clamp, wrap, mirror; or one for s, one for t: mirror,clamp");
+  sub->add_option(
+      "--address", o->address,
+      "outside the input: border (black), clamp, wrap, mirror; or one for s, one for t: mirror,clamp");
   sub->add_option("--colorspace", o->colorspace,
                   "auto (decode 8-bit sRGB, encode output alike), linear, srgb");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));

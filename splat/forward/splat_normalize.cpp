@@ -21,7 +21,8 @@ SplatResult Splatter::Impl::finish(const Rgba& background) {
       thread_local std::vector<float> scratch;
       scratch.resize(4 * static_cast<size_t>(width));
       unblock_row(reinterpret_cast<float*>(r.color.row(y)), width, 4, scratch.data());
-      if (o.sum_normal) unblock_row(r.normal[static_cast<size_t>(y) * width].data(), width, 3, scratch.data());
+      if (o.sum_normal)
+        unblock_row(r.normal[static_cast<size_t>(y) * width].data(), width, 3, scratch.data());
       for (int x = 0; x < width; ++x) {
         const size_t i = static_cast<size_t>(y) * width + x;
         const Rgba wc = r.color.at(x, y);

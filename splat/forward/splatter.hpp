@@ -91,12 +91,13 @@ struct SplatOptions {
 };
 
 struct SplatResult {
-  Image color;                        ///< per the normalization policy; alpha = coverage
-  std::vector<float> weight;          ///< sum w
-  std::vector<uint8_t> landed;        ///< 1 where a splat contributed (count > 0)
-  std::vector<uint32_t> count;        ///< with SplatOptions::count: splats that contributed
-  std::vector<Vec3f> normal;          ///< with sum_normal: normalized sum w n (0 where nothing landed)
-  std::vector<float> depth;  ///< with sum_depth: sum w d / sum w over splats with a depth plane; +inf elsewhere
+  Image color;                  ///< per the normalization policy; alpha = coverage
+  std::vector<float> weight;    ///< sum w
+  std::vector<uint8_t> landed;  ///< 1 where a splat contributed (count > 0)
+  std::vector<uint32_t> count;  ///< with SplatOptions::count: splats that contributed
+  std::vector<Vec3f> normal;    ///< with sum_normal: normalized sum w n (0 where nothing landed)
+  std::vector<float>
+      depth;  ///< with sum_depth: sum w d / sum w over splats with a depth plane; +inf elsewhere
   std::vector<uint8_t> guarded_mask;  ///< 1 where splats landed but |sum w| was too small to divide
   uint64_t kernel_evaluations = 0, guarded = 0, out_of_view = 0;
   uint64_t clipped = 0;      ///< splats whose support `footprint` clipped
