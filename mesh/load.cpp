@@ -127,6 +127,7 @@ void check_ply_header(const std::string& path) {
       return;
     }
     if (key == "format") {
+      if (format) input_error(where, "malformed PLY header: a second format line");
       std::string kind, version;
       words >> kind >> version;
       if (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian")
@@ -145,6 +146,8 @@ void check_ply_header(const std::string& path) {
           count > static_cast<long long>(std::filesystem::file_size(path)))  // each takes a byte at least
         input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
       if (words >> rest) input_error(where, "malformed PLY header: '{}' after the element's count", rest);
+      for (const Element& seen : elements)
+        if (seen.name == name) input_error(where, "malformed PLY header: a second '{}' element", name);
       element = true;
       elements.push_back({name, count, {}});
     } else if (key == "property") {

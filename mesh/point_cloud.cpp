@@ -105,6 +105,7 @@ PlyHeader read_ply_header(const std::string& path, std::istream& in) {
       return h;
     }
     if (key == "format") {
+      if (format) input_error(where, "a second format line");
       std::string kind, version;
       words >> kind >> version;
       if (kind == "ascii")
@@ -121,6 +122,8 @@ PlyHeader read_ply_header(const std::string& path, std::istream& in) {
       PlyElement e;
       if (!(words >> e.name >> e.count) || e.count < 0)
         input_error(where, "expected 'element NAME COUNT' with a count of 0 or more");
+      for (const PlyElement& seen : h.elements)
+        if (seen.name == e.name) input_error(where, "a second '{}' element", e.name);
       h.elements.push_back(e);
     } else if (key == "property") {
       if (h.elements.empty()) input_error(where, "a property before any element");
