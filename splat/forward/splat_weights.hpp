@@ -79,9 +79,9 @@ inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, i
   offset_weights(kernel, p, ds, dt, weight, n);
 }
 
-// sum w[m] for m < n, in double: four running sums (m mod 4), then (s0 + s1) + (s2 + s3). One
-// sum was a chain of dependent adds, four cycles each, on a clipped splat's 80-odd weights; a
-// float scale made from the double sum rounds alike either way but once in ~10^8 splats.
+// sum w[m] for m < n, in double: four running sums (m mod 4), then (s0 + s1) + (s2 + s3), so the
+// adds do not wait on one another. The float scale made from the double sum (clip_scale) rounds
+// alike for either order unless the sums straddle a float's rounding boundary.
 inline double lattice_sum(const float* w, int n) {
   double s[4] = {0, 0, 0, 0};
   int m = 0;

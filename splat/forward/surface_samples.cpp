@@ -959,8 +959,8 @@ void plan_waves(SamplingPlan& plan) {
   for (size_t ji = 0; ji < jobs.size(); ++ji) {
     // The samples of a job's faces on coarser levels are not known ahead, and their level-0
     // texels overstate them many times (ground-horizon: 16.8M texels, 0.86M samples): each such
-    // job counts as a quarter of a wave (an eighth let plane-zoneplate's waves hold 118k samples,
-    // 9 MB in each of the two waves in flight).
+    // job counts as a quarter of a wave: with two waves in flight, each holds its samples
+    // (docs/benchmarks.md has the measurement).
     const double job_samples = jobs[ji].samples + (jobs[ji].lod ? kWaveSamples / 4 : 0);
     if (ji > plan.wave_start.back() &&
         (samples + job_samples > kWaveSamples || ji - plan.wave_start.back() == kWaveJobs))
