@@ -82,8 +82,8 @@ TriangleMesh merged(const std::vector<GltfPart>& parts) {
 }
 
 // An object's mesh made ready: its UVs checked or generated, moved into the world.
-// A uniform texture (a glTF factor alone) reads alike through any chart: a mesh without UVs then
-// gets planar ones.
+// A uniform texture (a glTF factor alone, or the white of vertex colours alone) reads alike
+// through any chart: a mesh without UVs then gets planar ones.
 void place(const ObjectDesc& d, TriangleMesh& mesh, bool uniform_texture = false) {
   UvSpec uv = d.uv;
   if (uniform_texture && uv.source == UvSource::file && !mesh.has_uvs()) uv.source = UvSource::planar;
@@ -152,13 +152,7 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
     // is a white constant, which any chart samples alike, so without UVs a planar one serves.
     const bool colors_alone =
         d.texture.from_mesh && o.mesh.has_colors() && o.mesh.materials.empty() && o.mesh.texture_file.empty();
-    UvSpec uv = d.uv;
-    if (colors_alone && uv.source == UvSource::file && !o.mesh.has_uvs()) uv.source = UvSource::planar;
-    if (uv.source == UvSource::file && !o.mesh.has_uvs())
-      input_error(d.where + "/uv/source",
-                  "the mesh has no UVs of its own: use planar, spherical or cylindrical");
-    transform(o.mesh, d.scale, d.rotate_deg, d.translate);
-    generate_uvs(o.mesh, uv);
+    place(d, o.mesh, colors_alone);
     if (colors_alone) {
       o.texture = Texture(Image(64, 64, Rgba{1, 1, 1, 1}), d.address);
       objects.push_back(std::move(o));
