@@ -147,4 +147,34 @@ TEST_CASE("EWA weight is the normalized Gaussian of covariance (J J^T + I)/4") {
   CHECK(t.weight(ft, 0.7f, -0.4f) == doctest::Approx(tapered).epsilon(1e-3));
 }
 
+TEST_CASE(
+    "EWA weight of a thin ellipse along its major axis: the float conic's rounding below 0 reads as 0") {
+  // A surfel seen nearly edge-on: 20000 units per pixel along one axis, 0.5 across. Within 1000
+  // units of its center along the major axis q is below 0.01, while the conic's three float
+  // terms reach 3e5, rounded to 1/32: they cancel to a q within a few 1/32 of it, often below 0,
+  // where the table lookup stood before the table.
+  EwaKernel k{std::make_shared<GaussianTable>(2.0), 2.0, 0.0, true};
+  const double a = 0.2;
+  Mat2 r, j;
+  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  j = r * Vec2(20000, 0.5).asDiagonal() * r.transpose();
+  const auto fp = k.footprint(j);
+  const Mat2 v_inv = ewa_covariance(j).inverse();
+  const double peak = k.weight(fp, 0, 0);
+  int below_zero = 0;
+  double worst = 0;
+  for (int step = 1; step <= 200; ++step) {
+    const Vec2 du = 5.0 * step * Vec2(std::cos(a), std::sin(a));
+    const float ds = static_cast<float>(du.x()), dt = static_cast<float>(du.y());
+    below_zero += fp.q11 * ds * ds + 2 * fp.q12 * ds * dt + fp.q22 * dt * dt < 0;
+    const double q = du.dot(v_inv * du);
+    const double expected = (std::exp(-q / 2) - std::exp(-2.0)) / (1 - std::exp(-2.0)) * peak;
+    worst = std::max(worst, std::abs(k.weight(fp, ds, dt) - expected) / peak);
+  }
+  MESSAGE("float conic below 0 at " << below_zero << " of 200 offsets; worst error " << worst
+                                    << " of the peak");
+  CHECK(below_zero > 0);  // the case is met
+  CHECK(worst < 2e-2);    // q's rounding: 1/32 in q is 1.6% in exp(-q / 2)
+}
+
 TEST_SUITE_END();

@@ -12,6 +12,7 @@
 /// (at J = I the diagonal neighbours sit exactly on it), which the forward weight AOV shows.
 /// `max_aniso` > 0 clamps the ratio of the ellipse's axes by growing the minor one (off: 0).
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -28,9 +29,11 @@ class GaussianTable {
     m_table.resize(n);
     for (int i = 0; i < n; ++i) m_table[i] = static_cast<float>(std::exp(-0.5 * i / kPerUnit));
   }
+  /// q below 0 reads as 0: a conic's form is never negative, but summed in float for a thin
+  /// ellipse its three terms cancel to a few 1/32 below 0 near the centre (test_kernels.cpp).
   float operator()(float q) const {
     if (!(q < m_q_end)) return 0.0f;
-    float x = q * kPerUnit;
+    float x = std::max(q, 0.0f) * kPerUnit;
     int i = static_cast<int>(x);
     float f = x - static_cast<float>(i);
     return m_table[i] + f * (m_table[i + 1] - m_table[i]);
