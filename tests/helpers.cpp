@@ -6,9 +6,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -82,11 +84,23 @@ std::string read_file(const std::string& path) {
 }
 
 std::string temp_folder(const std::string& name) {
+  // Every folder made goes when the test program exits (a failing test's too: its outputs are
+  // named in its messages, and SPLAT_KEEP_TEST_FOLDERS=1 keeps them to look at).
+  struct Made {
+    std::vector<std::filesystem::path> folders;
+    ~Made() {
+      if (std::getenv("SPLAT_KEEP_TEST_FOLDERS")) return;
+      std::error_code ignored;
+      for (const auto& f : folders) std::filesystem::remove_all(f, ignored);
+    }
+  };
+  static Made made;
   static int counter = 0;
   auto dir = std::filesystem::temp_directory_path() /
              ("splat-test-" + std::to_string(::getpid()) + "-" + name + "-" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  made.folders.push_back(dir);
   return dir.string();
 }
 

@@ -62,7 +62,7 @@ RunResult run_tool(const std::string& args);
 /// The bytes of a file ("" if it cannot be read).
 std::string read_file(const std::string& path);
 
-/// A fresh empty folder under the system's temporary folder.
+/// A fresh empty folder under the system's temporary folder, removed when the program exits.
 std::string temp_folder(const std::string& name);
 
 }  // namespace splat::test

@@ -4,6 +4,7 @@ temporary folder, with PYTHONPATH set to build/python and SPLAT_EXE, SPLAT_SOURC
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -23,6 +24,13 @@ def scene(name):
     return os.path.join(ROOT, "scenes", name + ".json")
 
 
+def temp_folder(test):
+    """A fresh folder, removed when `test` ends."""
+    folder = tempfile.mkdtemp(prefix="splat-py-")
+    test.addCleanup(shutil.rmtree, folder, True)
+    return folder
+
+
 def cli(*args):
     r = subprocess.run([SPLAT, *args], capture_output=True, text=True)
     if r.returncode != 0:
@@ -32,7 +40,7 @@ def cli(*args):
 
 class RenderEqualsCli(unittest.TestCase):
     def setUp(self):
-        self.dir = tempfile.mkdtemp(prefix="splat-py-")
+        self.dir = temp_folder(self)
 
     def check_render(self, name, mapping, aovs):
         out = os.path.join(self.dir, name + "-" + mapping + ".exr")
@@ -79,7 +87,7 @@ class RenderEqualsCli(unittest.TestCase):
 
 class WarpEqualsCli(unittest.TestCase):
     def setUp(self):
-        self.dir = tempfile.mkdtemp(prefix="splat-py-")
+        self.dir = temp_folder(self)
         self.input = os.path.join(self.dir, "in.exr")
         cli("texture", "zoneplate:size=[128,96]", "-o", self.input)
         ch = splat.read_exr_channels(self.input)
@@ -137,7 +145,7 @@ class TableKernels(unittest.TestCase):
         self.assertLessEqual(float(np.abs(a["color"] - b["color"]).max()), 2e-3)
 
     def test_the_cli_reads_a_profile_file(self):
-        d = tempfile.mkdtemp(prefix="splat-py-")
+        d = temp_folder(self)
         r = np.linspace(0, 3, 3001)
         with open(os.path.join(d, "k.txt"), "w") as f:
             f.write("# Lanczos-3\n" + "\n".join(repr(float(v)) for v in np.sinc(r) * np.sinc(r / 3)) + "\n")
@@ -202,7 +210,7 @@ class ErrorsAndApi(unittest.TestCase):
         self.assertAlmostEqual(float(p["x"][-1]), 3.0, places=5)
 
     def test_reference_and_compare_give_the_cli_numbers(self):
-        d = tempfile.mkdtemp(prefix="splat-py-")
+        d = temp_folder(self)
         sets = sum((["--set", "{}={}".format(k, v)] for k, v in SMALL.items()), [])
         s = scene("occlusion")
         cli("reference", s, "--spp", "4", "-o", d + "/ref.exr", "--quiet", *sets)
@@ -243,12 +251,12 @@ class Examples(unittest.TestCase):
     def run_example(self, *args):
         env = dict(os.environ)
         r = subprocess.run([sys.executable, *args], capture_output=True, text=True, env=env,
-                           cwd=tempfile.mkdtemp(prefix="splat-py-"))
+                           cwd=temp_folder(self))
         self.assertEqual(r.returncode, 0, r.stderr)
         return r.stdout
 
     def test_kernel_experiment(self):
-        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "k.png")
+        png = os.path.join(temp_folder(self), "k.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/kernel_experiment.py"), png)
         rows = {tuple(l.split(" | ")[0:2]): l for l in out.splitlines() if l.startswith("| ")}
         self.assertIn(("| jsinc", "0"), rows)
@@ -261,7 +269,7 @@ class Examples(unittest.TestCase):
 
     def test_peer_gratings(self):
         # The two cases where the separable kernels lose cells, against oiiotool and ImageMagick.
-        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "g.png")
+        png = os.path.join(temp_folder(self), "g.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/peer_gratings.py"), "--quick", png)
         self.assertIn("jinc: 14 of 14 cells won", out)
         self.assertIn("jsinc-aniso: 11 of 14 cells won", out)
@@ -271,7 +279,7 @@ class Examples(unittest.TestCase):
 
     def test_scan_cloud(self):
         # A scan-like cloud with its own normals and point sizes, splatted through the module.
-        folder = tempfile.mkdtemp(prefix="splat-py-")
+        folder = temp_folder(self)
         ply = os.path.join(folder, "scan.ply")
         out = self.run_example(os.path.join(ROOT, "examples/python/scan_cloud.py"), ply, "20000")
         self.assertIn("20000 points", out)
@@ -286,7 +294,7 @@ class Examples(unittest.TestCase):
 
     def test_every_scale(self):
         # The magnification series, quick: a 16^2 and a 256^2 checker, forward against backward.
-        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "e.png")
+        png = os.path.join(temp_folder(self), "e.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/every_scale.py"), png, "--quick")
         rows = [l.split(" | ") for l in out.splitlines() if l.startswith("| 16^2") or l.startswith("| 256^2")]
         self.assertEqual(len(rows), 2)
@@ -297,7 +305,7 @@ class Examples(unittest.TestCase):
 
     def test_model_files(self):
         # Five model files rendered alone (the montage of docs/scene-format.md), quick: each framed.
-        folder = tempfile.mkdtemp(prefix="splat-py-")
+        folder = temp_folder(self)
         png = os.path.join(folder, "m.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/model_files.py"), folder, png, "--quick")
         rows = [l.split(" | ") for l in out.splitlines() if l.startswith("| ") and "%" in l]
@@ -309,7 +317,7 @@ class Examples(unittest.TestCase):
         self.assertGreater(os.path.getsize(png), 10000)
 
     def test_boundary_study(self):
-        png = os.path.join(tempfile.mkdtemp(prefix="splat-py-"), "b.png")
+        png = os.path.join(temp_folder(self), "b.png")
         out = self.run_example(os.path.join(ROOT, "examples/python/boundary_study.py"), scene("occlusion"), png)
         psnr = {l.split()[0]: [float(w) for w in l.replace("dB,", "").split() if w.replace(".", "").isdigit()]
                 for l in out.splitlines() if "PSNR" in l}
