@@ -260,6 +260,29 @@ TEST_CASE("damaged files of each format are one InputError naming the file") {
   }
 }
 
+TEST_CASE("an EXR attribute claiming more bytes than the file holds is refused before OpenEXR allocates it") {
+  // The fuzzer's find (tests/fuzz/corpus/image): 277 bytes whose 'capDate' string says 1.9 GB;
+  // OpenEXR took 2 GB and 10 s to fail on it.
+  const std::string path =
+      std::string(SPLAT_SOURCE_DIR) + "/tests/fuzz/corpus/image/regress-exr-attribute-size";
+  std::string message;
+  try {
+    (void)read_image(path, ColorSpace::automatic);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  CHECK(message == path +
+                       ": cannot read image: OpenEXR header attribute 'capDate' (string) claims 1879048211 "
+                       "bytes, the file has 250 left");
+  // A good file's attributes pass: splat's own EXR, its metadata read back.
+  const std::string d = test::temp_folder("formats-exr-attributes");
+  WriteOptions wo;
+  wo.metadata = {{"splat:note", std::string(1000, 'x')}};
+  write_image(d + "/a.exr", test::noise_image(8, 8, 1), wo);
+  CHECK(read_metadata(d + "/a.exr", "splat:note") == std::string(1000, 'x'));
+  CHECK(read_image(d + "/a.exr", ColorSpace::automatic).image.width() == 8);
+}
+
 TEST_CASE("text drawn with FreeType has OpenImageIO render_text's pixels and text_size's box") {
   const Font font("DejaVuSans");
   const std::string text = "Pacific Graphics 2002";

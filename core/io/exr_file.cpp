@@ -9,6 +9,8 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 
+#include <cstdint>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -43,11 +45,55 @@ std::vector<std::string> color_channels(const Imf::ChannelList& list) {
   return names;
 }
 
+// Refuses a header whose attributes claim more bytes than the file holds: OpenEXR allocates an
+// attribute's value at its stated size before reading it, so a 277-byte file whose string
+// attribute said 1.9 GB took 2 GB and 10 s to fail (found by fuzzing). The header is walked as
+// the format lays it out: magic, version, then per part attributes of name and type (each
+// ending in a zero byte, at most 255 bytes), a 4-byte size and the value; a part's list ends in
+// an empty name, a multi-part file's parts in an empty header.
+void check_attribute_sizes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return;  // OpenEXR names the problem
+  const std::streamoff file_size = in.tellg();
+  in.seekg(4);
+  uint32_t version = 0;
+  if (!in.read(reinterpret_cast<char*>(&version), 4)) return;
+  const bool multipart = version & 0x1000;
+  auto read_name = [&](std::string& name) {
+    name.clear();
+    for (char c; in.get(c);) {
+      if (c == 0) return true;
+      if (name.size() == 255) return false;
+      name += c;
+    }
+    return false;
+  };
+  std::string name, type;
+  for (;;) {
+    for (;;) {
+      if (!read_name(name)) return;  // OpenEXR names the problem
+      if (name.empty()) break;
+      int32_t size = 0;
+      if (!read_name(type) || !in.read(reinterpret_cast<char*>(&size), 4)) return;
+      const std::streamoff left = file_size - in.tellg();
+      if (size < 0 || size > left)
+        input_error(path,
+                    "cannot read image: OpenEXR header attribute '{}' ({}) claims {} bytes, the file has {} "
+                    "left",
+                    name, type, size, left);
+      in.seekg(size, std::ios::cur);
+    }
+    if (!multipart) return;
+    if (in.peek() == 0) return;  // the empty header that ends the parts
+  }
+}
+
 }  // namespace
 
 std::optional<FilePixels> read_exr(const std::string& path) {
   use_all_cores();
   try {
+    check_attribute_sizes(path);
     Imf::InputFile in(path.c_str());
     const Imf::Header& header = in.header();
     const Imath::Box2i window = header.dataWindow();
@@ -85,6 +131,7 @@ std::optional<FilePixels> read_exr(const std::string& path) {
 
 std::optional<std::string> read_exr_attribute(const std::string& path, const std::string& name) {
   try {
+    check_attribute_sizes(path);
     Imf::InputFile in(path.c_str());
     const auto* a = in.header().findTypedAttribute<Imf::StringAttribute>(name);
     return a ? a->value() : std::string();
