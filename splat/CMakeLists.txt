@@ -1,11 +1,12 @@
 # splat/: the renderers over core/ and mesh/, one library a folder, in the order data flows:
-# scene -> backward, forward -> render, reference -> studies -> app (the tool).
+# scene -> backward, forward -> render, reference -> studies -> bench, app (the tool).
 add_subdirectory(scene)
 add_subdirectory(backward)
 add_subdirectory(forward)
 add_subdirectory(render)
 add_subdirectory(reference)
 add_subdirectory(studies)
+add_subdirectory(bench)
 add_subdirectory(app)
 
 # splat::splat: every library, for projects that find_package(splat) (and the tests).

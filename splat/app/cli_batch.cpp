@@ -101,4 +101,6 @@ Command add_batch_command(CLI::App& app) {
   return [o] { return run_batch(*o); };
 }
 
+const CommandRegistration registered_batch{80, add_batch_command};
+
 }  // namespace splat

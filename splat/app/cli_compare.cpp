@@ -142,4 +142,6 @@ Command add_compare_command(CLI::App& app) {
   return [o] { return run_compare(*o); };
 }
 
+const CommandRegistration registered_compare{50, add_compare_command};
+
 }  // namespace splat

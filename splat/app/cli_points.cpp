@@ -48,4 +48,6 @@ Command add_points_command(CLI::App& app) {
   return [o] { return run_points(*o); };
 }
 
+const CommandRegistration registered_points{90, add_points_command};
+
 }  // namespace splat

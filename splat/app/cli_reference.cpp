@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/image_io.hpp"
+#include "core/pixel_window.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/app/warp_options.hpp"
 #include "splat/reference/reference.hpp"
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct ReferenceCliOptions {
-  std::string input, output = "reference.exr", pixel = "gaussian", recon = "catmull-rom", stats_json;
+  std::string input, output = "reference.exr", pixel = "gaussian", recon = "catmull-rom", stats_json, window;
   std::vector<std::string> sets;
   WarpOptions warp;
   int spp = 16, threads = 0;
@@ -44,6 +45,8 @@ int run_reference(ReferenceCliOptions o) {
   if (fs::path(o.input).extension() != ".json" && !is_model_file(o.input)) {
     // A warp: the same job as `splat warp` with the reference as its filter.
     if (!o.sets.empty()) usage_error("--set", "--set applies to scene files, not to warps of '{}'", o.input);
+    if (!o.window.empty())
+      usage_error("--window", "--window applies to scene files, not to warps of '{}'", o.input);
     o.warp.input = o.input;
     o.warp.output = o.output;
     o.warp.filter = fmt::format("supersample:n={},pixel={},recon={}", o.spp, o.pixel, o.recon);
@@ -55,6 +58,7 @@ int run_reference(ReferenceCliOptions o) {
     usage_error("--homography", "--homography, --corners and --size are for warps; '{}' is a scene", o.input);
 
   const Scene scene = load_scene(o.input, o.sets);
+  if (!o.window.empty()) ro.window = parse_pixel_window(o.window, "--window");
   ReferenceRender r = render_reference(scene, ro);
   WriteOptions wo;
   wo.metadata = {{"splat:scene", o.input},
@@ -105,6 +109,7 @@ Command add_reference_command(CLI::App& app) {
   sub->add_option("--pixel", o->pixel, "pixel filter: gaussian (sigma 1/2 px), lanczos3, box");
   sub->add_option("--recon", o->recon, "texture reconstruction: catmull-rom, lanczos4");
   sub->add_option("--set", o->sets, "PATH=VALUE: override one scene value");
+  sub->add_option("--window", o->window, "x0,y0,x1,y1: only pixels [x0, x1) x [y0, y1) of a scene's image");
   sub->add_option("--homography", o->warp.homography, "warp: \"h11 ... h33\", output -> input");
   sub->add_option("--corners", o->warp.corners, "warp: output positions of the input's TL, TR, BR, BL");
   sub->add_option("--size", o->warp.size, "warp: output size WxH (default: the input's)");
@@ -117,5 +122,7 @@ Command add_reference_command(CLI::App& app) {
   sub->add_flag("--quiet", o->quiet, "no progress line");
   return [o] { return run_reference(*o); };
 }
+
+const CommandRegistration registered_reference{40, add_reference_command};
 
 }  // namespace splat

@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/image_io.hpp"
+#include "core/pixel_window.hpp"
 #include "mesh/camera.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/render/aov_images.hpp"
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct RenderCliOptions {
-  std::string scene, scene_from, output = "render.png", mapping, filter, aov, stats_json;
+  std::string scene, scene_from, output = "render.png", mapping, filter, aov, stats_json, window;
   std::vector<std::string> sets;
   int threads = 0;
   bool quiet = false;
@@ -85,6 +86,13 @@ void add_provenance(const SceneSource& src, const Scene& scene, const SceneRende
                  {"splat:filter", r.stats["filter"].get<std::string>()},
                  {"splat:normalization", scene.render.normalization},
                  {"splat:visibility", scene.render.visibility}};
+  if (r.stats.contains("window")) {
+    const auto& w = r.stats["window"];
+    wo.metadata.emplace_back("splat:window", fmt::format("{},{},{},{}", w[0].get<int>(), w[1].get<int>(),
+                                                         w[2].get<int>(), w[3].get<int>()));
+    wo.metadata.emplace_back("splat:image_size",
+                             fmt::format("{}x{}", scene.camera.width, scene.camera.height));
+  }
   const Camera camera(scene.camera, scene.file + ":/camera");
   Eigen::Matrix4d world_to_camera = Eigen::Matrix4d::Identity();
   for (int c = 0; c < 3; ++c)
@@ -118,6 +126,7 @@ int run_render(const RenderCliOptions& o) {
   ro.threads = o.threads;
   ro.quiet = o.quiet;
   ro.planes = planes_for_aovs(aovs);
+  if (!o.window.empty()) ro.window = parse_pixel_window(o.window, "--window");
   SceneRender r = render_scene(scene, ro);
 
   Stopwatch writing;
@@ -160,10 +169,15 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--set", o->sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
   sub->add_option("--aov", o->aov,
                   "extra outputs: depth,normal,alpha; forward also weight,leakage,count,guarded");
+  sub->add_option("--window", o->window,
+                  "x0,y0,x1,y1: render only pixels [x0, x1) x [y0, y1) of the camera's image, the same "
+                  "bytes as those pixels of the whole render");
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   sub->add_option("--stats-json", o->stats_json, "write timings and counters to this JSON file");
   sub->add_flag("--quiet", o->quiet, "no progress line");
   return [o] { return run_render(*o); };
 }
+
+const CommandRegistration registered_render{10, add_render_command};
 
 }  // namespace splat

@@ -45,4 +45,6 @@ Command add_scene_command(CLI::App& app) {
   return [o] { return run_scene(*o); };
 }
 
+const CommandRegistration registered_scene{100, add_scene_command};
+
 }  // namespace splat

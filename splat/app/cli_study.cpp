@@ -130,4 +130,6 @@ Command add_study_command(CLI::App& app) {
   };
 }
 
+const CommandRegistration registered_study{60, add_study_command};
+
 }  // namespace splat

@@ -46,4 +46,6 @@ Command add_texture_command(CLI::App& app) {
   return [o] { return run_texture(*o); };
 }
 
+const CommandRegistration registered_texture{30, add_texture_command};
+
 }  // namespace splat

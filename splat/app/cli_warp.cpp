@@ -171,4 +171,6 @@ Command add_warp_command(CLI::App& app) {
   return [o] { return run_warp(*o); };
 }
 
+const CommandRegistration registered_warp{20, add_warp_command};
+
 }  // namespace splat

@@ -1,6 +1,7 @@
 #pragma once
-/// The tool's subcommands. Each `add_*` registers its options on the app and returns the function
-/// that runs it once the command line has been parsed; that function returns the exit code.
+/// The tool's subcommands, each in a file of its own that registers it (CommandRegistration), and
+/// the command line that runs them: the executable's main(), `splat batch` and the Python
+/// module's run() call run_command_line.
 
 #include <functional>
 #include <string>
@@ -11,17 +12,18 @@
 namespace splat {
 
 using Command = std::function<int()>;
+/// Registers a subcommand's options on the app and returns the function that runs it.
+using CommandAdder = Command (*)(CLI::App& app);
 
-Command add_warp_command(CLI::App& app);
-Command add_texture_command(CLI::App& app);
-Command add_bench_command(CLI::App& app);
-Command add_render_command(CLI::App& app);
-Command add_reference_command(CLI::App& app);
-Command add_compare_command(CLI::App& app);
-Command add_study_command(CLI::App& app);
-Command add_batch_command(CLI::App& app);
-Command add_points_command(CLI::App& app);
-Command add_scene_command(CLI::App& app);
+/// Each subcommand's file registers itself with one of these at namespace scope, e.g.
+///   const CommandRegistration registered{10, add_render_command};
+/// and run_command_line adds every registered subcommand in `order` (their order in --help).
+struct CommandRegistration {
+  CommandRegistration(int order, CommandAdder add);
+};
+
+/// The registered subcommands' adders, by order.
+std::vector<CommandAdder> registered_commands();
 
 /// A command's exit code and, when it failed, its one-line error (without "splat: ").
 struct CommandResult {

@@ -1,123 +1,13 @@
 /// splat: forward and backward texture mapping with Jacobian-scaled filters.
 /// Errors are one line on stderr; exit code 1 for bad input, 2 for bad usage. The command line is
-/// parsed and run by run_command_line, which `splat batch` calls once a job in one process.
+/// parsed and run by run_command_line (command_line.cpp), which `splat batch` calls once a job.
 
 #include <cstdio>
-#include <iostream>
-#include <sstream>
+#include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
-#include "core/error.hpp"
 #include "core/files.hpp"
-#include "core/filter_registry.hpp"
-#include "core/suggest.hpp"
 #include "splat/app/commands.hpp"
-#include "splat/version.hpp"
-
-namespace {
-
-// For an argument CLI11 did not expect (a misspelt subcommand or option): the nearest name the
-// command line has at that point, as ", did you mean '...'?" (core/suggest.hpp).
-std::string suggestion(CLI::App& app, const CLI::ParseError& e) {
-  const std::string what = e.what();
-  const std::string marker = "not expected: ";
-  const size_t at = what.find(marker);
-  if (at == std::string::npos) return "";
-  CLI::App* scope = &app;
-  for (CLI::App* sub : app.get_subcommands({}))
-    if (sub->parsed()) scope = sub;
-  for (CLI::App* sub : scope->get_subcommands({}))  // a study's own subcommands
-    if (sub->parsed()) scope = sub;
-  std::vector<std::string> options, subcommands;
-  for (const CLI::Option* o : scope->get_options())
-    for (const std::string& n : o->get_lnames()) options.push_back("--" + n);
-  for (const CLI::App* sub : scope->get_subcommands({})) subcommands.push_back(sub->get_name());
-  // CLI11 lists the unexpected arguments (in no useful order): the first that is near a name.
-  std::istringstream words(what.substr(at + marker.size()));
-  for (std::string word; words >> word;) {
-    if (const size_t eq = word.find('='); eq != std::string::npos) word.resize(eq);
-    const std::string s = splat::did_you_mean(word, word.rfind("-", 0) == 0 ? options : subcommands);
-    if (!s.empty()) return s;
-  }
-  return "";
-}
-
-}  // namespace
-
-namespace splat {
-
-CommandResult run_command_line(const std::vector<std::string>& args) {
-  CLI::App app{
-      "splat: texture mapping by forward splatting and backward resampling with Jacobian-scaled filters"};
-  app.require_subcommand(0, 1);
-  // Every option's --help line shows its default (the value it holds before parsing).
-  app.option_defaults()->always_capture_default();
-  app.set_version_flag("--version", "splat " + std::string(splat::version()));
-  bool list_filters = false;
-  app.add_flag("--list-filters", list_filters, "list the filters with their parameters and defaults");
-  bool filter_table = false;
-  app.add_flag("--filter-table", filter_table, "the same as the Markdown table of docs/filters.md");
-
-  std::vector<std::pair<CLI::App*, splat::Command>> commands;
-  auto add = [&](splat::Command (*adder)(CLI::App&)) {
-    const size_t before = app.get_subcommands({}).size();
-    splat::Command run = adder(app);
-    commands.emplace_back(app.get_subcommands({})[before], std::move(run));
-  };
-  add(splat::add_render_command);
-  add(splat::add_warp_command);
-  add(splat::add_texture_command);
-  add(splat::add_reference_command);
-  add(splat::add_compare_command);
-  add(splat::add_study_command);
-  add(splat::add_bench_command);
-  add(splat::add_batch_command);
-  add(splat::add_points_command);
-  add(splat::add_scene_command);
-
-  // CLI11 takes the arguments last first.
-  std::vector<std::string> reversed(args.rbegin(), args.rend());
-  try {
-    app.parse(reversed);
-  } catch (const CLI::CallForHelp& e) {
-    return {app.exit(e), ""};
-  } catch (const CLI::CallForAllHelp& e) {
-    return {app.exit(e), ""};
-  } catch (const CLI::CallForVersion& e) {
-    return {app.exit(e), ""};
-  } catch (const CLI::ParseError& e) {
-    return {2, fmt::format("{}{} (see --help)", e.what(), suggestion(app, e))};
-  }
-
-  try {
-    if (list_filters) {
-      std::cout << splat::filter_registry().describe();
-      return {0, ""};
-    }
-    if (filter_table) {
-      std::cout << splat::filter_table_markdown();
-      return {0, ""};
-    }
-    for (auto& [sub, run] : commands)
-      if (sub->parsed()) return {run(), ""};
-    std::cout << app.help();
-    return {2, ""};
-  } catch (const splat::UsageError& e) {
-    return {2, e.what()};
-  } catch (const splat::InputError& e) {
-    return {1, e.what()};
-  } catch (const std::bad_alloc&) {
-    return {1, "out of memory"};
-  } catch (const std::exception& e) {
-    // Nothing should reach here (bad input is an InputError where it is found); if something
-    // does, it is still one line and exit 1, never a crash.
-    return {1, e.what()};
-  }
-}
-
-}  // namespace splat
 
 int main(int argc, char** argv) {
   splat::remove_temporaries_on_signals();

@@ -1,4 +1,4 @@
-#include "splat/app/bench_render.hpp"
+#include "splat/bench/bench_render.hpp"
 
 #include <algorithm>
 #include <cmath>

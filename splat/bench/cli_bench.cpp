@@ -22,9 +22,9 @@
 #include "core/image_io.hpp"
 #include "core/metrics.hpp"
 #include "core/procedural.hpp"
-#include "splat/app/bench_render.hpp"
-#include "splat/app/bench_start.hpp"
 #include "splat/app/commands.hpp"
+#include "splat/bench/bench_render.hpp"
+#include "splat/bench/bench_start.hpp"
 
 namespace splat {
 
@@ -216,5 +216,7 @@ Command add_bench_command(CLI::App& app) {
     return code >= 0 ? code : start();
   };
 }
+
+const CommandRegistration registered_bench{70, add_bench_command};
 
 }  // namespace splat

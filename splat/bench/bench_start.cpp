@@ -1,4 +1,4 @@
-#include "splat/app/bench_start.hpp"
+#include "splat/bench/bench_start.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
