@@ -3,7 +3,7 @@
 splat_add_library(splat_core
   params.cpp color.cpp image.cpp image_io.cpp texture.cpp kernel1d.cpp footprint.cpp homography.cpp
   cpu_dispatch.cpp sinc_batch.cpp block_sum.cpp filter.cpp filter_registry.cpp procedural.cpp metrics.cpp
-  grating.cpp files.cpp ssim.cpp suggest.cpp distance.cpp boundary.cpp comparison.cpp
+  grating.cpp files.cpp pixel_window.cpp ssim.cpp suggest.cpp distance.cpp boundary.cpp comparison.cpp
   filters/trilinear.cpp filters/oiio_texture.cpp filters/supersample.cpp filters/kernel_table.cpp filters/kernel_jinc.cpp text.cpp
   io/file_pixels.cpp io/png_file.cpp io/jpeg_file.cpp io/tiff_file.cpp io/exr_file.cpp io/oiio_module.cpp)
 target_link_libraries(splat_core PUBLIC Eigen3::Eigen TBB::tbb fmt::fmt nlohmann_json::nlohmann_json

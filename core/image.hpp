@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/huge_pages.hpp"
+#include "core/pixel_window.hpp"
 
 namespace splat {
 
@@ -48,6 +49,12 @@ class Image {
   const Rgba* data() const { return m_pixels.data(); }
   Rgba* row(int y) { return m_pixels.data() + static_cast<size_t>(y) * m_width; }
   const Rgba* row(int y) const { return m_pixels.data() + static_cast<size_t>(y) * m_width; }
+  /// The window's pixels as an image of its size (the window lies inside this image).
+  Image cropped(const PixelWindow& w) const {
+    Image out(w.width(), w.height(), Uninitialized{});
+    for (int y = w.y0; y < w.y1; ++y) std::copy_n(row(y) + w.x0, w.width(), out.row(y - w.y0));
+    return out;
+  }
 
   std::string to_string() const;
   /// Gives up the pixels (the image is left empty), to move them without a copy.

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/linalg.hpp"
+#include "core/pixel_window.hpp"
 
 namespace splat {
 
@@ -42,6 +43,10 @@ class Camera {
   /// the result sees what position (x + 1/2 + offset.x, y + 1/2 + offset.y) of this one sees.
   /// The reference's stratified passes (docs/design.md section 7) rasterize through these.
   Camera shifted(const Vec2& offset) const;
+  /// `w`, or the whole image where `w` is empty.
+  PixelWindow window_or_whole(const PixelWindow& w) const {
+    return w.empty() ? PixelWindow{0, 0, width(), height()} : w;
+  }
 
  private:
   CameraSpec m_spec;

@@ -122,7 +122,8 @@ uint64_t count_covered_pixels_in(const Vec2& a, const Vec2& b, const Vec2& c, in
 }
 
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,
-                  int threads) {
+                  int threads, const PixelWindow& window) {
+  const PixelWindow win = camera.window_or_whole(window);
   GBuffer g;
   g.width = camera.width();
   g.height = camera.height();
@@ -211,8 +212,8 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   constexpr int kBand = 16;
   const int bands = (g.height + kBand - 1) / kBand;
   auto band_range = [&](const Setup& su) {  // the bands [b0, b1] its rows meet (b0 > b1: none)
-    if (su.y1 < 0 || su.y0 >= g.height) return std::pair{1, 0};
-    return std::pair{std::max(su.y0, 0) / kBand, std::min(su.y1, g.height - 1) / kBand};
+    if (su.y1 < win.y0 || su.y0 >= win.y1) return std::pair{1, 0};
+    return std::pair{std::max(su.y0, win.y0) / kBand, std::min(su.y1, win.y1 - 1) / kBand};
   };
   std::vector<uint32_t> band_start(bands + 1, 0), band_faces;
   for (int32_t k : drawn) {
@@ -231,14 +232,15 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   }
   in_arena(threads, [&] {
     tbb::parallel_for(0, bands, [&](int band) {
-      const int y_min = band * kBand, y_max = std::min(g.height, y_min + kBand);
+      const int y_min = std::max(win.y0, band * kBand), y_max = std::min(win.y1, band * kBand + kBand);
+      if (y_min >= y_max) return;
       for (uint32_t n = band_start[band]; n < band_start[band + 1]; ++n) {
         const uint32_t id = band_faces[n];
         const Setup& su = setups[drawn[id]];
         const Mat3& inv = g.faces[id].screen_to_bary;
         auto fixed = [&](int c) { return Fixed{su.fx[c], su.fy[c]}; };
         for (int k = 1; k + 1 < su.n; ++k)
-          fill_triangle(fixed(0), fixed(k), fixed(k + 1), 0, y_min, g.width, y_max, [&](int px, int py) {
+          fill_triangle(fixed(0), fixed(k), fixed(k + 1), win.x0, y_min, win.x1, y_max, [&](int px, int py) {
             const Vec3 mu = inv * Vec3(px + 0.5, py + 0.5, 1);
             const double sum = mu.sum();
             if (!(sum > 0)) return;

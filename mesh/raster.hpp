@@ -75,8 +75,11 @@ class LatticeTriangle {
 
 /// Rasterizes every face of every object (in world space) in order; ties keep the first.
 /// Faces are set up in parallel, then filled band by band of rows; every pixel sees the faces
-/// in their order, so the result is identical for any thread count (0: all cores).
+/// in their order, so the result is identical for any thread count (0: all cores). With a
+/// `window`, only its pixels are filled (the buffer keeps the whole image's size, nothing seen
+/// elsewhere), each as the whole image's raster fills it: faces are clipped to the image, not
+/// the window, so their fixed-point edges are the same.
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,
-                  int threads = 0);
+                  int threads = 0, const PixelWindow& window = {});
 
 }  // namespace splat

@@ -19,8 +19,9 @@ SurfelRaster empty_surfel_raster(const Camera& camera) {
 }
 
 void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t object, SurfelRaster& raster,
-                       int threads) {
-  const int w = raster.width, h = raster.height;
+                       int threads, const PixelWindow& window) {
+  const int w = raster.width;
+  const PixelWindow win = camera.window_or_whole(window);
   const Mat3 k = camera.k(), k_inv = k.inverse();
   const double near = camera.spec().near;
   // Each disc's screen box, in camera space, computed once (in parallel), then the rows: each row
@@ -51,19 +52,19 @@ void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t ob
     d = {c,
          n.normalized(),
          r,
-         std::max(0, static_cast<int>(std::floor(x0 - 0.5))),
-         std::max(0, static_cast<int>(std::floor(y0 - 0.5))),
-         std::min(w - 1, static_cast<int>(std::ceil(x1))),
-         std::min(h - 1, static_cast<int>(std::ceil(y1)))};
+         std::max(win.x0, static_cast<int>(std::floor(x0 - 0.5))),
+         std::max(win.y0, static_cast<int>(std::floor(y0 - 0.5))),
+         std::min(win.x1 - 1, static_cast<int>(std::ceil(x1))),
+         std::min(win.y1 - 1, static_cast<int>(std::ceil(y1)))};
     keep[i] = d.x0 <= d.x1 && d.y0 <= d.y1;
   });
   // Rows in parallel: each disc's rows are visited by the tasks holding them, discs in order.
-  std::vector<std::vector<uint32_t>> by_row(h);
+  std::vector<std::vector<uint32_t>> by_row(raster.height);
   for (size_t i = 0; i < cloud.size(); ++i)
     if (keep[i])
       for (int y = discs[i].y0; y <= discs[i].y1; ++y) by_row[y].push_back(static_cast<uint32_t>(i));
   auto rows = [&] {
-    tbb::parallel_for(0, h, [&](int y) {
+    tbb::parallel_for(win.y0, win.y1, [&](int y) {
       for (uint32_t i : by_row[y]) {
         const Disc& d = discs[i];
         for (int x = d.x0; x <= d.x1; ++x) {
@@ -89,13 +90,13 @@ void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t ob
   }
 }
 
-SurfelRaster rasterize_clouds(const Camera& camera, const std::vector<const PointCloud*>& clouds,
-                              int threads) {
+SurfelRaster rasterize_clouds(const Camera& camera, const std::vector<const PointCloud*>& clouds, int threads,
+                              const PixelWindow& window) {
   SurfelRaster r;
   for (size_t o = 0; o < clouds.size(); ++o) {
     if (!clouds[o]) continue;
     if (r.depth.empty()) r = empty_surfel_raster(camera);
-    rasterize_surfels(camera, *clouds[o], static_cast<int32_t>(o), r, threads);
+    rasterize_surfels(camera, *clouds[o], static_cast<int32_t>(o), r, threads, window);
   }
   return r;
 }

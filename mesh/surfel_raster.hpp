@@ -24,13 +24,14 @@ SurfelRaster empty_surfel_raster(const Camera& camera);
 
 /// Adds the cloud's discs (tagged `object`) to the raster, a nearer hit replacing a farther one;
 /// at equal depth the earlier object and surfel stay, so the raster is the same for any order of
-/// rows. Discs facing away or reaching behind the near plane are left out.
+/// rows. Discs facing away or reaching behind the near plane are left out. With a `window`,
+/// only its pixels are hit (rasterize's windows, raster.hpp).
 void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t object, SurfelRaster& raster,
-                       int threads = 0);
+                       int threads = 0, const PixelWindow& window = {});
 
 /// Every cloud of `clouds` (pointers, null for an object that is none), tagged by its index;
 /// an empty raster (no pixels) if there is none.
 SurfelRaster rasterize_clouds(const Camera& camera, const std::vector<const PointCloud*>& clouds,
-                              int threads = 0);
+                              int threads = 0, const PixelWindow& window = {});
 
 }  // namespace splat

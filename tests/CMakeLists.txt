@@ -8,7 +8,7 @@ set(SPLAT_UNIT_TESTS
   test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_jinc.cpp test_point_cloud.cpp test_mesh.cpp test_raster.cpp
   test_scene.cpp test_forward.cpp test_forward_render.cpp test_metrics.cpp test_reference.cpp
   test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp test_polygons.cpp test_materials.cpp test_gltf.cpp test_model_scene.cpp test_vertex_colors.cpp
-  test_level_of_detail.cpp test_every_scale.cpp)
+  test_level_of_detail.cpp test_every_scale.cpp test_window.cpp)
 set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp test_oiio_module.cpp
   test_batch_jobs.cpp)
 
@@ -44,7 +44,7 @@ endforeach()
 # (not the repository's root, whose splat/ folder would import as an empty namespace package
 # ahead of nothing else), with build/python on PYTHONPATH.
 if(SPLAT_PYTHON)
-  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples)
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples Windows Distributed)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT

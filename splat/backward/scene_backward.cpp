@@ -18,7 +18,7 @@ namespace splat {
 SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& options) {
   require_meshes_only(scene, "backward mapping");
   Stopwatch total;
-  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads, options.window);
   const Camera& camera = prepared.camera;
   const std::vector<SceneObject>& objects = prepared.objects;
   const std::vector<const TriangleMesh*>& meshes = prepared.meshes;

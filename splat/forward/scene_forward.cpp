@@ -140,7 +140,7 @@ nlohmann::json object_sample_stats(const std::vector<SceneObject>& objects,
 
 SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
-  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads);
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads, options.window);
   const Camera& camera = prepared.camera;
   const Filter& filter = *prepared.filter;
   require_splattable(filter, prepared.filter_spec, prepared.filter_where);
@@ -157,12 +157,15 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   so.sum_normal = options.planes.normal || shaded;
   so.sum_depth = options.planes.depth;
   so.count = options.planes.count;
+  so.window = options.window;
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
 
   // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
   // never all held: the render keeps one set of per-pixel sums and one wave of samples.
   Stopwatch sample_clock;
+  // A window's render samples the whole scene: the off-screen tests narrowed to its tiles dropped
+  // squares of texels whose splats reached them (bunny-text at 2048^2, windows of 512).
   const SampleOptions sampling = sample_options(scene, filter);
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
   Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's

@@ -22,6 +22,7 @@
 #include "core/filter.hpp"
 #include "core/huge_pages.hpp"
 #include "core/image.hpp"
+#include "core/pixel_window.hpp"
 
 namespace splat {
 
@@ -88,6 +89,10 @@ struct SplatOptions {
   /// pixel (12, 4 and 4) and its adds at every pixel a splat reaches, so a render keeps only
   /// those it is asked for. Without them the result's normal, depth and count are empty.
   bool sum_normal = true, sum_depth = true, count = true;
+  /// Not empty: only the screen tiles meeting this window are splatted, each whole and as in a
+  /// render of the whole image, so the window's pixels are that render's; the sums elsewhere
+  /// are left partial (a windowed render crops them away).
+  PixelWindow window;
 };
 
 struct SplatResult {

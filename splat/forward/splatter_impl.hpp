@@ -39,7 +39,12 @@ struct Splatter::Impl {
         tiles(make_tiles(width, height, splatting::kTile)),
         tiles_x((width + splatting::kTile - 1) / splatting::kTile),
         tiles_y((height + splatting::kTile - 1) / splatting::kTile),
-        counts(tiles.size()) {
+        counts(tiles.size()),
+        in_window(tiles.size(), 1) {
+    if (!o.window.empty())
+      for (size_t t = 0; t < tiles.size(); ++t)
+        in_window[t] = tiles[t].x0 < o.window.x1 && tiles[t].x1 > o.window.x0 && tiles[t].y0 < o.window.y1 &&
+                       tiles[t].y1 > o.window.y0;
     // The sums start at zero; their 40 B a pixel are faulted in on every thread first.
     const size_t n = static_cast<size_t>(width) * height;
     r.color = Image(width, height, Image::Uninitialized{});
@@ -93,7 +98,7 @@ struct Splatter::Impl {
     b.start.assign(tiles.size() + 1, 0);
     for (const auto& p : rough) {
       r.clipped += p.clip, r.cut_to_face += p.cut;
-      if (!for_each_tile(p.box, [&](int t) { ++b.start[t + 1]; })) ++r.out_of_view;
+      if (!for_each_tile(p.box, [&](int t) { b.start[t + 1] += in_window[t]; })) ++r.out_of_view;
     }
     b.active.clear();
     for (size_t t = 0; t < tiles.size(); ++t) {
@@ -103,7 +108,9 @@ struct Splatter::Impl {
     b.index.resize(b.start.back());
     b.fill.assign(b.start.begin(), b.start.end() - 1);
     for (uint32_t i = 0; i < rough.size(); ++i)
-      for_each_tile(rough[i].box, [&](int t) { b.index[b.fill[t]++] = i; });
+      for_each_tile(rough[i].box, [&](int t) {
+        if (in_window[t]) b.index[b.fill[t]++] = i;
+      });
     // The busiest tiles first, so the batch does not end on one thread with a long tile while
     // the other waits (the order of the tiles changes no sum: each takes its splats in order).
     std::stable_sort(b.active.begin(), b.active.end(), [&](uint32_t s, uint32_t t) {
@@ -122,6 +129,7 @@ struct Splatter::Impl {
   SplatResult r;
   std::vector<float> z;
   std::vector<splatting::TileCounts> counts;
+  std::vector<uint8_t> in_window;  ///< per tile: 1 where it meets SplatOptions::window (all, without one)
 };
 
 }  // namespace splat

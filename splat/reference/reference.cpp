@@ -199,10 +199,20 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height * 144.0,
                       scene.file + ":/camera",
                       fmt::format("a {}x{} reference", scene.camera.width, scene.camera.height));
-  PreparedScene prepared(scene, "", "", o.threads);
-  const int w = prepared.camera.width(), h = prepared.camera.height();
+  if (!o.window.empty()) require_window_inside(o.window, scene.camera.width, scene.camera.height, "window");
   const int n = o.spp, threads = resolve_threads(o.threads);
   const SupersampleFilter sampler(n, o.pixel, o.reconstruction, false);
+  // A window's pixels gather the strata of their neighbours within the pixel filter's reach
+  // (PixelFilterSums): those are rendered too, as in the whole image.
+  PixelWindow reached;
+  if (!o.window.empty()) {
+    const int reach = static_cast<int>(std::ceil(sampler.pixel_radius() + 0.5));
+    reached = {std::max(0, o.window.x0 - reach), std::max(0, o.window.y0 - reach),
+               std::min(scene.camera.width, o.window.x1 + reach),
+               std::min(scene.camera.height, o.window.y1 + reach)};
+  }
+  PreparedScene prepared(scene, "", "", o.threads, reached);
+  const int w = prepared.camera.width(), h = prepared.camera.height();
   std::vector<std::pair<int, int>> sizes;
   for (const SceneObject& obj : prepared.objects)
     sizes.emplace_back(obj.texture.width(), obj.texture.height());
@@ -218,7 +228,7 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   out.depth = center.depth;
   for (size_t i = 0; i < pixels; ++i) out.covered[i] = center.face[i] >= 0;
   const std::vector<const PointCloud*> clouds = object_clouds(prepared.objects);
-  const SurfelRaster center_surfels = rasterize_clouds(prepared.camera, clouds, threads);
+  const SurfelRaster center_surfels = rasterize_clouds(prepared.camera, clouds, threads, reached);
   for (size_t i = 0; i < pixels && !center_surfels.depth.empty(); ++i)
     if (center_surfels.surfel[i] >= 0) {
       out.covered[i] = 1;
@@ -241,8 +251,8 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
       Stopwatch raster_clock;
       RasterStats rs;
       const Camera shifted = prepared.camera.shifted(offset);
-      const GBuffer g = rasterize(shifted, prepared.meshes, rs);
-      const SurfelRaster surfels = rasterize_clouds(shifted, clouds, threads);
+      const GBuffer g = rasterize(shifted, prepared.meshes, rs, 0, reached);
+      const SurfelRaster surfels = rasterize_clouds(shifted, clouds, threads, reached);
       const std::vector<Homography> maps = face_homographies(g, prepared.meshes, sizes);
       raster_seconds += raster_clock.seconds();
       if (k == 0) raster_stats = rs;
@@ -261,10 +271,18 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   }
 
   out.color = sums.resolve();
+  if (!o.window.empty()) {
+    out.color = out.color.cropped(o.window);
+    out.undersampled = cropped(out.undersampled, o.window, w);
+    out.covered = cropped(out.covered, o.window, w);
+    out.depth = cropped(out.depth, o.window, w);
+    out.undersampled_pixels = 0;
+    for (float u : out.undersampled) out.undersampled_pixels += u > 0;
+  }
 
   out.stats = {
       {"reference", out.description},
-      {"size", {w, h}},
+      {"size", {out.color.width(), out.color.height()}},
       {"threads", threads},
       {"spp", n},
       {"samples", static_cast<uint64_t>(pixels) * n * n},
@@ -278,6 +296,10 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
         {"sample", sample_seconds},
         {"reduce", reduce_seconds},
         {"total", total.seconds()}}}};
+  if (!o.window.empty()) {
+    out.stats["window"] = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
+    out.stats["image_size"] = {w, h};
+  }
   return out;
 }
 

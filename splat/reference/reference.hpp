@@ -16,6 +16,7 @@
 
 #include "core/filters/supersample.hpp"
 #include "core/image.hpp"
+#include "core/pixel_window.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {
@@ -26,6 +27,9 @@ struct ReferenceOptions {
   Reconstruction reconstruction = Reconstruction::catmull_rom;
   int threads = 0;
   bool quiet = false;
+  /// Not empty: that window of the image alone (its pixels the same bytes as the whole
+  /// reference's), the strata rendered over it and the pixel filter's reach around it.
+  PixelWindow window;
 };
 
 struct ReferenceRender {

@@ -182,8 +182,9 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
 }
 
 PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
-                             const std::string& override_where, int threads)
+                             const std::string& override_where, int threads, const PixelWindow& window)
     : camera(scene.camera, scene.file + ":/camera"),
+      window(window),
       filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
       filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
       filter(make_filter(filter_spec, filter_where)) {
@@ -200,10 +201,10 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
   for (const SceneObject& o : objects) meshes.push_back(&o.mesh);
   setup_seconds = setup.seconds();
   Stopwatch raster;
-  gbuffer = rasterize(camera, meshes, raster_stats, threads);
+  gbuffer = rasterize(camera, meshes, raster_stats, threads, window);
   // Point clouds' discs join the depth pass (visibility splatting, docs/points.md): the nearest
   // ray-disc hit where it is nearer than the meshes; the face stays -1 there.
-  const SurfelRaster surfels = rasterize_clouds(camera, object_clouds(objects), threads);
+  const SurfelRaster surfels = rasterize_clouds(camera, object_clouds(objects), threads, window);
   for (size_t i = 0; i < surfels.depth.size(); ++i)
     gbuffer.depth[i] = std::min(gbuffer.depth[i], surfels.depth[i]);
   raster_seconds = raster.seconds();

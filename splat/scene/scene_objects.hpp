@@ -35,12 +35,14 @@ std::vector<SceneObject> build_objects(const Scene& scene);
 
 /// What both mappings start from: the camera, the filter SPEC in force (the override if given,
 /// else the scene's render.filter), the objects, and the depth pass (the meshes' raster, with
-/// point clouds' nearest discs in its depths), with their times.
+/// point clouds' nearest discs in its depths), with their times. With a `window`, the depth
+/// pass holds that window's pixels alone (rasterize, raster.hpp).
 struct PreparedScene {
   PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where,
-                int threads = 0);
+                int threads = 0, const PixelWindow& window = {});
 
   Camera camera;
+  PixelWindow window;  ///< empty: the whole image
   std::string filter_spec, filter_where;
   std::unique_ptr<Filter> filter;  ///< made first, so a bad SPEC fails before anything loads
   std::vector<SceneObject> objects;

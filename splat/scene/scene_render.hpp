@@ -26,6 +26,9 @@ struct SceneRenderOptions {
   int threads = 0;
   bool quiet = false;
   RenderPlanes planes;
+  /// Not empty: render_scene renders this window of the camera's image alone, its pixels the
+  /// same bytes as those of the whole render, and returns images of its size.
+  PixelWindow window;
 };
 
 struct SceneRender {
