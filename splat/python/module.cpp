@@ -21,7 +21,9 @@
 #include "core/filters/kernel_table.hpp"
 #include "core/filters/kernels.hpp"
 #include "core/homography.hpp"
+#include "core/pixel_window.hpp"
 #include "core/procedural.hpp"
+#include "splat/app/commands.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/aov_images.hpp"
@@ -102,7 +104,7 @@ Scene scene_of(const std::string& path_or_text, bool is_text, const std::string&
 
 py::dict render(const std::string& scene_text, bool is_text, const std::string& base,
                 const std::string& mapping, const std::string& filter, const std::vector<std::string>& sets,
-                const std::vector<std::string>& aovs, int threads) {
+                const std::vector<std::string>& aovs, int threads, const std::string& window) {
   SceneRender r;
   std::vector<std::string> checked;
   int w = 0, h = 0;
@@ -118,6 +120,7 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
     ro.threads = threads;
     ro.quiet = true;
     ro.planes = planes_for_aovs(checked);
+    if (!window.empty()) ro.window = parse_pixel_window(window, "window");
     r = render_scene(scene, ro);
     w = r.color.width(), h = r.color.height();
   }
@@ -173,7 +176,7 @@ FloatArray warp(const FloatArray& image, const std::vector<double>& homography, 
 
 py::dict reference(const std::string& scene_text, bool is_text, const std::string& base,
                    const std::vector<std::string>& sets, int spp, const std::string& pixel,
-                   const std::string& recon, int threads) {
+                   const std::string& recon, int threads, const std::string& window) {
   ReferenceRender r;
   {
     py::gil_scoped_release release;
@@ -184,6 +187,7 @@ py::dict reference(const std::string& scene_text, bool is_text, const std::strin
     ro.reconstruction = parse_reconstruction(recon, "recon");
     ro.threads = threads;
     ro.quiet = true;
+    if (!window.empty()) ro.window = parse_pixel_window(window, "window");
     r = render_reference(scene, ro);
   }
   const int w = r.color.width(), h = r.color.height();
@@ -335,6 +339,21 @@ void register_kernel(const std::string& name, const std::vector<double>& profile
 
 }  // namespace splat
 
+// One command line in this process, as `splat batch` runs a job: (exit code, one-line error).
+std::pair<int, std::string> run(const std::vector<std::string>& args) {
+  py::gil_scoped_release release;
+  const splat::CommandResult r = splat::run_command_line(args);
+  return {r.code, r.error};
+}
+
+// The camera's image size of a scene, every override applied (render_tiled's tiles).
+std::pair<int, int> image_size(const std::string& scene_text, bool is_text, const std::string& base,
+                               const std::vector<std::string>& sets) {
+  py::gil_scoped_release release;
+  const splat::Scene scene = splat::scene_of(scene_text, is_text, base, sets);
+  return {scene.camera.width, scene.camera.height};
+}
+
 PYBIND11_MODULE(_splat, m) {
   using namespace splat;
   m.doc() = "splat's C++ core (use the package `splat`)";
@@ -357,4 +376,6 @@ PYBIND11_MODULE(_splat, m) {
   m.def("textures_json", &textures_json);
   m.def("register_kernel", &register_kernel);
   m.def("read_exr_channels", &read_exr_channels);
+  m.def("run", &run);
+  m.def("image_size", &image_size);
 }

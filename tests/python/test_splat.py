@@ -326,5 +326,90 @@ class Examples(unittest.TestCase):
         self.assertGreater(os.path.getsize(png), 10000)
 
 
+class Windows(unittest.TestCase):
+    """render(window=) and reference(window=): the window's pixels are the whole image's, the same
+    values as --window writes."""
+
+    def test_window_is_the_whole_renders_pixels(self):
+        wholes = {}
+        for mapping in ("backward", "forward"):
+            aovs = ("depth", "normal") + (("weight", "count") if mapping == "forward" else ())
+            whole = wholes[mapping] = splat.render(scene("bunny-text"), mapping=mapping, aovs=aovs)
+            for x0, y0, x1, y1 in ((37, 11, 301, 200), (500, 0, 512, 512)):
+                part = splat.render(scene("bunny-text"), mapping=mapping, aovs=aovs, window=(x0, y0, x1, y1))
+                self.assertEqual(part["stats"]["window"], [x0, y0, x1, y1])
+                for k in part:
+                    if k != "stats":
+                        self.assertTrue(np.array_equal(part[k], whole[k][y0:y1, x0:x1]), (mapping, k))
+        out = os.path.join(temp_folder(self), "w.exr")
+        cli("render", scene("bunny-text"), "--mapping", "forward", "--window", "37,11,301,200", "-o", out, "--quiet")
+        self.assertTrue(np.array_equal(splat.read_exr_channels(out)["R"], wholes["forward"]["color"][11:200, 37:301, 0]))
+
+    def test_reference_window(self):
+        small = {"camera.width": 120, "camera.height": 90}
+        whole = splat.reference(scene("bunny-text"), 2, set=small)
+        part = splat.reference(scene("bunny-text"), 2, set=small, window=(30, 20, 90, 70))
+        self.assertTrue(np.array_equal(part["color"], whole["color"][20:70, 30:90]))
+
+    def test_bad_windows(self):
+        with self.assertRaisesRegex(ValueError, r"^window: window 0,0,513,10 reaches outside the 512x512 image$"):
+            splat.render(scene("bunny-text"), window=(0, 0, 513, 10))
+        with self.assertRaisesRegex(ValueError, r"^window: give \(x0, y0, x1, y1\)"):
+            splat.render(scene("bunny-text"), window=(0, 0, 5))
+
+
+class Distributed(unittest.TestCase):
+    """splat.distributed on a LocalCluster of 2 worker processes: a 1024^2 frame in tiles of 384 (the
+    last row and column narrower) equals splat.render byte for byte in both mappings; batch jobs
+    come back in order. (docs/cluster.md has 2048^2 in tiles of 512, timed.)"""
+
+    @classmethod
+    def setUpClass(cls):
+        from distributed import Client, LocalCluster
+        cls.cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+        cls.client = Client(cls.cluster)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.cluster.close()
+
+    def test_render_tiled_equals_render(self):
+        import splat.distributed
+        big = {"camera.width": 1024, "camera.height": 1024}
+        for mapping in ("backward", "forward"):
+            whole = splat.render(scene("bunny-text"), mapping=mapping, set=big, aovs=("depth",))
+            tiled = splat.distributed.render_tiled(scene("bunny-text"), self.client, tile=384, mapping=mapping,
+                                                   set=big, aovs=("depth",))
+            self.assertEqual(len(tiled["stats"]["tiles"]), 9)
+            self.assertEqual(sorted(tiled), sorted(whole))
+            for k in whole:
+                if k != "stats":
+                    self.assertTrue(np.array_equal(tiled[k], whole[k]), (mapping, k))
+
+    def test_tiles(self):
+        import splat.distributed
+        self.assertEqual(splat.distributed.tiles(5, 3, 2),
+                         [(0, 0, 2, 2), (2, 0, 4, 2), (4, 0, 5, 2), (0, 2, 2, 3), (2, 2, 4, 3), (4, 2, 5, 3)])
+
+    def test_map_runs_batch_jobs_in_order(self):
+        import splat.distributed
+        folder = temp_folder(self)
+        jobs = [["render", scene("plane-checker"), "-o", "a.png", "--quiet", "--set", "camera.width=64",
+                 "--set", "camera.height=48"],
+                ["render", "missing.json"],
+                ["texture", "checker:size=[16,16]", "-o", "t.png"]]
+        results = splat.distributed.map(jobs, self.client, folder=folder)
+        self.assertEqual([r["job"] for r in results], [1, 2, 3])
+        self.assertEqual([r["exit"] for r in results], [0, 1, 0])
+        self.assertEqual(results[1]["error"], "missing.json: no such file")
+        self.assertTrue(os.path.isfile(os.path.join(folder, "a.png")))
+        self.assertTrue(os.path.isfile(os.path.join(folder, "t.png")))
+        path = os.path.join(folder, "jobs.jsonl")
+        with open(path, "w") as f:
+            f.write("# a comment\n" + json.dumps(jobs[2]) + "\n\n")
+        self.assertEqual([r["exit"] for r in splat.distributed.map(path, self.client, folder=folder)], [0])
+
+
 if __name__ == "__main__":
     unittest.main()

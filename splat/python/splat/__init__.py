@@ -26,7 +26,7 @@ except ImportError as e:  # the package's folder without its extension: say what
 
 __version__ = _splat.__version__
 
-__all__ = ["render", "warp", "reference", "compare", "kernel_profile", "filters", "textures",
+__all__ = ["render", "warp", "reference", "compare", "kernel_profile", "filters", "textures", "image_size", "run",
            "register_kernel", "read_exr_channels", "__version__"]
 
 
@@ -47,18 +47,50 @@ def _sets(set):
     return list(set)
 
 
-def render(scene, *, mapping=None, filter=None, set=None, aovs=(), threads=0):
+def _window(window):
+    """(x0, y0, x1, y1) -> "x0,y0,x1,y1" for the C++ side; None -> "" (the whole image)."""
+    if window is None:
+        return ""
+    values = list(window)
+    if len(values) != 4:
+        raise ValueError("window: give (x0, y0, x1, y1), four integers; got {!r}".format(window))
+    return ",".join(str(int(v)) for v in values)
+
+
+def render(scene, *, mapping=None, filter=None, set=None, aovs=(), threads=0, window=None):
     """Renders a scene (a path or a dict in the scene format) by its mapping or `mapping`
     ("backward", "forward"), with its filter or `filter` (a SPEC such as "jsinc:radius=3").
     `set` overrides keys by dotted path, as --set. Returns a dict: "color" H x W x 3, "alpha"
     H x W (coverage), each AOV asked for ("depth", "normal" H x W x 3, "alpha"; forward also
-    "weight", "leakage", "count", "guarded"), and "stats"."""
+    "weight", "leakage", "count", "guarded"), and "stats". `window` (x0, y0, x1, y1) renders the
+    pixels [x0, x1) x [y0, y1) of the camera's image alone, the same values as those pixels of
+    the whole render (as --window)."""
+    return _render(*_scene_args(scene), mapping=mapping, filter=filter, set=set, aovs=aovs, threads=threads,
+                   window=window)
+
+
+def _render(text, is_text, base, *, mapping=None, filter=None, set=None, aovs=(), threads=0, window=None):
+    """render() of a scene given as _scene_args gives it (splat.distributed's tasks send these)."""
     if isinstance(aovs, str):
         aovs = [a for a in aovs.split(",") if a]
-    text, is_text, base = _scene_args(scene)
-    out = _splat.render(text, is_text, base, mapping or "", filter or "", _sets(set), list(aovs), int(threads))
+    out = _splat.render(text, is_text, base, mapping or "", filter or "", _sets(set), list(aovs), int(threads),
+                        _window(window))
     out["stats"] = _json.loads(out["stats"])
     return out
+
+
+def image_size(scene, *, set=None):
+    """(width, height) of the camera's image of a scene, with the overrides `set`."""
+    return tuple(_splat.image_size(*_scene_args(scene), _sets(set)))
+
+
+def run(args):
+    """Runs one command line in this process, as `splat batch` runs a job: `args` are the
+    arguments after `splat` (["render", "scenes/a.json", "-o", "a.png"]). Returns (exit code,
+    error): 0 and "" on success, else 1 (bad input) or 2 (bad usage) and the one-line message.
+    `bench` is the executable's alone (it spawns the tool)."""
+    code, error = _splat.run([str(a) for a in args])
+    return int(code), error
 
 
 def warp(image, homography, *, size=None, filter="jsinc", address="border", mapping="backward",
@@ -75,11 +107,12 @@ def warp(image, homography, *, size=None, filter="jsinc", address="border", mapp
                        int(threads), bool(allow_horizon))
 
 
-def reference(scene, spp=16, *, set=None, pixel="gaussian", recon="catmull-rom", threads=0):
+def reference(scene, spp=16, *, set=None, pixel="gaussian", recon="catmull-rom", threads=0, window=None):
     """The supersampled reference of a scene (`splat reference`): spp x spp stratified samples per
-    pixel through the exact map. Returns "color", "alpha", "depth", "undersampled", "stats"."""
+    pixel through the exact map. Returns "color", "alpha", "depth", "undersampled", "stats".
+    `window` as in render()."""
     text, is_text, base = _scene_args(scene)
-    out = _splat.reference(text, is_text, base, _sets(set), int(spp), pixel, recon, int(threads))
+    out = _splat.reference(text, is_text, base, _sets(set), int(spp), pixel, recon, int(threads), _window(window))
     out["stats"] = _json.loads(out["stats"])
     return out
 

@@ -1,0 +1,128 @@
+"""splat on a Dask cluster (Debian's python3-distributed): a frame split into windows across the
+workers, and batch jobs across them. The workers need only the installed package (PYTHONPATH
+holding splat, as for the client) and the scene's files at the same paths (a shared file system):
+each task renders in its worker's process with the C++ module, nothing is sent but the scene's
+path or JSON and the pixels back. docs/cluster.md shows a real cluster.
+
+    from distributed import Client, LocalCluster
+    import splat, splat.distributed
+    with LocalCluster(n_workers=2, threads_per_worker=1) as cluster, Client(cluster) as client:
+        out = splat.distributed.render_tiled("scenes/bunny-text.json", client, tile=512)
+        # out["color"] is splat.render("scenes/bunny-text.json")["color"], byte for byte
+"""
+
+import json as _json
+import os as _os
+import threading as _threading
+import time as _time
+
+import numpy as _np
+
+import splat as _splat
+
+__all__ = ["tiles", "render_tiled", "map"]
+
+
+def tiles(width, height, tile=512):
+    """The windows (x0, y0, x1, y1) of a width x height image cut into tile x tile squares, row by
+    row (the last column and row narrower where the size is not a multiple)."""
+    if int(tile) < 1:
+        raise ValueError("tile: give a positive number of pixels, got {!r}".format(tile))
+    tile = int(tile)
+    return [(x, y, min(x + tile, width), min(y + tile, height))
+            for y in range(0, height, tile) for x in range(0, width, tile)]
+
+
+def _scene_for_workers(scene):
+    """The scene as _scene_args gives it, a path made absolute: a worker's folder is not ours."""
+    text, is_text, base = _splat._scene_args(scene)
+    return (text, is_text, base) if is_text else (_os.path.abspath(text), False, "")
+
+
+def _render_window(scene, window, kwargs):
+    return window, _splat._render(*scene, window=window, **kwargs)
+
+
+def render_tiled(scene, client, tile=512, **render_kwargs):
+    """splat.render(scene, **render_kwargs) with the frame cut into tile x tile windows (tiles()),
+    each rendered by a task on the cluster of `client` (a distributed.Client), and put back
+    together: every array equals splat.render's byte for byte (a window's pixels are the whole
+    render's: docs/cluster.md). "stats" holds each window's stats ("tiles", in tiles() order),
+    "size" and "tile". A task's error is raised here, as splat.render raises it."""
+    if "window" in render_kwargs:
+        raise ValueError("render_tiled: `window` is what it sets for each tile; render a window with splat.render")
+    job = _scene_for_workers(scene)
+    width, height = _splat._splat.image_size(*job, _splat._sets(render_kwargs.get("set")))
+    windows = tiles(width, height, tile)
+    start = _time.perf_counter()
+    futures = [client.submit(_render_window, job, w, render_kwargs, pure=False) for w in windows]
+    parts = client.gather(futures)
+    out = {}
+    for (x0, y0, x1, y1), part in parts:
+        for key, value in part.items():
+            if key == "stats":
+                continue
+            if key not in out:
+                out[key] = _np.zeros((height, width) + value.shape[2:], dtype=value.dtype)
+            out[key][y0:y1, x0:x1] = value
+    out["stats"] = {"size": [width, height], "tile": int(tile), "tiles": [p["stats"] for _, p in parts],
+                    "seconds": _time.perf_counter() - start}
+    return out
+
+
+_folder_lock = _threading.Lock()
+
+
+def _run_job(number, args, folder):
+    # A job's relative paths are the client's folder's: the worker runs it there, one job at a
+    # time in its process (the folder is the process's).
+    with _folder_lock:
+        before = _os.getcwd()
+        start = _time.perf_counter()
+        try:
+            _os.chdir(folder)
+            code, error = _splat.run(args)
+        finally:
+            _os.chdir(before)
+    result = {"job": number, "exit": code, "seconds": _time.perf_counter() - start}
+    if code != 0:
+        result["error"] = error
+    return result
+
+
+def _read_jobs(path):
+    """JOBS.jsonl as `splat batch` reads it: one JSON array of arguments a line, blank lines and
+    lines starting with # skipped."""
+    jobs = []
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            text = line.strip()
+            if not text or text.startswith("#"):
+                continue
+            try:
+                job = _json.loads(text)
+            except ValueError as e:
+                raise ValueError("{}:{}: not JSON: {}".format(path, n, e)) from None
+            if not isinstance(job, list) or not job:
+                raise ValueError("{}:{}: a job is a JSON array of a command's arguments, e.g. "
+                                 "[\"render\", \"a.json\", \"-o\", \"a.png\"]".format(path, n))
+            jobs.append(job)
+    return jobs
+
+
+def map(jobs, client, *, folder=None):
+    """Runs batch jobs (the `splat batch` form: each a list of a command line's arguments, or the
+    path of a JOBS.jsonl file of them) across the cluster of `client`, each as splat.run runs it,
+    in `folder` (default: this process's), and returns their results in the jobs' order, as
+    `splat batch` prints them: {"job": N, "exit": CODE, "seconds": S} with "error" when one
+    failed. A failing job does not stop the others. Outputs are written by the workers: give
+    paths on a file system they share."""
+    if isinstance(jobs, (str, _os.PathLike)):
+        jobs = _read_jobs(_os.fspath(jobs))
+    jobs = [[a if isinstance(a, str) else _json.dumps(a) for a in job] for job in jobs]
+    for k, job in enumerate(jobs, 1):
+        if not job or job[0] in ("batch", "bench"):
+            raise ValueError("job {}: {} cannot run as a job of map".format(k, job[0] if job else "an empty job"))
+    folder = _os.path.abspath(folder or _os.getcwd())
+    futures = [client.submit(_run_job, k, job, folder, pure=False) for k, job in enumerate(jobs, 1)]
+    return client.gather(futures)
