@@ -44,10 +44,22 @@ endforeach()
 # (not the repository's root, whose splat/ folder would import as an empty namespace package
 # ahead of nothing else), with build/python on PYTHONPATH.
 if(SPLAT_PYTHON)
-  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples Windows Distributed)
+  # Under the sanitizers (.ci/sanitize) the extension is instrumented but python3 is not: ASan's
+  # runtime must be loaded first, so the interpreter starts with it (and UBSan's) preloaded.
+  set(_preload "")
+  if(SPLAT_SANITIZE)
+    foreach(_runtime libasan.so libubsan.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${_runtime} OUTPUT_VARIABLE _path
+        OUTPUT_STRIP_TRAILING_WHITESPACE)
+      list(APPEND _preload ${_path})
+    endforeach()
+    list(JOIN _preload ":" _preload)
+    set(_preload ";LD_PRELOAD=${_preload}")
+  endif()
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples Windows Distributed StudyPageInBrowser)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPLAT_EXE=$<TARGET_FILE:splat>;SPLAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SPLAT_EXE=$<TARGET_FILE:splat>;SPLAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}${_preload}")
   endforeach()
 endif()

@@ -411,5 +411,55 @@ class Distributed(unittest.TestCase):
         self.assertEqual([r["exit"] for r in splat.distributed.map(path, self.client, folder=folder)], [0])
 
 
+# Put at the start of a copy of a study's index.html: records script errors and console.error
+# calls from the first moment, and once the page has loaded (every image settled) writes what it
+# found into the DOM, which chromium --dump-dom prints.
+PAGE_PROBE = """<script>
+window.__errors = [];
+window.addEventListener("error", e => window.__errors.push("error: " + (e.message || e.target.src)), true);
+const __console_error = console.error;
+console.error = (...a) => { window.__errors.push("console: " + a.join(" ")); __console_error(...a); };
+window.addEventListener("load", () => {
+  const images = Array.from(document.images);
+  const failed = images.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute("src"));
+  const out = document.createElement("pre");
+  out.id = "splat-probe";
+  out.textContent = JSON.stringify({images: images.length, failed: failed, errors: window.__errors});
+  document.body.appendChild(out);
+});
+</script>"""
+
+
+class StudyPageInBrowser(unittest.TestCase):
+    """A study's index.html opened in Debian's chromium, headless: every image loads, no error."""
+
+    def probe(self, folder):
+        with open(os.path.join(folder, "index.html")) as f:
+            html = f.read()
+        probe = os.path.join(folder, "probe.html")  # beside the page: its images' paths are relative
+        with open(probe, "w") as f:
+            f.write(html.replace("<head>", "<head>" + PAGE_PROBE, 1))
+        chromium = shutil.which("chromium")
+        self.assertIsNotNone(chromium, "chromium is not installed: .ci/setup installs it")
+        r = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files",
+                            "--virtual-time-budget=10000", "--dump-dom", "file://" + probe],
+                           capture_output=True, text=True, timeout=120)
+        found = r.stdout[r.stdout.find('<pre id="splat-probe">'):]
+        self.assertTrue(found, "chromium printed no probe: " + r.stderr[-400:])
+        return json.loads(found[len('<pre id="splat-probe">'):found.find("</pre>")].replace("&quot;", '"'))
+
+    def test_boundary_study_page(self):
+        folder = temp_folder(self)
+        cli("study", "boundary", scene("occlusion"), "-o", folder, "--set", "camera.width=96", "--set",
+            "camera.height=96", "--spp", "2", "--quiet")
+        pictures = [n for n in os.listdir(folder) if n.endswith(".png")]
+        seen = self.probe(folder)
+        self.assertEqual(seen, {"images": len(pictures), "failed": [], "errors": []})
+        self.assertGreaterEqual(len(pictures), 20)
+        # The probe sees a picture that is not there.
+        os.rename(os.path.join(folder, "band.png"), os.path.join(folder, "band.moved"))
+        self.assertEqual(self.probe(folder)["failed"], ["band.png"])
+
+
 if __name__ == "__main__":
     unittest.main()
