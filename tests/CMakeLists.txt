@@ -56,7 +56,7 @@ if(SPLAT_PYTHON)
     list(JOIN _preload ":" _preload)
     set(_preload ";LD_PRELOAD=${_preload}")
   endif()
-  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples Windows Distributed StudyPageInBrowser)
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples OptionParity Windows Distributed StudyPageInBrowser)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT

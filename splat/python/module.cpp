@@ -146,20 +146,35 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
   return out;
 }
 
-FloatArray warp(const FloatArray& image, const std::vector<double>& homography, int out_w, int out_h,
-                const std::string& filter_spec, const std::string& address, const std::string& mapping,
-                const std::string& normalization, int threads, bool allow_horizon) {
+FloatArray warp(const FloatArray& image, const std::vector<double>& homography,
+                const std::vector<double>& corners, int out_w, int out_h, const std::string& filter_spec,
+                const std::string& address, const std::string& mapping, const std::string& normalization,
+                const std::string& splat_support, int threads, bool allow_horizon) {
   int channels = 0;
   Image input = image_of_array(image, &channels, "image");
   Image result;
   {
     py::gil_scoped_release release;
-    if (homography.size() != 9) usage_error("homography", "expected 3 x 3 values, got {}", homography.size());
-    Mat3 m;
-    for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = homography[i];
-    const Homography h(m);
+    if (homography.empty() == corners.empty())
+      usage_error("warp", "give exactly one of homography and corners");
     if (out_w <= 0) out_w = input.width();
     if (out_h <= 0) out_h = input.height();
+    Homography h;
+    if (!corners.empty()) {
+      // As --corners: where the input's top-left, top-right, bottom-right and bottom-left land.
+      if (corners.size() != 8)
+        usage_error("corners", "expected 4 (x, y) pairs, got {} values", corners.size());
+      std::array<Vec2, 4> to;
+      for (int i = 0; i < 4; ++i) to[i] = Vec2(corners[2 * i], corners[2 * i + 1]);
+      const double w = input.width(), hh = input.height();
+      h = Homography::fit(to, {Vec2(0, 0), Vec2(w, 0), Vec2(w, hh), Vec2(0, hh)}, "corners");
+    } else {
+      if (homography.size() != 9)
+        usage_error("homography", "expected 3 x 3 values, got {}", homography.size());
+      Mat3 m;
+      for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = homography[i];
+      h = Homography(m);
+    }
     const bool forward = parse_mapping(mapping, "mapping") == Mapping::forward;
     check_normalization(normalization, "normalization");
     std::unique_ptr<Filter> filter = make_filter(filter_spec, "filter");
@@ -169,6 +184,7 @@ FloatArray warp(const FloatArray& image, const std::vector<double>& homography, 
     filter->prepare(texture);
     WarpSettings ws;
     ws.forward = forward, ws.normalization = normalization, ws.threads = threads;
+    ws.splat_support = splat_support;
     result = warp_image(texture, h, *filter, out_w, out_h, ws).image;
   }
   return channel_array(result, channels);

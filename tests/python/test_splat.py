@@ -106,6 +106,17 @@ class WarpEqualsCli(unittest.TestCase):
                 for k, c in enumerate("RGB"):
                     self.assertTrue(np.array_equal(w[..., k], ch[c]), c)
 
+    def test_corners_and_splat_support_as_the_cli(self):
+        corners = [(0, 0), (80, 0), (80, 8), (0, 60)]  # anisotropic enough for the support to matter
+        out = os.path.join(self.dir, "c.exr")
+        cli("warp", self.input, out, "--corners", " ".join("{},{}".format(x, y) for x, y in corners), "--size",
+            "80x60", "--filter", "jsinc", "--mapping", "forward", "--splat-support", "kernel", "--colorspace", "linear")
+        w = splat.warp(self.image, corners=corners, size=(80, 60), filter="jsinc", mapping="forward",
+                       splat_support="kernel")
+        self.assertTrue(np.array_equal(w[..., 0], splat.read_exr_channels(out)["R"]))
+        footprint = splat.warp(self.image, corners=corners, size=(80, 60), filter="jsinc", mapping="forward")
+        self.assertFalse(np.array_equal(w, footprint))  # the option reaches the splatter
+
     def test_gray_and_rgba_keep_their_channels(self):
         gray = self.image[..., 0].copy()
         self.assertEqual(splat.warp(gray, np.eye(3)).shape, gray.shape)
@@ -324,6 +335,53 @@ class Examples(unittest.TestCase):
         # all, interior, boundary: the forward's error lives in the band, where it leaks weight.
         self.assertLess(psnr["forward"][2] + 3, psnr["forward"][1])
         self.assertGreater(os.path.getsize(png), 10000)
+
+
+class OptionParity(unittest.TestCase):
+    """Every option of `splat render` and `splat warp` has its keyword in splat.render and
+    splat.warp, or a stated reason it has none; an option added to the CLI alone fails here."""
+
+    RENDER = {"scene": "scene", "--mapping": "mapping", "--filter": "filter", "--set": "set", "--aov": "aovs",
+              "--window": "window", "--threads": "threads"}
+    RENDER_NONE = {"-o": "the arrays are returned", "--output": "the arrays are returned",
+                   "--stats-json": "returned as out['stats']", "--quiet": "a call shows no progress",
+                   "--scene-from": "a render's file names its scene: pass that scene", "-h": "", "--help": ""}
+    WARP = {"input": "image", "--homography": "homography", "--corners": "corners", "--size": "size",
+            "--mapping": "mapping", "--normalization": "normalization", "--splat-support": "splat_support",
+            "--filter": "filter", "--address": "address", "--threads": "threads", "--allow-horizon": "allow_horizon"}
+    WARP_NONE = {"output": "the array is returned", "--colorspace": "an array is used as stored (linear)",
+                 "--stats-json": "the array alone is returned", "-h": "", "--help": ""}
+
+    def cli_options(self, command):
+        """The positionals and options `splat COMMAND --help` lists (CLI11's layout)."""
+        names, section = set(), ""
+        for line in cli(command, "--help").stdout.splitlines():
+            if line and not line.startswith(" "):
+                section = line.strip()
+            elif line.startswith("  ") and not line.startswith("   "):
+                first = line.split()[0]
+                if section == "Positionals:":
+                    names.add(first)
+                elif section == "Options:":
+                    names.update(n for n in first.split(",") if n.startswith("-"))
+        return names
+
+    def check(self, command, function, mapped, exempt):
+        import inspect
+        params = set(inspect.signature(function).parameters)
+        names = self.cli_options(command)
+        self.assertTrue(names, command)
+        for name in names:
+            with self.subTest(command=command, option=name):
+                self.assertTrue(name in mapped or name in exempt, "no keyword for {} {}".format(command, name))
+                if name in mapped:
+                    self.assertIn(mapped[name], params)
+
+    def test_render(self):
+        self.check("render", splat.render, self.RENDER, self.RENDER_NONE)
+
+    def test_warp(self):
+        self.check("warp", splat.warp, self.WARP, self.WARP_NONE)
 
 
 class Windows(unittest.TestCase):

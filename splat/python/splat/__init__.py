@@ -93,18 +93,26 @@ def run(args):
     return int(code), error
 
 
-def warp(image, homography, *, size=None, filter="jsinc", address="border", mapping="backward",
-         normalization="normalize", threads=0, allow_horizon=False):
+def warp(image, homography=None, *, corners=None, size=None, filter="jsinc", address="border", mapping="backward",
+         normalization="normalize", splat_support="footprint", threads=0, allow_horizon=False):
     """Warps `image` (H x W or H x W x C float32, C in 1..4, linear, used as stored) by the 3 x 3
-    `homography` that maps output pixels to input pixels (centers at +0.5, y down), to `size`
-    (W, H; default the input's). Equal to `splat warp IN OUT --colorspace linear` of an EXR."""
+    `homography` that maps output pixels to input pixels (centers at +0.5, y down), or by the one
+    fitted to `corners` (where the input's top-left, top-right, bottom-right and bottom-left land
+    in the output, four (x, y) pairs, as --corners), to `size` (W, H; default the input's).
+    `splat_support` is the forward jsinc's (as --splat-support). Equal to `splat warp IN OUT
+    --colorspace linear` of an EXR."""
     image = _np.ascontiguousarray(image, dtype=_np.float32)
-    h = _np.asarray(homography, dtype=_np.float64)
-    if h.shape != (3, 3):
+    if (homography is None) == (corners is None):
+        raise ValueError("warp: give exactly one of homography and corners")
+    h = [] if homography is None else _np.asarray(homography, dtype=_np.float64)
+    if homography is not None and h.shape != (3, 3):
         raise ValueError("homography: expected a 3 x 3 array, got shape {}".format(h.shape))
+    c = [] if corners is None else _np.asarray(corners, dtype=_np.float64)
+    if corners is not None and c.shape != (4, 2):
+        raise ValueError("corners: expected 4 (x, y) pairs, got shape {}".format(c.shape))
     w_out, h_out = (0, 0) if size is None else (int(size[0]), int(size[1]))
-    return _splat.warp(image, h.ravel().tolist(), w_out, h_out, filter, address, mapping, normalization,
-                       int(threads), bool(allow_horizon))
+    return _splat.warp(image, list(_np.ravel(h)), list(_np.ravel(c)), w_out, h_out, filter, address, mapping,
+                       normalization, splat_support, int(threads), bool(allow_horizon))
 
 
 def reference(scene, spp=16, *, set=None, pixel="gaussian", recon="catmull-rom", threads=0, window=None):
