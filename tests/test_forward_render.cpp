@@ -63,7 +63,7 @@ TEST_CASE("a plane of two triangles with UVs over an N x N texture makes exactly
   // One sample a texel: the texel lattice's rasterization (the level of detail would sample the
   // magnified texels of the near rows finer, and skip those off screen).
   Scene s = scene_from(kPlane);
-  s.render.forward_levels = "level0";
+  s.render.forward_levels = ForwardLevels::level0;
   for (int n : {64, 100}) {
     s.objects[0].texture.procedural.values["size"] = Json::array({n, n});
     const SceneRender r = render(s, "jsinc", true);
@@ -84,7 +84,7 @@ TEST_CASE("a cube's faces turned away are counted as their samples would be, and
                  "texture": {"procedural": "checker", "size": [64, 64]}, "address": "border"}]
   })");
   constexpr int kFace = 64 * 64;  // inside the texture, per face
-  s.render.forward_levels = "level0";
+  s.render.forward_levels = ForwardLevels::level0;
   const SceneRender level0 = render(s, "jsinc", true);
   const auto& o = level0.stats["objects"][0];
   CHECK(o["samples"] == 12 * kFace);
@@ -93,7 +93,7 @@ TEST_CASE("a cube's faces turned away are counted as their samples would be, and
   CHECK(o["pyramid_skipped"]["back_facing_faces"] == 0);
   CHECK(level0.stats["splats"] == 3 * kFace);
   // The pyramid's quadtree skips the turned-away faces (two triangles each) whole.
-  s.render.forward_levels = "pyramid";
+  s.render.forward_levels = ForwardLevels::pyramid;
   const SceneRender pyramid = render(s, "jsinc", true);
   const auto& p = pyramid.stats["objects"][0];
   CHECK(p["pyramid_skipped"]["back_facing_faces"] == 6);
@@ -148,7 +148,7 @@ TEST_CASE("at a silhouette normalize paints the spill at full strength, alpha gi
   s.shading.model = "none";
   const SceneRender b = render(s, "jsinc", false);
   const SceneRender normalized = render(s, "jsinc", true);
-  s.render.normalization = "alpha";
+  s.render.normalization = Normalization::alpha;
   const SceneRender alpha = render(s, "jsinc", true);
   size_t spill = 0;
   double normalized_alpha = 0, alpha_alpha = 0;
@@ -360,9 +360,9 @@ TEST_CASE("the footprint support clips jsinc across a rotated anisotropic footpr
   s.objects[0].rotate_deg = Vec3(0, 30, 0);
   s.shading.model = "none";
   const SceneRender b = render(s, "jsinc", false);
-  s.render.splat_support = "kernel";
+  s.render.splat_support = SplatSupport::kernel;
   const SceneRender whole = render(s, "jsinc", true);
-  s.render.splat_support = "footprint";
+  s.render.splat_support = SplatSupport::footprint;
   const SceneRender clipped = render(s, "jsinc", true);
   CHECK(clipped.stats["splats_clipped"].get<uint64_t>() > 1000);
   CHECK(whole.stats["splats_clipped"] == 0);

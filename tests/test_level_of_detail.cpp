@@ -86,20 +86,20 @@ TEST_CASE("on ground-horizon the level of detail is nearer the supersampled refe
 
 TEST_CASE("levels blended across a plane: the weight stays within 0.05 of 1, as at level 0") {
   Scene s = parse_scene(nlohmann::json::parse(kPlane), "plane.json");
-  s.render.forward_levels = "pyramid";
+  s.render.forward_levels = ForwardLevels::pyramid;
   // The default budget: this plane's minified footprints stay below it, so no coarser level is
   // used, and its near rows' texels stay below the 2 px where the magnified levels start.
   const InteriorAgreement whole = agreement(s, "jsinc", "plane");
   CHECK(whole.weight_near_one >= 0.99);
   CHECK(whole.psnr >= 50.0);
-  s.render.forward_levels = "level0";
+  s.render.forward_levels = ForwardLevels::level0;
   const InteriorAgreement level0 =
       interior_agreement(render(s, "jsinc", Mapping::forward), render(s, "jsinc", Mapping::backward));
   CHECK(whole.psnr == doctest::Approx(level0.psnr).epsilon(1e-6));
   // A budget of 2 texels a pixel blends levels 0 to 2 across the plane. The pyramid's box
   // filter makes the image differ from level 0's (the zone plate's rings run to its Nyquist),
   // but not the weight sum.
-  s.render.forward_levels = "pyramid";
+  s.render.forward_levels = ForwardLevels::pyramid;
   for (const char* filter : {"jsinc:max_footprint=2", "jsinc-aniso:max_footprint=2"}) {
     const SceneRender f = render(s, filter, Mapping::forward);
     const auto levels = f.stats["objects"][0]["samples_by_level"];

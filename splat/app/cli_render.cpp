@@ -84,8 +84,8 @@ void add_provenance(const SceneSource& src, const Scene& scene, const SceneRende
                  {"splat:scene_json", json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)},
                  {"splat:mapping", to_string(scene.render.mapping)},
                  {"splat:filter", r.stats["filter"].get<std::string>()},
-                 {"splat:normalization", scene.render.normalization},
-                 {"splat:visibility", scene.render.visibility}};
+                 {"splat:normalization", to_string(scene.render.normalization)},
+                 {"splat:visibility", to_string(scene.render.visibility)}};
   if (r.stats.contains("window")) {
     const auto& w = r.stats["window"];
     wo.metadata.emplace_back("splat:window", fmt::format("{},{},{},{}", w[0].get<int>(), w[1].get<int>(),

@@ -48,7 +48,8 @@ void check_writable_format(const std::string& path, const std::string& where) {
 int run_warp(const WarpOptions& o) {
   Stopwatch total;
   const bool forward = parse_mapping(o.mapping, "--mapping") == Mapping::forward;
-  check_normalization(o.normalization, "--normalization");
+  const Normalization normalization = parse_policy<Normalization>(o.normalization, "--normalization");
+  const SplatSupport support = parse_policy<SplatSupport>(o.splat_support, "--splat-support");
   if (o.homography.empty() == o.corners.empty())
     usage_error("warp", "give exactly one of --homography and --corners");
   const Addressing address = parse_addressing(o.address, "--address");
@@ -95,7 +96,7 @@ int run_warp(const WarpOptions& o) {
         [&](const Tile& t, const Image& pixels) { encode8(pixels, t.x0, t.y0, codes, wo); });
   } else {
     WarpSettings ws;
-    ws.forward = forward, ws.normalization = o.normalization, ws.splat_support = o.splat_support;
+    ws.forward = forward, ws.normalization = normalization, ws.splat_support = support;
     ws.threads = threads;
     result = warp_image(texture, h, *filter, out_w, out_h, ws);
   }

@@ -33,16 +33,11 @@ constexpr double kInteriorBand = 4;
 // The scene's render.* keys as the splatter's options.
 SplatOptions splat_options(const Scene& scene, int threads) {
   SplatOptions so;
-  so.visibility = scene.render.visibility == "fuzzy"      ? Visibility::fuzzy
-                  : scene.render.visibility == "none"     ? Visibility::none
-                  : scene.render.visibility == "coverage" ? Visibility::coverage
-                                                          : Visibility::mesh_depth;
-  so.normalization = scene.render.normalization == "none"    ? Normalization::none
-                     : scene.render.normalization == "alpha" ? Normalization::alpha
-                                                             : Normalization::normalize;
+  so.visibility = scene.render.visibility;
+  so.normalization = scene.render.normalization;
   so.depth_tolerance = scene.render.depth_tolerance;
   so.min_weight = static_cast<float>(scene.render.min_weight);
-  so.support = scene.render.splat_support == "kernel" ? SplatSupport::kernel : SplatSupport::footprint;
+  so.support = scene.render.splat_support;
   so.threads = resolve_threads(threads);
   return so;
 }
@@ -55,8 +50,9 @@ SplatOptions splat_options(const Scene& scene, int threads) {
 SampleOptions sample_options(const Scene& scene, const Filter& filter) {
   SampleOptions o;
   o.max_footprint = splat_max_footprint(filter);
-  o.pyramid = scene.render.forward_levels == "pyramid" ||
-              (scene.render.forward_levels == "auto" && scene.render.visibility != "fuzzy");
+  o.pyramid = scene.render.forward_levels == ForwardLevels::pyramid ||
+              (scene.render.forward_levels == ForwardLevels::automatic &&
+               scene.render.visibility != Visibility::fuzzy);
   o.lod_footprint = scene.render.lod_footprint > 0 ? scene.render.lod_footprint : o.max_footprint / 2;
   o.where = scene.file;
   if (o.pyramid) o.reconstruction = make_reconstruction(filter);
@@ -88,7 +84,7 @@ void shade_splats(const Scene& scene, const Camera& camera, const Rgba& backgrou
         const Vec3 to_viewer = -ray.normalized();
         Rgba c = out.color.at(x, y);
         const float alpha = c.a;
-        if (scene.render.normalization == "alpha") {
+        if (scene.render.normalization == Normalization::alpha) {
           const Rgba surface{(c.r - (1 - alpha) * background.r) / std::max(alpha, 1e-6f),
                              (c.g - (1 - alpha) * background.g) / std::max(alpha, 1e-6f),
                              (c.b - (1 - alpha) * background.b) / std::max(alpha, 1e-6f), 1};
@@ -153,7 +149,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   const int w = camera.width(), h = camera.height();
   SplatOptions so = splat_options(scene, options.threads);
   // Normals for shading (and for `alpha`, whose compositing shade_splats redoes), else on request.
-  const bool shaded = scene.shading.model != "none" || scene.render.normalization == "alpha";
+  const bool shaded = scene.shading.model != "none" || scene.render.normalization == Normalization::alpha;
   so.sum_normal = options.planes.normal || shaded;
   so.sum_depth = options.planes.depth;
   so.count = options.planes.count;
@@ -221,12 +217,12 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
     }
   out.stats = {{"mapping", "forward"},
                {"filter", filter.to_string()},
-               {"visibility", scene.render.visibility},
-               {"normalization", scene.render.normalization},
+               {"visibility", to_string(scene.render.visibility)},
+               {"normalization", to_string(scene.render.normalization)},
                {"depth_tolerance", scene.render.depth_tolerance},
                {"min_weight", scene.render.min_weight},
-               {"splat_support", scene.render.splat_support},
-               {"forward_levels", scene.render.forward_levels},
+               {"splat_support", to_string(scene.render.splat_support)},
+               {"forward_levels", to_string(scene.render.forward_levels)},
                {"forward_pyramid_used", sampling.pyramid},
                {"lod_footprint", sampling.lod_footprint},
                {"splats_clipped", sr.clipped},

@@ -23,6 +23,7 @@
 #include "core/huge_pages.hpp"
 #include "core/image.hpp"
 #include "core/pixel_window.hpp"
+#include "splat/scene/render_policies.hpp"
 
 namespace splat {
 
@@ -65,8 +66,6 @@ struct FaceMap {
 /// mesh_depth: a splat counts at a pixel within depth_tolerance of the depth pass there, or where
 /// nothing is seen (spill past silhouettes: the paper's leakage). coverage: the same, but never
 /// where nothing is seen, i.e. splats clipped to the mesh's coverage (a remedy beyond the paper).
-enum class Visibility { mesh_depth, coverage, fuzzy, none };
-enum class Normalization { normalize, none, alpha };
 
 /// Which screen pixels a splat reaches. `kernel`: the kernel's whole texture-space support. For
 /// `jsinc` that is an axis-aligned box sized by the footprint's bounding box (Eq. 3), which for
@@ -76,7 +75,6 @@ enum class Normalization { normalize, none, alpha };
 /// aspect, |du . e2| <= sqrt(2) reach_e1 max(s2, 1) / max(s1, 1), and rescales the splat so its
 /// weights still sum to 1 / |det J| over the pixel lattice. Isotropic and axis-aligned
 /// footprints are left whole, so there the two agree.
-enum class SplatSupport { footprint, kernel };
 
 struct SplatOptions {
   Visibility visibility = Visibility::mesh_depth;

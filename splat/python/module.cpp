@@ -176,15 +176,16 @@ FloatArray warp(const FloatArray& image, const std::vector<double>& homography,
       h = Homography(m);
     }
     const bool forward = parse_mapping(mapping, "mapping") == Mapping::forward;
-    check_normalization(normalization, "normalization");
+    const Normalization normalize_by = parse_policy<Normalization>(normalization, "normalization");
+    const SplatSupport support = parse_policy<SplatSupport>(splat_support, "splat_support");
     std::unique_ptr<Filter> filter = make_filter(filter_spec, "filter");
     if (forward) require_splattable(*filter, filter_spec, "filter");
     if (!allow_horizon) check_horizon(h, out_w, out_h, "homography");
     Texture texture(std::move(input), parse_addressing(address, "address"));
     filter->prepare(texture);
     WarpSettings ws;
-    ws.forward = forward, ws.normalization = normalization, ws.threads = threads;
-    ws.splat_support = splat_support;
+    ws.forward = forward, ws.normalization = normalize_by, ws.threads = threads;
+    ws.splat_support = support;
     result = warp_image(texture, h, *filter, out_w, out_h, ws).image;
   }
   return channel_array(result, channels);

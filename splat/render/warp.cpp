@@ -22,11 +22,6 @@ void check_horizon(const Homography& h, int width, int height, const std::string
                 positive == 0 ? "it all as border" : "the far side as border");
 }
 
-void check_normalization(const std::string& name, const std::string& where) {
-  if (name != "normalize" && name != "none" && name != "alpha")
-    usage_error(where, "unknown normalization '{}' (valid: normalize, none, alpha)", name);
-}
-
 WarpOutput warp_image(const Texture& texture, const Homography& h, const Filter& filter, int width,
                       int height, const WarpSettings& settings) {
   WarpOutput out;
@@ -38,11 +33,9 @@ WarpOutput warp_image(const Texture& texture, const Homography& h, const Filter&
     return out;
   }
   SplatOptions so;
-  so.normalization = settings.normalization == "none"    ? Normalization::none
-                     : settings.normalization == "alpha" ? Normalization::alpha
-                                                         : Normalization::normalize;
+  so.normalization = settings.normalization;
   so.threads = threads;
-  so.support = settings.splat_support == "kernel" ? SplatSupport::kernel : SplatSupport::footprint;
+  so.support = settings.splat_support;
   ForwardWarpResult fw = forward_warp(texture, h, filter, width, height, so);
   out.image = std::move(fw.splats.color);
   out.stats.lookups = static_cast<uint64_t>(width) * height;

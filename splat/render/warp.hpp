@@ -10,13 +10,14 @@
 #include "core/filter.hpp"
 #include "core/homography.hpp"
 #include "core/texture.hpp"
+#include "splat/scene/render_policies.hpp"
 
 namespace splat {
 
 struct WarpSettings {
   bool forward = false;
-  std::string normalization = "normalize";  ///< forward: normalize, none, alpha
-  std::string splat_support = "footprint";  ///< forward: footprint, kernel
+  Normalization normalization = Normalization::normalize;  ///< forward
+  SplatSupport splat_support = SplatSupport::footprint;    ///< forward
   int threads = 0;
 };
 
@@ -30,9 +31,6 @@ struct WarpOutput {
 /// of the width x height output: otherwise the map's horizon crosses the output and the far side
 /// maps to points behind the viewer, usually a homography given the wrong way round.
 void check_horizon(const Homography& h, int width, int height, const std::string& where);
-
-/// The normalization's name checked ("normalize", "none", "alpha"), or a UsageError naming `where`.
-void check_normalization(const std::string& name, const std::string& where);
 
 /// The warp of `texture` (the filter prepared for it) to width x height.
 WarpOutput warp_image(const Texture& texture, const Homography& h, const Filter& filter, int width,

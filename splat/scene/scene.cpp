@@ -72,6 +72,15 @@ void apply_override(nlohmann::json& scene, const std::string& assignment) {
 
 namespace {
 
+// A render policy's key: one of its names (render_policies.hpp), read as its enum.
+template <class E>
+E policy(JsonReader& re, const std::string& key, E fallback) {
+  const auto& names = policies::Names<E>::names;
+  const std::string name =
+      re.choice(key, to_string(fallback), std::vector<std::string>(names.begin(), names.end()));
+  return parse_policy<E>(name, re.where(key));
+}
+
 std::string resolve(const std::string& file, const std::string& scene_file) {
   fs::path p(file);
   if (p.is_absolute()) return p.string();
@@ -240,19 +249,16 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
         parse_mapping(re.choice("mapping", to_string(s.render.mapping), {"forward", "backward"}), "");
     s.render.filter = re.text("filter", s.render.filter);
     s.render.filter_where = re.where("filter");
-    s.render.visibility =
-        re.choice("visibility", s.render.visibility, {"mesh-depth", "coverage", "fuzzy", "none"});
-    s.render.normalization =
-        re.choice("normalization", s.render.normalization, {"normalize", "none", "alpha"});
+    s.render.visibility = policy(re, "visibility", s.render.visibility);
+    s.render.normalization = policy(re, "normalization", s.render.normalization);
     s.render.depth_tolerance = re.number("depth_tolerance", s.render.depth_tolerance);
     if (!(s.render.depth_tolerance >= 0 && s.render.depth_tolerance < 1))
       input_error(re.where("depth_tolerance"), "must be in [0, 1), got {}", s.render.depth_tolerance);
     s.render.min_weight = re.number("min_weight", s.render.min_weight);
     if (!(s.render.min_weight > 0 && s.render.min_weight < 1))
       input_error(re.where("min_weight"), "must be in (0, 1), got {}", s.render.min_weight);
-    s.render.splat_support = re.choice("splat_support", s.render.splat_support, {"footprint", "kernel"});
-    s.render.forward_levels =
-        re.choice("forward_levels", s.render.forward_levels, {"auto", "level0", "pyramid"});
+    s.render.splat_support = policy(re, "splat_support", s.render.splat_support);
+    s.render.forward_levels = policy(re, "forward_levels", s.render.forward_levels);
     s.render.lod_footprint = re.number("lod_footprint", s.render.lod_footprint);
     if (!(s.render.lod_footprint >= 0 && s.render.lod_footprint <= 1e6))
       input_error(re.where("lod_footprint"),

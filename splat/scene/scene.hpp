@@ -13,6 +13,7 @@
 #include "core/texture.hpp"
 #include "mesh/camera.hpp"
 #include "mesh/uv.hpp"
+#include "splat/scene/render_policies.hpp"
 
 namespace splat {
 
@@ -59,14 +60,17 @@ struct ShadingDesc {
 
 struct RenderDesc {
   Mapping mapping = Mapping::backward;
-  std::string filter = "jsinc", visibility = "mesh-depth", normalization = "normalize";
+  std::string filter = "jsinc";
+  Visibility visibility = Visibility::mesh_depth;
+  Normalization normalization = Normalization::normalize;
   std::string filter_where;
-  double depth_tolerance = 0.02;            ///< mesh-depth and fuzzy: relative depth difference still visible
-  double min_weight = 1e-3;                 ///< |sum w| below this is guarded, not divided by
-  std::string splat_support = "footprint";  ///< footprint: jsinc's support clipped to the principal box
+  double depth_tolerance = 0.02;  ///< mesh-depth and fuzzy: relative depth difference still visible
+  double min_weight = 1e-3;       ///< |sum w| below this is guarded, not divided by
+  SplatSupport splat_support =
+      SplatSupport::footprint;  ///< footprint: jsinc's support clipped to the principal box
   /// auto and pyramid: the level of detail, coarser pyramid levels blended in where footprints
   /// pass max_footprint / 2; level0: one sample per texel, footprints clamped to max_footprint.
-  std::string forward_levels = "auto";
+  ForwardLevels forward_levels = ForwardLevels::automatic;
   /// The level of detail's footprint (texels per pixel along the major axis) where a coarser
   /// level starts to share a point; 0: the filter's max_footprint / 2.
   double lod_footprint = 0;

@@ -99,8 +99,8 @@ SceneRender render_variant(const Scene& scene, const Variant& v, const std::stri
                            const StudyOptions& o) {
   Scene s = scene;
   s.render.mapping = v.mapping;
-  if (!v.normalization.empty()) s.render.normalization = v.normalization;
-  if (!v.visibility.empty()) s.render.visibility = v.visibility;
+  if (!v.normalization.empty()) s.render.normalization = parse_policy<Normalization>(v.normalization, v.name);
+  if (!v.visibility.empty()) s.render.visibility = parse_policy<Visibility>(v.visibility, v.name);
   SceneRender r = render_scene(s, {filter, "--filter", o.threads, o.quiet});
   write_png(o.out_dir / (v.name + ".png"), r.color);
   if (v.mapping == Mapping::forward) {

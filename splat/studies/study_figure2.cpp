@@ -96,8 +96,8 @@ nlohmann::json study_figure2(const Figure2Options& o) {
     // forward-alpha and forward-clip: the remedies of the boundary study (alpha coverage;
     // splats clipped to the mesh's coverage).
     s.render.mapping = parse_mapping(e.mapping.substr(0, e.mapping.find('-')), "");
-    if (e.mapping == "forward-alpha") s.render.normalization = "alpha";
-    if (e.mapping == "forward-clip") s.render.visibility = "coverage";
+    if (e.mapping == "forward-alpha") s.render.normalization = Normalization::alpha;
+    if (e.mapping == "forward-clip") s.render.visibility = Visibility::coverage;
     const SceneRender r = render_scene(s, {e.filter, "figure2", o.threads, o.quiet});
     const Comparison c = compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709);
     const std::string stem = fmt::format("{}-{}", e.filter.substr(0, e.filter.find(':')), e.mapping);

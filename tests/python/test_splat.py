@@ -116,6 +116,10 @@ class WarpEqualsCli(unittest.TestCase):
         self.assertTrue(np.array_equal(w[..., 0], splat.read_exr_channels(out)["R"]))
         footprint = splat.warp(self.image, corners=corners, size=(80, 60), filter="jsinc", mapping="forward")
         self.assertFalse(np.array_equal(w, footprint))  # the option reaches the splatter
+        # A misspelt policy is refused, not read as the default.
+        with self.assertRaisesRegex(ValueError, r"^splat_support: unknown splat support 'kernal' \(valid: footprint, "
+                                                r"kernel\)$"):
+            splat.warp(self.image, corners=corners, mapping="forward", splat_support="kernal")
 
     def test_gray_and_rgba_keep_their_channels(self):
         gray = self.image[..., 0].copy()
