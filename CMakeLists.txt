@@ -44,7 +44,7 @@ endif()
 include(cmake/dependencies.cmake)
 
 # splat_add_library(NAME SOURCES...): one of the project's libraries, its headers included from
-# the repository's root ("core/image.hpp", "splat/forward/splatter.hpp") in the build tree and
+# the repository's root ("core/image/image.hpp", "splat/forward/splatter.hpp") in the build tree and
 # from include/splat once installed.
 function(splat_add_library name)
   add_library(${name} ${ARGN})

@@ -1,5 +1,5 @@
 # `cmake --install build --prefix P`: P/bin/splat, the libraries in P/lib, their headers under
-# P/include/splat (the repository's layout, so "core/image.hpp" and <splat/splat.hpp> both
+# P/include/splat (the repository's layout, so "core/image/image.hpp" and <splat/splat.hpp> both
 # resolve), and P/lib/cmake/splat/splatConfig.cmake, which gives find_package(splat) the target
 # splat::splat.
 include(CMakePackageConfigHelpers)

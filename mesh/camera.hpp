@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "core/linalg.hpp"
-#include "core/pixel_window.hpp"
+#include "core/geometry/linalg.hpp"
+#include "core/geometry/pixel_window.hpp"
 
 namespace splat {
 

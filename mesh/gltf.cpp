@@ -11,9 +11,9 @@
 #include <tiny_gltf.h>
 #include <nlohmann/json.hpp>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/image/color.hpp"
 
 namespace splat {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/image.hpp"
-#include "core/texture.hpp"
+#include "core/image/image.hpp"
+#include "core/texture/texture.hpp"
 #include "mesh/triangle_mesh.hpp"
 
 namespace splat {

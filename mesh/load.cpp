@@ -23,9 +23,9 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/image/color.hpp"
 #include "mesh/materials.hpp"
 #include "mesh/triangulate.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

@@ -17,9 +17,9 @@
 #include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/image/color.hpp"
 #include "mesh/point_cloud_text.hpp"
 #include "mesh/triangle_mesh.hpp"
 

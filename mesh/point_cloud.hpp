@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
+#include "core/base/error.hpp"
+#include "core/image/color.hpp"
 
 namespace splat::detail {
 

@@ -3,8 +3,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "core/parallel.hpp"
-#include "core/polygon.hpp"
+#include "core/base/parallel.hpp"
+#include "core/geometry/polygon.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "core/registry.hpp"
+#include "core/base/registry.hpp"
 #include "mesh/triangle_mesh.hpp"
 
 namespace splat {

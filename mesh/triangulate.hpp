@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

@@ -2,12 +2,12 @@
 /// splat as a library: everything a program needs to load a scene, render it by either mapping,
 /// warp images, make references and compare (docs/library.md). Link splat::splat.
 
-#include "core/filter_registry.hpp"
+#include "core/base/mapping.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernels.hpp"
-#include "core/homography.hpp"
-#include "core/image_io.hpp"
-#include "core/mapping.hpp"
-#include "core/metrics.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/image/image_io.hpp"
+#include "core/measure/metrics.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/forward/forward_warp.hpp"
 #include "splat/reference/reference.hpp"

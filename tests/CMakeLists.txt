@@ -40,6 +40,11 @@ foreach(_source IN LISTS SPLAT_UNIT_TESTS SPLAT_E2E_TESTS SPLAT_OIIO_TESTS)
   endif()
 endforeach()
 
+# core/'s wings include only downward (docs/design.md, "Layout").
+add_test(NAME "core wings include only downward" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/check-core-wings
+  ${PROJECT_SOURCE_DIR}/core)
+set_tests_properties("core wings include only downward" PROPERTIES LABELS unit)
+
 # The Python module's tests (unittest), one ctest a class, label `python`: run from tests/python
 # (not the repository's root, whose splat/ folder would import as an empty namespace package
 # ahead of nothing else), with build/python on PYTHONPATH.

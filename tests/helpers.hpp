@@ -6,11 +6,11 @@
 
 #include <doctest/doctest.h>
 
-#include "core/cpu_dispatch.hpp"
-#include "core/filter_registry.hpp"
-#include "core/homography.hpp"
-#include "core/homography_map.hpp"
-#include "core/texture.hpp"
+#include "core/base/cpu_dispatch.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/filters/homography_map.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/texture/texture.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/forward/surface_samples.hpp"
 #include "splat/scene/scene.hpp"
@@ -29,7 +29,7 @@ Homography affine(const Mat2& m, const Vec2& b);
 Image warp(const Image& image, const Homography& h, const std::string& spec, int width, int height,
            Address address = Address::border, int threads = 2);
 
-/// The fast build of a dispatched loop (core/cpu_dispatch.hpp), to be checked against its
+/// The fast build of a dispatched loop (core/base/cpu_dispatch.hpp), to be checked against its
 /// portable build; where this CPU cannot run it, the portable build, with a "SKIPPED" message
 /// that ctest reports the test by (tests/CMakeLists.txt), so that no test passes by comparing a
 /// build with itself unseen.

@@ -12,9 +12,9 @@
 #include <random>
 #include <vector>
 
-#include "core/block_sum.hpp"
-#include "core/kernel1d.hpp"
-#include "core/sinc_batch.hpp"
+#include "core/filters/kernel1d.hpp"
+#include "core/filters/sinc_batch.hpp"
+#include "core/image/block_sum.hpp"
 #include "helpers.hpp"
 #include "splat/forward/exact_offsets.hpp"
 #include "splat/forward/polygon_band.hpp"

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/image_io.hpp"
+#include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "mesh/point_cloud.hpp"
 

@@ -10,8 +10,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "core/filter_registry.hpp"
-#include "core/image_io.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "splat/version.hpp"
 

@@ -10,7 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "core/files.hpp"
+#include "core/base/files.hpp"
 #include "helpers.hpp"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <mutex>
 
-#include "core/metrics.hpp"
+#include "core/measure/metrics.hpp"
 #include "helpers.hpp"
 
 using namespace splat;

@@ -3,8 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
-#include "core/footprint.hpp"
-#include "core/polygon.hpp"
+#include "core/geometry/footprint.hpp"
+#include "core/geometry/polygon.hpp"
 
 using namespace splat;
 

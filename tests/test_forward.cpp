@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include "core/filters/kernels.hpp"
-#include "core/metrics.hpp"
-#include "core/procedural.hpp"
+#include "core/measure/metrics.hpp"
+#include "core/texture/procedural.hpp"
 #include "helpers.hpp"
 #include "splat/forward/forward_warp.hpp"
 

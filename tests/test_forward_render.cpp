@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "core/metrics.hpp"
+#include "core/measure/metrics.hpp"
 #include "helpers.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"

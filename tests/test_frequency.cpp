@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "core/grating.hpp"
+#include "core/measure/grating.hpp"
 #include "helpers.hpp"
 #include "splat/studies/grating_measure.hpp"
 

@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-#include "core/image_io.hpp"
+#include "core/base/error.hpp"
+#include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "mesh/gltf.hpp"
 #include "splat/render/render_scene.hpp"

@@ -1,7 +1,7 @@
 #include <doctest/doctest.h>
 
-#include "core/error.hpp"
-#include "core/homography.hpp"
+#include "core/base/error.hpp"
+#include "core/geometry/homography.hpp"
 
 using namespace splat;
 

@@ -1,4 +1,4 @@
-// The own readers and writers of PNG, JPEG, TIFF and EXR (core/io/) against OpenImageIO's, which
+// The own readers and writers of PNG, JPEG, TIFF and EXR (core/image/io/) against OpenImageIO's, which
 // the tests link directly: the same bytes written, the same samples read, and the layouts they
 // leave to OpenImageIO read through its module.
 #include <doctest/doctest.h>
@@ -9,12 +9,12 @@
 
 #include <cmath>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
-#include "core/image_io.hpp"
-#include "core/io/formats.hpp"
-#include "core/io/oiio_module.hpp"
-#include "core/text.hpp"
+#include "core/base/error.hpp"
+#include "core/image/color.hpp"
+#include "core/image/image_io.hpp"
+#include "core/image/io/formats.hpp"
+#include "core/image/io/oiio_module.hpp"
+#include "core/image/text.hpp"
 #include "helpers.hpp"
 
 using namespace splat;
@@ -281,6 +281,22 @@ TEST_CASE("an EXR attribute claiming more bytes than the file holds is refused b
   write_image(d + "/a.exr", test::noise_image(8, 8, 1), wo);
   CHECK(read_metadata(d + "/a.exr", "splat:note") == std::string(1000, 'x'));
   CHECK(read_image(d + "/a.exr", ColorSpace::automatic).image.width() == 8);
+}
+
+TEST_CASE("a PNG chunk claiming more bytes than the file holds is refused before libpng allocates it") {
+  // The fuzzer's find (tests/fuzz/corpus/image): 426 bytes whose text chunk says 1.7 GB; libpng
+  // took that memory and 4 s to fail on it.
+  const std::string path =
+      std::string(SPLAT_SOURCE_DIR) + "/tests/fuzz/corpus/image/regress-png-chunk-length";
+  std::string message;
+  try {
+    (void)read_image(path, ColorSpace::automatic);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  CHECK(message == path +
+                       ": cannot read image: PNG chunk 'tEXt' at byte 159 claims 1761607715 bytes, the file "
+                       "has 255 left");
 }
 
 TEST_CASE("text drawn with FreeType has OpenImageIO render_text's pixels and text_size's box") {

@@ -2,9 +2,9 @@
 
 #include <filesystem>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
-#include "core/image_io.hpp"
+#include "core/base/error.hpp"
+#include "core/image/color.hpp"
+#include "core/image/image_io.hpp"
 #include "helpers.hpp"
 
 using namespace splat;

@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "core/filter_registry.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernel_filter.hpp"
 #include "core/filters/kernel_jinc.hpp"
 #include "splat/render/render_scene.hpp"

@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "core/kernel1d.hpp"
+#include "core/filters/kernel1d.hpp"
 
 using namespace splat;
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "core/filter_registry.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernels.hpp"
 
 using namespace splat;

@@ -8,7 +8,7 @@
 #include <map>
 #include <tuple>
 
-#include "core/metrics.hpp"
+#include "core/measure/metrics.hpp"
 #include "helpers.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/forward/surface_samples.hpp"

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
-#include "core/image_io.hpp"
+#include "core/base/error.hpp"
+#include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/materials.hpp"

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <limits>
 
-#include "core/boundary.hpp"
-#include "core/comparison.hpp"
-#include "core/distance.hpp"
-#include "core/metrics.hpp"
-#include "core/ssim.hpp"
+#include "core/measure/boundary.hpp"
+#include "core/measure/comparison.hpp"
+#include "core/measure/distance.hpp"
+#include "core/measure/metrics.hpp"
+#include "core/measure/ssim.hpp"
 #include "helpers.hpp"
 
 using namespace splat;

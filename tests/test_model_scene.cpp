@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/shapes.hpp"

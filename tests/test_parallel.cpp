@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/huge_pages.hpp"
-#include "core/parallel.hpp"
+#include "core/base/huge_pages.hpp"
+#include "core/base/parallel.hpp"
 
 using namespace splat;
 

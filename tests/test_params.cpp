@@ -1,11 +1,11 @@
 #include <doctest/doctest.h>
 
-#include "core/suggest.hpp"
+#include "core/base/suggest.hpp"
 
-#include "core/error.hpp"
-#include "core/filter_registry.hpp"
-#include "core/params.hpp"
-#include "core/procedural.hpp"
+#include "core/base/error.hpp"
+#include "core/base/params.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/texture/procedural.hpp"
 
 using namespace splat;
 

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <numeric>
 
-#include "core/color.hpp"
-#include "core/error.hpp"
+#include "core/base/error.hpp"
+#include "core/image/color.hpp"
 #include "helpers.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"

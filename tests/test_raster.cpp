@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "core/procedural.hpp"
+#include "core/texture/procedural.hpp"
 #include "helpers.hpp"
 #include "mesh/raster.hpp"
 #include "mesh/shapes.hpp"

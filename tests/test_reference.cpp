@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "core/metrics.hpp"
+#include "core/measure/metrics.hpp"
 #include "mesh/camera.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/scene/scene.hpp"

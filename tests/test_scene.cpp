@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/image_io.hpp"
+#include "core/base/error.hpp"
+#include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "splat/scene/scene.hpp"
 

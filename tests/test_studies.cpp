@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "core/comparison.hpp"
-#include "core/grating.hpp"
-#include "core/image_io.hpp"
+#include "core/image/image_io.hpp"
+#include "core/measure/comparison.hpp"
+#include "core/measure/grating.hpp"
 #include "helpers.hpp"
 #include "splat/studies/grating_measure.hpp"
 

@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "core/texture.hpp"
+#include "core/texture/texture.hpp"
 
 using namespace splat;
 

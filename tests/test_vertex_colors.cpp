@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "core/color.hpp"
+#include "core/image/color.hpp"
 #include "helpers.hpp"
 #include "mesh/gltf.hpp"
 #include "mesh/load.hpp"

@@ -1,4 +1,4 @@
-// Crop windows (core/pixel_window.hpp): a window's pixels are the same bytes as those pixels of
+// Crop windows (core/geometry/pixel_window.hpp): a window's pixels are the same bytes as those pixels of
 // the whole render, in both mappings and the reference, for windows that cut through tiles,
 // silhouettes and splats reaching across their edges.
 #include <doctest/doctest.h>
@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/pixel_window.hpp"
+#include "core/base/error.hpp"
+#include "core/geometry/pixel_window.hpp"
 #include "helpers.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"

@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/block_sum.hpp"
-#include "core/rounding.hpp"
-#include "core/simd.hpp"
-#include "core/sinc_batch.hpp"
-#include "core/texture.hpp"
+#include "core/base/rounding.hpp"
+#include "core/filters/sinc_batch.hpp"
+#include "core/image/block_sum.hpp"
+#include "core/image/simd.hpp"
+#include "core/texture/texture.hpp"
 
 namespace splat {
 

@@ -9,7 +9,7 @@
 #include <concepts>
 #include <string_view>
 
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

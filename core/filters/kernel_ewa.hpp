@@ -17,7 +17,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/footprint.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

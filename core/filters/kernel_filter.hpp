@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "core/filter.hpp"
+#include "core/filters/filter.hpp"
 #include "core/filters/gather.hpp"
 
 namespace splat {

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "core/footprint.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
+#include "core/filters/kernel1d.hpp"
 #include "core/filters/kernel_jsinc_aniso.hpp"
-#include "core/footprint.hpp"
-#include "core/kernel1d.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <memory>
 
-#include "core/footprint.hpp"
-#include "core/kernel1d.hpp"
-#include "core/sinc_batch.hpp"
+#include "core/filters/kernel1d.hpp"
+#include "core/filters/sinc_batch.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

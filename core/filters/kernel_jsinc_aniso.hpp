@@ -9,8 +9,8 @@
 #include <memory>
 
 #include "core/filters/kernel.hpp"
-#include "core/footprint.hpp"
-#include "core/kernel1d.hpp"
+#include "core/filters/kernel1d.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/filter_registry.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernel_filter.hpp"
 #include "core/filters/kernel_jsinc.hpp"
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "core/filter.hpp"
+#include "core/filters/filter.hpp"
+#include "core/filters/kernel1d.hpp"
 #include "core/filters/kernel_jsinc_aniso.hpp"
-#include "core/footprint.hpp"
-#include "core/kernel1d.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

@@ -3,8 +3,8 @@
 /// `tent`: bilinear reconstruction, tent(ds) tent(dt). `box`: nearest texel, box(ds) box(dt).
 /// Both separable and of integral 1.
 
-#include "core/kernel1d.hpp"
-#include "core/linalg.hpp"
+#include "core/filters/kernel1d.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "core/error.hpp"
-#include "core/io/oiio_module.hpp"
+#include "core/base/error.hpp"
+#include "core/image/io/oiio_module.hpp"
 
 namespace splat {
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "core/filter.hpp"
+#include "core/filters/filter.hpp"
 
 namespace splat {
 

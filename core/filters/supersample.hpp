@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "core/filter.hpp"
-#include "core/kernel1d.hpp"
+#include "core/filters/filter.hpp"
+#include "core/filters/kernel1d.hpp"
 
 namespace splat {
 

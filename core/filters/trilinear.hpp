@@ -3,7 +3,7 @@
 /// columns (the lengths in texels of one pixel step along screen x and y), bilinear inside the
 /// two nearest levels of the box-filtered pyramid, linear between them. Backward only.
 
-#include "core/filter.hpp"
+#include "core/filters/filter.hpp"
 
 namespace splat {
 

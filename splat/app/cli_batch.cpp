@@ -12,9 +12,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/progress.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/progress.hpp"
 #include "splat/app/commands.hpp"
 
 namespace splat {

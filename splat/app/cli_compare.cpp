@@ -13,10 +13,10 @@
 
 #include <fmt/format.h>
 
-#include "core/comparison.hpp"
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/image_io.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/image/image_io.hpp"
+#include "core/measure/comparison.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_boundary.hpp"

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/scene/scene_points.hpp"
 

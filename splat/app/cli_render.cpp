@@ -9,10 +9,10 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/image_io.hpp"
-#include "core/pixel_window.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/geometry/pixel_window.hpp"
+#include "core/image/image_io.hpp"
 #include "mesh/camera.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/render/aov_images.hpp"

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/scene/model_scene.hpp"
 

@@ -4,7 +4,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/studies/study.hpp"

@@ -3,8 +3,8 @@
 
 #include <iostream>
 
-#include "core/image_io.hpp"
-#include "core/procedural.hpp"
+#include "core/image/image_io.hpp"
+#include "core/texture/procedural.hpp"
 #include "splat/app/commands.hpp"
 
 namespace splat {

@@ -8,13 +8,13 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
-#include "core/homography_map.hpp"
-#include "core/image_io.hpp"
-#include "core/mapping.hpp"
-#include "core/parallel.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/mapping.hpp"
+#include "core/base/parallel.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/filters/homography_map.hpp"
+#include "core/image/image_io.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/app/warp_options.hpp"
 #include "splat/backward/backward.hpp"

@@ -9,17 +9,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
-#include "core/suggest.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/suggest.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/version.hpp"
 
 namespace {
 
 // For an argument CLI11 did not expect (a misspelt subcommand or option): the nearest name the
-// command line has at that point, as ", did you mean '...'?" (core/suggest.hpp).
+// command line has at that point, as ", did you mean '...'?" (core/base/suggest.hpp).
 std::string suggestion(CLI::App& app, const CLI::ParseError& e) {
   const std::string what = e.what();
   const std::string marker = "not expected: ";

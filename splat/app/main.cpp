@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/files.hpp"
+#include "core/base/files.hpp"
 #include "splat/app/commands.hpp"
 
 int main(int argc, char** argv) {

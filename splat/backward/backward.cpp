@@ -1,7 +1,7 @@
 #include "splat/backward/backward.hpp"
 
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
+#include "core/base/parallel.hpp"
+#include "core/base/progress.hpp"
 
 namespace splat {
 

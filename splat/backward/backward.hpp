@@ -5,8 +5,8 @@
 
 #include <functional>
 
-#include "core/filter.hpp"
-#include "core/image.hpp"
+#include "core/filters/filter.hpp"
+#include "core/image/image.hpp"
 
 namespace splat {
 

@@ -6,8 +6,8 @@
 
 #include <vector>
 
-#include "core/filter.hpp"
-#include "core/homography.hpp"
+#include "core/filters/filter.hpp"
+#include "core/geometry/homography.hpp"
 #include "mesh/raster.hpp"
 
 namespace splat {

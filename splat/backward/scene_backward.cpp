@@ -2,10 +2,10 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
+#include "core/base/files.hpp"
+#include "core/base/parallel.hpp"
+#include "core/base/progress.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "mesh/raster.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/backward/mesh_map.hpp"

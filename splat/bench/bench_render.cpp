@@ -15,12 +15,12 @@
 #include <tbb/parallel_for.h>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/parallel.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernels.hpp"
-#include "core/parallel.hpp"
-#include "core/procedural.hpp"
+#include "core/texture/procedural.hpp"
 #include "mesh/point_cloud.hpp"
 #include "splat/render/interior_agreement.hpp"
 #include "splat/render/render_scene.hpp"

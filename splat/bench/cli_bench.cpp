@@ -16,12 +16,12 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/homography.hpp"
-#include "core/image_io.hpp"
-#include "core/metrics.hpp"
-#include "core/procedural.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/image/image_io.hpp"
+#include "core/measure/metrics.hpp"
+#include "core/texture/procedural.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/bench/bench_render.hpp"
 #include "splat/bench/bench_start.hpp"

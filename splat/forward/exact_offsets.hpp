@@ -5,7 +5,7 @@
 /// elsewhere the portable loop, which GCC vectorizes for SSE2. Both do the same float
 /// operations in the same order (no FMA), so the offsets are the same on every machine.
 
-#include "core/cpu_dispatch.hpp"
+#include "core/base/cpu_dispatch.hpp"
 
 namespace splat {
 

@@ -1,6 +1,6 @@
 #include "splat/forward/forward_warp.hpp"
 
-#include "core/footprint.hpp"
+#include "core/geometry/footprint.hpp"
 
 namespace splat {
 

@@ -4,8 +4,8 @@
 /// there, through the same kernels and normalization as the mesh renderer. Pixels of the input
 /// whose image lies on or beyond the horizon (w <= 0 under H^-1) are dropped and counted.
 
-#include "core/homography.hpp"
-#include "core/texture.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/texture/texture.hpp"
 #include "splat/forward/splatter.hpp"
 
 namespace splat {

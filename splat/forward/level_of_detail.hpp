@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/footprint.hpp"
-#include "core/linalg.hpp"
+#include "core/geometry/footprint.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

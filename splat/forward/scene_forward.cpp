@@ -9,11 +9,11 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
+#include "core/base/files.hpp"
+#include "core/base/parallel.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernels.hpp"
-#include "core/footprint.hpp"
-#include "core/parallel.hpp"
+#include "core/geometry/footprint.hpp"
 #include "mesh/raster.hpp"
 #include "splat/forward/scene_forward.hpp"
 #include "splat/forward/splatter.hpp"

@@ -5,7 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/parallel.hpp"
+#include "core/base/parallel.hpp"
 #include "splat/forward/splatter_impl.hpp"
 
 namespace splat {

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/cpu_dispatch.hpp"
+#include "core/base/cpu_dispatch.hpp"
 
 namespace splat {
 

@@ -10,11 +10,11 @@
 #include <cmath>
 #include <limits>
 
-#include "core/filter.hpp"
+#include "core/base/rounding.hpp"
+#include "core/filters/filter.hpp"
 #include "core/filters/kernel.hpp"
-#include "core/footprint.hpp"
-#include "core/polygon.hpp"
-#include "core/rounding.hpp"
+#include "core/geometry/footprint.hpp"
+#include "core/geometry/polygon.hpp"
 #include "splat/forward/polygon_band.hpp"
 #include "splat/forward/splat_sums.hpp"
 #include "splat/forward/splatter.hpp"

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 #include "core/filters/kernels.hpp"
 #include "splat/forward/splatter_impl.hpp"
 

@@ -19,10 +19,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/filter.hpp"
-#include "core/huge_pages.hpp"
-#include "core/image.hpp"
-#include "core/pixel_window.hpp"
+#include "core/base/huge_pages.hpp"
+#include "core/filters/filter.hpp"
+#include "core/geometry/pixel_window.hpp"
+#include "core/image/image.hpp"
 #include "splat/scene/render_policies.hpp"
 
 namespace splat {

@@ -10,8 +10,8 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/huge_pages.hpp"
-#include "core/parallel.hpp"
+#include "core/base/huge_pages.hpp"
+#include "core/base/parallel.hpp"
 #include "splat/forward/splat_support.hpp"
 
 namespace splat {

@@ -12,10 +12,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
-#include "core/error.hpp"
-#include "core/footprint.hpp"
-#include "core/parallel.hpp"
-#include "core/polygon.hpp"
+#include "core/base/error.hpp"
+#include "core/base/parallel.hpp"
+#include "core/geometry/footprint.hpp"
+#include "core/geometry/polygon.hpp"
 #include "mesh/raster.hpp"
 #include "splat/forward/level_of_detail.hpp"
 #include "splat/scene/surface_point.hpp"

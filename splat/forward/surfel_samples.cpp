@@ -5,8 +5,8 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/footprint.hpp"
-#include "core/parallel.hpp"
+#include "core/base/parallel.hpp"
+#include "core/geometry/footprint.hpp"
 #include "mesh/surfel_tree.hpp"
 #include "splat/forward/level_of_detail.hpp"
 

@@ -12,8 +12,8 @@
 
 #include <memory>
 
-#include "core/filter.hpp"
-#include "core/texture.hpp"
+#include "core/filters/filter.hpp"
+#include "core/texture/texture.hpp"
 
 namespace splat {
 

@@ -14,15 +14,15 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/comparison.hpp"
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernel_table.hpp"
 #include "core/filters/kernels.hpp"
-#include "core/homography.hpp"
-#include "core/pixel_window.hpp"
-#include "core/procedural.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/geometry/pixel_window.hpp"
+#include "core/measure/comparison.hpp"
+#include "core/texture/procedural.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/reference/reference.hpp"

@@ -6,12 +6,12 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/hash.hpp"
-#include "core/memory_budget.hpp"
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/hash.hpp"
+#include "core/base/memory_budget.hpp"
+#include "core/base/parallel.hpp"
+#include "core/base/progress.hpp"
 #include "mesh/raster.hpp"
 #include "mesh/surfel_raster.hpp"
 #include "splat/backward/mesh_map.hpp"

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/filters/supersample.hpp"
-#include "core/image.hpp"
-#include "core/pixel_window.hpp"
+#include "core/geometry/pixel_window.hpp"
+#include "core/image/image.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {

@@ -1,6 +1,6 @@
 #include "splat/render/aov_images.hpp"
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "core/image_io.hpp"
+#include "core/image/image_io.hpp"
 
 namespace splat {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/image_io.hpp"
+#include "core/image/image_io.hpp"
 #include "splat/scene/scene_render.hpp"
 
 namespace splat {

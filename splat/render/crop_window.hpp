@@ -1,5 +1,5 @@
 #pragma once
-/// Crop windows (PixelWindow, core/pixel_window.hpp): `render --window x0,y0,x1,y1`, Python's
+/// Crop windows (PixelWindow, core/geometry/pixel_window.hpp): `render --window x0,y0,x1,y1`, Python's
 /// `window=`, and the tiles of splat.distributed.render_tiled. The renderers compute the window's
 /// pixels as a render of the whole image does; this cuts a render's planes down to it.
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/metrics.hpp"
+#include "core/measure/metrics.hpp"
 #include "splat/scene/scene_boundary.hpp"
 
 namespace splat {

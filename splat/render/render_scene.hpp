@@ -1,7 +1,7 @@
 #pragma once
 /// One entry to both renderers: a scene rendered by the mapping asked for.
 
-#include "core/mapping.hpp"
+#include "core/base/mapping.hpp"
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_render.hpp"
 

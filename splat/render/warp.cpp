@@ -1,8 +1,8 @@
 #include "splat/render/warp.hpp"
 
-#include "core/error.hpp"
-#include "core/homography_map.hpp"
-#include "core/parallel.hpp"
+#include "core/base/error.hpp"
+#include "core/base/parallel.hpp"
+#include "core/filters/homography_map.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/forward/forward_warp.hpp"
 

@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/filter.hpp"
-#include "core/homography.hpp"
-#include "core/texture.hpp"
+#include "core/filters/filter.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/texture/texture.hpp"
 #include "splat/scene/render_policies.hpp"
 
 namespace splat {

@@ -1,12 +1,12 @@
 #include "splat/scene/json_reader.hpp"
-#include "core/suggest.hpp"
+#include "core/base/suggest.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 
 namespace splat {
 

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
 
 namespace splat {
 

@@ -10,8 +10,8 @@
 
 #include <fmt/format.h>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
 #include "mesh/gltf.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"

@@ -1,6 +1,6 @@
 #include "splat/scene/render_policies.hpp"
 
-#include "core/error.hpp"
+#include "core/base/error.hpp"
 
 namespace splat::policies {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
 #include "mesh/gltf.hpp"
 #include "splat/scene/json_reader.hpp"
 #include "splat/scene/model_scene.hpp"

@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/image_io.hpp"
-#include "core/mapping.hpp"
-#include "core/params.hpp"
-#include "core/texture.hpp"
+#include "core/base/mapping.hpp"
+#include "core/base/params.hpp"
+#include "core/image/image_io.hpp"
+#include "core/texture/texture.hpp"
 #include "mesh/camera.hpp"
 #include "mesh/uv.hpp"
 #include "splat/scene/render_policies.hpp"

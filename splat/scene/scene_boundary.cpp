@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "core/boundary.hpp"
-#include "core/distance.hpp"
-#include "core/error.hpp"
+#include "core/base/error.hpp"
+#include "core/measure/boundary.hpp"
+#include "core/measure/distance.hpp"
 #include "splat/scene/scene_objects.hpp"
 
 namespace splat {

@@ -1,12 +1,12 @@
 #pragma once
-/// The distance of each pixel to the nearest boundary pixel (core/boundary.hpp), from what marks
+/// The distance of each pixel to the nearest boundary pixel (core/measure/boundary.hpp), from what marks
 /// the boundaries of a view: a scene's coverage and depth edges, or an image's alpha. The band
 /// of `compare` and the studies, shared by the tool and the Python module.
 
 #include <string>
 #include <vector>
 
-#include "core/image.hpp"
+#include "core/image/image.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {

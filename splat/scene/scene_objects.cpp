@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
-#include "core/memory_budget.hpp"
-#include "core/procedural.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/memory_budget.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/texture/procedural.hpp"
 #include "mesh/gltf.hpp"
 #include "mesh/load.hpp"
 #include "mesh/materials.hpp"

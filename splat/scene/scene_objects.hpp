@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/filter.hpp"
+#include "core/filters/filter.hpp"
 #include "mesh/camera.hpp"
 #include "mesh/point_cloud.hpp"
 #include "mesh/raster.hpp"

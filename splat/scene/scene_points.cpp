@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "core/filter_registry.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernel_filter.hpp"
 #include "core/filters/kernel_jsinc.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/image.hpp"
+#include "core/image/image.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {

@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/image.hpp"
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
+#include "core/image/image.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {

@@ -4,7 +4,7 @@
 /// and its interpolated vertex colour (white where the mesh has none), which the texture's colour
 /// is multiplied by (glTF's COLOR_0 rule; vertex_colored).
 
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
 #include "mesh/triangle_mesh.hpp"
 
 namespace splat {

@@ -4,12 +4,12 @@
 
 #include <fmt/format.h>
 
-#include "core/filter_registry.hpp"
-#include "core/grating.hpp"
-#include "core/homography.hpp"
-#include "core/homography_map.hpp"
-#include "core/procedural.hpp"
-#include "core/texture.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/filters/homography_map.hpp"
+#include "core/geometry/homography.hpp"
+#include "core/measure/grating.hpp"
+#include "core/texture/procedural.hpp"
+#include "core/texture/texture.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/forward/forward_warp.hpp"
 

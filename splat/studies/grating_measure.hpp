@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "core/image.hpp"
-#include "core/linalg.hpp"
+#include "core/geometry/linalg.hpp"
+#include "core/image/image.hpp"
 
 namespace splat {
 

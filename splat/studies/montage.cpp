@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "core/text.hpp"
+#include "core/image/text.hpp"
 
 namespace splat {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/filter.hpp"
-#include "core/image.hpp"
+#include "core/filters/filter.hpp"
+#include "core/image/image.hpp"
 
 namespace splat {
 

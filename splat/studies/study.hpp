@@ -14,10 +14,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/comparison.hpp"
+#include "core/base/mapping.hpp"
 #include "core/filters/supersample.hpp"
-#include "core/image.hpp"
-#include "core/mapping.hpp"
+#include "core/image/image.hpp"
+#include "core/measure/comparison.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/scene/scene.hpp"
 

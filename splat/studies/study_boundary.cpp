@@ -11,11 +11,11 @@
 
 #include <fmt/format.h>
 
-#include "core/boundary.hpp"
-#include "core/distance.hpp"
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/measure/boundary.hpp"
+#include "core/measure/distance.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/aov_images.hpp"

@@ -3,11 +3,11 @@
 
 #include <fmt/format.h>
 
-#include "core/boundary.hpp"
-#include "core/color.hpp"
-#include "core/distance.hpp"
-#include "core/false_color.hpp"
-#include "core/image_io.hpp"
+#include "core/image/color.hpp"
+#include "core/image/false_color.hpp"
+#include "core/image/image_io.hpp"
+#include "core/measure/boundary.hpp"
+#include "core/measure/distance.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {

@@ -12,9 +12,9 @@
 
 #include <fmt/format.h>
 
-#include "core/boundary.hpp"
-#include "core/distance.hpp"
-#include "core/files.hpp"
+#include "core/base/files.hpp"
+#include "core/measure/boundary.hpp"
+#include "core/measure/distance.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/studies/montage.hpp"

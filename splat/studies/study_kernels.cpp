@@ -15,11 +15,11 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/filter_registry.hpp"
-#include "core/image_io.hpp"
-#include "core/kernel1d.hpp"
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/filters/filter_registry.hpp"
+#include "core/filters/kernel1d.hpp"
+#include "core/image/image_io.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/studies/grating_measure.hpp"
 #include "splat/studies/plot.hpp"

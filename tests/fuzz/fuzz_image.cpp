@@ -1,4 +1,4 @@
-/// libFuzzer target: image files through splat's own readers (core/io/: libpng, libjpeg-turbo,
+/// libFuzzer target: image files through splat's own readers (core/image/io/: libpng, libjpeg-turbo,
 /// libtiff, OpenEXR), which take files from anywhere. The format comes from the file's first
 /// bytes, as read_image finds it; OpenImageIO's module is pointed at nothing, so a file of another
 /// format ends in the one-line error that names the missing module. Bad input must end in
@@ -11,8 +11,8 @@
 #include <fstream>
 #include <string>
 
-#include "core/error.hpp"
-#include "core/image_io.hpp"
+#include "core/base/error.hpp"
+#include "core/image/image_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool no_module = ::setenv("SPLAT_OIIO_MODULE", "/nonexistent/splat_oiio.so", 1) == 0;

@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-#include "core/filter_registry.hpp"
+#include "core/base/error.hpp"
+#include "core/filters/filter_registry.hpp"
 #include "splat/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

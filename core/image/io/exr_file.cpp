@@ -1,0 +1,178 @@
+// OpenEXR: scanline files with ZIP compression, written with the attributes OpenImageIO wrote
+// (so a file keeps its bytes), read for R, G, B, A or Y, A channels.
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfMatrixAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+
+#include <cstdint>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "core/base/error.hpp"
+#include "core/image/image_io.hpp"
+#include "core/image/io/formats.hpp"
+
+namespace splat {
+
+namespace {
+
+// OpenEXR compresses and decompresses blocks of lines on a pool of threads (the bytes do not
+// depend on how many).
+void use_all_cores() {
+  static std::once_flag once;
+  std::call_once(once,
+                 [] { Imf::setGlobalThreadCount(static_cast<int>(std::thread::hardware_concurrency())); });
+}
+
+// The colour channels FilePixels takes from an EXR, in its order; empty when it has neither
+// R, G, B nor Y.
+std::vector<std::string> color_channels(const Imf::ChannelList& list) {
+  auto has = [&](const char* name) { return list.findChannel(name) != nullptr; };
+  std::vector<std::string> names;
+  if (has("R") && has("G") && has("B"))
+    names = {"R", "G", "B"};
+  else if (has("Y"))
+    names = {"Y"};
+  else
+    return names;
+  if (has("A")) names.push_back("A");
+  return names;
+}
+
+// Refuses a header whose attributes claim more bytes than the file holds: OpenEXR allocates an
+// attribute's value at its stated size before reading it, so a 277-byte file whose string
+// attribute said 1.9 GB took 2 GB and 10 s to fail (found by fuzzing). The header is walked as
+// the format lays it out: magic, version, then per part attributes of name and type (each
+// ending in a zero byte, at most 255 bytes), a 4-byte size and the value; a part's list ends in
+// an empty name, a multi-part file's parts in an empty header.
+void check_attribute_sizes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return;  // OpenEXR names the problem
+  const std::streamoff file_size = in.tellg();
+  in.seekg(4);
+  uint32_t version = 0;
+  if (!in.read(reinterpret_cast<char*>(&version), 4)) return;
+  const bool multipart = version & 0x1000;
+  auto read_name = [&](std::string& name) {
+    name.clear();
+    for (char c; in.get(c);) {
+      if (c == 0) return true;
+      if (name.size() == 255) return false;
+      name += c;
+    }
+    return false;
+  };
+  std::string name, type;
+  for (;;) {
+    for (;;) {
+      if (!read_name(name)) return;  // OpenEXR names the problem
+      if (name.empty()) break;
+      int32_t size = 0;
+      if (!read_name(type) || !in.read(reinterpret_cast<char*>(&size), 4)) return;
+      const std::streamoff left = file_size - in.tellg();
+      if (size < 0 || size > left)
+        input_error(path,
+                    "cannot read image: OpenEXR header attribute '{}' ({}) claims {} bytes, the file has {} "
+                    "left",
+                    name, type, size, left);
+      in.seekg(size, std::ios::cur);
+    }
+    if (!multipart) return;
+    if (in.peek() == 0) return;  // the empty header that ends the parts
+  }
+}
+
+}  // namespace
+
+std::optional<FilePixels> read_exr(const std::string& path) {
+  use_all_cores();
+  try {
+    check_attribute_sizes(path);
+    Imf::InputFile in(path.c_str());
+    const Imf::Header& header = in.header();
+    const Imath::Box2i window = header.dataWindow();
+    const long long w = static_cast<long long>(window.max.x) - window.min.x + 1;
+    const long long h = static_cast<long long>(window.max.y) - window.min.y + 1;
+    if (w <= 0 || h <= 0) input_error(path, "image has no pixels");
+    check_pixel_budget(path, w, h);
+    // Every chunk present (the offset table checked against the file) before any allocation.
+    if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
+    const std::vector<std::string> names = color_channels(header.channels());
+    if (names.empty()) return std::nullopt;
+    for (const std::string& n : names)
+      if (header.channels().findChannel(n)->type == Imf::UINT) return std::nullopt;
+    FilePixels out;
+    out.width = static_cast<int>(w), out.height = static_cast<int>(h);
+    out.channels = static_cast<int>(names.size());
+    out.float_data = true;
+    out.values.resize(static_cast<size_t>(w) * h * out.channels);
+    // Slices address pixel (x, y) of the data window as values[((y - y0) w + x - x0) nc + c].
+    const size_t xs = sizeof(float) * out.channels, ys = xs * w;
+    char* base = reinterpret_cast<char*>(out.values.data()) -
+                 (static_cast<ptrdiff_t>(window.min.x) * xs + static_cast<ptrdiff_t>(window.min.y) * ys);
+    Imf::FrameBuffer frame;
+    for (int c = 0; c < out.channels; ++c)
+      frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys, 1, 1, 0.0));
+    in.setFrameBuffer(frame);
+    in.readPixels(window.min.y, window.max.y);
+    return out;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    input_error(path, "cannot read image: OpenEXR: {}", e.what());
+  }
+}
+
+std::optional<std::string> read_exr_attribute(const std::string& path, const std::string& name) {
+  try {
+    check_attribute_sizes(path);
+    Imf::InputFile in(path.c_str());
+    const auto* a = in.header().findTypedAttribute<Imf::StringAttribute>(name);
+    return a ? a->value() : std::string();
+  } catch (const std::exception&) {
+    return std::string();
+  }
+}
+
+void write_exr(const std::string& path, const std::string& tmp, const FileToWrite& file) {
+  use_all_cores();
+  try {
+    Imf::Header header(file.width, file.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    const std::vector<std::string> names = file.channel_names();
+    for (const std::string& n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+    // OpenImageIO's names: DateTime is OpenEXR's capDate, and its own oiio: hints stay out.
+    bool dated = false;
+    for (const auto& [k, v] : file.attributes()) {
+      if (k.rfind("oiio:", 0) == 0) continue;
+      dated |= k == "DateTime";
+      header.insert(k == "DateTime" ? "capDate" : k, Imf::StringAttribute(v));
+    }
+    // A fixed time of writing keeps a render's file the same bytes on every run and thread count.
+    if (!dated) header.insert("capDate", Imf::StringAttribute("1970:01:01 00:00:00"));
+    for (const auto& [k, m] : file.options->matrices) {
+      Imath::M44f matrix;
+      for (int i = 0; i < 16; ++i) matrix[i / 4][i % 4] = m[i];
+      header.insert(k, Imf::M44fAttribute(matrix));
+    }
+    const int nc = file.channels();
+    const size_t xs = sizeof(float) * nc, ys = xs * file.width;
+    char* base = static_cast<char*>(const_cast<void*>(file.data));
+    Imf::FrameBuffer frame;
+    for (int c = 0; c < nc; ++c)
+      frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+    Imf::OutputFile out(tmp.c_str(), header);
+    out.setFrameBuffer(frame);
+    out.writePixels(file.height);
+  } catch (const std::exception& e) {
+    input_error(path, "cannot write image: OpenEXR: {}", e.what());
+  }
+}
+
+}  // namespace splat
