@@ -260,43 +260,43 @@ TEST_CASE("damaged files of each format are one InputError naming the file") {
   }
 }
 
-TEST_CASE("an EXR attribute claiming more bytes than the file holds is refused before OpenEXR allocates it") {
-  // The fuzzer's find (tests/fuzz/corpus/image): 277 bytes whose 'capDate' string says 1.9 GB;
-  // OpenEXR took 2 GB and 10 s to fail on it.
-  const std::string path =
-      std::string(SPLAT_SOURCE_DIR) + "/tests/fuzz/corpus/image/regress-exr-attribute-size";
-  std::string message;
+namespace {
+
+// The one-line error reading the fuzz corpus's regression input `name` gives ("" if none).
+std::string refusal_of_seed(const std::string& name) {
+  const std::string path = std::string(SPLAT_SOURCE_DIR) + "/tests/fuzz/corpus/image/" + name;
   try {
     (void)read_image(path, ColorSpace::automatic);
   } catch (const InputError& e) {
-    message = e.what();
+    const std::string what = e.what();
+    return what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
   }
-  CHECK(message == path +
-                       ": cannot read image: OpenEXR header attribute 'capDate' (string) claims 1879048211 "
-                       "bytes, the file has 250 left");
-  // A good file's attributes pass: splat's own EXR, its metadata read back.
-  const std::string d = test::temp_folder("formats-exr-attributes");
-  WriteOptions wo;
-  wo.metadata = {{"splat:note", std::string(1000, 'x')}};
-  write_image(d + "/a.exr", test::noise_image(8, 8, 1), wo);
-  CHECK(read_metadata(d + "/a.exr", "splat:note") == std::string(1000, 'x'));
-  CHECK(read_image(d + "/a.exr", ColorSpace::automatic).image.width() == 8);
+  return "";
 }
 
-TEST_CASE("a PNG chunk claiming more bytes than the file holds is refused before libpng allocates it") {
-  // The fuzzer's find (tests/fuzz/corpus/image): 426 bytes whose text chunk says 1.7 GB; libpng
-  // took that memory and 4 s to fail on it.
-  const std::string path =
-      std::string(SPLAT_SOURCE_DIR) + "/tests/fuzz/corpus/image/regress-png-chunk-length";
-  std::string message;
-  try {
-    (void)read_image(path, ColorSpace::automatic);
-  } catch (const InputError& e) {
-    message = e.what();
+}  // namespace
+
+TEST_CASE(
+    "an EXR attribute or a PNG chunk claiming more bytes than the file holds is refused before its library "
+    "allocates it") {
+  // The fuzzer's finds (tests/fuzz/corpus/image): 277 bytes of EXR whose 'capDate' string says
+  // 1.9 GB (OpenEXR took 2 GB and 10 s to fail), 426 of PNG whose text chunk says 1.7 GB
+  // (libpng took that and 4 s).
+  CHECK(
+      refusal_of_seed("regress-exr-attribute-size") ==
+      "cannot read image: OpenEXR header attribute 'capDate' (string) claims 1879048211 bytes, the file has "
+      "250 left");
+  CHECK(refusal_of_seed("regress-png-chunk-length") ==
+        "cannot read image: PNG chunk 'tEXt' at byte 159 claims 1761607715 bytes, the file has 255 left");
+  // Good files pass: splat's own EXR and PNG, their metadata read back.
+  const std::string d = test::temp_folder("formats-lengths");
+  WriteOptions wo;
+  wo.metadata = {{"splat:note", std::string(1000, 'x')}};
+  for (const std::string ext : {".exr", ".png"}) {
+    write_image(d + "/a" + ext, test::noise_image(8, 8, 1), wo);
+    CHECK(read_metadata(d + "/a" + ext, "splat:note") == std::string(1000, 'x'));
+    CHECK(read_image(d + "/a" + ext, ColorSpace::automatic).image.width() == 8);
   }
-  CHECK(message == path +
-                       ": cannot read image: PNG chunk 'tEXt' at byte 159 claims 1761607715 bytes, the file "
-                       "has 255 left");
 }
 
 TEST_CASE("text drawn with FreeType has OpenImageIO render_text's pixels and text_size's box") {
