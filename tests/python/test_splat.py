@@ -503,9 +503,12 @@ class StudyPageInBrowser(unittest.TestCase):
             f.write(html.replace("<head>", "<head>" + PAGE_PROBE, 1))
         chromium = shutil.which("chromium")
         self.assertIsNotNone(chromium, "chromium is not installed: .ci/setup installs it")
+        # Not under .ci/sanitize's preloaded ASan runtime, which is for splat's extension: chromium
+        # started with it hangs.
+        env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
         r = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files",
                             "--virtual-time-budget=10000", "--dump-dom", "file://" + probe],
-                           capture_output=True, text=True, timeout=120)
+                           capture_output=True, text=True, timeout=120, env=env)
         found = r.stdout[r.stdout.find('<pre id="splat-probe">'):]
         self.assertTrue(found, "chromium printed no probe: " + r.stderr[-400:])
         return json.loads(found[len('<pre id="splat-probe">'):found.find("</pre>")].replace("&quot;", '"'))
