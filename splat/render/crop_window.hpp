@@ -3,7 +3,7 @@
 /// `window=`, and the tiles of splat.distributed.render_tiled. The renderers compute the window's
 /// pixels as a render of the whole image does; this cuts a render's planes down to it.
 
-#include "mesh/camera.hpp"
+#include "core/geometry/pixel_window.hpp"
 #include "splat/scene/scene_render.hpp"
 
 namespace splat {
