@@ -39,6 +39,10 @@ Homography Homography::parse(const std::string& text, const std::string& where) 
       usage_error(where, "'{}' is not a number", tok);
     }
   }
+  return of_values(v, where);
+}
+
+Homography Homography::of_values(const std::vector<double>& v, const std::string& where) {
   if (v.size() != 9) usage_error(where, "a homography takes 9 numbers, got {}", v.size());
   Mat3 h;
   h << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];

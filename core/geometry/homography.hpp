@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "core/geometry/linalg.hpp"
 
@@ -16,6 +17,8 @@ class Homography {
 
   /// "h11 h12 h13 h21 h22 h23 h31 h32 h33" (spaces or commas); a singular matrix is an error.
   static Homography parse(const std::string& text, const std::string& where);
+  /// The 9 values h11 .. h33, row by row; non-finite or singular is an error.
+  static Homography of_values(const std::vector<double>& values, const std::string& where);
   /// The homography taking each `from[i]` to `to[i]` (8x8 linear solve, h33 = 1 unless that is
   /// degenerate, then the null space of the full 8x9 system).
   static Homography fit(const std::array<Vec2, 4>& from, const std::array<Vec2, 4>& to,

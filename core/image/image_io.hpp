@@ -38,6 +38,14 @@ struct NamedChannel {
   std::vector<float> values;  ///< width * height values
 };
 
+/// Every channel of an EXR file by its name, in the file's (alphabetical) order: what tests and
+/// the Python module compare renders with, channel by channel. An InputError names the file.
+struct ExrChannels {
+  int width = 0, height = 0;
+  std::vector<NamedChannel> channels;
+};
+ExrChannels read_exr_channels(const std::string& path);
+
 struct WriteOptions {
   int channels = 4;  ///< 1..4 channels of the RGBA image to write (1 = gray from R)
   ColorSpace colorspace = ColorSpace::automatic;

@@ -1,6 +1,5 @@
-/// `splat compare A B`: scores image A against the reference B (comparison.hpp). The boundary
-/// band comes from the scene (`--scene`: its coverage and depth edges, boundary.hpp), else from
-/// the alpha channel of B (or A) where one has it (coverage edges only), else there is none.
+/// `splat compare A B`: the compare job (splat/jobs/compare_job.hpp) on two image files: scores
+/// A against the reference B, the band from `--scene`, else an alpha channel, else none.
 ///
 /// Values compared (`--space`): `stored` (default) compares what the files hold, so PNG against
 /// PNG is on 8-bit codes / 255, as most tools read them, and EXR against EXR is linear; when
@@ -18,8 +17,7 @@
 #include "core/image/image_io.hpp"
 #include "core/measure/comparison.hpp"
 #include "splat/app/commands.hpp"
-#include "splat/scene/scene.hpp"
-#include "splat/scene/scene_boundary.hpp"
+#include "splat/jobs/compare_job.hpp"
 #include "splat/studies/study.hpp"
 
 namespace splat {
@@ -33,36 +31,14 @@ struct CompareOptions {
   bool json = false;
 };
 
-struct Side {
-  LoadedImage loaded;
-  bool is_float = false;
-};
-
-Side load_side(const std::string& path, const std::string& space, bool other_float) {
-  Side s;
-  s.is_float = is_float_format(path);
-  const bool decode = space == "linear" && !s.is_float;
-  s.loaded = read_image(path, decode ? ColorSpace::srgb : ColorSpace::linear);
-  const bool encode = s.is_float && (space == "srgb" || (space == "stored" && !other_float));
-  if (encode) s.loaded.image = display_values(s.loaded.image);
-  return s;
-}
-
-// Distance to the nearest boundary pixel, from the scene or from an alpha channel.
-std::vector<float> boundary_distance(const CompareOptions& o, const Side& a, const Side& b,
-                                     std::string* source) {
-  if (!o.scene.empty()) {
-    *source = "scene coverage and depth edges of " + o.scene;
-    return scene_boundary_distance(load_scene(o.scene, o.sets), b.loaded.image.width(),
-                                   b.loaded.image.height(), o.scene);
-  }
-  const Side* with_alpha = b.loaded.channels % 2 == 0 ? &b : a.loaded.channels % 2 == 0 ? &a : nullptr;
-  if (!with_alpha) {
-    *source = "none (no --scene, no alpha channel)";
-    return {};
-  }
-  *source = fmt::format("coverage edges of the alpha channel of {}", with_alpha == &b ? o.b : o.a);
-  return alpha_boundary_distance(with_alpha->loaded.image);
+// A file's values as `space` chooses them.
+CompareSide load_side(const std::string& path, const std::string& space, bool other_float) {
+  const bool is_float = is_float_format(path);
+  const bool decode = space == "linear" && !is_float;
+  LoadedImage loaded = read_image(path, decode ? ColorSpace::srgb : ColorSpace::linear);
+  const bool encode = is_float && (space == "srgb" || (space == "stored" && !other_float));
+  if (encode) loaded.image = display_values(loaded.image);
+  return {std::move(loaded.image), loaded.channels, path};
 }
 
 std::string bins_csv(const Comparison& c) {
@@ -80,14 +56,16 @@ int run_compare(const CompareOptions& o) {
   if (o.mask != "all" && o.mask != "interior" && o.mask != "boundary")
     usage_error("--mask", "unknown mask '{}' (valid: all, interior, boundary)", o.mask);
   const Luma luma = parse_luma(o.luma, "--luma");
-  const Side a = load_side(o.a, o.space, is_float_format(o.b));
-  const Side b = load_side(o.b, o.space, is_float_format(o.a));
-  if (a.loaded.image.width() != b.loaded.image.width() || a.loaded.image.height() != b.loaded.image.height())
-    input_error(o.a, "is {}x{} but {} is {}x{}", a.loaded.image.width(), a.loaded.image.height(), o.b,
-                b.loaded.image.width(), b.loaded.image.height());
-  std::string source;
-  const std::vector<float> distance = boundary_distance(o, a, b, &source);
-  const Comparison c = compare_images(a.loaded.image, b.loaded.image, distance, o.band, luma);
+  CompareRequest q;
+  q.a = load_side(o.a, o.space, is_float_format(o.b));
+  q.b = load_side(o.b, o.space, is_float_format(o.a));
+  if (!o.scene.empty()) q.scene = SceneRequest{.path = o.scene, .sets = o.sets};
+  q.band = o.band;
+  q.luma = luma;
+  const int width = q.b.image.width(), height = q.b.image.height();
+  const CompareJob job = run_compare(q);
+  const Comparison& c = job.comparison;
+  const std::string& source = job.boundary_source;
   if ((o.mask != "all" || !o.csv.empty()) && !c.has_boundary)
     input_error(o.b, "no boundary to measure against ({}); give --scene", source);
 
@@ -96,16 +74,13 @@ int run_compare(const CompareOptions& o) {
     // Auto range: the 99.5th percentile of the error, so a few outliers do not wash it out.
     heat_max = std::max(1e-6, quantile(c.error, 0.995));
   }
-  if (!o.heatmap.empty())
-    write_error_map(o.heatmap, c, a.loaded.image.width(), a.loaded.image.height(), heat_max);
+  if (!o.heatmap.empty()) write_error_map(o.heatmap, c, width, height, heat_max);
   if (!o.csv.empty()) write_file_atomic(o.csv, bins_csv(c));
 
-  nlohmann::json j = c.to_json();
+  nlohmann::json j = job.json;
   j["a"] = o.a;
   j["b"] = o.b;
   j["space"] = o.space;
-  j["luma"] = luma == Luma::rec709 ? "rec709" : "rec601";
-  j["boundary_source"] = source;
   if (!o.heatmap.empty()) j["heatmap"] = {{"file", o.heatmap}, {"max", heat_max}};
   if (o.json) {
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -8,8 +8,7 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(splat_python module.cpp)
-target_link_libraries(splat_python PRIVATE splat_commands splat_render splat_reference OpenEXR::OpenEXR
-  splat_warnings)
+target_link_libraries(splat_python PRIVATE splat_commands splat_jobs splat_warnings)
 set_target_properties(splat_python PROPERTIES OUTPUT_NAME _splat
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/splat)
 configure_file(splat/__init__.py ${PROJECT_BINARY_DIR}/python/splat/__init__.py COPYONLY)

@@ -6,35 +6,23 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <OpenEXR/ImfChannelList.h>
-#include <OpenEXR/ImfFrameBuffer.h>
-#include <OpenEXR/ImfHeader.h>
-#include <OpenEXR/ImfInputFile.h>
-
 #include <cmath>
-#include <filesystem>
 
 #include "core/base/error.hpp"
-#include "core/base/files.hpp"
 #include "core/filters/filter_registry.hpp"
 #include "core/filters/kernel_table.hpp"
 #include "core/filters/kernels.hpp"
-#include "core/geometry/homography.hpp"
-#include "core/geometry/pixel_window.hpp"
 #include "core/measure/comparison.hpp"
 #include "core/texture/procedural.hpp"
 #include "splat/app/commands.hpp"
-#include "splat/forward/splatter.hpp"
-#include "splat/reference/reference.hpp"
+#include "splat/jobs/compare_job.hpp"
+#include "splat/jobs/reference_job.hpp"
+#include "splat/jobs/render_job.hpp"
+#include "splat/jobs/warp_job.hpp"
 #include "splat/render/aov_images.hpp"
-#include "splat/render/render_scene.hpp"
-#include "splat/render/warp.hpp"
-#include "splat/scene/scene.hpp"
-#include "splat/scene/scene_boundary.hpp"
 #include "splat/version.hpp"
 
 namespace py = pybind11;
-namespace fs = std::filesystem;
 
 namespace splat {
 
@@ -95,41 +83,51 @@ FloatArray plane_array(const std::vector<float>& v, int w, int h) {
   return make_array({h, w}, [&](float* p) { std::copy(v.begin(), v.end(), p); });
 }
 
-// A scene from a path, or from its JSON text (relative paths resolve against `base`).
-Scene scene_of(const std::string& path_or_text, bool is_text, const std::string& base,
-               const std::vector<std::string>& sets) {
-  if (!is_text) return load_scene(path_or_text, sets);
-  return parse_scene_text(path_or_text, (fs::path(base) / "<dict>.json").string(), sets);
+// A scene request from a path, or from its JSON text (relative paths resolve against `base`).
+SceneRequest scene_request(const std::string& path_or_text, bool is_text, const std::string& base,
+                           const std::vector<std::string>& sets) {
+  SceneRequest r;
+  (is_text ? r.text : r.path) = path_or_text;
+  r.base = base;
+  r.sets = sets;
+  return r;
+}
+
+// "color" H x W x 3 and "alpha" H x W of an RGBA image.
+void add_color_and_alpha(py::dict& out, const Image& color) {
+  FloatArray rgba = channel_array(color, 4);
+  out["color"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), py::slice(0, 3, 1))].attr("copy")());
+  out["alpha"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), 3)].attr("copy")());
+}
+
+std::string stats_text(const nlohmann::json& stats) {
+  return stats.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 py::dict render(const std::string& scene_text, bool is_text, const std::string& base,
-                const std::string& mapping, const std::string& filter, const std::vector<std::string>& sets,
-                const std::vector<std::string>& aovs, int threads, const std::string& window) {
-  SceneRender r;
-  std::vector<std::string> checked;
-  int w = 0, h = 0;
+                const std::string& scene_from, const std::string& mapping, const std::string& filter,
+                const std::vector<std::string>& sets, const std::vector<std::string>& aovs, int threads,
+                const std::string& window, const std::string& output, const std::string& stats_json) {
+  RenderJob job;
   {
     py::gil_scoped_release release;
-    Scene scene = scene_of(scene_text, is_text, base, sets);
-    if (!mapping.empty()) scene.render.mapping = parse_mapping(mapping, "mapping");
-    const bool forward = scene.render.mapping == Mapping::forward;
-    checked = parse_aovs(aovs, forward, "aovs");
-    SceneRenderOptions ro;
-    ro.filter_spec = filter;
-    ro.filter_where = "filter";
-    ro.threads = threads;
-    ro.quiet = true;
-    ro.planes = planes_for_aovs(checked);
-    if (!window.empty()) ro.window = parse_pixel_window(window, "window");
-    r = render_scene(scene, ro);
-    w = r.color.width(), h = r.color.height();
+    RenderRequest q;
+    q.scene = scene_request(scene_text, is_text, base, sets);
+    q.scene.from_render = scene_from;
+    q.mapping = mapping, q.filter = filter, q.aovs = aovs, q.window = window;
+    q.threads = threads;
+    q.quiet = true;
+    q.caller = Caller::python;
+    if (!output.empty()) check_render_output(output, Caller::python);
+    job = run_render(q);
+    if (!output.empty() || !stats_json.empty()) write_render(job, output, stats_json);
   }
+  const SceneRender& r = job.render;
+  const int w = r.color.width(), h = r.color.height();
   py::dict out;
-  FloatArray rgba = channel_array(r.color, 4);
-  out["color"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), py::slice(0, 3, 1))].attr("copy")());
-  out["alpha"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), 3)].attr("copy")());
+  add_color_and_alpha(out, r.color);
   // The EXR's channels (aov_channels), under the AOVs' names; normal as one H x W x 3 array.
-  const std::vector<NamedChannel> channels = aov_channels(r, checked);
+  const std::vector<NamedChannel> channels = aov_channels(r, job.aovs);
   for (size_t k = 0; k < channels.size(); ++k) {
     const NamedChannel& c = channels[k];
     if (c.name == "N.X") {
@@ -142,7 +140,7 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
       out[py::str(c.name == "Z" ? "depth" : c.name)] = plane_array(c.values, w, h);
     }
   }
-  out["stats"] = r.stats.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  out["stats"] = stats_text(r.stats);
   return out;
 }
 
@@ -150,97 +148,72 @@ FloatArray warp(const FloatArray& image, const std::vector<double>& homography,
                 const std::vector<double>& corners, int out_w, int out_h, const std::string& filter_spec,
                 const std::string& address, const std::string& mapping, const std::string& normalization,
                 const std::string& splat_support, int threads, bool allow_horizon) {
+  WarpRequest q;
+  q.image = image_of_array(image, &q.channels, "image");
+  WarpOutput result;
   int channels = 0;
-  Image input = image_of_array(image, &channels, "image");
-  Image result;
   {
     py::gil_scoped_release release;
-    if (homography.empty() == corners.empty())
-      usage_error("warp", "give exactly one of homography and corners");
-    if (out_w <= 0) out_w = input.width();
-    if (out_h <= 0) out_h = input.height();
-    Homography h;
-    if (!corners.empty()) {
-      // As --corners: where the input's top-left, top-right, bottom-right and bottom-left land.
-      if (corners.size() != 8)
-        usage_error("corners", "expected 4 (x, y) pairs, got {} values", corners.size());
-      std::array<Vec2, 4> to;
-      for (int i = 0; i < 4; ++i) to[i] = Vec2(corners[2 * i], corners[2 * i + 1]);
-      const double w = input.width(), hh = input.height();
-      h = Homography::fit(to, {Vec2(0, 0), Vec2(w, 0), Vec2(w, hh), Vec2(0, hh)}, "corners");
-    } else {
-      if (homography.size() != 9)
-        usage_error("homography", "expected 3 x 3 values, got {}", homography.size());
-      Mat3 m;
-      for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = homography[i];
-      h = Homography(m);
-    }
-    const bool forward = parse_mapping(mapping, "mapping") == Mapping::forward;
-    const Normalization normalize_by = parse_policy<Normalization>(normalization, "normalization");
-    const SplatSupport support = parse_policy<SplatSupport>(splat_support, "splat_support");
-    std::unique_ptr<Filter> filter = make_filter(filter_spec, "filter");
-    if (forward) require_splattable(*filter, filter_spec, "filter");
-    if (!allow_horizon) check_horizon(h, out_w, out_h, "homography");
-    Texture texture(std::move(input), parse_addressing(address, "address"));
-    filter->prepare(texture);
-    WarpSettings ws;
-    ws.forward = forward, ws.normalization = normalize_by, ws.threads = threads;
-    ws.splat_support = support;
-    result = warp_image(texture, h, *filter, out_w, out_h, ws).image;
+    q.homography = homography, q.corners = corners;
+    q.width = out_w, q.height = out_h;
+    q.filter = filter_spec, q.address = address, q.mapping = mapping;
+    q.normalization = normalization, q.splat_support = splat_support;
+    q.colorspace = "linear";
+    q.threads = threads;
+    q.allow_horizon = allow_horizon;
+    q.caller = Caller::python;
+    const WarpJob job(std::move(q));
+    result = job.run();
+    channels = job.channels();
   }
-  return channel_array(result, channels);
+  return channel_array(result.image, channels);
 }
 
 py::dict reference(const std::string& scene_text, bool is_text, const std::string& base,
                    const std::vector<std::string>& sets, int spp, const std::string& pixel,
-                   const std::string& recon, int threads, const std::string& window) {
-  ReferenceRender r;
+                   const std::string& recon, int threads, const std::string& window,
+                   const std::string& output, const std::string& stats_json) {
+  ReferenceJob job;
   {
     py::gil_scoped_release release;
-    const Scene scene = scene_of(scene_text, is_text, base, sets);
-    ReferenceOptions ro;
-    ro.spp = spp;
-    ro.pixel = parse_pixel_filter(pixel, "pixel");
-    ro.reconstruction = parse_reconstruction(recon, "recon");
-    ro.threads = threads;
-    ro.quiet = true;
-    if (!window.empty()) ro.window = parse_pixel_window(window, "window");
-    r = render_reference(scene, ro);
+    ReferenceRequest q;
+    q.scene = scene_request(scene_text, is_text, base, sets);
+    q.spp = spp, q.pixel = pixel, q.recon = recon, q.window = window;
+    q.threads = threads;
+    q.quiet = true;
+    q.caller = Caller::python;
+    if (!output.empty()) check_render_output(output, Caller::python);
+    job = run_reference(q);
+    if (!output.empty() || !stats_json.empty()) write_reference(job, output, stats_json);
   }
+  const ReferenceRender& r = job.render;
   const int w = r.color.width(), h = r.color.height();
-  FloatArray rgba = channel_array(r.color, 4);
   py::dict out;
-  out["color"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), py::slice(0, 3, 1))].attr("copy")());
-  out["alpha"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), 3)].attr("copy")());
+  add_color_and_alpha(out, r.color);
   out["undersampled"] = plane_array(r.undersampled, w, h);
   out["depth"] = plane_array(r.depth, w, h);
-  out["stats"] = r.stats.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  out["stats"] = stats_text(r.stats);
   return out;
 }
 
-std::string compare(const FloatArray& a, const FloatArray& b, const std::string& scene_text, bool is_text,
-                    const std::string& base, const std::vector<std::string>& sets, double band) {
-  int ca = 0, cb = 0;
-  const Image ia = image_of_array(a, &ca, "a"), ib = image_of_array(b, &cb, "b");
-  py::gil_scoped_release release;
-  if (ia.width() != ib.width() || ia.height() != ib.height())
-    usage_error("a", "is {}x{} but b is {}x{}", ia.width(), ia.height(), ib.width(), ib.height());
-  const int w = ib.width(), h = ib.height();
-  std::vector<float> distance;
-  std::string source = "none (no scene, no alpha channel)";
-  if (!scene_text.empty()) {
-    distance = scene_boundary_distance(scene_of(scene_text, is_text, base, sets), w, h, "scene");
-    source = "scene coverage and depth edges";
-  } else if (cb == 2 || cb == 4 || ca == 2 || ca == 4) {
-    const bool b_has_alpha = cb == 2 || cb == 4;
-    distance = alpha_boundary_distance(b_has_alpha ? ib : ia);
-    source = std::string("coverage edges of the alpha channel of ") + (b_has_alpha ? "b" : "a");
+py::tuple compare(const FloatArray& a, const FloatArray& b, const std::string& scene_text, bool is_text,
+                  const std::string& base, const std::vector<std::string>& sets, double band,
+                  const std::string& luma) {
+  CompareRequest q;
+  q.a.image = image_of_array(a, &q.a.channels, "a");
+  q.b.image = image_of_array(b, &q.b.channels, "b");
+  q.a.name = "a", q.b.name = "b";
+  CompareJob job;
+  {
+    py::gil_scoped_release release;
+    if (!scene_text.empty()) q.scene = scene_request(scene_text, is_text, base, sets);
+    q.band = band;
+    q.luma = parse_luma(luma, "luma");
+    q.caller = Caller::python;
+    job = run_compare(q);
   }
-  const Comparison c = compare_images(ia, ib, distance, band, Luma::rec709);
-  nlohmann::json j = c.to_json();
-  j["luma"] = "rec709";
-  j["boundary_source"] = source;
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  const int w = q.b.image.width(), h = q.b.image.height();
+  return py::make_tuple(stats_text(job.json), plane_array(job.comparison.error, w, h));
 }
 
 // The kernel of `spec` at the footprint `jacobian` (texels per pixel), sampled on an n x n grid
@@ -319,31 +292,16 @@ std::string textures_json() {
   return list.dump();
 }
 
-// Every channel of an EXR file by its name (H x W float32 each): what the tests compare renders
-// and warps with, channel by channel.
-py::dict read_exr_channels(const std::string& path) {
-  require_readable_file(path);
-  py::dict out;
-  try {
-    Imf::InputFile in(path.c_str());
-    const Imath::Box2i window = in.header().dataWindow();
-    const int w = window.max.x - window.min.x + 1, h = window.max.y - window.min.y + 1;
-    std::vector<std::pair<std::string, std::vector<float>>> planes;
-    Imf::FrameBuffer frame;
-    for (auto it = in.header().channels().begin(); it != in.header().channels().end(); ++it)
-      planes.emplace_back(it.name(), std::vector<float>(static_cast<size_t>(w) * h));
-    for (auto& [name, values] : planes) {
-      char* base =
-          reinterpret_cast<char*>(values.data()) -
-          (static_cast<ptrdiff_t>(window.min.x) + static_cast<ptrdiff_t>(window.min.y) * w) * sizeof(float);
-      frame.insert(name, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
-    }
-    in.setFrameBuffer(frame);
-    in.readPixels(window.min.y, window.max.y);
-    for (auto& [name, values] : planes) out[py::str(name)] = plane_array(values, w, h);
-  } catch (const std::exception& e) {
-    input_error(path, "cannot read image: OpenEXR: {}", e.what());
+// Every channel of an EXR file by its name, H x W float32 each.
+py::dict exr_channels(const std::string& path) {
+  ExrChannels file;
+  {
+    py::gil_scoped_release release;
+    file = splat::read_exr_channels(path);
   }
+  py::dict out;
+  for (const NamedChannel& c : file.channels)
+    out[py::str(c.name)] = plane_array(c.values, file.width, file.height);
   return out;
 }
 
@@ -367,8 +325,9 @@ std::pair<int, std::string> run(const std::vector<std::string>& args) {
 std::pair<int, int> image_size(const std::string& scene_text, bool is_text, const std::string& base,
                                const std::vector<std::string>& sets) {
   py::gil_scoped_release release;
-  const splat::Scene scene = splat::scene_of(scene_text, is_text, base, sets);
-  return {scene.camera.width, scene.camera.height};
+  const splat::SceneSource s =
+      splat::read_scene(splat::scene_request(scene_text, is_text, base, sets), splat::Caller::python);
+  return {s.document.scene.camera.width, s.document.scene.camera.height};
 }
 
 PYBIND11_MODULE(_splat, m) {
@@ -392,7 +351,7 @@ PYBIND11_MODULE(_splat, m) {
   m.def("filters_json", &filters_json);
   m.def("textures_json", &textures_json);
   m.def("register_kernel", &register_kernel);
-  m.def("read_exr_channels", &read_exr_channels);
+  m.def("read_exr_channels", &exr_channels);
   m.def("run", &run);
   m.def("image_size", &image_size);
 }

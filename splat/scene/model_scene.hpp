@@ -2,7 +2,7 @@
 /// A model file rendered without a scene (`splat render model.glb`): the scene that frames it.
 /// The model's own materials and UVs (a checker on spherical UVs where it has neither, said on
 /// stderr), a camera looking at its bounds' centre from a fixed three-quarter view at the default
-/// field of view, the default light. load_scene and load_scene_json give it for a model's path, so
+/// field of view, the default light. read_scene_document gives it for a model's path, so
 /// every caller that reads scenes (render, reference, study, compare, Python) takes models too;
 /// `splat scene MODEL -o scene.json` writes it to edit.
 

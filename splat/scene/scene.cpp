@@ -334,23 +334,30 @@ nlohmann::json scene_json_of_file(const std::string& path, bool say) {
   return parse_json_text(read_text(path), path);
 }
 
-Scene parse_scene_text(const std::string& text, const std::string& path,
-                       const std::vector<std::string>& overrides) {
-  nlohmann::json json = parse_json_text(text, path);
-  for (const std::string& o : overrides) apply_override(json, o);
-  return parse_overridden(json, path, overrides);
+SceneDocument parse_scene_document(const std::string& text, const std::string& path,
+                                   const std::vector<std::string>& overrides) {
+  SceneDocument d;
+  d.json = parse_json_text(text, path);
+  for (const std::string& o : overrides) apply_override(d.json, o);
+  d.scene = parse_overridden(d.json, path, overrides);
+  return d;
 }
 
-nlohmann::json load_scene_json(const std::string& path, const std::vector<std::string>& overrides) {
-  nlohmann::json json = scene_json_of_file(path, false);
-  for (const std::string& o : overrides) apply_override(json, o);
-  return json;
+SceneDocument read_scene_document(const std::string& path, const std::vector<std::string>& overrides) {
+  SceneDocument d;
+  d.json = scene_json_of_file(path, true);
+  for (const std::string& o : overrides) apply_override(d.json, o);
+  d.scene = parse_overridden(d.json, path, overrides);
+  return d;
+}
+
+Scene parse_scene_text(const std::string& text, const std::string& path,
+                       const std::vector<std::string>& overrides) {
+  return parse_scene_document(text, path, overrides).scene;
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  nlohmann::json json = scene_json_of_file(path, true);
-  for (const std::string& o : overrides) apply_override(json, o);
-  return parse_overridden(json, path, overrides);
+  return read_scene_document(path, overrides).scene;
 }
 
 }  // namespace splat

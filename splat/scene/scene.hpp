@@ -88,14 +88,24 @@ struct Scene {
 /// Applies "a.b.0.c=VALUE" (VALUE parsed as JSON, else taken as a string) to a scene's JSON.
 void apply_override(nlohmann::json& scene, const std::string& assignment);
 
-/// The scene file's JSON with the overrides applied: what load_scene parses (InputError with the
-/// file's line and column on malformed JSON).
-nlohmann::json load_scene_json(const std::string& path, const std::vector<std::string>& overrides = {});
+/// A scene as read once: its JSON with the overrides applied (what a render's provenance
+/// records) and the scene parsed from that JSON.
+struct SceneDocument {
+  nlohmann::json json;
+  Scene scene;
+};
 
-/// Reads, applies the overrides, parses. InputError with file and JSON pointer on bad input.
+/// Reads the file once (a scene file's JSON, or the scene that frames a model file), applies the
+/// overrides, parses. InputError with file and JSON pointer (or line and column) on bad input.
+SceneDocument read_scene_document(const std::string& path, const std::vector<std::string>& overrides = {});
+/// The same from a scene's text (JSON errors as file:line:col), for callers that hold it.
+SceneDocument parse_scene_document(const std::string& text, const std::string& file,
+                                   const std::vector<std::string>& overrides = {});
+
+/// read_scene_document's scene.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene parse_scene(const nlohmann::json& json, const std::string& file);
-/// The same from the file's text (JSON errors as file:line:col), for callers that hold it.
+/// parse_scene_document's scene.
 Scene parse_scene_text(const std::string& text, const std::string& file,
                        const std::vector<std::string>& overrides = {});
 

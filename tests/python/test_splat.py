@@ -78,6 +78,32 @@ class RenderEqualsCli(unittest.TestCase):
         b = splat.render(scene("plane-checker"), set=SMALL)
         self.assertTrue(np.array_equal(a["color"], b["color"]))
 
+    def test_output_is_the_cli_file_byte_for_byte(self):
+        # One job writes both: the same pixels, provenance, AOVs and stats keys.
+        sets = sum((["--set", "{}={}".format(k, v)] for k, v in SMALL.items()), [])
+        for ext in ("exr", "png"):
+            with self.subTest(ext=ext):
+                cli_out, py_out = (os.path.join(self.dir, "{}.{}".format(n, ext)) for n in ("cli", "py"))
+                cli("render", scene("occlusion"), "--mapping", "forward", "--aov", "depth,weight", "-o", cli_out,
+                    "--stats-json", cli_out + ".json", "--quiet", *sets)
+                r = splat.render(scene("occlusion"), mapping="forward", set=SMALL, aovs=("depth", "weight"),
+                                 output=py_out, stats_json=py_out + ".json")
+                with open(cli_out, "rb") as a, open(py_out, "rb") as b:
+                    self.assertEqual(a.read(), b.read())
+                if ext == "png":
+                    for aov in ("depth", "weight"):
+                        with open(os.path.join(self.dir, "cli.{}.png".format(aov)), "rb") as a, \
+                                open(os.path.join(self.dir, "py.{}.png".format(aov)), "rb") as b:
+                            self.assertEqual(a.read(), b.read(), aov)
+                with open(cli_out + ".json") as a, open(py_out + ".json") as b:
+                    theirs, mine = json.load(a), json.load(b)
+                self.assertEqual(sorted(theirs), sorted(mine))
+                self.assertEqual(mine["output"], py_out)
+                self.assertEqual(r["stats"]["output"], py_out)
+                # And the scene a render's file names renders again from it, as --scene-from.
+                again = splat.render(scene_from=py_out)
+                self.assertTrue(np.array_equal(again["color"], r["color"]))
+
     def test_any_thread_count_gives_the_same_arrays(self):
         a = splat.render(scene("occlusion"), mapping="forward", set=SMALL, aovs=("weight",), threads=1)
         b = splat.render(scene("occlusion"), mapping="forward", set=SMALL, aovs=("weight",), threads=2)
@@ -234,13 +260,24 @@ class ErrorsAndApi(unittest.TestCase):
         ch = splat.read_exr_channels(d + "/ref.exr")
         for k, c in enumerate("RGB"):
             self.assertTrue(np.array_equal(ref["color"][..., k], ch[c]), c)
+        splat.reference(s, spp=4, set=SMALL, output=d + "/py-ref.exr")
+        with open(d + "/ref.exr", "rb") as a, open(d + "/py-ref.exr", "rb") as b:
+            self.assertEqual(a.read(), b.read())
         fwd = splat.render(s, mapping="forward", set=SMALL)
-        mine = splat.compare(fwd["color"], ref["color"], scene=s, set=SMALL)
-        theirs = json.loads(cli("compare", d + "/fwd.exr", d + "/ref.exr", "--scene", s, "--json", *sets).stdout)
-        for region in ("all", "interior", "boundary"):
-            for key in ("pixels", "mse", "psnr_db", "ssim"):
-                self.assertEqual(mine[region][key], theirs[region][key], (region, key))
-        self.assertTrue(mine["has_boundary"])
+        for luma in ("709", "601"):
+            mine = splat.compare(fwd["color"], ref["color"], scene=s, set=SMALL, luma=luma)
+            theirs = json.loads(cli("compare", d + "/fwd.exr", d + "/ref.exr", "--scene", s, "--json", "--luma", luma,
+                                    *sets).stdout)
+            for region in ("all", "interior", "boundary"):
+                for key in ("pixels", "mse", "psnr_db", "ssim"):
+                    self.assertEqual(mine[region][key], theirs[region][key], (luma, region, key))
+            self.assertEqual(mine["luma"], theirs["luma"])
+            self.assertEqual(mine["boundary_source"], theirs["boundary_source"])
+            self.assertEqual(mine["bins"], theirs["bins"])
+            self.assertEqual(mine["error"].shape, ref["alpha"].shape)
+            self.assertTrue(mine["has_boundary"])
+        self.assertNotEqual(splat.compare(fwd["color"], ref["color"], luma="601")["all"]["ssim"],
+                            splat.compare(fwd["color"], ref["color"])["all"]["ssim"])
 
     def test_the_gil_is_released_while_cpp_runs(self):
         done = threading.Event()
@@ -342,14 +379,26 @@ class Examples(unittest.TestCase):
 
 
 class OptionParity(unittest.TestCase):
-    """Every option of `splat render` and `splat warp` has its keyword in splat.render and
-    splat.warp, or a stated reason it has none; an option added to the CLI alone fails here."""
+    """Every option of `splat render`, `warp`, `reference` and `compare` has its keyword in
+    splat.render, warp, reference and compare, or a stated reason it has none; an option added to
+    the CLI alone fails here."""
 
-    RENDER = {"scene": "scene", "--mapping": "mapping", "--filter": "filter", "--set": "set", "--aov": "aovs",
-              "--window": "window", "--threads": "threads"}
-    RENDER_NONE = {"-o": "the arrays are returned", "--output": "the arrays are returned",
-                   "--stats-json": "returned as out['stats']", "--quiet": "a call shows no progress",
-                   "--scene-from": "a render's file names its scene: pass that scene", "-h": "", "--help": ""}
+    RENDER = {"scene": "scene", "--scene-from": "scene_from", "--mapping": "mapping", "--filter": "filter",
+              "--set": "set", "--aov": "aovs", "--window": "window", "--threads": "threads", "-o": "output",
+              "--output": "output", "--stats-json": "stats_json"}
+    RENDER_NONE = {"--quiet": "a call shows no progress", "-h": "", "--help": ""}
+    REFERENCE = {"input": "scene", "--spp": "spp", "--pixel": "pixel", "--recon": "recon", "--set": "set",
+                 "--window": "window", "--threads": "threads", "-o": "output", "--output": "output",
+                 "--stats-json": "stats_json"}
+    REFERENCE_NONE = {name: "a warp's reference is warp(image, filter='supersample:n=N')" for name in
+                      ("--homography", "--corners", "--size", "--address", "--colorspace", "--allow-horizon")}
+    REFERENCE_NONE.update({"--quiet": "a call shows no progress", "-h": "", "--help": ""})
+    COMPARE = {"a": "a", "b": "b", "--scene": "scene", "--set": "set", "--band": "band_px", "--luma": "luma"}
+    COMPARE_NONE = {"--mask": "every region is returned", "--json": "the dict is returned",
+                    "--space": "arrays are compared as given (encode them first for srgb)",
+                    "--csv": "returned as out['bins']", "--heatmap": "returned as out['error'] (H x W)",
+                    "--heat-max": "out['error'] is not scaled",
+                    "-h": "", "--help": ""}
     WARP = {"input": "image", "--homography": "homography", "--corners": "corners", "--size": "size",
             "--mapping": "mapping", "--normalization": "normalization", "--splat-support": "splat_support",
             "--filter": "filter", "--address": "address", "--threads": "threads", "--allow-horizon": "allow_horizon"}
@@ -386,6 +435,12 @@ class OptionParity(unittest.TestCase):
 
     def test_warp(self):
         self.check("warp", splat.warp, self.WARP, self.WARP_NONE)
+
+    def test_reference(self):
+        self.check("reference", splat.reference, self.REFERENCE, self.REFERENCE_NONE)
+
+    def test_compare(self):
+        self.check("compare", splat.compare, self.COMPARE, self.COMPARE_NONE)
 
 
 class Windows(unittest.TestCase):

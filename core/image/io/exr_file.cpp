@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/base/error.hpp"
+#include "core/base/files.hpp"
 #include "core/image/image_io.hpp"
 #include "core/image/io/formats.hpp"
 
@@ -90,43 +91,87 @@ void check_attribute_sizes(const std::string& path) {
 
 }  // namespace
 
-std::optional<FilePixels> read_exr(const std::string& path) {
+namespace {
+
+// The data window's size of a file checked before any allocation: attribute sizes, the pixel
+// budget, every chunk present (the offset table checked against the file).
+std::pair<int, int> checked_size(const std::string& path, Imf::InputFile& in) {
+  const Imath::Box2i window = in.header().dataWindow();
+  const long long w = static_cast<long long>(window.max.x) - window.min.x + 1;
+  const long long h = static_cast<long long>(window.max.y) - window.min.y + 1;
+  if (w <= 0 || h <= 0) input_error(path, "image has no pixels");
+  check_pixel_budget(path, w, h);
+  if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
+  return {static_cast<int>(w), static_cast<int>(h)};
+}
+
+// The channels `names` of the whole data window as floats, interleaved in their order.
+std::vector<float> read_interleaved(Imf::InputFile& in, const std::vector<std::string>& names, int w, int h) {
+  const Imath::Box2i window = in.header().dataWindow();
+  const size_t nc = names.size();
+  std::vector<float> values(static_cast<size_t>(w) * h * nc);
+  // Slices address pixel (x, y) of the data window as values[((y - y0) w + x - x0) nc + c].
+  const size_t xs = sizeof(float) * nc, ys = xs * w;
+  char* base = reinterpret_cast<char*>(values.data()) -
+               (static_cast<ptrdiff_t>(window.min.x) * xs + static_cast<ptrdiff_t>(window.min.y) * ys);
+  Imf::FrameBuffer frame;
+  for (size_t c = 0; c < nc; ++c)
+    frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys, 1, 1, 0.0));
+  in.setFrameBuffer(frame);
+  in.readPixels(window.min.y, window.max.y);
+  return values;
+}
+
+// Runs `read` on the opened, checked file; OpenEXR's exceptions become an InputError naming it.
+template <class F>
+auto with_exr_file(const std::string& path, F&& read) {
   use_all_cores();
   try {
     check_attribute_sizes(path);
     Imf::InputFile in(path.c_str());
-    const Imf::Header& header = in.header();
-    const Imath::Box2i window = header.dataWindow();
-    const long long w = static_cast<long long>(window.max.x) - window.min.x + 1;
-    const long long h = static_cast<long long>(window.max.y) - window.min.y + 1;
-    if (w <= 0 || h <= 0) input_error(path, "image has no pixels");
-    check_pixel_budget(path, w, h);
-    // Every chunk present (the offset table checked against the file) before any allocation.
-    if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
-    const std::vector<std::string> names = color_channels(header.channels());
-    if (names.empty()) return std::nullopt;
-    for (const std::string& n : names)
-      if (header.channels().findChannel(n)->type == Imf::UINT) return std::nullopt;
-    FilePixels out;
-    out.width = static_cast<int>(w), out.height = static_cast<int>(h);
-    out.channels = static_cast<int>(names.size());
-    out.float_data = true;
-    out.values.resize(static_cast<size_t>(w) * h * out.channels);
-    // Slices address pixel (x, y) of the data window as values[((y - y0) w + x - x0) nc + c].
-    const size_t xs = sizeof(float) * out.channels, ys = xs * w;
-    char* base = reinterpret_cast<char*>(out.values.data()) -
-                 (static_cast<ptrdiff_t>(window.min.x) * xs + static_cast<ptrdiff_t>(window.min.y) * ys);
-    Imf::FrameBuffer frame;
-    for (int c = 0; c < out.channels; ++c)
-      frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys, 1, 1, 0.0));
-    in.setFrameBuffer(frame);
-    in.readPixels(window.min.y, window.max.y);
-    return out;
+    const auto [w, h] = checked_size(path, in);
+    return read(in, w, h);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     input_error(path, "cannot read image: OpenEXR: {}", e.what());
   }
+}
+
+}  // namespace
+
+std::optional<FilePixels> read_exr(const std::string& path) {
+  return with_exr_file(path, [&](Imf::InputFile& in, int w, int h) -> std::optional<FilePixels> {
+    const Imf::Header& header = in.header();
+    const std::vector<std::string> names = color_channels(header.channels());
+    if (names.empty()) return std::nullopt;
+    for (const std::string& n : names)
+      if (header.channels().findChannel(n)->type == Imf::UINT) return std::nullopt;
+    FilePixels out;
+    out.width = w, out.height = h;
+    out.channels = static_cast<int>(names.size());
+    out.float_data = true;
+    out.values = read_interleaved(in, names, w, h);
+    return out;
+  });
+}
+
+ExrChannels read_exr_channels(const std::string& path) {
+  require_readable_file(path);
+  if (format_of_content(path) != FileFormat::exr) input_error(path, "is not an OpenEXR file");
+  return with_exr_file(path, [&](Imf::InputFile& in, int w, int h) {
+    std::vector<std::string> names;
+    for (auto it = in.header().channels().begin(); it != in.header().channels().end(); ++it)
+      names.push_back(it.name());
+    const std::vector<float> values = read_interleaved(in, names, w, h);
+    ExrChannels planes{w, h, {}};
+    for (size_t c = 0; c < names.size(); ++c) {
+      NamedChannel& p = planes.channels.emplace_back(NamedChannel{names[c], {}});
+      p.values.resize(static_cast<size_t>(w) * h);
+      for (size_t i = 0; i < p.values.size(); ++i) p.values[i] = values[i * names.size() + c];
+    }
+    return planes;
+  });
 }
 
 std::optional<std::string> read_exr_attribute(const std::string& path, const std::string& name) {

@@ -47,6 +47,11 @@ def _sets(set):
     return list(set)
 
 
+def _path(path):
+    """A path-like or None -> str ("" for None: not asked for)."""
+    return "" if path is None else _os.fspath(path)
+
+
 def _window(window):
     """(x0, y0, x1, y1) -> "x0,y0,x1,y1" for the C++ side; None -> "" (the whole image)."""
     if window is None:
@@ -57,24 +62,32 @@ def _window(window):
     return ",".join(str(int(v)) for v in values)
 
 
-def render(scene, *, mapping=None, filter=None, set=None, aovs=(), threads=0, window=None):
+def render(scene=None, *, scene_from=None, mapping=None, filter=None, set=None, aovs=(), threads=0, window=None,
+           output=None, stats_json=None):
     """Renders a scene (a path or a dict in the scene format) by its mapping or `mapping`
     ("backward", "forward"), with its filter or `filter` (a SPEC such as "jsinc:radius=3").
-    `set` overrides keys by dotted path, as --set. Returns a dict: "color" H x W x 3, "alpha"
-    H x W (coverage), each AOV asked for ("depth", "normal" H x W x 3, "alpha"; forward also
-    "weight", "leakage", "count", "guarded"), and "stats". `window` (x0, y0, x1, y1) renders the
-    pixels [x0, x1) x [y0, y1) of the camera's image alone, the same values as those pixels of
-    the whole render (as --window)."""
-    return _render(*_scene_args(scene), mapping=mapping, filter=filter, set=set, aovs=aovs, threads=threads,
-                   window=window)
+    `scene_from` instead names a render's own file (EXR or PNG), whose metadata holds the scene
+    it was made from (as --scene-from). `set` overrides keys by dotted path, as --set. Returns a
+    dict: "color" H x W x 3, "alpha" H x W (coverage), each AOV asked for ("depth", "normal"
+    H x W x 3, "alpha"; forward also "weight", "leakage", "count", "guarded"), and "stats".
+    `window` (x0, y0, x1, y1) renders the pixels [x0, x1) x [y0, y1) of the camera's image alone,
+    the same values as those pixels of the whole render (as --window). `output` also writes the
+    file `splat render -o` writes (with its provenance and AOVs), `stats_json` the stats file."""
+    if scene is None:
+        text, is_text, base = "", False, ""
+    else:
+        text, is_text, base = _scene_args(scene)
+    return _render(text, is_text, base, scene_from=scene_from, mapping=mapping, filter=filter, set=set, aovs=aovs,
+                   threads=threads, window=window, output=output, stats_json=stats_json)
 
 
-def _render(text, is_text, base, *, mapping=None, filter=None, set=None, aovs=(), threads=0, window=None):
+def _render(text, is_text, base, *, scene_from=None, mapping=None, filter=None, set=None, aovs=(), threads=0,
+            window=None, output=None, stats_json=None):
     """render() of a scene given as _scene_args gives it (splat.distributed's tasks send these)."""
     if isinstance(aovs, str):
         aovs = [a for a in aovs.split(",") if a]
-    out = _splat.render(text, is_text, base, mapping or "", filter or "", _sets(set), list(aovs), int(threads),
-                        _window(window))
+    out = _splat.render(text, is_text, base, _path(scene_from), mapping or "", filter or "", _sets(set), list(aovs),
+                        int(threads), _window(window), _path(output), _path(stats_json))
     out["stats"] = _json.loads(out["stats"])
     return out
 
@@ -115,28 +128,36 @@ def warp(image, homography=None, *, corners=None, size=None, filter="jsinc", add
                        normalization, splat_support, int(threads), bool(allow_horizon))
 
 
-def reference(scene, spp=16, *, set=None, pixel="gaussian", recon="catmull-rom", threads=0, window=None):
+def reference(scene, spp=16, *, set=None, pixel="gaussian", recon="catmull-rom", threads=0, window=None, output=None,
+              stats_json=None):
     """The supersampled reference of a scene (`splat reference`): spp x spp stratified samples per
     pixel through the exact map. Returns "color", "alpha", "depth", "undersampled", "stats".
-    `window` as in render()."""
+    `window`, `output` and `stats_json` as in render(). The reference of a warp is
+    warp(image, ..., filter="supersample:n=16")."""
     text, is_text, base = _scene_args(scene)
-    out = _splat.reference(text, is_text, base, _sets(set), int(spp), pixel, recon, int(threads), _window(window))
+    out = _splat.reference(text, is_text, base, _sets(set), int(spp), pixel, recon, int(threads), _window(window),
+                           _path(output), _path(stats_json))
     out["stats"] = _json.loads(out["stats"])
     return out
 
 
-def compare(a, b, *, scene=None, set=None, band_px=4):
+def compare(a, b, *, scene=None, set=None, band_px=4, luma="709"):
     """Scores image `a` against the reference `b` (arrays H x W x 3 or 4) as `splat compare
     --json` does: MSE, PSNR and SSIM over all pixels, the interior and the band of `band_px`
     pixels around the boundaries (of the scene's coverage and depth when `scene` is given, else of
-    an alpha channel), and the error by distance to them."""
+    an alpha channel), and "bins": the error by distance to them (the rows of --csv); "error" is
+    the per-pixel error H x W (RMS over R, G, B: what --heatmap draws). `luma`: SSIM's weights,
+    "709" or "601"."""
     a = _np.ascontiguousarray(a, dtype=_np.float32)
     b = _np.ascontiguousarray(b, dtype=_np.float32)
     if scene is None:
         text, is_text, base = "", False, ""
     else:
         text, is_text, base = _scene_args(scene)
-    return _json.loads(_splat.compare(a, b, text, is_text, base, _sets(set), float(band_px)))
+    text, error = _splat.compare(a, b, text, is_text, base, _sets(set), float(band_px), str(luma))
+    out = _json.loads(text)
+    out["error"] = error
+    return out
 
 
 def kernel_profile(spec, n=129, *, jacobian=((1, 0), (0, 1))):
