@@ -1,11 +1,19 @@
 # core/: one library in wings that include only downward, base < geometry < image < texture <
 # filters < measure (tests/tools/check-core-wings). It depends on no other folder of the project.
 splat_add_library(splat_core
-  base/params.cpp image/color.cpp image/image.cpp image/image_io.cpp texture/texture.cpp filters/kernel1d.cpp geometry/footprint.cpp geometry/homography.cpp
-  base/cpu_dispatch.cpp filters/sinc_batch.cpp image/block_sum.cpp filters/filter.cpp filters/filter_registry.cpp texture/procedural.cpp measure/metrics.cpp
-  measure/grating.cpp base/files.cpp geometry/pixel_window.cpp measure/ssim.cpp base/suggest.cpp measure/distance.cpp measure/boundary.cpp measure/comparison.cpp
-  filters/trilinear.cpp filters/oiio_texture.cpp filters/supersample.cpp filters/kernel_table.cpp filters/kernel_jinc.cpp image/text.cpp
-  image/io/file_pixels.cpp image/io/png_file.cpp image/io/jpeg_file.cpp image/io/tiff_file.cpp image/io/exr_file.cpp image/io/oiio_module.cpp)
+  base/cpu_dispatch.cpp base/files.cpp base/params.cpp base/suggest.cpp
+  geometry/footprint.cpp geometry/homography.cpp geometry/pixel_window.cpp
+  image/block_sum.cpp image/color.cpp image/image.cpp image/image_io.cpp image/text.cpp
+  image/io/exr_file.cpp image/io/file_pixels.cpp image/io/jpeg_file.cpp image/io/oiio_module.cpp
+  image/io/png_file.cpp image/io/tiff_file.cpp
+  texture/procedural.cpp texture/texture.cpp
+  filters/filter.cpp filters/filter_entry.cpp filters/filter_registry.cpp filters/kernel1d.cpp
+  filters/kernel_ewa.cpp filters/kernel_gaussian.cpp filters/kernel_jinc.cpp filters/kernel_jsinc.cpp
+  filters/kernel_jsinc_aniso.cpp filters/kernel_table.cpp filters/kernel_tent_box.cpp
+  filters/oiio_texture.cpp filters/sinc_batch.cpp filters/sinc_tables.cpp filters/supersample.cpp
+  filters/trilinear.cpp
+  measure/boundary.cpp measure/comparison.cpp measure/distance.cpp measure/grating.cpp measure/metrics.cpp
+  measure/ssim.cpp)
 target_link_libraries(splat_core PUBLIC Eigen3::Eigen TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF OpenEXR::OpenEXR Freetype::Freetype ${CMAKE_DL_LIBS})
 

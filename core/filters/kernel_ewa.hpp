@@ -17,6 +17,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/filters/filter_entry.hpp"
 #include "core/geometry/footprint.hpp"
 
 namespace splat {
@@ -94,5 +95,8 @@ struct EwaKernel {
     return e > 0.0f ? (e - f.floor) * f.norm : 0.0f;
   }
 };
+
+/// The registry's `ewa`.
+FilterEntry ewa_entry();
 
 }  // namespace splat

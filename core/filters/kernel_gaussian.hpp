@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "core/filters/filter_entry.hpp"
 #include "core/geometry/footprint.hpp"
 
 namespace splat {
@@ -49,5 +50,8 @@ struct GaussianKernel {
     return std::abs(x) < f.reach ? f.norm * std::exp(-f.a * x * x) : 0.0f;
   }
 };
+
+/// The registry's `gaussian`.
+FilterEntry gaussian_entry();
 
 }  // namespace splat

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "core/filters/filter_entry.hpp"
 #include "core/filters/kernel1d.hpp"
 #include "core/filters/kernel_jsinc_aniso.hpp"
 #include "core/geometry/footprint.hpp"
@@ -136,5 +137,8 @@ struct JincKernel {
     return any;
   }
 };
+
+/// The registry's `jinc`.
+FilterEntry jinc_entry();
 
 }  // namespace splat

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/filters/filter_entry.hpp"
 #include "core/filters/kernel1d.hpp"
 #include "core/filters/sinc_batch.hpp"
 #include "core/geometry/footprint.hpp"
@@ -60,5 +61,8 @@ struct JsincKernel {
     return sum;
   }
 };
+
+/// The registry's `jsinc`.
+FilterEntry jsinc_entry();
 
 }  // namespace splat

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/filters/filter_entry.hpp"
 #include "core/filters/kernel.hpp"
 #include "core/filters/kernel1d.hpp"
 #include "core/geometry/footprint.hpp"
@@ -62,5 +63,8 @@ struct JsincAnisoKernel {
     return (*k)((f.e1s * ds + f.e1t * dt) * f.inv1) * (*k)((f.e2s * ds + f.e2t * dt) * f.inv2) * f.norm;
   }
 };
+
+/// The registry's `jsinc-aniso`.
+FilterEntry jsinc_aniso_entry();
 
 }  // namespace splat

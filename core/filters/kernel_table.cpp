@@ -3,7 +3,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/filters/filter_registry.hpp"
 #include "core/filters/kernel_filter.hpp"
 #include "core/filters/kernel_jsinc.hpp"
 
@@ -62,26 +61,26 @@ std::unique_ptr<Filter> make_table_filter(std::vector<double> profile, double ra
                                                      max_footprint);
 }
 
-void register_table_kernel(const std::string& name, std::vector<double> profile, double radius,
-                           TableShape shape, const std::string& where) {
-  if (name.empty() || name.find_first_of(":,= ") != std::string::npos)
-    usage_error(where, "kernel name '{}' must be non-empty without ':', ',', '=' or spaces", name);
-  // Checked now, so a bad profile fails here rather than at its first use.
-  (void)KernelTable(profile, radius, shape == TableShape::radial, where);
-  RegistryEntry<Filter> entry;
-  entry.name = name;
-  entry.help = fmt::format("a registered {} table kernel, radius {}",
-                           shape == TableShape::radial ? "radial" : "separable", radius);
-  entry.params = {
-      {"max_footprint", 16.0, "texels per axis filtered exactly; wider footprints use a pyramid level"}};
-  entry.tags = {"forward", "registered"};
-  auto samples = std::make_shared<const std::vector<double>>(std::move(profile));
-  entry.create = [name, samples, radius, shape](const Params& p) -> std::unique_ptr<Filter> {
-    const double mf = p.number_in("max_footprint", 1, 1e6);
-    return make_table_filter(*samples, radius, shape, mf, fmt::format("{}:max_footprint={}", name, mf),
-                             p.where());
-  };
-  add_registered_filter(std::move(entry), where);
+FilterEntry table_entry() {
+  return {
+      "table",
+      "a kernel given by its profile's samples in a file, scaled by J as jsinc (separable) or jsinc-aniso's "
+      "axes (radial)",
+      {{"file", "", "the profile: one sample a line, uniform on [0, radius] texels at footprint 1"},
+       {"radius", 3.0, "the profile's support in texels (its last sample sits there)"},
+       {"shape", "separable",
+        "separable (k(ds) k(dt), as jsinc) or radial (k(|du|) in the footprint's frame)"},
+       max_footprint_param()},
+      [](const Params& p) -> std::unique_ptr<Filter> {
+        const std::string file = p.text("file");
+        const double radius = p.number_in("radius", 0.5, 16);
+        const std::string shape = p.choice("shape", {"separable", "radial"});
+        const std::string d = fmt::format("{}:file={},radius={},shape={},max_footprint={}",
+                                          RadialTableKernel::name, file, radius, shape, max_footprint_of(p));
+        return make_table_filter(file.empty() ? lanczos_profile(radius) : read_profile_file(file), radius,
+                                 parse_table_shape(shape, p.where()), max_footprint_of(p), d,
+                                 file.empty() ? p.where() : p.where() + ": " + file);
+      }};
 }
 
 }  // namespace splat

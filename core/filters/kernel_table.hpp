@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/filters/filter.hpp"
+#include "core/filters/filter_entry.hpp"
 #include "core/filters/kernel1d.hpp"
 #include "core/filters/kernel_jsinc_aniso.hpp"
 #include "core/geometry/footprint.hpp"
@@ -60,11 +61,7 @@ std::unique_ptr<Filter> make_table_filter(std::vector<double> profile, double ra
                                           double max_footprint, const std::string& description,
                                           const std::string& where);
 
-/// Adds `name` to the filter registry as the table kernel of `profile`, usable by name in every
-/// mapping, study and sweep (`name:max_footprint=...`). A built-in filter's name is refused; a
-/// kernel registered again under the same name is replaced. Register before rendering: the
-/// registry is not locked against renders running at the same time.
-void register_table_kernel(const std::string& name, std::vector<double> profile, double radius,
-                           TableShape shape, const std::string& where);
+/// The registry's `table`: a profile from a file.
+FilterEntry table_entry();
 
 }  // namespace splat

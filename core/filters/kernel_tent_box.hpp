@@ -3,6 +3,7 @@
 /// `tent`: bilinear reconstruction, tent(ds) tent(dt). `box`: nearest texel, box(ds) box(dt).
 /// Both separable and of integral 1.
 
+#include "core/filters/filter_entry.hpp"
 #include "core/filters/kernel1d.hpp"
 #include "core/geometry/linalg.hpp"
 
@@ -31,5 +32,9 @@ struct BoxKernel {
   float weight_t(const Footprint&, float dt) const { return box(dt); }
   float weight(const Footprint& f, float ds, float dt) const { return weight_s(f, ds) * weight_t(f, dt); }
 };
+
+/// The registry's `tent` and `box`.
+FilterEntry tent_entry();
+FilterEntry box_entry();
 
 }  // namespace splat

@@ -93,4 +93,18 @@ void OiioTextureFilter::render(const Texture&, const ScreenMap& map, const Tile&
   }
 }
 
+FilterEntry oiio_entry() {
+  return {"oiio",
+          "OpenImageIO's TextureSystem fed the same derivatives (backward only)",
+          {{"mip", "aniso", "MIP mode: aniso or trilinear"},
+           {"interp", "smartbicubic", "interpolation: bilinear, bicubic, smartbicubic"},
+           {"anisotropic", 32, "maximum anisotropy (probes along the major axis)"}},
+          [](const Params& p) -> std::unique_ptr<Filter> {
+            return std::make_unique<OiioTextureFilter>(
+                p.choice("mip", {"aniso", "trilinear"}),
+                p.choice("interp", {"bilinear", "bicubic", "smartbicubic"}),
+                p.integer_in("anisotropic", 1, 1024));
+          }};
+}
+
 }  // namespace splat

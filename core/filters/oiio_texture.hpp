@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/filters/filter.hpp"
+#include "core/filters/filter_entry.hpp"
 
 namespace splat {
 
@@ -28,5 +29,8 @@ class OiioTextureFilter : public Filter {
   int m_anisotropic;
   std::unique_ptr<State> m_state;
 };
+
+/// The registry's `oiio`.
+FilterEntry oiio_entry();
 
 }  // namespace splat

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/base/error.hpp"
 #include "core/base/hash.hpp"
 
 namespace splat {
@@ -154,6 +155,35 @@ void SupersampleFilter::render(const Texture& texture, const ScreenMap& map, con
       out.at(x, y) = c;
     }
   }
+}
+
+PixelFilter parse_pixel_filter(const std::string& name, const std::string& where) {
+  if (name == "gaussian") return PixelFilter::gaussian;
+  if (name == "lanczos3") return PixelFilter::lanczos3;
+  if (name == "box") return PixelFilter::box;
+  usage_error(where, "unknown pixel filter '{}' (valid: gaussian, lanczos3, box)", name);
+}
+
+Reconstruction parse_reconstruction(const std::string& name, const std::string& where) {
+  if (name == "catmull-rom") return Reconstruction::catmull_rom;
+  if (name == "lanczos4") return Reconstruction::lanczos4;
+  usage_error(where, "unknown reconstruction '{}' (valid: catmull-rom, lanczos4)", name);
+}
+
+FilterEntry supersample_entry() {
+  return {"supersample",
+          "the reference: n x n stratified samples per pixel through the exact map",
+          {{"n", 16, "samples per pixel along each axis"},
+           {"pixel", "gaussian", "pixel filter: gaussian (sigma 1/2 px), lanczos3, box"},
+           {"recon", "catmull-rom", "texture reconstruction: catmull-rom, lanczos4"},
+           {"jitter", true, "jitter each sample inside its stratum (false: stratum centers)"}},
+          [](const Params& p) -> std::unique_ptr<Filter> {
+            return std::make_unique<SupersampleFilter>(
+                p.integer_in("n", 1, 64),
+                parse_pixel_filter(p.choice("pixel", {"gaussian", "lanczos3", "box"}), p.where()),
+                parse_reconstruction(p.choice("recon", {"catmull-rom", "lanczos4"}), p.where()),
+                p.flag("jitter"));
+          }};
 }
 
 }  // namespace splat

@@ -13,12 +13,15 @@
 #include <string>
 
 #include "core/filters/filter.hpp"
+#include "core/filters/filter_entry.hpp"
 #include "core/filters/kernel1d.hpp"
 
 namespace splat {
 
 enum class PixelFilter { gaussian, lanczos3, box };
 enum class Reconstruction { catmull_rom, lanczos4 };
+PixelFilter parse_pixel_filter(const std::string& name, const std::string& where);
+Reconstruction parse_reconstruction(const std::string& name, const std::string& where);
 
 class SupersampleFilter : public Filter {
  public:
@@ -40,5 +43,8 @@ class SupersampleFilter : public Filter {
   bool m_jitter;
   std::shared_ptr<const WindowedSinc> m_lanczos3, m_lanczos4;
 };
+
+/// The registry's `supersample`: the reference as a filter of a warp.
+FilterEntry supersample_entry();
 
 }  // namespace splat

@@ -44,4 +44,11 @@ void TrilinearFilter::render(const Texture& texture, const ScreenMap& map, const
   }
 }
 
+FilterEntry trilinear_entry() {
+  return {"trilinear",
+          "OpenGL MIP-map: bilinear in the two nearest levels, linear between (backward only)",
+          {},
+          [](const Params&) -> std::unique_ptr<Filter> { return std::make_unique<TrilinearFilter>(); }};
+}
+
 }  // namespace splat

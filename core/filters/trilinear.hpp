@@ -4,6 +4,7 @@
 /// two nearest levels of the box-filtered pyramid, linear between them. Backward only.
 
 #include "core/filters/filter.hpp"
+#include "core/filters/filter_entry.hpp"
 
 namespace splat {
 
@@ -15,5 +16,8 @@ class TrilinearFilter : public Filter {
   /// The level of detail lambda for a Jacobian (may be negative: magnification).
   static double level_of_detail(const Mat2& jacobian);
 };
+
+/// The registry's `trilinear`.
+FilterEntry trilinear_entry();
 
 }  // namespace splat

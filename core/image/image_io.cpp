@@ -247,6 +247,12 @@ void write_image8(const std::string& path, const Image8& image, const WriteOptio
             image.values.data(), options);
 }
 
+ExrChannels read_exr_channels(const std::string& path) {
+  require_readable_file(path);
+  if (format_of_content(path) != FileFormat::exr) input_error(path, "is not an OpenEXR file");
+  return read_exr_planes(path);
+}
+
 std::string read_metadata(const std::string& path, const std::string& name) {
   std::optional<std::string> value;
   switch (format_of_content(path)) {

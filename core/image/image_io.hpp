@@ -18,11 +18,9 @@
 
 #include "core/base/huge_pages.hpp"
 #include "core/image/image.hpp"
+#include "core/image/io/file_options.hpp"
 
 namespace splat {
-
-enum class ColorSpace { automatic, linear, srgb };
-ColorSpace parse_colorspace(const std::string& name, const std::string& where);
 
 struct LoadedImage {
   Image image;       ///< linear RGBA (gray is replicated to RGB; missing alpha is 1)
@@ -32,29 +30,9 @@ struct LoadedImage {
 
 LoadedImage read_image(const std::string& path, ColorSpace colorspace);
 
-/// An extra float channel (an AOV) for EXR output, e.g. "weight" or "N.X".
-struct NamedChannel {
-  std::string name;
-  std::vector<float> values;  ///< width * height values
-};
-
 /// Every channel of an EXR file by its name, in the file's (alphabetical) order: what tests and
 /// the Python module compare renders with, channel by channel. An InputError names the file.
-struct ExrChannels {
-  int width = 0, height = 0;
-  std::vector<NamedChannel> channels;
-};
 ExrChannels read_exr_channels(const std::string& path);
-
-struct WriteOptions {
-  int channels = 4;  ///< 1..4 channels of the RGBA image to write (1 = gray from R)
-  ColorSpace colorspace = ColorSpace::automatic;
-  std::vector<NamedChannel> extra;  ///< only float formats (EXR) can hold these
-  std::vector<std::pair<std::string, std::string>> metadata;
-  /// 4x4 matrices, row-major as stored: EXR attributes of type m44f (OpenEXR's worldToCamera and
-  /// worldToNDC, say); elsewhere text of 16 numbers.
-  std::vector<std::pair<std::string, std::array<float, 16>>> matrices;
-};
 
 /// A file's string metadata attribute `name`, "" where it has none (or cannot be opened).
 std::string read_metadata(const std::string& path, const std::string& name);

@@ -34,19 +34,6 @@ const char* pixel_name(PixelFilter p) {
 
 }  // namespace
 
-PixelFilter parse_pixel_filter(const std::string& name, const std::string& where) {
-  if (name == "gaussian") return PixelFilter::gaussian;
-  if (name == "lanczos3") return PixelFilter::lanczos3;
-  if (name == "box") return PixelFilter::box;
-  usage_error(where, "unknown pixel filter '{}' (valid: gaussian, lanczos3, box)", name);
-}
-
-Reconstruction parse_reconstruction(const std::string& name, const std::string& where) {
-  if (name == "catmull-rom") return Reconstruction::catmull_rom;
-  if (name == "lanczos4") return Reconstruction::lanczos4;
-  usage_error(where, "unknown reconstruction '{}' (valid: catmull-rom, lanczos4)", name);
-}
-
 namespace {
 
 // Where N x N samples cannot resolve the texture at level 0: more than N texels per pixel along

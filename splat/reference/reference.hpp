@@ -42,9 +42,6 @@ struct ReferenceRender {
   nlohmann::json stats;
 };
 
-PixelFilter parse_pixel_filter(const std::string& name, const std::string& where);
-Reconstruction parse_reconstruction(const std::string& name, const std::string& where);
-
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& options);
 
 }  // namespace splat

@@ -15,8 +15,7 @@
 #include <thread>
 
 #include "core/base/error.hpp"
-#include "core/base/files.hpp"
-#include "core/image/image_io.hpp"
+#include "core/image/io/file_options.hpp"
 #include "core/image/io/formats.hpp"
 
 namespace splat {
@@ -156,9 +155,7 @@ std::optional<FilePixels> read_exr(const std::string& path) {
   });
 }
 
-ExrChannels read_exr_channels(const std::string& path) {
-  require_readable_file(path);
-  if (format_of_content(path) != FileFormat::exr) input_error(path, "is not an OpenEXR file");
+ExrChannels read_exr_planes(const std::string& path) {
   return with_exr_file(path, [&](Imf::InputFile& in, int w, int h) {
     std::vector<std::string> names;
     for (auto it = in.header().channels().begin(); it != in.header().channels().end(); ++it)

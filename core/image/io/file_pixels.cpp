@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "core/image/image_io.hpp"
+#include "core/image/io/file_options.hpp"
 
 namespace splat {
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "core/image/io/file_options.hpp"
 #include "core/image/io/file_pixels.hpp"
 
 namespace splat {
@@ -24,6 +25,8 @@ std::optional<FilePixels> read_png(const std::string& path);
 std::optional<FilePixels> read_jpeg(const std::string& path);
 std::optional<FilePixels> read_tiff(const std::string& path);
 std::optional<FilePixels> read_exr(const std::string& path);
+/// Every channel of an EXR, as read_exr_channels (image_io.hpp) gives them.
+ExrChannels read_exr_planes(const std::string& path);
 
 /// Writers write `file` to `tmp` (the caller renames it into place); an InputError names `path`.
 void write_png(const std::string& path, const std::string& tmp, const FileToWrite& file);

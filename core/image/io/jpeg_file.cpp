@@ -7,7 +7,7 @@
 #include <jpeglib.h>
 
 #include "core/base/error.hpp"
-#include "core/image/image_io.hpp"
+#include "core/image/io/file_options.hpp"
 #include "core/image/io/formats.hpp"
 
 namespace splat {

@@ -9,7 +9,7 @@
 #include <png.h>
 
 #include "core/base/error.hpp"
-#include "core/image/image_io.hpp"
+#include "core/image/io/file_options.hpp"
 #include "core/image/io/formats.hpp"
 
 namespace splat {

@@ -9,7 +9,7 @@
 #include <tiffio.h>
 
 #include "core/base/error.hpp"
-#include "core/image/image_io.hpp"
+#include "core/image/io/file_options.hpp"
 #include "core/image/io/formats.hpp"
 
 namespace splat {

@@ -7,7 +7,7 @@
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
-#include "core/image/image_io.hpp"
+#include "core/image/io/file_options.hpp"
 #include "core/image/io/oiio_module.hpp"
 
 namespace splat::oiio {
