@@ -2,24 +2,32 @@ include(doctest)
 
 # Three executables, whose test cases ctest labels by their doctest suite: `unit` (the libraries,
 # in process), `e2e` (those that launch the tool) and `oiio` (the libraries against OpenImageIO):
-# `ctest -L unit`, `ctest -L e2e`, `ctest -L oiio`.
+# `ctest -L unit`, `ctest -L e2e`, `ctest -L oiio`. The tests' folders mirror the sources':
+# tests/core/<wing>/, tests/mesh/, tests/splat/<folder>/ (test_library.cpp: the whole API).
 set(SPLAT_UNIT_TESTS
-  test_params.cpp test_kernel1d.cpp test_footprint.cpp test_homography.cpp test_image_io.cpp
-  test_texture.cpp test_kernels.cpp test_filters.cpp test_frequency.cpp test_jinc.cpp test_point_cloud.cpp test_mesh.cpp test_raster.cpp
-  test_scene.cpp test_forward.cpp test_forward_render.cpp test_metrics.cpp test_reference.cpp
-  test_files.cpp test_parallel.cpp test_batch.cpp test_library.cpp test_polygons.cpp test_materials.cpp test_gltf.cpp test_model_scene.cpp test_vertex_colors.cpp
-  test_level_of_detail.cpp test_every_scale.cpp test_window.cpp)
-set(SPLAT_E2E_TESTS test_cli.cpp test_bad_input.cpp test_studies.cpp test_e2e_renders.cpp test_oiio_module.cpp
-  test_batch_jobs.cpp)
+  core/base/test_params.cpp core/base/test_files.cpp core/base/test_parallel.cpp
+  core/geometry/test_footprint.cpp core/geometry/test_homography.cpp core/image/test_image_io.cpp
+  core/texture/test_texture.cpp core/filters/test_kernel1d.cpp core/filters/test_kernels.cpp
+  core/filters/test_filters.cpp core/filters/test_frequency.cpp core/filters/test_jinc.cpp
+  core/measure/test_metrics.cpp mesh/test_mesh.cpp mesh/test_raster.cpp mesh/test_polygons.cpp
+  mesh/test_materials.cpp mesh/test_gltf.cpp mesh/test_vertex_colors.cpp splat/scene/test_scene.cpp
+  splat/scene/test_model_scene.cpp splat/scene/test_point_cloud.cpp splat/forward/test_forward.cpp
+  splat/forward/test_forward_render.cpp splat/forward/test_level_of_detail.cpp
+  splat/forward/test_every_scale.cpp splat/reference/test_reference.cpp splat/render/test_window.cpp
+  splat/app/test_batch.cpp splat/jobs/test_jobs.cpp test_library.cpp)
+set(SPLAT_E2E_TESTS
+  core/image/test_oiio_module.cpp splat/app/test_cli.cpp splat/app/test_bad_input.cpp
+  splat/app/test_batch_jobs.cpp splat/app/test_e2e_renders.cpp splat/studies/test_studies.cpp)
 
 # The own image formats against OpenImageIO itself: the one test executable that links it (a
 # program linking it pays 0.5 s at start, so every other test stays without).
-set(SPLAT_OIIO_TESTS test_image_formats.cpp)
+set(SPLAT_OIIO_TESTS core/image/test_image_formats.cpp)
 
 foreach(suite unit e2e oiio)
   string(TOUPPER ${suite} _list)
   add_executable(splat_${suite}_tests test_main.cpp helpers.cpp ${SPLAT_${_list}_TESTS})
   target_link_libraries(splat_${suite}_tests PRIVATE splat::splat doctest::doctest OpenEXR::OpenEXR splat_warnings)
+  target_include_directories(splat_${suite}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # "helpers.hpp"
   target_compile_definitions(splat_${suite}_tests PRIVATE SPLAT_EXE="$<TARGET_FILE:splat>"
     SPLAT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(splat_${suite}_tests splat)

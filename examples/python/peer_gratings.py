@@ -8,7 +8,7 @@ output direction d; the texture holds 0.5 + 0.25 sin(2 pi k.u) with k = f M^-T d
 a grating of f cycles per pixel along d whatever M does. Below 0.5 cycles per pixel the fitted
 amplitude over the input's is the gain (ideal 1), above it the RMS left over the input's is the
 aliasing residual (ideal 0), on the inner 108 x 108 of a 128 x 128 output, as the project's C++
-test does (tests/test_jinc.cpp). A '*' marks a cell lost to the better peer of that cell (by more
+test does (tests/core/filters/test_jinc.cpp). A '*' marks a cell lost to the better peer of that cell (by more
 than 0.005). CROP.png, if given, gets the minify-2, 30-degree grating at 0.6 cycles per pixel from
 each contender (40 x 40 output pixels, grey levels 0.25 to 0.75): what should be flat grey, all of
 it being above the pixels' Nyquist frequency.
