@@ -10,7 +10,7 @@ set(SPLAT_UNIT_TESTS
   core/texture/test_texture.cpp core/filters/test_kernel1d.cpp core/filters/test_kernels.cpp
   core/filters/test_filters.cpp core/filters/test_frequency.cpp core/filters/test_jinc.cpp
   core/measure/test_metrics.cpp mesh/test_mesh.cpp mesh/test_raster.cpp mesh/test_polygons.cpp
-  mesh/test_materials.cpp mesh/test_gltf.cpp mesh/test_vertex_colors.cpp splat/scene/test_scene.cpp
+  mesh/test_materials.cpp mesh/test_gltf.cpp mesh/test_vertex_colors.cpp mesh/test_gaussian_cloud.cpp splat/scene/test_scene.cpp
   splat/scene/test_model_scene.cpp splat/scene/test_point_cloud.cpp splat/forward/test_forward.cpp
   splat/forward/test_forward_render.cpp splat/forward/test_level_of_detail.cpp
   splat/forward/test_every_scale.cpp splat/reference/test_reference.cpp splat/render/test_window.cpp
@@ -69,7 +69,8 @@ if(SPLAT_PYTHON)
     list(JOIN _preload ":" _preload)
     set(_preload ";LD_PRELOAD=${_preload}")
   endif()
-  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples OptionParity Windows Distributed StudyPageInBrowser)
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples OptionParity Gaussians Windows
+    Distributed StudyPageInBrowser)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT

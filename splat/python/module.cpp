@@ -14,6 +14,7 @@
 #include "core/filters/kernels.hpp"
 #include "core/measure/comparison.hpp"
 #include "core/texture/procedural.hpp"
+#include "mesh/gaussian_cloud.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/jobs/compare_job.hpp"
 #include "splat/jobs/reference_job.hpp"
@@ -305,6 +306,33 @@ py::dict exr_channels(const std::string& path) {
   return out;
 }
 
+// A Gaussian splat file's arrays (mesh/gaussian_cloud.hpp): as the file means its values.
+py::dict gaussian_arrays(const std::string& path) {
+  GaussianCloud c;
+  GaussianReport report;
+  {
+    py::gil_scoped_release release;
+    c = splat::read_gaussians(path, &report);
+  }
+  const auto n = static_cast<py::ssize_t>(c.size());
+  const int k = c.coefficients();
+  py::dict out;
+  out["position"] = make_array({n, 3}, [&](float* p) {
+    for (const Vec3f& v : c.position) p = std::copy(v.data(), v.data() + 3, p);
+  });
+  out["scale"] = make_array({n, 3}, [&](float* p) {
+    for (const Vec3f& v : c.scale) p = std::copy(v.data(), v.data() + 3, p);
+  });
+  out["rotation"] = make_array({n, 4}, [&](float* p) {
+    for (const Eigen::Vector4f& v : c.rotation) p = std::copy(v.data(), v.data() + 4, p);
+  });
+  out["opacity"] = make_array({n}, [&](float* p) { std::copy(c.opacity.begin(), c.opacity.end(), p); });
+  out["sh"] = make_array({n, k, 3}, [&](float* p) { std::copy(c.sh.begin(), c.sh.end(), p); });
+  out["sh_degree"] = c.sh_degree;
+  out["format"] = report.format;
+  return out;
+}
+
 void register_kernel(const std::string& name, const std::vector<double>& profile, double radius,
                      const std::string& shape) {
   register_table_kernel(name, profile, radius, parse_table_shape(shape, "shape"), "register_kernel");
@@ -352,6 +380,7 @@ PYBIND11_MODULE(_splat, m) {
   m.def("textures_json", &textures_json);
   m.def("register_kernel", &register_kernel);
   m.def("read_exr_channels", &exr_channels);
+  m.def("read_gaussians", &gaussian_arrays);
   m.def("run", &run);
   m.def("image_size", &image_size);
 }

@@ -443,6 +443,45 @@ class OptionParity(unittest.TestCase):
         self.check("compare", splat.compare, self.COMPARE, self.COMPARE_NONE)
 
 
+class Gaussians(unittest.TestCase):
+    """read_gaussians against the 3DGS PLY's conventions decoded here in numpy: channel-major
+    f_rest, opacity logits, log scales, w-first quaternions normalized."""
+
+    def test_read_gaussians_decodes_a_3dgs_ply(self):
+        rng = np.random.default_rng(7)
+        n, degree = 6, 2
+        k = (degree + 1) ** 2
+        names = ["x", "y", "z", "nx", "ny", "nz", "f_dc_0", "f_dc_1", "f_dc_2"]
+        names += ["f_rest_{}".format(i) for i in range(3 * (k - 1))]
+        names += ["opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"]
+        values = rng.normal(size=(n, len(names))).astype(np.float32)
+        path = os.path.join(temp_folder(self), "g.ply")
+        with open(path, "wb") as f:
+            f.write(("ply\nformat binary_little_endian 1.0\nelement vertex {}\n".format(n) +
+                     "".join("property float {}\n".format(p) for p in names) + "end_header\n").encode())
+            f.write(values.astype("<f4").tobytes())
+        g = splat.read_gaussians(path)
+        col = {name: values[:, i] for i, name in enumerate(names)}
+        self.assertEqual(g["sh_degree"], degree)
+        self.assertEqual(g["format"], "ply binary_little_endian")
+        np.testing.assert_array_equal(g["position"], np.stack([col["x"], col["y"], col["z"]], axis=1))
+        np.testing.assert_allclose(g["opacity"], 1 / (1 + np.exp(-col["opacity"].astype(np.float64))), rtol=1e-6)
+        np.testing.assert_allclose(g["scale"], np.exp(np.stack([col["scale_%d" % a] for a in range(3)], 1)),
+                                   rtol=1e-6)
+        q = np.stack([col["rot_%d" % a] for a in range(4)], 1).astype(np.float64)
+        np.testing.assert_allclose(g["rotation"], q / np.linalg.norm(q, axis=1, keepdims=True), atol=1e-6)
+        rest = np.stack([col["f_rest_%d" % i] for i in range(3 * (k - 1))], 1).reshape(n, 3, k - 1)
+        sh = np.concatenate([np.stack([col["f_dc_%d" % c] for c in range(3)], 1)[:, None, :],
+                             rest.transpose(0, 2, 1)], axis=1)  # channel-major to N x K x 3
+        np.testing.assert_array_equal(g["sh"], sh)
+        with self.assertRaisesRegex(ValueError, r"g\.ply: the vertex element has no property 'opacity'"):
+            with open(path, "rb") as f:
+                data = f.read().replace(b"property float opacity\n", b"")
+            with open(path, "wb") as f:
+                f.write(data)
+            splat.read_gaussians(path)
+
+
 class Windows(unittest.TestCase):
     """render(window=) and reference(window=): the window's pixels are the whole image's, the same
     values as --window writes."""

@@ -27,7 +27,7 @@ except ImportError as e:  # the package's folder without its extension: say what
 __version__ = _splat.__version__
 
 __all__ = ["render", "warp", "reference", "compare", "kernel_profile", "filters", "textures", "image_size", "run",
-           "register_kernel", "read_exr_channels", "__version__"]
+           "register_kernel", "read_exr_channels", "read_gaussians", "__version__"]
 
 
 def _scene_args(scene):
@@ -172,6 +172,15 @@ def read_exr_channels(path):
     """Every channel of an EXR file, by name ("R", "G", "B", "A", "Z", "N.X", "weight", ...),
     each H x W float32: a render's or a warp's file as the command line wrote it."""
     return _splat.read_exr_channels(_os.fspath(path))
+
+
+def read_gaussians(path):
+    """A Gaussian splat file (a 3DGS .ply or a .splat) as arrays, its values as the file means
+    them: "position" N x 3, "scale" N x 3 (standard deviations: exp of the PLY's logs),
+    "rotation" N x 4 (unit quaternions, w first), "opacity" N (the sigmoid of the PLY's logits),
+    "sh" N x K x 3 (spherical harmonics, K = (degree + 1)^2, k = 0 the f_dc term; the PLY's
+    channel-major f_rest reordered), "sh_degree", "format"."""
+    return _splat.read_gaussians(_os.fspath(path))
 
 
 def filters():

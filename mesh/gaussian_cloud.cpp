@@ -1,0 +1,192 @@
+#include "mesh/gaussian_cloud.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "mesh/ply_file.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The properties of a 3DGS vertex, their columns in the header's order.
+struct GaussianLayout {
+  int position[3], dc[3], opacity, scale[3], rotation[4];
+  std::vector<int> rest;  ///< f_rest_0 .. f_rest_(n - 1)
+  int degree = 0;
+};
+
+GaussianLayout gaussian_layout(const std::string& path, const std::vector<PlyProperty>& properties) {
+  std::map<std::string, int> column;
+  for (size_t i = 0; i < properties.size(); ++i) column[properties[i].name] = static_cast<int>(i);
+  auto need = [&](const std::string& name) {
+    const auto it = column.find(name);
+    if (it == column.end()) input_error(path, "the vertex element has no property '{}' of a 3DGS file", name);
+    return it->second;
+  };
+  GaussianLayout l;
+  for (int a = 0; a < 3; ++a) {
+    l.position[a] = need(std::string(1, "xyz"[a]));
+    l.dc[a] = need(fmt::format("f_dc_{}", a));
+    l.scale[a] = need(fmt::format("scale_{}", a));
+  }
+  l.opacity = need("opacity");
+  for (int a = 0; a < 4; ++a) l.rotation[a] = need(fmt::format("rot_{}", a));
+  while (column.count(fmt::format("f_rest_{}", l.rest.size())))
+    l.rest.push_back(column[fmt::format("f_rest_{}", l.rest.size())]);
+  // 3 (K - 1) higher coefficients for K = (degree + 1)^2.
+  const std::map<size_t, int> degree_of = {{0, 0}, {9, 1}, {24, 2}, {45, 3}};
+  const auto d = degree_of.find(l.rest.size());
+  if (d == degree_of.end())
+    input_error(path, "{} f_rest properties: 0, 9, 24 or 45 (degree 0 to 3) are the counts of 3DGS files",
+                l.rest.size());
+  l.degree = d->second;
+  return l;
+}
+
+float sigmoid(double x) {
+  return static_cast<float>(1 / (1 + std::exp(-x)));
+}
+
+// Appends one Gaussian, checked; `where` names it in messages.
+void add_gaussian(GaussianCloud& c, const std::string& where, const Vec3& p, const Vec3& scale,
+                  const Eigen::Vector4d& q, double opacity, const std::vector<double>& sh) {
+  // Checked as stored (float): a double that is finite and positive may not be once rounded.
+  const Vec3f pf = p.cast<float>(), sf = scale.cast<float>();
+  if (!pf.allFinite()) input_error(where, "a position that is not finite");
+  for (int a = 0; a < 3; ++a)
+    if (!(std::isfinite(sf[a]) && sf[a] > 0))
+      input_error(where, "scale {} is {}: a standard deviation must be positive and finite", a, scale[a]);
+  if (!q.allFinite() || !(q.norm() > 1e-12)) input_error(where, "a zero or non-finite rotation quaternion");
+  if (!std::isfinite(opacity)) input_error(where, "an opacity that is not finite");
+  for (size_t k = 0; k < sh.size(); ++k)
+    if (!std::isfinite(static_cast<float>(sh[k])))
+      input_error(where, "a colour coefficient that is not finite");
+  c.position.push_back(pf);
+  c.scale.push_back(sf);
+  c.rotation.push_back((q / q.norm()).cast<float>());
+  c.opacity.push_back(static_cast<float>(opacity));
+  for (double v : sh) c.sh.push_back(static_cast<float>(v));
+}
+
+GaussianCloud read_gaussian_ply(const std::string& path, GaussianReport& report) {
+  GaussianCloud c;
+  GaussianLayout l;
+  std::vector<double> sh;
+  read_ply_vertices(
+      path, "Gaussian splat file",
+      [&](const PlyVertices& e) {
+        report.format = e.format;
+        l = gaussian_layout(path, e.properties);
+        c.sh_degree = l.degree;
+        c.position.reserve(e.count);
+      },
+      [&](const std::vector<double>& v, const std::string& where) {
+        const int k_count = c.coefficients();
+        sh.assign(static_cast<size_t>(k_count) * 3, 0.0);
+        for (int ch = 0; ch < 3; ++ch) {
+          sh[ch] = v[l.dc[ch]];
+          // f_rest is channel-major: channel ch's coefficient k >= 1 is f_rest_(ch (K - 1) + k - 1).
+          for (int k = 1; k < k_count; ++k) sh[k * 3 + ch] = v[l.rest[ch * (k_count - 1) + k - 1]];
+        }
+        const Vec3 scale(std::exp(v[l.scale[0]]), std::exp(v[l.scale[1]]), std::exp(v[l.scale[2]]));
+        const Eigen::Vector4d q(v[l.rotation[0]], v[l.rotation[1]], v[l.rotation[2]], v[l.rotation[3]]);
+        if (!std::isfinite(v[l.opacity])) input_error(where, "an opacity logit that is not finite");
+        add_gaussian(c, where, Vec3(v[l.position[0]], v[l.position[1]], v[l.position[2]]), scale, q,
+                     sigmoid(v[l.opacity]), sh);
+      });
+  return c;
+}
+
+// antimatter15's .splat: 32 bytes a Gaussian, little-endian.
+GaussianCloud read_splat_file(const std::string& path, GaussianReport& report) {
+  report.format = "splat";
+  const auto bytes = static_cast<long long>(fs::file_size(path));
+  if (bytes % 32 != 0)
+    input_error(path, "{} bytes: a .splat file holds 32 bytes a Gaussian (x y z, scales, RGBA, rotation)",
+                bytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) input_error(path, "cannot read the Gaussian splat file");
+  GaussianCloud c;
+  c.position.reserve(bytes / 32);
+  unsigned char b[32];
+  for (long long i = 0; i < bytes / 32; ++i) {
+    if (!in.read(reinterpret_cast<char*>(b), 32)) input_error(path, "ends inside Gaussian {}", i);
+    float f[6];
+    for (int k = 0; k < 6; ++k) {
+      uint32_t u =
+          b[4 * k] | b[4 * k + 1] << 8 | b[4 * k + 2] << 16 | static_cast<uint32_t>(b[4 * k + 3]) << 24;
+      std::memcpy(&f[k], &u, 4);
+    }
+    const std::string where = fmt::format("{}: Gaussian {}", path, i);
+    std::vector<double> sh(3);
+    for (int ch = 0; ch < 3; ++ch) sh[ch] = (b[24 + ch] / 255.0 - 0.5) / kShC0;
+    const Eigen::Vector4d q((b[28] - 128) / 128.0, (b[29] - 128) / 128.0, (b[30] - 128) / 128.0,
+                            (b[31] - 128) / 128.0);
+    add_gaussian(c, where, Vec3(f[0], f[1], f[2]), Vec3(f[3], f[4], f[5]), q, b[27] / 255.0, sh);
+  }
+  return c;
+}
+
+}  // namespace
+
+bool is_splat_file(const std::string& path) {
+  return fs::path(path).extension() == ".splat";
+}
+
+GaussianCloud read_gaussians(const std::string& path, GaussianReport* report) {
+  require_readable_file(path);
+  GaussianReport r;
+  const std::string extension = fs::path(path).extension().string();
+  GaussianCloud c;
+  if (extension == ".ply")
+    c = read_gaussian_ply(path, r);
+  else if (extension == ".splat")
+    c = read_splat_file(path, r);
+  else
+    input_error(path, "not a Gaussian splat file (valid: .ply of 3DGS, .splat)");
+  if (c.size() == 0) input_error(path, "holds no Gaussians");
+  if (report) *report = r;
+  return c;
+}
+
+void write_gaussians_ply(const std::string& path, const GaussianCloud& c) {
+  const int k_count = c.coefficients();
+  std::string header = fmt::format(
+      "ply\nformat binary_little_endian 1.0\ncomment splat gaussians\nelement vertex {}\n"
+      "property float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+      "property float nz\nproperty float f_dc_0\nproperty float f_dc_1\nproperty float f_dc_2\n",
+      c.size());
+  for (int k = 0; k < 3 * (k_count - 1); ++k) header += fmt::format("property float f_rest_{}\n", k);
+  header +=
+      "property float opacity\nproperty float scale_0\nproperty float scale_1\nproperty float scale_2\n"
+      "property float rot_0\nproperty float rot_1\nproperty float rot_2\nproperty float rot_3\nend_header\n";
+  std::string out = header;
+  auto put = [&](double v) { append_little_endian(out, static_cast<float>(v)); };
+  for (size_t i = 0; i < c.size(); ++i) {
+    for (int a = 0; a < 3; ++a) put(c.position[i][a]);
+    for (int a = 0; a < 3; ++a) put(0);
+    const float* sh = &c.sh[i * k_count * 3];
+    for (int ch = 0; ch < 3; ++ch) put(sh[ch]);
+    for (int ch = 0; ch < 3; ++ch)
+      for (int k = 1; k < k_count; ++k) put(sh[k * 3 + ch]);
+    // The logit of the opacity, kept finite at 0 and 1.
+    const double o = std::clamp(static_cast<double>(c.opacity[i]), 1e-7, 1 - 1e-7);
+    put(std::log(o / (1 - o)));
+    for (int a = 0; a < 3; ++a) put(std::log(c.scale[i][a]));
+    for (int a = 0; a < 4; ++a) put(c.rotation[i][a]);
+  }
+  write_file_atomic(path, out);
+}
+
+}  // namespace splat

@@ -1,0 +1,262 @@
+#include "mesh/ply_file.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/base/error.hpp"
+
+namespace splat {
+
+namespace {
+
+bool parse_type(const std::string& name, PlyType& t) {
+  static const std::map<std::string, PlyType> types = {
+      {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+      {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
+      {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+      {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+      {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
+      {"float64", PlyType::float64}};
+  const auto it = types.find(name);
+  if (it == types.end()) return false;
+  t = it->second;
+  return true;
+}
+
+int type_size(PlyType t) {
+  switch (t) {
+    case PlyType::int8:
+    case PlyType::uint8:
+      return 1;
+    case PlyType::int16:
+    case PlyType::uint16:
+      return 2;
+    case PlyType::int32:
+    case PlyType::uint32:
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
+  }
+  return 0;
+}
+
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+enum class PlyFormat { ascii, little, big };
+
+struct PlyHeader {
+  PlyFormat format = PlyFormat::ascii;
+  std::vector<PlyElement> elements;
+  int body_line = 0;  ///< the first line after end_header (ASCII)
+};
+
+PlyHeader read_ply_header(const std::string& path, std::istream& in) {
+  PlyHeader h;
+  std::string line;
+  bool format = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string where = fmt::format("{}:{}", path, n);
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (n == 1) {
+      if (key != "ply") input_error(where, "not a PLY file (its first line is not 'ply')");
+      continue;
+    }
+    if (key.empty() || key == "comment" || key == "obj_info") continue;
+    if (key == "end_header") {
+      if (!format || h.elements.empty()) input_error(where, "PLY header without a format or an element");
+      h.body_line = n + 1;
+      return h;
+    }
+    if (key == "format") {
+      if (format) input_error(where, "a second format line");
+      std::string kind, version;
+      words >> kind >> version;
+      if (kind == "ascii")
+        h.format = PlyFormat::ascii;
+      else if (kind == "binary_little_endian")
+        h.format = PlyFormat::little;
+      else if (kind == "binary_big_endian")
+        h.format = PlyFormat::big;
+      else
+        input_error(where, "unknown PLY format '{}'", kind);
+      if (version != "1.0") input_error(where, "PLY version '{}' (only 1.0 exists)", version);
+      format = true;
+    } else if (key == "element") {
+      PlyElement e;
+      if (!(words >> e.name >> e.count) || e.count < 0)
+        input_error(where, "expected 'element NAME COUNT' with a count of 0 or more");
+      for (const PlyElement& seen : h.elements)
+        if (seen.name == e.name) input_error(where, "a second '{}' element", e.name);
+      h.elements.push_back(e);
+    } else if (key == "property") {
+      if (h.elements.empty()) input_error(where, "a property before any element");
+      PlyProperty p;
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type;
+        words >> count_type >> type;
+        p.list = true;
+        if (!parse_type(count_type, p.count_type)) input_error(where, "unknown PLY type '{}'", count_type);
+      }
+      if (!parse_type(type, p.type)) input_error(where, "unknown PLY type '{}'", type);
+      if (!(words >> p.name)) input_error(where, "expected 'property TYPE NAME'");
+      h.elements.back().properties.push_back(p);
+    } else if (!std::isalpha(static_cast<unsigned char>(key[0]))) {
+      input_error(where, "unknown PLY header keyword '{}'", key);
+    }
+    // else a line of no keyword ("Created by ..." from some exporters), skipped as other readers do
+  }
+  input_error(path, "PLY header without end_header");
+}
+
+// One value of type t from a binary body, widened to double.
+double read_binary(std::istream& in, PlyType t, bool big_endian) {
+  unsigned char b[8];
+  const int n = type_size(t);
+  in.read(reinterpret_cast<char*>(b), n);
+  if (!in) return std::nan("");
+  if (big_endian != (std::endian::native == std::endian::big)) std::reverse(b, b + n);
+  switch (t) {
+    case PlyType::int8:
+      return static_cast<int8_t>(b[0]);
+    case PlyType::uint8:
+      return b[0];
+    case PlyType::int16: {
+      int16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::uint16: {
+      uint16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::int32: {
+      int32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::uint32: {
+      uint32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::float32: {
+      float v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::float64: {
+      double v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
+  }
+  return std::nan("");
+}
+
+// The body's values one at a time, ASCII or binary, with the place of the last one read for
+// messages; false when the body ends (a count past the data).
+class PlyBody {
+ public:
+  PlyBody(const std::string& path, std::istream& in, const PlyHeader& h)
+      : m_path(path), m_in(in), m_format(h.format), m_line(h.body_line - 1) {}
+  bool next(PlyType t, double& v) {
+    if (m_format != PlyFormat::ascii) {
+      v = read_binary(m_in, t, m_format == PlyFormat::big);
+      return static_cast<bool>(m_in);
+    }
+    std::string word;
+    while (!(m_words >> word)) {
+      std::string line;
+      if (!std::getline(m_in, line)) return false;
+      ++m_line;
+      m_words = std::istringstream(line);
+    }
+    char* end = nullptr;
+    v = std::strtod(word.c_str(), &end);
+    if (*end != '\0') input_error(where(), "'{}' is not a number", word);
+    return true;
+  }
+  std::string where() const {
+    return m_format == PlyFormat::ascii ? fmt::format("{}:{}", m_path, m_line) : m_path;
+  }
+
+ private:
+  const std::string& m_path;
+  std::istream& m_in;
+  PlyFormat m_format;
+  int m_line;
+  std::istringstream m_words;
+};
+
+}  // namespace
+
+void read_ply_vertices(const std::string& path, const std::string& what,
+                       const std::function<void(const PlyVertices&)>& on_header,
+                       const std::function<void(const std::vector<double>&, const std::string&)>& on_vertex) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) input_error(path, "cannot read the {}", what);
+  const PlyHeader h = read_ply_header(path, in);
+  PlyBody body(path, in, h);
+  bool seen_vertex = false;
+  for (const PlyElement& e : h.elements) {
+    if (e.name != "vertex") {
+      if (seen_vertex) break;              // later elements (faces of a mesh) are not the vertices'
+      if (e.properties.empty()) continue;  // items of no bytes: nothing to skip
+      for (long long item = 0; item < e.count; ++item)
+        for (const PlyProperty& p : e.properties) {
+          double count = 1, v = 0;
+          if (p.list && (!body.next(p.count_type, count) || !(count >= 0 && count <= 1e6)))
+            input_error(body.where(), "element '{}' {}: a list count past the body or out of range", e.name,
+                        item);
+          for (long long c = 0; c < static_cast<long long>(count); ++c)
+            if (!body.next(p.type, v))
+              input_error(body.where(), "the PLY body ends inside element '{}'", e.name);
+        }
+      continue;
+    }
+    seen_vertex = true;
+    PlyVertices vertices;
+    vertices.format = h.format == PlyFormat::ascii    ? "ply ascii"
+                      : h.format == PlyFormat::little ? "ply binary_little_endian"
+                                                      : "ply binary_big_endian";
+    vertices.count = e.count;
+    vertices.properties = e.properties;
+    // Each count is checked against the bytes left before anything is reserved.
+    const auto bytes = static_cast<long long>(std::filesystem::file_size(path));
+    if (e.count > bytes)
+      input_error(path, "the header's {} vertices cannot fit in a file of {} bytes", e.count, bytes);
+    for (const PlyProperty& p : e.properties)
+      if (p.list) input_error(path, "the vertex element's property '{}' is a list", p.name);
+    on_header(vertices);
+    std::vector<double> v(e.properties.size());
+    for (long long i = 0; i < e.count; ++i) {
+      for (size_t k = 0; k < v.size(); ++k)
+        if (!body.next(e.properties[k].type, v[k]))
+          input_error(body.where(), "the PLY body ends at vertex {} of the {} its header counts", i, e.count);
+      on_vertex(v, fmt::format("{}: vertex {}", body.where(), i));
+    }
+  }
+  if (!seen_vertex) input_error(path, "the PLY file has no vertex element");
+}
+
+}  // namespace splat
