@@ -39,6 +39,8 @@ class Camera {
   /// The same at a point given in camera space (to_camera(world)), for a caller that has it.
   Eigen::Matrix<double, 2, 3> projection_jacobian_at(const Vec3& camera_point) const;
   const Mat3& k() const { return m_k; }
+  /// World to camera space's rotation (rows: right, up, back).
+  const Mat3& rotation() const { return m_rotation; }
   /// The same camera with its image moved by `offset` pixels: pixel center (x + 1/2, y + 1/2) of
   /// the result sees what position (x + 1/2 + offset.x, y + 1/2 + offset.y) of this one sees.
   /// The reference's stratified passes (docs/design.md section 7) rasterize through these.

@@ -69,7 +69,7 @@ if(SPLAT_PYTHON)
     list(JOIN _preload ":" _preload)
     set(_preload ";LD_PRELOAD=${_preload}")
   endif()
-  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples OptionParity Gaussians Windows
+  foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples OptionParity Gaussians GaussianImages Windows
     Distributed StudyPageInBrowser)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -122,9 +122,15 @@ bool is_float_format(const std::string& path) {
 
 namespace {
 
+// Whether values are sRGB-encoded on writing (the transfer applied).
 bool encodes_srgb(const WriteOptions& options, bool float_format) {
   return options.colorspace == ColorSpace::srgb ||
          (options.colorspace == ColorSpace::automatic && !float_format);
+}
+
+// Whether the file says its samples are sRGB: encoded so, or display values stored as they are.
+bool labels_srgb(const WriteOptions& options, bool float_format) {
+  return encodes_srgb(options, float_format) || options.colorspace == ColorSpace::display;
 }
 
 // One row of n pixels to 8-bit codes. Integer files store straight (unassociated) alpha, as PNG
@@ -221,7 +227,8 @@ void write_image(const std::string& path, const Image& image, const WriteOptions
     }
     for (size_t e = 0; e < options.extra.size(); ++e) p[color_channels + e] = options.extra[e].values[i];
   });
-  write_raw(path, image.width(), image.height(), color_channels, true, srgb, raw.data(), options);
+  write_raw(path, image.width(), image.height(), color_channels, true, labels_srgb(options, true), raw.data(),
+            options);
 }
 
 Image8 make_image8(int width, int height, const WriteOptions& options) {
@@ -243,7 +250,7 @@ void write_image8(const std::string& path, const Image8& image, const WriteOptio
   if (!options.extra.empty()) throw std::logic_error("extra channels need a float format: " + path);
   if (stored_channels(path, image.channels) != image.channels)
     throw std::logic_error("this format has no alpha channel: " + path);
-  write_raw(path, image.width, image.height, image.channels, false, encodes_srgb(options, false),
+  write_raw(path, image.width, image.height, image.channels, false, labels_srgb(options, false),
             image.values.data(), options);
 }
 

@@ -37,6 +37,10 @@ void write_reference(ReferenceJob& job, const std::string& output, const std::st
                    {"splat:undersampled_pixels", std::to_string(r.undersampled_pixels)}};
     const bool exr = is_float_format(output);
     wo.channels = exr ? 4 : 3;
+    if (job.source.document.scene.has_gaussians()) {
+      wo.colorspace = ColorSpace::display;  // display values, stored as they are (render_job.cpp)
+      wo.metadata.emplace_back("splat:values", "display (3DGS composites display values; not linear light)");
+    }
     if (exr) {
       wo.extra.push_back({"Z", r.depth});
       wo.extra.push_back({"undersampled", r.undersampled});

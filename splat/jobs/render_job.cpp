@@ -37,7 +37,8 @@ void add_provenance(const RenderJob& job, WriteOptions& wo) {
   const SceneRender& r = job.render;
   nlohmann::json json = job.source.document.json;
   json["render"]["mapping"] = to_string(scene.render.mapping);
-  json["render"]["filter"] = r.stats["filter"];
+  // The filter that acted: the texture filter, or a Gaussian scene's screen-space filter.
+  json["render"][scene.has_gaussians() ? "gaussian_filter" : "filter"] = r.stats["filter"];
   wo.metadata = {{"Software", fmt::format("splat {}", version())},
                  {"splat:scene", job.source.absolute},
                  {"splat:scene_json", json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)},
@@ -103,6 +104,12 @@ void write_render(RenderJob& job, const std::string& output, const std::string& 
     add_provenance(job, wo);
     const bool exr = is_float_format(output);
     wo.channels = exr ? 4 : 3;
+    if (job.scene.has_gaussians()) {
+      // 3DGS composites display values, as it trains them: stored as they are and labelled sRGB
+      // (no second encoding in a PNG; an EXR holds the same values, not linear light).
+      wo.colorspace = ColorSpace::display;
+      wo.metadata.emplace_back("splat:values", "display (3DGS composites display values; not linear light)");
+    }
     if (exr) wo.extra = aov_channels(r, job.aovs);
     write_image(output, r.color, wo);
     if (!exr) {

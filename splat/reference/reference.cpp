@@ -8,6 +8,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
+#include "splat/gaussians/render_gaussians.hpp"
 #include "core/base/hash.hpp"
 #include "core/base/memory_budget.hpp"
 #include "core/base/parallel.hpp"
@@ -179,7 +180,48 @@ class PixelFilterSums {
 
 }  // namespace
 
+namespace {
+
+// A Gaussian scene's reference (render_gaussians.hpp): n x n samples a pixel at the strata's
+// centres, the box pixel, each sample composited through the same Gaussians without a filter.
+ReferenceRender gaussian_reference(const Scene& scene, const ReferenceOptions& o) {
+  Stopwatch total;
+  const int w = scene.camera.width, h = scene.camera.height;
+  SceneRender r = reference_gaussians(scene, o.spp, o.threads, o.window);
+  ReferenceRender out;
+  out.description = fmt::format("spp={} pixel=box (Gaussians: strata centres, no screen-space filter)", o.spp);
+  out.color = std::move(r.color);
+  out.depth = std::move(r.depth);
+  out.covered.resize(out.depth.size());
+  for (size_t i = 0; i < out.covered.size(); ++i) out.covered[i] = std::isfinite(out.depth[i]);
+  out.undersampled.assign(out.depth.size(), 0.0f);
+  if (!o.window.empty()) {
+    out.color = out.color.cropped(o.window);
+    out.covered = cropped(out.covered, o.window, w);
+    out.depth = cropped(out.depth, o.window, w);
+    out.undersampled = cropped(out.undersampled, o.window, w);
+  }
+  out.stats = {{"reference", out.description},
+               {"size", {out.color.width(), out.color.height()}},
+               {"threads", resolve_threads(o.threads)},
+               {"spp", o.spp},
+               {"gaussians", r.stats["gaussians"]},
+               {"undersampled_pixels", 0},
+               {"seconds", {{"total", total.seconds()}}}};
+  if (!o.window.empty()) {
+    out.stats["window"] = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
+    out.stats["image_size"] = {w, h};
+  }
+  return out;
+}
+
+}  // namespace
+
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
+  if (scene.has_gaussians()) {
+    if (!o.window.empty()) require_window_inside(o.window, scene.camera.width, scene.camera.height, "window");
+    return gaussian_reference(scene, o);
+  }
   Stopwatch total;
   // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
   // samples and G-buffer (24), the center pass and the outputs (about 40).

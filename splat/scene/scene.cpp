@@ -119,6 +119,20 @@ Addressing parse_object_address(JsonReader& r) {
 ObjectDesc parse_object(JsonReader r, const std::string& file) {
   ObjectDesc o;
   o.where = r.where();
+  if (r.has("gaussians")) {
+    // Gaussians carry their colours (spherical harmonics) and shapes: nothing to texture.
+    for (const char* key : {"mesh", "points", "uv", "texture", "address"})
+      if (r.has(key))
+        input_error(r.where(key), "a gaussians object has no {}: its Gaussians carry their colours", key);
+    JsonReader c = r.child("gaussians");
+    r.mark("gaussians");
+    o.gaussians.given = true;
+    o.gaussians.where = c.where();
+    o.gaussians.file = resolve(c.text("file", ""), file);
+    if (c.text("file", "").empty())
+      input_error(c.where("file"), "required: the Gaussians' file (a 3DGS .ply or a .splat)");
+    c.finish();
+  }
   if (r.has("points")) {
     // A cloud carries its own colors and its surfels' frames: nothing to texture or unwrap.
     for (const char* key : {"mesh", "uv", "texture", "address"})
@@ -132,7 +146,7 @@ ObjectDesc parse_object(JsonReader r, const std::string& file) {
     if (c.text("file", "").empty()) input_error(c.where("file"), "required: the cloud's file (.ply or .xyz)");
     c.finish();
   }
-  if (!o.points.given) {
+  if (!o.points.given && !o.gaussians.given) {
     JsonReader m = r.child("mesh");
     r.mark("mesh");
     o.mesh.where = m.where();
@@ -154,7 +168,7 @@ ObjectDesc parse_object(JsonReader r, const std::string& file) {
     o.translate = t.vec3("translate", Vec3::Zero());
     t.finish();
   }
-  if (o.points.given) {
+  if (o.points.given || o.gaussians.given) {
     r.finish();
     return o;
   }
@@ -263,12 +277,19 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     if (!(s.render.lod_footprint >= 0 && s.render.lod_footprint <= 1e6))
       input_error(re.where("lod_footprint"),
                   "must be in [0, 1e6] (0: the filter's max_footprint / 2), got {}", s.render.lod_footprint);
+    s.render.gaussian_filter = re.text("gaussian_filter", s.render.gaussian_filter);
+    s.render.gaussian_filter_where = re.where("gaussian_filter");
     re.finish();
   }
   if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";
+  if (s.render.gaussian_filter_where.empty()) s.render.gaussian_filter_where = file + ":/render/gaussian_filter";
   for (JsonReader& o : root.array_of_objects("objects")) s.objects.push_back(parse_object(o, file));
   root.mark("objects");
   if (s.objects.empty()) input_error(root.where("objects"), "a scene needs at least one object");
+  for (const ObjectDesc& o : s.objects)
+    if (o.gaussians.given != s.objects[0].gaussians.given)
+      input_error(o.where, "a scene of Gaussian splats holds Gaussian objects alone (they are composited, not "
+                           "depth-tested against meshes or surfels)");
   root.finish();
   return s;
 }

@@ -41,9 +41,17 @@ struct PointsSource {
   std::string where;
 };
 
+/// Gaussian splats (docs/gaussians.md): `"gaussians": {"file": "x.ply"}` (3DGS PLY or .splat).
+struct GaussiansSource {
+  bool given = false;
+  std::string file;  ///< resolved against the scene's folder
+  std::string where;
+};
+
 struct ObjectDesc {
   MeshSource mesh;
   PointsSource points;  ///< given: the object is a cloud, and mesh, uv, texture and address are unused
+  GaussiansSource gaussians;  ///< given: the object is Gaussians, and mesh, uv, texture, address unused
   double scale = 1;
   Vec3 rotate_deg = Vec3::Zero(), translate = Vec3::Zero();
   UvSpec uv;
@@ -74,6 +82,9 @@ struct RenderDesc {
   /// The level of detail's footprint (texels per pixel along the major axis) where a coarser
   /// level starts to share a point; 0: the filter's max_footprint / 2.
   double lod_footprint = 0;
+  /// The screen-space filter of Gaussian splats (splat/gaussians/gaussian_filter.hpp): a SPEC.
+  std::string gaussian_filter = "dilate:variance=0.3";
+  std::string gaussian_filter_where;
 };
 
 struct Scene {
@@ -83,6 +94,8 @@ struct Scene {
   ShadingDesc shading;
   RenderDesc render;
   std::vector<ObjectDesc> objects;
+  /// True when the objects are Gaussian splats (a scene holds Gaussians alone or none).
+  bool has_gaussians() const { return !objects.empty() && objects[0].gaussians.given; }
 };
 
 /// Applies "a.b.0.c=VALUE" (VALUE parsed as JSON, else taken as a string) to a scene's JSON.

@@ -482,6 +482,235 @@ class Gaussians(unittest.TestCase):
             splat.read_gaussians(path)
 
 
+def gaussian_scene(folder, n=40, degree=3, seed=3):
+    """A small random 3DGS PLY in `folder` and a scene (dict) of it, moved by a transform; with
+    the file's raw columns by name."""
+    rng = np.random.default_rng(seed)
+    k = (degree + 1) ** 2
+    names = ["x", "y", "z", "nx", "ny", "nz", "f_dc_0", "f_dc_1", "f_dc_2"]
+    names += ["f_rest_%d" % i for i in range(3 * (k - 1))]
+    names += ["opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"]
+    v = np.zeros((n, len(names)), np.float32)
+    v[:, 0:3] = rng.uniform(-0.6, 0.6, (n, 3))
+    v[:, 6:9] = rng.normal(0, 1, (n, 3))
+    v[:, 9:9 + 3 * (k - 1)] = rng.normal(0, 0.3, (n, 3 * (k - 1)))
+    c = {name: i for i, name in enumerate(names)}
+    v[:, c["opacity"]] = rng.normal(1, 1.5, n)
+    v[:, c["scale_0"]:c["scale_0"] + 3] = rng.uniform(-6, -1.8, (n, 3))  # some far below a pixel
+    v[:, c["rot_0"]:c["rot_0"] + 4] = rng.normal(0, 1, (n, 4))
+    path = os.path.join(folder, "g.ply")
+    with open(path, "wb") as f:
+        f.write(("ply\nformat binary_little_endian 1.0\nelement vertex {}\n".format(n) +
+                 "".join("property float {}\n".format(p) for p in names) + "end_header\n").encode())
+        f.write(v.astype("<f4").tobytes())
+    scene = {"version": 1, "camera": {"eye": [0.3, 0.4, 2.2], "target": [0, 0, 0], "width": 64, "height": 48,
+                                      "fov_y_deg": 40},
+             "background": [0.1, 0.2, 0.3],
+             "objects": [{"gaussians": {"file": path},
+                          "transform": {"rotate_deg": [10, 20, -5], "scale": 1.2, "translate": [0.05, 0, 0]}}]}
+    return scene, {name: v[:, i].astype(np.float64) for i, name in enumerate(names)}, degree
+
+
+def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1):
+    """The image formation of render_gaussians.hpp, written again from its equations: the test's
+    independent implementation (float64, per pixel)."""
+    cam = scene["camera"]
+    w, h = cam["width"], cam["height"]
+    eye, target, up = (np.array(cam[k], float) for k in ("eye", "target")), None, np.array([0, 1, 0.0])
+    eye, target = np.array(cam["eye"], float), np.array(cam["target"], float)
+    back = -(target - eye) / np.linalg.norm(target - eye)
+    right = np.cross(up, back)
+    right /= np.linalg.norm(right)
+    R = np.stack([right, np.cross(back, right), back])
+    f = 0.5 * h / np.tan(np.radians(cam["fov_y_deg"]) / 2)
+    cx, cy = w / 2, h / 2
+    t = scene["objects"][0]["transform"]
+    ax, ay, az = np.radians(t["rotate_deg"])
+    Rx = np.array([[1, 0, 0], [0, np.cos(ax), -np.sin(ax)], [0, np.sin(ax), np.cos(ax)]])
+    Ry = np.array([[np.cos(ay), 0, np.sin(ay)], [0, 1, 0], [-np.sin(ay), 0, np.cos(ay)]])
+    Rz = np.array([[np.cos(az), -np.sin(az), 0], [np.sin(az), np.cos(az), 0], [0, 0, 1]])
+    Rt, s, tr = Rz @ Ry @ Rx, t["scale"], np.array(t["translate"])
+
+    def proj_jacobian(p):  # D pi at the world point p
+        q = R @ (p - eye)
+        d = -q[2]
+        return np.array([[f / d, 0, f * q[0] / d ** 2], [0, -f / d, -f * q[1] / d ** 2]]) @ R
+
+    C0, C1 = 0.28209479177387814, 0.4886025119029199
+    C2 = [1.0925484305920792, -1.0925484305920792, 0.31539156525252005, -1.0925484305920792, 0.5462742152960396]
+    C3 = [-0.5900435899266435, 2.890611442640554, -0.4570457994644658, 0.3731763325901154, -0.4570457994644658,
+          1.445305721320277, -0.5900435899266435]
+    k = (degree + 1) ** 2
+    gs = []
+    for i in range(len(col["x"])):
+        mean = Rt @ (s * np.array([col["x"][i], col["y"][i], col["z"][i]])) + tr
+        q = R @ (mean - eye)
+        d = -q[2]
+        qw, qx, qy, qz = (col["rot_%d" % a][i] for a in range(4))
+        nq = np.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+        qw, qx, qy, qz = qw / nq, qx / nq, qy / nq, qz / nq
+        Rq = np.array([[1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
+                       [2 * (qx * qy + qw * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qw * qx)],
+                       [2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy)]])
+        M = Rt @ Rq
+        sc = np.exp([col["scale_%d" % a][i] for a in range(3)]) * abs(s)
+        cov3 = M @ np.diag(sc ** 2) @ M.T
+        lim_x, lim_y = 1.3 * cx / f, 1.3 * cy / f
+        tx, ty = np.clip(q[0] / d, -lim_x, lim_x) * d, np.clip(q[1] / d, -lim_y, lim_y) * d
+        J = np.array([[f / d, 0, f * tx / d ** 2], [0, -f / d, -f * ty / d ** 2]]) @ R
+        cov2 = J @ cov3 @ J.T
+        m2 = np.array([cx + f * q[0] / d, cy - f * q[1] / d])
+        o = 1 / (1 + np.exp(-col["opacity"][i]))
+        radius = lambda c: np.ceil(3 * np.sqrt(0.5 * (c[0, 0] + c[1, 1]) + np.sqrt(max(
+            0.1, (0.5 * (c[0, 0] + c[1, 1])) ** 2 - np.linalg.det(c)))))
+        conic = None
+        if kind == "analytic":
+            reach = radius(cov2) + 0.5
+        else:
+            filt = cov2 + (0 if kind == "none" else variance) * np.eye(2)
+            if not np.linalg.det(filt) > 0:
+                continue
+            conic = np.linalg.inv(filt)
+            if kind == "dilate" and compensate:
+                o *= np.sqrt(max(0, np.linalg.det(cov2)) / np.linalg.det(filt))
+            reach = radius(filt) + (1 if kind == "jacobian" else 0)
+        x0, x1 = int(np.ceil(m2[0] - reach - 0.5)), int(np.floor(m2[0] + reach - 0.5)) + 1
+        y0, y1 = int(np.ceil(m2[1] - reach - 0.5)), int(np.floor(m2[1] + reach - 0.5)) + 1
+        if x1 <= 0 or y1 <= 0 or x0 >= w or y0 >= h:
+            continue
+        dx, dy, dz = np.sign(s) * Rt.T @ ((mean - eye) / np.linalg.norm(mean - eye))
+        xx, yy, zz = dx * dx, dy * dy, dz * dz
+        basis = [C0, -C1 * dy, C1 * dz, -C1 * dx, C2[0] * dx * dy, C2[1] * dy * dz, C2[2] * (2 * zz - xx - yy),
+                 C2[3] * dx * dz, C2[4] * (xx - yy), C3[0] * dy * (3 * xx - yy), C3[1] * dx * dy * dz,
+                 C3[2] * dy * (4 * zz - xx - yy), C3[3] * dz * (2 * zz - 3 * xx - 3 * yy),
+                 C3[4] * dx * (4 * zz - xx - yy), C3[5] * dz * (xx - yy), C3[6] * dx * (xx - 3 * yy)][:k]
+        sh = np.zeros((k, 3))
+        for ch in range(3):
+            sh[0, ch] = col["f_dc_%d" % ch][i]
+            for j in range(1, k):
+                sh[j, ch] = col["f_rest_%d" % (ch * (k - 1) + j - 1)][i]
+        color = np.maximum(np.array(basis) @ sh + 0.5, 0)
+        gs.append(dict(depth=d, mean=m2, cov2=cov2, conic=conic, o=o, box=(x0, x1, y0, y1), color=color,
+                       wmean=mean, cov3=cov3))
+    gs.sort(key=lambda g: g["depth"])  # stable: ties keep their order
+
+    from math import erf, sqrt, pi
+
+    def box_integral(u, sigma):
+        if not sigma > 1e-12:
+            return 0.0
+        return sigma * sqrt(pi / 2) * (erf((u + 0.5) / (sigma * sqrt(2))) - erf((u - 0.5) / (sigma * sqrt(2))))
+
+    def response(g, x):
+        dv = x - g["mean"]
+        if kind in ("dilate", "none"):
+            power = -0.5 * dv @ g["conic"] @ dv
+            return 0 if power > 0 else g["o"] * np.exp(power)
+        if kind == "analytic":
+            lam, vec = np.linalg.eigh(g["cov2"])
+            u = vec.T @ dv
+            sg = np.sqrt(np.maximum(lam, 0))
+            return g["o"] * box_integral(u[0], sg[0]) * box_integral(u[1], sg[1])
+        ray = R.T @ np.array([(x[0] - cx) / f, -(x[1] - cy) / f, -1])
+        ray /= np.linalg.norm(ray)
+        to_mean = g["wmean"] - eye
+        axis = np.array([1.0, 0, 0]) if abs(ray[0]) < 0.6 else np.array([0, 1.0, 0])
+        e1 = np.cross(ray, axis)
+        e1 /= np.linalg.norm(e1)
+        E = np.stack([e1, np.cross(ray, e1)], axis=1)
+        c = E.T @ g["cov3"] @ E
+        miss = E.T @ to_mean
+        A = proj_jacobian(eye + ray * (ray @ to_mean)) @ E
+        Ai = np.linalg.inv(A)
+        filt = c + variance * Ai @ Ai.T
+        return g["o"] * np.sqrt(max(0, np.linalg.det(c)) / np.linalg.det(filt)) * np.exp(
+            -0.5 * miss @ np.linalg.inv(filt) @ miss)
+
+    bg = np.array(scene["background"], float)
+    out = np.zeros((h, w, 4))
+    for py in range(h):
+        for px in range(w):
+            acc = np.zeros(4)
+            for b in range(samples):
+                for a in range(samples):
+                    x = np.array([px + (a + 0.5) / samples, py + (b + 0.5) / samples])
+                    T, C = 1.0, np.zeros(3)
+                    for g in gs:
+                        x0, x1, y0, y1 = g["box"]
+                        if not (x0 <= px < x1 and y0 <= py < y1):
+                            continue
+                        alpha = min(0.99, response(g, x))
+                        if alpha < 1 / 255:
+                            continue
+                        if T * (1 - alpha) < 1e-4:
+                            break
+                        C += g["color"] * alpha * T
+                        T *= 1 - alpha
+                    acc += np.concatenate([C + T * bg, [1 - T]])
+            out[py, px] = acc / samples ** 2
+    return out
+
+
+class GaussianImages(unittest.TestCase):
+    """Gaussian scenes rendered against numpy_gaussians, an implementation of the same equations
+    written in this test, for each filter; threads; the reference."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="splat-py-")
+        cls.scene, cls.col, cls.degree = gaussian_scene(cls.dir)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, True)
+
+    FILTERS = {"dilate": ("dilate", 0.3, False), "compensated": ("dilate", 0.3, True),
+               "mip": ("dilate", 0.1, True), "ewa": ("dilate", 1.0, True), "analytic": ("analytic", 0, False),
+               "jacobian": ("jacobian", 1 / 12, True), "none": ("none", 0, False),
+               "dilate:variance=0.5": ("dilate", 0.5, False)}
+
+    def test_each_filter_matches_an_independent_implementation(self):
+        for spec, (kind, variance, compensate) in self.FILTERS.items():
+            with self.subTest(filter=spec):
+                r = splat.render(self.scene, filter=spec)
+                mine = numpy_gaussians(self.scene, self.col, self.degree, kind, variance, compensate)
+                theirs = np.concatenate([r["color"], r["alpha"][..., None]], axis=-1)
+                self.assertLessEqual(float(np.abs(theirs - mine).max()), 1e-4)
+                self.assertEqual(r["stats"]["filter"].split(":")[0], spec.split(":")[0])
+                self.assertGreater(float(r["alpha"].max()), 0.5)  # the test sees Gaussians
+
+    def test_filters_differ_and_threads_do_not(self):
+        images = {f: splat.render(self.scene, filter=f, threads=1)["color"] for f in self.FILTERS}
+        for a in ("compensated", "analytic", "jacobian", "none"):
+            self.assertGreater(float(np.abs(images[a] - images["dilate"]).max()), 1e-3, a)
+        for f in self.FILTERS:
+            self.assertTrue(np.array_equal(images[f], splat.render(self.scene, filter=f, threads=2)["color"]), f)
+
+    def test_reference_is_the_mean_of_unfiltered_samples(self):
+        ref = splat.reference(self.scene, spp=2)
+        mine = numpy_gaussians(self.scene, self.col, self.degree, "none", 0, False, samples=2)
+        self.assertLessEqual(float(np.abs(ref["color"] - mine[..., :3]).max()), 1e-4)
+        one = splat.reference(self.scene, spp=1)
+        self.assertTrue(np.array_equal(one["color"], splat.render(self.scene, filter="none")["color"]))
+
+    def test_a_png_holds_the_display_values_as_they_are(self):
+        out = os.path.join(self.dir, "g.png")
+        r = splat.render(self.scene, output=out)
+        exr = os.path.join(self.dir, "g.exr")
+        splat.render(self.scene, output=exr)
+        ch = splat.read_exr_channels(exr)
+        self.assertTrue(np.array_equal(ch["R"], r["color"][..., 0]))
+        # 8-bit codes are round(255 v): no sRGB encoding on top of the display values.
+        # 8-bit codes are 255 v rounded (within a code: the quantizer rounds in float), not an sRGB
+        # encoding on top of the display values (73 codes off here); the file says sRGB, so viewers
+        # show them as 3DGS does.
+        png = subprocess.run(["/usr/bin/convert", out, "-depth", "8", "rgb:-"], capture_output=True).stdout
+        codes = np.frombuffer(png, np.uint8).reshape(r["color"].shape)
+        self.assertLessEqual(int(np.abs(codes.astype(int) - np.round(np.clip(r["color"], 0, 1) * 255)).max()), 1)
+        info = subprocess.run(["/usr/bin/identify", "-verbose", out], capture_output=True, text=True).stdout
+        self.assertIn("oiio:ColorSpace: sRGB", info)
+
+
 class Windows(unittest.TestCase):
     """render(window=) and reference(window=): the window's pixels are the whole image's, the same
     values as --window writes."""

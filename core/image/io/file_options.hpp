@@ -9,7 +9,10 @@
 
 namespace splat {
 
-enum class ColorSpace { automatic, linear, srgb };
+/// How values are stored: `automatic` and `srgb` as image_io.hpp says; `linear` as they are,
+/// labelled linear; `display` as they are, labelled sRGB: values that are display codes already
+/// (a Gaussian splat render's, which 3DGS composites in display space), written by splat alone.
+enum class ColorSpace { automatic, linear, srgb, display };
 ColorSpace parse_colorspace(const std::string& name, const std::string& where);
 
 /// An extra float channel (an AOV) for EXR output, e.g. "weight" or "N.X".

@@ -1,0 +1,301 @@
+#include "splat/gaussians/render_gaussians.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "core/base/files.hpp"
+#include "core/base/parallel.hpp"
+#include "mesh/gaussian_cloud.hpp"
+#include "mesh/triangle_mesh.hpp"
+#include "splat/gaussians/gaussian_filter.hpp"
+
+namespace splat {
+
+namespace {
+
+constexpr int kTile = 16;
+
+// One Gaussian ready to composite: its screen footprint, colour and the pixels it reaches.
+struct Projected {
+  Vec2 mean;
+  double depth = 0;
+  Mat2 cov;    ///< S' before the filter
+  Mat2 conic;  ///< the inverse of the filtered S' (dilate, none)
+  double opacity = 0;  ///< with the filter's compensation (dilate)
+  Vec3f color;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixels [x0, x1) x [y0, y1) it reaches
+  Vec3 world_mean;  ///< jacobian: the Gaussian in the world
+  Mat3 world_cov;
+};
+
+// Real spherical harmonics of degree 0 to 3 at the unit direction `d`, as 3DGS evaluates them.
+Vec3f sh_color(const float* sh, int degree, const Vec3& d) {
+  constexpr double C1 = 0.4886025119029199;
+  constexpr double C2[5] = {1.0925484305920792, -1.0925484305920792, 0.31539156525252005, -1.0925484305920792,
+                            0.5462742152960396};
+  constexpr double C3[7] = {-0.5900435899266435, 2.890611442640554, -0.4570457994644658, 0.3731763325901154,
+                            -0.4570457994644658, 1.445305721320277, -0.5900435899266435};
+  const double x = d.x(), y = d.y(), z = d.z();
+  double basis[16] = {kShC0};
+  if (degree > 0) basis[1] = -C1 * y, basis[2] = C1 * z, basis[3] = -C1 * x;
+  if (degree > 1) {
+    const double xx = x * x, yy = y * y, zz = z * z;
+    basis[4] = C2[0] * x * y, basis[5] = C2[1] * y * z, basis[6] = C2[2] * (2 * zz - xx - yy);
+    basis[7] = C2[3] * x * z, basis[8] = C2[4] * (xx - yy);
+    if (degree > 2) {
+      basis[9] = C3[0] * y * (3 * xx - yy), basis[10] = C3[1] * x * y * z;
+      basis[11] = C3[2] * y * (4 * zz - xx - yy), basis[12] = C3[3] * z * (2 * zz - 3 * xx - 3 * yy);
+      basis[13] = C3[4] * x * (4 * zz - xx - yy), basis[14] = C3[5] * z * (xx - yy);
+      basis[15] = C3[6] * x * (xx - 3 * yy);
+    }
+  }
+  const int k = (degree + 1) * (degree + 1);
+  Vec3f c;
+  for (int ch = 0; ch < 3; ++ch) {
+    double v = 0;
+    for (int j = 0; j < k; ++j) v += basis[j] * sh[j * 3 + ch];
+    c[ch] = static_cast<float>(std::max(v + 0.5, 0.0));
+  }
+  return c;
+}
+
+Mat3 quaternion_matrix(const Eigen::Vector4f& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  Mat3 r;
+  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
+      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
+      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+  return r;
+}
+
+// 3DGS's radius: 3 standard deviations along the major axis, the eigenvalue floored at
+// mid + sqrt(0.1).
+double radius_of(const Mat2& c) {
+  const double mid = 0.5 * (c(0, 0) + c(1, 1)), det = c.determinant();
+  return std::ceil(3 * std::sqrt(mid + std::sqrt(std::max(0.1, mid * mid - det))));
+}
+
+struct Prepared {
+  Camera camera;
+  GaussianFilter filter;
+  std::vector<Projected> gaussians;  ///< in compositing order
+  Vec3 background;
+  size_t read = 0, culled = 0;
+};
+
+Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
+  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, scene.background};
+  const Camera& cam = p.camera;
+  const double f = cam.focal(), cx = 0.5 * cam.width(), cy = 0.5 * cam.height();
+  const double lim_x = 1.3 * cx / f, lim_y = 1.3 * cy / f;
+  for (const ObjectDesc& o : scene.objects) {
+    const GaussianCloud g = read_gaussians(o.gaussians.file);
+    p.read += g.size();
+    const Mat3 rt = rotation_from_degrees(o.rotate_deg);
+    const double sign = o.scale < 0 ? -1 : 1;
+    const int k = g.coefficients();
+    for (size_t i = 0; i < g.size(); ++i) {
+      const Vec3 mean = rt * (g.position[i].cast<double>() * o.scale) + o.translate;
+      const Vec3 t = cam.to_camera(mean);
+      const double d = -t.z();
+      if (!(d > cam.spec().near)) {
+        ++p.culled;
+        continue;
+      }
+      const Mat3 r = rt * quaternion_matrix(g.rotation[i]);
+      const Vec3 s = g.scale[i].cast<double>() * std::abs(o.scale);
+      const Mat3 cov3 = r * s.cwiseAbs2().asDiagonal() * r.transpose();
+      const double tx = std::clamp(t.x() / d, -lim_x, lim_x) * d, ty = std::clamp(t.y() / d, -lim_y, lim_y) * d;
+      Eigen::Matrix<double, 2, 3> j;
+      j << f / d, 0, f * tx / (d * d), 0, -f / d, -f * ty / (d * d);
+      const Eigen::Matrix<double, 2, 3> jw = j * cam.rotation();
+      Projected q;
+      q.mean = Vec2(cx + f * t.x() / d, cy - f * t.y() / d);
+      q.depth = d;
+      q.cov = jw * cov3 * jw.transpose();
+      q.opacity = g.opacity[i];
+      double reach = 0;
+      if (filter.kind == GaussianFilterKind::analytic) {
+        reach = radius_of(q.cov) + 0.5;
+      } else {
+        const double v = filter.kind == GaussianFilterKind::none ? 0 : filter.variance;
+        const Mat2 filtered = q.cov + v * Mat2::Identity();
+        const double det = filtered.determinant();
+        if (!(det > 0)) {
+          ++p.culled;
+          continue;
+        }
+        q.conic = filtered.inverse();
+        if (filter.kind == GaussianFilterKind::dilate && filter.compensate)
+          q.opacity *= std::sqrt(std::max(0.0, q.cov.determinant()) / det);
+        reach = radius_of(filtered) + (filter.kind == GaussianFilterKind::jacobian ? 1 : 0);
+      }
+      q.x0 = static_cast<int>(std::ceil(q.mean.x() - reach - 0.5));
+      q.x1 = static_cast<int>(std::floor(q.mean.x() + reach - 0.5)) + 1;
+      q.y0 = static_cast<int>(std::ceil(q.mean.y() - reach - 0.5));
+      q.y1 = static_cast<int>(std::floor(q.mean.y() + reach - 0.5)) + 1;
+      if (q.x1 <= 0 || q.y1 <= 0 || q.x0 >= cam.width() || q.y0 >= cam.height()) {
+        ++p.culled;
+        continue;
+      }
+      // The direction from the eye to the mean, in the object's frame (a negative scale mirrors it).
+      const Vec3 dir = sign * rt.transpose() * (mean - scene.camera.eye).normalized();
+      q.color = sh_color(&g.sh[i * k * 3], g.sh_degree, dir);
+      q.world_mean = mean;
+      q.world_cov = cov3;
+      p.gaussians.push_back(q);
+    }
+  }
+  std::stable_sort(p.gaussians.begin(), p.gaussians.end(),
+                   [](const Projected& a, const Projected& b) { return a.depth < b.depth; });
+  return p;
+}
+
+// The integral of exp(-u^2 / (2 sigma^2)) over [u - 1/2, u + 1/2].
+double box_integral(double u, double sigma) {
+  if (!(sigma > 1e-12)) return 0;
+  const double s = sigma * std::sqrt(2.0);
+  return sigma * std::sqrt(M_PI / 2) * (std::erf((u + 0.5) / s) - std::erf((u - 0.5) / s));
+}
+
+// G: the Gaussian's response at screen position `x` (a pixel centre or a sample), with its
+// filter; the opacity is applied by the caller.
+double response(const Prepared& p, const Projected& g, const Vec2& x) {
+  const Vec2 d = x - g.mean;
+  switch (p.filter.kind) {
+    case GaussianFilterKind::dilate:
+    case GaussianFilterKind::none: {
+      const double power = -0.5 * d.dot(g.conic * d);
+      return power > 0 ? 0 : g.opacity * std::exp(power);
+    }
+    case GaussianFilterKind::analytic: {
+      const Eigen::SelfAdjointEigenSolver<Mat2> e(g.cov);
+      const Vec2 u = e.eigenvectors().transpose() * d;
+      const Vec2 sigma = e.eigenvalues().cwiseMax(0).cwiseSqrt();
+      return g.opacity * box_integral(u.x(), sigma.x()) * box_integral(u.y(), sigma.y());
+    }
+    case GaussianFilterKind::jacobian: {
+      // The pixel's ray, exactly: from the eye through x, in the world.
+      const Camera& cam = p.camera;
+      const double f = cam.focal();
+      const Vec3 ray_cam((x.x() - 0.5 * cam.width()) / f, -(x.y() - 0.5 * cam.height()) / f, -1);
+      const Vec3 r = (cam.rotation().transpose() * ray_cam).normalized();
+      const Vec3 eye = cam.spec().eye;
+      const Vec3 to_mean = g.world_mean - eye;
+      // A basis of the plane across the ray; the marginal of S in it, the miss vector.
+      const Vec3 axis = std::abs(r.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
+      const Vec3 e1 = r.cross(axis).normalized(), e2 = r.cross(e1);
+      Eigen::Matrix<double, 3, 2> basis;
+      basis << e1, e2;
+      const Mat2 c = basis.transpose() * g.world_cov * basis;
+      const Vec2 miss = basis.transpose() * to_mean;
+      // The pixel's preimage: the projection's Jacobian at the ray's point nearest the mean, in
+      // the plane across the ray (along the ray it is 0).
+      const Vec3 q = eye + r * r.dot(to_mean);
+      const Mat2 a = cam.projection_jacobian(q) * basis;
+      const Mat2 a_inv = a.inverse();
+      const Mat2 filtered = c + p.filter.variance * a_inv * a_inv.transpose();
+      const double det = filtered.determinant();
+      if (!(det > 0)) return 0;
+      const double power = -0.5 * miss.dot(filtered.inverse() * miss);
+      return g.opacity * std::sqrt(std::max(0.0, c.determinant()) / det) * std::exp(power);
+    }
+  }
+  return 0;
+}
+
+struct Composite {
+  Vec3 color = Vec3::Zero();
+  double transmittance = 1;
+  float depth = std::numeric_limits<float>::infinity();  ///< of the first Gaussian that contributed
+};
+
+// Front to back over the tile's Gaussians at the screen position x.
+Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const Vec2& x, int px, int py) {
+  Composite out;
+  for (uint32_t i : list) {
+    const Projected& g = p.gaussians[i];
+    if (px < g.x0 || px >= g.x1 || py < g.y0 || py >= g.y1) continue;
+    const double alpha = std::min(0.99, response(p, g, x));
+    if (alpha < 1.0 / 255) continue;
+    const double next = out.transmittance * (1 - alpha);
+    if (next < 1e-4) break;
+    if (!std::isfinite(out.depth)) out.depth = static_cast<float>(g.depth);
+    out.color += g.color.cast<double>() * (alpha * out.transmittance);
+    out.transmittance = next;
+  }
+  return out;
+}
+
+// The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre).
+SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window) {
+  const int w = p.camera.width(), h = p.camera.height();
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(tiles_x) * tiles_y);
+  for (uint32_t i = 0; i < p.gaussians.size(); ++i) {
+    const Projected& g = p.gaussians[i];
+    for (int ty = std::max(0, g.y0 / kTile); ty <= std::min(tiles_y - 1, (g.y1 - 1) / kTile); ++ty)
+      for (int tx = std::max(0, g.x0 / kTile); tx <= std::min(tiles_x - 1, (g.x1 - 1) / kTile); ++tx)
+        lists[static_cast<size_t>(ty) * tiles_x + tx].push_back(i);
+  }
+  SceneRender r;
+  r.color = Image(w, h);
+  r.depth.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
+  r.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
+  const PixelWindow win = p.camera.window_or_whole(window);
+  const Vec3 bg = p.background;
+  in_arena(threads, [&] {
+    tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) {
+      const int tx = t % tiles_x, ty = t / tiles_x;
+      for (int y = std::max(ty * kTile, win.y0); y < std::min((ty + 1) * kTile, std::min(h, win.y1)); ++y)
+        for (int x = std::max(tx * kTile, win.x0); x < std::min((tx + 1) * kTile, std::min(w, win.x1)); ++x) {
+          Vec3 color = Vec3::Zero();
+          double alpha = 0;
+          float depth = std::numeric_limits<float>::infinity();
+          for (int b = 0; b < n; ++b)
+            for (int a = 0; a < n; ++a) {
+              const Vec2 at(x + (a + 0.5) / n, y + (b + 0.5) / n);
+              const Composite c = composite(p, lists[t], at, x, y);
+              color += c.color + c.transmittance * bg;
+              alpha += 1 - c.transmittance;
+              depth = std::min(depth, c.depth);
+            }
+          const double k = 1.0 / (n * n);
+          r.color.at(x, y) = {static_cast<float>(color.x() * k), static_cast<float>(color.y() * k),
+                              static_cast<float>(color.z() * k), static_cast<float>(alpha * k)};
+          r.depth[static_cast<size_t>(y) * w + x] = depth;
+        }
+    });
+  });
+  r.stats["gaussians"] = {{"read", p.read}, {"culled", p.culled}, {"drawn", p.gaussians.size()}};
+  return r;
+}
+
+}  // namespace
+
+SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
+  Stopwatch total;
+  const bool given = !o.filter_spec.empty();
+  const GaussianFilter filter = parse_gaussian_filter(given ? o.filter_spec : scene.render.gaussian_filter,
+                                                      given ? o.filter_where : scene.render.gaussian_filter_where);
+  Stopwatch preparing;
+  const Prepared p = prepare(scene, filter);
+  const double prepare_seconds = preparing.seconds();
+  SceneRender r = render_prepared(p, 1, o.threads, o.window);
+  r.stats["filter"] = filter.spec;
+  r.stats["mapping"] = "gaussians";
+  r.stats["threads"] = resolve_threads(o.threads);
+  r.stats["seconds"] = {{"prepare", prepare_seconds}, {"total", total.seconds()}};
+  return r;
+}
+
+SceneRender reference_gaussians(const Scene& scene, int n, int threads, const PixelWindow& window) {
+  const Prepared p = prepare(scene, parse_gaussian_filter("none", "reference"));
+  return render_prepared(p, n, threads, window);
+}
+
+}  // namespace splat
