@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/geometry/linalg.hpp"
+#include "mesh/point_cloud.hpp"
 
 namespace splat {
 
@@ -49,6 +50,13 @@ GaussianCloud read_gaussians(const std::string& path, GaussianReport* report = n
 /// True for the extensions read_gaussians takes when a scene names no kind (.splat; a .ply is a
 /// Gaussian file when it has f_dc_0).
 bool is_splat_file(const std::string& path);
+
+/// Flat Gaussians from surfels (`splat points --gaussians`): one a surfel, its mean the surfel's
+/// centre, its axes the surfel's tangent frame and normal (surfel_frame), standard deviations
+/// radius / 3 across (about two thirds of the spacing: neighbours overlap so that coverage is whole)
+/// and 1/100 of that along the normal, opacity 0.99, degree 0, its colour the surfel's
+/// sRGB-encoded (3DGS composites display values).
+GaussianCloud gaussians_from_surfels(const PointCloud& surfels);
 
 /// A binary little-endian 3DGS PLY of the cloud (the properties as 3DGS writes them: x y z, nx ny
 /// nz (zero), f_dc, f_rest channel-major, opacity as a logit, log scales, rotation). Written whole

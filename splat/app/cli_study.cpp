@@ -56,7 +56,7 @@ void take_common(const StudyOptions& from, const std::string& pixel, const std::
 
 Command add_study_command(CLI::App& app) {
   CLI::App* study =
-      app.add_subcommand("study", "studies: boundary, kernels, sweep, figure2 (see each --help)");
+      app.add_subcommand("study", "studies: boundary, kernels, sweep, figure2, zoom (see each --help)");
   study->require_subcommand(1);
 
   struct All {
@@ -72,6 +72,8 @@ Command add_study_command(CLI::App& app) {
     Figure2Options figure2;
     StudyOptions figure2_common;
     std::string figure2_out;
+    ZoomStudyOptions zoom;
+    std::string zoom_scene, zoom_out, zoom_filters, zoom_scales;
     std::string pixel[3] = {"gaussian", "gaussian", "gaussian"};
   };
   auto a = std::make_shared<All>();
@@ -104,7 +106,35 @@ Command add_study_command(CLI::App& app) {
   f->add_option("--scene", a->figure2.scene, "scene file (default: scenes/bunny-text.json)");
   add_common(f, a->figure2_common, a->figure2_out, a->pixel[2]);
 
-  return [a, b, k, s, f] {
+  CLI::App* z = study->add_subcommand(
+      "zoom", "a Gaussian scene's screen-space filters by scale, against its reference");
+  z->add_option("scene", a->zoom_scene, "scene file of Gaussian objects")->required();
+  z->add_option("-o,--output", a->zoom_out, "output folder")->required();
+  z->add_option("--filters", a->zoom_filters,
+                "Gaussian filter SPECs separated by ';' (default: all but none)");
+  z->add_option("--scales", a->zoom_scales,
+                "scales separated by ';' (default: 1/8;1/4;1/2;1;2;4 as decimals)");
+  z->add_option("--set", a->zoom.sets, "PATH=VALUE: override one scene value");
+  z->add_option("--spp", a->zoom.spp, "reference: N x N samples per pixel")->check(CLI::Range(1, 64));
+  z->add_option("--threads", a->zoom.threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
+  z->add_flag("--quiet", a->zoom.quiet, "no summary on stdout");
+
+  return [a, b, k, s, f, z] {
+    if (z->parsed()) {
+      a->zoom.out_dir = a->zoom_out;
+      a->zoom.filters = split_list(a->zoom_filters);
+      if (!a->zoom_scales.empty()) {
+        a->zoom.scales.clear();
+        for (const std::string& t : split_list(a->zoom_scales)) {
+          char* end = nullptr;
+          const double v = std::strtod(t.c_str(), &end);
+          if (*end != '\0' || !(v > 0 && v <= 8)) usage_error("--scales", "'{}' is not a scale in (0, 8]", t);
+          a->zoom.scales.push_back(v);
+        }
+      }
+      study_zoom(a->zoom_scene, a->zoom);
+      return 0;
+    }
     if (b->parsed()) {
       take_common(a->boundary, a->pixel[0], a->boundary_out, a->boundary);
       study_boundary(a->boundary_scene, a->boundary);

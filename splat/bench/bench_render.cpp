@@ -592,6 +592,22 @@ int run_bench_render(const BenchRenderOptions& o) {
     out["forward_surfel_evaluations_per_second"] = evaluations;
   }
 
+  // Gaussian splat scenes (docs/gaussians.md): the flat-Gaussian bunny, 2 threads, 3DGS's filter
+  // and the paper's (its per-pixel ray), Gaussians and megapixels a second of the whole render.
+  for (const char* filter : {"dilate:variance=0.3", "jacobian"}) {
+    const Run r = median_run(render("bunny-gaussians", big, "backward", filter, 2), "total", runs, dir, log);
+    const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
+    const double megapixels = static_cast<double>(big) * big / 1e6;
+    std::cout << fmt::format(
+        "gaussians, 2 threads, bunny-gaussians {}^2, {}: {:.3g} Gaussians in {:.3f} s (prepare {:.3f} s, "
+        "composite {:.3f} s): {:.3g} Gaussians/s, {:.3g} megapixels/s\n",
+        big, filter, drawn, total_seconds, seconds(r, "prepare"), seconds(r, "composite"),
+        drawn / total_seconds, megapixels / total_seconds);
+    const std::string key = std::string(filter).substr(0, std::string(filter).find(':'));
+    out["gaussians_" + key + "_per_second"] = drawn / total_seconds;
+    out["gaussians_" + key + "_megapixels_per_second"] = megapixels / total_seconds;
+  }
+
   // 6. What takes renders in this process, last: its own peak memory is inherited by the children
   //    it starts, whose rusage would report it. The ground plane's two images against each other
   //    inside (the renders of step 3 made once more, untimed).

@@ -26,14 +26,16 @@ RegistryEntry<GaussianFilter> dilation(const char* name, const char* help, doubl
 std::vector<RegistryEntry<GaussianFilter>> entries() {
   std::vector<RegistryEntry<GaussianFilter>> e;
   e.push_back(dilation("dilate", "3DGS: S' + v I, opacity unchanged", 0.3, false));
-  e.push_back(dilation("compensated", "gsplat antialiased: S' + v I, opacity times sqrt(det S' / det(S' + v I))",
-                       0.3, true));
+  e.push_back(dilation(
+      "compensated", "gsplat antialiased: S' + v I, opacity times sqrt(det S' / det(S' + v I))", 0.3, true));
   e.push_back(dilation("mip", "Mip-Splatting's 2D filter: S' + v I, compensated", 0.1, true));
   e.push_back({"ewa", "Zwicker et al.'s EWA: a unit-variance low-pass, compensated", {}, [](const Params&) {
                  return std::make_unique<GaussianFilter>(
                      GaussianFilter{GaussianFilterKind::dilate, 1.0, true, "ewa"});
                }});
-  e.push_back({"analytic", "Analytic-Splatting: each Gaussian integrated over the pixel's square", {},
+  e.push_back({"analytic",
+               "Analytic-Splatting: each Gaussian integrated over the pixel's square",
+               {},
                [](const Params&) {
                  return std::make_unique<GaussianFilter>(
                      GaussianFilter{GaussianFilterKind::analytic, 0, false, "analytic"});
@@ -50,11 +52,10 @@ std::vector<RegistryEntry<GaussianFilter>> entries() {
                  f->spec = fmt::format("jacobian:variance={}", f->variance);
                  return f;
                }});
-  e.push_back({"none", "the Gaussians as they are: no screen-space filter (the reference's)", {},
-               [](const Params&) {
-                 return std::make_unique<GaussianFilter>(
-                     GaussianFilter{GaussianFilterKind::none, 0, false, "none"});
-               }});
+  e.push_back(
+      {"none", "the Gaussians as they are: no screen-space filter (the reference's)", {}, [](const Params&) {
+         return std::make_unique<GaussianFilter>(GaussianFilter{GaussianFilterKind::none, 0, false, "none"});
+       }});
   return e;
 }
 

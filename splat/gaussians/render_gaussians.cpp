@@ -4,11 +4,12 @@
 #include <cmath>
 #include <numeric>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 
 #include "core/base/files.hpp"
 #include "core/base/parallel.hpp"
+#include "core/image/color.hpp"
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/triangle_mesh.hpp"
 #include "splat/gaussians/gaussian_filter.hpp"
@@ -25,10 +26,12 @@ struct Projected {
   double depth = 0;
   Mat2 cov;    ///< S' before the filter
   Mat2 conic;  ///< the inverse of the filtered S' (dilate, none)
+  Mat2 axes;   ///< analytic: S''s eigenvectors (columns), and the standard deviations along them
+  Vec2 sigma = Vec2::Zero();
   double opacity = 0;  ///< with the filter's compensation (dilate)
   Vec3f color;
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixels [x0, x1) x [y0, y1) it reaches
-  Vec3 world_mean;  ///< jacobian: the Gaussian in the world
+  Vec3 world_mean;                     ///< jacobian: the Gaussian in the world
   Mat3 world_cov;
 };
 
@@ -88,7 +91,12 @@ struct Prepared {
 };
 
 Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
-  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, scene.background};
+  // The scene's background is linear, as every colour of a scene file; the composite is in
+  // display values, so the background is sRGB-encoded into them.
+  const Vec3 background(linear_to_srgb(static_cast<float>(scene.background.x())),
+                        linear_to_srgb(static_cast<float>(scene.background.y())),
+                        linear_to_srgb(static_cast<float>(scene.background.z())));
+  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, background};
   const Camera& cam = p.camera;
   const double f = cam.focal(), cx = 0.5 * cam.width(), cy = 0.5 * cam.height();
   const double lim_x = 1.3 * cx / f, lim_y = 1.3 * cy / f;
@@ -109,7 +117,8 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
       const Mat3 r = rt * quaternion_matrix(g.rotation[i]);
       const Vec3 s = g.scale[i].cast<double>() * std::abs(o.scale);
       const Mat3 cov3 = r * s.cwiseAbs2().asDiagonal() * r.transpose();
-      const double tx = std::clamp(t.x() / d, -lim_x, lim_x) * d, ty = std::clamp(t.y() / d, -lim_y, lim_y) * d;
+      const double tx = std::clamp(t.x() / d, -lim_x, lim_x) * d,
+                   ty = std::clamp(t.y() / d, -lim_y, lim_y) * d;
       Eigen::Matrix<double, 2, 3> j;
       j << f / d, 0, f * tx / (d * d), 0, -f / d, -f * ty / (d * d);
       const Eigen::Matrix<double, 2, 3> jw = j * cam.rotation();
@@ -120,6 +129,9 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
       q.opacity = g.opacity[i];
       double reach = 0;
       if (filter.kind == GaussianFilterKind::analytic) {
+        const Eigen::SelfAdjointEigenSolver<Mat2> e(q.cov);
+        q.axes = e.eigenvectors();
+        q.sigma = e.eigenvalues().cwiseMax(0).cwiseSqrt();
         reach = radius_of(q.cov) + 0.5;
       } else {
         const double v = filter.kind == GaussianFilterKind::none ? 0 : filter.variance;
@@ -173,10 +185,8 @@ double response(const Prepared& p, const Projected& g, const Vec2& x) {
       return power > 0 ? 0 : g.opacity * std::exp(power);
     }
     case GaussianFilterKind::analytic: {
-      const Eigen::SelfAdjointEigenSolver<Mat2> e(g.cov);
-      const Vec2 u = e.eigenvectors().transpose() * d;
-      const Vec2 sigma = e.eigenvalues().cwiseMax(0).cwiseSqrt();
-      return g.opacity * box_integral(u.x(), sigma.x()) * box_integral(u.y(), sigma.y());
+      const Vec2 u = g.axes.transpose() * d;
+      return g.opacity * box_integral(u.x(), g.sigma.x()) * box_integral(u.y(), g.sigma.y());
     }
     case GaussianFilterKind::jacobian: {
       // The pixel's ray, exactly: from the eye through x, in the world.
@@ -280,16 +290,20 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
 SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
   Stopwatch total;
   const bool given = !o.filter_spec.empty();
-  const GaussianFilter filter = parse_gaussian_filter(given ? o.filter_spec : scene.render.gaussian_filter,
-                                                      given ? o.filter_where : scene.render.gaussian_filter_where);
+  const GaussianFilter filter =
+      parse_gaussian_filter(given ? o.filter_spec : scene.render.gaussian_filter,
+                            given ? o.filter_where : scene.render.gaussian_filter_where);
   Stopwatch preparing;
   const Prepared p = prepare(scene, filter);
   const double prepare_seconds = preparing.seconds();
+  Stopwatch compositing;
   SceneRender r = render_prepared(p, 1, o.threads, o.window);
+  const double composite_seconds = compositing.seconds();
   r.stats["filter"] = filter.spec;
   r.stats["mapping"] = "gaussians";
   r.stats["threads"] = resolve_threads(o.threads);
-  r.stats["seconds"] = {{"prepare", prepare_seconds}, {"total", total.seconds()}};
+  r.stats["seconds"] = {
+      {"prepare", prepare_seconds}, {"composite", composite_seconds}, {"total", total.seconds()}};
   return r;
 }
 

@@ -9,7 +9,8 @@
 ///   the screen-space filter (gaussian_filter.hpp);
 ///   sorted by depth (ties by index), composited front to back per pixel: alpha = min(0.99,
 ///   o G), skipped below 1/255, the pixel done before the Gaussian that would take its
-///   transmittance below 1e-4; colour = sum c alpha T + T background, alpha channel 1 - T;
+///   transmittance below 1e-4; colour = sum c alpha T + T background (the scene's background,
+///   linear as every colour of a scene file, sRGB-encoded into display values), alpha 1 - T;
 ///   a Gaussian reaches the pixels whose centres lie within r = ceil(3 sqrt(lambda_max)) of its
 ///   mean along x and y (lambda_max of the filtered S', floored as 3DGS floors it); analytic and
 ///   jacobian reach half a pixel and a pixel further (a pixel's square, a footprint's reach).
@@ -22,7 +23,8 @@
 namespace splat {
 
 /// Renders a scene of Gaussian objects by `render.gaussian_filter`, or options.filter_spec when
-/// it is given. stats: "filter", "gaussians" (read, culled, drawn), "seconds".
+/// it is given. stats: "filter", "gaussians" (read, culled, drawn), "seconds" (prepare: read,
+/// project, sort; composite: bin and composite).
 SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& options);
 
 /// The reference of a Gaussian scene: the same Gaussians with no filter, each pixel the mean of

@@ -8,7 +8,6 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
-#include "splat/gaussians/render_gaussians.hpp"
 #include "core/base/hash.hpp"
 #include "core/base/memory_budget.hpp"
 #include "core/base/parallel.hpp"
@@ -16,6 +15,7 @@
 #include "mesh/raster.hpp"
 #include "mesh/surfel_raster.hpp"
 #include "splat/backward/mesh_map.hpp"
+#include "splat/gaussians/render_gaussians.hpp"
 #include "splat/scene/scene_objects.hpp"
 #include "splat/scene/shading.hpp"
 #include "splat/scene/surface_point.hpp"
@@ -189,7 +189,8 @@ ReferenceRender gaussian_reference(const Scene& scene, const ReferenceOptions& o
   const int w = scene.camera.width, h = scene.camera.height;
   SceneRender r = reference_gaussians(scene, o.spp, o.threads, o.window);
   ReferenceRender out;
-  out.description = fmt::format("spp={} pixel=box (Gaussians: strata centres, no screen-space filter)", o.spp);
+  out.description =
+      fmt::format("spp={} pixel=box (Gaussians: strata centres, no screen-space filter)", o.spp);
   out.color = std::move(r.color);
   out.depth = std::move(r.depth);
   out.covered.resize(out.depth.size());
@@ -201,12 +202,9 @@ ReferenceRender gaussian_reference(const Scene& scene, const ReferenceOptions& o
     out.depth = cropped(out.depth, o.window, w);
     out.undersampled = cropped(out.undersampled, o.window, w);
   }
-  out.stats = {{"reference", out.description},
-               {"size", {out.color.width(), out.color.height()}},
-               {"threads", resolve_threads(o.threads)},
-               {"spp", o.spp},
-               {"gaussians", r.stats["gaussians"]},
-               {"undersampled_pixels", 0},
+  out.stats = {{"reference", out.description},           {"size", {out.color.width(), out.color.height()}},
+               {"threads", resolve_threads(o.threads)},  {"spp", o.spp},
+               {"gaussians", r.stats["gaussians"]},      {"undersampled_pixels", 0},
                {"seconds", {{"total", total.seconds()}}}};
   if (!o.window.empty()) {
     out.stats["window"] = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};

@@ -11,7 +11,7 @@ SceneRender render_scene(const Scene& scene, Mapping mapping, const SceneRenderO
   if (!options.window.empty())
     require_window_inside(options.window, scene.camera.width, scene.camera.height, "window");
   // Gaussians are splatted by their own image formation, whatever the mapping.
-  SceneRender r = scene.has_gaussians()          ? render_gaussians(scene, options)
+  SceneRender r = scene.has_gaussians()         ? render_gaussians(scene, options)
                   : mapping == Mapping::forward ? render_scene_forward(scene, options)
                                                 : render_scene_backward(scene, options);
   if (!options.window.empty()) crop_to_window(r, options.window, scene.camera.width, scene.camera.height);

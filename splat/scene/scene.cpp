@@ -282,14 +282,16 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     re.finish();
   }
   if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";
-  if (s.render.gaussian_filter_where.empty()) s.render.gaussian_filter_where = file + ":/render/gaussian_filter";
+  if (s.render.gaussian_filter_where.empty())
+    s.render.gaussian_filter_where = file + ":/render/gaussian_filter";
   for (JsonReader& o : root.array_of_objects("objects")) s.objects.push_back(parse_object(o, file));
   root.mark("objects");
   if (s.objects.empty()) input_error(root.where("objects"), "a scene needs at least one object");
   for (const ObjectDesc& o : s.objects)
     if (o.gaussians.given != s.objects[0].gaussians.given)
-      input_error(o.where, "a scene of Gaussian splats holds Gaussian objects alone (they are composited, not "
-                           "depth-tested against meshes or surfels)");
+      input_error(o.where,
+                  "a scene of Gaussian splats holds Gaussian objects alone (they are composited, not "
+                  "depth-tested against meshes or surfels)");
   root.finish();
   return s;
 }

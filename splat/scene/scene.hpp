@@ -50,7 +50,7 @@ struct GaussiansSource {
 
 struct ObjectDesc {
   MeshSource mesh;
-  PointsSource points;  ///< given: the object is a cloud, and mesh, uv, texture and address are unused
+  PointsSource points;        ///< given: the object is a cloud, and mesh, uv, texture and address are unused
   GaussiansSource gaussians;  ///< given: the object is Gaussians, and mesh, uv, texture, address unused
   double scale = 1;
   Vec3 rotate_deg = Vec3::Zero(), translate = Vec3::Zero();

@@ -5,6 +5,7 @@
 ///   kernels   the paper's Fig. 1, each kernel's frequency response, the grating table
 ///   sweep     scenes x filters x parameters x mappings, each scored against the reference
 ///   figure2   the paper's Fig. 2 on bunny-text, labeled, with scores and zoomed insets
+///   zoom      a Gaussian scene's screen-space filters against its reference, zoomed out and in
 /// Scores are on sRGB-encoded values in [0, 1] (what the PNGs hold, and what `splat compare`
 /// measures on them by default).
 
@@ -70,6 +71,18 @@ struct Figure2Options {
   bool quiet = false;
 };
 nlohmann::json study_figure2(const Figure2Options& options);
+
+struct ZoomStudyOptions {
+  std::filesystem::path out_dir;
+  std::vector<std::string> sets;
+  std::vector<std::string> filters;  ///< Gaussian filter SPECs; empty: every one but none
+  std::vector<double> scales = {0.125, 0.25, 0.5, 1, 2, 4};
+  int spp = 4;  ///< the reference's samples a pixel along each axis
+  int threads = 0;
+  bool quiet = false;
+};
+/// `splat study zoom SCENE -o DIR`: a Gaussian scene's filters against its reference by scale.
+nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions& options);
 
 // Shared by the studies.
 

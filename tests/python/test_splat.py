@@ -626,7 +626,8 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1):
         return g["o"] * np.sqrt(max(0, np.linalg.det(c)) / np.linalg.det(filt)) * np.exp(
             -0.5 * miss @ np.linalg.inv(filt) @ miss)
 
-    bg = np.array(scene["background"], float)
+    lin = np.array(scene["background"], float)  # linear, encoded into display values
+    bg = np.where(lin <= 0.0031308, 12.92 * lin, 1.055 * lin ** (1 / 2.4) - 0.055)
     out = np.zeros((h, w, 4))
     for py in range(h):
         for px in range(w):

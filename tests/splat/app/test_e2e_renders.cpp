@@ -104,7 +104,7 @@ TEST_CASE("every shipped scene renders (small), byte-identical for 1 and 2 threa
     CHECK(coverage > 0.05 * img.pixel_count());  // the object is in view
     ++rendered;
   }
-  CHECK(rendered == 9);
+  CHECK(rendered == 12);
 }
 
 TEST_CASE("docs/filters.md's filter table is the one --filter-table prints from the registry") {

@@ -236,4 +236,28 @@ TEST_CASE("study boundary on a point cloud: its forward variants against the ref
   CHECK(!fs::exists(dir + "/backward.png"));
 }
 
+TEST_CASE(
+    "study zoom: every Gaussian filter at every scale against its reference, with a table, plot and "
+    "montage") {
+  const std::string dir = test::temp_folder("zoom");
+  const test::RunResult r = test::run_tool(
+      fmt::format("study zoom {}gaussian-grating.json -o {} --set camera.width=96 --set camera.height=72 "
+                  "--scales \"0.25;1;2\" --spp 2 --quiet",
+                  kScenes, dir));
+  REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+  CHECK(lines_of(fs::path(dir) / "zoom.csv") == 1 + 3 * 6);  // 3 scales x 6 filters
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+  CHECK(j["filters"].size() == 6);
+  CHECK(j["winners"].size() == 3);
+  for (const auto& row : j["rows"]) CHECK(row["psnr_db"].get<double>() > 5);
+  CHECK(fs::exists(fs::path(dir) / "montage.png"));
+  CHECK(fs::exists(fs::path(dir) / "index.html"));
+  CHECK(fs::exists(fs::path(dir) / "renders" / "analytic-x0.25.png"));
+  // A mesh scene is refused in one line.
+  const test::RunResult m =
+      test::run_tool(fmt::format("study zoom {}plane-checker.json -o {}/m", kScenes, dir));
+  CHECK(m.exit_code == 1);
+  CHECK(m.err.find("the zoom study is of Gaussian splat scenes") != std::string::npos);
+}
+
 TEST_SUITE_END();
