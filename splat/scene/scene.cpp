@@ -116,36 +116,34 @@ Addressing parse_object_address(JsonReader& r) {
   return {mode(v[0], where + "/0"), mode(v[1], where + "/1")};
 }
 
+// `key`: {"file": ...}, an object of its own file; the keys `refused` belong to textured meshes.
+ObjectFile parse_object_file(JsonReader& r, const char* key, std::initializer_list<const char*> refused,
+                             const char* carries, const char* required, const std::string& file) {
+  for (const char* k : refused)
+    if (r.has(k)) input_error(r.where(k), "a {} object has no {}: {}", key, k, carries);
+  JsonReader c = r.child(key);
+  r.mark(key);
+  ObjectFile o;
+  o.given = true;
+  o.where = c.where();
+  o.file = resolve(c.text("file", ""), file);
+  if (c.text("file", "").empty()) input_error(c.where("file"), "required: {}", required);
+  c.finish();
+  return o;
+}
+
 ObjectDesc parse_object(JsonReader r, const std::string& file) {
   ObjectDesc o;
   o.where = r.where();
-  if (r.has("gaussians")) {
-    // Gaussians carry their colours (spherical harmonics) and shapes: nothing to texture.
-    for (const char* key : {"mesh", "points", "uv", "texture", "address"})
-      if (r.has(key))
-        input_error(r.where(key), "a gaussians object has no {}: its Gaussians carry their colours", key);
-    JsonReader c = r.child("gaussians");
-    r.mark("gaussians");
-    o.gaussians.given = true;
-    o.gaussians.where = c.where();
-    o.gaussians.file = resolve(c.text("file", ""), file);
-    if (c.text("file", "").empty())
-      input_error(c.where("file"), "required: the Gaussians' file (a 3DGS .ply or a .splat)");
-    c.finish();
-  }
-  if (r.has("points")) {
-    // A cloud carries its own colors and its surfels' frames: nothing to texture or unwrap.
-    for (const char* key : {"mesh", "uv", "texture", "address"})
-      if (r.has(key))
-        input_error(r.where(key), "a points object has no {}: its surfels carry their colors", key);
-    JsonReader c = r.child("points");
-    r.mark("points");
-    o.points.given = true;
-    o.points.where = c.where();
-    o.points.file = resolve(c.text("file", ""), file);
-    if (c.text("file", "").empty()) input_error(c.where("file"), "required: the cloud's file (.ply or .xyz)");
-    c.finish();
-  }
+  // Gaussians carry their colours (spherical harmonics) and shapes, a cloud its colours and its
+  // surfels' frames: nothing to texture or unwrap.
+  if (r.has("gaussians"))
+    o.gaussians = parse_object_file(r, "gaussians", {"mesh", "points", "uv", "texture", "address"},
+                                    "its Gaussians carry their colours",
+                                    "the Gaussians' file (a 3DGS .ply or a .splat)", file);
+  if (r.has("points"))
+    o.points = parse_object_file(r, "points", {"mesh", "uv", "texture", "address"},
+                                 "its surfels carry their colors", "the cloud's file (.ply or .xyz)", file);
   if (!o.points.given && !o.gaussians.given) {
     JsonReader m = r.child("mesh");
     r.mark("mesh");

@@ -34,19 +34,16 @@ struct TextureSource {
   std::string where;
 };
 
-/// A surfel cloud (docs/points.md): `"points": {"file": "x.ply"}` in place of a mesh.
-struct PointsSource {
+/// An object that is a file carrying its own colours, in place of a mesh: a surfel cloud
+/// (docs/points.md), `"points": {"file": "x.ply"}`, or Gaussian splats (docs/gaussians.md),
+/// `"gaussians": {"file": "x.ply"}` (3DGS PLY or .splat).
+struct ObjectFile {
   bool given = false;
   std::string file;  ///< resolved against the scene's folder
   std::string where;
 };
-
-/// Gaussian splats (docs/gaussians.md): `"gaussians": {"file": "x.ply"}` (3DGS PLY or .splat).
-struct GaussiansSource {
-  bool given = false;
-  std::string file;  ///< resolved against the scene's folder
-  std::string where;
-};
+using PointsSource = ObjectFile;
+using GaussiansSource = ObjectFile;
 
 struct ObjectDesc {
   MeshSource mesh;
