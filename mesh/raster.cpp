@@ -38,14 +38,18 @@ struct Fixed {
   int64_t x, y;
 };
 
-// A lattice point in fixed point (1/kSubpixel of a cell).
+// A lattice point in fixed point (1/kSubpixel of a cell), within +-2^60 so that differences fit.
 Fixed fix(const Vec2& p) {
-  return Fixed{static_cast<int64_t>(std::llround(p.x() * kSubpixel)),
-               static_cast<int64_t>(std::llround(p.y() * kSubpixel))};
+  constexpr double kLimit = 1152921504606846976.0;  // 2^60
+  return Fixed{static_cast<int64_t>(std::llround(std::clamp(p.x() * kSubpixel, -kLimit, kLimit))),
+               static_cast<int64_t>(std::llround(std::clamp(p.y() * kSubpixel, -kLimit, kLimit)))};
 }
 
-int64_t edge(const Fixed& a, const Fixed& b, int64_t px, int64_t py) {
-  return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+// The edge function, twice the signed area of (a, b, p), exact in 128 bits: a texture's lattice
+// (the forward's texels, UVs of +-1000 on a 4096 texture) puts coordinates past 2^31 fixed
+// steps, where the 64-bit products overflowed (UBSan, the wrapped-UV tests).
+__int128 edge(const Fixed& a, const Fixed& b, int64_t px, int64_t py) {
+  return static_cast<__int128>(b.x - a.x) * (py - a.y) - static_cast<__int128>(b.y - a.y) * (px - a.x);
 }
 
 // Top-left rule for a positively oriented triangle in y-down screen space: a pixel center on an
@@ -59,7 +63,7 @@ bool owns_edge(const Fixed& a, const Fixed& b) {
 
 template <class Visit>
 void fill_triangle(Fixed a, Fixed b, Fixed c, int x_min, int y_min, int x_max, int y_max, Visit&& visit) {
-  int64_t area = edge(a, b, c.x, c.y);
+  const __int128 area = edge(a, b, c.x, c.y);
   if (area == 0) return;
   if (area < 0) std::swap(b, c);
   const int64_t x_lo = std::min({a.x, b.x, c.x}), x_hi = std::max({a.x, b.x, c.x});
@@ -76,7 +80,7 @@ void fill_triangle(Fixed a, Fixed b, Fixed c, int x_min, int y_min, int x_max, i
     const int64_t cy = static_cast<int64_t>(py) * s + s / 2;
     for (int px = px0; px <= px1; ++px) {
       const int64_t cx = static_cast<int64_t>(px) * s + s / 2;
-      const int64_t e0 = edge(a, b, cx, cy), e1 = edge(b, c, cx, cy), e2 = edge(c, a, cx, cy);
+      const __int128 e0 = edge(a, b, cx, cy), e1 = edge(b, c, cx, cy), e2 = edge(c, a, cx, cy);
       if ((e0 > 0 || (e0 == 0 && own_ab)) && (e1 > 0 || (e1 == 0 && own_bc)) &&
           (e2 > 0 || (e2 == 0 && own_ca)))
         visit(px, py);
@@ -88,18 +92,19 @@ void fill_triangle(Fixed a, Fixed b, Fixed c, int x_min, int y_min, int x_max, i
 
 LatticeTriangle::LatticeTriangle(const Vec2& pa, const Vec2& pb, const Vec2& pc) {
   Fixed a = fix(pa), b = fix(pb), c = fix(pc);
-  m_area = edge(a, b, c.x, c.y);
-  if (m_area < 0) std::swap(b, c), m_area = -m_area;
+  const __int128 area = edge(a, b, c.x, c.y);
+  m_empty = area == 0;
+  if (area < 0) std::swap(b, c);
   m_ax = a.x, m_ay = a.y, m_bx = b.x, m_by = b.y, m_cx = c.x, m_cy = c.y;
   m_own_ab = owns_edge(a, b), m_own_bc = owns_edge(b, c), m_own_ca = owns_edge(c, a);
 }
 
 bool LatticeTriangle::covers(int i, int j) const {
-  if (m_area == 0) return false;
+  if (m_empty) return false;
   const int s = static_cast<int>(kSubpixel);
   const int64_t cx = static_cast<int64_t>(i) * s + s / 2, cy = static_cast<int64_t>(j) * s + s / 2;
   const Fixed a{m_ax, m_ay}, b{m_bx, m_by}, c{m_cx, m_cy};
-  const int64_t e0 = edge(a, b, cx, cy), e1 = edge(b, c, cx, cy), e2 = edge(c, a, cx, cy);
+  const __int128 e0 = edge(a, b, cx, cy), e1 = edge(b, c, cx, cy), e2 = edge(c, a, cx, cy);
   return (e0 > 0 || (e0 == 0 && m_own_ab)) && (e1 > 0 || (e1 == 0 && m_own_bc)) &&
          (e2 > 0 || (e2 == 0 && m_own_ca));
 }

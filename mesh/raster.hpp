@@ -65,11 +65,12 @@ uint64_t count_covered_pixels_in(const Vec2& a, const Vec2& b, const Vec2& c, in
 class LatticeTriangle {
  public:
   LatticeTriangle(const Vec2& a, const Vec2& b, const Vec2& c);
-  bool empty() const { return m_area == 0; }
+  bool empty() const { return m_empty; }
   bool covers(int i, int j) const;
 
  private:
-  int64_t m_ax, m_ay, m_bx, m_by, m_cx, m_cy, m_area;
+  int64_t m_ax, m_ay, m_bx, m_by, m_cx, m_cy;
+  bool m_empty = true;
   bool m_own_ab, m_own_bc, m_own_ca;
 };
 
