@@ -47,7 +47,7 @@ Fixed fix(const Vec2& p) {
 
 // The edge function, twice the signed area of (a, b, p), exact in 128 bits: a texture's lattice
 // (the forward's texels, UVs of +-1000 on a 4096 texture) puts coordinates past 2^31 fixed
-// steps, where the 64-bit products overflowed (UBSan, the wrapped-UV tests).
+// steps, where 64-bit products overflow.
 __int128 edge(const Fixed& a, const Fixed& b, int64_t px, int64_t py) {
   return static_cast<__int128>(b.x - a.x) * (py - a.y) - static_cast<__int128>(b.y - a.y) * (px - a.x);
 }

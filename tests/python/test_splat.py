@@ -516,8 +516,7 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1):
     independent implementation (float64, per pixel)."""
     cam = scene["camera"]
     w, h = cam["width"], cam["height"]
-    eye, target, up = (np.array(cam[k], float) for k in ("eye", "target")), None, np.array([0, 1, 0.0])
-    eye, target = np.array(cam["eye"], float), np.array(cam["target"], float)
+    eye, target, up = np.array(cam["eye"], float), np.array(cam["target"], float), np.array([0, 1, 0.0])
     back = -(target - eye) / np.linalg.norm(target - eye)
     right = np.cross(up, back)
     right /= np.linalg.norm(right)
