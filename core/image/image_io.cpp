@@ -31,7 +31,7 @@ void check_pixel_budget(const std::string& path, long long width, long long heig
     input_error(path, "image of {}x{} is larger than the 268M-pixel budget", width, height);
 }
 
-void check_claimed_size(const std::string& path, long long width, long long height, int bytes_per_pixel,
+void check_claimed_size(const std::string& path, long long width, long long height, double bytes_per_pixel,
                         double ratio) {
   std::error_code ec;
   const double file = static_cast<double>(fs::file_size(path, ec));

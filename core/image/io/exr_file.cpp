@@ -6,10 +6,14 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfMatrixAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStdIO.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
+#include <OpenEXR/ImfVersion.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -92,15 +96,70 @@ void check_attribute_sizes(const std::string& path) {
 
 namespace {
 
-// The data window's size of a file checked before any allocation: attribute sizes, the pixel
-// budget, every chunk present (the offset table checked against the file).
-std::pair<int, int> checked_size(const std::string& path, Imf::InputFile& in) {
-  const Imath::Box2i window = in.header().dataWindow();
+// The first part's header, read after its attribute sizes are checked and before any pixel
+// buffer is made.
+Imf::Header read_header(const std::string& path) {
+  check_attribute_sizes(path);
+  Imf::StdIFStream stream(path.c_str());
+  char magic_and_version[8];
+  stream.read(magic_and_version, 8);
+  if (!Imf::isImfMagic(magic_and_version))
+    input_error(path, "cannot read image: OpenEXR: not an OpenEXR file");
+  int version = 0;
+  std::memcpy(&version, magic_and_version + 4, 4);
+  Imf::Header header;
+  header.readFrom(stream, version);
+  return header;
+}
+
+// The most bytes of samples one byte of a file compressed this way can give back. Deflate (ZIP,
+// ZIPS, PXR24 after its 32-to-24-bit step) stops at 1032 to 1; RLE at 128 bytes from 2; PIZ's
+// Huffman codes a run of at most 255 values in 10 bits or more (about 400 to 1); B44 a 4x4 half
+// block in 3 bytes or more; DWA deflates what its run-length step left (64 x 1032). Each is rounded up.
+double max_compression_ratio(Imf::Compression c) {
+  switch (c) {
+    case Imf::NO_COMPRESSION:
+      return 1.0;
+    case Imf::RLE_COMPRESSION:
+      return 64.0;
+    case Imf::ZIPS_COMPRESSION:
+    case Imf::ZIP_COMPRESSION:
+      return 1100.0;
+    case Imf::PXR24_COMPRESSION:
+      return 1500.0;
+    case Imf::PIZ_COMPRESSION:
+      return 3000.0;
+    case Imf::B44_COMPRESSION:
+    case Imf::B44A_COMPRESSION:
+      return 12.0;
+    default:
+      return 70000.0;
+  }
+}
+
+// Bytes of samples a pixel of the data window holds, over every channel and its subsampling.
+double bytes_per_pixel(const Imf::ChannelList& channels) {
+  double bytes = 0.0;
+  for (auto it = channels.begin(); it != channels.end(); ++it) {
+    const Imf::Channel& c = it.channel();
+    const double size = c.type == Imf::HALF ? 2.0 : 4.0;
+    bytes += size / (static_cast<double>(std::max(c.xSampling, 1)) * std::max(c.ySampling, 1));
+  }
+  return bytes;
+}
+
+// The data window's size, checked from the header alone before OpenEXR opens the file (its
+// InputFile allocates line buffers for the whole window as it opens): attribute sizes, the pixel
+// budget, and samples no more than the file's compression could fit in its size.
+std::pair<int, int> checked_size(const std::string& path) {
+  const Imf::Header header = read_header(path);
+  const Imath::Box2i window = header.dataWindow();
   const long long w = static_cast<long long>(window.max.x) - window.min.x + 1;
   const long long h = static_cast<long long>(window.max.y) - window.min.y + 1;
   if (w <= 0 || h <= 0) input_error(path, "image has no pixels");
   check_pixel_budget(path, w, h);
-  if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
+  check_claimed_size(path, w, h, bytes_per_pixel(header.channels()),
+                     max_compression_ratio(header.compression()));
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
@@ -109,13 +168,13 @@ std::vector<float> read_interleaved(Imf::InputFile& in, const std::vector<std::s
   const Imath::Box2i window = in.header().dataWindow();
   const size_t nc = names.size();
   std::vector<float> values(static_cast<size_t>(w) * h * nc);
-  // Slices address pixel (x, y) of the data window as values[((y - y0) w + x - x0) nc + c].
+  // Pixel (x, y) of the data window lands at values[((y - y0) w + x - x0) nc + c]. Slice::Make
+  // offsets the base by the window's origin in integers: a far window's base pointer would lie
+  // outside the array, and forming it is undefined.
   const size_t xs = sizeof(float) * nc, ys = xs * w;
-  char* base = reinterpret_cast<char*>(values.data()) -
-               (static_cast<ptrdiff_t>(window.min.x) * xs + static_cast<ptrdiff_t>(window.min.y) * ys);
   Imf::FrameBuffer frame;
   for (size_t c = 0; c < nc; ++c)
-    frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys, 1, 1, 0.0));
+    frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, values.data() + c, window, xs, ys));
   in.setFrameBuffer(frame);
   in.readPixels(window.min.y, window.max.y);
   return values;
@@ -126,9 +185,10 @@ template <class F>
 auto with_exr_file(const std::string& path, F&& read) {
   use_all_cores();
   try {
-    check_attribute_sizes(path);
+    const auto [w, h] = checked_size(path);
     Imf::InputFile in(path.c_str());
-    const auto [w, h] = checked_size(path, in);
+    // Every chunk present: the offset table checked against the file.
+    if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
     return read(in, w, h);
   } catch (const InputError&) {
     throw;
@@ -173,9 +233,8 @@ ExrChannels read_exr_planes(const std::string& path) {
 
 std::optional<std::string> read_exr_attribute(const std::string& path, const std::string& name) {
   try {
-    check_attribute_sizes(path);
-    Imf::InputFile in(path.c_str());
-    const auto* a = in.header().findTypedAttribute<Imf::StringAttribute>(name);
+    const Imf::Header header = read_header(path);
+    const auto* a = header.findTypedAttribute<Imf::StringAttribute>(name);
     return a ? a->value() : std::string();
   } catch (const std::exception&) {
     return std::string();

@@ -45,9 +45,9 @@ void check_pixel_budget(const std::string& path, long long width, long long heig
 /// An InputError when a compressed file's header claims more samples than its compression could
 /// fit in a file its size: more than `ratio` bytes of samples a byte of file, plus 1 MB (deflate,
 /// PNG's and TIFF's zip, stops at 1032 to 1; LZW at 2730; JPEG at 64 bits a block at most about
-/// 200). A damaged or hostile 100-byte file must not make splat allocate gigabytes before it
-/// finds the data missing.
-void check_claimed_size(const std::string& path, long long width, long long height, int bytes_per_pixel,
+/// 200; OpenEXR's by its compression, in exr_file.cpp). A damaged or hostile 100-byte file must not make
+/// splat allocate gigabytes before it finds the data missing.
+void check_claimed_size(const std::string& path, long long width, long long height, double bytes_per_pixel,
                         double ratio);
 
 }  // namespace splat

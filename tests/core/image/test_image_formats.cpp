@@ -127,6 +127,48 @@ TEST_CASE("layouts the own readers leave to OpenImageIO are read through its mod
 }
 
 TEST_CASE(
+    "EXRs at their compression's best ratio are read: a flat 2048x2048 RGBA float image, ZIP, RLE, PXR24") {
+  // The claimed-size check bounds each compression's ratio; a black image is its best case
+  // (here ZIP about 990 to 1, PXR24 about 1300, RLE about 64), past the check's 1 MB slack.
+  const std::string d = test::temp_folder("formats-exr-ratio");
+  const int n = 2048;
+  const std::vector<float> flat(static_cast<size_t>(n) * n * 4, 0.0f);
+  for (const std::string c : {"zip", "rle", "pxr24"}) {
+    OIIO::ImageSpec spec(n, n, 4, OIIO::TypeDesc::FLOAT);
+    spec.attribute("compression", c);
+    const std::string path = d + "/" + c + ".exr";
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE((out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, flat.data()) && out->close()));
+    CAPTURE(c);
+    CHECK(std::filesystem::file_size(path) * 60 < flat.size() * sizeof(float));
+    const auto ours = read_exr(path);
+    REQUIRE(ours);
+    CHECK(ours->values == flat);
+  }
+}
+
+TEST_CASE("an EXR whose data window lies far from the origin is read pixel for pixel") {
+  // The fuzzer's find: a data window starting at y = 1e9, 20000 pixels wide, put the reader's base
+  // pointer (the array minus the window's origin times the strides) outside the address space.
+  const std::string d = test::temp_folder("formats-far-window");
+  const int w = 20000, h = 2;
+  std::vector<float> values = ramp(w, h, 3);
+  for (const auto& [x0, y0] : {std::pair{0, 1000000000}, std::pair{-1000000000, -1000000000}}) {
+    OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+    spec.x = x0;
+    spec.y = y0;
+    const std::string path = d + "/far" + std::to_string(x0) + ".exr";
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(
+        (out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, values.data()) && out->close()));
+    const auto ours = read_exr(path);
+    REQUIRE(ours);
+    REQUIRE((ours->width == w && ours->height == h && ours->channels == 3));
+    CHECK(ours->values == values);
+  }
+}
+
+TEST_CASE(
     "own PNG and EXR writers write OpenImageIO's bytes: 1 to 4 channels, sRGB and linear, metadata, "
     "matrices") {
   const std::string d = test::temp_folder("formats-write");
@@ -277,7 +319,9 @@ std::string refusal_of_seed(const std::string& name) {
 }  // namespace
 
 TEST_CASE(
-    "an EXR attribute or a PNG chunk claiming more bytes than the file holds is refused before its library "
+    "an EXR attribute, an EXR's pixels or a PNG chunk claiming more bytes than the file holds is refused "
+    "before "
+    "its library "
     "allocates it") {
   // The fuzzer's finds (tests/fuzz/corpus/image): 277 bytes of EXR whose 'capDate' string says
   // 1.9 GB (OpenEXR took 2 GB and 10 s to fail), 426 of PNG whose text chunk says 1.7 GB
@@ -286,6 +330,11 @@ TEST_CASE(
       refusal_of_seed("regress-exr-attribute-size") ==
       "cannot read image: OpenEXR header attribute 'capDate' (string) claims 1879048211 bytes, the file has "
       "250 left");
+  // And 1,066 bytes of ZIP-compressed EXR claiming 8146464x2 float RGB pixels (195 MB; deflate
+  // gives back at most 1032 bytes a byte): OpenEXR's InputFile made its line buffers for them as
+  // it opened the file, 32 s under ASan.
+  CHECK(refusal_of_seed("regress-exr-claimed-pixels") ==
+        "the header claims 8146464x2 pixels, more than a file of 1066 bytes can hold (truncated or damaged)");
   CHECK(refusal_of_seed("regress-png-chunk-length") ==
         "cannot read image: PNG chunk 'tEXt' at byte 159 claims 1761607715 bytes, the file has 255 left");
   // Good files pass: splat's own EXR and PNG, their metadata read back.
