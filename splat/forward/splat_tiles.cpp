@@ -204,7 +204,9 @@ struct KernelSplatter final : Splatter::Impl {
     });
   }
 
-  // A splat meeting one tile is deferred to it; any other is prepared into its slot now.
+  // A splat meeting one tile is deferred to it; any other is prepared into its slot now. A
+  // window's render culls here too: a splat whose box misses the window adds to none of its
+  // pixels (each pixel's sums are its own), so it is not prepared and counts as out of view.
   void rough_or_prepare(const Splat& s, Rough<K>& rough, Prepared<K>& slot) const {
     rough.splat = &s;
     rough.deferred = false;
@@ -212,8 +214,8 @@ struct KernelSplatter final : Splatter::Impl {
     if (rough_box(kernel, s, rough.fp, b)) {
       const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
                 y1 = std::min(b.y1, height);
-      if (x1 <= x0 || y1 <= y0) {  // out of view: its prepared box would be too
-        rough.box = {0, 0, 0, 0}, rough.clip = rough.cut = false;
+      if (std::min(x1, view.x1) <= std::max(x0, view.x0) || std::min(y1, view.y1) <= std::max(y0, view.y0)) {
+        rough.box = {0, 0, 0, 0}, rough.clip = rough.cut = false;  // its prepared box would miss too
         return;
       }
       if (x0 / kTile == (x1 - 1) / kTile && y0 / kTile == (y1 - 1) / kTile) {

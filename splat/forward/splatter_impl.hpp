@@ -40,11 +40,14 @@ struct Splatter::Impl {
         tiles_x((width + splatting::kTile - 1) / splatting::kTile),
         tiles_y((height + splatting::kTile - 1) / splatting::kTile),
         counts(tiles.size()),
-        in_window(tiles.size(), 1) {
-    if (!o.window.empty())
+        in_window(tiles.size(), 1),
+        view{0, 0, width, height} {
+    if (!o.window.empty()) {
       for (size_t t = 0; t < tiles.size(); ++t)
         in_window[t] = tiles[t].x0 < o.window.x1 && tiles[t].x1 > o.window.x0 && tiles[t].y0 < o.window.y1 &&
                        tiles[t].y1 > o.window.y0;
+      view = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
+    }
     // The sums start at zero; their 40 B a pixel are faulted in on every thread first.
     const size_t n = static_cast<size_t>(width) * height;
     r.color = Image(width, height, Image::Uninitialized{});
@@ -130,6 +133,7 @@ struct Splatter::Impl {
   std::vector<float> z;
   std::vector<splatting::TileCounts> counts;
   std::vector<uint8_t> in_window;  ///< per tile: 1 where it meets SplatOptions::window (all, without one)
+  splatting::Box view;             ///< the pixels rendered: the window, or the image
 };
 
 }  // namespace splat
