@@ -22,16 +22,21 @@ namespace OIIO = OIIO_NAMESPACE;
 
 namespace {
 
-// A w x h file of `nc` channels written by OpenImageIO itself from `values` in [0, 1].
-void oiio_write(const std::string& path, int w, int h, int nc, OIIO::TypeDesc format,
-                const std::vector<float>& values, int tile = 0) {
-  OIIO::ImageSpec spec(w, h, nc, format);
-  if (tile) spec.tile_width = spec.tile_height = tile;
+// A file of `spec` written by OpenImageIO itself from float `values`.
+void oiio_write(const std::string& path, const OIIO::ImageSpec& spec, const std::vector<float>& values) {
   auto out = OIIO::ImageOutput::create(path);
   REQUIRE(out);
   REQUIRE(out->open(path, spec));
   REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, values.data()));
   REQUIRE(out->close());
+}
+
+// A w x h file of `nc` channels written by OpenImageIO itself from `values` in [0, 1].
+void oiio_write(const std::string& path, int w, int h, int nc, OIIO::TypeDesc format,
+                const std::vector<float>& values, int tile = 0) {
+  OIIO::ImageSpec spec(w, h, nc, format);
+  if (tile) spec.tile_width = spec.tile_height = tile;
+  oiio_write(path, spec, values);
 }
 
 std::vector<float> ramp(int w, int h, int nc) {
@@ -137,8 +142,7 @@ TEST_CASE(
     OIIO::ImageSpec spec(n, n, 4, OIIO::TypeDesc::FLOAT);
     spec.attribute("compression", c);
     const std::string path = d + "/" + c + ".exr";
-    auto out = OIIO::ImageOutput::create(path);
-    REQUIRE((out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, flat.data()) && out->close()));
+    oiio_write(path, spec, flat);
     CAPTURE(c);
     CHECK(std::filesystem::file_size(path) * 60 < flat.size() * sizeof(float));
     const auto ours = read_exr(path);
@@ -148,8 +152,9 @@ TEST_CASE(
 }
 
 TEST_CASE("an EXR whose data window lies far from the origin is read pixel for pixel") {
-  // The fuzzer's find: a data window starting at y = 1e9, 20000 pixels wide, put the reader's base
-  // pointer (the array minus the window's origin times the strides) outside the address space.
+  // What the fuzzer found: a data window far from the origin (here y = 1e9, 20000 pixels wide)
+  // put the reader's base pointer (the array minus the origin times the strides) outside the
+  // address space.
   const std::string d = test::temp_folder("formats-far-window");
   const int w = 20000, h = 2;
   std::vector<float> values = ramp(w, h, 3);
@@ -158,9 +163,7 @@ TEST_CASE("an EXR whose data window lies far from the origin is read pixel for p
     spec.x = x0;
     spec.y = y0;
     const std::string path = d + "/far" + std::to_string(x0) + ".exr";
-    auto out = OIIO::ImageOutput::create(path);
-    REQUIRE(
-        (out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, values.data()) && out->close()));
+    oiio_write(path, spec, values);
     const auto ours = read_exr(path);
     REQUIRE(ours);
     REQUIRE((ours->width == w && ours->height == h && ours->channels == 3));
