@@ -334,8 +334,8 @@ TEST_CASE(
       "cannot read image: OpenEXR header attribute 'capDate' (string) claims 1879048211 bytes, the file has "
       "250 left");
   // And 1,066 bytes of ZIP-compressed EXR claiming 8146464x2 float RGB pixels (195 MB; deflate
-  // gives back at most 1032 bytes a byte): OpenEXR's InputFile made its line buffers for them as
-  // it opened the file, 32 s under ASan.
+  // gives back at most 1032 bytes a byte), refused from its header before OpenEXR's InputFile,
+  // which makes line buffers for the whole data window as it opens a file.
   CHECK(refusal_of_seed("regress-exr-claimed-pixels") ==
         "the header claims 8146464x2 pixels, more than a file of 1066 bytes can hold (truncated or damaged)");
   CHECK(refusal_of_seed("regress-png-chunk-length") ==
