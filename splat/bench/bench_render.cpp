@@ -487,6 +487,57 @@ int run_bench_render(const BenchRenderOptions& o) {
                      {"samples", g[1].stats["samples"]}};
   }
 
+  // Forward against backward where forward mapping costs most (docs/forward.md, "Every scale"):
+  // the constant-material room (UVs of +-1000), the same room under one wrapped checker, and the
+  // close-up of texels 10 to 30 px across (scenes/bench/), at their own 480 x 360 (--quick: a
+  // quarter), 2 threads, whole renders, every build's cases taking turns. And the sampling's
+  // own rate on bunny-text's textured faces: samples a second of the sampling stage, the stages
+  // taking turns so its seconds are its own.
+  {
+    const std::vector<std::string> own_size =
+        o.quick ? std::vector<std::string>{"camera.width=120", "camera.height=90"}
+                : std::vector<std::string>{};
+    auto at_own_size = [&](const std::string& scene, const std::string& mapping) {
+      std::vector<std::string> a = {"render",    scenes + "/bench/" + scene + ".json",
+                                    "-o",        dir + "/out.png",
+                                    "--mapping", mapping,
+                                    "--threads", "2"};
+      for (const std::string& s : own_size) a.insert(a.end(), {"--set", s});
+      return a;
+    };
+    const std::vector<std::string> names = {"room", "room-wrapped", "closeup"};
+    std::vector<std::vector<std::string>> cases;
+    for (const std::string& exe : exes) {
+      for (const std::string& n : names)
+        for (const char* mapping : {"backward", "forward"})
+          cases.push_back(with_exe(exe, at_own_size(n, mapping)));
+      cases.push_back(with_exe(exe, serial(render("bunny-text", big, "forward", "jsinc:radius=3", 2))));
+    }
+    const std::vector<Run> r = median_runs(cases, "total", runs, dir, log);
+    const size_t per_build = 2 * names.size() + 1;
+    std::cout << "\n| forward / backward, 2 threads, whole render | " << names[0] << " | " << names[1]
+              << " | " << names[2] << " | sampling, bunny-text " << big
+              << "^2 (samples / s) |\n|---|---:|---:|---:|---:|\n";
+    nlohmann::json scales = nlohmann::json::array();
+    for (size_t b = 0; b < exes.size(); ++b) {
+      const Run* c = &r[per_build * b];
+      nlohmann::json row = {{"build", exes[b]}};
+      std::string line = "| " + build_name(b);
+      for (size_t i = 0; i < names.size(); ++i) {
+        const double back = seconds(c[2 * i], "total"), fwd = seconds(c[2 * i + 1], "total");
+        line += fmt::format(" | {:.2f}x ({:.3f} / {:.3f} s)", fwd / back, fwd, back);
+        row[names[i]] = {
+            {"forward_seconds", fwd}, {"backward_seconds", back}, {"forward_over_backward", fwd / back}};
+      }
+      const Run& sampled = c[2 * names.size()];
+      const double rate = sampled.stats["samples"].get<double>() / seconds(sampled, "samples");
+      std::cout << line << fmt::format(" | {:.3g} |\n", rate);
+      row["bunny_samples_per_second"] = rate;
+      scales.push_back(row);
+    }
+    out["every_scale"] = scales;
+  }
+
   // 4. Growth: backward time against pixels, forward time against texels, three sizes each.
   //    Each series holds the work per unit fixed: the pixel series scales the texture with the
   //    image (a fixed texture would be minified more on a smaller image, and each pixel's

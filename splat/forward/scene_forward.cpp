@@ -47,7 +47,7 @@ SplatOptions splat_options(const Scene& scene, int threads) {
 // surface at each pixel and clears what lies behind it: two levels' splats of one surface, each
 // on its face's plane, differ in depth by more than its tolerance where the surface curves, and
 // a coarse splat would clear the finer one's share (holes of no weight).
-SampleOptions sample_options(const Scene& scene, const Filter& filter) {
+SampleOptions sample_options(const Scene& scene, const Filter& filter, bool quiet) {
   SampleOptions o;
   o.max_footprint = splat_max_footprint(filter);
   o.pyramid = scene.render.forward_levels == ForwardLevels::pyramid ||
@@ -55,6 +55,7 @@ SampleOptions sample_options(const Scene& scene, const Filter& filter) {
                scene.render.visibility != Visibility::fuzzy);
   o.lod_footprint = scene.render.lod_footprint > 0 ? scene.render.lod_footprint : o.max_footprint / 2;
   o.where = scene.file;
+  o.quiet = quiet;
   if (o.pyramid) o.reconstruction = make_reconstruction(filter);
   visit_kernel_filter(filter, [&](const auto& kf) {
     using K = std::decay_t<decltype(kf.kernel())>;
@@ -162,7 +163,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   Stopwatch sample_clock;
   // A window's render samples the whole scene: the off-screen tests narrowed to its tiles dropped
   // squares of texels whose splats reached them (bunny-text at 2048^2, windows of 512).
-  const SampleOptions sampling = sample_options(scene, filter);
+  const SampleOptions sampling = sample_options(scene, filter, options.quiet);
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
   Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
   Splatter splatter(filter, samples.maps, g.depth, w, h, so);

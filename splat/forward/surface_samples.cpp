@@ -14,6 +14,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/parallel.hpp"
+#include "core/base/progress.hpp"
 #include "core/geometry/footprint.hpp"
 #include "core/geometry/polygon.hpp"
 #include "mesh/raster.hpp"
@@ -1053,6 +1054,8 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
   std::vector<SampleCounts> job_counts(kWaveJobs);
   std::atomic<uint64_t> made{0};
   const size_t wave_count = plan.wave_start.size() - 1;
+  // The waves hold about as many samples each, so the waves splatted measure the render's work.
+  Progress progress("render", wave_count, options.quiet);
   in_arena(threads, [&] {
     tbb::task_group sinking;  // the sink of the wave before the one being sampled
     for (size_t wave = 0; wave < wave_count; ++wave) {
@@ -1090,10 +1093,15 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
       // A slot this wave left idle lets its buffer go: kept, the idle slots held more samples
       // than the wave in flight.
       for (size_t q = end - first; q < wv.job_splats.size(); ++q) SplatList().swap(wv.job_splats[q]);
-      if (serial_stages())
+      if (serial_stages()) {
         sink(wv.parts);
-      else
-        sinking.run([&sink, &wv] { sink(wv.parts); });
+        progress.tick();
+      } else {
+        sinking.run([&sink, &wv, &progress] {
+          sink(wv.parts);
+          progress.tick();
+        });
+      }
     }
     sinking.wait();
   });

@@ -62,6 +62,8 @@ struct SampleOptions {
   /// The magnified levels' colors (texture_reconstruction.hpp); null: the texel holding the point.
   std::shared_ptr<const TextureReconstruction> reconstruction;
   std::string where;  ///< names the scene in the budget error
+  /// false: a progress line on a terminal ("render: 42%, ..."), counted in waves splatted
+  bool quiet = true;
 };
 
 struct SurfaceSamples {

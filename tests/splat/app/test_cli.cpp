@@ -104,6 +104,26 @@ TEST_CASE("--stats-json reports the stages, the counters and the filter") {
   CHECK(s["filter_stats"]["texels_read"].get<uint64_t>() > 0);
 }
 
+TEST_CASE("a forward render longer than a second shows its progress on a terminal, and none with --quiet") {
+  // `script` gives the tool a pseudo-terminal for stderr; the wrapped room (scenes/bench) takes
+  // some 5 s forward on 2 cores, past the line's first second.
+  const std::string d = test::temp_folder("progress");
+  auto run = [&](const std::string& extra) {
+    const std::string cmd = "cd " SPLAT_SOURCE_DIR " && script -qec '" SPLAT_EXE
+                            " render scenes/bench/room-wrapped.json --mapping forward -o " +
+                            d + "/out.png " + extra + "' /dev/null > " + d + "/tty.txt 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    return test::read_file(d + "/tty.txt");
+  };
+  const std::string shown = run("");
+  INFO(shown);
+  CHECK(shown.find("render: ") != std::string::npos);
+  CHECK(shown.find("%, ") != std::string::npos);
+  CHECK(shown.find("s left") != std::string::npos);
+  CHECK(shown.find("render: done in ") != std::string::npos);
+  CHECK(run("--quiet").find("render:") == std::string::npos);
+}
+
 TEST_CASE("--list-filters lists every registry entry with its parameters") {
   const std::string d = test::temp_folder("list");
   const std::string cmd = std::string(SPLAT_EXE) + " --list-filters > " + d + "/list.txt";
@@ -186,6 +206,13 @@ TEST_CASE("bench render --quick reports every goal, with each lookup ratio insid
     CHECK(std::isfinite(row["vs_oiio_medians"].get<double>()));
   }
   CHECK(j["forward_splats_per_second"].get<double>() > 0);
+  // The every-scale cases, forward against backward, and the sampling's own rate.
+  REQUIRE(j["every_scale"].size() == 1);
+  for (const char* scene : {"room", "room-wrapped", "closeup"}) {
+    INFO(scene);
+    CHECK(j["every_scale"][0][scene]["forward_over_backward"].get<double>() > 0);
+  }
+  CHECK(j["every_scale"][0]["bunny_samples_per_second"].get<double>() > 0);
   CHECK(j["bunny"]["forward_over_backward"].get<double>() > 0);
   CHECK(j["bunny"]["forward_over_backward_less_setup"].get<double>() > 0);
   CHECK(std::isfinite(j["exponent_pixels"].get<double>()));
