@@ -1,6 +1,7 @@
 #include "mesh/gltf.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
+#include "core/base/input_files.hpp"
 #include "core/image/color.hpp"
 
 namespace splat {
@@ -393,6 +395,26 @@ bool is_gltf_file(const std::string& path) {
 
 namespace {
 
+// The buffers and images tinygltf read beside the file (URIs relative to its folder, with their
+// %XX escapes), as inputs of what is made from it (core/base/input_files.hpp).
+void note_external_files(const std::string& path, const tinygltf::Model& model) {
+  auto note = [&](const std::string& uri) {
+    if (uri.empty() || uri.starts_with("data:")) return;
+    std::string decoded;
+    for (size_t i = 0; i < uri.size(); ++i) {
+      if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uri[i + 1]) && std::isxdigit(uri[i + 2])) {
+        decoded += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      } else {
+        decoded += uri[i];
+      }
+    }
+    note_input_file((std::filesystem::path(path).parent_path() / decoded).string());
+  };
+  for (const tinygltf::Buffer& b : model.buffers) note(b.uri);
+  for (const tinygltf::Image& i : model.images) note(i.uri);
+}
+
 // The file's default scene walked from its roots (every node where it has no scene).
 void read_gltf(const std::string& path, tinygltf::Model& model, Reader& r) {
   require_readable_file(path);
@@ -408,6 +430,7 @@ void read_gltf(const std::string& path, tinygltf::Model& model, Reader& r) {
     first.erase(first.find_last_not_of(" \r\n") + 1);
     input_error(path, "not a readable glTF file: {}", first.empty() ? "tinygltf gave no reason" : first);
   }
+  note_external_files(path, model);
   std::vector<int> roots;
   if (!model.scenes.empty()) {
     const int s = model.defaultScene >= 0 ? model.defaultScene : 0;

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/base/error.hpp"
+#include "core/base/input_files.hpp"
 
 namespace splat {
 
@@ -66,6 +67,7 @@ std::string map_file(const std::string& args) {
 }  // namespace
 
 std::vector<Material> read_mtl(const std::string& path) {
+  note_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) input_error(path, "no such file (the OBJ's mtllib)");
   std::vector<Material> out;

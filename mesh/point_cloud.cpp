@@ -19,6 +19,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
+#include "core/base/input_files.hpp"
 #include "core/image/color.hpp"
 #include "mesh/ply_file.hpp"
 #include "mesh/point_cloud_text.hpp"
@@ -280,6 +281,7 @@ std::vector<double> estimate_areas(const std::vector<Vec3>& p, int k) {
 }
 
 PointCloud read_point_cloud(const std::string& path, PointCloudReport* report_out) {
+  note_input_file(path);
   PointCloudReport report;
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);

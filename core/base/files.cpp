@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include "core/base/input_files.hpp"
+
 #include "core/base/error.hpp"
 
 namespace splat {
@@ -85,6 +87,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 }
 
 void require_readable_file(const std::string& path) {
+  note_input_file(path);  // a file required to be readable is read: what was made from it depends on it
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) input_error(path, "no such file");

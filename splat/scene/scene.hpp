@@ -45,6 +45,8 @@ struct ObjectFile {
 using PointsSource = ObjectFile;
 using GaussiansSource = ObjectFile;
 
+/// What build_objects makes an object from: a field added here joins objects_key
+/// (object_cache.cpp), which tells when a scene's objects can be shared.
 struct ObjectDesc {
   MeshSource mesh;
   PointsSource points;        ///< given: the object is a cloud, and mesh, uv, texture and address are unused

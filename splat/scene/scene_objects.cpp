@@ -1,5 +1,7 @@
 #include "splat/scene/scene_objects.hpp"
 
+#include "splat/scene/object_cache.hpp"
+
 #include <algorithm>
 #include <filesystem>
 
@@ -181,13 +183,11 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
   return objects;
 }
 
-PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
-                             const std::string& override_where, int threads, const PixelWindow& window)
-    : camera(scene.camera, scene.file + ":/camera"),
-      window(window),
-      filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
-      filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
-      filter(make_filter(filter_spec, filter_where)) {
+namespace {
+
+// The scene's objects (shared_objects), once the frame's buffers are known to fit; the seconds
+// their making took (0 where they were kept from a render before).
+std::shared_ptr<const std::vector<SceneObject>> checked_objects(const Scene& scene, double& seconds) {
   // Per pixel, an upper bound: the G-buffer (8 bytes), the color (16) and one more image while
   // a later object renders (16), depth and normal AOVs (16), the output's conversion buffer
   // (4), forward mapping's weight, count and guard (9), with a wide margin for the AOVs a study
@@ -197,9 +197,23 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
                       scene.file + ":/camera",
                       fmt::format("a {}x{} render", scene.camera.width, scene.camera.height));
   Stopwatch setup;
-  objects = build_objects(scene);
+  auto objects = shared_objects(scene);
+  seconds = setup.seconds();
+  return objects;
+}
+
+}  // namespace
+
+PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
+                             const std::string& override_where, int threads, const PixelWindow& window)
+    : camera(scene.camera, scene.file + ":/camera"),
+      window(window),
+      filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
+      filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
+      filter(make_filter(filter_spec, filter_where)),
+      shared(checked_objects(scene, setup_seconds)),
+      objects(*shared) {
   for (const SceneObject& o : objects) meshes.push_back(&o.mesh);
-  setup_seconds = setup.seconds();
   Stopwatch raster;
   gbuffer = rasterize(camera, meshes, raster_stats, threads, window);
   // Point clouds' discs join the depth pass (visibility splatting, docs/points.md): the nearest

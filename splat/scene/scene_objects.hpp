@@ -45,11 +45,14 @@ struct PreparedScene {
   PixelWindow window;  ///< empty: the whole image
   std::string filter_spec, filter_where;
   std::unique_ptr<Filter> filter;  ///< made first, so a bad SPEC fails before anything loads
-  std::vector<SceneObject> objects;
+  double setup_seconds = 0;        ///< making the objects (0 where a render before made them); before them
+  /// Shared with the renders before and after it of the same scene's objects (object_cache.hpp).
+  std::shared_ptr<const std::vector<SceneObject>> shared;
+  const std::vector<SceneObject>& objects;
   std::vector<const TriangleMesh*> meshes;  ///< into objects
   RasterStats raster_stats;
   GBuffer gbuffer;
-  double setup_seconds = 0, raster_seconds = 0;
+  double raster_seconds = 0;
 };
 
 /// Each object's cloud, null where it is a mesh: for rasterize_clouds.
