@@ -118,6 +118,7 @@ nlohmann::json object_sample_stats(const std::vector<SceneObject>& objects,
     stats["pyramid_skipped"] = {{"behind_near_plane", c.skipped_behind},
                                 {"off_screen", c.skipped_off_screen},
                                 {"back_facing_faces", c.skipped_back_facing}};
+    stats["faces_outside_window"] = c.skipped_outside_window;
     // Levels past the pyramid's top (a uniform or wrapped texture's) and magnified levels, as
     // far as any holds a sample.
     auto used = [](std::vector<uint64_t> v) {
@@ -161,9 +162,12 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   // Samples stream through the splatter wave by wave (docs/design.md section 5, steps 1-5), so they are
   // never all held: the render keeps one set of per-pixel sums and one wave of samples.
   Stopwatch sample_clock;
-  // A window's render samples the whole scene: the off-screen tests narrowed to its tiles dropped
-  // squares of texels whose splats reached them (bunny-text at 2048^2, windows of 512).
-  const SampleOptions sampling = sample_options(scene, filter, options.quiet);
+  // A window's render samples the faces whose splats may reach it (face_reaches_window). The
+  // off-screen tests of texel squares stay the whole image's: narrowed to the window's tiles they
+  // dropped squares whose splats reached it (bunny-text at 2048^2, windows of 512).
+  SampleOptions sampling = sample_options(scene, filter, options.quiet);
+  sampling.window = options.window;
+  sampling.face_reach = splat_face_reach(filter);
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
   Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
   Splatter splatter(filter, samples.maps, g.depth, w, h, so);

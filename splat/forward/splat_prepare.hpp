@@ -65,8 +65,7 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   Box near_face = p.box;
   if (s.face >= 0 && maps[s.face].has_image) {
     const FaceMap& m = maps[s.face];
-    near_face = {first_pixel(m.x0 - face_reach), first_pixel(m.y0 - face_reach), end_pixel(m.x1 + face_reach),
-                 end_pixel(m.y1 + face_reach)};
+    near_face = near_face_box(m, face_reach);
     cut = near_face.x0 > p.box.x0 || near_face.y0 > p.box.y0 || near_face.x1 < p.box.x1 ||
           near_face.y1 < p.box.y1;
     for (int e = 0; e < 3; ++e) {

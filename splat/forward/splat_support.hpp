@@ -51,6 +51,16 @@ struct Prepared {
   float qs[8];                ///< dx/dy of its edge into corner i (0 for a level edge)
 };
 
+// How far past its face's image a splat may reach, in pixels: three times the kernel's reach
+// at a unit footprint, plus a pixel. A texel of the level of detail spans at most 3 px along
+// its longest axis with a share of its point's weight above a third (texel_level: a level-0
+// texel of the magnified ramp), and a minified one's kernel reaches its unit reach in pixels,
+// so only supports that reach farther, the streaks of sliver UVs, are cut (prepare).
+template <class K>
+double reach_past_face(const K& kernel) {
+  return 3 * kernel.half_extent(kernel.footprint(Mat2::Identity())).maxCoeff() + 1;
+}
+
 // The pixels whose centers lie in [lo, hi] are [first_pixel(lo), end_pixel(hi)), both bounded
 // to +-1e9.
 template <class T>
@@ -67,6 +77,13 @@ inline int end_pixel(T hi) {
 // the whole rows without one. Outside it every weight is zero, so only zeros are skipped: on a
 // rotated, anisotropic footprint the bounding box is several times the polygon.
 constexpr float kSpanMargin = 0.05f;
+
+// The pixels a splat of a face with an image (FaceMap::has_image) may reach: the face's bounding
+// box grown by face_reach (reach_past_face). prepare() cuts every such splat's box to it.
+inline Box near_face_box(const FaceMap& m, double face_reach) {
+  return {first_pixel(m.x0 - face_reach), first_pixel(m.y0 - face_reach), end_pixel(m.x1 + face_reach),
+          end_pixel(m.y1 + face_reach)};
+}
 
 // A splat cut to its face's neighbourhood (prepare): of row py's pixels [xa, xb), those whose
 // centers lie within every grown edge of the face's screen triangle, a x + b y + c >= 0.

@@ -117,15 +117,6 @@ struct KernelSplatter final : Splatter::Impl {
                  int width, int height, const SplatOptions& o)
       : Impl(maps, visible_depth, width, height, o), kernel(kernel), face_reach(reach_past_face(kernel)) {}
 
-  // How far past its face's image a splat may reach, in pixels: three times the kernel's reach
-  // at a unit footprint, plus a pixel. A texel of the level of detail spans at most 3 px along
-  // its longest axis with a share of its point's weight above a third (texel_level: a level-0
-  // texel of the magnified ramp), and a minified one's kernel reaches its unit reach in pixels,
-  // so only supports that reach farther, the streaks of sliver UVs, are cut.
-  static double reach_past_face(const K& kernel) {
-    return 3 * kernel.half_extent(kernel.footprint(Mat2::Identity())).maxCoeff() + 1;
-  }
-
   // Splats go through in batches of at most kBatch, two in flight: while the tiles splat one
   // batch, the next is prepared, so the threads stay busy when a batch lands on few tiles (a
   // receding plane's far rows: thousands of texels in a handful of tiles). Batches are

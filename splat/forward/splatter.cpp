@@ -24,6 +24,19 @@ double splat_max_footprint(const Filter& f) {
   return m > 0 && m < 1e29 ? m : 1e29;  // tent and box have no budget (1e30)
 }
 
+double splat_face_reach(const Filter& f) {
+  double reach = 0;
+  if (!visit_kernel_filter(f, [&](const auto& kf) { reach = splatting::reach_past_face(kf.kernel()); }))
+    throw std::logic_error("not a splattable filter: " + f.to_string());
+  return reach;
+}
+
+bool face_reaches_window(const FaceMap& m, double face_reach, const PixelWindow& w) {
+  if (w.empty() || !m.has_image) return true;
+  const splatting::Box b = splatting::near_face_box(m, face_reach);
+  return b.x0 < w.x1 && b.x1 > w.x0 && b.y0 < w.y1 && b.y1 > w.y0;
+}
+
 Splatter::~Splatter() = default;
 
 void Splatter::add(std::span<const std::span<const Splat>> parts) {

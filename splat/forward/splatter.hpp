@@ -141,6 +141,14 @@ bool is_splattable(const Filter& filter);
 /// jsinc, ... or box".
 void require_splattable(const Filter& filter, const std::string& spec, const std::string& where);
 
+/// How far past its face's screen triangle a splat of this kernel reaches, in pixels (the splatter
+/// cuts every splat of a face wholly in front of the camera to its triangle's bounding box grown
+/// by this): a face whose grown box misses a window adds nothing to its pixels.
+double splat_face_reach(const Filter& kernel_filter);
+/// False if no splat of the face can add to the window's pixels: the face lies wholly in front
+/// (has_image) and its box grown by face_reach misses the window. True for an empty window.
+bool face_reaches_window(const FaceMap& map, double face_reach, const PixelWindow& window);
+
 /// The filter's max_footprint (texels per pixel along the widest axis): forward mapping clamps
 /// J to it (clamp_footprint), as backward mapping moves to a pyramid level.
 double splat_max_footprint(const Filter& filter);

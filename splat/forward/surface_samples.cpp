@@ -223,6 +223,12 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
       continue;
     FaceMap map;
     if (face_map(camera, s.p, s.u, map)) {
+      // A window's render: a face none of whose splats can reach it is not sampled (exact: the
+      // splatter cuts each of them to the face's grown box, so they add to no pixel of it).
+      if (!face_reaches_window(map, options.face_reach, options.window)) {
+        counts.skipped_outside_window += job.first_band;
+        continue;
+      }
       s.plane = static_cast<int32_t>(map_index);
       if (job.first_band) maps[map_index] = map;
     }

@@ -33,14 +33,15 @@ struct SampleCounts {
   uint64_t made = 0, behind = 0, back_facing = 0, degenerate = 0, outside_texture = 0, footprint_caps = 0;
   uint64_t skipped_behind = 0, skipped_off_screen = 0;  ///< texel squares never sampled (any level)
   uint64_t skipped_back_facing = 0;                     ///< the pyramid's: faces turned away, never sampled
-  std::vector<uint64_t> by_level;                       ///< samples made at each pyramid level
-  std::vector<uint64_t> below_level0;  ///< samples of the magnified levels -1, -2, ... (texel 2^L)
+  uint64_t skipped_outside_window = 0;  ///< a window's render: faces whose splats cannot reach it
+  std::vector<uint64_t> by_level;       ///< samples made at each pyramid level
+  std::vector<uint64_t> below_level0;   ///< samples of the magnified levels -1, -2, ... (texel 2^L)
 
   void merge(const SampleCounts& o) {
     made += o.made, behind += o.behind, back_facing += o.back_facing;
     degenerate += o.degenerate, outside_texture += o.outside_texture, footprint_caps += o.footprint_caps;
     skipped_behind += o.skipped_behind, skipped_off_screen += o.skipped_off_screen;
-    skipped_back_facing += o.skipped_back_facing;
+    skipped_back_facing += o.skipped_back_facing, skipped_outside_window += o.skipped_outside_window;
     if (by_level.size() < o.by_level.size()) by_level.resize(o.by_level.size(), 0);
     for (size_t l = 0; l < o.by_level.size(); ++l) by_level[l] += o.by_level[l];
     if (below_level0.size() < o.below_level0.size()) below_level0.resize(o.below_level0.size(), 0);
@@ -62,6 +63,11 @@ struct SampleOptions {
   /// The magnified levels' colors (texture_reconstruction.hpp); null: the texel holding the point.
   std::shared_ptr<const TextureReconstruction> reconstruction;
   std::string where;  ///< names the scene in the budget error
+  /// Not empty: a window's render (SplatOptions::window), whose samples are only those of faces
+  /// whose splats may reach it (face_reaches_window, with the splatter's face_reach): the rest
+  /// would add to none of its pixels.
+  PixelWindow window;
+  double face_reach = 0;
   /// false: a progress line on a terminal ("render: 42%, ..."), counted in waves splatted
   bool quiet = true;
 };

@@ -73,6 +73,11 @@ TEST_CASE("a window's pixels are the whole render's, both mappings, meshes and a
       REQUIRE(part.color.height() == w.height());
       CHECK(differing(whole, part, w, scene.camera.width) == 0);
       CHECK(part.stats["window"] == nlohmann::json{w.x0, w.y0, w.x1, w.y1});
+      // A forward window samples only the faces whose splats may reach it: fewer than the whole.
+      if (c.mapping == Mapping::forward && c.scene == "bunny-text.json") {
+        CHECK(part.stats["objects"][0]["faces_outside_window"].get<uint64_t>() > 0);
+        CHECK(part.stats["samples"].get<uint64_t>() < whole.stats["samples"].get<uint64_t>());
+      }
     }
   }
 }
