@@ -71,7 +71,7 @@ if(SPLAT_PYTHON)
     set(_preload ";LD_PRELOAD=${_preload}")
   endif()
   foreach(_class RenderEqualsCli WarpEqualsCli TableKernels ErrorsAndApi Examples OptionParity Gaussians GaussianImages Windows
-    Distributed StudyPageInBrowser)
+    Distributed RealCluster StudyPageInBrowser)
     add_test(NAME "python: ${_class}" COMMAND ${SPLAT_PYTHON_EXECUTABLE} -m unittest -v test_splat.${_class}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties("python: ${_class}" PROPERTIES LABELS python ENVIRONMENT

@@ -796,6 +796,66 @@ class Distributed(unittest.TestCase):
         self.assertEqual([r["exit"] for r in splat.distributed.map(path, self.client, folder=folder)], [0])
 
 
+class RealCluster(unittest.TestCase):
+    """A real cluster, as docs/cluster.md starts one on hosts: python3-distributed's dask-scheduler
+    and two dask-worker processes of one thread over TCP on 127.0.0.1, the workers importing the
+    built module from PYTHONPATH. A tiled render through them equals splat.render byte for byte,
+    and each worker makes the scene's objects once for all its tiles (object_cache.hpp)."""
+
+    @classmethod
+    def setUpClass(cls):
+        import socket
+        import subprocess
+        from distributed import Client
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            port = s.getsockname()[1]
+        cls.folder = tempfile.mkdtemp(prefix="splat-cluster-")
+        address = "tcp://127.0.0.1:{}".format(port)
+        # The workers import splat as this process does: from the PYTHONPATH the test runs with.
+        quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=cls.folder, env=dict(os.environ))
+        cls.processes = [subprocess.Popen(["dask-scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                           "--no-dashboard"], **quiet)]
+        for n in range(2):
+            cls.processes.append(subprocess.Popen(
+                ["dask-worker", address, "--nthreads", "1", "--no-dashboard", "--name", "w{}".format(n),
+                 "--local-directory", cls.folder], **quiet))
+        cls.client = Client(address, timeout=60)
+        cls.client.wait_for_workers(2, timeout=60)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        for p in cls.processes:
+            p.terminate()
+        for p in cls.processes:
+            try:
+                p.wait(timeout=30)
+            except Exception:
+                p.kill()
+        shutil.rmtree(cls.folder, ignore_errors=True)
+
+    def test_render_tiled_through_scheduler_and_workers(self):
+        import splat.distributed
+        size = {"camera.width": 384, "camera.height": 256}
+        self.assertEqual(len(self.client.scheduler_info()["workers"]), 2)
+        tiles = []
+        for mapping in ("backward", "forward"):
+            whole = splat.render(scene("bunny-text"), mapping=mapping, set=size)
+            tiled = splat.distributed.render_tiled(scene("bunny-text"), self.client, tile=128, mapping=mapping,
+                                                   set=size, threads=1)
+            self.assertEqual(len(tiled["stats"]["tiles"]), 6)
+            for k in whole:
+                if k != "stats":
+                    self.assertTrue(np.array_equal(tiled[k], whole[k]), (mapping, k))
+            tiles += tiled["stats"]["tiles"]
+        # The bunny's mesh and its texture's pyramid take some 0.1 s to make; a tile that shares a
+        # worker's objects spends a few stat calls. Two workers: at most two of the 12 tiles make them.
+        made = [t["seconds"]["setup"] for t in tiles if t["seconds"]["setup"] > 0.01]
+        self.assertLessEqual(len(made), 2, [t["seconds"]["setup"] for t in tiles])
+        self.assertGreaterEqual(len(made), 1)
+
+
 # Put at the start of a copy of a study's index.html: records script errors and console.error
 # calls from the first moment, and once the page has loaded (every image settled) writes what it
 # found into the DOM, which chromium --dump-dom prints.
