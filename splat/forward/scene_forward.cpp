@@ -167,6 +167,9 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   // dropped squares whose splats reached it (bunny-text at 2048^2, windows of 512).
   SampleOptions sampling = sample_options(scene, filter, options.quiet);
   sampling.window = options.window;
+  sampling.budget = sample_budget(options.window.empty() ? static_cast<uint64_t>(w) * h
+                                                         : static_cast<uint64_t>(options.window.width()) *
+                                                               options.window.height());
   sampling.face_reach = splat_face_reach(filter);
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
   Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's

@@ -16,6 +16,7 @@
 /// finer level has a share there, so a plane receding to the horizon needs a bounded number of
 /// samples instead of one per level-0 texel. render.forward_levels "level0" turns it off.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -57,7 +58,7 @@ struct SampleOptions {
   double lod_footprint = 8;         ///< texels per pixel where the next coarser level starts to share
   double kernel_reach = 8;          ///< a splat's reach in texel sizes on screen (a bound over the kernels)
   double reconstruction_reach = 3;  ///< the kernel's half extent at a unit footprint, texels
-  uint64_t budget = 48'000'000;
+  uint64_t budget = 48'000'000;     ///< samples a render may make (sample_budget)
   /// Surfels: the kernel's unit is the spacing (interpolating kernels), else the radius.
   bool surfel_spacing = true;
   /// The magnified levels' colors (texture_reconstruction.hpp); null: the texel holding the point.
@@ -77,6 +78,14 @@ struct SurfaceSamples {
   std::vector<FaceMap> maps;         ///< one per face of every object, in order
   std::vector<SampleCounts> counts;  ///< per object
 };
+
+/// The samples a render of `pixels` pixels (a window's, or the whole image's) may make: 64 a
+/// pixel, and at least 48M. The level of detail makes a few a covered pixel (docs/forward.md,
+/// "Every scale"), so past that the texture or the UVs ask for more than the screen can show:
+/// `level0` on a receding plane, say, one sample a texel of a 64k^2 texture.
+constexpr uint64_t sample_budget(uint64_t pixels) {
+  return std::max<uint64_t>(48'000'000, 64 * pixels);
+}
 
 /// The samples of every object, in a fixed order (objects, faces, quadtree) for any thread count.
 SurfaceSamples make_surface_samples(const std::vector<SceneObject>& objects, const Camera& camera,

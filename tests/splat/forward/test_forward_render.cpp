@@ -10,6 +10,7 @@
 
 #include "core/measure/metrics.hpp"
 #include "helpers.hpp"
+#include "splat/forward/surface_samples.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -70,6 +71,13 @@ TEST_CASE("a plane of two triangles with UVs over an N x N texture makes exactly
     CHECK(r.stats["samples"] == n * n);
     CHECK(r.stats["objects"][0]["culled"]["back_facing"] == 0);
   }
+}
+
+TEST_CASE("the sample budget is 64 samples a rendered pixel, at least 48M") {
+  CHECK(sample_budget(512 * 512) == 48'000'000);
+  CHECK(sample_budget(1024 * 1024) == 67'108'864);
+  CHECK(sample_budget(uint64_t{8192} * 8192) == uint64_t{64} * 8192 * 8192);  // bunny-text makes 292M
+  CHECK(sample_budget(512 * 512) == sample_budget(0));  // a window's, as small as it is
 }
 
 TEST_CASE("a cube's faces turned away are counted as their samples would be, and not sampled") {
