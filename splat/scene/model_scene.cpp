@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -12,6 +13,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
+#include "mesh/gaussian_cloud.hpp"
 #include "mesh/gltf.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
@@ -26,18 +28,28 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
-// A PLY of no faces (no face element, or one of count 0) is a point cloud.
-bool ply_has_faces(const std::string& path) {
+// What a PLY's header says it holds: faces (a mesh; no face element, or one of count 0, is a
+// point cloud), and whether its vertices carry 3DGS's properties (a Gaussian splat capture).
+struct PlyKind {
+  bool faces = false, gaussians = false;
+};
+PlyKind ply_kind(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
+  PlyKind k;
+  int gaussian_properties = 0;
   for (int n = 0; std::getline(in, line) && n < 100000; ++n) {
     if (line.rfind("end_header", 0) == 0) break;
     std::istringstream words(line);
-    std::string key, name;
+    std::string key, name, third;
+    if (!(words >> key >> name)) continue;
     long long count = 0;
-    if (words >> key >> name >> count && key == "element" && name == "face" && count > 0) return true;
+    if (key == "element" && name == "face" && words >> count && count > 0) k.faces = true;
+    if (key == "property" && words >> third)
+      for (const char* p : {"f_dc_0", "opacity", "scale_0", "rot_0"}) gaussian_properties += third == p;
   }
-  return false;
+  k.gaussians = !k.faces && gaussian_properties == 4;
+  return k;
 }
 
 struct Bounds {
@@ -65,11 +77,119 @@ nlohmann::json framing_camera(const Bounds& b, const std::string& path) {
           {"near", distance / 100}};
 }
 
+// The bounds of the Gaussians that hold the most of the opacity: per axis, from the 1% to the 99%
+// point of the opacity along it, grown by three of their opacity-weighted mean largest standard
+// deviation (a Gaussian's reach). A capture's far floaters (sky, walls behind the cameras) hold
+// little of it, and the bounds of every mean would frame them instead of the scene.
+Bounds opacity_bounds(const GaussianCloud& g) {
+  Bounds b;
+  double reach = 0, weight = 0;
+  for (size_t i = 0; i < g.size(); ++i) reach += g.opacity[i] * g.scale[i].maxCoeff(), weight += g.opacity[i];
+  std::vector<std::pair<float, float>> along(g.size());  // (coordinate, opacity)
+  for (int axis = 0; axis < 3; ++axis) {
+    double total = 0;
+    for (size_t i = 0; i < g.size(); ++i)
+      along[i] = {g.position[i][axis], g.opacity[i]}, total += g.opacity[i];
+    std::sort(along.begin(), along.end());
+    double sum = 0;
+    b.lo[axis] = along.front().first, b.hi[axis] = along.back().first;
+    bool low = false;
+    for (const auto& [x, o] : along) {
+      sum += o;
+      if (!low && sum >= 0.01 * total) b.lo[axis] = x, low = true;
+      if (sum >= 0.99 * total) {
+        b.hi[axis] = x;
+        break;
+      }
+    }
+  }
+  const double grow = weight > 0 ? 3 * reach / weight : 0;
+  b.lo.array() -= grow, b.hi.array() += grow;
+  return b;
+}
+
+// A 3DGS training camera (its output's cameras.json: camera-to-world `rotation` rows and
+// `position` in COLMAP's frame, x right, y down, z forward; `fx`, `fy` in pixels), as splat's
+// camera: the eye, a target along +z, up along -y, fov_y from fy and the height. splat's camera
+// has one focal length and its principal point at the image's centre, as 3DGS renders it.
+nlohmann::json training_camera(const nlohmann::json& cameras, size_t index, const std::string& where,
+                               bool& square) {
+  const nlohmann::json& c = cameras.at(index);
+  auto number = [&](const char* key) {
+    if (!c.contains(key) || !c[key].is_number()) input_error(where, "camera {}: no number '{}'", index, key);
+    return c[key].get<double>();
+  };
+  if (!c.contains("position") || !c["position"].is_array() || c["position"].size() != 3 ||
+      !c.contains("rotation") || !c["rotation"].is_array() || c["rotation"].size() != 3)
+    input_error(where, "camera {}: a 3DGS camera has 'position' [x, y, z] and 'rotation' (3 rows of 3)",
+                index);
+  Vec3 eye;
+  Mat3 r;
+  for (int i = 0; i < 3; ++i) {
+    eye[i] = c["position"][i].get<double>();
+    if (!c["rotation"][i].is_array() || c["rotation"][i].size() != 3)
+      input_error(where, "camera {}: 'rotation' row {} is not 3 numbers", index, i);
+    for (int j = 0; j < 3; ++j) r(i, j) = c["rotation"][i][j].get<double>();
+  }
+  const double fx = number("fx"), fy = number("fy"), width = number("width"), height = number("height");
+  if (!(fy > 0) || !(width >= 1) || !(height >= 1) || !eye.allFinite() || !r.allFinite())
+    input_error(where, "camera {}: not a camera (fy {}, size {} x {})", index, fy, width, height);
+  square = std::abs(fx - fy) <= 0.01 * fy;
+  const Vec3 forward = r.col(2), up = -r.col(1), target = eye + forward;
+  return {{"eye", {eye.x(), eye.y(), eye.z()}},
+          {"target", {target.x(), target.y(), target.z()}},
+          {"up", {up.x(), up.y(), up.z()}},
+          {"fov_y_deg", 2 * std::atan(height / (2 * fy)) * 180 / std::numbers::pi},
+          {"width", static_cast<int>(std::lround(width))},
+          {"height", static_cast<int>(std::lround(height))},
+          {"near", 0.2}};  // 3DGS's rasterizer culls Gaussians nearer than 0.2
+}
+
+// The cameras.json of a capture: beside the file, or two folders up (3DGS's output layout,
+// MODEL/point_cloud/iteration_N/point_cloud.ply beside MODEL/cameras.json); "" if none.
+std::string find_cameras_json(const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+  for (const std::filesystem::path& f :
+       {folder / "cameras.json", folder.parent_path().parent_path() / "cameras.json"})
+    if (std::filesystem::is_regular_file(f)) return f.lexically_normal().string();
+  return "";
+}
+
+// A Gaussian splat capture's scene: its camera 0 where a cameras.json comes with it, else the
+// framing of the bounds holding the most of its opacity.
+nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
+                              const std::function<void(const std::string&)>& note) {
+  const GaussianCloud g = read_gaussians(path);
+  nlohmann::json scene;
+  scene["objects"] = nlohmann::json::array({{{"gaussians", {{"file", name}}}}});
+  const std::string cameras = find_cameras_json(path);
+  if (!cameras.empty()) {
+    std::ifstream in(cameras);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_array() || j.empty())
+      input_error(cameras,
+                  "not 3DGS's cameras.json (a JSON array of cameras with position, rotation, fx, fy)");
+    bool square = true;
+    scene["camera"] = training_camera(j, 0, cameras, square);
+    note(fmt::format("the camera of {} (camera 0{}{})", cameras,
+                     j[0].contains("img_name") && j[0]["img_name"].is_string()
+                         ? ", " + j[0]["img_name"].get<std::string>()
+                         : std::string(),
+                     square ? "" : "; its fx and fy differ by more than 1%, and fy is kept"));
+    return scene;
+  }
+  scene["camera"] = framing_camera(opacity_bounds(g), path);
+  scene["camera"]["width"] = 512, scene["camera"]["height"] = 512;
+  note("no cameras.json beside it or two folders up: framed from the bounds of 98% of its opacity, y up");
+  return scene;
+}
+
 }  // namespace
 
 bool is_model_file(const std::string& path) {
   const std::string e = lower_extension(path);
-  for (const char* m : {".obj", ".ply", ".off", ".stl", ".stla", ".stlb", ".om", ".gltf", ".glb", ".xyz"})
+  for (const char* m :
+       {".obj", ".ply", ".off", ".stl", ".stla", ".stlb", ".om", ".gltf", ".glb", ".xyz", ".splat"})
     if (e == m) return true;
   return false;
 }
@@ -84,7 +204,9 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
   auto note = [&](const std::string& what) {
     if (say) std::cerr << fmt::format("splat: {}: {}\n", path, what);
   };
-  if (e == ".xyz" || (e == ".ply" && !ply_has_faces(path))) {
+  const PlyKind ply = e == ".ply" ? ply_kind(path) : PlyKind{true, false};
+  if (e == ".splat" || ply.gaussians) return gaussian_scene(path, name, note);
+  if (e == ".xyz" || !ply.faces) {
     // A cloud: its surfels are splatted, by forward mapping only.
     for (const Vec3& p : read_point_cloud(path).position) bounds.add(p);
     object = {{"points", {{"file", name}}}};

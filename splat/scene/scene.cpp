@@ -352,7 +352,16 @@ std::string read_text(const std::string& path) {
 // A scene file's JSON, or the scene that frames a model file (model_scene.hpp).
 nlohmann::json scene_json_of_file(const std::string& path, bool say) {
   if (is_model_file(path)) return model_scene_json(path, say);
-  return parse_json_text(read_text(path), path);
+  const std::string text = read_text(path);
+  // A scene is JSON whatever its name; a file of another kind is not told "malformed JSON".
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (ext != ".json" && (first == std::string::npos || text[first] != '{'))
+    input_error(path,
+                "neither a scene (JSON) nor a model splat reads: OBJ, PLY, OFF, STL, OM, glTF 2.0 (.gltf, "
+                ".glb), XYZ points, Gaussian splats (3DGS .ply, .splat)");
+  return parse_json_text(text, path);
 }
 
 SceneDocument parse_scene_document(const std::string& text, const std::string& path,

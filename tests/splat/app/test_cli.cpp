@@ -11,6 +11,7 @@
 
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
+#include "mesh/gaussian_cloud.hpp"
 #include "mesh/point_cloud.hpp"
 
 using namespace splat;
@@ -301,6 +302,74 @@ TEST_CASE("a model file alone on the command line: render, scene, reference and 
   CHECK(fs::exists(d + "/study/summary.json"));
   // Not a model: a scene subcommand's refusal.
   CHECK(test::run_tool("scene " + d + "/a.png -o " + d + "/x.json").exit_code == 2);
+  // Neither a scene nor a model: the formats splat reads, not "malformed JSON".
+  std::ofstream(d + "/horse.3ds") << "MM\x01\x02 not JSON";
+  const test::RunResult other = test::run_tool("render " + d + "/horse.3ds -o " + d + "/h.png");
+  CHECK(other.exit_code == 1);
+  CHECK(count_lines(other.err) == 1);
+  CHECK(other.err.find("horse.3ds: neither a scene (JSON) nor a model splat reads: OBJ, PLY") !=
+        std::string::npos);
+  CHECK(!fs::exists(d + "/h.png"));
+}
+
+TEST_CASE(
+    "a Gaussian splat capture alone on the command line: framed, or seen from its cameras.json's camera 0") {
+  // 3DGS's output layout: MODEL/point_cloud/iteration_30000/point_cloud.ply beside MODEL/cameras.json.
+  const std::string d = test::temp_folder("cli-capture");
+  const std::string ply = d + "/model/point_cloud/iteration_30000/point_cloud.ply";
+  fs::create_directories(fs::path(ply).parent_path());
+  // Camera 0 at (1, 2, -3) looking at the origin, COLMAP's axes (x right, y down, z forward) as
+  // the columns of its camera-to-world rotation; one small white Gaussian at camera coordinates
+  // (0.5, 0.3, 4), which a pinhole of fx = fy = 180 puts at pixel (180 0.5 / 4 + 100,
+  // 180 0.3 / 4 + 75) = (122.5, 88.5) of a 200 x 150 image: pixel (122, 88)'s centre.
+  const Vec3 eye(1, 2, -3), z = -eye.normalized(), x = Vec3(0, 1, 0).cross(z).normalized(), y = z.cross(x);
+  GaussianCloud g;
+  const Vec3 p = eye + 4 * z + 0.5 * x + 0.3 * y;
+  g.position = {p.cast<float>()};
+  g.scale = {Vec3f(0.01f, 0.01f, 0.01f)};
+  g.rotation = {Eigen::Vector4f(1, 0, 0, 0)};
+  g.opacity = {0.99f};
+  g.sh = {1.7725f, 1.7725f, 1.7725f};  // (1 - 0.5) / Y00: white
+  write_gaussians_ply(ply, g);
+  // Framed without cameras: the capture is in view.
+  const test::RunResult framed = test::run_tool("render " + ply + " -o " + d + "/framed.png");
+  REQUIRE_MESSAGE(framed.exit_code == 0, framed.err);
+  CHECK(framed.err.find("no cameras.json beside it or two folders up") != std::string::npos);
+  nlohmann::json camera0 = {
+      {"id", 0},
+      {"img_name", "00000"},
+      {"width", 200},
+      {"height", 150},
+      {"position", {eye.x(), eye.y(), eye.z()}},
+      {"rotation", {{x.x(), y.x(), z.x()}, {x.y(), y.y(), z.y()}, {x.z(), y.z(), z.z()}}},
+      {"fx", 180.0},
+      {"fy", 180.0}};
+  std::ofstream(d + "/model/cameras.json") << nlohmann::json::array({camera0}).dump();
+  const test::RunResult seen = test::run_tool("render " + ply + " -o " + d + "/seen.png");
+  REQUIRE_MESSAGE(seen.exit_code == 0, seen.err);
+  CHECK(seen.err.find("(camera 0, 00000)") != std::string::npos);
+  const Image img = read_image(d + "/seen.png", ColorSpace::linear).image;
+  REQUIRE(img.width() == 200);
+  REQUIRE(img.height() == 150);
+  int bx = -1, by = -1;
+  float best = -1;
+  for (int py = 0; py < 150; ++py)
+    for (int px = 0; px < 200; ++px)
+      if (img.at(px, py).r > best) best = img.at(px, py).r, bx = px, by = py;
+  CHECK(best > 0.5f);
+  CHECK(bx == 122);
+  CHECK(by == 88);
+  // The scene it makes names the file beside it and camera 0's values.
+  REQUIRE(test::run_tool("scene " + ply + " -o " + d + "/capture.json").exit_code == 0);
+  const nlohmann::json s = nlohmann::json::parse(test::read_file(d + "/capture.json"));
+  CHECK(s["camera"]["near"] == 0.2);
+  CHECK(s["camera"]["fov_y_deg"].get<double>() == doctest::Approx(2 * std::atan(75.0 / 180) * 180 / M_PI));
+  // A cameras.json that is not 3DGS's is refused by name.
+  std::ofstream(d + "/model/cameras.json") << R"([{"id": 0, "fx": 180}])";
+  const test::RunResult bad = test::run_tool("render " + ply + " -o " + d + "/bad.png");
+  CHECK(bad.exit_code == 1);
+  CHECK(bad.err.find("cameras.json: camera 0: a 3DGS camera has 'position'") != std::string::npos);
+  CHECK(!fs::exists(d + "/bad.png"));
 }
 
 TEST_SUITE_END();
