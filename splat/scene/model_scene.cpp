@@ -13,6 +13,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
+#include "mesh/capture_cameras.hpp"
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/gltf.hpp"
 #include "mesh/load.hpp"
@@ -108,53 +109,6 @@ Bounds opacity_bounds(const GaussianCloud& g) {
   return b;
 }
 
-// A 3DGS training camera (its output's cameras.json: camera-to-world `rotation` rows and
-// `position` in COLMAP's frame, x right, y down, z forward; `fx`, `fy` in pixels), as splat's
-// camera: the eye, a target along +z, up along -y, fov_y from fy and the height. splat's camera
-// has one focal length and its principal point at the image's centre, as 3DGS renders it.
-nlohmann::json training_camera(const nlohmann::json& cameras, size_t index, const std::string& where,
-                               bool& square) {
-  const nlohmann::json& c = cameras.at(index);
-  auto number = [&](const char* key) {
-    if (!c.contains(key) || !c[key].is_number()) input_error(where, "camera {}: no number '{}'", index, key);
-    return c[key].get<double>();
-  };
-  if (!c.contains("position") || !c["position"].is_array() || c["position"].size() != 3 ||
-      !c.contains("rotation") || !c["rotation"].is_array() || c["rotation"].size() != 3)
-    input_error(where, "camera {}: a 3DGS camera has 'position' [x, y, z] and 'rotation' (3 rows of 3)",
-                index);
-  Vec3 eye;
-  Mat3 r;
-  for (int i = 0; i < 3; ++i) {
-    eye[i] = c["position"][i].get<double>();
-    if (!c["rotation"][i].is_array() || c["rotation"][i].size() != 3)
-      input_error(where, "camera {}: 'rotation' row {} is not 3 numbers", index, i);
-    for (int j = 0; j < 3; ++j) r(i, j) = c["rotation"][i][j].get<double>();
-  }
-  const double fx = number("fx"), fy = number("fy"), width = number("width"), height = number("height");
-  if (!(fy > 0) || !(width >= 1) || !(height >= 1) || !eye.allFinite() || !r.allFinite())
-    input_error(where, "camera {}: not a camera (fy {}, size {} x {})", index, fy, width, height);
-  square = std::abs(fx - fy) <= 0.01 * fy;
-  const Vec3 forward = r.col(2), up = -r.col(1), target = eye + forward;
-  return {{"eye", {eye.x(), eye.y(), eye.z()}},
-          {"target", {target.x(), target.y(), target.z()}},
-          {"up", {up.x(), up.y(), up.z()}},
-          {"fov_y_deg", 2 * std::atan(height / (2 * fy)) * 180 / std::numbers::pi},
-          {"width", static_cast<int>(std::lround(width))},
-          {"height", static_cast<int>(std::lround(height))},
-          {"near", 0.2}};  // 3DGS's rasterizer culls Gaussians nearer than 0.2
-}
-
-// The cameras.json of a capture: beside the file, or two folders up (3DGS's output layout,
-// MODEL/point_cloud/iteration_N/point_cloud.ply beside MODEL/cameras.json); "" if none.
-std::string find_cameras_json(const std::string& path) {
-  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
-  for (const std::filesystem::path& f :
-       {folder / "cameras.json", folder.parent_path().parent_path() / "cameras.json"})
-    if (std::filesystem::is_regular_file(f)) return f.lexically_normal().string();
-  return "";
-}
-
 // A Gaussian splat capture's scene: its camera 0 where a cameras.json comes with it, else the
 // framing of the bounds holding the most of its opacity.
 nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
@@ -164,18 +118,15 @@ nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
   scene["objects"] = nlohmann::json::array({{{"gaussians", {{"file", name}}}}});
   const std::string cameras = find_cameras_json(path);
   if (!cameras.empty()) {
-    std::ifstream in(cameras);
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (!j.is_array() || j.empty())
-      input_error(cameras,
-                  "not 3DGS's cameras.json (a JSON array of cameras with position, rotation, fx, fy)");
-    bool square = true;
-    scene["camera"] = training_camera(j, 0, cameras, square);
-    note(fmt::format("the camera of {} (camera 0{}{})", cameras,
-                     j[0].contains("img_name") && j[0]["img_name"].is_string()
-                         ? ", " + j[0]["img_name"].get<std::string>()
-                         : std::string(),
-                     square ? "" : "; its fx and fy differ by more than 1%, and fy is kept"));
+    const CaptureCamera c = read_capture_camera(cameras, 0);
+    // Named relative to the model's folder, as the object is: `--set camera.index=N` renders
+    // another training view.
+    const std::string from =
+        std::filesystem::relative(cameras, std::filesystem::absolute(path).parent_path()).string();
+    scene["camera"] = {{"from", from}, {"index", 0}};
+    note(fmt::format("camera 0 of {} ({} cameras{}{}; --set camera.index=N for another)", cameras, c.count,
+                     c.name.empty() ? "" : ", " + c.name,
+                     c.square ? "" : "; its fx and fy differ by more than 1%, and fy is kept"));
     return scene;
   }
   scene["camera"] = framing_camera(opacity_bounds(g), path);

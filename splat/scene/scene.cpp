@@ -8,6 +8,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
+#include "mesh/capture_cameras.hpp"
 #include "mesh/gltf.hpp"
 #include "splat/scene/json_reader.hpp"
 #include "splat/scene/model_scene.hpp"
@@ -222,13 +223,23 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     CameraSpec& cam = s.camera;
     double aspect = 0;  // a glTF camera's width / height
     if (c.has("from")) {
-      // A glTF file's camera node (its index in the default scene's node order), which the other
-      // keys given beside it override; its aspect ratio, if it has one, sets the width.
+      // A glTF file's camera node (its index in the default scene's node order), or a 3DGS
+      // capture's training camera (cameras.json: by index, or by img_name as "name"), which the
+      // other keys given beside it override; a glTF camera's aspect ratio, if it has one, sets
+      // the width, a capture camera's own size is its image's.
       const std::string from = resolve(c.text("from", ""), file);
-      if (!is_gltf_file(from)) input_error(c.where("from"), "a glTF 2.0 file (.gltf, .glb) with a camera");
-      const GltfCamera g = load_gltf_camera(from, c.integer("index", 0, 0, 1 << 20));
-      cam.eye = g.eye, cam.target = g.target, cam.up = g.up, cam.fov_y_deg = g.fov_y_deg, cam.near = g.near;
-      aspect = g.aspect;
+      std::string ext = fs::path(from).extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      const int index = c.integer("index", 0, 0, 1 << 20);
+      if (ext == ".json") {
+        cam = read_capture_camera(from, index, c.text("name", "")).spec;
+      } else {
+        if (!is_gltf_file(from))
+          input_error(c.where("from"), "a glTF 2.0 file (.gltf, .glb) with a camera, or a 3DGS cameras.json");
+        const GltfCamera g = load_gltf_camera(from, index);
+        cam.eye = g.eye, cam.target = g.target, cam.up = g.up, cam.fov_y_deg = g.fov_y_deg, cam.near = g.near;
+        aspect = g.aspect;
+      }
     }
     cam.eye = c.vec3("eye", cam.eye);
     cam.target = c.vec3("target", cam.target);

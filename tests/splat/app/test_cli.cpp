@@ -13,6 +13,7 @@
 #include "helpers.hpp"
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/point_cloud.hpp"
+#include "splat/scene/scene.hpp"
 
 using namespace splat;
 namespace fs = std::filesystem;
@@ -347,7 +348,8 @@ TEST_CASE(
   std::ofstream(d + "/model/cameras.json") << nlohmann::json::array({camera0}).dump();
   const test::RunResult seen = test::run_tool("render " + ply + " -o " + d + "/seen.png");
   REQUIRE_MESSAGE(seen.exit_code == 0, seen.err);
-  CHECK(seen.err.find("(camera 0, 00000)") != std::string::npos);
+  CHECK(seen.err.find("camera 0 of ") != std::string::npos);
+  CHECK(seen.err.find("(1 cameras, 00000; --set camera.index=N for another)") != std::string::npos);
   const Image img = read_image(d + "/seen.png", ColorSpace::linear).image;
   REQUIRE(img.width() == 200);
   REQUIRE(img.height() == 150);
@@ -359,11 +361,31 @@ TEST_CASE(
   CHECK(best > 0.5f);
   CHECK(bx == 122);
   CHECK(by == 88);
-  // The scene it makes names the file beside it and camera 0's values.
+  // The scene it makes, written elsewhere, names both files from there and renders the same.
   REQUIRE(test::run_tool("scene " + ply + " -o " + d + "/capture.json").exit_code == 0);
   const nlohmann::json s = nlohmann::json::parse(test::read_file(d + "/capture.json"));
-  CHECK(s["camera"]["near"] == 0.2);
-  CHECK(s["camera"]["fov_y_deg"].get<double>() == doctest::Approx(2 * std::atan(75.0 / 180) * 180 / M_PI));
+  CHECK(s["camera"] == nlohmann::json{{"from", "model/cameras.json"}, {"index", 0}});
+  CHECK(s["objects"][0]["gaussians"]["file"] == "model/point_cloud/iteration_30000/point_cloud.ply");
+  REQUIRE(test::run_tool("render " + d + "/capture.json -o " + d + "/scene.png").exit_code == 0);
+  const Image again = read_image(d + "/scene.png", ColorSpace::linear).image;
+  CHECK(std::memcmp(again.data(), img.data(), img.pixel_count() * sizeof(Rgba)) == 0);
+  const CameraSpec spec = load_scene(d + "/capture.json").camera;
+  CHECK(spec.near == 0.2);
+  CHECK(spec.fov_y_deg == doctest::Approx(2 * std::atan(75.0 / 180) * 180 / M_PI));
+  // Another training view by its index or its image's name; one that does not exist is refused.
+  camera0["img_name"] = "00001";
+  camera0["position"] = {eye.x(), eye.y(), eye.z() - 1};
+  nlohmann::json two = nlohmann::json::array({camera0, camera0});
+  two[0]["img_name"] = "00000";
+  two[0]["position"] = {eye.x(), eye.y(), eye.z()};
+  std::ofstream(d + "/model/cameras.json") << two.dump();
+  CHECK(load_scene(d + "/capture.json", {"camera.index=1"}).camera.eye.z() == doctest::Approx(eye.z() - 1));
+  CHECK(load_scene(d + "/capture.json", {"camera.name=\"00001\"", "camera.index=0"}).camera.eye.z() ==
+        doctest::Approx(eye.z() - 1));
+  const test::RunResult missing =
+      test::run_tool("render " + d + "/capture.json --set camera.index=5 -o " + d + "/m.png");
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.err.find("cameras.json: camera 5 does not exist (2 cameras)") != std::string::npos);
   // A cameras.json that is not 3DGS's is refused by name.
   std::ofstream(d + "/model/cameras.json") << R"([{"id": 0, "fx": 180}])";
   const test::RunResult bad = test::run_tool("render " + ply + " -o " + d + "/bad.png");
