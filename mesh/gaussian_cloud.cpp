@@ -25,6 +25,7 @@ struct GaussianLayout {
   int position[3], dc[3], opacity, scale[3], rotation[4];
   std::vector<int> rest;  ///< f_rest_0 .. f_rest_(n - 1)
   int degree = 0;
+  int filter_3d = -1;  ///< Mip-Splatting's filter_3D, -1: none
 };
 
 GaussianLayout gaussian_layout(const std::string& path, const std::vector<PlyProperty>& properties) {
@@ -52,6 +53,7 @@ GaussianLayout gaussian_layout(const std::string& path, const std::vector<PlyPro
     input_error(path, "{} f_rest properties: 0, 9, 24 or 45 (degree 0 to 3) are the counts of 3DGS files",
                 l.rest.size());
   l.degree = d->second;
+  if (column.count("filter_3D")) l.filter_3d = column["filter_3D"];
   return l;
 }
 
@@ -105,6 +107,14 @@ GaussianCloud read_gaussian_ply(const std::string& path, GaussianReport& report)
         if (!std::isfinite(v[l.opacity])) input_error(where, "an opacity logit that is not finite");
         add_gaussian(c, where, Vec3(v[l.position[0]], v[l.position[1]], v[l.position[2]]), scale, q,
                      sigmoid(v[l.opacity]), sh);
+        if (l.filter_3d >= 0) {
+          const float f3d = static_cast<float>(v[l.filter_3d]);
+          if (!(std::isfinite(f3d) && f3d >= 0))
+            input_error(where,
+                        "filter_3D is {}: Mip-Splatting's 3D filter is a standard deviation, at least 0",
+                        v[l.filter_3d]);
+          c.filter_3d.push_back(f3d);
+        }
       });
   return c;
 }

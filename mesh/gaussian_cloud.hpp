@@ -33,6 +33,9 @@ struct GaussianCloud {
   /// (degree + 1)^2 coefficients a channel, Gaussian by Gaussian, coefficient by coefficient,
   /// then R, G, B: sh[(i K + k) 3 + c]; k = 0 is f_dc.
   std::vector<float> sh;
+  /// Mip-Splatting's 3D filter, a standard deviation a Gaussian (its PLY's `filter_3D`); empty
+  /// where the file has none. Applied by the `mip` filter (splat/gaussians/gaussian_filter.hpp).
+  std::vector<float> filter_3d;
   size_t size() const { return position.size(); }
   int coefficients() const { return (sh_degree + 1) * (sh_degree + 1); }
 };

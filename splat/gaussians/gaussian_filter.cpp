@@ -12,12 +12,13 @@ ParamInfo variance_param(double v) {
 
 // A dilation of `default_variance`, compensated or not.
 RegistryEntry<GaussianFilter> dilation(const char* name, const char* help, double default_variance,
-                                       bool compensate) {
-  return {name, help, {variance_param(default_variance)}, [name, compensate](const Params& p) {
+                                       bool compensate, bool filter_3d = false) {
+  return {name, help, {variance_param(default_variance)}, [name, compensate, filter_3d](const Params& p) {
             auto f = std::make_unique<GaussianFilter>();
             f->kind = GaussianFilterKind::dilate;
             f->variance = p.number_in("variance", 0, 100);
             f->compensate = compensate;
+            f->filter_3d = filter_3d;
             f->spec = fmt::format("{}:variance={}", name, f->variance);
             return f;
           }};
@@ -28,7 +29,11 @@ std::vector<RegistryEntry<GaussianFilter>> entries() {
   e.push_back(dilation("dilate", "3DGS: S' + v I, opacity unchanged", 0.3, false));
   e.push_back(dilation(
       "compensated", "gsplat antialiased: S' + v I, opacity times sqrt(det S' / det(S' + v I))", 0.3, true));
-  e.push_back(dilation("mip", "Mip-Splatting's 2D filter: S' + v I, compensated", 0.1, true));
+  e.push_back(
+      dilation("mip",
+               "Mip-Splatting: its 2D filter, S' + v I, compensated; its 3D filter where a file has one "
+               "(filter_3D)",
+               0.1, true, true));
   e.push_back({"ewa", "Zwicker et al.'s EWA: a unit-variance low-pass, compensated", {}, [](const Params&) {
                  return std::make_unique<GaussianFilter>(
                      GaussianFilter{GaussianFilterKind::dilate, 1.0, true, "ewa"});

@@ -4,7 +4,8 @@
 ///   dilate:variance=0.3       3DGS's rasterizer: S' + v I, the opacity left alone (the default)
 ///   compensated:variance=0.3  gsplat's `antialiased`: S' + v I, the opacity times
 ///                             sqrt(det S' / det(S' + v I)), so a splat keeps its mass
-///   mip:variance=0.1          Mip-Splatting's 2D filter (its compensation included)
+///   mip:variance=0.1          Mip-Splatting's 2D filter (its compensation included), and its 3D
+///                             filter where a file has one (filter_3D)
 ///   ewa                       Zwicker et al.'s EWA: a unit-variance low-pass, compensated
 ///   analytic                  Analytic-Splatting: each Gaussian integrated over the pixel's square
 ///                             in the frame of its principal axes (exact erf, not the paper's
@@ -34,6 +35,9 @@ struct GaussianFilter {
   double variance = 0.3;    ///< px^2: the dilation, or the pixel's preimage's variance (jacobian)
   bool compensate = false;  ///< scale the opacity by the square root of the determinants' ratio
   std::string spec;         ///< as it describes itself: "dilate:variance=0.3"
+  /// Mip-Splatting's 3D filter where a file has one (`filter_3D`, GaussianCloud::filter_3d): each
+  /// Gaussian's variances grown by its filter's square, its opacity times sqrt(det S / det S+)
+  bool filter_3d = false;
 };
 
 const Registry<GaussianFilter>& gaussian_filter_registry();

@@ -115,8 +115,17 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
         continue;
       }
       const Mat3 r = rt * quaternion_matrix(g.rotation[i]);
-      const Vec3 s = g.scale[i].cast<double>() * std::abs(o.scale);
-      const Mat3 cov3 = r * s.cwiseAbs2().asDiagonal() * r.transpose();
+      Vec3 s2 = (g.scale[i].cast<double>() * std::abs(o.scale)).cwiseAbs2();
+      double opacity = g.opacity[i];
+      if (filter.filter_3d && !g.filter_3d.empty()) {
+        // Mip-Splatting's 3D filter (its get_scaling_with_3D_filter, get_opacity_with_3D_filter):
+        // the variances grown by the filter's, the opacity by sqrt(det S / det S+) to keep the mass.
+        const double f3d = g.filter_3d[i] * std::abs(o.scale);
+        const Vec3 grown = s2.array() + f3d * f3d;
+        opacity *= std::sqrt(s2.prod() / grown.prod());
+        s2 = grown;
+      }
+      const Mat3 cov3 = r * s2.asDiagonal() * r.transpose();
       const double tx = std::clamp(t.x() / d, -lim_x, lim_x) * d,
                    ty = std::clamp(t.y() / d, -lim_y, lim_y) * d;
       Eigen::Matrix<double, 2, 3> j;
@@ -126,7 +135,7 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
       q.mean = Vec2(cx + f * t.x() / d, cy - f * t.y() / d);
       q.depth = d;
       q.cov = jw * cov3 * jw.transpose();
-      q.opacity = g.opacity[i];
+      q.opacity = opacity;
       double reach = 0;
       if (filter.kind == GaussianFilterKind::analytic) {
         const Eigen::SelfAdjointEigenSolver<Mat2> e(q.cov);
