@@ -24,17 +24,25 @@ Camera::Camera(const CameraSpec& spec, const std::string& where) : m_spec(spec) 
   m_rotation.row(0) = r;
   m_rotation.row(1) = u;
   m_rotation.row(2) = back;
-  m_focal = 0.5 * spec.height / std::tan(0.5 * spec.fov_y_deg * M_PI / 180);
-  const double cx = 0.5 * spec.width, cy = 0.5 * spec.height;
-  // (x d, y d, d) with d = -Z: f X + cx d, -f Y + cy d, d.
-  m_k << m_focal, 0, -cx, 0, -m_focal, -cy, 0, 0, -1;
+  for (const double f : {spec.fx, spec.fy})
+    if (!(f >= 0) || !std::isfinite(f)) input_error(where, "camera fx and fy must be positive pixels");
+  for (const double c : {spec.cx, spec.cy})
+    if (std::isinf(c)) input_error(where, "camera cx and cy must be finite pixels");
+  m_focal = spec.fy > 0   ? spec.fy
+            : spec.fx > 0 ? spec.fx
+                          : 0.5 * spec.height / std::tan(0.5 * spec.fov_y_deg * M_PI / 180);
+  m_focal_x = spec.fx > 0 ? spec.fx : m_focal;
+  const double cx = std::isnan(spec.cx) ? 0.5 * spec.width : spec.cx,
+               cy = std::isnan(spec.cy) ? 0.5 * spec.height : spec.cy;
+  // (x d, y d, d) with d = -Z: fx X + cx d, -fy Y + cy d, d.
+  m_k << m_focal_x, 0, -cx, 0, -m_focal, -cy, 0, 0, -1;
 }
 
 Eigen::Matrix<double, 2, 3> Camera::projection_jacobian_at(const Vec3& p) const {
   const double d = -p.z();
   // x = cx + f X / d, y = cy - f Y / d, d = -Z: derivatives in camera space, then by rotation.
   Eigen::Matrix<double, 2, 3> j;
-  j << m_focal / d, 0, m_focal * p.x() / (d * d), 0, -m_focal / d, -m_focal * p.y() / (d * d);
+  j << m_focal_x / d, 0, m_focal_x * p.x() / (d * d), 0, -m_focal / d, -m_focal * p.y() / (d * d);
   return j * m_rotation;
 }
 

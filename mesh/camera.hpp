@@ -4,6 +4,7 @@
 /// f = (height / 2) / tan(fov_y / 2) and (cx, cy) the image center. In homogeneous form
 /// (x d, y d, d) = K P for camera-space P, with K below, so a plane maps by a homography.
 
+#include <limits>
 #include <string>
 
 #include "core/geometry/linalg.hpp"
@@ -16,6 +17,12 @@ struct CameraSpec {
   double fov_y_deg = 40;
   int width = 512, height = 512;
   double near = 0.01;
+  /// Intrinsics in pixels (a capture's, a calibration's): the focal lengths along x and y (0:
+  /// from fov_y_deg and the height; one given, the other the same) and the principal point,
+  /// pixel-edge coordinates from the top left (NaN: the image's centre). x = cx + fx X / d,
+  /// y = cy - fy Y / d.
+  double fx = 0, fy = 0;
+  double cx = std::numeric_limits<double>::quiet_NaN(), cy = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Camera {
@@ -27,7 +34,12 @@ class Camera {
   const CameraSpec& spec() const { return m_spec; }
   int width() const { return m_spec.width; }
   int height() const { return m_spec.height; }
+  /// The focal length along y (pixels), and along x.
   double focal() const { return m_focal; }
+  double focal_x() const { return m_focal_x; }
+  /// The principal point (pixel-edge coordinates).
+  double cx() const { return -m_k(0, 2); }
+  double cy() const { return -m_k(1, 2); }
 
   Vec3 to_camera(const Vec3& world) const { return m_rotation * (world - m_spec.eye); }
   /// Homogeneous screen coordinates (x d, y d, d) of a camera-space point.
@@ -54,7 +66,7 @@ class Camera {
   CameraSpec m_spec;
   Mat3 m_rotation;  ///< world -> camera
   Mat3 m_k;
-  double m_focal;
+  double m_focal, m_focal_x;
 };
 
 }  // namespace splat

@@ -58,12 +58,12 @@ CaptureCamera read_capture_camera(const std::string& path, int index, const std:
   CaptureCamera out;
   out.count = cameras.size();
   out.name = c.value("img_name", "");
-  out.square = std::abs(fx - fy) <= 0.01 * fy;
   CameraSpec& s = out.spec;
   s.eye = eye;
   s.target = eye + r.col(2);  // COLMAP's z forward
   s.up = -r.col(1);           // its y down
   s.fov_y_deg = 2 * std::atan(height / (2 * fy)) * 180 / std::numbers::pi;
+  s.fx = fx, s.fy = fy;  // the principal point at the image's centre, as 3DGS projects
   s.width = static_cast<int>(std::lround(width)), s.height = static_cast<int>(std::lround(height));
   s.near = 0.2;  // 3DGS's rasterizer culls Gaussians nearer than 0.2
   return out;

@@ -11,10 +11,9 @@
 namespace splat {
 
 struct CaptureCamera {
-  CameraSpec spec;     ///< eye, a target along +z, up along -y, fov_y from fy, the size, near 0.2
-  std::string name;    ///< img_name, "" if none
-  bool square = true;  ///< fx within 1% of fy: splat's camera has one focal length (fy's)
-  size_t count = 0;    ///< cameras in the file
+  CameraSpec spec;   ///< eye, a target along +z, up along -y, fx and fy (fov_y from fy), the size, near 0.2
+  std::string name;  ///< img_name, "" if none
+  size_t count = 0;  ///< cameras in the file
 };
 
 /// Camera `index` of the file, or the one whose img_name is `name` where that is not empty. An

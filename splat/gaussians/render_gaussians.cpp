@@ -98,8 +98,10 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
                         linear_to_srgb(static_cast<float>(scene.background.z())));
   Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, background};
   const Camera& cam = p.camera;
-  const double f = cam.focal(), cx = 0.5 * cam.width(), cy = 0.5 * cam.height();
-  const double lim_x = 1.3 * cx / f, lim_y = 1.3 * cy / f;
+  // fx, fy and the principal point (x = cx + fx X / d, y = cy - fy Y / d); the clamp of J is 3DGS's,
+  // 1.3 times the tangent of the half field of view along each axis.
+  const double fx = cam.focal_x(), fy = cam.focal(), cx = cam.cx(), cy = cam.cy();
+  const double lim_x = 1.3 * 0.5 * cam.width() / fx, lim_y = 1.3 * 0.5 * cam.height() / fy;
   for (const ObjectDesc& o : scene.objects) {
     const GaussianCloud g = read_gaussians(o.gaussians.file);
     p.read += g.size();
@@ -129,10 +131,10 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
       const double tx = std::clamp(t.x() / d, -lim_x, lim_x) * d,
                    ty = std::clamp(t.y() / d, -lim_y, lim_y) * d;
       Eigen::Matrix<double, 2, 3> j;
-      j << f / d, 0, f * tx / (d * d), 0, -f / d, -f * ty / (d * d);
+      j << fx / d, 0, fx * tx / (d * d), 0, -fy / d, -fy * ty / (d * d);
       const Eigen::Matrix<double, 2, 3> jw = j * cam.rotation();
       Projected q;
-      q.mean = Vec2(cx + f * t.x() / d, cy - f * t.y() / d);
+      q.mean = Vec2(cx + fx * t.x() / d, cy - fy * t.y() / d);
       q.depth = d;
       q.cov = jw * cov3 * jw.transpose();
       q.opacity = opacity;
@@ -200,8 +202,7 @@ double response(const Prepared& p, const Projected& g, const Vec2& x) {
     case GaussianFilterKind::jacobian: {
       // The pixel's ray, exactly: from the eye through x, in the world.
       const Camera& cam = p.camera;
-      const double f = cam.focal();
-      const Vec3 ray_cam((x.x() - 0.5 * cam.width()) / f, -(x.y() - 0.5 * cam.height()) / f, -1);
+      const Vec3 ray_cam((x.x() - cam.cx()) / cam.focal_x(), -(x.y() - cam.cy()) / cam.focal(), -1);
       const Vec3 r = (cam.rotation().transpose() * ray_cam).normalized();
       const Vec3 eye = cam.spec().eye;
       const Vec3 to_mean = g.world_mean - eye;

@@ -124,9 +124,8 @@ nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
     const std::string from =
         std::filesystem::relative(cameras, std::filesystem::absolute(path).parent_path()).string();
     scene["camera"] = {{"from", from}, {"index", 0}};
-    note(fmt::format("camera 0 of {} ({} cameras{}{}; --set camera.index=N for another)", cameras, c.count,
-                     c.name.empty() ? "" : ", " + c.name,
-                     c.square ? "" : "; its fx and fy differ by more than 1%, and fy is kept"));
+    note(fmt::format("camera 0 of {} ({} cameras{}; --set camera.index=N for another)", cameras, c.count,
+                     c.name.empty() ? "" : ", " + c.name));
     return scene;
   }
   scene["camera"] = framing_camera(opacity_bounds(g), path);

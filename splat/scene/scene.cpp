@@ -221,7 +221,8 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     JsonReader c = root.child("camera");
     root.mark("camera");
     CameraSpec& cam = s.camera;
-    double aspect = 0;  // a glTF camera's width / height
+    double aspect = 0;                // a glTF camera's width / height
+    Eigen::Vector2d from_size(1, 1);  // a capture camera's own image size
     if (c.has("from")) {
       // A glTF file's camera node (its index in the default scene's node order), or a 3DGS
       // capture's training camera (cameras.json: by index, or by img_name as "name"), which the
@@ -233,6 +234,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
       const int index = c.integer("index", 0, 0, 1 << 20);
       if (ext == ".json") {
         cam = read_capture_camera(from, index, c.text("name", "")).spec;
+        from_size = {cam.width, cam.height};
       } else {
         if (!is_gltf_file(from))
           input_error(c.where("from"), "a glTF 2.0 file (.gltf, .glb) with a camera, or a 3DGS cameras.json");
@@ -250,6 +252,14 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     if (aspect > 0 && !c.has("width"))
       cam.width = std::clamp(static_cast<int>(std::lround(cam.height * aspect)), 1, 16384);
     cam.near = c.number("near", cam.near);
+    // A capture camera's focal lengths are its image's: at another size given here they scale with
+    // it (the same view, more or fewer pixels), and a fov_y_deg given here replaces them.
+    if (c.has("fov_y_deg")) cam.fx = cam.fy = 0;
+    if (cam.fx > 0) cam.fx *= static_cast<double>(cam.width) / from_size.x();
+    if (cam.fy > 0) cam.fy *= static_cast<double>(cam.height) / from_size.y();
+    // Intrinsics in pixels (CameraSpec): each overrides what fov_y_deg and the image's centre give.
+    cam.fx = c.number("fx", cam.fx), cam.fy = c.number("fy", cam.fy);
+    cam.cx = c.has("cx") ? c.number("cx", 0) : cam.cx, cam.cy = c.has("cy") ? c.number("cy", 0) : cam.cy;
     c.finish();
     Camera(cam, c.where());  // validates
   }

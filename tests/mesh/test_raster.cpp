@@ -175,6 +175,46 @@ TEST_CASE("a plane rendered backward equals splat warp of its texture by the equ
   }
 }
 
+TEST_CASE(
+    "camera intrinsics: a principal point moved by whole pixels moves the image, fx and fy scale it apart") {
+  // Backward mapping is per pixel through the depth pass's exact maps: moving cx by 8 px moves
+  // every pixel's values by 8 px, bit for bit (the vertices' screen positions move by a whole
+  // number, the fixed-point edge tests alike).
+  const std::string base = std::string(SPLAT_SOURCE_DIR) + "/scenes/torus-checker.json";
+  const std::vector<std::string> small = {"camera.width=96", "camera.height=72"};
+  SceneRenderOptions o;
+  o.quiet = true;
+  const SceneRender a = render_scene(load_scene(base, small), Mapping::backward, o);
+  std::vector<std::string> moved = small;
+  moved.push_back("camera.cx=56");
+  moved.push_back("camera.cy=30");
+  const SceneRender b = render_scene(load_scene(base, moved), Mapping::backward, o);
+  size_t differ = 0, covered = 0;
+  for (int y = 0; y < 66; ++y)
+    for (int x = 0; x < 88; ++x) {
+      covered += std::isfinite(a.depth[static_cast<size_t>(y + 6) * 96 + x]);
+      for (int c = 0; c < 4; ++c) differ += a.color.at(x, y + 6)[c] != b.color.at(x + 8, y)[c];
+    }
+  CHECK(covered > 1000);
+  CHECK(differ == 0);
+  // fx twice fy: the torus twice as wide as tall as with fx = fy, about its centre's column.
+  std::vector<std::string> wide = small, square = small;
+  wide.push_back("camera.fx=60"), wide.push_back("camera.fy=30");
+  square.push_back("camera.fx=30"), square.push_back("camera.fy=30");
+  auto extent = [&](const SceneRender& r) {
+    int x0 = 96, x1 = -1, y0 = 72, y1 = -1;
+    for (int y = 0; y < 72; ++y)
+      for (int x = 0; x < 96; ++x)
+        if (std::isfinite(r.depth[static_cast<size_t>(y) * 96 + x]))
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    return std::pair{x1 - x0 + 1, y1 - y0 + 1};
+  };
+  const auto [sw, sh] = extent(render_scene(load_scene(base, square), Mapping::backward, o));
+  const auto [ww, wh] = extent(render_scene(load_scene(base, wide), Mapping::backward, o));
+  CHECK(wh == sh);
+  CHECK(ww == doctest::Approx(2 * sw).epsilon(0.05));
+}
+
 TEST_CASE("a constant texture renders as that constant on every covered pixel, for every filter") {
   Scene scene = scene_from(R"({
     "camera": {"eye": [0, 2.0, 2.6], "target": [0, 0, 0], "fov_y_deg": 40, "width": 96, "height": 96},

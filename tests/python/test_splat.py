@@ -511,10 +511,19 @@ def gaussian_scene(folder, n=40, degree=3, seed=3):
     return scene, {name: v[:, i].astype(np.float64) for i, name in enumerate(names)}, degree
 
 
-def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1):
+def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, colmap=None):
     """The image formation of render_gaussians.hpp, written again from its equations: the test's
-    independent implementation (float64, per pixel)."""
+    independent implementation (float64, per pixel). With `colmap` (a cameras.json camera of 3DGS:
+    camera-to-world `rotation` rows and `position` in COLMAP's frame, x right, y down, z forward,
+    `fx`, `fy`, `width`, `height`) the projection is 3DGS's own from that camera instead of the
+    scene's: t = R^T (p - position), pixel = (fx tx / tz, fy ty / tz) + (W, H) / 2 (3DGS's pixel i
+    is centred at i, splat's at i + 1/2), J = [[fx / tz, 0, -fx tx / tz^2], [0, fy / tz, -fy ty /
+    tz^2]] R^T as computeCov2D has it, Gaussians nearer than 0.2 culled."""
     cam = scene["camera"]
+    if colmap is not None:
+        assert kind != "jacobian"
+        cam = {"eye": colmap["position"], "target": [0, 0, 0], "fov_y_deg": 40, "width": colmap["width"],
+               "height": colmap["height"]}
     w, h = cam["width"], cam["height"]
     eye, target, up = np.array(cam["eye"], float), np.array(cam["target"], float), np.array([0, 1, 0.0])
     back = -(target - eye) / np.linalg.norm(target - eye)
@@ -554,11 +563,22 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1):
         M = Rt @ Rq
         sc = np.exp([col["scale_%d" % a][i] for a in range(3)]) * abs(s)
         cov3 = M @ np.diag(sc ** 2) @ M.T
-        lim_x, lim_y = 1.3 * cx / f, 1.3 * cy / f
-        tx, ty = np.clip(q[0] / d, -lim_x, lim_x) * d, np.clip(q[1] / d, -lim_y, lim_y) * d
-        J = np.array([[f / d, 0, f * tx / d ** 2], [0, -f / d, -f * ty / d ** 2]]) @ R
+        if colmap is None:
+            lim_x, lim_y = 1.3 * cx / f, 1.3 * cy / f
+            tx, ty = np.clip(q[0] / d, -lim_x, lim_x) * d, np.clip(q[1] / d, -lim_y, lim_y) * d
+            J = np.array([[f / d, 0, f * tx / d ** 2], [0, -f / d, -f * ty / d ** 2]]) @ R
+            m2 = np.array([cx + f * q[0] / d, cy - f * q[1] / d])
+        else:
+            fx, fy, W2C = colmap["fx"], colmap["fy"], np.array(colmap["rotation"], float).T
+            t = W2C @ (mean - eye)
+            d = t[2]
+            if not d > 0.2:
+                continue
+            lim_x, lim_y = 1.3 * (w / 2) / fx, 1.3 * (h / 2) / fy
+            tx, ty = np.clip(t[0] / d, -lim_x, lim_x) * d, np.clip(t[1] / d, -lim_y, lim_y) * d
+            J = np.array([[fx / d, 0, -fx * tx / d ** 2], [0, fy / d, -fy * ty / d ** 2]]) @ W2C
+            m2 = np.array([fx * t[0] / d + w / 2, fy * t[1] / d + h / 2])
         cov2 = J @ cov3 @ J.T
-        m2 = np.array([cx + f * q[0] / d, cy - f * q[1] / d])
         o = 1 / (1 + np.exp(-col["opacity"][i]))
         radius = lambda c: np.ceil(3 * np.sqrt(0.5 * (c[0, 0] + c[1, 1]) + np.sqrt(max(
             0.1, (0.5 * (c[0, 0] + c[1, 1])) ** 2 - np.linalg.det(c)))))
@@ -678,6 +698,36 @@ class GaussianImages(unittest.TestCase):
                 self.assertLessEqual(float(np.abs(theirs - mine).max()), 1e-4)
                 self.assertEqual(r["stats"]["filter"].split(":")[0], spec.split(":")[0])
                 self.assertGreater(float(r["alpha"].max()), 0.5)  # the test sees Gaussians
+
+    def test_a_capture_camera_is_3dgs_projection(self):
+        # Two training cameras in 3DGS's cameras.json; the second, of unequal fx and fy, looks at
+        # the cloud from (0.4, -0.5, 2.1) with its COLMAP axes (x right, y down, z forward) as the
+        # columns of its camera-to-world rotation.
+        eye = np.array([0.4, -0.5, 2.1])
+        z = -eye / np.linalg.norm(eye)
+        x = np.cross(np.array([0, 1.0, 0]), z)
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        second = {"id": 1, "img_name": "b.png", "width": 64, "height": 48, "position": eye.tolist(),
+                  "rotation": np.stack([x, y, z], axis=1).tolist(), "fx": 70.0, "fy": 58.0}
+        first = dict(second, id=0, img_name="a.png", position=[0, 0, 3.0])
+        path = os.path.join(self.dir, "cameras.json")
+        with open(path, "w") as f:
+            json.dump([first, second], f)
+        for key in ({"index": 1}, {"name": "b.png"}):
+            capture = dict(self.scene, camera=dict({"from": path}, **key))
+            r = splat.render(capture, filter="dilate")
+            mine = numpy_gaussians(capture, self.col, self.degree, "dilate", 0.3, False, colmap=second)
+            theirs = np.concatenate([r["color"], r["alpha"][..., None]], axis=-1)
+            self.assertEqual(theirs.shape, (48, 64, 4))
+            self.assertLessEqual(float(np.abs(theirs - mine).max()), 1e-4, key)
+            self.assertGreater(float(r["alpha"].max()), 0.5)
+        # Half the size: the focal lengths scale with it (the same view, a quarter of the pixels).
+        half = splat.render(dict(self.scene, camera={"from": path, "index": 1, "width": 32, "height": 24}))
+        self.assertEqual(half["color"].shape, (24, 32, 3))
+        mine = numpy_gaussians(self.scene, self.col, self.degree, "dilate", 0.3, False,
+                               colmap=dict(second, width=32, height=24, fx=35.0, fy=29.0))
+        self.assertLessEqual(float(np.abs(half["color"] - mine[..., :3]).max()), 1e-4)
 
     def test_filters_differ_and_threads_do_not(self):
         images = {f: splat.render(self.scene, filter=f, threads=1)["color"] for f in self.FILTERS}
