@@ -77,7 +77,7 @@ TEST_CASE("the sample budget is 64 samples a rendered pixel, at least 48M") {
   CHECK(sample_budget(512 * 512) == 48'000'000);
   CHECK(sample_budget(1024 * 1024) == 67'108'864);
   CHECK(sample_budget(uint64_t{8192} * 8192) == uint64_t{64} * 8192 * 8192);  // bunny-text makes 292M
-  CHECK(sample_budget(512 * 512) == sample_budget(0));  // a window's, as small as it is
+  CHECK(sample_budget(512 * 512) == sample_budget(0));                        // a window's, as small as it is
 }
 
 TEST_CASE("a cube's faces turned away are counted as their samples would be, and not sampled") {
