@@ -36,6 +36,9 @@ Command add_render_command(CLI::App& app) {
                   "output image: PNG (color, AOVs beside it) or EXR (all channels)");
   sub->add_option("--mapping", q.mapping, "backward (per-pixel resampling) or forward (splatting)");
   sub->add_option("--filter", q.filter, "filter SPEC, overriding the scene's render.filter");
+  sub->add_option("--gaussian-filter", q.gaussian_filter,
+                  "a Gaussian scene's filter SPEC (dilate, compensated, mip, ewa, analytic, jacobian, none), "
+                  "overriding its render.gaussian_filter");
   sub->add_option("--set", q.scene.sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
   sub->add_option("--aov", o->aov,
                   "extra outputs: depth,normal,alpha; forward also weight,leakage,count,guarded");

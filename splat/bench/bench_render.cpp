@@ -646,7 +646,9 @@ int run_bench_render(const BenchRenderOptions& o) {
   // Gaussian splat scenes (docs/gaussians.md): the flat-Gaussian bunny, 2 threads, 3DGS's filter
   // and the paper's (its per-pixel ray), Gaussians and megapixels a second of the whole render.
   for (const char* filter : {"dilate:variance=0.3", "jacobian"}) {
-    const Run r = median_run(render("bunny-gaussians", big, "backward", filter, 2), "total", runs, dir, log);
+    std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
+    *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";  // the Gaussians' own registry
+    const Run r = median_run(args, "total", runs, dir, log);
     const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
     const double megapixels = static_cast<double>(big) * big / 1e6;
     std::cout << fmt::format(

@@ -299,10 +299,10 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
 
 SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
   Stopwatch total;
-  const bool given = !o.filter_spec.empty();
+  const bool given = !o.gaussian_filter_spec.empty();
   const GaussianFilter filter =
-      parse_gaussian_filter(given ? o.filter_spec : scene.render.gaussian_filter,
-                            given ? o.filter_where : scene.render.gaussian_filter_where);
+      parse_gaussian_filter(given ? o.gaussian_filter_spec : scene.render.gaussian_filter,
+                            given ? o.gaussian_filter_where : scene.render.gaussian_filter_where);
   Stopwatch preparing;
   const Prepared p = prepare(scene, filter);
   const double prepare_seconds = preparing.seconds();

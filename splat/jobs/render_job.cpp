@@ -85,9 +85,25 @@ RenderJob run_render(const RenderRequest& q) {
   const bool forward = job.scene.render.mapping == Mapping::forward;
   job.aovs = parse_aovs(q.aovs, forward, q.caller == Caller::command_line ? "--aov" : "aovs");
 
+  // A name means one filter: a Gaussian scene's are its own registry's (`ewa` there is not the
+  // texture kernel), so each kind of scene takes its own option and refuses the other's.
+  const std::string filter_option = option_name(q.caller, "filter"),
+                    gaussian_option = option_name(q.caller, "gaussian-filter");
+  if (job.scene.has_gaussians() && !q.filter.empty())
+    usage_error(
+        filter_option,
+        "a Gaussian scene's filter is {} (dilate, compensated, mip, ewa, analytic, jacobian, none); {} "
+        "names a texture filter",
+        gaussian_option, filter_option);
+  if (!job.scene.has_gaussians() && !q.gaussian_filter.empty())
+    usage_error(gaussian_option,
+                "is for Gaussian splat scenes; this scene's objects are meshes or clouds ({})",
+                filter_option);
   SceneRenderOptions ro;
   ro.filter_spec = q.filter;
-  ro.filter_where = option_name(q.caller, "filter");
+  ro.filter_where = filter_option;
+  ro.gaussian_filter_spec = q.gaussian_filter;
+  ro.gaussian_filter_where = gaussian_option;
   ro.threads = q.threads;
   ro.quiet = q.quiet;
   ro.planes = planes_for_aovs(job.aovs);

@@ -20,6 +20,7 @@ struct RenderRequest {
   SceneRequest scene;
   std::string mapping;            ///< backward or forward; empty: the scene's render.mapping
   std::string filter;             ///< a filter SPEC; empty: the scene's render.filter
+  std::string gaussian_filter;    ///< a Gaussian scene's filter SPEC; empty: its render.gaussian_filter
   std::vector<std::string> aovs;  ///< depth, normal, alpha; forward also weight, leakage, count, guarded
   std::string window;             ///< "x0,y0,x1,y1": those pixels alone; empty: the whole image
   int threads = 0;                ///< 0: all cores

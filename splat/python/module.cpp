@@ -107,15 +107,17 @@ std::string stats_text(const nlohmann::json& stats) {
 
 py::dict render(const std::string& scene_text, bool is_text, const std::string& base,
                 const std::string& scene_from, const std::string& mapping, const std::string& filter,
-                const std::vector<std::string>& sets, const std::vector<std::string>& aovs, int threads,
-                const std::string& window, const std::string& output, const std::string& stats_json) {
+                const std::string& gaussian_filter, const std::vector<std::string>& sets,
+                const std::vector<std::string>& aovs, int threads, const std::string& window,
+                const std::string& output, const std::string& stats_json) {
   RenderJob job;
   {
     py::gil_scoped_release release;
     RenderRequest q;
     q.scene = scene_request(scene_text, is_text, base, sets);
     q.scene.from_render = scene_from;
-    q.mapping = mapping, q.filter = filter, q.aovs = aovs, q.window = window;
+    q.mapping = mapping, q.filter = filter, q.gaussian_filter = gaussian_filter, q.aovs = aovs,
+    q.window = window;
     q.threads = threads;
     q.quiet = true;
     q.caller = Caller::python;

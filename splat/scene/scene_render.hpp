@@ -21,7 +21,7 @@ struct RenderPlanes {
 };
 
 struct SceneRenderOptions {
-  std::string filter_spec;   ///< overrides the scene's render.filter when not empty
+  std::string filter_spec;   ///< overrides the scene's render.filter when not empty (a mesh's, a cloud's)
   std::string filter_where;  ///< where the spec came from
   int threads = 0;
   bool quiet = false;
@@ -29,6 +29,10 @@ struct SceneRenderOptions {
   /// Not empty: render_scene renders this window of the camera's image alone, its pixels the
   /// same bytes as those of the whole render, and returns images of its size.
   PixelWindow window;
+  /// Overrides a Gaussian scene's render.gaussian_filter when not empty: the Gaussian filters
+  /// are a registry of their own (splat/gaussians/gaussian_filter.hpp), whose `ewa` is not the
+  /// texture kernel `ewa`, so each has its own option and a name means one filter.
+  std::string gaussian_filter_spec, gaussian_filter_where;
 };
 
 struct SceneRender {

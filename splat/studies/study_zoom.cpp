@@ -99,7 +99,7 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
     std::string best_filter;
     for (size_t f = 0; f < filters.size(); ++f) {
       SceneRenderOptions so;
-      so.filter_spec = filters[f];
+      so.gaussian_filter_spec = filters[f];
       so.filter_where = "--filters";
       so.threads = o.threads;
       so.quiet = true;

@@ -384,6 +384,7 @@ class OptionParity(unittest.TestCase):
     the CLI alone fails here."""
 
     RENDER = {"scene": "scene", "--scene-from": "scene_from", "--mapping": "mapping", "--filter": "filter",
+              "--gaussian-filter": "gaussian_filter",
               "--set": "set", "--aov": "aovs", "--window": "window", "--threads": "threads", "-o": "output",
               "--output": "output", "--stats-json": "stats_json"}
     RENDER_NONE = {"--quiet": "a call shows no progress", "-h": "", "--help": ""}
@@ -692,7 +693,7 @@ class GaussianImages(unittest.TestCase):
     def test_each_filter_matches_an_independent_implementation(self):
         for spec, (kind, variance, compensate) in self.FILTERS.items():
             with self.subTest(filter=spec):
-                r = splat.render(self.scene, filter=spec)
+                r = splat.render(self.scene, gaussian_filter=spec)
                 mine = numpy_gaussians(self.scene, self.col, self.degree, kind, variance, compensate)
                 theirs = np.concatenate([r["color"], r["alpha"][..., None]], axis=-1)
                 self.assertLessEqual(float(np.abs(theirs - mine).max()), 1e-4)
@@ -716,7 +717,7 @@ class GaussianImages(unittest.TestCase):
             json.dump([first, second], f)
         for key in ({"index": 1}, {"name": "b.png"}):
             capture = dict(self.scene, camera=dict({"from": path}, **key))
-            r = splat.render(capture, filter="dilate")
+            r = splat.render(capture, gaussian_filter="dilate")
             mine = numpy_gaussians(capture, self.col, self.degree, "dilate", 0.3, False, colmap=second)
             theirs = np.concatenate([r["color"], r["alpha"][..., None]], axis=-1)
             self.assertEqual(theirs.shape, (48, 64, 4))
@@ -730,18 +731,18 @@ class GaussianImages(unittest.TestCase):
         self.assertLessEqual(float(np.abs(half["color"] - mine[..., :3]).max()), 1e-4)
 
     def test_filters_differ_and_threads_do_not(self):
-        images = {f: splat.render(self.scene, filter=f, threads=1)["color"] for f in self.FILTERS}
+        images = {f: splat.render(self.scene, gaussian_filter=f, threads=1)["color"] for f in self.FILTERS}
         for a in ("compensated", "analytic", "jacobian", "none"):
             self.assertGreater(float(np.abs(images[a] - images["dilate"]).max()), 1e-3, a)
         for f in self.FILTERS:
-            self.assertTrue(np.array_equal(images[f], splat.render(self.scene, filter=f, threads=2)["color"]), f)
+            self.assertTrue(np.array_equal(images[f], splat.render(self.scene, gaussian_filter=f, threads=2)["color"]), f)
 
     def test_reference_is_the_mean_of_unfiltered_samples(self):
         ref = splat.reference(self.scene, spp=2)
         mine = numpy_gaussians(self.scene, self.col, self.degree, "none", 0, False, samples=2)
         self.assertLessEqual(float(np.abs(ref["color"] - mine[..., :3]).max()), 1e-4)
         one = splat.reference(self.scene, spp=1)
-        self.assertTrue(np.array_equal(one["color"], splat.render(self.scene, filter="none")["color"]))
+        self.assertTrue(np.array_equal(one["color"], splat.render(self.scene, gaussian_filter="none")["color"]))
 
     def test_a_png_holds_the_display_values_as_they_are(self):
         out = os.path.join(self.dir, "g.png")

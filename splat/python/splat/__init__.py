@@ -62,11 +62,12 @@ def _window(window):
     return ",".join(str(int(v)) for v in values)
 
 
-def render(scene=None, *, scene_from=None, mapping=None, filter=None, set=None, aovs=(), threads=0, window=None,
-           output=None, stats_json=None):
+def render(scene=None, *, scene_from=None, mapping=None, filter=None, gaussian_filter=None, set=None, aovs=(),
+           threads=0, window=None, output=None, stats_json=None):
     """Renders a scene (a path or a dict in the scene format) by its mapping or `mapping`
-    ("backward", "forward"), with its filter or `filter` (a SPEC such as "jsinc:radius=3").
-    `scene_from` instead names a render's own file (EXR or PNG), whose metadata holds the scene
+    ("backward", "forward"), with its filter or `filter` (a SPEC such as "jsinc:radius=3"); a
+    Gaussian splat scene with its render.gaussian_filter or `gaussian_filter` ("mip", ...: that
+    registry's names, which `filter` does not take). `scene_from` instead names a render's own file (EXR or PNG), whose metadata holds the scene
     it was made from (as --scene-from). `set` overrides keys by dotted path, as --set. Returns a
     dict: "color" H x W x 3, "alpha" H x W (coverage), each AOV asked for ("depth", "normal"
     H x W x 3, "alpha"; forward also "weight", "leakage", "count", "guarded"), and "stats".
@@ -77,17 +78,18 @@ def render(scene=None, *, scene_from=None, mapping=None, filter=None, set=None, 
         text, is_text, base = "", False, ""
     else:
         text, is_text, base = _scene_args(scene)
-    return _render(text, is_text, base, scene_from=scene_from, mapping=mapping, filter=filter, set=set, aovs=aovs,
+    return _render(text, is_text, base, scene_from=scene_from, mapping=mapping, filter=filter,
+                   gaussian_filter=gaussian_filter, set=set, aovs=aovs,
                    threads=threads, window=window, output=output, stats_json=stats_json)
 
 
-def _render(text, is_text, base, *, scene_from=None, mapping=None, filter=None, set=None, aovs=(), threads=0,
-            window=None, output=None, stats_json=None):
+def _render(text, is_text, base, *, scene_from=None, mapping=None, filter=None, gaussian_filter=None, set=None,
+            aovs=(), threads=0, window=None, output=None, stats_json=None):
     """render() of a scene given as _scene_args gives it (splat.distributed's tasks send these)."""
     if isinstance(aovs, str):
         aovs = [a for a in aovs.split(",") if a]
-    out = _splat.render(text, is_text, base, _path(scene_from), mapping or "", filter or "", _sets(set), list(aovs),
-                        int(threads), _window(window), _path(output), _path(stats_json))
+    out = _splat.render(text, is_text, base, _path(scene_from), mapping or "", filter or "", gaussian_filter or "",
+                        _sets(set), list(aovs), int(threads), _window(window), _path(output), _path(stats_json))
     out["stats"] = _json.loads(out["stats"])
     return out
 

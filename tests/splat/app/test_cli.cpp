@@ -313,6 +313,30 @@ TEST_CASE("a model file alone on the command line: render, scene, reference and 
   CHECK(!fs::exists(d + "/h.png"));
 }
 
+TEST_CASE("a Gaussian scene's filter is --gaussian-filter, a mesh's --filter: a name means one filter") {
+  const std::string d = test::temp_folder("cli-gaussian-filter");
+  const std::string g = std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-gaussians.json",
+                    m = std::string(SPLAT_SOURCE_DIR) + "/scenes/plane-checker.json",
+                    small = " --set camera.width=64 --set camera.height=48 --quiet";
+  const test::RunResult mip = test::run_tool("render " + g + " --gaussian-filter mip -o " + d +
+                                             "/mip.png --stats-json " + d + "/s.json" + small);
+  REQUIRE_MESSAGE(mip.exit_code == 0, mip.err);
+  CHECK(nlohmann::json::parse(test::read_file(d + "/s.json"))["filter"] == "mip:variance=0.1");
+  // `ewa` names two filters, the texture kernel and the Gaussians' low-pass: each option takes its own.
+  const test::RunResult texture = test::run_tool("render " + g + " --filter ewa -o " + d + "/a.png" + small);
+  CHECK(texture.exit_code == 2);
+  CHECK(count_lines(texture.err) == 1);
+  CHECK(texture.err.find(
+            "--filter: a Gaussian scene's filter is --gaussian-filter (dilate, compensated, mip") !=
+        std::string::npos);
+  const test::RunResult mesh =
+      test::run_tool("render " + m + " --gaussian-filter ewa -o " + d + "/b.png" + small);
+  CHECK(mesh.exit_code == 2);
+  CHECK(mesh.err.find("--gaussian-filter: is for Gaussian splat scenes") != std::string::npos);
+  CHECK(!fs::exists(d + "/a.png"));
+  CHECK(!fs::exists(d + "/b.png"));
+}
+
 TEST_CASE(
     "a Gaussian splat capture alone on the command line: framed, or seen from its cameras.json's camera 0") {
   // 3DGS's output layout: MODEL/point_cloud/iteration_30000/point_cloud.ply beside MODEL/cameras.json.
