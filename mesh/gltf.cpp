@@ -388,8 +388,7 @@ void refuse_gltf1(const std::string& path, bool binary) {
 }  // namespace
 
 bool is_gltf_file(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const std::string ext = lower_extension(path);
   return ext == ".gltf" || ext == ".glb";
 }
 
@@ -420,8 +419,7 @@ void read_gltf(const std::string& path, tinygltf::Model& model, Reader& r) {
   require_readable_file(path);
   tinygltf::TinyGLTF loader;
   std::string err, warn;
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const std::string ext = lower_extension(path);
   const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) {

@@ -434,8 +434,7 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   }
   // OpenMesh's STL reader leaves the requested options set without filling them: STL has
   // neither UVs nor vertex normals, whatever the flags say.
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const std::string ext = lower_extension(path);
   const bool stl = ext == ".stl" || ext == ".stla" || ext == ".stlb";
   const bool face_uv = !stl && options.face_has_texcoord(), vertex_uv = !stl && options.vertex_has_texcoord();
   // Some readers (STL) flag vertex normals they leave unset: use the file's only if all are real.

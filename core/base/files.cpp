@@ -2,15 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 
 #include <unistd.h>
 
-#include "core/base/input_files.hpp"
-
 #include "core/base/error.hpp"
+#include "core/base/input_files.hpp"
 
 namespace splat {
 
@@ -84,6 +84,13 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     }
   }
   move_into_place(tmp, path);
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
 }
 
 void require_readable_file(const std::string& path) {

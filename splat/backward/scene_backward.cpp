@@ -76,8 +76,7 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   out.normal.resize(static_cast<size_t>(w) * h);
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
-  // A window's render shades its own pixels: the rest of the frame is cropped away unread (a
-  // 512^2 tile of a 2048^2 frame spent 0.14 s of its 0.34 s shading the background around it).
+  // A window's render shades its own pixels: the rest of the frame is cropped away unread.
   const PixelWindow& win = options.window;
   const int x0 = win.empty() ? 0 : win.x0, x1 = win.empty() ? w : win.x1;
   in_arena(threads, [&] {

@@ -23,12 +23,6 @@ namespace splat {
 
 namespace {
 
-std::string lower_extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), ::tolower);
-  return e;
-}
-
 // What a PLY's header says it holds: faces (a mesh; no face element, or one of count 0, is a
 // point cloud), and whether its vertices carry 3DGS's properties (a Gaussian splat capture).
 struct PlyKind {

@@ -229,8 +229,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
       // other keys given beside it override; a glTF camera's aspect ratio, if it has one, sets
       // the width, a capture camera's own size is its image's.
       const std::string from = resolve(c.text("from", ""), file);
-      std::string ext = fs::path(from).extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      const std::string ext = lower_extension(from);
       const int index = c.integer("index", 0, 0, 1 << 20);
       if (ext == ".json") {
         cam = read_capture_camera(from, index, c.text("name", "")).spec;
@@ -375,8 +374,7 @@ nlohmann::json scene_json_of_file(const std::string& path, bool say) {
   if (is_model_file(path)) return model_scene_json(path, say);
   const std::string text = read_text(path);
   // A scene is JSON whatever its name; a file of another kind is not told "malformed JSON".
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const std::string ext = lower_extension(path);
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (ext != ".json" && (first == std::string::npos || text[first] != '{'))
     input_error(path,
