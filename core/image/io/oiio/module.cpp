@@ -163,7 +163,8 @@ class OiioModule : public Module {
 
 }  // namespace splat::oiio
 
-extern "C" __attribute__((visibility("default"))) splat::oiio::Module* splat_oiio_module() {
+// A splat::oiio::Module* (core/base/plugin.hpp's entries all return void*).
+extern "C" __attribute__((visibility("default"))) void* splat_oiio_module() {
   static splat::oiio::OiioModule module;
-  return &module;
+  return static_cast<splat::oiio::Module*>(&module);
 }
