@@ -1,7 +1,7 @@
 # core/: one library in wings that include only downward, base < geometry < image < texture <
 # filters < measure (tests/tools/check-core-wings). It depends on no other folder of the project.
 splat_add_library(splat_core
-  base/cpu_dispatch.cpp base/files.cpp base/input_files.cpp base/params.cpp base/suggest.cpp
+  base/cpu_dispatch.cpp base/files.cpp base/input_files.cpp base/params.cpp base/plugin.cpp base/suggest.cpp base/warnings.cpp
   geometry/footprint.cpp geometry/homography.cpp geometry/pixel_window.cpp
   image/block_sum.cpp image/color.cpp image/image.cpp image/image_io.cpp image/text.cpp
   image/io/exr_file.cpp image/io/file_pixels.cpp image/io/jpeg_file.cpp image/io/oiio_module.cpp
