@@ -4,6 +4,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/find-dependencies.cmake)
 find_package(CLI11 CONFIG REQUIRED)  # the tool's command line only (splat/app)
 find_package(doctest REQUIRED)       # the tests only
 find_package(OpenImageIO CONFIG REQUIRED)  # the module core/io/oiio and the tests, not the libraries
+find_package(assimp CONFIG REQUIRED)       # the module mesh/io/assimp only
 
 # Debian's OpenImageIO config lists /usr/include/opencv4, which does not exist: keep existing paths only.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)

@@ -5,7 +5,7 @@
 include(CMakePackageConfigHelpers)
 get_property(_splat_libraries GLOBAL PROPERTY SPLAT_LIBRARIES)
 install(TARGETS splat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS splat_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/splat)
+install(TARGETS splat_oiio splat_assimp LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/splat)
 install(TARGETS ${_splat_libraries} splat_all EXPORT splatTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(_dir core mesh splat)

@@ -237,7 +237,7 @@ struct Reader {
   const tinygltf::Model& model;
   std::string path;
   bool meshes = true;  // false: the cameras alone
-  std::vector<GltfPart> parts;
+  std::vector<ModelPart> parts;
   std::vector<std::pair<int, Matrix4>> cameras;  // camera index and its node's world matrix, in node order
   std::set<int> on_path;                         // the nodes between the root and the one being read
 
@@ -315,7 +315,7 @@ struct Reader {
       if (mode == TINYGLTF_MODE_TRIANGLES && idx.size() % 3 != 0)
         input_error(where, "{} indices are not whole triangles", idx.size());
       if (mode != TINYGLTF_MODE_TRIANGLES) idx = triangle_list(mode, idx);
-      GltfPart part;
+      ModelPart part;
       part.where = where;
       Vec2 uv_offset;
       Mat2 uv_linear;
@@ -446,7 +446,7 @@ void read_gltf(const std::string& path, tinygltf::Model& model, Reader& r) {
 
 }  // namespace
 
-std::vector<GltfPart> load_gltf(const std::string& path) {
+std::vector<ModelPart> load_gltf(const std::string& path) {
   tinygltf::Model model;
   Reader r{model, path};
   read_gltf(path, model, r);
@@ -460,7 +460,7 @@ size_t gltf_camera_count(const std::string& path) {
   return r.cameras.size();
 }
 
-GltfCamera load_gltf_camera(const std::string& path, int index) {
+ModelCamera load_gltf_camera(const std::string& path, int index) {
   tinygltf::Model model;
   Reader r{model, path, false};
   read_gltf(path, model, r);
@@ -478,7 +478,7 @@ GltfCamera load_gltf_camera(const std::string& path, int index) {
     input_error(where, "yfov {} or znear {} out of range", p.yfov, p.znear);
   // A camera looks down its node's -z with +y up (glTF 2.0, section 3.10.1); the node's scale,
   // if any, changes no direction but is taken out of them.
-  GltfCamera g;
+  ModelCamera g;
   const Eigen::Matrix3d rotation = world.block<3, 3>(0, 0);
   g.eye = world.block<3, 1>(0, 3);
   const Vec3 forward = -rotation.col(2), up = rotation.col(1);

@@ -22,7 +22,9 @@ struct SceneCliOptions {
 int run_scene(const SceneCliOptions& o) {
   if (!is_model_file(o.model))
     usage_error("scene MODEL",
-                "'{}' is not a model file (OBJ, PLY, OFF, STL, OM, glTF, XYZ, Gaussian splats)", o.model);
+                "'{}' is not a model file (OBJ, PLY, OFF, STL, OM, glTF, XYZ, Gaussian splats, or a format "
+                "Assimp reads)",
+                o.model);
   nlohmann::json scene = model_scene_json(o.model, true);
   // The object names the model by its file name, and a camera its file, against the model's
   // folder: against the scene's instead.

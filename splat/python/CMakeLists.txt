@@ -13,7 +13,7 @@ set_target_properties(splat_python PROPERTIES OUTPUT_NAME _splat
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/splat)
 configure_file(splat/__init__.py ${PROJECT_BINARY_DIR}/python/splat/__init__.py COPYONLY)
 configure_file(splat/distributed.py ${PROJECT_BINARY_DIR}/python/splat/distributed.py COPYONLY)
-add_dependencies(splat_python splat_oiio)
+add_dependencies(splat_python splat_oiio splat_assimp)
 set(SPLAT_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the python3 the module is built for")
 install(TARGETS splat_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/splat/python/splat)
 install(FILES splat/__init__.py splat/distributed.py DESTINATION ${CMAKE_INSTALL_LIBDIR}/splat/python/splat)

@@ -15,7 +15,7 @@
 #include "core/base/files.hpp"
 #include "mesh/capture_cameras.hpp"
 #include "mesh/gaussian_cloud.hpp"
-#include "mesh/gltf.hpp"
+#include "mesh/io/model_parts.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
 
@@ -132,10 +132,7 @@ nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
 
 bool is_model_file(const std::string& path) {
   const std::string e = lower_extension(path);
-  for (const char* m :
-       {".obj", ".ply", ".off", ".stl", ".stla", ".stlb", ".om", ".gltf", ".glb", ".xyz", ".splat"})
-    if (e == m) return true;
-  return false;
+  return (is_own_reader_extension(e) && e != ".json") || is_part_model(path);
 }
 
 nlohmann::json model_scene_json(const std::string& path, bool say) {
@@ -155,23 +152,33 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     for (const Vec3& p : read_point_cloud(path).position) bounds.add(p);
     object = {{"points", {{"file", name}}}};
     scene["render"] = {{"mapping", "forward"}};
-  } else if (is_gltf_file(path)) {
+  } else if (is_part_model(path)) {
     bool uvs = true;
-    for (const GltfPart& part : load_gltf(path)) {
+    for (const std::string& n : model_notes(path)) note(n);
+    for (const ModelPart& part : load_model_parts(path)) {
       for (const Vec3& p : part.mesh.positions) bounds.add(p);
       uvs = uvs && part.mesh.has_uvs();
     }
     object = {{"mesh", {{"file", name}}}};
     if (!uvs) {  // its materials' factors need none, a texture would: spherical ones
       object["uv"] = {{"source", "spherical"}};
-      note("a primitive without TEXCOORD_0: its materials on spherical UVs");
+      note("a part without UVs: its materials on spherical UVs");
     }
   } else {
     const TriangleMesh mesh = load_mesh(path);
     for (const std::array<int, 3>& f : mesh.faces)
       for (int k = 0; k < 3; ++k) bounds.add(mesh.positions[f[k]]);
     object = {{"mesh", {{"file", name}}}};
-    const bool materials = !mesh.materials.empty() || !mesh.texture_file.empty();
+    // Its materials, where it has a library to read them from: faces that name materials (usemtl)
+    // without one (no mtllib, or a file that is not there) take the checker as a model without.
+    std::error_code ec;
+    const bool library = !mesh.materials.empty() && !mesh.material_library.empty() &&
+                         std::filesystem::is_regular_file(mesh.material_library, ec);
+    if (!mesh.materials.empty() && !library)
+      note(mesh.material_library.empty()
+               ? "its faces name materials (usemtl) but it names no library (mtllib)"
+               : fmt::format("its material library {} is not there", mesh.material_library));
+    const bool materials = library || !mesh.texture_file.empty();
     if (!materials && mesh.has_colors()) {  // its vertex colours alone (build_objects)
       scene["camera"] = framing_camera(bounds, path);
       scene["objects"] = nlohmann::json::array({object});
@@ -189,7 +196,7 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     else if (!materials)
       note("no materials: a checker on its UVs");
   }
-  if (is_gltf_file(path) && gltf_camera_count(path) > 0) {
+  if (is_part_model(path) && model_camera_count(path) > 0) {
     scene["camera"] = {{"from", name}, {"index", 0}};  // the file's own first camera
     note("its first camera");
   } else {

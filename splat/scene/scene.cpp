@@ -6,10 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/ranges.h>
+
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
 #include "mesh/capture_cameras.hpp"
 #include "mesh/gltf.hpp"
+#include "mesh/io/assimp_file.hpp"
+#include "mesh/io/model_parts.hpp"
 #include "splat/scene/json_reader.hpp"
 #include "splat/scene/model_scene.hpp"
 
@@ -235,9 +239,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
         cam = read_capture_camera(from, index, c.text("name", "")).spec;
         from_size = {cam.width, cam.height};
       } else {
-        if (!is_gltf_file(from))
-          input_error(c.where("from"), "a glTF 2.0 file (.gltf, .glb) with a camera, or a 3DGS cameras.json");
-        const GltfCamera g = load_gltf_camera(from, index);
+        if (!is_part_model(from))
+          input_error(c.where("from"),
+                      "a model with a camera (glTF 2.0, or a format Assimp reads), or a 3DGS cameras.json");
+        const ModelCamera g = load_model_camera(from, index);
         cam.eye = g.eye, cam.target = g.target, cam.up = g.up, cam.fov_y_deg = g.fov_y_deg, cam.near = g.near;
         aspect = g.aspect;
       }
@@ -369,6 +374,14 @@ std::string read_text(const std::string& path) {
 
 }  // namespace
 
+// Assimp's extensions less those splat's own readers take.
+std::vector<std::string> assimp_only_extensions() {
+  std::vector<std::string> out;
+  for (const std::string& e : assimp_extensions())
+    if (!is_own_reader_extension("." + e) && !is_gltf_file("x." + e)) out.push_back(e);
+  return out;
+}
+
 // A scene file's JSON, or the scene that frames a model file (model_scene.hpp).
 nlohmann::json scene_json_of_file(const std::string& path, bool say) {
   if (is_model_file(path)) return model_scene_json(path, say);
@@ -379,7 +392,8 @@ nlohmann::json scene_json_of_file(const std::string& path, bool say) {
   if (ext != ".json" && (first == std::string::npos || text[first] != '{'))
     input_error(path,
                 "neither a scene (JSON) nor a model splat reads: OBJ, PLY, OFF, STL, OM, glTF 2.0 (.gltf, "
-                ".glb), XYZ points, Gaussian splats (3DGS .ply, .splat)");
+                ".glb), XYZ points, Gaussian splats (3DGS .ply, .splat), and through Assimp {}",
+                fmt::join(assimp_only_extensions(), " "));
   return parse_json_text(text, path);
 }
 

@@ -8,9 +8,10 @@
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
 #include "core/base/memory_budget.hpp"
+#include "core/base/warnings.hpp"
 #include "core/filters/filter_registry.hpp"
 #include "core/texture/procedural.hpp"
-#include "mesh/gltf.hpp"
+#include "mesh/io/model_parts.hpp"
 #include "mesh/load.hpp"
 #include "mesh/materials.hpp"
 #include "mesh/shapes.hpp"
@@ -43,8 +44,10 @@ void split_by_material(const ObjectDesc& d, SceneObject&& whole, std::vector<Sce
     if (o.mesh.faces.empty()) continue;
     const std::string& name = mesh.materials[id];
     auto m = std::find_if(library.begin(), library.end(), [&](const Material& x) { return x.name == name; });
+    // A name the library lacks renders with the default material, as viewers do.
     if (!name.empty() && m == library.end())
-      input_error(mesh.material_where, "usemtl '{}' is not in {}", name, mesh.material_library);
+      warn(mesh.material_where, fmt::format("usemtl '{}' is not in {}: the default material (white)", name,
+                                            mesh.material_library));
     Image image;
     if (m != library.end() && !m->map_kd.empty()) {
       image = read_image(m->map_kd, ColorSpace::automatic).image;
@@ -61,10 +64,10 @@ void split_by_material(const ObjectDesc& d, SceneObject&& whole, std::vector<Sce
   }
 }
 
-// The meshes of a glTF file's parts as one (for a scene texture that overrides their materials).
-TriangleMesh merged(const std::vector<GltfPart>& parts) {
+// The meshes of a model's parts as one (for a scene texture that overrides their materials).
+TriangleMesh merged(const std::vector<ModelPart>& parts) {
   TriangleMesh m;
-  for (const GltfPart& p : parts) {
+  for (const ModelPart& p : parts) {
     const int base = static_cast<int>(m.positions.size());
     m.positions.insert(m.positions.end(), p.mesh.positions.begin(), p.mesh.positions.end());
     for (auto f : p.mesh.faces) m.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
@@ -73,8 +76,8 @@ TriangleMesh merged(const std::vector<GltfPart>& parts) {
   }
   if (m.uvs.size() != m.faces.size()) m.uvs.clear();  // a part without UVs: none from the file
   // Colours where any part has them: white corners for the parts without (times the texture).
-  if (std::any_of(parts.begin(), parts.end(), [](const GltfPart& p) { return p.mesh.has_colors(); }))
-    for (const GltfPart& p : parts) {
+  if (std::any_of(parts.begin(), parts.end(), [](const ModelPart& p) { return p.mesh.has_colors(); }))
+    for (const ModelPart& p : parts) {
       if (p.mesh.has_colors())
         m.colors.insert(m.colors.end(), p.mesh.colors.begin(), p.mesh.colors.end());
       else
@@ -96,15 +99,15 @@ void place(const ObjectDesc& d, TriangleMesh& mesh, bool uniform_texture = false
   generate_uvs(mesh, uv);
 }
 
-// A glTF file: one object per triangle primitive with its material's base colour and sampler's
-// wrap mode, or, under a scene texture, one object of all of them.
-void gltf_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
-  std::vector<GltfPart> parts = load_gltf(d.mesh.file);
+// A model read as parts (glTF, or a format left to Assimp): one object per part with its
+// material's texture and wrap mode, or, under a scene texture, one object of all of them.
+void part_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
+  std::vector<ModelPart> parts = load_model_parts(d.mesh.file);
   if (!d.texture.from_mesh) {
     SceneObject o;
     o.where = d.where;
     o.mesh = merged(parts);
-    for (const GltfPart& p : parts) o.report.faces_read += p.report.faces_read;
+    for (const ModelPart& p : parts) o.report.faces_read += p.report.faces_read;
     place(d, o.mesh);
     Image image = d.texture.is_file ? read_image(d.texture.file, d.texture.colorspace).image
                                     : procedural_registry().create(d.texture.procedural)->generate();
@@ -112,7 +115,7 @@ void gltf_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
     objects.push_back(std::move(o));
     return;
   }
-  for (GltfPart& p : parts) {
+  for (ModelPart& p : parts) {
     SceneObject o;
     o.where = d.where;
     o.report = p.report;
@@ -138,8 +141,8 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
       objects.push_back(std::move(o));
       continue;
     }
-    if (d.mesh.is_file && is_gltf_file(d.mesh.file)) {
-      gltf_objects(d, objects);
+    if (d.mesh.is_file && is_part_model(d.mesh.file)) {
+      part_objects(d, objects);
       continue;
     }
     SceneObject o;

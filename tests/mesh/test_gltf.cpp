@@ -128,7 +128,7 @@ TEST_CASE("glTF: embedded, external and binary buffers give the same part, moved
        {write_gltf(d + "/embedded.gltf", g, bin, ""), write_gltf(d + "/external.gltf", g, bin, "quad.bin"),
         write_glb(d + "/quad.glb", g, bin)}) {
     CAPTURE(file);
-    const std::vector<GltfPart> parts = load_gltf(file);
+    const std::vector<ModelPart> parts = load_gltf(file);
     REQUIRE(parts.size() == 1);
     const TriangleMesh& m = parts[0].mesh;
     REQUIRE(m.face_count() == 2);
@@ -149,7 +149,7 @@ TEST_CASE("glTF base colour texture with its sampler, KHR_texture_transform, in 
   std::string bin;
   nlohmann::json g = quad(d, true, 33071, bin);  // CLAMP_TO_EDGE
   const std::string file = write_gltf(d + "/rb.gltf", g, bin, "");
-  const std::vector<GltfPart> parts = load_gltf(file);
+  const std::vector<ModelPart> parts = load_gltf(file);
   REQUIRE(parts.size() == 1);
   CHECK(parts[0].address == Address::clamp);
   for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
@@ -252,7 +252,7 @@ TEST_CASE("a glTF camera node renders what the file says: the quad's halves at t
         {{"yfov", 45 * 3.14159265358979323846 / 180}, {"aspectRatio", 64.0 / 48}, {"znear", 0.01}}}}};
   const std::string file = write_gltf(d + "/camera.gltf", g, bin, "");
   CHECK(gltf_camera_count(file) == 1);
-  const GltfCamera c = load_gltf_camera(file, 0);
+  const ModelCamera c = load_gltf_camera(file, 0);
   CHECK(c.eye.isApprox(Vec3(0.5, 2.4, 0)));
   CHECK((c.target - c.eye).isApprox(Vec3(0, -1, 0)));
   CHECK(c.up.isApprox(Vec3(0, 0, -1)));

@@ -1,0 +1,242 @@
+#include "mesh/io/assimp_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "core/base/error.hpp"
+#include "core/base/files.hpp"
+#include "core/base/input_files.hpp"
+#include "core/base/memory_budget.hpp"
+#include "core/base/warnings.hpp"
+#include "core/image/color.hpp"
+#include "core/image/image_io.hpp"
+#include "mesh/io/assimp_child.hpp"
+#include "mesh/io/assimp_module.hpp"
+
+namespace splat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A model's faces at most: 2^25, some 7 GB of TriangleMesh corners (positions, UVs, normals,
+// colours) before the renderers' own buffers; the memory budget bounds it further.
+constexpr long kMaxFaces = 1L << 25;
+constexpr double kBytesPerFace = 220;
+// An import that takes longer is a parser's loop without end (Assimp's largest files of the
+// formats it reads take seconds).
+constexpr double kImportSeconds = 120;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// The file in `folder` named `name`, or one whose name differs from it only in case; "" if none.
+std::string in_folder(const fs::path& folder, const std::string& name) {
+  std::error_code ec;
+  if (fs::is_regular_file(folder / name, ec)) return (folder / name).lexically_normal().string();
+  const std::string want = lower(name);
+  for (const auto& e : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec))
+    if (lower(e.path().filename().string()) == want && e.is_regular_file(ec)) return e.path().string();
+  return "";
+}
+
+// A texture file named in the model, against the model's folder (load_assimp): as written; a
+// path from the root (`\..\LWO\x.jpg`, `e:\dev\x.jpg`) also against the model's folder; and at
+// last the file of that name beside the model (exporters often write the artist's own folders).
+// 3DS and X files written on Windows name "WOOD.JPG" for wood.jpg. "" if there is none.
+std::string find_texture(const std::string& written, const std::string& model) {
+  std::string n = written;
+  std::replace(n.begin(), n.end(), '\\', '/');
+  if (n.rfind("//", 0) == 0) n = n.substr(2);  // Blender's "relative to the .blend file"
+  if (n.size() >= 2 && std::isalpha(static_cast<unsigned char>(n[0])) && n[1] == ':')
+    n = n.substr(2);  // a drive
+  const fs::path written_path(n), folder = fs::path(model).parent_path();
+  std::vector<fs::path> tries;
+  if (written_path.is_absolute()) tries.push_back(written_path.lexically_normal());
+  tries.push_back((folder / written_path.relative_path()).lexically_normal());
+  for (const fs::path& p : tries)
+    if (std::string f = in_folder(p.parent_path(), p.filename().string()); !f.empty()) return f;
+  return written_path.filename().empty() ? "" : in_folder(folder, written_path.filename().string());
+}
+
+Image constant(const float rgba[4]) {
+  // 64 x 64 texels, as an OBJ material's Kd: forward mapping splats its texels.
+  return Image(64, 64, Rgba{rgba[0], rgba[1], rgba[2], 1});
+}
+
+Image embedded(const assimp::ImportedTexture& t) {
+  Image out(t.width, t.height, Image::Uninitialized{});
+  for (int y = 0; y < t.height; ++y)
+    for (int x = 0; x < t.width; ++x) {
+      const uint8_t* v = &t.rgba[(static_cast<size_t>(y) * t.width + x) * 4];
+      out.at(x, y) = Rgba{srgb_to_linear(v[0] / 255.0f), srgb_to_linear(v[1] / 255.0f),
+                          srgb_to_linear(v[2] / 255.0f), v[3] / 255.0f};
+    }
+  return out;
+}
+
+Address address_of(int mode) {
+  // aiTextureMapMode: wrap, clamp, decal (black outside), mirror.
+  return mode == 1   ? Address::clamp
+         : mode == 2 ? Address::border
+         : mode == 3 ? Address::mirror
+                     : Address::wrap;
+}
+
+// The material's texture (or colour) as splat's linear RGBA. A texture that is not there (not
+// shipped with the model, a Blender procedural's name, an embedded index past the file's) is
+// the material's colour instead, said once, as viewers do.
+Image material_image(const assimp::ImportedScene& s, const assimp::ImportedMaterial& m,
+                     const std::string& path, const std::string& where) {
+  if (m.texture.empty()) return constant(m.diffuse);
+  if (m.texture[0] == '*') {
+    const int index = std::atoi(m.texture.c_str() + 1);
+    if (index >= 0 && index < static_cast<int>(s.textures.size())) return embedded(s.textures[index]);
+    warn(where, fmt::format("its texture '{}' names no embedded texture ({} embedded): its colour instead",
+                            m.texture, s.textures.size()));
+    return constant(m.diffuse);
+  }
+  const std::string file = find_texture(m.texture, path);
+  if (!file.empty()) return read_image(file, ColorSpace::automatic).image;
+  warn(where, fmt::format("its texture '{}' is not there: its colour instead", m.texture));
+  return constant(m.diffuse);
+}
+
+Vec3 vec3(const float v[3]) {
+  return {v[0], v[1], v[2]};
+}
+
+AssimpModel convert(const assimp::ImportedScene& s, const std::string& path) {
+  AssimpModel model;
+  model.format = s.format;
+  size_t faces = 0;
+  for (const auto& m : s.meshes) faces += m.triangles.size() / 3;
+  check_memory_budget(faces * kBytesPerFace, path, fmt::format("its {} faces", faces));
+  // Per material in use, one part: the meshes' triangles appended in node order.
+  const int materials = std::max<int>(1, static_cast<int>(s.materials.size()));
+  for (int id = 0; id < materials; ++id) {
+    ModelPart part;
+    TriangleMesh& mesh = part.mesh;
+    bool uvs = true, normals = true, colors = false;
+    std::vector<const assimp::ImportedMesh*> meshes;
+    for (const auto& m : s.meshes)
+      if (std::clamp(m.material, 0, materials - 1) == id && !m.triangles.empty()) {
+        meshes.push_back(&m);
+        uvs = uvs && !m.uvs.empty(), normals = normals && !m.normals.empty(),
+        colors = colors || !m.colors.empty();
+      }
+    if (meshes.empty()) continue;
+    for (const assimp::ImportedMesh* m : meshes) {
+      const int base = static_cast<int>(mesh.positions.size());
+      const size_t n = m->positions.size() / 3;
+      for (size_t v = 0; v < n; ++v) mesh.positions.push_back(vec3(&m->positions[3 * v]));
+      for (size_t t = 0; t + 2 < m->triangles.size(); t += 3) {
+        std::array<int, 3> f;
+        std::array<Vec2, 3> uv;
+        std::array<Vec3, 3> nv, cv;
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t v = m->triangles[t + k];
+          f[k] = base + static_cast<int>(v);
+          if (uvs) uv[k] = {m->uvs[2 * v], m->uvs[2 * v + 1]};
+          if (normals) nv[k] = vec3(&m->normals[3 * v]).normalized();
+          cv[k] = m->colors.empty() ? Vec3(1, 1, 1)
+                                    : Vec3(m->colors[4 * v], m->colors[4 * v + 1], m->colors[4 * v + 2]);
+        }
+        mesh.faces.push_back(f);
+        if (uvs) mesh.uvs.push_back(uv);
+        if (normals) mesh.normals.push_back(nv);
+        if (colors) mesh.colors.push_back(cv);
+      }
+    }
+    part.where = fmt::format("{}: {}", path,
+                             meshes.size() == 1 ? meshes[0]->where : fmt::format("{} meshes", meshes.size()));
+    if (id < static_cast<int>(s.materials.size())) {
+      const assimp::ImportedMaterial& m = s.materials[id];
+      const std::string where = fmt::format("{}: material {} '{}'", path, id, m.name);
+      part.where += fmt::format(", material {} '{}'", id, m.name);
+      part.base_color = material_image(s, m, path, where);
+      part.address = Addressing(address_of(m.wrap_u), address_of(m.wrap_v));
+    } else {
+      const float white[4] = {1, 1, 1, 1};
+      part.base_color = constant(white);
+    }
+    part.report = validate(mesh);
+    if (mesh.face_count() == 0) continue;
+    if (!normals || mesh.normals.size() != mesh.face_count() ||
+        std::any_of(mesh.normals.begin(), mesh.normals.end(), [](const std::array<Vec3, 3>& c) {
+          return !(c[0].allFinite() && c[1].allFinite() && c[2].allFinite());
+        })) {
+      mesh.normals.clear();
+      compute_normals(mesh);
+    }
+    model.parts.push_back(std::move(part));
+  }
+  if (model.parts.empty())
+    input_error(path, "Assimp's {} found no triangles in it", s.format.empty() ? "importer" : s.format);
+  for (const auto& c : s.cameras) {
+    ModelCamera k;
+    k.eye = vec3(c.eye), k.target = vec3(c.target), k.up = vec3(c.up);
+    const double aspect = c.aspect > 0 ? c.aspect : 4.0 / 3.0;
+    k.fov_y_deg = 2 * std::atan(std::tan(c.fov_x_deg * M_PI / 360) / aspect) * 180 / M_PI;
+    k.near = c.near > 0 ? c.near : 0.01;
+    k.aspect = c.aspect;
+    if ((k.target - k.eye).norm() > 0 && k.up.norm() > 0 && k.fov_y_deg > 0 && k.fov_y_deg < 179)
+      model.cameras.push_back(k);
+  }
+  if (s.animations > 0 || s.bones > 0 || s.morph_targets > 0)
+    model.notes.push_back(fmt::format("{} animations, {} bones, {} morph targets: rendered in the bind pose",
+                                      s.animations, s.bones, s.morph_targets));
+  if (s.skipped_primitives > 0)
+    model.notes.push_back(
+        fmt::format("{} meshes of points or lines only: not rendered", s.skipped_primitives));
+  return model;
+}
+
+}  // namespace
+
+bool assimp_reads(const std::string& path) {
+  const std::string e = lower_extension(path);
+  return !e.empty() && assimp::module(path).reads_extension(e);
+}
+
+std::vector<std::string> assimp_extensions() {
+  std::vector<std::string> out;
+  std::stringstream list(assimp::module("the formats splat reads").extensions());
+  for (std::string e; std::getline(list, e, ';');) {
+    const size_t dot = e.find('.');
+    if (dot != std::string::npos) out.push_back(lower(e.substr(dot + 1)));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::shared_ptr<const AssimpModel> load_assimp(const std::string& path) {
+  require_readable_file(path);
+  note_input_file(path);
+  // One model kept: a model file is framed, then built, then its camera read, all from one import.
+  static std::mutex mutex;
+  static std::string kept_key;
+  static std::shared_ptr<const AssimpModel> kept;
+  std::error_code ec;
+  const std::string key = fmt::format("{}|{}|{}", fs::absolute(path).string(), fs::file_size(path, ec),
+                                      fs::last_write_time(path, ec).time_since_epoch().count());
+  std::lock_guard lock(mutex);
+  if (kept && kept_key == key) return kept;
+  assimp::ImportedScene scene;
+  std::string error;
+  if (!assimp::read_in_child(assimp::module(path), path, kMaxFaces, kImportSeconds, scene, error))
+    input_error(path, "{}", error);
+  kept = std::make_shared<AssimpModel>(convert(scene, path));
+  kept_key = key;
+  return kept;
+}
+
+}  // namespace splat
