@@ -12,6 +12,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/input_files.hpp"
+#include "core/base/warnings.hpp"
 
 namespace splat {
 
@@ -81,7 +82,8 @@ std::vector<Material> read_mtl(const std::string& path) {
     const size_t key_end = line.find(key) + key.size();
     if (key == "newmtl") {
       out.push_back({rest_of_line(line, key_end), Vec3(1, 1, 1), "", where, ""});
-      if (out.back().name.empty()) input_error(where, "newmtl without a name");
+      // Only a face's `usemtl` without a name can name it: viewers take it, so does splat.
+      if (out.back().name.empty()) warn(where, "newmtl without a name");
       continue;
     }
     if (out.empty()) continue;  // statements before any newmtl belong to none

@@ -10,7 +10,7 @@ set(SPLAT_UNIT_TESTS
   core/texture/test_texture.cpp core/filters/test_kernel1d.cpp core/filters/test_kernels.cpp
   core/filters/test_filters.cpp core/filters/test_frequency.cpp core/filters/test_jinc.cpp
   core/measure/test_metrics.cpp mesh/test_mesh.cpp mesh/test_raster.cpp mesh/test_polygons.cpp
-  mesh/test_materials.cpp mesh/test_gltf.cpp mesh/test_vertex_colors.cpp mesh/test_gaussian_cloud.cpp splat/scene/test_scene.cpp
+  mesh/test_materials.cpp mesh/test_gltf.cpp mesh/test_assimp.cpp mesh/test_vertex_colors.cpp mesh/test_gaussian_cloud.cpp splat/scene/test_scene.cpp
   splat/scene/test_model_scene.cpp splat/scene/test_point_cloud.cpp splat/scene/test_object_cache.cpp splat/forward/test_forward.cpp
   splat/forward/test_forward_render.cpp splat/forward/test_level_of_detail.cpp
   splat/forward/test_every_scale.cpp splat/reference/test_reference.cpp splat/render/test_window.cpp

@@ -304,12 +304,21 @@ TEST_CASE("a model file alone on the command line: render, scene, reference and 
   // Not a model: a scene subcommand's refusal.
   CHECK(test::run_tool("scene " + d + "/a.png -o " + d + "/x.json").exit_code == 2);
   // Neither a scene nor a model: the formats splat reads, not "malformed JSON".
-  std::ofstream(d + "/horse.3ds") << "MM\x01\x02 not JSON";
-  const test::RunResult other = test::run_tool("render " + d + "/horse.3ds -o " + d + "/h.png");
+  std::ofstream(d + "/x.abc") << "not JSON";
+  const test::RunResult other = test::run_tool("render " + d + "/x.abc -o " + d + "/h.png");
   CHECK(other.exit_code == 1);
   CHECK(count_lines(other.err) == 1);
-  CHECK(other.err.find("horse.3ds: neither a scene (JSON) nor a model splat reads: OBJ, PLY") !=
+  CHECK(other.err.find("x.abc: neither a scene (JSON) nor a model splat reads: OBJ, PLY") !=
         std::string::npos);
+  CHECK(other.err.find("through Assimp 3d 3ds 3mf ac") != std::string::npos);
+  CHECK(other.err.find(" obj ") == std::string::npos);  // the own readers' are not listed again
+  CHECK(!fs::exists(d + "/h.png"));
+  // A format Assimp reads, broken: Assimp's own reason, in one line.
+  std::ofstream(d + "/horse.3ds") << "MM\x01\x02 not JSON";
+  const test::RunResult broken = test::run_tool("render " + d + "/horse.3ds -o " + d + "/h.png");
+  CHECK(broken.exit_code == 1);
+  CHECK(count_lines(broken.err) == 1);
+  CHECK(broken.err.find("horse.3ds: 3DS file is either empty or corrupt") != std::string::npos);
   CHECK(!fs::exists(d + "/h.png"));
 }
 

@@ -1,0 +1,377 @@
+/// The formats read through Assimp (mesh/io/assimp_file.hpp), one test a family with a file of
+/// the test's own making (COLLADA, FBX, 3DS, DirectX .x) and Blender's with a file of Assimp's
+/// corpus: the same textured quad, moved by a node's transform, its UVs, its texture (an external
+/// PNG found by another case, or embedded), a COLLADA camera; both mappings render it; broken
+/// files, a crash inside Assimp, textures not there.
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/base/error.hpp"
+#include "core/image/color.hpp"
+#include "core/image/image_io.hpp"
+#include "helpers.hpp"
+#include "mesh/io/model_parts.hpp"
+#include "splat/render/render_scene.hpp"
+#include "splat/scene/scene.hpp"
+
+using namespace splat;
+namespace fs = std::filesystem;
+
+TEST_SUITE_BEGIN("unit");
+
+namespace {
+
+// A 4 x 2 PNG: red, green, blue, white along the top row, the same at half value below (sRGB).
+void write_texture(const std::string& path) {
+  Image im(4, 2, Rgba{0, 0, 0, 1});
+  const float top[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+  for (int x = 0; x < 4; ++x)
+    for (int c = 0; c < 3; ++c) {
+      im.at(x, 0)[c] = top[x][c];
+      im.at(x, 1)[c] = top[x][c] * srgb_to_linear(128 / 255.0f);
+    }
+  write_image(path, im, {});
+}
+
+// The unit quad (0,0,0) (1,0,0) (1,1,0) (0,1,0) with UVs (0,0) (1,0) (1,1) (0,1), its node moved
+// by (2, 0, 0), its material's diffuse texture tex.png, and a camera at (2.5, 0.5, 3) looking down
+// -z with a horizontal field of view of 60 degrees at aspect 1.5.
+const char* kCollada = R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit meter="1" name="meter"/><up_axis>Y_UP</up_axis></asset>
+  <library_cameras><camera id="cam" name="cam"><optics><technique_common><perspective>
+    <xfov>60</xfov><aspect_ratio>1.5</aspect_ratio><znear>0.1</znear><zfar>100</zfar>
+  </perspective></technique_common></optics></camera></library_cameras>
+  <library_images><image id="img"><init_from>tex.png</init_from></image></library_images>
+  <library_effects><effect id="fx"><profile_COMMON>
+    <newparam sid="surf"><surface type="2D"><init_from>img</init_from></surface></newparam>
+    <newparam sid="samp"><sampler2D><source>surf</source></sampler2D></newparam>
+    <technique sid="common"><lambert><diffuse><texture texture="samp" texcoord="UV0"/></diffuse></lambert></technique>
+  </profile_COMMON></effect></library_effects>
+  <library_materials><material id="mat" name="mat"><instance_effect url="#fx"/></material></library_materials>
+  <library_geometries><geometry id="quad" name="quad"><mesh>
+    <source id="pos"><float_array id="pos-a" count="12">0 0 0 1 0 0 1 1 0 0 1 0</float_array>
+      <technique_common><accessor source="#pos-a" count="4" stride="3"><param name="X" type="float"/>
+      <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+    <source id="uv"><float_array id="uv-a" count="8">0 0 1 0 1 1 0 1</float_array>
+      <technique_common><accessor source="#uv-a" count="4" stride="2"><param name="S" type="float"/>
+      <param name="T" type="float"/></accessor></technique_common></source>
+    <vertices id="vtx"><input semantic="POSITION" source="#pos"/></vertices>
+    <polylist material="m0" count="1"><input semantic="VERTEX" source="#vtx" offset="0"/>
+      <input semantic="TEXCOORD" source="#uv" offset="1" set="0"/><vcount>4</vcount><p>0 0 1 1 2 2 3 3</p></polylist>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="scene">
+    <node id="n" name="quad"><translate>2 0 0</translate><instance_geometry url="#quad"><bind_material>
+      <technique_common><instance_material symbol="m0" target="#mat">
+      <bind_vertex_input semantic="UV0" input_semantic="TEXCOORD" input_set="0"/></instance_material>
+      </technique_common></bind_material></instance_geometry></node>
+    <node id="c" name="camera"><translate>2.5 0.5 3</translate><instance_camera url="#cam"/></node>
+  </visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)";
+
+// The same quad in DirectX's text format: its UVs v down (Direct3D's), its frame's matrix row-major
+// with the translation in the last row.
+const char* kDirectX = R"(xof 0303txt 0032
+Frame Quad {
+  FrameTransformMatrix { 1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 2.0,0.0,0.0,1.0;; }
+  Mesh {
+    4;
+    0.0;0.0;0.0;,
+    1.0;0.0;0.0;,
+    1.0;1.0;0.0;,
+    0.0;1.0;0.0;;
+    1;
+    4;0,1,2,3;;
+    MeshTextureCoords { 4; 0.0;1.0;, 1.0;1.0;, 1.0;0.0;, 0.0;0.0;; }
+    MeshMaterialList { 1; 1; 0;;
+      Material { 1.0;1.0;1.0;1.0;; 0.0; 0.0;0.0;0.0;; 0.0;0.0;0.0;;
+        TextureFilename { "tex.png"; }
+      }
+    }
+  }
+}
+)";
+
+// FBX 7.4's ASCII form: the quad as one polygon, its model moved by Lcl Translation, the texture's
+// FileName an artist's Windows path and its RelativeFilename beside the file.
+const char* kFbx = R"(; FBX 7.4.0 project file
+FBXHeaderExtension:  {
+	FBXHeaderVersion: 1003
+	FBXVersion: 7400
+}
+GlobalSettings:  {
+	Version: 1000
+	Properties70:  {
+		P: "UpAxis", "int", "Integer", "",1
+		P: "UnitScaleFactor", "double", "Number", "",1
+	}
+}
+Objects:  {
+	Geometry: 100, "Geometry::quad", "Mesh" {
+		Vertices: *12 {
+			a: 0,0,0,1,0,0,1,1,0,0,1,0
+		}
+		PolygonVertexIndex: *4 {
+			a: 0,1,2,-4
+		}
+		GeometryVersion: 124
+		LayerElementUV: 0 {
+			Version: 101
+			Name: "UVMap"
+			MappingInformationType: "ByPolygonVertex"
+			ReferenceInformationType: "IndexToDirect"
+			UV: *8 {
+				a: 0,0,1,0,1,1,0,1
+			}
+			UVIndex: *4 {
+				a: 0,1,2,3
+			}
+		}
+		LayerElementMaterial: 0 {
+			Version: 101
+			MappingInformationType: "AllSame"
+			ReferenceInformationType: "IndexToDirect"
+			Materials: *1 {
+				a: 0
+			}
+		}
+		Layer: 0 {
+			Version: 100
+			LayerElement:  {
+				Type: "LayerElementUV"
+				TypedIndex: 0
+			}
+			LayerElement:  {
+				Type: "LayerElementMaterial"
+				TypedIndex: 0
+			}
+		}
+	}
+	Model: 200, "Model::quad", "Mesh" {
+		Version: 232
+		Properties70:  {
+			P: "Lcl Translation", "Lcl Translation", "", "A",2,0,0
+		}
+	}
+	Material: 300, "Material::mat", "" {
+		Version: 102
+		ShadingModel: "lambert"
+		Properties70:  {
+			P: "DiffuseColor", "Color", "", "A",1,1,1
+		}
+	}
+	Texture: 400, "Texture::tex", "" {
+		Type: "TextureVideoClip"
+		Version: 202
+		TextureName: "Texture::tex"
+		FileName: "C:\Users\artist\textures\tex.png"
+		RelativeFilename: "tex.png"
+	}
+}
+Connections:  {
+	C: "OO",100,200
+	C: "OO",200,0
+	C: "OO",300,200
+	C: "OP",400,300, "DiffuseColor"
+}
+)";
+
+struct Chunk {
+  std::string bytes;
+  template <class T>
+  Chunk& put(T v) {
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+    return *this;
+  }
+  Chunk& text(const std::string& s) {
+    bytes.append(s.c_str(), s.size() + 1);
+    return *this;
+  }
+  Chunk& add(const Chunk& c) {
+    bytes += c.bytes;
+    return *this;
+  }
+};
+
+// A 3DS chunk: its id, its length with the 6 bytes of this header, its payload.
+Chunk chunk(uint16_t id, const Chunk& payload) {
+  Chunk c;
+  c.put(id).put(static_cast<uint32_t>(6 + payload.bytes.size())).add(payload);
+  return c;
+}
+
+// The quad as 3DS writes it (z up, two triangles, no keyframer: the vertices where they are),
+// its material's map named "TEX.PNG" as 8.3 names were written, the file being tex.png.
+std::string three_ds() {
+  Chunk points, uvs, faces, group;
+  points.put(uint16_t{4});
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 1.f, 1.f, 0.f, 0.f, 1.f, 0.f}) points.put(v);
+  uvs.put(uint16_t{4});
+  for (float v : {0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f, 1.f}) uvs.put(v);
+  group.text("mat").put(uint16_t{2}).put(uint16_t{0}).put(uint16_t{1});
+  faces.put(uint16_t{2});
+  for (uint16_t v : {0, 1, 2, 0, 0, 2, 3, 0}) faces.put(v);
+  faces.add(chunk(0x4130, group));
+  Chunk mesh, object, material, map, color, data, main;
+  mesh.add(chunk(0x4110, points)).add(chunk(0x4140, uvs)).add(chunk(0x4120, faces));
+  object.text("quad").add(chunk(0x4100, mesh));
+  color.put(uint8_t{255}).put(uint8_t{255}).put(uint8_t{255});
+  map.add(chunk(0xA300, Chunk().text("TEX.PNG")));
+  material.add(chunk(0xA000, Chunk().text("mat")))
+      .add(chunk(0xA020, chunk(0x0011, color)))
+      .add(chunk(0xA200, map));
+  data.add(chunk(0x3D3E, Chunk().put(uint32_t{3}))).add(chunk(0xAFFF, material)).add(chunk(0x4000, object));
+  main.add(chunk(0x0002, Chunk().put(uint32_t{3}))).add(chunk(0x3D3D, data));
+  return chunk(0x4D4D, main).bytes;
+}
+
+std::string write(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+// The part's one mesh: two faces over [x0, x0 + 1] x [0, 1] at z = 0 (3DS: [0, 1] x 0 x [-1, 0],
+// Assimp turning its z up to y up), the UV of every corner the corner's place on the quad.
+void check_quad(const ModelPart& part, double x0, bool z_up) {
+  const TriangleMesh& m = part.mesh;
+  REQUIRE(m.face_count() == 2);
+  REQUIRE(m.has_uvs());
+  for (size_t f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = m.corner(f, k);
+      const double a = p.x() - x0, b = z_up ? -p.z() : p.y(), off = z_up ? p.y() : p.z();
+      CHECK(std::abs(off) < 1e-6);
+      CHECK((std::abs(a) < 1e-6 || std::abs(a - 1) < 1e-6));
+      CHECK((std::abs(b) < 1e-6 || std::abs(b - 1) < 1e-6));
+      CHECK(m.uvs[f][k].x() == doctest::Approx(a).epsilon(1e-6));
+      CHECK(m.uvs[f][k].y() == doctest::Approx(b).epsilon(1e-6));
+    }
+  // tex.png, linear: red at the top left, the row below at sRGB 128.
+  REQUIRE(part.base_color.width() == 4);
+  REQUIRE(part.base_color.height() == 2);
+  CHECK(part.base_color.at(0, 0)[0] == doctest::Approx(1).epsilon(1e-4));
+  CHECK(part.base_color.at(2, 0)[2] == doctest::Approx(1).epsilon(1e-4));
+  CHECK(part.base_color.at(1, 1)[1] == doctest::Approx(srgb_to_linear(128 / 255.0f)).epsilon(1e-3));
+}
+
+}  // namespace
+
+TEST_CASE("COLLADA, FBX, 3DS and DirectX files through Assimp: the quad, its node's move, UVs, texture") {
+  const std::string d = test::temp_folder("assimp-formats");
+  write_texture(d + "/tex.png");
+  const std::string dae = write(d + "/quad.dae", kCollada), x = write(d + "/quad.x", kDirectX),
+                    fbx = write(d + "/quad.fbx", kFbx), tds = write(d + "/quad.3ds", three_ds());
+  for (const std::string& f : {dae, x, fbx, tds}) {
+    CAPTURE(f);
+    REQUIRE(is_part_model(f));
+    const std::vector<ModelPart> parts = load_model_parts(f);
+    REQUIRE(parts.size() == 1);
+    check_quad(parts[0], f == tds ? 0 : 2, f == tds);
+  }
+  // COLLADA's camera: its node's place, looking down its -z, 60 degrees across at 3:2.
+  REQUIRE(model_camera_count(dae) == 1);
+  const ModelCamera c = load_model_camera(dae, 0);
+  CHECK((c.eye - Vec3(2.5, 0.5, 3)).norm() < 1e-6);
+  CHECK(((c.target - c.eye).normalized() - Vec3(0, 0, -1)).norm() < 1e-6);
+  CHECK(c.aspect == doctest::Approx(1.5));
+  CHECK(c.fov_y_deg == doctest::Approx(2 * std::atan(std::tan(M_PI / 6) / 1.5) * 180 / M_PI).epsilon(1e-5));
+  CHECK(model_camera_count(x) == 0);
+  CHECK_THROWS_WITH_AS(load_model_camera(x, 0),
+                       doctest::Contains("no camera 0: it has 0 perspective cameras"), InputError);
+}
+
+TEST_CASE("a Blender file through Assimp: a plane and its packed texture") {
+  const std::string f =
+      std::string(SPLAT_SOURCE_DIR) + "/tests/mesh/data/TexturedPlane_ImageUvPacked_248.blend";
+  const std::vector<ModelPart> parts = load_model_parts(f);
+  REQUIRE(parts.size() == 1);
+  const TriangleMesh& m = parts[0].mesh;
+  CHECK(m.face_count() == 2);
+  REQUIRE(m.has_uvs());
+  // The plane's UVs span the unit square; its image is packed in the file, not beside it.
+  Vec2 lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& f3 : m.uvs)
+    for (const Vec2& uv : f3) lo = lo.cwiseMin(uv), hi = hi.cwiseMax(uv);
+  CHECK((lo - Vec2(0, 0)).norm() < 1e-5);
+  CHECK((hi - Vec2(1, 1)).norm() < 1e-5);
+  CHECK(parts[0].base_color.width() > 64);
+  CHECK(model_camera_count(f) == 1);
+}
+
+TEST_CASE("an Assimp model renders in both mappings, its texture where the quad is") {
+  const std::string d = test::temp_folder("assimp-render");
+  write_texture(d + "/tex.png");
+  write(d + "/quad.dae", kCollada);
+  for (const Mapping mapping : {Mapping::backward, Mapping::forward}) {
+    CAPTURE(static_cast<int>(mapping));
+    // Straight at the quad from its middle, unlit: the texture's columns side by side.
+    const std::string scene = R"({
+      "camera": {"eye": [2.5, 0.5, 2], "target": [2.5, 0.5, 0], "fov_y_deg": 30, "width": 96, "height": 96},
+      "shading": {"model": "none"}, "render": {"filter": "box"},
+      "objects": [{"mesh": {"file": "quad.dae"}}]})";
+    SceneRenderOptions o;
+    o.quiet = true;
+    const Image im = render_scene(parse_scene_text(scene, d + "/s.json"), mapping, o).color;
+    // The quad spans 1 / (2 tan 15 deg) / 2 of the width: 48 +- 44.8 px. Texel column 0 is red,
+    // column 2 blue; the top row is the bright one (v up, t down).
+    const Rgba left = im.at(20, 30), third = im.at(60, 30), low = im.at(20, 70);
+    CHECK(left[0] == doctest::Approx(1).epsilon(0.02));
+    CHECK(left[1] < 0.02);
+    CHECK(third[2] == doctest::Approx(1).epsilon(0.02));
+    CHECK(low[0] == doctest::Approx(srgb_to_linear(128 / 255.0f)).epsilon(0.03));
+  }
+}
+
+TEST_CASE("files Assimp cannot read are refused in one line with its reason, a crash inside it too") {
+  const std::string d = test::temp_folder("assimp-refusals");
+  const std::string bad_x = write(d + "/bad.x", "xof 0303txt 0032\nFrame { Mesh { 4; 0.0;0.0;");
+  CHECK_THROWS_WITH_AS(load_model_parts(bad_x), doctest::Contains("bad.x: "), InputError);
+  const std::string bad_dae = write(d + "/bad.dae", "<?xml version=\"1.0\"?><COLLADA><library_geometries>");
+  CHECK_THROWS_AS(load_model_parts(bad_dae), InputError);
+  const std::string bad_3ds = write(d + "/bad.3ds", "MM\x01\x02 not a 3DS file");
+  CHECK_THROWS_WITH_AS(load_model_parts(bad_3ds), doctest::Contains("bad.3ds: Chunk is too large"),
+                       InputError);
+  const std::string bad_fbx = write(d + "/bad.fbx", "; FBX 7.4.0 project file\nObjects: { Geometry: 1, \"");
+  CHECK_THROWS_AS(load_model_parts(bad_fbx), InputError);
+  // An MD2 header of one triangle and no vertices: Assimp 5.2 reads past its arrays and dies.
+  // The import runs in a child process, so the file is refused, the process lives on.
+  std::string md2(256, '\0');
+  // ident, version, skin width and height, frame size, skins, vertices, texture coordinates,
+  // triangles, GL commands, frames, then the offsets of skins, coordinates, triangles, frames, GL
+  // commands and the end.
+  const int32_t header[] = {0x32504449, 8, 1, 1, 40, 0, 0, 0, 1, 0, 1, 0, 0, 0x44, 0x50, 0, 0x100};
+  std::memcpy(md2.data(), header, sizeof header);
+  const std::string crash = write(d + "/crash.md2", md2);
+  CHECK_THROWS_WITH_AS(load_model_parts(crash), doctest::Contains("crash.md2: Assimp crashed reading it"),
+                       InputError);
+  // The whole command: one line, exit 1, no image.
+  const test::RunResult r = test::run_tool("render " + crash + " -o " + d + "/c.png");
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("Assimp crashed reading it") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(!fs::exists(d + "/c.png"));
+}
+
+TEST_CASE("a texture that is not there: the material colour, said once") {
+  const std::string d = test::temp_folder("assimp-missing-texture");
+  write(d + "/quad.dae", kCollada);  // no tex.png beside it
+  const std::vector<ModelPart> parts = load_model_parts(d + "/quad.dae");
+  REQUIRE(parts.size() == 1);
+  CHECK(parts[0].base_color.width() == 64);
+  const test::RunResult r = test::run_tool("render " + d + "/quad.dae -o " + d + "/q.png --quiet");
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("material 0 'mat': its texture 'tex.png' is not there: its colour instead") !=
+        std::string::npos);
+  CHECK(fs::exists(d + "/q.png"));
+}
