@@ -319,8 +319,9 @@ void check_off_header(const std::string& path) {
 // OpenMesh's PLY reader takes a vertex's UV from properties named u, v (or s, t); MeshLab writes
 // texture_u, texture_v, which it ignores: the mesh would have no UVs. And it reads a header word by
 // word, so a line of no keyword (check_ply_header lets one pass) derails it. Such a file is read
-// from a copy whose header names the UVs u, v and makes those lines comments, the body byte for
-// byte the same. Returns the path to read and, for a copy, sets `copy` to remove it after.
+// from a copy whose header names the UVs u, v and makes those lines comments, its lines ended
+// by "\n" alone, the body byte for byte the same. Returns the path to read and, for a copy, sets `copy` to
+// remove it after.
 std::string ply_for_openmesh(const std::string& path, std::string& copy) {
   static const std::set<std::string> keywords = {"ply",     "format",   "element",   "property",
                                                  "comment", "obj_info", "end_header"};
@@ -328,6 +329,9 @@ std::string ply_for_openmesh(const std::string& path, std::string& copy) {
   std::string header, line;
   bool renamed = false;
   while (std::getline(in, line)) {
+    // Header lines ended "\r\n" (Windows writers): OpenMesh takes the '\r' after end_header for
+    // the binary body's first byte, and reads every value a byte off.
+    if (!line.empty() && line.back() == '\r') line.pop_back(), renamed = true;
     std::istringstream words(line);
     std::string key, type, name;
     words >> key >> type >> name;

@@ -169,6 +169,22 @@ TEST_CASE(
   CHECK_THROWS_WITH_AS(load_mesh(d + "/bad.ply"), doctest::Contains("bad.ply:3"), InputError);
 }
 
+TEST_CASE("a binary PLY whose end_header line ends in CR LF is read at the right bytes") {
+  const std::string d = test::temp_folder("ply-crlf");
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\r\n";
+  for (float v : {0.f, 0.f, 0.f, 2.f, 0.f, 0.f, 0.f, 3.f, 0.f})
+    ply.append(reinterpret_cast<const char*>(&v), 4);
+  ply += '\3';
+  for (int32_t i : {0, 1, 2}) ply.append(reinterpret_cast<const char*>(&i), 4);
+  std::ofstream(d + "/t.ply", std::ios::binary) << ply;
+  const TriangleMesh m = load_mesh(d + "/t.ply");
+  REQUIRE(m.face_count() == 1);
+  CHECK(m.corner(0, 1).x() == doctest::Approx(2));
+  CHECK(m.corner(0, 2).y() == doctest::Approx(3));
+}
+
 TEST_CASE("a UTF-16 mesh file, and a mesh file of points alone, are refused with what to do") {
   const std::string d = test::temp_folder("mesh-refusals");
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
