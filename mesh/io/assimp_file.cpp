@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -29,7 +30,7 @@ namespace {
 constexpr long kMaxFaces = 1L << 25;
 constexpr double kBytesPerFace = 220;
 // An import that takes longer is a parser's loop without end (Assimp's largest files of the
-// formats it reads take seconds).
+// formats it reads take seconds); $SPLAT_ASSIMP_SECONDS sets another bound.
 constexpr double kImportSeconds = 120;
 
 std::string lower(std::string s) {
@@ -232,7 +233,9 @@ std::shared_ptr<const AssimpModel> load_assimp(const std::string& path) {
   if (kept && kept_key == key) return kept;
   assimp::ImportedScene scene;
   std::string error;
-  if (!assimp::read_in_child(assimp::module(path), path, kMaxFaces, kImportSeconds, scene, error))
+  const char* seconds = std::getenv("SPLAT_ASSIMP_SECONDS");
+  const double timeout = seconds && std::atof(seconds) > 0 ? std::atof(seconds) : kImportSeconds;
+  if (!assimp::read_in_child(assimp::module(path), path, kMaxFaces, timeout, scene, error))
     input_error(path, "{}", error);
   kept = std::make_shared<AssimpModel>(convert(scene, path));
   kept_key = key;
