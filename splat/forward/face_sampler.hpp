@@ -84,6 +84,7 @@ struct FaceSampler {
     face_normal = (p[1] - p[0]).cross(p[2] - p[0]) * (inside_out ? -1.0 : 1.0);
     u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
     u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
+    front_part_box();
     for (int l = finest; l <= std::max(start, finest); ++l) {
       const double scale = std::ldexp(1.0, -l);
       lattice.emplace_back(u[0] * scale, u[1] * scale, u[2] * scale);
@@ -104,6 +105,7 @@ struct FaceSampler {
   bool level0_only = false;  ///< a uniform face on its chart scaled to the screen (OwnChart)
   Vec3 p[3], face_normal;
   Vec2 u[3], u_min, u_max;
+  Vec2 front_min, front_max;  ///< the box of the face's part in front of the near plane (empty: none)
   Mat2 du_inv;
   Vec2 edge_normal[3];     ///< inward unit normals of the edges u[e] -> u[e + 1]
   uint8_t open = 7;        ///< the edges that bound the magnified band (open_edges)
@@ -460,9 +462,33 @@ struct FaceSampler {
                                 [&](int i, int j) { emit(0, i, j, Vec2(i + 0.5, j + 0.5), 1.0); });
       return;
     }
+    // A face wholly behind the near plane has no square in front: its walk would visit every
+    // square of the band level in its box, each found behind (a model in centimetres beside the
+    // camera: billions of them).
+    if (!(front_min.x() <= front_max.x())) {
+      ++counts.skipped_behind;
+      return;
+    }
     const int walked = std::max(std::min(start, band), finest);
     for (int level = start; level > walked; --level) squares(level, band, job, false);
     squares(walked, band, job, true);
+  }
+
+  // front_min, front_max: the chart's box of the triangle cut at the near plane (its corners in
+  // front and its edges' crossings), where every texel in front lies. The squares walked are
+  // those that meet it: a face across the near plane beside the camera runs on far behind it,
+  // where each square of its box would be visited to be found behind.
+  void front_part_box() {
+    front_min = Vec2(1e300, 1e300), front_max = Vec2(-1e300, -1e300);
+    const double near = camera.spec().near;
+    double depth[3];
+    for (int c = 0; c < 3; ++c) depth[c] = -camera.to_camera(p[c]).z() - near;
+    auto add = [&](const Vec2& x) { front_min = front_min.cwiseMin(x), front_max = front_max.cwiseMax(x); };
+    for (int c = 0; c < 3; ++c) {
+      const int d = (c + 1) % 3;
+      if (depth[c] >= 0) add(u[c]);
+      if ((depth[c] >= 0) != (depth[d] >= 0)) add(u[c] + (u[d] - u[c]) * (depth[c] / (depth[c] - depth[d])));
+    }
   }
 
   // The squares of `level` in the job's band of rows at level `band` (all of them for a whole
@@ -482,15 +508,75 @@ struct FaceSampler {
       if (!(level > band && job.first_band)) j0 = static_cast<int>(std::max<int64_t>(j0, lo));
       if (!(level > band && job.last_band)) j1 = static_cast<int>(std::min<int64_t>(j1, hi - 1));
     }
-    const int i0 = static_cast<int>(std::floor(u_min.x() / size)),
-              i1 = static_cast<int>(std::floor(u_max.x() / size));
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        if (may_overlap(i, j, size)) {
-          const Corner c[4] = {corner(i, j, size), corner(i + 1, j, size), corner(i, j + 1, size),
-                               corner(i + 1, j + 1, size)};
-          visit(level, i, j, c, descend);
-        }
+    j0 = std::max(j0, static_cast<int>(std::floor(front_min.y() / size)));
+    j1 = std::min(j1, static_cast<int>(std::floor(front_max.y() / size)));
+    const int i0 = std::max(static_cast<int>(std::floor(u_min.x() / size)),
+                            static_cast<int>(std::floor(front_min.x() / size))),
+              i1 = std::min(static_cast<int>(std::floor(u_max.x() / size)),
+                            static_cast<int>(std::floor(front_max.x() / size)));
+    // The blocks of kBlock x kBlock squares that may hold a square visit() would not skip, found
+    // from blocks holding the whole range down (cull_blocks); then the squares of those blocks,
+    // row by row in the order of the whole range, so the samples come in the same order. A large
+    // face's band is otherwise walked square by square: a ground plane across the near plane
+    // beside the camera is a hundred million squares at the band level, nearly all behind or
+    // off screen.
+    if (i0 > i1 || j0 > j1) return;
+    int n = kBlock;
+    while (n < (1 << 29) && (n < i1 - i0 + 1 || n < j1 - j0 + 1)) n *= 2;
+    const Range r{i0, j0, i1, j1};
+    kept.clear();
+    for (int bj = floor_div(j0, n); bj <= floor_div(j1, n); ++bj)
+      for (int bi = floor_div(i0, n); bi <= floor_div(i1, n); ++bi) cull_blocks(size, bi * n, bj * n, n, r);
+    std::sort(kept.begin(), kept.end(), [](const Eigen::Vector2i& x, const Eigen::Vector2i& y) {
+      return x.y() != y.y() ? x.y() < y.y() : x.x() < y.x();
+    });
+    for (size_t k = 0; k < kept.size();) {
+      size_t e = k;  // the row of blocks [k, e)
+      while (e < kept.size() && kept[e].y() == kept[k].y()) ++e;
+      const int b = kept[k].y();
+      for (int j = std::max(r.j0, b); j <= std::min(r.j1, b + kBlock - 1); ++j)
+        for (size_t q = k; q < e; ++q)
+          for (int i = std::max(r.i0, kept[q].x()); i <= std::min(r.i1, kept[q].x() + kBlock - 1); ++i)
+            if (may_overlap(i, j, size)) {
+              const Corner c[4] = {corner(i, j, size), corner(i + 1, j, size), corner(i, j + 1, size),
+                                   corner(i + 1, j + 1, size)};
+              visit(level, i, j, c, descend);
+            }
+      k = e;
+    }
+  }
+
+  struct Range {
+    int i0, j0, i1, j1;  ///< squares [i0, i1] x [j0, j1]
+  };
+  std::vector<Eigen::Vector2i> kept;  ///< squares() blocks' first squares (i, j)
+
+  // The block of squares [a, a + n) x [b, b + n) (n a power of 2, a and b multiples of n) culled
+  // whole, or cut in four, down to blocks of kBlock kept: one wholly behind the near plane or off
+  // screen by more than its own reach (place(): a square's reach is at most its block's) has no
+  // square that visit() would not skip.
+  void cull_blocks(double size, int a, int b, int n, const Range& r) {
+    if (a > r.i1 || b > r.j1 || a + n - 1 < r.i0 || b + n - 1 < r.j0) return;
+    if (!may_overlap(floor_div(a, n), floor_div(b, n), size * n)) return;
+    const Corner c[4] = {corner(a, b, size), corner(a + n, b, size), corner(a, b + n, size),
+                         corner(a + n, b + n, size)};
+    const Place where = place(c);
+    if (where == Place::behind || where == Place::off_screen) {
+      ++(where == Place::behind ? counts.skipped_behind : counts.skipped_off_screen);
+      return;
+    }
+    if (n == kBlock) {
+      kept.emplace_back(a, b);
+      return;
+    }
+    const int h = n / 2;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) cull_blocks(size, a + di * h, b + dj * h, h, r);
+  }
+
+  static constexpr int kBlock = 16;
+  static int floor_div(int a, int b) {  // b > 0
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
   }
 
   static int64_t ceil_div(int64_t a, int64_t b) {  // b > 0

@@ -188,6 +188,32 @@ TEST_CASE("forward: a constant texture gives the constant on every pixel with we
   CHECK(weighted > 5000);
 }
 
+TEST_CASE(
+    "a ground plane across the near plane beside the camera: its squares behind and off screen culled by "
+    "block") {
+  // 200 x 200 units of one colour under an eye 0.3 above it: the plane runs on behind the camera
+  // and far past the frame's sides, where square-by-square the walk visited 171M squares.
+  Scene s = scene_from(R"({
+    "camera": {"eye": [0, 0.3, 0], "target": [0, 0, -3], "fov_y_deg": 60, "width": 160, "height": 120, "near": 0.1},
+    "shading": {"model": "none"},
+    "objects": [{"mesh": {"shape": "plane", "size": [200, 200]},
+                 "texture": {"procedural": "constant", "color": [0.8, 0.5, 0.2]}}]
+  })");
+  const SceneRender r = render(s, "jsinc", true);
+  const auto& skipped = r.stats["objects"][0]["pyramid_skipped"];
+  CHECK(skipped["behind_near_plane"].get<double>() + skipped["off_screen"].get<double>() < 2e7);
+  // Every pixel below the horizon has the constant; the sky none.
+  size_t ground = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const size_t i = static_cast<size_t>(y) * 160 + x;
+      if (!std::isfinite(r.depth[i])) continue;
+      ++ground;
+      REQUIRE(r.color.data()[i].g == doctest::Approx(0.5).epsilon(1e-3));
+    }
+  CHECK(ground > 160 * 55);
+}
+
 TEST_CASE("splats centered off screen still reach the frame's edge: the weight there is the interior's") {
   // The plane runs past the frame on three sides. A splat whose support reaches into the frame
   // must not be taken for out of view: if it were, the edge pixels would lose up to half their
