@@ -46,7 +46,7 @@ std::string objects_key(const Scene& scene) {
          {"texture",
           {d.texture.from_mesh, d.texture.is_file, path(d.texture.file),
            static_cast<int>(d.texture.colorspace), spec(d.texture.procedural), d.texture.where}},
-         {"address", {static_cast<int>(d.address.s), static_cast<int>(d.address.t)}},
+         {"address", {static_cast<int>(d.address.s), static_cast<int>(d.address.t), d.address_given}},
          {"where", d.where}});
   return path(scene.file) + "\n" + objects.dump();
 }

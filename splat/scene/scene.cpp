@@ -209,6 +209,7 @@ ObjectDesc parse_object(JsonReader r, const std::string& file) {
       o.texture.procedural = spec_from(t, "procedural");  // its parameters are checked by the registry
     }
   }
+  o.address_given = r.has("address");
   o.address = parse_object_address(r);
   r.finish();
   return o;

@@ -56,6 +56,7 @@ struct ObjectDesc {
   UvSpec uv;
   TextureSource texture;
   Addressing address{Address::wrap};  ///< one mode, or [s, t]
+  bool address_given = false;         ///< in the scene: it overrides a model's own samplers (glTF, Assimp)
   std::string where;
 };
 

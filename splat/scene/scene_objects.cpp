@@ -120,7 +120,8 @@ void part_objects(const ObjectDesc& d, std::vector<SceneObject>& objects) {
     o.where = d.where;
     o.report = p.report;
     o.mesh = std::move(p.mesh);
-    o.texture = Texture(std::move(p.base_color), p.address);
+    // A scene's `address` beside the model's own samplers replaces them (said in docs/scene-format.md).
+    o.texture = Texture(std::move(p.base_color), d.address_given ? d.address : p.address);
     place(d, o.mesh, o.texture.is_uniform());
     objects.push_back(std::move(o));
   }

@@ -201,6 +201,15 @@ TEST_CASE("a glTF sampler mirrored along s and clamped along t, as Khronos's Box
     const SceneRender h = render_scene(parse_scene_text(by_hand, d + "/by-hand.json"), mapping, o);
     REQUIRE(h.color.pixel_count() == r.color.pixel_count());
     CHECK(std::memcmp(h.color.data(), r.color.data(), r.color.pixel_count() * sizeof(Rgba)) == 0);
+    // A scene's `address` beside the file's own material replaces its sampler: wrap repeats red, blue.
+    const std::string wrapped = fmt::format(R"({{
+      "camera": {{"eye": [0.5, 2.4, 0], "target": [0.5, 0, 0], "up": [0, 0, -1], "fov_y_deg": 45, "width": 64,
+                 "height": 48}},
+      "shading": {{"model": "none"}}, "objects": [{{"mesh": {{"file": "{}"}}, "address": "wrap"}}]}})",
+                                            file);
+    const SceneRender w = render_scene(parse_scene_text(wrapped, d + "/wrapped.json"), mapping, o);
+    CHECK(w.color.at(38, 24).r > 0.95f);
+    CHECK(w.color.at(50, 24).b > 0.95f);
   }
 }
 
