@@ -2,7 +2,8 @@
 /// the test's own making (COLLADA, FBX, 3DS, DirectX .x) and Blender's with a file of Assimp's
 /// corpus: the same textured quad, moved by a node's transform, its UVs, its texture (an external
 /// PNG found by another case, or embedded), a COLLADA camera; both mappings render it; broken
-/// files, a crash inside Assimp, textures not there.
+/// files, a crash inside Assimp, textures not there; the kept readers and Assimp agreeing on the
+/// formats both read.
 
 #include <doctest/doctest.h>
 
@@ -19,7 +20,9 @@
 #include "core/image/color.hpp"
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
+#include "mesh/io/assimp_file.hpp"
 #include "mesh/io/model_parts.hpp"
+#include "mesh/load.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -374,4 +377,65 @@ TEST_CASE("a texture that is not there: the material colour, said once") {
   CHECK(r.err.find("material 0 'mat': its texture 'tex.png' is not there: its colour instead") !=
         std::string::npos);
   CHECK(fs::exists(d + "/q.png"));
+}
+
+namespace {
+
+// A mesh's area, its area-weighted centroid and mean UV: what two readers of one file agree on
+// whatever triangles they cut its polygons into.
+struct Moments {
+  double area = 0;
+  Vec3 centroid = Vec3::Zero();
+  Vec2 uv = Vec2::Zero();
+};
+
+Moments moments(const std::vector<const TriangleMesh*>& meshes) {
+  Moments m;
+  for (const TriangleMesh* mesh : meshes)
+    for (size_t f = 0; f < mesh->face_count(); ++f) {
+      const Vec3 a = mesh->corner(f, 0), b = mesh->corner(f, 1), c = mesh->corner(f, 2);
+      const double area = 0.5 * (b - a).cross(c - a).norm();
+      m.area += area;
+      m.centroid += area * (a + b + c) / 3;
+      if (mesh->has_uvs()) m.uv += area * (mesh->uvs[f][0] + mesh->uvs[f][1] + mesh->uvs[f][2]) / 3;
+    }
+  m.centroid /= m.area, m.uv /= m.area;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the kept readers and Assimp agree on the files they both read: OBJ, PLY, STL, OFF") {
+  const std::string d = test::temp_folder("assimp-agree");
+  // A convex pentagon with its UVs and a triangle, in the plane z = 0.5. (Not a concave polygon:
+  // Assimp 5.2's triangulation fills an L-shaped hexagon as its hull, 4.5 for 3.5: docs/models.md.)
+  write(d + "/l.obj",
+        "v 0 0 0.5\nv 2 0 0.5\nv 2 1 0.5\nv 1 2 0.5\nv 0 2 0.5\nv 3 0 0.5\nv 4 0 0.5\nv 3 1 0.5\n"
+        "vt 0 0\nvt 1 0\nvt 1 0.5\nvt 0.5 1\nvt 0 1\nvt 0.2 0.2\nvt 0.4 0.2\nvt 0.2 0.4\n"
+        "f 1/1 2/2 3/3 4/4 5/5\nf 6/6 7/7 8/8\n");
+  write(d + "/q.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float u\nproperty float v\nelement face 1\nproperty list uchar int "
+        "vertex_indices\nend_header\n"
+        "0 0 0 0 0\n2 0 0 1 0\n2 1 1 1 1\n0 1 1 0 1\n4 0 1 2 3\n");
+  write(
+      d + "/t.stl",
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 3 0 0\nvertex 0 2 0\nendloop\nendfacet\n"
+      "facet normal 0 0 1\nouter loop\nvertex 3 0 0\nvertex 3 2 1\nvertex 0 2 0\nendloop\nendfacet\nendsolid "
+      "t\n");
+  write(d + "/p.off", "OFF\n5 1 0\n0 0 0\n2 0 0\n3 1 0\n1 2 0\n-1 1 0\n5 0 1 2 3 4\n");
+  for (const char* name : {"l.obj", "q.ply", "t.stl", "p.off"}) {
+    CAPTURE(std::string(name));
+    const std::string f = d + "/" + name;
+    const TriangleMesh own = load_mesh(f);
+    std::vector<const TriangleMesh*> parts;
+    const auto through_assimp = load_assimp(f);
+    for (const ModelPart& p : through_assimp->parts) parts.push_back(&p.mesh);
+    const Moments a = moments({&own}), b = moments(parts);
+    CHECK(a.area == doctest::Approx(b.area).epsilon(1e-9));
+    CHECK((a.centroid - b.centroid).norm() < 1e-9);
+    if (own.has_uvs()) CHECK((a.uv - b.uv).norm() < 1e-9);
+  }
+  const TriangleMesh l = load_mesh(d + "/l.obj");
+  CHECK(moments({&l}).area == doctest::Approx(3.5 + 0.5));  // the pentagon's 3.5 and the triangle's 1/2
 }
