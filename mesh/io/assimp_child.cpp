@@ -31,7 +31,7 @@ struct Writer {
   template <class T>
   void put(const std::vector<T>& v) {
     put(static_cast<uint64_t>(v.size()));
-    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
 };
 
@@ -41,7 +41,7 @@ struct Reader {
   bool ok = true;
   bool take(void* to, size_t n) {
     if (!ok || n > bytes.size() - at) return ok = false;
-    std::memcpy(to, bytes.data() + at, n);
+    if (n > 0) std::memcpy(to, bytes.data() + at, n);  // an empty vector's data() may be null
     at += n;
     return true;
   }
