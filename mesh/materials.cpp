@@ -1,16 +1,19 @@
 #include "mesh/materials.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "core/base/error.hpp"
+#include "core/base/files.hpp"
 #include "core/base/input_files.hpp"
 #include "core/base/warnings.hpp"
 
@@ -67,6 +70,35 @@ std::string map_file(const std::string& args) {
 
 }  // namespace
 
+namespace {
+
+// The file in `folder` named `name`, or one whose name differs from it only in case; "" if none.
+std::string in_folder(const fs::path& folder, const std::string& name) {
+  std::error_code ec;
+  if (fs::is_regular_file(folder / name, ec)) return (folder / name).lexically_normal().string();
+  const std::string want = lower_case(name);
+  for (const auto& e : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec))
+    if (lower_case(e.path().filename().string()) == want && e.is_regular_file(ec)) return e.path().string();
+  return "";
+}
+
+}  // namespace
+
+std::string find_named_file(const std::string& written, const std::string& file) {
+  std::string n = written;
+  std::replace(n.begin(), n.end(), '\\', '/');
+  if (n.rfind("//", 0) == 0) n = n.substr(2);  // Blender's "relative to the .blend file"
+  if (n.size() >= 2 && std::isalpha(static_cast<unsigned char>(n[0])) && n[1] == ':')
+    n = n.substr(2);  // a drive
+  const fs::path written_path(n), folder = fs::path(file).parent_path();
+  std::vector<fs::path> tries;
+  if (written_path.is_absolute()) tries.push_back(written_path.lexically_normal());
+  tries.push_back((folder / written_path.relative_path()).lexically_normal());
+  for (const fs::path& p : tries)
+    if (std::string f = in_folder(p.parent_path(), p.filename().string()); !f.empty()) return f;
+  return written_path.filename().empty() ? "" : in_folder(folder, written_path.filename().string());
+}
+
 std::vector<Material> read_mtl(const std::string& path) {
   note_input_file(path);
   std::ifstream in(path, std::ios::binary);
@@ -95,10 +127,10 @@ std::vector<Material> read_mtl(const std::string& path) {
     } else if (key == "map_Kd") {
       const std::string file = map_file(rest_of_line(line, key_end));
       if (file.empty()) input_error(where, "map_Kd names no file");
-      out.back().map_kd = resolve_beside(file, path);
+      out.back().map_kd = find_named_file(file, path);
       out.back().map_where = where;
-      if (!fs::exists(out.back().map_kd))
-        input_error(where, "map_Kd file '{}' does not exist", out.back().map_kd);
+      if (out.back().map_kd.empty())
+        input_error(where, "map_Kd file '{}' does not exist", resolve_beside(file, path));
     }
   }
   return out;

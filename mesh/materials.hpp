@@ -17,9 +17,17 @@ struct Material {
   std::string map_where;  ///< "x.mtl:LINE" of its map_Kd line
 };
 
-/// The materials of an MTL file, in order. Windows separators (`\`) are taken as `/`, names and
-/// file names may hold spaces, map_Kd's options (`-s 1 1 1`, ...) are skipped; a map_Kd file that
-/// does not exist is an InputError naming the MTL line.
+/// A file named inside a model or material file `file` (a texture), found as viewers find it: as
+/// written, against `file`'s folder, Windows separators read as `/`; Blender's `//` as that
+/// folder; a drive letter or a path from the root also tried against that folder; a name that
+/// differs only in case (3DS and X files written on Windows name "WOOD.JPG" for wood.jpg); and at
+/// last the file of that name beside `file` (exporters often write the artist's own folders).
+/// "" if there is none.
+std::string find_named_file(const std::string& written, const std::string& file);
+
+/// The materials of an MTL file, in order. Names and file names may hold spaces, map_Kd's options
+/// (`-s 1 1 1`, ...) are skipped; a map_Kd file is found by find_named_file, and one not found is
+/// an InputError naming the MTL line.
 std::vector<Material> read_mtl(const std::string& path);
 
 /// In an OBJ file: the mtllib file (resolved, "" if none) with its line, and per `f` line, in

@@ -86,11 +86,14 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   move_into_place(tmp, path);
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(),
+std::string lower_case(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
+  return s;
+}
+
+std::string lower_extension(const std::string& path) {
+  return lower_case(std::filesystem::path(path).extension().string());
 }
 
 void require_readable_file(const std::string& path) {

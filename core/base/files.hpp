@@ -13,6 +13,9 @@ void require_readable_file(const std::string& path);
 /// The path's extension in lower case, with its dot (".glb"); "" if it has none.
 std::string lower_extension(const std::string& path);
 
+/// ASCII letters in lower case.
+std::string lower_case(std::string s);
+
 /// A unique temporary name in the folder of `dest` that keeps its extension (OIIO picks a format
 /// by it): "dir/.name.tmpPID-N.ext". An InputError if the folder does not exist.
 std::string temporary_path_beside(const std::string& dest);

@@ -1,7 +1,6 @@
 #include "mesh/io/assimp_file.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include "core/image/image_io.hpp"
 #include "mesh/io/assimp_child.hpp"
 #include "mesh/io/assimp_module.hpp"
+#include "mesh/materials.hpp"
 
 namespace splat {
 
@@ -32,40 +32,6 @@ constexpr double kBytesPerFace = 220;
 // An import that takes longer is a parser's loop without end (Assimp's largest files of the
 // formats it reads take seconds); $SPLAT_ASSIMP_SECONDS sets another bound.
 constexpr double kImportSeconds = 120;
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-// The file in `folder` named `name`, or one whose name differs from it only in case; "" if none.
-std::string in_folder(const fs::path& folder, const std::string& name) {
-  std::error_code ec;
-  if (fs::is_regular_file(folder / name, ec)) return (folder / name).lexically_normal().string();
-  const std::string want = lower(name);
-  for (const auto& e : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec))
-    if (lower(e.path().filename().string()) == want && e.is_regular_file(ec)) return e.path().string();
-  return "";
-}
-
-// A texture file named in the model, against the model's folder (load_assimp): as written; a
-// path from the root (`\..\LWO\x.jpg`, `e:\dev\x.jpg`) also against the model's folder; and at
-// last the file of that name beside the model (exporters often write the artist's own folders).
-// 3DS and X files written on Windows name "WOOD.JPG" for wood.jpg. "" if there is none.
-std::string find_texture(const std::string& written, const std::string& model) {
-  std::string n = written;
-  std::replace(n.begin(), n.end(), '\\', '/');
-  if (n.rfind("//", 0) == 0) n = n.substr(2);  // Blender's "relative to the .blend file"
-  if (n.size() >= 2 && std::isalpha(static_cast<unsigned char>(n[0])) && n[1] == ':')
-    n = n.substr(2);  // a drive
-  const fs::path written_path(n), folder = fs::path(model).parent_path();
-  std::vector<fs::path> tries;
-  if (written_path.is_absolute()) tries.push_back(written_path.lexically_normal());
-  tries.push_back((folder / written_path.relative_path()).lexically_normal());
-  for (const fs::path& p : tries)
-    if (std::string f = in_folder(p.parent_path(), p.filename().string()); !f.empty()) return f;
-  return written_path.filename().empty() ? "" : in_folder(folder, written_path.filename().string());
-}
 
 Image constant(const float rgba[4]) {
   // 64 x 64 texels, as an OBJ material's Kd: forward mapping splats its texels.
@@ -104,7 +70,7 @@ Image material_image(const assimp::ImportedScene& s, const assimp::ImportedMater
                             m.texture, s.textures.size()));
     return constant(m.diffuse);
   }
-  const std::string file = find_texture(m.texture, path);
+  const std::string file = find_named_file(m.texture, path);
   if (!file.empty()) return read_image(file, ColorSpace::automatic).image;
   warn(where, fmt::format("its texture '{}' is not there: its colour instead", m.texture));
   return constant(m.diffuse);
@@ -114,7 +80,30 @@ Vec3 vec3(const float v[3]) {
   return {v[0], v[1], v[2]};
 }
 
+// The scene as the child sent it, checked before any index into it is followed: its arrays of
+// the sizes their vertices and texels make, its faces' corners among its vertices. Assimp's own
+// validation runs in the child, but the reply crosses a pipe from a process that may have been
+// corrupted: what does not add up is refused, never read past.
+void check_reply(const assimp::ImportedScene& s, const std::string& path) {
+  for (const assimp::ImportedMesh& m : s.meshes) {
+    const size_t n = m.positions.size() / 3;
+    const bool sizes = m.positions.size() % 3 == 0 && (m.uvs.empty() || m.uvs.size() == 2 * n) &&
+                       (m.normals.empty() || m.normals.size() == 3 * n) &&
+                       (m.colors.empty() || m.colors.size() == 4 * n) && m.triangles.size() % 3 == 0;
+    const bool corners =
+        std::all_of(m.triangles.begin(), m.triangles.end(), [&](uint32_t v) { return v < n; });
+    if (!sizes || !corners)
+      input_error(path, "{}: Assimp's scene does not add up ({})", m.where,
+                  sizes ? "a face's corner past its vertices" : "arrays of other sizes than its vertices'");
+  }
+  for (const assimp::ImportedTexture& t : s.textures)
+    if (!(t.width > 0 && t.height > 0 && t.rgba.size() == static_cast<size_t>(t.width) * t.height * 4))
+      input_error(path, "embedded texture '{}': Assimp's scene does not add up ({} x {}, {} bytes)", t.name,
+                  t.width, t.height, t.rgba.size());
+}
+
 AssimpModel convert(const assimp::ImportedScene& s, const std::string& path) {
+  check_reply(s, path);
   AssimpModel model;
   model.format = s.format;
   size_t faces = 0;
@@ -212,7 +201,7 @@ std::vector<std::string> assimp_extensions() {
   std::stringstream list(assimp::module("the formats splat reads").extensions());
   for (std::string e; std::getline(list, e, ';');) {
     const size_t dot = e.find('.');
-    if (dot != std::string::npos) out.push_back(lower(e.substr(dot + 1)));
+    if (dot != std::string::npos) out.push_back(lower_case(e.substr(dot + 1)));
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());

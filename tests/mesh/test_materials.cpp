@@ -73,6 +73,18 @@ TEST_CASE("read_mtl: Kd, map_Kd with options, Windows separators and spaces, use
   CHECK(mesh.material_library == d + "/two.mtl");
 }
 
+TEST_CASE("read_mtl finds a map_Kd written in another case, or by an artist's absolute path, beside it") {
+  const std::string d = test::temp_folder("mtl-find");
+  write_image(d + "/wood.png", Image(2, 2, Rgba{1, 0, 0, 1}), {});
+  std::ofstream(d + "/m.mtl") << "newmtl a\nmap_Kd WOOD.PNG\nnewmtl b\nmap_Kd D:\\work\\textures\\wood.png\n";
+  const std::vector<Material> m = read_mtl(d + "/m.mtl");
+  REQUIRE(m.size() == 2);
+  CHECK(m[0].map_kd == d + "/wood.png");
+  CHECK(m[1].map_kd == d + "/wood.png");
+  CHECK(find_named_file("//wood.png", d + "/x.blend") == d + "/wood.png");  // Blender's "beside the file"
+  CHECK(find_named_file("stone.png", d + "/m.mtl").empty());
+}
+
 TEST_CASE("each material's texture on its own faces, in both mappings, and a scene texture overrides them") {
   const std::string d = test::temp_folder("mtl-render");
   const std::string obj = write_model(d, kMtl);
