@@ -70,13 +70,18 @@ Texture::Texture(Image image, Addressing address) : m_address(address) {
   base.width = image.width();
   base.height = image.height();
   base.texels = image.release_pixels();
-  m_uniform = !base.texels.empty() && std::all_of(base.texels.begin(), base.texels.end(), [&](const Rgba& t) {
-    const Rgba& a = base.texels[0];
-    return t.r == a.r && t.g == a.g && t.b == a.b && t.a == a.a;
-  });
+  auto constant = [](const TextureLevel& l) {
+    return !l.texels.empty() && std::all_of(l.texels.begin(), l.texels.end(), [&](const Rgba& t) {
+      const Rgba& a = l.texels[0];
+      return t.r == a.r && t.g == a.g && t.b == a.b && t.a == a.a;
+    });
+  };
+  m_uniform = constant(base);
   m_levels.push_back(std::move(base));
   while (m_levels.back().width > 1 || m_levels.back().height > 1)
     m_levels.push_back(downsample(m_levels.back(), width(), height()));
+  m_first_constant = 0;
+  while (m_first_constant + 1 < level_count() && !constant(m_levels[m_first_constant])) ++m_first_constant;
 }
 
 Image Texture::level0_image() const {

@@ -86,6 +86,9 @@ class Texture {
   /// True if every texel holds the same value (a constant material: OBJ `Kd` alone, a glTF
   /// factor alone): then every level, and every point between texels, has that value.
   bool is_uniform() const { return m_uniform; }
+  /// The finest level whose texels all hold one value (0 for a uniform texture; the top, of
+  /// one texel, at the latest): a checker of 8-texel squares has it at level 4.
+  int first_constant_level() const { return m_first_constant; }
 
   std::string to_string() const;
 
@@ -93,6 +96,7 @@ class Texture {
   std::vector<TextureLevel> m_levels;
   Addressing m_address;
   bool m_uniform = false;
+  int m_first_constant = 0;
 };
 
 }  // namespace splat

@@ -19,7 +19,8 @@ PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
 double mean_level(const Texture& texture) {
   const int top = quadtree_levels(texture);
   const TextureLevel& l = texture.level(top);
-  return repeats(texture) && l.width == 1 && l.height == 1 ? top : 1e9;
+  return repeats(texture) && l.width == 1 && l.height == 1 ? std::min(top, texture.first_constant_level())
+                                                           : 1e9;
 }
 
 double sample_level(const PrincipalFootprint& f, double lod_footprint, bool uniform, double mean) {

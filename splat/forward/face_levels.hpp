@@ -15,8 +15,12 @@ namespace splat::sampling {
 PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
                                 const Eigen::Matrix<double, 3, 2>& tangent);
 
-// The level from which every texel of a texture's levels has one value, its mean: the pyramid's
-// top where it is one texel under wrap or mirror (sample_levels), else none (a huge number).
+// The level from which every texel of a texture's levels has one value, its mean, under wrap or
+// mirror: the finest level of the quadtree whose texels are all equal (a one-texel top always
+// is; a checker of 8-texel squares is from level 4, each texel there the mean of 2 x 2 squares),
+// else none (a huge number). A level of equal 2^L-texel box means holds only frequencies that
+// are multiples of 2^-L per texel, which a footprint of lod_footprint such texels (level L and
+// up) filters away, so past it the texture is as good as uniform (sample_level).
 double mean_level(const Texture& texture);
 
 // The continuous level at a point of a face whose texture is `uniform` or not. Past the mean's

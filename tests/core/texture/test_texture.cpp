@@ -50,4 +50,25 @@ TEST_CASE("the pyramid box-averages 2x2 blocks down to 1x1, keeping the mean") {
   CHECK(t.level(3).height == 1);
 }
 
+TEST_CASE(
+    "the first constant level: a checker of 8-texel squares is one grey from level 4, a ramp only at its "
+    "top") {
+  Image checker(64, 64), ramp(64, 64), flat(64, 64);
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i) {
+      const float v = ((i / 8 + j / 8) % 2) ? 1.0f : 0.0f;
+      checker.at(i, j) = {v, v, v, 1};
+      ramp.at(i, j) = {static_cast<float>(i), 0, 0, 1};
+      flat.at(i, j) = {0.25f, 0.5f, 0.75f, 1};
+    }
+  const Texture c(checker, Address::wrap), r(ramp, Address::wrap), f(flat, Address::wrap);
+  CHECK(c.first_constant_level() == 4);
+  CHECK(c.level(3).at(0, 0).r == 0.0f);  // level 3: each texel one square
+  CHECK(c.level(3).at(1, 0).r == 1.0f);
+  CHECK(c.level(4).at(2, 3).r == 0.5f);
+  CHECK(r.first_constant_level() == 6);  // 64 -> 1 in six halvings: the top
+  CHECK(f.first_constant_level() == 0);
+  CHECK(f.is_uniform());
+}
+
 TEST_SUITE_END();

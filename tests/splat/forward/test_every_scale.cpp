@@ -218,14 +218,15 @@ TEST_CASE(
         30);  // the materials' seams leak within the kernel's reach; the interior band does not exclude them
   CHECK(a.weight_near_one >= 0.95);
   // One texture over all of it, wrapped 100 times a unit: past one repeat a pixel its samples
-  // are the mean's, as a uniform texture's.
+  // are the mean's, as a uniform texture's; and a checker of 8-texel squares is its mean from
+  // level 4 (Texture::first_constant_level), not only from its top, level 6 (90 samples a pixel).
   const Scene checker =
       room_scene(obj, R"(, "texture": {"procedural": "checker", "size": [64, 64]}, "address": "wrap")");
   const SceneRender fc = render(checker, Mapping::forward), bc = render(checker, Mapping::backward);
   const InteriorAgreement ac = interior_agreement(fc, bc);
   MESSAGE(fmt::format("a wrapped checker: {:.2f} samples a covered pixel, inside {:.2f} dB",
                       samples_per_covered_pixel(fc), ac.psnr));
-  CHECK(samples_per_covered_pixel(fc) <= kTexturedSamplesPerPixel);
+  CHECK(samples_per_covered_pixel(fc) <= 45);
   CHECK(ac.psnr >= 30);
 }
 
