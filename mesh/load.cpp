@@ -172,13 +172,29 @@ void check_ply_header(const std::string& path) {
   input_error(path, "malformed PLY header: no end_header");
 }
 
+// The f lines that name a vertex twice, as written: a keyhole, an outline bridged to its hole
+// by a doubled edge. OpenMesh's half-edge faces cannot visit a vertex twice, so its reader
+// drops the repeated corners, and the polygon left has a wedge cut out of it.
+struct ObjRepeatedCorners {
+  long long f_lines = 0;  ///< all f lines
+  struct Face {
+    long long f_line;        ///< its place among the f lines, from 0
+    std::vector<int> v, vt;  ///< 0-based; vt -1 where the corner has none
+  };
+  std::vector<Face> faces;
+  std::vector<Vec2> vt;  ///< the file's texture coordinates, kept only while faces need them
+};
+
 // OpenMesh 9's OBJ reader indexes its vertex and texture coordinate lists with a face's numbers
 // unchecked (found by fuzzing: a face before any vertex is a crash). So every face's indices are
 // checked first against the vertices, UVs and normals defined before it (the OBJ rule; negative
-// indices count back from the last).
-void check_obj_indices(const std::string& path) {
+// indices count back from the last). Also returns the faces that repeat a vertex, with their
+// corners as written.
+ObjRepeatedCorners check_obj_indices(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   long long counts[3] = {0, 0, 0};  // v, vt, vn
+  ObjRepeatedCorners repeated;
+  std::vector<int> corner_v, corner_vt, sorted;
   std::string line;
   // One stream for all lines, refilled: a stream made per line (and per face corner) was most
   // of this check's 0.09 s on the bunny.
@@ -211,9 +227,11 @@ void check_obj_indices(const std::string& path) {
       if (!(std::abs(x) <= kMax && std::abs(y) <= kMax && std::abs(z) <= kMax))
         input_error(fmt::format("{}:{}", path, n), "'{}' line: a number beyond a float's range", key);
       ++counts[slot];
+      if (slot == 1) repeated.vt.emplace_back(x, y);
     }
     if (key != "f" && key != "l" && key != "p") continue;
     int corners = 0;
+    corner_v.clear(), corner_vt.clear();
     for (std::string corner; words >> corner; ++corners) {
       // An empty vertex number ("/1") or a face of no corners trips an assertion in Debian's
       // OpenMesh build (found by fuzzing): an abort.
@@ -223,6 +241,7 @@ void check_obj_indices(const std::string& path) {
       // a final slash.
       int slot = 0;
       std::string number;
+      corner_v.push_back(-1), corner_vt.push_back(-1);
       for (size_t pos = 0; pos < corner.size() && slot < 3; ++slot) {
         const size_t slash = std::min(corner.find('/', pos), corner.size());
         number.assign(corner, pos, slash - pos);
@@ -237,11 +256,21 @@ void check_obj_indices(const std::string& path) {
                       : slot == 1 ? "texture coordinate"
                                   : "normal",
                       number, counts[slot]);
+        if (slot < 2)
+          (slot == 0 ? corner_v : corner_vt).back() = static_cast<int>(i > 0 ? i - 1 : counts[slot] + i);
       }
     }
     if (corners < (key == "f" ? 3 : 1))
       input_error(fmt::format("{}:{}", path, n), "'{}' with {} corners", key, corners);
+    if (key != "f") continue;
+    sorted = corner_v;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      repeated.faces.push_back({repeated.f_lines, corner_v, corner_vt});
+    ++repeated.f_lines;
   }
+  if (repeated.faces.empty()) repeated.vt = {};
+  return repeated;
 }
 
 // OpenMesh 9's OFF reader reserves whatever its header counts say (found by fuzzing: a header of
@@ -406,7 +435,8 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".obj" || extension == ".off" || extension == ".ply") refuse_utf16(path);
   if (extension == ".ply") check_ply_header(path);
-  if (extension == ".obj") check_obj_indices(path);
+  ObjRepeatedCorners repeated;
+  if (extension == ".obj") repeated = check_obj_indices(path);
   if (extension == ".off") check_off_header(path);
   OpenPolyMesh m;
   m.request_halfedge_texcoords2D();
@@ -477,20 +507,44 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   }
   // Each polygon triangulated in splat (triangulate.hpp), each triangle with its own corners'
   // positions, UVs and normals.
+  // A face that repeats a vertex is taken from its f line (ObjRepeatedCorners), matched to
+  // OpenMesh's faces by their order, which holds where both count one face per f line.
+  if (!repeated.faces.empty() && static_cast<long long>(m.n_faces()) != repeated.f_lines)
+    input_error(path,
+                "face {} (f line {}) names a vertex twice, and the {} faces read for {} f lines cannot be "
+                "matched to them",
+                repeated.faces[0].f_line + 1, repeated.faces[0].f_line + 1, m.n_faces(), repeated.f_lines);
+  size_t next_repeated = 0;
   std::vector<int> idx;
   std::vector<Vec2> uv;
   std::vector<Vec3> n, p;
   for (auto f : m.faces()) {
     idx.clear(), uv.clear(), n.clear(), p.clear();
-    for (auto h : m.fh_range(f)) {
-      const auto v = m.to_vertex_handle(h);
-      idx.push_back(v.idx());
-      const auto& t = face_uv ? m.texcoord2D(h) : m.texcoord2D(v);
-      uv.emplace_back(t[0], t[1]);
-      const auto& vn = m.normal(v);
-      n.emplace_back(vn[0], vn[1], vn[2]);
-      p.push_back(mesh.positions[v.idx()]);
-    }
+    const ObjRepeatedCorners::Face* as_written = nullptr;
+    if (next_repeated < repeated.faces.size() && repeated.faces[next_repeated].f_line == f.idx())
+      as_written = &repeated.faces[next_repeated++];
+    if (as_written) {
+      for (size_t c = 0; c < as_written->v.size(); ++c) {
+        const int v = as_written->v[c], t = as_written->vt[c];
+        if (v >= static_cast<int>(mesh.positions.size()))
+          input_error(path, "f line {} names vertex {} of the {} read", as_written->f_line + 1, v + 1,
+                      mesh.positions.size());
+        idx.push_back(v);
+        uv.push_back(t >= 0 ? repeated.vt[t] : Vec2(0, 0));
+        const auto& vn = m.normal(OpenMesh::VertexHandle(v));
+        n.emplace_back(vn[0], vn[1], vn[2]);
+        p.push_back(mesh.positions[v]);
+      }
+    } else
+      for (auto h : m.fh_range(f)) {
+        const auto v = m.to_vertex_handle(h);
+        idx.push_back(v.idx());
+        const auto& t = face_uv ? m.texcoord2D(h) : m.texcoord2D(v);
+        uv.emplace_back(t[0], t[1]);
+        const auto& vn = m.normal(v);
+        n.emplace_back(vn[0], vn[1], vn[2]);
+        p.push_back(mesh.positions[v.idx()]);
+      }
     if (idx.size() < 3) continue;
     std::vector<std::array<int, 3>> triangles = triangulate_polygon(p);
     if (triangles.empty())

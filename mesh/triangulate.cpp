@@ -85,9 +85,13 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
         const int a = left[(k + m - 1) % m], b = left[k], c = left[(k + 1) % m];
         const double turn = cross2(p[a], p[b], p[c]);
         if (pass == 0 ? !(turn > 0) : !(turn >= 0)) continue;  // a reflex corner is no ear
+        // A corner on one of the ear's own (a keyhole's bridge visits two points twice) is not
+        // inside it.
         bool empty = true;
         for (int q : left)
-          if (q != a && q != b && q != c && in_triangle(p[q], p[a], p[b], p[c])) empty = false;
+          if (q != a && q != b && q != c && p[q] != p[a] && p[q] != p[b] && p[q] != p[c] &&
+              in_triangle(p[q], p[a], p[b], p[c]))
+            empty = false;
         if (!empty) continue;
         out.push_back({a, b, c});
         left.erase(left.begin() + k);

@@ -405,7 +405,8 @@ Moments moments(const std::vector<const TriangleMesh*>& meshes) {
 
 }  // namespace
 
-TEST_CASE("the kept readers and Assimp agree on the files they both read: OBJ, PLY, STL, OFF") {
+TEST_CASE(
+    "the kept readers and Assimp agree on the files they both read: OBJ (a keyhole too), PLY, STL, OFF") {
   const std::string d = test::temp_folder("assimp-agree");
   // A convex pentagon with its UVs and a triangle, in the plane z = 0.5. (Not a concave polygon:
   // Assimp 5.2's triangulation fills an L-shaped hexagon as its hull, 4.5 for 3.5: docs/models.md.)
@@ -424,7 +425,14 @@ TEST_CASE("the kept readers and Assimp agree on the files they both read: OBJ, P
       "facet normal 0 0 1\nouter loop\nvertex 3 0 0\nvertex 3 2 1\nvertex 0 2 0\nendloop\nendfacet\nendsolid "
       "t\n");
   write(d + "/p.off", "OFF\n5 1 0\n0 0 0\n2 0 0\n3 1 0\n1 2 0\n-1 1 0\n5 0 1 2 3 4\n");
-  for (const char* name : {"l.obj", "q.ply", "t.stl", "p.off"}) {
+  // A keyhole: a 4 x 4 square bridged to its 2 x 2 hole, one f line that names two vertices
+  // twice. OpenMesh's reader drops the repeated corners (a wedge of 2 cut out); read as written,
+  // it is 8 triangles of area 12, as Assimp's are.
+  write(d + "/k.obj",
+        "v 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nv 1 1 0\nv 1 3 0\nv 3 3 0\nv 3 1 0\n"
+        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.25 0.25\nvt 0.25 0.75\nvt 0.75 0.75\nvt 0.75 0.25\n"
+        "f 1/1 2/2 3/3 4/4 1/1 5/5 6/6 7/7 8/8 5/5\n");
+  for (const char* name : {"l.obj", "q.ply", "t.stl", "p.off", "k.obj"}) {
     CAPTURE(std::string(name));
     const std::string f = d + "/" + name;
     const TriangleMesh own = load_mesh(f);
@@ -438,4 +446,10 @@ TEST_CASE("the kept readers and Assimp agree on the files they both read: OBJ, P
   }
   const TriangleMesh l = load_mesh(d + "/l.obj");
   CHECK(moments({&l}).area == doctest::Approx(3.5 + 0.5));  // the pentagon's 3.5 and the triangle's 1/2
+  const TriangleMesh k = load_mesh(d + "/k.obj");
+  const Moments km = moments({&k});
+  CHECK(k.face_count() == 8);
+  CHECK(km.area == doctest::Approx(12).epsilon(1e-12));
+  CHECK((km.centroid - Vec3(2, 2, 0)).norm() < 1e-12);
+  CHECK((km.uv - Vec2(0.5, 0.5)).norm() < 1e-12);  // each corner's own UV, the hole's too
 }

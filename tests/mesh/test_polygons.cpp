@@ -90,6 +90,15 @@ TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area
   CHECK(triangulate_polygon(star).empty());
   // Collinear corners have no area: fanned into degenerate triangles, which validation drops.
   CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}).size() == 2);
+  // A keyhole: a 4 x 4 square bridged to its 2 x 2 hole, (0, 0) and (1, 1) visited twice. A
+  // corner on one of an ear's own is not inside it, so the bridge's ears are cut: 8 triangles,
+  // all inside, of the ring's area 12.
+  const std::vector<Vec3> keyhole = {{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}, {0, 0, 0},
+                                     {1, 1, 0}, {1, 3, 0}, {3, 3, 0}, {3, 1, 0}, {1, 1, 0}};
+  const auto ring = triangulate_polygon(keyhole);
+  CHECK(ring.size() == 8);
+  CHECK(triangles_area(keyhole, ring, &smallest) == doctest::Approx(12.0).epsilon(1e-12));
+  CHECK(smallest > 0);
 }
 
 TEST_CASE("an OBJ quad keeps every corner's UV, and a concave face loads as its ears") {
