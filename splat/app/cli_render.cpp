@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "splat/app/commands.hpp"
 #include "splat/jobs/render_job.hpp"
 
@@ -12,10 +14,12 @@ namespace {
 struct RenderCliOptions {
   RenderRequest request;
   std::string output = "render.png", aov, stats_json;
+  int camera_index = -1;
 };
 
 int run_render_command(RenderCliOptions o) {
   check_render_output(o.output, Caller::command_line);
+  if (o.camera_index >= 0) o.request.scene.sets.push_back(fmt::format("camera.index={}", o.camera_index));
   std::stringstream aov_text(o.aov);
   for (std::string a; std::getline(aov_text, a, ',');) o.request.aovs.push_back(a);
   RenderJob job = run_render(o.request);
@@ -40,6 +44,10 @@ Command add_render_command(CLI::App& app) {
                   "a Gaussian scene's filter SPEC (dilate, compensated, mip, ewa, analytic, jacobian, none), "
                   "overriding its render.gaussian_filter");
   sub->add_option("--set", q.scene.sets, "PATH=VALUE: override one scene value, e.g. camera.width=1024");
+  sub->add_option("--camera-index", o->camera_index,
+                  "render the N-th camera of the scene's camera.from (a capture's cameras.json, a model's "
+                  "cameras): the same as --set camera.index=N")
+      ->check(CLI::Range(0, 1 << 20));
   sub->add_option("--aov", o->aov,
                   "extra outputs: depth,normal,alpha; forward also weight,leakage,count,guarded");
   sub->add_option("--window", q.window,

@@ -247,6 +247,11 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
         cam.eye = g.eye, cam.target = g.target, cam.up = g.up, cam.fov_y_deg = g.fov_y_deg, cam.near = g.near;
         aspect = g.aspect;
       }
+    } else if (c.has("index") || c.has("name")) {
+      input_error(c.where(c.has("index") ? "index" : "name"),
+                  "a camera chosen by {} needs camera.from: a 3DGS cameras.json, or a model with cameras "
+                  "(this camera is eye, target and fov_y_deg)",
+                  c.has("index") ? "index" : "name");
     }
     cam.eye = c.vec3("eye", cam.eye);
     cam.target = c.vec3("target", cam.target);

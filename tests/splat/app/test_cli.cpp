@@ -108,7 +108,7 @@ TEST_CASE("--stats-json reports the stages, the counters and the filter") {
 
 TEST_CASE("a forward render longer than a second shows its progress on a terminal, and none with --quiet") {
   // `script` gives the tool a pseudo-terminal for stderr; the wrapped room (scenes/bench) takes
-  // some 5 s forward on 2 cores, past the line's first second.
+  // some 2 s forward on 2 cores, past the line's first second.
   const std::string d = test::temp_folder("progress");
   auto run = [&](const std::string& extra) {
     const std::string cmd = "cd " SPLAT_SOURCE_DIR " && script -qec '" SPLAT_EXE
@@ -419,6 +419,26 @@ TEST_CASE(
       test::run_tool("render " + d + "/capture.json --set camera.index=5 -o " + d + "/m.png");
   CHECK(missing.exit_code == 1);
   CHECK(missing.err.find("cameras.json: camera 5 does not exist (2 cameras)") != std::string::npos);
+  // --camera-index N is --set camera.index=N: the same bytes, and the model file as the scene too.
+  REQUIRE(
+      test::run_tool("render " + d + "/capture.json --set camera.index=1 -o " + d + "/i1.png").exit_code ==
+      0);
+  REQUIRE(test::run_tool("render " + d + "/capture.json --camera-index 1 -o " + d + "/c1.png").exit_code ==
+          0);
+  REQUIRE(test::run_tool("render " + ply + " --camera-index 1 -o " + d + "/p1.png").exit_code == 0);
+  const Image i1 = read_image(d + "/i1.png", ColorSpace::linear).image,
+              c1 = read_image(d + "/c1.png", ColorSpace::linear).image,
+              p1 = read_image(d + "/p1.png", ColorSpace::linear).image;
+  CHECK(std::memcmp(i1.data(), c1.data(), i1.pixel_count() * sizeof(Rgba)) == 0);
+  CHECK(std::memcmp(i1.data(), p1.data(), i1.pixel_count() * sizeof(Rgba)) == 0);
+  CHECK(std::memcmp(i1.data(), img.data(), img.pixel_count() * sizeof(Rgba)) != 0);  // another view
+  // A camera of its own (eye, target) has no index to choose by.
+  const test::RunResult no_from =
+      test::run_tool("render " + std::string(SPLAT_SOURCE_DIR) +
+                     "/scenes/bunny-text.json --camera-index 1 -o " + d + "/n.png");
+  CHECK(no_from.exit_code == 1);
+  CHECK(no_from.err.find("camera.index=1: a camera chosen by index needs camera.from") != std::string::npos);
+  CHECK(!fs::exists(d + "/n.png"));
   // A cameras.json that is not 3DGS's is refused by name.
   std::ofstream(d + "/model/cameras.json") << R"([{"id": 0, "fx": 180}])";
   const test::RunResult bad = test::run_tool("render " + ply + " -o " + d + "/bad.png");
