@@ -176,9 +176,10 @@ void check_ply_header(const std::string& path) {
 // by a doubled edge. OpenMesh's half-edge faces cannot visit a vertex twice, so its reader
 // drops the repeated corners, and the polygon left has a wedge cut out of it.
 struct ObjRepeatedCorners {
-  long long f_lines = 0;  ///< all f lines
+  long long f_lines = 0;  ///< the f lines of three vertices or more, a face each in OpenMesh
   struct Face {
-    long long f_line;        ///< its place among the f lines, from 0
+    long long f_line;        ///< its place among those f lines, from 0: its face's index
+    long long line;          ///< its line in the file
     std::vector<int> v, vt;  ///< 0-based; vt -1 where the corner has none
   };
   std::vector<Face> faces;
@@ -263,10 +264,14 @@ ObjRepeatedCorners check_obj_indices(const std::string& path) {
     if (corners < (key == "f" ? 3 : 1))
       input_error(fmt::format("{}:{}", path, n), "'{}' with {} corners", key, corners);
     if (key != "f") continue;
+    // OpenMesh adds no face for an f line of fewer than three vertices (f 1 2 1: validation's
+    // degenerate face); one of three or more that repeats a vertex is taken as written.
     sorted = corner_v;
     std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-      repeated.faces.push_back({repeated.f_lines, corner_v, corner_vt});
+    const long distinct = std::unique(sorted.begin(), sorted.end()) - sorted.begin();
+    if (distinct < 3) continue;
+    if (distinct < static_cast<long>(corner_v.size()))
+      repeated.faces.push_back({repeated.f_lines, n, corner_v, corner_vt});
     ++repeated.f_lines;
   }
   if (repeated.faces.empty()) repeated.vt = {};
@@ -508,12 +513,13 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   // Each polygon triangulated in splat (triangulate.hpp), each triangle with its own corners'
   // positions, UVs and normals.
   // A face that repeats a vertex is taken from its f line (ObjRepeatedCorners), matched to
-  // OpenMesh's faces by their order, which holds where both count one face per f line.
+  // OpenMesh's faces by their order, which holds where both count one face per f line of three
+  // vertices or more.
   if (!repeated.faces.empty() && static_cast<long long>(m.n_faces()) != repeated.f_lines)
-    input_error(path,
-                "face {} (f line {}) names a vertex twice, and the {} faces read for {} f lines cannot be "
+    input_error(fmt::format("{}:{}", path, repeated.faces[0].line),
+                "this face names a vertex twice, and the {} faces OpenMesh read for {} f lines cannot be "
                 "matched to them",
-                repeated.faces[0].f_line + 1, repeated.faces[0].f_line + 1, m.n_faces(), repeated.f_lines);
+                m.n_faces(), repeated.f_lines);
   size_t next_repeated = 0;
   std::vector<int> idx;
   std::vector<Vec2> uv;
@@ -527,8 +533,8 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
       for (size_t c = 0; c < as_written->v.size(); ++c) {
         const int v = as_written->v[c], t = as_written->vt[c];
         if (v >= static_cast<int>(mesh.positions.size()))
-          input_error(path, "f line {} names vertex {} of the {} read", as_written->f_line + 1, v + 1,
-                      mesh.positions.size());
+          input_error(fmt::format("{}:{}", path, as_written->line),
+                      "this face names vertex {} of the {} read", v + 1, mesh.positions.size());
         idx.push_back(v);
         uv.push_back(t >= 0 ? repeated.vt[t] : Vec2(0, 0));
         const auto& vn = m.normal(OpenMesh::VertexHandle(v));

@@ -387,7 +387,8 @@ class OptionParity(unittest.TestCase):
               "--gaussian-filter": "gaussian_filter",
               "--set": "set", "--aov": "aovs", "--window": "window", "--threads": "threads", "-o": "output",
               "--output": "output", "--stats-json": "stats_json"}
-    RENDER_NONE = {"--quiet": "a call shows no progress", "-h": "", "--help": ""}
+    RENDER_NONE = {"--quiet": "a call shows no progress", "--camera-index": "set=[\"camera.index=N\"]", "-h": "",
+                   "--help": ""}
     REFERENCE = {"input": "scene", "--spp": "spp", "--pixel": "pixel", "--recon": "recon", "--set": "set",
                  "--window": "window", "--threads": "threads", "-o": "output", "--output": "output",
                  "--stats-json": "stats_json"}
