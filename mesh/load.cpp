@@ -354,15 +354,17 @@ void check_off_header(const std::string& path) {
 // texture_u, texture_v, which it ignores: the mesh would have no UVs. And it reads a header word by
 // word, so a line of no keyword (check_ply_header lets one pass) derails it. Such a file is read
 // from a copy whose header names the UVs u, v and makes those lines comments, its lines ended
-// by "\n" alone, the body byte for byte the same. Returns the path to read and, for a copy, sets `copy` to
-// remove it after.
+// by "\n" alone, its format line second (OpenMesh reads the two words after "ply" as the format:
+// a comment first made it refuse the file, or loop without end where the comment's third word is
+// not a number, found by fuzzing), the body byte for byte the same. Returns the path to read
+// and, for a copy, sets `copy` to remove it after.
 std::string ply_for_openmesh(const std::string& path, std::string& copy) {
   static const std::set<std::string> keywords = {"ply",     "format",   "element",   "property",
                                                  "comment", "obj_info", "end_header"};
   std::ifstream in(path, std::ios::binary);
-  std::string header, line;
+  std::string header, format, line;
   bool renamed = false;
-  while (std::getline(in, line)) {
+  for (int n = 1; std::getline(in, line); ++n) {
     // Header lines ended "\r\n" (Windows writers): OpenMesh takes the '\r' after end_header for
     // the binary body's first byte, and reads every value a byte off.
     if (!line.empty() && line.back() == '\r') line.pop_back(), renamed = true;
@@ -376,10 +378,17 @@ std::string ply_for_openmesh(const std::string& path, std::string& copy) {
       line = "comment " + line;
       renamed = true;
     }
+    if (key == "format") {
+      format = line + "\n";
+      renamed |= n != 2;
+      continue;
+    }
     header += line + "\n";
     if (key == "end_header") break;
   }
   if (!renamed) return path;
+  const size_t after_ply = header.find('\n') + 1;  // check_ply_header: the first line is "ply"
+  header.insert(after_ply, format);
   static std::atomic<int> copies{0};
   const std::string body((std::istreambuf_iterator<char>(in)), {});
   copy = (std::filesystem::temp_directory_path() /

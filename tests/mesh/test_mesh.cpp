@@ -185,6 +185,24 @@ TEST_CASE("a binary PLY whose end_header line ends in CR LF is read at the right
   CHECK(m.corner(0, 2).y() == doctest::Approx(3));
 }
 
+TEST_CASE("a PLY with a comment or a line of no keyword before its format line is read") {
+  // OpenMesh reads the two words after "ply" as the format: such a file was refused as "not a
+  // valid ... PLY", or, where the line's third word is no number, read without end (fuzzing).
+  const std::string d = test::temp_folder("ply-format-second");
+  const std::string rest =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n2 0 0\n0 3 0\n3 0 1 2\n";
+  std::ofstream(d + "/comment.ply") << "ply\ncomment made by hand\nformat ascii 1.0\n" << rest;
+  std::ofstream(d + "/words.ply") << "ply\nascii OOOO 1.0\nformat ascii 1.0\n" << rest;
+  for (const char* f : {"/comment.ply", "/words.ply"}) {
+    CAPTURE(std::string(f));
+    const TriangleMesh m = load_mesh(d + f);
+    REQUIRE(m.face_count() == 1);
+    CHECK(m.corner(0, 1).x() == doctest::Approx(2));
+    CHECK(m.corner(0, 2).y() == doctest::Approx(3));
+  }
+}
+
 TEST_CASE("a UTF-16 mesh file, and a mesh file of points alone, are refused with what to do") {
   const std::string d = test::temp_folder("mesh-refusals");
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
