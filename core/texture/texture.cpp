@@ -80,7 +80,7 @@ Texture::Texture(Image image, Addressing address) : m_address(address) {
   m_levels.push_back(std::move(base));
   while (m_levels.back().width > 1 || m_levels.back().height > 1)
     m_levels.push_back(downsample(m_levels.back(), width(), height()));
-  m_first_constant = 0;
+  m_first_constant = m_uniform ? 0 : 1;  // level 0 is looked at once
   while (m_first_constant + 1 < level_count() && !constant(m_levels[m_first_constant])) ++m_first_constant;
 }
 
