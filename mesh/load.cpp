@@ -172,29 +172,30 @@ void check_ply_header(const std::string& path) {
   input_error(path, "malformed PLY header: no end_header");
 }
 
-// The f lines that name a vertex twice, as written: a keyhole, an outline bridged to its hole
-// by a doubled edge. OpenMesh's half-edge faces cannot visit a vertex twice, so its reader
-// drops the repeated corners, and the polygon left has a wedge cut out of it.
-struct ObjRepeatedCorners {
-  long long f_lines = 0;  ///< the f lines of three vertices or more, a face each in OpenMesh
-  struct Face {
-    long long f_line;        ///< its place among those f lines, from 0: its face's index
-    long long line;          ///< its line in the file
-    std::vector<int> v, vt;  ///< 0-based; vt -1 where the corner has none
-  };
-  std::vector<Face> faces;
-  std::vector<Vec2> vt;  ///< the file's texture coordinates, kept only while faces need them
+// An OBJ's faces as its f lines write them: each corner's vertex and texture coordinate. The
+// faces are built from these, not from OpenMesh's half-edge faces, which cannot hold what OBJ
+// files carry: a face that visits a vertex twice (a keyhole, an outline bridged to its hole by a
+// doubled edge) loses its repeated corners and a wedge; a face wound against its neighbour
+// across an edge (a complex edge) is added on copies of its vertices, and its UVs land on other
+// corners. OpenMesh still reads the vertices (in the file's order), their normals and colours.
+struct ObjFaces {
+  std::vector<int> v, vt;               ///< every corner's, 0-based; vt -1 where the corner has none
+  std::vector<size_t> start;            ///< face k's corners are [start[k], start[k + 1])
+  std::vector<long long> f_line;        ///< face k's place among all the f lines (usemtl's order)
+  std::vector<long long> line;          ///< face k's line in the file
+  std::vector<Vec2> texcoords;          ///< the vt lines
+  long long vertices = 0, f_lines = 0;  ///< v lines, f lines
 };
 
 // OpenMesh 9's OBJ reader indexes its vertex and texture coordinate lists with a face's numbers
 // unchecked (found by fuzzing: a face before any vertex is a crash). So every face's indices are
 // checked first against the vertices, UVs and normals defined before it (the OBJ rule; negative
-// indices count back from the last). Also returns the faces that repeat a vertex, with their
-// corners as written.
-ObjRepeatedCorners check_obj_indices(const std::string& path) {
+// indices count back from the last). Returns the faces as written (ObjFaces).
+ObjFaces check_obj_indices(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   long long counts[3] = {0, 0, 0};  // v, vt, vn
-  ObjRepeatedCorners repeated;
+  ObjFaces faces;
+  faces.start.push_back(0);
   std::vector<int> corner_v, corner_vt, sorted;
   std::string line;
   // One stream for all lines, refilled: a stream made per line (and per face corner) was most
@@ -228,7 +229,7 @@ ObjRepeatedCorners check_obj_indices(const std::string& path) {
       if (!(std::abs(x) <= kMax && std::abs(y) <= kMax && std::abs(z) <= kMax))
         input_error(fmt::format("{}:{}", path, n), "'{}' line: a number beyond a float's range", key);
       ++counts[slot];
-      if (slot == 1) repeated.vt.emplace_back(x, y);
+      if (slot == 1) faces.texcoords.emplace_back(x, y);
     }
     if (key != "f" && key != "l" && key != "p") continue;
     int corners = 0;
@@ -264,18 +265,20 @@ ObjRepeatedCorners check_obj_indices(const std::string& path) {
     if (corners < (key == "f" ? 3 : 1))
       input_error(fmt::format("{}:{}", path, n), "'{}' with {} corners", key, corners);
     if (key != "f") continue;
-    // OpenMesh adds no face for an f line of fewer than three vertices (f 1 2 1: validation's
-    // degenerate face); one of three or more that repeats a vertex is taken as written.
+    // OpenMesh adds no face for an f line of fewer than three vertices (f 1 2 1), and neither
+    // does this (validation would drop it as degenerate).
+    const long long f_line = faces.f_lines++;
     sorted = corner_v;
     std::sort(sorted.begin(), sorted.end());
-    const long distinct = std::unique(sorted.begin(), sorted.end()) - sorted.begin();
-    if (distinct < 3) continue;
-    if (distinct < static_cast<long>(corner_v.size()))
-      repeated.faces.push_back({repeated.f_lines, n, corner_v, corner_vt});
-    ++repeated.f_lines;
+    if (std::unique(sorted.begin(), sorted.end()) - sorted.begin() < 3) continue;
+    faces.v.insert(faces.v.end(), corner_v.begin(), corner_v.end());
+    faces.vt.insert(faces.vt.end(), corner_vt.begin(), corner_vt.end());
+    faces.start.push_back(faces.v.size());
+    faces.f_line.push_back(f_line);
+    faces.line.push_back(n);
   }
-  if (repeated.faces.empty()) repeated.vt = {};
-  return repeated;
+  faces.vertices = counts[0];
+  return faces;
 }
 
 // OpenMesh 9's OFF reader reserves whatever its header counts say (found by fuzzing: a header of
@@ -449,8 +452,9 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".obj" || extension == ".off" || extension == ".ply") refuse_utf16(path);
   if (extension == ".ply") check_ply_header(path);
-  ObjRepeatedCorners repeated;
-  if (extension == ".obj") repeated = check_obj_indices(path);
+  const bool obj = extension == ".obj";
+  ObjFaces obj_faces;
+  if (obj) obj_faces = check_obj_indices(path);
   if (extension == ".off") check_off_header(path);
   OpenPolyMesh m;
   m.request_halfedge_texcoords2D();
@@ -480,6 +484,13 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
     const auto& p = m.point(v);
     mesh.positions.emplace_back(p[0], p[1], p[2]);
   }
+  // An OBJ's faces name the file's vertices; the copies OpenMesh made for a complex edge are
+  // not needed (ObjFaces).
+  if (obj) {
+    if (static_cast<long long>(mesh.positions.size()) < obj_faces.vertices)
+      input_error(path, "{} vertices read of the file's {}", mesh.positions.size(), obj_faces.vertices);
+    mesh.positions.resize(obj_faces.vertices);
+  }
   // OpenMesh's STL reader leaves the requested options set without filling them: STL has
   // neither UVs nor vertex normals, whatever the flags say.
   const std::string ext = lower_extension(path);
@@ -502,14 +513,13 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
       const auto& c = m.color(v);
       color.emplace_back(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]));
     }
-  // An OBJ's materials: each f line's usemtl, matched to OpenMesh's faces by their order (one
-  // face per f line, as check_obj_indices has made sure each is one).
+  // An OBJ's materials: each f line's usemtl (ObjFaces::f_line).
   ObjMaterialUse use;
-  if (extension == ".obj") use = read_obj_material_use(path);
+  if (obj) use = read_obj_material_use(path);
   if (!use.names.empty()) {
-    if (use.face_material.size() != m.n_faces())
-      input_error(path, "{} faces read for {} 'f' lines: the faces' materials cannot be told apart",
-                  m.n_faces(), use.face_material.size());
+    if (static_cast<long long>(use.face_material.size()) != obj_faces.f_lines)
+      input_error(path, "{} 'f' lines for {} 'usemtl' reads: the faces' materials cannot be told apart",
+                  obj_faces.f_lines, use.face_material.size());
     mesh.materials = use.names;
     mesh.material_library = use.library;
     mesh.material_where = use.library_where;
@@ -520,57 +530,50 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
       mesh.materials.push_back("");
   }
   // Each polygon triangulated in splat (triangulate.hpp), each triangle with its own corners'
-  // positions, UVs and normals.
-  // A face that repeats a vertex is taken from its f line (ObjRepeatedCorners), matched to
-  // OpenMesh's faces by their order, which holds where both count one face per f line of three
-  // vertices or more.
-  if (!repeated.faces.empty() && static_cast<long long>(m.n_faces()) != repeated.f_lines)
-    input_error(fmt::format("{}:{}", path, repeated.faces[0].line),
-                "this face names a vertex twice, and the {} faces OpenMesh read for {} f lines cannot be "
-                "matched to them",
-                m.n_faces(), repeated.f_lines);
-  size_t next_repeated = 0;
+  // positions, UVs and normals: an OBJ's from its f lines, another format's from OpenMesh's faces.
   std::vector<int> idx;
   std::vector<Vec2> uv;
   std::vector<Vec3> n, p;
-  for (auto f : m.faces()) {
-    idx.clear(), uv.clear(), n.clear(), p.clear();
-    const ObjRepeatedCorners::Face* as_written = nullptr;
-    if (next_repeated < repeated.faces.size() && repeated.faces[next_repeated].f_line == f.idx())
-      as_written = &repeated.faces[next_repeated++];
-    if (as_written) {
-      for (size_t c = 0; c < as_written->v.size(); ++c) {
-        const int v = as_written->v[c], t = as_written->vt[c];
-        if (v >= static_cast<int>(mesh.positions.size()))
-          input_error(fmt::format("{}:{}", path, as_written->line),
-                      "this face names vertex {} of the {} read", v + 1, mesh.positions.size());
-        idx.push_back(v);
-        uv.push_back(t >= 0 ? repeated.vt[t] : Vec2(0, 0));
-        const auto& vn = m.normal(OpenMesh::VertexHandle(v));
-        n.emplace_back(vn[0], vn[1], vn[2]);
-        p.push_back(mesh.positions[v]);
-      }
-    } else
-      for (auto h : m.fh_range(f)) {
-        const auto v = m.to_vertex_handle(h);
-        idx.push_back(v.idx());
-        const auto& t = face_uv ? m.texcoord2D(h) : m.texcoord2D(v);
-        uv.emplace_back(t[0], t[1]);
-        const auto& vn = m.normal(v);
-        n.emplace_back(vn[0], vn[1], vn[2]);
-        p.push_back(mesh.positions[v.idx()]);
-      }
-    if (idx.size() < 3) continue;
+  auto add_polygon = [&](const std::string& where, int material) {
+    if (idx.size() < 3) return;
     std::vector<std::array<int, 3>> triangles = triangulate_polygon(p);
     if (triangles.empty())
-      input_error(path, "face {} (a polygon of {} corners) crosses itself: it cannot be triangulated",
-                  f.idx(), idx.size());
+      input_error(where, "a polygon of {} corners that crosses itself: it cannot be triangulated",
+                  idx.size());
     for (const auto& t : triangles) {
       mesh.faces.push_back({idx[t[0]], idx[t[1]], idx[t[2]]});
       if (face_uv || vertex_uv) mesh.uvs.push_back({uv[t[0]], uv[t[1]], uv[t[2]]});
       if (vertex_normals) mesh.normals.push_back({n[t[0]], n[t[1]], n[t[2]]});
       if (vertex_colors) mesh.colors.push_back({color[idx[t[0]]], color[idx[t[1]]], color[idx[t[2]]]});
-      if (!use.names.empty()) mesh.material.push_back(use.face_material[f.idx()]);
+      if (!use.names.empty()) mesh.material.push_back(material);
+    }
+  };
+  auto add_corner = [&](int v, const Vec2& t) {
+    idx.push_back(v);
+    uv.push_back(t);
+    const auto& vn = m.normal(OpenMesh::VertexHandle(v));
+    n.emplace_back(vn[0], vn[1], vn[2]);
+    p.push_back(mesh.positions[v]);
+  };
+  if (obj) {
+    for (size_t k = 0; k + 1 < obj_faces.start.size(); ++k) {
+      idx.clear(), uv.clear(), n.clear(), p.clear();
+      for (size_t c = obj_faces.start[k]; c < obj_faces.start[k + 1]; ++c) {
+        const int t = obj_faces.vt[c];
+        add_corner(obj_faces.v[c], t >= 0 ? obj_faces.texcoords[t] : Vec2(0, 0));
+      }
+      add_polygon(fmt::format("{}:{}", path, obj_faces.line[k]),
+                  use.names.empty() ? 0 : use.face_material[obj_faces.f_line[k]]);
+    }
+  } else {
+    for (auto f : m.faces()) {
+      idx.clear(), uv.clear(), n.clear(), p.clear();
+      for (auto h : m.fh_range(f)) {
+        const auto v = m.to_vertex_handle(h);
+        const auto& t = face_uv ? m.texcoord2D(h) : m.texcoord2D(v);
+        add_corner(v.idx(), Vec2(t[0], t[1]));
+      }
+      add_polygon(fmt::format("{}: face {}", path, f.idx()), 0);
     }
   }
   mesh.texture_file = texture_file;

@@ -101,6 +101,26 @@ TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area
   CHECK(smallest > 0);
 }
 
+TEST_CASE("an OBJ face wound against its neighbour keeps its own vertices and UVs") {
+  // The two triangles of a quad share the edge 1-3 in the same direction (a complex edge).
+  // OpenMesh adds the second on copies of its vertices, where its UVs landed on other corners
+  // (the checker sheared across it); the faces are taken from the f lines as written.
+  const std::string d = test::temp_folder("obj-complex-edge");
+  std::ofstream(d + "/q.obj") << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n"
+                                 "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3\nf 1/1 4/4 3/3\n";
+  const TriangleMesh m = load_mesh(d + "/q.obj");
+  CHECK(m.positions.size() == 4);
+  REQUIRE(m.face_count() == 2);
+  REQUIRE(m.has_uvs());
+  for (size_t f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = m.corner(f, k);
+      CHECK(m.uvs[f][k].x() == doctest::Approx((p.x() + 1) / 2));
+      CHECK(m.uvs[f][k].y() == doctest::Approx((p.y() + 1) / 2));
+    }
+  CHECK(m.corner(1, 1) == Vec3(-1, 1, 0));  // the second face as written: 1, 4, 3
+}
+
 TEST_CASE("an OBJ quad keeps every corner's UV, and a concave face loads as its ears") {
   const std::string d = test::temp_folder("polygons");
   const TriangleMesh quad = load_mesh(write_text(d + "/quad.obj", plane_obj("f 1/1 2/2 3/3 4/4\n")));

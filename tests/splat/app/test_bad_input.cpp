@@ -109,7 +109,7 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       {"mB.obj", "v 0 0 0\nv 1 0 0\nv \xca 1 0\nvt 0 0\nf 1/1 2/1 3/1\n", "render {d}/sB.json -o {d}/o.png",
        1, "mB.obj:3: malformed 'v' line"},
       {"mQ.obj", "v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n", "render {d}/sQ.json -o {d}/o.png", 1,
-       "mQ.obj: face 0 (a polygon of 4 corners) crosses itself"},
+       "mQ.obj:5: a polygon of 4 corners that crosses itself"},
       {"s9.json", scene(R"({"file": "tri.obj"})", "", R"({"file": "tri.obj"})"),
        "render {d}/s9.json -o {d}/o.png", 1, "tri.obj: cannot read image"},
       // JSON
