@@ -114,4 +114,18 @@ SurfaceSamples forward_samples(const Scene& scene, const std::string& filter) {
   return make_surface_samples(prepared.objects, prepared.camera, o, 2);
 }
 
+Moments moments(const std::vector<const TriangleMesh*>& meshes) {
+  Moments m;
+  for (const TriangleMesh* mesh : meshes)
+    for (size_t f = 0; f < mesh->face_count(); ++f) {
+      const Vec3 a = mesh->corner(f, 0), b = mesh->corner(f, 1), c = mesh->corner(f, 2);
+      const double area = 0.5 * (b - a).cross(c - a).norm();
+      m.area += area;
+      m.centroid += area * (a + b + c) / 3;
+      if (mesh->has_uvs()) m.uv += area * (mesh->uvs[f][0] + mesh->uvs[f][1] + mesh->uvs[f][2]) / 3;
+    }
+  m.centroid /= m.area, m.uv /= m.area;
+  return m;
+}
+
 }  // namespace splat::test

@@ -11,6 +11,7 @@
 #include "core/filters/homography_map.hpp"
 #include "core/geometry/homography.hpp"
 #include "core/texture/texture.hpp"
+#include "mesh/triangle_mesh.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/forward/surface_samples.hpp"
 #include "splat/scene/scene.hpp"
@@ -64,5 +65,14 @@ std::string read_file(const std::string& path);
 
 /// A fresh empty folder under the system's temporary folder, removed when the program exits.
 std::string temp_folder(const std::string& name);
+
+/// A mesh's area, its area-weighted centroid and mean UV: what two readers of one file agree on
+/// whatever triangles they cut its polygons into.
+struct Moments {
+  double area = 0;
+  Vec3 centroid = Vec3::Zero();
+  Vec2 uv = Vec2::Zero();
+};
+Moments moments(const std::vector<const TriangleMesh*>& meshes);
 
 }  // namespace splat::test

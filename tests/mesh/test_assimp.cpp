@@ -379,32 +379,6 @@ TEST_CASE("a texture that is not there: the material colour, said once") {
   CHECK(fs::exists(d + "/q.png"));
 }
 
-namespace {
-
-// A mesh's area, its area-weighted centroid and mean UV: what two readers of one file agree on
-// whatever triangles they cut its polygons into.
-struct Moments {
-  double area = 0;
-  Vec3 centroid = Vec3::Zero();
-  Vec2 uv = Vec2::Zero();
-};
-
-Moments moments(const std::vector<const TriangleMesh*>& meshes) {
-  Moments m;
-  for (const TriangleMesh* mesh : meshes)
-    for (size_t f = 0; f < mesh->face_count(); ++f) {
-      const Vec3 a = mesh->corner(f, 0), b = mesh->corner(f, 1), c = mesh->corner(f, 2);
-      const double area = 0.5 * (b - a).cross(c - a).norm();
-      m.area += area;
-      m.centroid += area * (a + b + c) / 3;
-      if (mesh->has_uvs()) m.uv += area * (mesh->uvs[f][0] + mesh->uvs[f][1] + mesh->uvs[f][2]) / 3;
-    }
-  m.centroid /= m.area, m.uv /= m.area;
-  return m;
-}
-
-}  // namespace
-
 TEST_CASE(
     "the kept readers and Assimp agree on the files they both read: OBJ (a keyhole too), PLY, STL, OFF") {
   const std::string d = test::temp_folder("assimp-agree");
@@ -439,15 +413,15 @@ TEST_CASE(
     std::vector<const TriangleMesh*> parts;
     const auto through_assimp = load_assimp(f);
     for (const ModelPart& p : through_assimp->parts) parts.push_back(&p.mesh);
-    const Moments a = moments({&own}), b = moments(parts);
+    const test::Moments a = test::moments({&own}), b = test::moments(parts);
     CHECK(a.area == doctest::Approx(b.area).epsilon(1e-9));
     CHECK((a.centroid - b.centroid).norm() < 1e-9);
     if (own.has_uvs()) CHECK((a.uv - b.uv).norm() < 1e-9);
   }
   const TriangleMesh l = load_mesh(d + "/l.obj");
-  CHECK(moments({&l}).area == doctest::Approx(3.5 + 0.5));  // the pentagon's 3.5 and the triangle's 1/2
+  CHECK(test::moments({&l}).area == doctest::Approx(3.5 + 0.5));  // the pentagon's 3.5 and the triangle's 1/2
   const TriangleMesh k = load_mesh(d + "/k.obj");
-  const Moments km = moments({&k});
+  const test::Moments km = test::moments({&k});
   CHECK(k.face_count() == 8);
   CHECK(km.area == doctest::Approx(12).epsilon(1e-12));
   CHECK((km.centroid - Vec3(2, 2, 0)).norm() < 1e-12);
