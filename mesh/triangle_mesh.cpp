@@ -136,6 +136,14 @@ Eigen::Matrix<double, 3, 2> tangent_frame(const TriangleMesh& mesh, size_t f, in
   return dp * du.inverse();
 }
 
+bool has_uv_area(const TriangleMesh& mesh) {
+  for (const auto& t : mesh.uvs) {
+    const Vec2 a = t[1] - t[0], b = t[2] - t[0];
+    if (a.x() * b.y() - a.y() * b.x() != 0) return true;
+  }
+  return false;
+}
+
 bool is_closed(const TriangleMesh& mesh) {
   // Positions to ids, so split seam vertices are one (quantized to 1e-9 of the mesh's size:
   // a seam's two copies come from sin and cos of 0 and 2 pi, equal only to rounding); then count

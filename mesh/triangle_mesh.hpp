@@ -56,6 +56,11 @@ bool is_closed(const TriangleMesh& mesh);
 /// export); the forward's culling of faces turned away then keeps the inside instead.
 bool inward_wound(const TriangleMesh& mesh);
 
+/// True if some face's UV triangle has an area: an exporter's placeholder UVs (every corner at
+/// one point, as a model written with a single `vt` has) map the texture to nothing forward,
+/// where no texel lies inside any face, and to one texel's colour backward.
+bool has_uv_area(const TriangleMesh& mesh);
+
 /// Area-weighted vertex normals written to every corner (for meshes without normals).
 void compute_normals(TriangleMesh& mesh);
 

@@ -157,12 +157,12 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     for (const std::string& n : model_notes(path)) note(n);
     for (const ModelPart& part : load_model_parts(path)) {
       for (const Vec3& p : part.mesh.positions) bounds.add(p);
-      uvs = uvs && part.mesh.has_uvs();
+      uvs = uvs && part.mesh.has_uvs() && has_uv_area(part.mesh);
     }
     object = {{"mesh", {{"file", name}}}};
     if (!uvs) {  // its materials' factors need none, a texture would: spherical ones
       object["uv"] = {{"source", "spherical"}};
-      note("a part without UVs: its materials on spherical UVs");
+      note("a part without UVs (or with UVs without area): its materials on spherical UVs");
     }
   } else {
     const TriangleMesh mesh = load_mesh(path);
@@ -184,15 +184,19 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
       scene["objects"] = nlohmann::json::array({object});
       return scene;
     }
-    if (!mesh.has_uvs()) object["uv"] = {{"source", "spherical"}};
+    // UVs without area (has_uv_area) are as good as none.
+    const bool uvs = mesh.has_uvs() && has_uv_area(mesh);
+    if (!uvs) object["uv"] = {{"source", "spherical"}};
     // 16 squares a side, light grey and slate blue: both stand apart from the black background.
     if (!materials)
       object["texture"] = {
           {"procedural", "checker"}, {"checks", 16}, {"a", {0.8, 0.8, 0.8}}, {"b", {0.15, 0.2, 0.4}}};
-    if (!mesh.has_uvs() && !materials)
-      note("no UVs and no materials: a checker on spherical UVs");
-    else if (!mesh.has_uvs())
-      note("no UVs: its materials on spherical UVs");
+    const std::string none =
+        mesh.has_uvs() ? "UVs without area (every face's at one point or on a line)" : "no UVs";
+    if (!uvs && !materials)
+      note(none + " and no materials: a checker on spherical UVs");
+    else if (!uvs)
+      note(none + ": its materials on spherical UVs");
     else if (!materials)
       note("no materials: a checker on its UVs");
   }

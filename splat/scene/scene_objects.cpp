@@ -95,6 +95,11 @@ void place(const ObjectDesc& d, TriangleMesh& mesh, bool uniform_texture = false
   if (uv.source == UvSource::file && !mesh.has_uvs())
     input_error(d.where + "/uv/source",
                 "the mesh has no UVs of its own: use planar, spherical or cylindrical");
+  // Forward would sample no texel on such a mesh, backward one texel's colour everywhere.
+  if (uv.source == UvSource::file && !uniform_texture && !has_uv_area(mesh))
+    input_error(d.where + "/uv/source",
+                "the mesh's UVs have no area (every face's UV triangle is a point or a line): use planar, "
+                "spherical or cylindrical");
   transform(mesh, d.scale, d.rotate_deg, d.translate);
   generate_uvs(mesh, uv);
 }

@@ -274,6 +274,37 @@ TEST_CASE("splat points samples a scene's mesh into a cloud that reads back whol
   CHECK(!fs::exists(d + "/b.ply"));
 }
 
+TEST_CASE("a model whose UVs have no area (one vt for every corner) takes spherical ones, in both mappings") {
+  // As an exporter's placeholder writes them: forward found no texel inside any face and drew
+  // nothing, backward one texel's colour everywhere.
+  const std::string d = test::temp_folder("cli-uv-area");
+  std::ofstream(d + "/t.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 1\n"
+                                 "f 1/1 3/1 2/1\nf 1/1 2/1 4/1\nf 1/1 4/1 3/1\nf 2/1 3/1 4/1\n";
+  const std::string small = " --set camera.width=64 --set camera.height=48";
+  for (const char* mapping : {"backward", "forward"}) {
+    CAPTURE(std::string(mapping));
+    const std::string out = d + "/" + mapping + ".png";
+    const test::RunResult r =
+        test::run_tool("render " + d + "/t.obj --mapping " + mapping + " -o " + out + small);
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.find("t.obj: UVs without area (every face's at one point or on a line) and no materials: a "
+                     "checker on spherical UVs") != std::string::npos);
+    const Image img = read_image(out, ColorSpace::linear).image;
+    size_t covered = 0;
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+      covered += img.data()[i].r > 0.01f || img.data()[i].b > 0.01f;
+    CHECK(covered > img.pixel_count() / 10);
+  }
+  // A scene that asks for the file's UVs is told why not.
+  std::ofstream(d + "/s.json")
+      << R"({"camera": {"eye": [2, 2, 2], "target": [0, 0, 0], "width": 64, "height": 48},
+    "objects": [{"mesh": {"file": "t.obj"}, "texture": {"procedural": "checker"}}]})";
+  const test::RunResult refused = test::run_tool("render " + d + "/s.json -o " + d + "/s.png");
+  CHECK(refused.exit_code == 1);
+  CHECK(refused.err.find("s.json:/objects/0/uv/source: the mesh's UVs have no area") != std::string::npos);
+  CHECK(!fs::exists(d + "/s.png"));
+}
+
 TEST_CASE("a model file alone on the command line: render, scene, reference and study take it") {
   const std::string d = test::temp_folder("cli-model");
   // A tetrahedron with no UVs and no materials: splat's checker on spherical UVs, said on stderr.
