@@ -1,5 +1,6 @@
 #include "helpers.hpp"
 
+#include "mesh/io/assimp_file.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/scene/scene_objects.hpp"
 
@@ -126,6 +127,16 @@ Moments moments(const std::vector<const TriangleMesh*>& meshes) {
     }
   m.centroid /= m.area, m.uv /= m.area;
   return m;
+}
+
+void check_assimp_agrees(const std::vector<const TriangleMesh*>& own, const std::string& file) {
+  const auto through_assimp = load_assimp(file);
+  std::vector<const TriangleMesh*> parts;
+  for (const ModelPart& p : through_assimp->parts) parts.push_back(&p.mesh);
+  const Moments a = moments(own), b = moments(parts);
+  CHECK(a.area == doctest::Approx(b.area).epsilon(1e-9));
+  CHECK((a.centroid - b.centroid).norm() < 1e-9);
+  if (own.front()->has_uvs()) CHECK((a.uv - b.uv).norm() < 1e-9);
 }
 
 }  // namespace splat::test

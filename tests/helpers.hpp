@@ -74,5 +74,8 @@ struct Moments {
   Vec2 uv = Vec2::Zero();
 };
 Moments moments(const std::vector<const TriangleMesh*>& meshes);
+/// CHECKs that Assimp's reading of `file` has the moments of `own` (a kept reader's) to 1e-9,
+/// the mean UV too where `own` has UVs.
+void check_assimp_agrees(const std::vector<const TriangleMesh*>& own, const std::string& file);
 
 }  // namespace splat::test

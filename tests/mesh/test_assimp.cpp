@@ -410,13 +410,7 @@ TEST_CASE(
     CAPTURE(std::string(name));
     const std::string f = d + "/" + name;
     const TriangleMesh own = load_mesh(f);
-    std::vector<const TriangleMesh*> parts;
-    const auto through_assimp = load_assimp(f);
-    for (const ModelPart& p : through_assimp->parts) parts.push_back(&p.mesh);
-    const test::Moments a = test::moments({&own}), b = test::moments(parts);
-    CHECK(a.area == doctest::Approx(b.area).epsilon(1e-9));
-    CHECK((a.centroid - b.centroid).norm() < 1e-9);
-    if (own.has_uvs()) CHECK((a.uv - b.uv).norm() < 1e-9);
+    test::check_assimp_agrees({&own}, f);
   }
   const TriangleMesh l = load_mesh(d + "/l.obj");
   CHECK(test::moments({&l}).area == doctest::Approx(3.5 + 0.5));  // the pentagon's 3.5 and the triangle's 1/2

@@ -15,7 +15,6 @@
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "mesh/gltf.hpp"
-#include "mesh/io/assimp_file.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/model_scene.hpp"
 
@@ -143,13 +142,7 @@ TEST_CASE("glTF: embedded, external and binary buffers give the same part, moved
     CHECK(parts[0].base_color.at(0, 0).g == 1.0f);  // baseColorFactor alone
     CHECK(parts[0].base_color.at(0, 0).r == 0.0f);
     // The kept reader (tinygltf) and Assimp's glTF 2.0 importer agree (docs/models.md).
-    std::vector<const TriangleMesh*> through_assimp;
-    const auto assimp = load_assimp(file);
-    for (const ModelPart& p : assimp->parts) through_assimp.push_back(&p.mesh);
-    const test::Moments a = test::moments({&m}), b = test::moments(through_assimp);
-    CHECK(a.area == doctest::Approx(b.area).epsilon(1e-9));
-    CHECK((a.centroid - b.centroid).norm() < 1e-9);
-    CHECK((a.uv - b.uv).norm() < 1e-9);
+    test::check_assimp_agrees({&m}, file);
   }
 }
 
