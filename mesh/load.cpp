@@ -495,7 +495,12 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   // neither UVs nor vertex normals, whatever the flags say.
   const std::string ext = lower_extension(path);
   const bool stl = ext == ".stl" || ext == ".stla" || ext == ".stlb";
-  const bool face_uv = !stl && options.face_has_texcoord(), vertex_uv = !stl && options.vertex_has_texcoord();
+  bool face_uv = !stl && options.face_has_texcoord(), vertex_uv = !stl && options.vertex_has_texcoord();
+  // OpenMesh flags the texture coordinates requested whether or not an OBJ has any: it has UVs
+  // where a face names a vt (corners without one take (0, 0)).
+  if (obj)
+    face_uv = std::any_of(obj_faces.vt.begin(), obj_faces.vt.end(), [](int t) { return t >= 0; }),
+    vertex_uv = false;
   // Some readers (STL) flag vertex normals they leave unset: use the file's only if all are real.
   bool vertex_normals = !stl && options.vertex_has_normal();
   for (auto v : m.vertices()) {

@@ -17,6 +17,7 @@
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/io/model_parts.hpp"
 #include "mesh/load.hpp"
+#include "mesh/materials.hpp"
 #include "mesh/point_cloud.hpp"
 
 namespace splat {
@@ -174,6 +175,9 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     std::error_code ec;
     const bool library = !mesh.materials.empty() && !mesh.material_library.empty() &&
                          std::filesystem::is_regular_file(mesh.material_library, ec);
+    // Read here, before any note, so that a library the render would refuse (a map_Kd not
+    // there) is refused in its one line.
+    if (library) read_mtl(mesh.material_library);
     if (!mesh.materials.empty() && !library)
       note(mesh.material_library.empty()
                ? "its faces name materials (usemtl) but it names no library (mtllib)"

@@ -12,6 +12,7 @@
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "mesh/gaussian_cloud.hpp"
+#include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -295,6 +296,14 @@ TEST_CASE("a model whose UVs have no area (one vt for every corner) takes spheri
       covered += img.data()[i].r > 0.01f || img.data()[i].b > 0.01f;
     CHECK(covered > img.pixel_count() / 10);
   }
+  // An OBJ with a library but no vt has no UVs (OpenMesh flagged the requested ones as read), and
+  // a map_Kd that is not there is refused in its one line, before any note.
+  std::ofstream(d + "/m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+  std::ofstream(d + "/m.mtl") << "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd gone.png\n";
+  CHECK(!load_mesh(d + "/m.obj").has_uvs());
+  const test::RunResult gone = test::run_tool("render " + d + "/m.obj -o " + d + "/m.png");
+  CHECK(gone.exit_code == 1);
+  CHECK(gone.err == "splat: " + d + "/m.mtl:3: map_Kd file '" + d + "/gone.png' does not exist\n");
   // A scene that asks for the file's UVs is told why not.
   std::ofstream(d + "/s.json")
       << R"({"camera": {"eye": [2, 2, 2], "target": [0, 0, 0], "width": 64, "height": 48},
