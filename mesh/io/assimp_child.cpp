@@ -3,14 +3,19 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <new>
 #include <type_traits>
 
 #include <fmt/format.h>
+
+#include "core/base/memory_budget.hpp"
 
 namespace splat::assimp {
 
@@ -131,10 +136,36 @@ bool write_all(int fd, const std::string& s) {
   // Assimp's own prints (some parsers write to stdout and stderr directly) go nowhere.
   const int null = open("/dev/null", O_WRONLY);
   if (null >= 0) dup2(null, 1), dup2(null, 2);
+  // The memory budget bounds what the child maps past what it holds at the fork: a parser that
+  // allocates without end (Assimp 5.2 on an IQM file of a bad mesh offset) fails an allocation
+  // there, where it took the machine's 24 GB and the kernel's OOM killer, which may pick another
+  // process. (Past its present size: a sanitizer's shadow is terabytes of address space.)
+  unsigned long long pages = 0;
+  if (FILE* statm = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(statm, "%llu", &pages) != 1) pages = 0;
+    std::fclose(statm);
+  }
+  if (pages > 0) {
+    const auto bytes = static_cast<rlim_t>(pages * static_cast<unsigned long long>(sysconf(_SC_PAGESIZE)) +
+                                           static_cast<unsigned long long>(kMemoryBudgetBytes));
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_AS, &limit);
+  }
   ImportedScene scene;
   std::string error;
   Put out;
-  const bool ok = module.read(path, max_faces, scene, error);
+  bool ok = false;
+  try {
+    ok = module.read(path, max_faces, scene, error);
+  } catch (const std::bad_alloc&) {
+    ok = false, error = "std::bad_alloc";
+  }
+  // Assimp catches the failed allocation itself and gives its what() as the reason.
+  if (!ok && error.find("bad_alloc") != std::string::npos) {
+    scene = {};
+    error = fmt::format("Assimp asked for more than the {:.0f} GiB memory budget reading it",
+                        kMemoryBudgetBytes / (1ull << 30));
+  }
   out.w.put(static_cast<uint8_t>(ok));
   if (ok)
     fields(out, scene);

@@ -364,6 +364,14 @@ TEST_CASE("files Assimp cannot read are refused in one line with its reason, a c
   CHECK(r.err.find("Assimp crashed reading it") != std::string::npos);
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   CHECK(!fs::exists(d + "/c.png"));
+  // An IQM file on which Assimp 5.2 allocates without end: the child's address space is bounded
+  // by the memory budget, so its allocation fails (it took the machine's 24 GB and the kernel's
+  // OOM killer).
+  const std::string iqm = std::string(SPLAT_SOURCE_DIR) + "/tests/mesh/data/InvalidMeshOffset.iqm";
+  CHECK_THROWS_WITH_AS(
+      load_model_parts(iqm),
+      doctest::Contains("InvalidMeshOffset.iqm: Assimp asked for more than the 12 GiB memory budget"),
+      InputError);
 }
 
 TEST_CASE("a texture that is not there: the material colour, said once") {
