@@ -9,6 +9,31 @@
 
 namespace splat::splatting {
 
+// Cut to the face's image grown by the kernel's reach: p's box to the grown bounding box, its
+// rows to the grown triangle (cut_span) where a corner of the box lies outside it. A cut splat
+// that is also clipped has its mass measured over what it keeps, as any clip's: over the whole
+// support it would evaluate a sliver's hundreds of pixels for the weight of a few.
+template <class K>
+void cut_to_face(const std::vector<FaceMap>& maps, const Splat& s, double face_reach, Prepared<K>& p) {
+  p.cut = false;
+  if (s.face < 0 || !maps[s.face].has_image) return;
+  const FaceMap& m = maps[s.face];
+  const Box near_face = near_face_box(m, face_reach);
+  bool cut = near_face.x0 > p.box.x0 || near_face.y0 > p.box.y0 || near_face.x1 < p.box.x1 ||
+             near_face.y1 < p.box.y1;
+  for (int e = 0; e < 3; ++e) {
+    p.edge[e][0] = static_cast<float>(m.edge[e][0]), p.edge[e][1] = static_cast<float>(m.edge[e][1]);
+    p.edge[e][2] = static_cast<float>(m.edge[e][2] + face_reach);
+    for (const double x : {p.box.x0 + 0.5, p.box.x1 - 0.5})
+      for (const double y : {p.box.y0 + 0.5, p.box.y1 - 0.5})
+        cut |= m.edge[e][0] * x + m.edge[e][1] * y + m.edge[e][2] + face_reach < 0;
+  }
+  if (!cut) return;
+  p.cut = true;
+  p.box = {std::max(p.box.x0, near_face.x0), std::max(p.box.y0, near_face.y0),
+           std::min(p.box.x1, near_face.x1), std::min(p.box.y1, near_face.y1)};
+}
+
 // Into p, a slot of the batch's buffer reused from batch to batch (or a tile's own): written in
 // place (a returned Prepared was a copy of its 200-odd bytes per splat), so the fields read
 // without a flag set are reset first. fp is the footprint rough_box() computed; a splat its box
@@ -56,31 +81,7 @@ void prepare(const K& kernel, const Splat& s, const std::vector<FaceMap>& maps, 
   p.box = {first_pixel(box.x0), first_pixel(box.y0), end_pixel(box.x1), end_pixel(box.y1)};
   keep_spans(p, box);
   p.det = std::abs(j.determinant());
-  // Cut to the face's image grown by the kernel's reach: its box to the grown bounding box,
-  // its rows to the grown triangle (cut_span) where a corner of the box lies outside it. A cut
-  // splat that is also clipped has its mass measured over what it keeps, as any clip's: over
-  // the whole support it would evaluate a sliver's hundreds of pixels for the weight of a few.
-  p.cut = false;
-  bool cut = false;
-  Box near_face = p.box;
-  if (s.face >= 0 && maps[s.face].has_image) {
-    const FaceMap& m = maps[s.face];
-    near_face = near_face_box(m, face_reach);
-    cut = near_face.x0 > p.box.x0 || near_face.y0 > p.box.y0 || near_face.x1 < p.box.x1 ||
-          near_face.y1 < p.box.y1;
-    for (int e = 0; e < 3; ++e) {
-      p.edge[e][0] = static_cast<float>(m.edge[e][0]), p.edge[e][1] = static_cast<float>(m.edge[e][1]);
-      p.edge[e][2] = static_cast<float>(m.edge[e][2] + face_reach);
-      for (const double x : {p.box.x0 + 0.5, p.box.x1 - 0.5})
-        for (const double y : {p.box.y0 + 0.5, p.box.y1 - 0.5})
-          cut |= m.edge[e][0] * x + m.edge[e][1] * y + m.edge[e][2] + face_reach < 0;
-    }
-  }
-  if (cut) {
-    p.cut = true;
-    p.box = {std::max(p.box.x0, near_face.x0), std::max(p.box.y0, near_face.y0),
-             std::min(p.box.x1, near_face.x1), std::min(p.box.y1, near_face.y1)};
-  }
+  cut_to_face(maps, s, face_reach, p);
   if (p.clip) p.scale = clipped_scale(kernel, p, width, height);
 }
 

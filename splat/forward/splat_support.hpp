@@ -251,10 +251,27 @@ inline bool cut_at_near_plane(const FaceMap& m, const Splat& s, const Vec2& h, P
   return poly.n >= 3;
 }
 
+// p's exact map: the face map in this level's texels and offset by u_k, rows
+// (S / texel - u_k W, ...), taken about x_k, so near the splat the numerators are small and
+// floats keep them exact. In double, then rounded once.
+template <class K>
+void exact_map_rows(const FaceMap& m, const Splat& s, Prepared<K>& p) {
+  Mat3 r;
+  const double per_texel = 1.0 / s.texel;  // exact: a texel is 2^L
+  r.row(0) = m.to_texture.row(0) * per_texel - s.u * m.to_texture.row(2);
+  r.row(1) = m.to_texture.row(1) * per_texel - s.v * m.to_texture.row(2);
+  r.row(2) = m.to_texture.row(2);
+  r.col(2) = r.col(0) * double(s.x) + r.col(1) * double(s.y) + r.col(2);  // r times the shift by x_k
+  for (int c = 0; c < 3; ++c)
+    p.rs[c] = static_cast<float>(r(0, c)), p.rt[c] = static_cast<float>(r(1, c)),
+    p.rw[c] = static_cast<float>(r(2, c));
+  p.exact = true;
+  p.depth = m.has_depth;
+}
+
 // The support's corners through the face map m into `exact` and p's polygon; false if one lies
-// behind the camera (the map then has no bounded image of it). Also sets p's exact map: the face
-// map in this level's texels and offset by u_k, rows (S / texel - u_k W, ...), taken about x_k,
-// so near the splat the numerators are small and floats keep them exact.
+// behind the camera (the map then has no bounded image of it). Also sets p's exact map
+// (exact_map_rows).
 template <class K>
 bool map_support(const FaceMap& m, const Splat& s, const Polygon& poly, Prepared<K>& p, ScreenBounds& exact) {
   bool mapped = true;
@@ -270,17 +287,7 @@ bool map_support(const FaceMap& m, const Splat& s, const Polygon& poly, Prepared
   }
   // Exact weights past a corner behind the camera may lie outside the first-order polygon.
   p.n = mapped ? poly.n : 0;
-  Mat3 r;
-  const double per_texel = 1.0 / s.texel;  // exact: a texel is 2^L
-  r.row(0) = m.to_texture.row(0) * per_texel - s.u * m.to_texture.row(2);
-  r.row(1) = m.to_texture.row(1) * per_texel - s.v * m.to_texture.row(2);
-  r.row(2) = m.to_texture.row(2);
-  r.col(2) = r.col(0) * double(s.x) + r.col(1) * double(s.y) + r.col(2);  // r times the shift by x_k
-  for (int c = 0; c < 3; ++c)
-    p.rs[c] = static_cast<float>(r(0, c)), p.rt[c] = static_cast<float>(r(1, c)),
-    p.rw[c] = static_cast<float>(r(2, c));
-  p.exact = true;
-  p.depth = m.has_depth;
+  exact_map_rows(m, s, p);
   return mapped;
 }
 

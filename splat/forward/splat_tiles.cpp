@@ -10,7 +10,7 @@
 #include <tbb/task_group.h>
 
 #include "core/filters/kernels.hpp"
-#include "splat/forward/splat_prepare.hpp"
+#include "splat/forward/splat_prepare_batch.hpp"
 #include "splat/forward/splatter_impl.hpp"
 
 namespace splat {
@@ -85,20 +85,27 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
   // Counted here and stored once: the tiles' counts share cache lines, and a store per splat
   // into a line the other thread's tile was also storing into cost a miss each time.
   TileCounts counts = tile_counts;
-  Prepared<K> local;
-  for (const uint32_t* it = first; it != last; ++it) {
-    const Rough<K>& r = rough[*it];
-    if (!r.deferred) {
-      splat_one(kernel, prepared[*it], sums, tile, o, counts);
+  Prepared<K> local[batch::kWidth];
+  for (const uint32_t* it = first; it != last;) {
+    if (!rough[*it].deferred) {
+      splat_one(kernel, prepared[*it++], sums, tile, o, counts);
       continue;
     }
-    prepare(kernel, *r.splat, maps, support, face_reach, width, height, local, r.fp);
-    counts.clipped += local.clip;
-    counts.cut_to_face += local.cut;
-    const Box& b = local.box;
-    if (std::min(b.x1, width) <= std::max(b.x0, 0) || std::min(b.y1, height) <= std::max(b.y0, 0))
-      ++counts.out_of_view;
-    splat_one(kernel, local, sums, tile, o, counts);
+    // A run of deferred splats, prepared batch::kWidth at a time and splatted in their order.
+    const Splat* splats[batch::kWidth];
+    const typename K::Footprint* fps[batch::kWidth];
+    int n = 0;
+    for (; it != last && n < batch::kWidth && rough[*it].deferred; ++it, ++n)
+      splats[n] = rough[*it].splat, fps[n] = &rough[*it].fp;
+    prepare_batch(kernel, splats, fps, n, maps, support, face_reach, width, height, local);
+    for (int i = 0; i < n; ++i) {
+      counts.clipped += local[i].clip;
+      counts.cut_to_face += local[i].cut;
+      const Box& b = local[i].box;
+      if (std::min(b.x1, width) <= std::max(b.x0, 0) || std::min(b.y1, height) <= std::max(b.y0, 0))
+        ++counts.out_of_view;
+      splat_one(kernel, local[i], sums, tile, o, counts);
+    }
   }
   tile_counts = counts;
 }
