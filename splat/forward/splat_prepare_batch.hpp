@@ -148,15 +148,15 @@ bool batch_takes(const Splat& s, const std::vector<FaceMap>& maps, const Vec2& h
   return d0 - std::abs(ds) * h.x() - std::abs(dt) * h.y() >= m.near;
 }
 
-// The splats *splats[i] with footprints *fps[i], i < n <= batch::kWidth, prepared into out[i]: the
+// The splats *splats[i] with footprints *fps[i], i < n <= batch::kWidth, prepared into *out[i]: the
 // batch's lanes where batch_takes, prepare() elsewhere.
 template <class K>
 void prepare_batch(const K& kernel, const Splat* const* splats, const typename K::Footprint* const* fps,
                    int n, const std::vector<FaceMap>& maps, SplatSupport support, double face_reach, int width,
-                   int height, Prepared<K>* out) {
+                   int height, Prepared<K>* const* out) {
   if constexpr (requires { kernel.turned_support(*fps[0]); }) {
     for (int i = 0; i < n; ++i)
-      prepare(kernel, *splats[i], maps, support, face_reach, width, height, out[i], *fps[i]);
+      prepare(kernel, *splats[i], maps, support, face_reach, width, height, *out[i], *fps[i]);
     return;
   } else {
     // The lanes' inputs as plain floats first (a lane written into a vector value is a load,
@@ -218,7 +218,7 @@ void prepare_batch(const K& kernel, const Splat* const* splats, const typename K
     std::memcpy(clipped, &L.clip, sizeof clipped);
     for (int l = 0; l < n; ++l) {
       const Splat& s = *splats[l];
-      Prepared<K>& p = out[l];
+      Prepared<K>& p = *out[l];
       if (!take[l]) {
         prepare(kernel, s, maps, support, face_reach, width, height, p, *fps[l]);
         continue;

@@ -97,7 +97,9 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
     int n = 0;
     for (; it != last && n < batch::kWidth && rough[*it].deferred; ++it, ++n)
       splats[n] = rough[*it].splat, fps[n] = &rough[*it].fp;
-    prepare_batch(kernel, splats, fps, n, maps, support, face_reach, width, height, local);
+    Prepared<K>* into[batch::kWidth];
+    for (int i = 0; i < n; ++i) into[i] = &local[i];
+    prepare_batch(kernel, splats, fps, n, maps, support, face_reach, width, height, into);
     for (int i = 0; i < n; ++i) {
       counts.clipped += local[i].clip;
       counts.cut_to_face += local[i].cut;
@@ -163,8 +165,16 @@ struct KernelSplatter final : Splatter::Impl {
       for (const auto& part : b.parts) {
         g.run([&, part, base] {
           tbb::parallel_for(tbb::blocked_range<size_t>(0, part.size(), 1024), [&](const auto& range) {
-            for (size_t i = range.begin(); i != range.end(); ++i)
-              rough_or_prepare(part[i], buffer.rough[base + i], buffer.prepared[base + i]);
+            // The splats not deferred, prepared batch::kWidth at a time into their slots.
+            Rough<K>* roughs[batch::kWidth];
+            Prepared<K>* into[batch::kWidth];
+            int n = 0;
+            for (size_t i = range.begin(); i != range.end(); ++i) {
+              if (!rough_or_defer(part[i], buffer.rough[base + i])) continue;
+              roughs[n] = &buffer.rough[base + i], into[n] = &buffer.prepared[base + i];
+              if (++n == batch::kWidth) prepare_slots(roughs, into, n);
+            }
+            prepare_slots(roughs, into, n);
           });
         });
         base += part.size();
@@ -202,10 +212,11 @@ struct KernelSplatter final : Splatter::Impl {
     });
   }
 
-  // A splat meeting one tile is deferred to it; any other is prepared into its slot now. A
-  // window's render culls here too: a splat whose box misses the window adds to none of its
-  // pixels (each pixel's sums are its own), so it is not prepared and counts as out of view.
-  void rough_or_prepare(const Splat& s, Rough<K>& rough, Prepared<K>& slot) const {
+  // A splat meeting one tile is deferred to it; any other is prepared into its slot
+  // (prepare_slots): true for those. A window's render culls here too: a splat whose box misses
+  // the window adds to none of its pixels (each pixel's sums are its own), so it is not prepared
+  // and counts as out of view.
+  bool rough_or_defer(const Splat& s, Rough<K>& rough) const {
     rough.splat = &s;
     rough.deferred = false;
     Box b;
@@ -214,15 +225,26 @@ struct KernelSplatter final : Splatter::Impl {
                 y1 = std::min(b.y1, height);
       if (std::min(x1, view.x1) <= std::max(x0, view.x0) || std::min(y1, view.y1) <= std::max(y0, view.y0)) {
         rough.box = {0, 0, 0, 0}, rough.clip = rough.cut = false;  // its prepared box would miss too
-        return;
+        return false;
       }
       if (x0 / kTile == (x1 - 1) / kTile && y0 / kTile == (y1 - 1) / kTile) {
         rough.box = {x0, y0, x1, y1}, rough.deferred = true, rough.clip = rough.cut = false;
-        return;
+        return false;
       }
     }
-    prepare(kernel, s, maps, o.support, face_reach, width, height, slot, rough.fp);
-    rough.box = slot.box, rough.clip = slot.clip, rough.cut = slot.cut;
+    return true;
+  }
+
+  // The n splats not deferred prepared into their slots, their rough boxes set from them.
+  void prepare_slots(Rough<K>* const* roughs, Prepared<K>* const* into, int& n) const {
+    if (n == 0) return;
+    const Splat* splats[batch::kWidth];
+    const typename K::Footprint* fps[batch::kWidth];
+    for (int i = 0; i < n; ++i) splats[i] = roughs[i]->splat, fps[i] = &roughs[i]->fp;
+    prepare_batch(kernel, splats, fps, n, maps, o.support, face_reach, width, height, into);
+    for (int i = 0; i < n; ++i)
+      roughs[i]->box = into[i]->box, roughs[i]->clip = into[i]->clip, roughs[i]->cut = into[i]->cut;
+    n = 0;
   }
 
   struct Buffer {
