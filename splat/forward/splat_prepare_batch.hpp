@@ -29,10 +29,18 @@ constexpr int kWidth = 4;
 using V = float __attribute__((vector_size(4 * kWidth)));
 using M = int __attribute__((vector_size(4 * kWidth)));  // a lane's mask: all bits, or none
 
-[[gnu::always_inline]] inline V splat_v(float x) { return V{} + x; }
-[[gnu::always_inline]] inline V vmin(V a, V b) { return b < a ? b : a; }  // std::min's choice, lane by lane
-[[gnu::always_inline]] inline V vmax(V a, V b) { return a < b ? b : a; }
-[[gnu::always_inline]] inline V vabs(V a) { return a < 0 ? -a : a; }
+[[gnu::always_inline]] inline V splat_v(float x) {
+  return V{} + x;
+}
+[[gnu::always_inline]] inline V vmin(V a, V b) {
+  return b < a ? b : a;
+}  // std::min's choice, lane by lane
+[[gnu::always_inline]] inline V vmax(V a, V b) {
+  return a < b ? b : a;
+}
+[[gnu::always_inline]] inline V vabs(V a) {
+  return a < 0 ? -a : a;
+}
 [[gnu::always_inline]] inline V vsqrt(V a) {
 #if defined(__SSE2__)
   return reinterpret_cast<V>(_mm_sqrt_ps(reinterpret_cast<__m128>(a)));
@@ -152,8 +160,8 @@ bool batch_takes(const Splat& s, const std::vector<FaceMap>& maps, const Vec2& h
 // batch's lanes where batch_takes, prepare() elsewhere.
 template <class K>
 void prepare_batch(const K& kernel, const Splat* const* splats, const typename K::Footprint* const* fps,
-                   int n, const std::vector<FaceMap>& maps, SplatSupport support, double face_reach, int width,
-                   int height, Prepared<K>* const* out) {
+                   int n, const std::vector<FaceMap>& maps, SplatSupport support, double face_reach,
+                   int width, int height, Prepared<K>* const* out) {
   if constexpr (requires { kernel.turned_support(*fps[0]); }) {
     for (int i = 0; i < n; ++i)
       prepare(kernel, *splats[i], maps, support, face_reach, width, height, *out[i], *fps[i]);
@@ -184,9 +192,11 @@ void prepare_batch(const K& kernel, const Splat* const* splats, const typename K
         const Vec3 c = t * Vec3(s->u * double(s->texel), s->v * double(s->texel), 1.0);
         in[cx][l] = static_cast<float>(c.x()), in[cy][l] = static_cast<float>(c.y()),
         in[cz][l] = static_cast<float>(c.z());
-        in[sx][l] = static_cast<float>(t(0, 0) * s->texel), in[sy][l] = static_cast<float>(t(1, 0) * s->texel),
+        in[sx][l] = static_cast<float>(t(0, 0) * s->texel),
+        in[sy][l] = static_cast<float>(t(1, 0) * s->texel),
         in[sz][l] = static_cast<float>(t(2, 0) * s->texel);
-        in[tx][l] = static_cast<float>(t(0, 1) * s->texel), in[ty][l] = static_cast<float>(t(1, 1) * s->texel),
+        in[tx][l] = static_cast<float>(t(0, 1) * s->texel),
+        in[ty][l] = static_cast<float>(t(1, 1) * s->texel),
         in[tz][l] = static_cast<float>(t(2, 1) * s->texel);
       } else {
         in[cx][l] = in[cy][l] = 0, in[cz][l] = 1;
@@ -208,7 +218,8 @@ void prepare_batch(const K& kernel, const Splat* const* splats, const typename K
     batch::polygon_lanes(L);
     batch::map_lanes(L);
     // The results as plain floats, read lane by lane.
-    alignas(32) float qx[batch::kSlots][batch::kWidth], qy[batch::kSlots][batch::kWidth], box[8][batch::kWidth], clip2[3][batch::kWidth];
+    alignas(32) float qx[batch::kSlots][batch::kWidth], qy[batch::kSlots][batch::kWidth],
+        box[8][batch::kWidth], clip2[3][batch::kWidth];
     alignas(32) int on[batch::kSlots][batch::kWidth], clipped[batch::kWidth];
     std::memcpy(qx, L.qx, sizeof qx), std::memcpy(qy, L.qy, sizeof qy), std::memcpy(on, L.on, sizeof on);
     const batch::V boxes[8] = {L.ex0, L.ey0, L.ex1, L.ey1, L.fx0, L.fy0, L.fx1, L.fy1};

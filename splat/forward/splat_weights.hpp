@@ -68,17 +68,6 @@ inline void offset_weights(const K& kernel, const Prepared<K>& p, const float* d
     for (int m = 0; m < n; ++m) weight[m] = kernel.weight(p.fp, ds[m], dt[m]);
 }
 
-// The weights of the n pixels of row py from xa (n <= kTile), and their depths, for a clipped
-// splat's mass: the tiles' own evaluation element by element, so the two sum the same numbers.
-template <class K>
-inline void row_weights(const K& kernel, const Prepared<K>& p, int xa, int py, int n, float* weight,
-                        float* depth) {
-  float dx[kTile], dy[kTile], ds[kTile], dt[kTile];
-  row_centers(*p.splat, xa, py, n, dx, dy);
-  offsets(p, *p.splat, dx, dy, n, ds, dt, depth);
-  offset_weights(kernel, p, ds, dt, weight, n);
-}
-
 // sum w[m] for m < n, in double: four running sums (m mod 4), then (s0 + s1) + (s2 + s3), so the
 // adds do not wait on one another. The float scale made from the double sum (clip_scale) rounds
 // alike for either order unless the sums straddle a float's rounding boundary.
@@ -100,15 +89,28 @@ float clipped_scale(const K& kernel, const Prepared<K>& p, int width, int height
   if (b.x0 >= 0 && b.y0 >= 0 && b.x1 <= width && b.y1 <= height && b.x0 / kTile == (b.x1 - 1) / kTile &&
       b.y0 / kTile == (b.y1 - 1) / kTile)
     return 0;
+  // The rows' pixel centers gathered into chunks, each chunk's offsets and weights computed in
+  // one call as the tiles compute theirs (a clipped splat's rows are a few pixels long).
+  constexpr int kChunk = 512;
+  constexpr int kMost = kChunk + kTile + kLanes;
+  float dx[kMost], dy[kMost], ds[kMost], dt[kMost], weight[kMost], depth[kMost];
   double sum = 0;
-  float weight[kTile], depth[kTile];
+  int k = 0;
+  auto flush = [&] {
+    offsets(p, *p.splat, dx, dy, k, ds, dt, depth);
+    offset_weights(kernel, p, ds, dt, weight, k);
+    sum += lattice_sum(weight, k);
+    k = 0;
+  };
   for_each_span(p, p.box.x0, p.box.x1, p.box.y0, p.box.y1, [&](int py, int xa, int xb) {
     for (int x = xa; x < xb; x += kTile) {
       const int n = std::min(kTile, xb - x);
-      row_weights(kernel, p, x, py, n, weight, depth);
-      sum += lattice_sum(weight, n);
+      if (k + n > kChunk) flush();
+      row_centers(*p.splat, x, py, n, dx + k, dy + k);
+      k += n;
     }
   });
+  if (k > 0) flush();
   return clip_scale(sum, p.det);
 }
 

@@ -51,8 +51,10 @@ TEST_CASE("the batched float splat setup agrees with prepare in double") {
       fps[l] = kernel.footprint(j), fp_of[l] = &fps[l], batch_splats[l] = &s;
     }
     Prepared<JsincKernel> fast[batch::kWidth];
+    Prepared<JsincKernel>* into[batch::kWidth];
+    for (int l = 0; l < batch::kWidth; ++l) into[l] = &fast[l];
     prepare_batch(kernel, batch_splats, fp_of, batch::kWidth, maps, SplatSupport::footprint, 4.0, 4096, 4096,
-                  fast);
+                  into);
     for (int l = 0; l < batch::kWidth; ++l) {
       Prepared<JsincKernel> exact;
       prepare(kernel, *batch_splats[l], maps, SplatSupport::footprint, 4.0, 4096, 4096, exact, fps[l]);
@@ -67,7 +69,8 @@ TEST_CASE("the batched float splat setup agrees with prepare in double") {
       }
       CHECK(f.det == exact.det);
       if (f.clip) {
-        worst_axis = std::max({worst_axis, double(std::abs(f.e2x - exact.e2x)), double(std::abs(f.e2y - exact.e2y))});
+        worst_axis =
+            std::max({worst_axis, double(std::abs(f.e2x - exact.e2x)), double(std::abs(f.e2y - exact.e2y))});
         worst_h2 = std::max(worst_h2, double(std::abs(f.h2 - exact.h2) / exact.h2));
       }
       const Box &a = f.box, &b = exact.box;
@@ -79,8 +82,8 @@ TEST_CASE("the batched float splat setup agrees with prepare in double") {
       if (f.n == exact.n) {
         ++same_spans;
         for (int k = 0; k < f.n; ++k)
-          worst_corner =
-              std::max({worst_corner, double(std::abs(f.qx[k] - exact.qx[k])), double(std::abs(f.qy[k] - exact.qy[k]))});
+          worst_corner = std::max({worst_corner, double(std::abs(f.qx[k] - exact.qx[k])),
+                                   double(std::abs(f.qy[k] - exact.qy[k]))});
       }
     }
   }
@@ -93,6 +96,6 @@ TEST_CASE("the batched float splat setup agrees with prepare in double") {
   CHECK(same_spans >= kSplats * 999 / 1000);
   CHECK(worst_corner < 2e-3);
   MESSAGE("clipped " << clipped << ", same boxes " << same_box << ", same spans " << same_spans << " of "
-                     << kSplats << "; axis " << worst_axis << ", h2 " << worst_h2 << ", corner " << worst_corner
-                     << " px");
+                     << kSplats << "; axis " << worst_axis << ", h2 " << worst_h2 << ", corner "
+                     << worst_corner << " px");
 }
