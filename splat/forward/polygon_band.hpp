@@ -32,6 +32,32 @@ class PolygonBand {
     m_groups = n > 4 ? 2 : 1;
   }
 
+  /// extent() for `count` bands at once, band r from (first + r + 0.5) - margin to
+  /// (first + r + 0.5) + margin: four bands a step across the polygon's edges, each the same
+  /// operations as extent()'s, so the same x. A band the polygon misses gets xl > xr.
+  void extents(int first, int count, float margin, float* xl, float* xr) const {
+    using V = float __attribute__((vector_size(16)));
+    using I = int __attribute__((vector_size(16)));
+    const float inf = std::numeric_limits<float>::infinity();
+    const int edges = 4 * m_groups;
+    for (int r = 0; r < count; r += 4) {
+      const I row = I{0, 1, 2, 3} + (first + r);
+      const V center = __builtin_convertvector(row, V) + 0.5f;
+      const V ya = center - margin, yb = center + margin;
+      V lmin = V{} + inf, rmax = V{} - inf;
+      for (int i = 0; i < edges; ++i) {
+        const V lo = ya < m_ymin[i] ? V{} + m_ymin[i] : ya, hi = yb > m_ymax[i] ? V{} + m_ymax[i] : yb;
+        const auto meets = lo <= hi;
+        const V xlo = m_level[i] ? V{} + m_ax[i] : m_ax[i] + (lo - m_ay[i]) * m_qs[i];
+        const V xhi = m_level[i] ? V{} + m_bx[i] : m_ax[i] + (hi - m_ay[i]) * m_qs[i];
+        const V low = xhi < xlo ? xhi : xlo, high = xlo < xhi ? xhi : xlo;
+        lmin = meets ? (low < lmin ? low : lmin) : lmin;
+        rmax = meets ? (rmax < high ? high : rmax) : rmax;
+      }
+      for (int l = 0; l < 4 && r + l < count; ++l) xl[r + l] = lmin[l], xr[r + l] = rmax[l];
+    }
+  }
+
   /// The least and greatest x of the polygon over ya <= y <= yb; false if it misses the band.
   bool extent(float ya, float yb, float& xl, float& xr) const {
     const float inf = std::numeric_limits<float>::infinity();

@@ -112,14 +112,21 @@ inline void for_each_span(const Prepared<K>& p, int x0, int x1, int y0, int y1, 
       }
     return;
   }
+  // The polygon's x-extent over the band of rows within the margin of each row's centers.
   const PolygonBand band(p.qx, p.qy, p.qs, p.n);
-  for (int py = y0; py < y1; ++py) {
-    // The polygon's x-extent over the band of rows within the margin of this row's centers.
-    float xl, xr;
-    if (!band.extent(py + 0.5f - kSpanMargin, py + 0.5f + kSpanMargin, xl, xr)) continue;
-    // centers px + 0.5 in [xl - margin, xr + margin]
-    int xa = std::max(x0, first_pixel(xl - kSpanMargin)), xb = std::min(x1, end_pixel(xr + kSpanMargin));
-    if (xa < xb && (!p.cut || cut_span(p, py, xa, xb))) f(py, xa, xb);
+  constexpr int kRows = 64;
+  for (int ya = y0; ya < y1; ya += kRows) {
+    const int rows = std::min(kRows, y1 - ya);
+    float xl[kRows], xr[kRows];
+    band.extents(ya, rows, kSpanMargin, xl, xr);
+    for (int r = 0; r < rows; ++r) {
+      if (!(xl[r] <= xr[r])) continue;
+      // centers px + 0.5 in [xl - margin, xr + margin]
+      const int py = ya + r;
+      int xa = std::max(x0, first_pixel(xl[r] - kSpanMargin)),
+          xb = std::min(x1, end_pixel(xr[r] + kSpanMargin));
+      if (xa < xb && (!p.cut || cut_span(p, py, xa, xb))) f(py, xa, xb);
+    }
   }
 }
 
