@@ -21,13 +21,21 @@ struct AxisFootprint {
 };
 AxisFootprint axis_footprint(const Mat2& jacobian, FootprintRule rule);
 
-/// J = U S V^T: `e1`, `e2` the columns of U (texture-space directions), s1 >= s2 >= 0.
-struct PrincipalFootprint {
-  Vec2 e1{1, 0}, e2{0, 1};
+/// The singular values of J, s1 >= s2 >= 0: how far a pixel's image reaches along its axes.
+struct FootprintScales {
   double s1 = 0, s2 = 0;
+};
+/// J = U S V^T: `e1`, `e2` the columns of U (texture-space directions), with its scales.
+struct PrincipalFootprint : FootprintScales {
+  Vec2 e1{1, 0}, e2{0, 1};
 };
 /// Closed form from the eigen decomposition of J J^T (2x2 symmetric), no iteration.
 PrincipalFootprint principal_footprint(const Mat2& jacobian);
+/// The scales of J = A^-1 from A (pixels per texel) without inverting it or finding the axes:
+/// A's singular values are (sqrt(p) + sqrt(q)) / 2 and |det A| over that, with
+/// p = (a11 + a22)^2 + (a21 - a12)^2 and q = (a11 - a22)^2 + (a21 + a12)^2, and J's are their
+/// reciprocals (the level of detail needs only these, for every sample).
+FootprintScales inverse_scales(const Mat2& a);
 
 /// J with its singular values clamped to `max_extent` texels per pixel (J = U S V^T ->
 /// U min(S, max) V^T): the forward renderer's footprint budget, the counterpart of the backward

@@ -11,8 +11,8 @@ namespace splat {
 
 namespace sampling {
 
-PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
-                                const Eigen::Matrix<double, 3, 2>& tangent) {
+FootprintScales minification(const Camera& camera, const Vec3& pw,
+                             const Eigen::Matrix<double, 3, 2>& tangent) {
   return footprint_of(camera.projection_jacobian(pw) * tangent);
 }
 
@@ -23,7 +23,7 @@ double mean_level(const Texture& texture) {
                                                            : 1e9;
 }
 
-double sample_level(const PrincipalFootprint& f, double lod_footprint, bool uniform, double mean) {
+double sample_level(const FootprintScales& f, double lod_footprint, bool uniform, double mean) {
   if (uniform) return uniform_level(f, lod_footprint);
   const double level = texel_level(f, lod_footprint);
   if (!(level > mean)) return level;
@@ -54,7 +54,7 @@ LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f
       straddles = true;
       continue;
     }
-    const PrincipalFootprint fp = minification(camera, pw, tangent);
+    const FootprintScales fp = minification(camera, pw, tangent);
     const double level = sample_level(fp, options.lod_footprint, uniform, mean);
     most = std::max(most, level), least = std::min(least, level);
     // Half a level to spare; about level 0, the magnified rule's own margin (finest_texel_level).

@@ -12,8 +12,8 @@
 namespace splat::sampling {
 
 // The level-0 footprint at world point pw of a face with tangent frame T.
-PrincipalFootprint minification(const Camera& camera, const Vec3& pw,
-                                const Eigen::Matrix<double, 3, 2>& tangent);
+FootprintScales minification(const Camera& camera, const Vec3& pw,
+                             const Eigen::Matrix<double, 3, 2>& tangent);
 
 // The level from which every texel of a texture's levels has one value, its mean, under wrap or
 // mirror: the finest level of the quadtree whose texels are all equal (a one-texel top always
@@ -27,7 +27,7 @@ double mean_level(const Texture& texture);
 // level a texture is as good as uniform, and takes the uniform rule, reached by a steep ramp so
 // the level has no jump: a wrapped texture minified past one repeat a pixel makes a few samples
 // a pixel, not the pyramid's dozens.
-double sample_level(const PrincipalFootprint& f, double lod_footprint, bool uniform, double mean);
+double sample_level(const FootprintScales& f, double lod_footprint, bool uniform, double mean);
 
 // The levels face f's walk runs over: from the coarsest with a share anywhere on the face down
 // to the finest, from the level at its corners and centroid with half a level to spare (the

@@ -182,7 +182,7 @@ struct FaceSampler {
   }
 
   // The level-0 footprint J = (D pi T)^-1 at texture point uc (in front of the camera).
-  PrincipalFootprint minification_at(const Vec2& uc) const {
+  FootprintScales minification_at(const Vec2& uc) const {
     return minification(camera, p[0] + tangent * (uc - u[0]), tangent);
   }
 
@@ -193,7 +193,7 @@ struct FaceSampler {
   // the band within the kernel's reach of a face's edges, where a silhouette, a border or the next face's
   // plane begins (a curved mesh's facets: all of them); from R to 2 R texels inside, the level runs back to
   // 0, so the shares stay continuous.
-  double raw_level(const PrincipalFootprint& f, const Vec2& uc) const {
+  double raw_level(const FootprintScales& f, const Vec2& uc) const {
     if (level0_only) return 0;
     const double level = sample_level(f, options.lod_footprint, texture.is_uniform(), mean);
     if (!(level < 0) || texture.is_uniform()) return level;

@@ -31,7 +31,7 @@ constexpr double kLodBudget = 8;
 /// looser bound blurs across as backward's level choice does, a tighter one leaves gaps where
 /// the major axis passes the budget (docs/forward.md has the measurements). Not bounded to the
 /// pyramid's levels. Inline: the samplers call it per sample.
-inline double lod_level(const PrincipalFootprint& f, double lod_footprint) {
+inline double lod_level(const FootprintScales& f, double lod_footprint) {
   return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
 }
 
@@ -51,7 +51,7 @@ constexpr int kFinestLevel = -12;
 /// one way and minified the other (a sliver of a UV chart, a grazing close-up), the cells at
 /// lambda stay at most lod_footprint / kMagnifiedSpacing a pixel (an isotropic footprint:
 /// kMagnifiedSpacing^-2) instead of growing with the anisotropy s1 / s2.
-inline double screen_spacing_level(const PrincipalFootprint& f, double lod_footprint) {
+inline double screen_spacing_level(const FootprintScales& f, double lod_footprint) {
   return std::max(std::log2(kMagnifiedSpacing * f.s2), std::log2(f.s1 / lod_footprint));
 }
 
@@ -64,7 +64,7 @@ inline double screen_spacing_level(const PrincipalFootprint& f, double lod_footp
 /// finer level's samples, their color reconstructed and then splatted, blur a magnified texture
 /// by half a cell more than backward's one reconstruction (docs/forward.md, "Why 2 px"), and
 /// such a texel's kernel reaches 3 of its 2 px.
-inline double texel_level(const PrincipalFootprint& f, double lod_footprint) {
+inline double texel_level(const FootprintScales& f, double lod_footprint) {
   const double minified = lod_level(f, lod_footprint);
   if (minified >= 0) return minified;
   const double ramp = 3 * std::log2(2 * f.s2);
@@ -75,7 +75,7 @@ inline double texel_level(const PrincipalFootprint& f, double lod_footprint) {
 /// how the level varies over a face): texel_level's magnified rule before it is bounded by 0,
 /// so a texel of 1 px (the rule at 3) is sure to need no magnified level, one of 1.9 px (0.2)
 /// may.
-inline int finest_texel_level(const PrincipalFootprint& f, double lod_footprint) {
+inline int finest_texel_level(const FootprintScales& f, double lod_footprint) {
   const double minified = lod_level(f, lod_footprint);
   if (minified >= 0) return static_cast<int>(std::max(0.0, std::floor(minified - 0.5)));
   const double magnified = std::max(3 * std::log2(2 * f.s2), screen_spacing_level(f, lod_footprint));
@@ -89,7 +89,7 @@ inline int finest_texel_level(const PrincipalFootprint& f, double lod_footprint)
 /// pixels (surface_samples.cpp, own_chart) that is level 0 about, one sample a covered pixel
 /// however its UVs run (a constant material over UVs of +-1000 repeats makes as many as one
 /// over [0, 1]).
-inline double uniform_level(const PrincipalFootprint& f, double lod_footprint) {
+inline double uniform_level(const FootprintScales& f, double lod_footprint) {
   return std::max(std::log2(f.s2), std::log2(f.s1 / lod_footprint));
 }
 
@@ -115,15 +115,11 @@ inline Mat2 magnified_jacobian(const Mat2& j, double texel) {
   return u * Vec2(factor(f.s1), factor(f.s2)).asDiagonal() * u.transpose() * j;
 }
 
-/// The footprint J = A^-1 of A = D pi T (pixels per texel); s1 and s2 huge where A is singular
+/// The scales of the footprint J = A^-1 of A = D pi T (pixels per texel); huge where A is singular
 /// (the samplers cull such a sample as degenerate).
-inline PrincipalFootprint footprint_of(const Mat2& a) {
-  if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) {
-    PrincipalFootprint huge;
-    huge.s1 = huge.s2 = 1e30;
-    return huge;
-  }
-  return principal_footprint(a.inverse());
+inline FootprintScales footprint_of(const Mat2& a) {
+  if (!(std::abs(a.determinant()) > 1e-12) || !a.allFinite()) return {1e30, 1e30};
+  return inverse_scales(a);
 }
 
 }  // namespace splat

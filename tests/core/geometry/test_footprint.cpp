@@ -60,6 +60,28 @@ TEST_CASE("EWA covariance is (J J^T + I) / 4") {
   CHECK(ewa_covariance(Mat2::Identity()).isApprox(Mat2::Identity() * 0.5));
 }
 
+TEST_CASE("the scales of A^-1 from A's invariants are principal_footprint's of the inverse") {
+  // A rotation, a scale, a rotation: known singular values, from isotropic to 1e4 : 1.
+  double worst = 0;
+  for (const double aspect : {1.0, 1.0001, 1.5, 30.0, 1e4})
+    for (const double turn : {0.0, 0.3, 1.1, 2.9})
+      for (const double skew : {0.0, 0.7, -1.3}) {
+        auto rotation = [](double t) {
+          Mat2 r;
+          r << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+          return r;
+        };
+        const Mat2 a = rotation(turn) * Vec2(0.8 * aspect, 0.8).asDiagonal() * rotation(skew);
+        const FootprintScales f = inverse_scales(a);
+        CHECK(f.s1 == doctest::Approx(1 / 0.8).epsilon(1e-12));
+        CHECK(f.s2 == doctest::Approx(1 / (0.8 * aspect)).epsilon(1e-12));
+        const PrincipalFootprint p = principal_footprint(a.inverse());
+        worst = std::max({worst, std::abs(f.s1 - p.s1) / p.s1, std::abs(f.s2 - p.s2) / p.s2});
+      }
+  // principal_footprint's s2 cancels (mean - d) at 1e4 : 1; these do not.
+  CHECK(worst < 1e-7);
+}
+
 TEST_CASE("a convex polygon cut by half-planes keeps the part inside, with its exact area") {
   ConvexPolygon<8> square;
   for (const Vec2& c : {Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2)}) square.push(c);
