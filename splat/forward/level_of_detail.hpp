@@ -32,7 +32,7 @@ constexpr double kLodBudget = 8;
 /// the major axis passes the budget (docs/forward.md has the measurements). Not bounded to the
 /// pyramid's levels. Inline: the samplers call it per sample.
 inline double lod_level(const FootprintScales& f, double lod_footprint) {
-  return std::min(std::log2(f.s1 / lod_footprint), std::log2(std::sqrt(2.0) * f.s2));
+  return std::log2(std::min(f.s1 / lod_footprint, std::sqrt(2.0) * f.s2));  // log2 is increasing
 }
 
 /// Magnification (docs/forward.md, "Every scale"): where a texel's image is longer than 2 pixels
@@ -52,7 +52,7 @@ constexpr int kFinestLevel = -12;
 /// lambda stay at most lod_footprint / kMagnifiedSpacing a pixel (an isotropic footprint:
 /// kMagnifiedSpacing^-2) instead of growing with the anisotropy s1 / s2.
 inline double screen_spacing_level(const FootprintScales& f, double lod_footprint) {
-  return std::max(std::log2(kMagnifiedSpacing * f.s2), std::log2(f.s1 / lod_footprint));
+  return std::log2(std::max(kMagnifiedSpacing * f.s2, f.s1 / lod_footprint));
 }
 
 /// The level of detail of a texel sample at every scale: lod_level where the texture is
@@ -90,7 +90,7 @@ inline int finest_texel_level(const FootprintScales& f, double lod_footprint) {
 /// however its UVs run (a constant material over UVs of +-1000 repeats makes as many as one
 /// over [0, 1]).
 inline double uniform_level(const FootprintScales& f, double lod_footprint) {
-  return std::max(std::log2(f.s2), std::log2(f.s1 / lod_footprint));
+  return std::log2(std::max(f.s2, f.s1 / lod_footprint));
 }
 
 /// The Jacobian a magnified level's sample (texel 2^L < 1 level-0 texel) is splatted with, from
