@@ -22,6 +22,7 @@
 #include "core/filters/kernels.hpp"
 #include "core/texture/procedural.hpp"
 #include "mesh/point_cloud.hpp"
+#include "splat/gaussians/composite_affine.hpp"
 #include "splat/render/interior_agreement.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
@@ -643,22 +644,41 @@ int run_bench_render(const BenchRenderOptions& o) {
     out["forward_surfel_evaluations_per_second"] = evaluations;
   }
 
-  // Gaussian splat scenes (docs/gaussians.md): the flat-Gaussian bunny, 2 threads, 3DGS's filter
-  // and the paper's (its per-pixel ray), Gaussians and megapixels a second of the whole render.
-  for (const char* filter : {"dilate:variance=0.3", "jacobian"}) {
-    std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
-    *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";  // the Gaussians' own registry
-    const Run r = median_run(args, "total", runs, dir, log);
-    const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
-    const double megapixels = static_cast<double>(big) * big / 1e6;
+  // Gaussian splat scenes (docs/gaussians.md): the flat-Gaussian bunny, 2 threads, every filter:
+  // Gaussians and megapixels a second of the whole render, Gaussians a second prepared (read,
+  // projected, sorted), Gaussian-pixel pairs a second composited, and the pair loop's bare bound
+  // (the affine compositor's tile loop alone: bare_pair_rate).
+  {
+    const double bare = bare_pair_rate(2);
     std::cout << fmt::format(
-        "gaussians, 2 threads, bunny-gaussians {}^2, {}: {:.3g} Gaussians in {:.3f} s (prepare {:.3f} s, "
-        "composite {:.3f} s): {:.3g} Gaussians/s, {:.3g} megapixels/s\n",
-        big, filter, drawn, total_seconds, seconds(r, "prepare"), seconds(r, "composite"),
-        drawn / total_seconds, megapixels / total_seconds);
-    const std::string key = std::string(filter).substr(0, std::string(filter).find(':'));
-    out["gaussians_" + key + "_per_second"] = drawn / total_seconds;
-    out["gaussians_" + key + "_megapixels_per_second"] = megapixels / total_seconds;
+        "\n| gaussians, bunny-gaussians {}^2, 2 threads | whole (s) | Gaussians / s | megapixels / s | "
+        "prepared / s | pairs | pairs / s composited | bare bound / rate |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|\n",
+        big);
+    nlohmann::json table = nlohmann::json::object();
+    for (const char* filter :
+         {"dilate:variance=0.3", "compensated", "mip", "ewa", "analytic", "jacobian", "none"}) {
+      std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
+      *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";  // the Gaussians' own registry
+      const Run r = median_run(args, "total", runs, dir, log);
+      const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
+      const double pairs = r.stats["gaussians"]["pairs"].get<double>();
+      const double megapixels = static_cast<double>(big) * big / 1e6;
+      const double prepared = drawn / seconds(r, "prepare"), composited = pairs / seconds(r, "composite");
+      std::cout << fmt::format("| `{}` | {:.3f} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.2f}x |\n",
+                               filter, total_seconds, drawn / total_seconds, megapixels / total_seconds,
+                               prepared, pairs, composited, bare / composited);
+      const std::string key = std::string(filter).substr(0, std::string(filter).find(':'));
+      out["gaussians_" + key + "_per_second"] = drawn / total_seconds;
+      out["gaussians_" + key + "_megapixels_per_second"] = megapixels / total_seconds;
+      table[key] = {{"seconds", total_seconds},
+                    {"prepared_per_second", prepared},
+                    {"pairs", pairs},
+                    {"pairs_per_second", composited}};
+    }
+    std::cout << fmt::format("bare pair loop: {:.3g} pairs / s on 2 threads\n", bare);
+    out["gaussians"] = table;
+    out["gaussians_bare_pairs_per_second"] = bare;
   }
 
   // 6. What takes renders in this process, last: its own peak memory is inherited by the children

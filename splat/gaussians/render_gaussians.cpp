@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 
@@ -12,6 +15,7 @@
 #include "core/image/color.hpp"
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/triangle_mesh.hpp"
+#include "splat/gaussians/composite_affine.hpp"
 #include "splat/gaussians/gaussian_filter.hpp"
 
 namespace splat {
@@ -31,8 +35,12 @@ struct Projected {
   double opacity = 0;  ///< with the filter's compensation (dilate)
   Vec3f color;
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixels [x0, x1) x [y0, y1) it reaches
-  Vec3 world_mean;                     ///< jacobian: the Gaussian in the world
-  Mat3 world_cov;
+};
+
+// The Gaussian in the world, for the jacobian filter's rays alone.
+struct WorldGaussian {
+  Vec3 mean;
+  Mat3 cov;
 };
 
 // Real spherical harmonics of degree 0 to 3 at the unit direction `d`, as 3DGS evaluates them.
@@ -85,18 +93,20 @@ double radius_of(const Mat2& c) {
 struct Prepared {
   Camera camera;
   GaussianFilter filter;
-  std::vector<Projected> gaussians;  ///< in compositing order
+  std::vector<Projected> gaussians;
+  std::vector<WorldGaussian> world;  ///< jacobian: each Gaussian's, as `gaussians`; else empty
+  std::vector<uint32_t> order;       ///< the compositing order: by depth, ties by index
   Vec3 background;
   size_t read = 0, culled = 0;
 };
 
-Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
+Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) {
   // The scene's background is linear, as every colour of a scene file; the composite is in
   // display values, so the background is sRGB-encoded into them.
   const Vec3 background(linear_to_srgb(static_cast<float>(scene.background.x())),
                         linear_to_srgb(static_cast<float>(scene.background.y())),
                         linear_to_srgb(static_cast<float>(scene.background.z())));
-  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, background};
+  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, {}, {}, background};
   const Camera& cam = p.camera;
   // fx, fy and the principal point (x = cx + fx X / d, y = cy - fy Y / d); the clamp of J is 3DGS's,
   // 1.3 times the tangent of the half field of view along each axis.
@@ -108,13 +118,19 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
     const Mat3 rt = rotation_from_degrees(o.rotate_deg);
     const double sign = o.scale < 0 ? -1 : 1;
     const int k = g.coefficients();
-    for (size_t i = 0; i < g.size(); ++i) {
+    // Each Gaussian projected into its own slot, in parallel; the culled ones dropped after, in order.
+    const size_t base = p.gaussians.size();
+    const bool world = filter.kind == GaussianFilterKind::jacobian;
+    p.gaussians.resize(base + g.size());
+    if (world) p.world.resize(base + g.size());
+    Projected* const slots = p.gaussians.data() + base;
+    std::vector<uint8_t> kept(g.size(), 0);
+    auto project = [&](size_t i, Projected& q) -> bool {
       const Vec3 mean = rt * (g.position[i].cast<double>() * o.scale) + o.translate;
       const Vec3 t = cam.to_camera(mean);
       const double d = -t.z();
       if (!(d > cam.spec().near)) {
-        ++p.culled;
-        continue;
+        return false;
       }
       const Mat3 r = rt * quaternion_matrix(g.rotation[i]);
       Vec3 s2 = (g.scale[i].cast<double>() * std::abs(o.scale)).cwiseAbs2();
@@ -133,7 +149,6 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
       Eigen::Matrix<double, 2, 3> j;
       j << fx / d, 0, fx * tx / (d * d), 0, -fy / d, -fy * ty / (d * d);
       const Eigen::Matrix<double, 2, 3> jw = j * cam.rotation();
-      Projected q;
       q.mean = Vec2(cx + fx * t.x() / d, cy - fy * t.y() / d);
       q.depth = d;
       q.cov = jw * cov3 * jw.transpose();
@@ -149,8 +164,7 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
         const Mat2 filtered = q.cov + v * Mat2::Identity();
         const double det = filtered.determinant();
         if (!(det > 0)) {
-          ++p.culled;
-          continue;
+          return false;
         }
         q.conic = filtered.inverse();
         if (filter.kind == GaussianFilterKind::dilate && filter.compensate)
@@ -162,19 +176,36 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter) {
       q.y0 = static_cast<int>(std::ceil(q.mean.y() - reach - 0.5));
       q.y1 = static_cast<int>(std::floor(q.mean.y() + reach - 0.5)) + 1;
       if (q.x1 <= 0 || q.y1 <= 0 || q.x0 >= cam.width() || q.y0 >= cam.height()) {
-        ++p.culled;
-        continue;
+        return false;
       }
       // The direction from the eye to the mean, in the object's frame (a negative scale mirrors it).
       const Vec3 dir = sign * rt.transpose() * (mean - scene.camera.eye).normalized();
       q.color = sh_color(&g.sh[i * k * 3], g.sh_degree, dir);
-      q.world_mean = mean;
-      q.world_cov = cov3;
-      p.gaussians.push_back(q);
-    }
+      if (world) p.world[base + i] = {mean, cov3};
+      return true;
+    };
+    in_arena(threads, [&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1024), [&](const auto& range) {
+        for (size_t i = range.begin(); i != range.end(); ++i) kept[i] = project(i, slots[i]);
+      });
+    });
+    size_t end = base;
+    for (size_t i = 0; i < g.size(); ++i)
+      if (kept[i]) {
+        if (world) p.world[end] = p.world[base + i];
+        p.gaussians[end++] = slots[i];
+      } else {
+        ++p.culled;
+      }
+    p.gaussians.resize(end);
+    if (world) p.world.resize(end);
   }
-  std::stable_sort(p.gaussians.begin(), p.gaussians.end(),
-                   [](const Projected& a, const Projected& b) { return a.depth < b.depth; });
+  p.order.resize(p.gaussians.size());
+  std::iota(p.order.begin(), p.order.end(), 0u);
+  std::sort(p.order.begin(), p.order.end(), [&](uint32_t a, uint32_t b) {
+    const double da = p.gaussians[a].depth, db = p.gaussians[b].depth;
+    return da < db || (da == db && a < b);
+  });
   return p;
 }
 
@@ -187,7 +218,8 @@ double box_integral(double u, double sigma) {
 
 // G: the Gaussian's response at screen position `x` (a pixel centre or a sample), with its
 // filter; the opacity is applied by the caller.
-double response(const Prepared& p, const Projected& g, const Vec2& x) {
+double response(const Prepared& p, uint32_t i, const Vec2& x) {
+  const Projected& g = p.gaussians[i];
   const Vec2 d = x - g.mean;
   switch (p.filter.kind) {
     case GaussianFilterKind::dilate:
@@ -205,13 +237,14 @@ double response(const Prepared& p, const Projected& g, const Vec2& x) {
       const Vec3 ray_cam((x.x() - cam.cx()) / cam.focal_x(), -(x.y() - cam.cy()) / cam.focal(), -1);
       const Vec3 r = (cam.rotation().transpose() * ray_cam).normalized();
       const Vec3 eye = cam.spec().eye;
-      const Vec3 to_mean = g.world_mean - eye;
+      const WorldGaussian& world = p.world[i];
+      const Vec3 to_mean = world.mean - eye;
       // A basis of the plane across the ray; the marginal of S in it, the miss vector.
       const Vec3 axis = std::abs(r.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
       const Vec3 e1 = r.cross(axis).normalized(), e2 = r.cross(e1);
       Eigen::Matrix<double, 3, 2> basis;
       basis << e1, e2;
-      const Mat2 c = basis.transpose() * g.world_cov * basis;
+      const Mat2 c = basis.transpose() * world.cov * basis;
       const Vec2 miss = basis.transpose() * to_mean;
       // The pixel's preimage: the projection's Jacobian at the ray's point nearest the mean, in
       // the plane across the ray (along the ray it is 0).
@@ -234,13 +267,16 @@ struct Composite {
   float depth = std::numeric_limits<float>::infinity();  ///< of the first Gaussian that contributed
 };
 
-// Front to back over the tile's Gaussians at the screen position x.
-Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const Vec2& x, int px, int py) {
+// Front to back over the tile's Gaussians at the screen position x; `pairs` counts the
+// Gaussians evaluated.
+Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const Vec2& x, int px, int py,
+                    uint64_t& pairs) {
   Composite out;
   for (uint32_t i : list) {
     const Projected& g = p.gaussians[i];
     if (px < g.x0 || px >= g.x1 || py < g.y0 || py >= g.y1) continue;
-    const double alpha = std::min(0.99, response(p, g, x));
+    ++pairs;
+    const double alpha = std::min(0.99, response(p, i, x));
     if (alpha < 1.0 / 255) continue;
     const double next = out.transmittance * (1 - alpha);
     if (next < 1e-4) break;
@@ -251,12 +287,53 @@ Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const 
   return out;
 }
 
+// The affine filters' render of `p` at the pixels' centres (composite_affine.hpp).
+SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& window) {
+  std::vector<AffineGaussian> gs(p.order.size());
+  in_arena(threads, [&] {
+    tbb::parallel_for(size_t{0}, p.order.size(), [&](size_t k) {
+      const Projected& q = p.gaussians[p.order[k]];
+      gs[k] = {q.mean.x(),
+               q.mean.y(),
+               static_cast<float>(q.conic(0, 0)),
+               static_cast<float>(q.conic(0, 1) + q.conic(1, 0)),
+               static_cast<float>(q.conic(1, 1)),
+               static_cast<float>(q.opacity),
+               q.color.x(),
+               q.color.y(),
+               q.color.z(),
+               static_cast<float>(q.depth),
+               affine_reach(q.opacity),
+               q.x0,
+               q.y0,
+               q.x1,
+               q.y1};
+    });
+  });
+  const float background[3] = {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
+                               static_cast<float>(p.background.z())};
+  AffineComposite c = composite_affine(gs, p.camera.width(), p.camera.height(), window, background, threads);
+  SceneRender r;
+  r.color = std::move(c.color);
+  r.depth = std::move(c.depth);
+  r.normal.assign(r.depth.size(), Vec3f::Zero());
+  r.stats["gaussians"] = {{"read", p.read},
+                          {"culled", p.culled},
+                          {"drawn", p.gaussians.size()},
+                          {"tile_lists", c.tile_lists},
+                          {"pairs", c.pairs}};
+  return r;
+}
+
 // The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre).
 SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window) {
+  const bool affine =
+      p.filter.kind == GaussianFilterKind::dilate || p.filter.kind == GaussianFilterKind::none;
+  if (affine && n == 1) return render_affine(p, threads, window);
   const int w = p.camera.width(), h = p.camera.height();
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(tiles_x) * tiles_y);
-  for (uint32_t i = 0; i < p.gaussians.size(); ++i) {
+  for (const uint32_t i : p.order) {
     const Projected& g = p.gaussians[i];
     for (int ty = std::max(0, g.y0 / kTile); ty <= std::min(tiles_y - 1, (g.y1 - 1) / kTile); ++ty)
       for (int tx = std::max(0, g.x0 / kTile); tx <= std::min(tiles_x - 1, (g.x1 - 1) / kTile); ++tx)
@@ -268,6 +345,7 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
   r.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
   const PixelWindow win = p.camera.window_or_whole(window);
   const Vec3 bg = p.background;
+  std::vector<uint64_t> pairs(lists.size(), 0);
   in_arena(threads, [&] {
     tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) {
       const int tx = t % tiles_x, ty = t / tiles_x;
@@ -279,7 +357,7 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
           for (int b = 0; b < n; ++b)
             for (int a = 0; a < n; ++a) {
               const Vec2 at(x + (a + 0.5) / n, y + (b + 0.5) / n);
-              const Composite c = composite(p, lists[t], at, x, y);
+              const Composite c = composite(p, lists[t], at, x, y, pairs[t]);
               color += c.color + c.transmittance * bg;
               alpha += 1 - c.transmittance;
               depth = std::min(depth, c.depth);
@@ -291,7 +369,13 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
         }
     });
   });
-  r.stats["gaussians"] = {{"read", p.read}, {"culled", p.culled}, {"drawn", p.gaussians.size()}};
+  uint64_t pair_count = 0, listed = 0;
+  for (size_t t = 0; t < lists.size(); ++t) pair_count += pairs[t], listed += lists[t].size();
+  r.stats["gaussians"] = {{"read", p.read},
+                          {"culled", p.culled},
+                          {"drawn", p.gaussians.size()},
+                          {"tile_lists", listed},
+                          {"pairs", pair_count}};
   return r;
 }
 
@@ -304,7 +388,7 @@ SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
       parse_gaussian_filter(given ? o.gaussian_filter_spec : scene.render.gaussian_filter,
                             given ? o.gaussian_filter_where : scene.render.gaussian_filter_where);
   Stopwatch preparing;
-  const Prepared p = prepare(scene, filter);
+  const Prepared p = prepare(scene, filter, o.threads);
   const double prepare_seconds = preparing.seconds();
   Stopwatch compositing;
   SceneRender r = render_prepared(p, 1, o.threads, o.window);
@@ -318,7 +402,7 @@ SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
 }
 
 SceneRender reference_gaussians(const Scene& scene, int n, int threads, const PixelWindow& window) {
-  const Prepared p = prepare(scene, parse_gaussian_filter("none", "reference"));
+  const Prepared p = prepare(scene, parse_gaussian_filter("none", "reference"), threads);
   return render_prepared(p, n, threads, window);
 }
 

@@ -1,0 +1,255 @@
+#include "splat/gaussians/composite_affine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/base/parallel.hpp"
+
+namespace splat {
+
+namespace {
+
+constexpr int kTile = 16;  // 3DGS's tile
+constexpr float kMinAlpha = 1.0f / 255, kMaxAlpha = 0.99f, kMinTransmittance = 1e-4f;
+
+// The least of qa x^2 + qb x y + qc y^2 (positive definite) over x in [xa, xb], y in [ya, yb].
+double least_over(double qa, double qb, double qc, double xa, double xb, double ya, double yb) {
+  if (xa <= 0 && 0 <= xb && ya <= 0 && 0 <= yb) return 0;
+  auto e = [&](double x, double y) { return qa * x * x + qb * x * y + qc * y * y; };
+  double least = std::numeric_limits<double>::infinity();
+  for (const double x : {xa, xb}) least = std::min(least, e(x, std::clamp(-qb * x / (2 * qc), ya, yb)));
+  for (const double y : {ya, yb}) least = std::min(least, e(std::clamp(-qb * y / (2 * qa), xa, xb), y));
+  return least;
+}
+
+// Whether the Gaussian's o G may reach 1/255 at a pixel centre of [x0, x1) x [y0, y1): o
+// exp(-e / 2) >= 1/255 needs e <= 2 ln(255 o). A margin of 1e-3 keeps every tile the exact test
+// could take.
+bool reaches(const AffineGaussian& g, int x0, int x1, int y0, int y1) {
+  const double most = g.most;
+  if (!(most >= 0)) return false;
+  const double qa = g.qa, qb = g.qb, qc = g.qc;
+  if (!(qa > 0 && qc > 0 && 4 * qa * qc - qb * qb > 0)) return true;  // not an ellipse: its square decides
+  return least_over(qa, qb, qc, x0 + 0.5 - g.mx, x1 - 0.5 - g.mx, y0 + 0.5 - g.my, y1 - 0.5 - g.my) <= most;
+}
+
+// Four lanes of floats (an SSE2 register), GCC's vector extension.
+using V = float __attribute__((vector_size(16)));
+using I = int __attribute__((vector_size(16)));
+inline V load(const float* p) {
+  V v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline I loadi(const int* p) {
+  I v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(float* p, V v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+inline void storei(int* p, I v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+// fast_exp on four lanes: its operations in its order, so the same values.
+inline V exp_lanes(V x) {
+  const float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f, kRound = 12582912.0f;
+  const V clamped = x < -87.0f ? V{} - 87.0f : x;
+  const V n = (clamped * kLog2e + kRound) - kRound;
+  const V f = (clamped - n * kLn2Hi) - n * kLn2Lo;
+  V p = V{} + 1.0f / 720;
+  p = p * f + 1.0f / 120;
+  p = p * f + 1.0f / 24;
+  p = p * f + 1.0f / 6;
+  p = p * f + 0.5f;
+  p = p * f + 1.0f;
+  p = p * f + 1.0f;
+  const I bits = (__builtin_convertvector(n, I) + 127) << 23;
+  V scale;
+  __builtin_memcpy(&scale, &bits, sizeof scale);
+  return x < -87.0f ? V{} : p * scale;
+}
+
+// A tile's pixels, front to back over its Gaussians: every pixel tests each Gaussian as the
+// definition does (inside its square, o G >= 1/255, done before a transmittance below 1e-4),
+// kTile pixels of a row a step.
+struct TileState {
+  float t[kTile * kTile], r[kTile * kTile], g[kTile * kTile], b[kTile * kTile], depth[kTile * kTile];
+  int live[kTile * kTile];  // 1 until the pixel is done
+  int row_alive[kTile];     // the pixels of each row not done
+  int alive = kTile * kTile;
+};
+
+void composite_tile(const std::vector<AffineGaussian>& gs, const uint32_t* list, size_t count, int tx0,
+                    int ty0, TileState& s, uint64_t& pairs) {
+  const float inf = std::numeric_limits<float>::infinity();
+  std::fill_n(s.t, kTile * kTile, 1.0f);
+  std::fill_n(s.r, kTile * kTile, 0.0f), std::fill_n(s.g, kTile * kTile, 0.0f);
+  std::fill_n(s.b, kTile * kTile, 0.0f), std::fill_n(s.depth, kTile * kTile, inf);
+  std::fill_n(s.live, kTile * kTile, 1);
+  std::fill_n(s.row_alive, kTile, kTile);
+  s.alive = kTile * kTile;
+  for (size_t n = 0; n < count && s.alive > 0; ++n) {
+    const AffineGaussian& q = gs[list[n]];
+    const int ya = std::max(q.y0, ty0), yb = std::min(q.y1, ty0 + kTile);
+    const int xa = std::max(q.x0, tx0) - tx0, xb = std::min(q.x1, tx0 + kTile) - tx0;
+    // Offsets from the mean in double, once a tile, then small floats (exact steps of a pixel).
+    const float ox = static_cast<float>(tx0 + 0.5 - q.mx);
+    const float qa = q.qa, qb = q.qb, qc = q.qc, o = q.opacity, cr = q.r, cg = q.g, cb = q.b, d = q.depth;
+    const bool ellipse = qa > 0 && qc > 0 && 4 * qa * qc - qb * qb > 0;
+    for (int y = ya; y < yb; ++y) {
+      if (s.row_alive[y - ty0] == 0) continue;
+      const float dy = static_cast<float>(y + 0.5 - q.my);
+      // The row's lanes where d^T Q d <= most (the roots of a quadratic in dx), a lane to spare
+      // each side; the others cannot reach 1/255.
+      int la = xa, lb = xb;
+      if (ellipse) {
+        const float disc = (qb * dy) * (qb * dy) - 4 * qa * (qc * dy * dy - q.most);
+        if (!(disc >= 0)) continue;
+        const float root = std::sqrt(disc), lo = (-qb * dy - root) / (2 * qa) - ox,
+                    hi = (-qb * dy + root) / (2 * qa) - ox;
+        la = std::max(la, static_cast<int>(std::max(lo, -1.0f)) - 1);
+        lb = std::min(lb, static_cast<int>(std::min(hi, float(kTile))) + 2);
+        if (la >= lb) continue;
+      }
+      const int row = (y - ty0) * kTile;
+      float* __restrict t = s.t + row;
+      float* __restrict r = s.r + row;
+      float* __restrict g = s.g + row;
+      float* __restrict b = s.b + row;
+      float* __restrict depth = s.depth + row;
+      int* __restrict live = s.live + row;
+      int stopped = 0;
+      for (int l = la & ~3; l < lb; l += 4) {
+        const V lane = V{0, 1, 2, 3} + static_cast<float>(l);
+        const V dx = ox + lane;
+        const V power = -0.5f * (qa * dx * dx + qb * dx * dy + qc * dy * dy);
+        const V g_exp = o * exp_lanes(power);
+        V alpha = power > 0 ? V{} : g_exp;
+        alpha = alpha < kMaxAlpha ? alpha : V{} + kMaxAlpha;
+        const I lane_i = I{0, 1, 2, 3} + l;
+        const V tl = load(t + l), dl = load(depth + l);
+        const I alive = loadi(live + l);
+        const I take = (lane_i >= xa) & (lane_i < xb) & (alive != 0) & (alpha >= kMinAlpha);
+        const V next = tl * (1 - alpha);
+        const I stop = take & (next < kMinTransmittance);
+        const I add = take & ~stop;
+        const V weight = add ? alpha * tl : V{};
+        store(depth + l, add & (dl == inf) ? V{} + d : dl);
+        store(r + l, load(r + l) + weight * cr);
+        store(g + l, load(g + l) + weight * cg);
+        store(b + l, load(b + l) + weight * cb);
+        store(t + l, add ? next : tl);
+        storei(live + l, stop ? I{} : alive);
+        stopped -= stop[0] + stop[1] + stop[2] + stop[3];  // a mask lane is -1
+        pairs += 4;
+      }
+      s.alive -= stopped, s.row_alive[y - ty0] -= stopped;
+    }
+  }
+}
+
+}  // namespace
+
+AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, int width, int height,
+                                 const PixelWindow& window, const float background[3], int threads) {
+  const PixelWindow win = window.empty() ? PixelWindow{0, 0, width, height} : window;
+  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  const int tx_lo = win.x0 / kTile, tx_hi = (win.x1 - 1) / kTile, ty_lo = win.y0 / kTile,
+            ty_hi = (win.y1 - 1) / kTile;
+  // Binning: each Gaussian to the tiles within the window that its ellipse reaches.
+  std::vector<uint32_t> start(static_cast<size_t>(tiles_x) * tiles_y + 1, 0);
+  auto for_tiles = [&](const AffineGaussian& g, auto&& f) {
+    for (int ty = std::max(ty_lo, g.y0 / kTile); ty <= std::min(ty_hi, (g.y1 - 1) / kTile); ++ty)
+      for (int tx = std::max(tx_lo, g.x0 / kTile); tx <= std::min(tx_hi, (g.x1 - 1) / kTile); ++tx) {
+        const int x0 = std::max(tx * kTile, g.x0), x1 = std::min((tx + 1) * kTile, g.x1),
+                  y0 = std::max(ty * kTile, g.y0), y1 = std::min((ty + 1) * kTile, g.y1);
+        if (x1 > x0 && y1 > y0 && reaches(g, x0, x1, y0, y1)) f(static_cast<size_t>(ty) * tiles_x + tx);
+      }
+  };
+  // Each Gaussian's tiles, counted then written into one flat array, both in parallel (the
+  // ellipse tests), then gathered by tile in compositing order: each tile's list front to back.
+  std::vector<uint32_t> first(gaussians.size() + 1, 0), tiles;
+  in_arena(threads, [&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, gaussians.size(), 4096), [&](const auto& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        uint32_t k = 0;
+        for_tiles(gaussians[i], [&](size_t) { ++k; });
+        first[i + 1] = k;
+      }
+    });
+  });
+  for (size_t i = 0; i < gaussians.size(); ++i) first[i + 1] += first[i];
+  tiles.resize(first.back());
+  in_arena(threads, [&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, gaussians.size(), 4096), [&](const auto& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        uint32_t k = first[i];
+        for_tiles(gaussians[i], [&](size_t t) { tiles[k++] = static_cast<uint32_t>(t); });
+      }
+    });
+  });
+  for (uint32_t t : tiles) ++start[t + 1];
+  for (size_t t = 0; t + 1 < start.size(); ++t) start[t + 1] += start[t];
+  std::vector<uint32_t> tile_of(start.back()), fill(start.begin(), start.end() - 1);
+  for (size_t i = 0; i < gaussians.size(); ++i)
+    for (uint32_t k = first[i]; k < first[i + 1]; ++k) tile_of[fill[tiles[k]]++] = static_cast<uint32_t>(i);
+  AffineComposite out;
+  out.color = Image(width, height);
+  out.depth.assign(static_cast<size_t>(width) * height, std::numeric_limits<float>::infinity());
+  out.tile_lists = tile_of.size();
+  std::vector<uint64_t> pairs(start.size() - 1, 0);
+  in_arena(threads, [&] {
+    tbb::parallel_for(ty_lo * tiles_x, (ty_hi + 1) * tiles_x, [&](int t) {
+      const int tx = t % tiles_x, ty = t / tiles_x;
+      if (tx < tx_lo || tx > tx_hi) return;
+      TileState s;
+      composite_tile(gaussians, tile_of.data() + start[t], start[t + 1] - start[t], tx * kTile, ty * kTile, s,
+                     pairs[t]);
+      for (int y = std::max(ty * kTile, win.y0); y < std::min((ty + 1) * kTile, win.y1); ++y)
+        for (int x = std::max(tx * kTile, win.x0); x < std::min((tx + 1) * kTile, win.x1); ++x) {
+          const int i = (y - ty * kTile) * kTile + (x - tx * kTile);
+          const float t_left = s.t[i];
+          out.color.at(x, y) = {s.r[i] + t_left * background[0], s.g[i] + t_left * background[1],
+                                s.b[i] + t_left * background[2], 1 - t_left};
+          out.depth[static_cast<size_t>(y) * width + x] = s.depth[i];
+        }
+    });
+  });
+  for (uint64_t p : pairs) out.pairs += p;
+  return out;
+}
+
+double bare_pair_rate(int threads) {
+  // 512 faint Gaussians over one tile (alpha 0.005: the transmittance ends at 0.08), composited
+  // on every tile of 64 x 64 of them, each thread its own.
+  std::vector<AffineGaussian> gs(512);
+  for (AffineGaussian& g : gs)
+    g = {8.0, 8.0, 1e-4f, 0.0f, 1e-4f, 0.005f, 0.5f, 0.5f, 0.5f, 1.0f, affine_reach(0.005),
+         0,   0,   kTile, kTile};
+  std::vector<uint32_t> list(gs.size());
+  for (uint32_t i = 0; i < list.size(); ++i) list[i] = i;
+  constexpr int kTiles = 4096;
+  std::vector<uint64_t> pairs(kTiles, 0);
+  std::vector<float> sink(kTiles, 0);
+  const auto start = std::chrono::steady_clock::now();
+  in_arena(threads, [&] {
+    tbb::parallel_for(0, kTiles, [&](int t) {
+      TileState s;
+      composite_tile(gs, list.data(), list.size(), 0, 0, s, pairs[t]);
+      sink[t] = s.r[t % (kTile * kTile)];
+    });
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  uint64_t total = 0;
+  for (size_t t = 0; t < pairs.size(); ++t) total += pairs[t] * (sink[t] > 0);
+  return total / seconds;
+}
+
+}  // namespace splat
