@@ -1,5 +1,7 @@
 #include "splat/gaussians/composite_affine.hpp"
 
+#pragma GCC diagnostic ignored "-Wpsabi"  // 8-lane vectors pass only within the AVX2 build
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/base/cpu_dispatch.hpp"
 #include "core/base/parallel.hpp"
 
 namespace splat {
@@ -38,43 +41,60 @@ bool reaches(const AffineGaussian& g, int x0, int x1, int y0, int y1) {
   return least_over(qa, qb, qc, x0 + 0.5 - g.mx, x1 - 0.5 - g.mx, y0 + 0.5 - g.my, y1 - 0.5 - g.my) <= most;
 }
 
-// Four lanes of floats (an SSE2 register), GCC's vector extension.
-using V = float __attribute__((vector_size(16)));
-using I = int __attribute__((vector_size(16)));
-inline V load(const float* p) {
-  V v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-inline I loadi(const int* p) {
-  I v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store(float* p, V v) {
-  __builtin_memcpy(p, &v, sizeof v);
-}
-inline void storei(int* p, I v) {
-  __builtin_memcpy(p, &v, sizeof v);
-}
-// fast_exp on four lanes: its operations in its order, so the same values.
-inline V exp_lanes(V x) {
-  const float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f, kRound = 12582912.0f;
-  const V clamped = x < -87.0f ? V{} - 87.0f : x;
-  const V n = (clamped * kLog2e + kRound) - kRound;
-  const V f = (clamped - n * kLn2Hi) - n * kLn2Lo;
-  V p = V{} + 1.0f / 720;
-  p = p * f + 1.0f / 120;
-  p = p * f + 1.0f / 24;
-  p = p * f + 1.0f / 6;
-  p = p * f + 0.5f;
-  p = p * f + 1.0f;
-  p = p * f + 1.0f;
-  const I bits = (__builtin_convertvector(n, I) + 127) << 23;
-  V scale;
-  __builtin_memcpy(&scale, &bits, sizeof scale);
-  return x < -87.0f ? V{} : p * scale;
-}
+// W lanes of floats, GCC's vector extension: 4 (an SSE2 register, every x86-64 machine) or 8
+// (AVX2). Each lane's operations are the same either way, so the two builds give the same bytes.
+template <int W>
+struct LaneTypes;
+template <>
+struct LaneTypes<4> {
+  using V = float __attribute__((vector_size(16)));
+  using I = int __attribute__((vector_size(16)));
+};
+template <>
+struct LaneTypes<8> {
+  using V = float __attribute__((vector_size(32)));
+  using I = int __attribute__((vector_size(32)));
+};
+template <int W>
+struct Lanes {
+  using V = typename LaneTypes<W>::V;
+  using I = typename LaneTypes<W>::I;
+  [[gnu::always_inline]] static V load(const float* p) {
+    V v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  [[gnu::always_inline]] static I loadi(const int* p) {
+    I v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+  [[gnu::always_inline]] static void store(float* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
+  [[gnu::always_inline]] static void storei(int* p, I v) { __builtin_memcpy(p, &v, sizeof v); }
+  // fast_exp on the lanes: its operations in its order, so the same values.
+  [[gnu::always_inline]] static V exp(V x) {
+    const float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f, kRound = 12582912.0f;
+    const V clamped = x < -87.0f ? V{} - 87.0f : x;
+    const V n = (clamped * kLog2e + kRound) - kRound;
+    const V f = (clamped - n * kLn2Hi) - n * kLn2Lo;
+    V p = V{} + 1.0f / 720;
+    p = p * f + 1.0f / 120;
+    p = p * f + 1.0f / 24;
+    p = p * f + 1.0f / 6;
+    p = p * f + 0.5f;
+    p = p * f + 1.0f;
+    p = p * f + 1.0f;
+    const I bits = (__builtin_convertvector(n, I) + 127) << 23;
+    V scale;
+    __builtin_memcpy(&scale, &bits, sizeof scale);
+    return x < -87.0f ? V{} : p * scale;
+  }
+  static constexpr I iota() {
+    I v{};
+    for (int l = 0; l < W; ++l) v[l] = l;
+    return v;
+  }
+};
 
 // A tile's pixels, front to back over its Gaussians: every pixel tests each Gaussian as the
 // definition does (inside its square, o G >= 1/255, done before a transmittance below 1e-4),
@@ -86,8 +106,13 @@ struct TileState {
   int alive = kTile * kTile;
 };
 
-void composite_tile(const std::vector<AffineGaussian>& gs, const uint32_t* list, size_t count, int tx0,
-                    int ty0, TileState& s, uint64_t& pairs) {
+template <int W>
+[[gnu::always_inline]] inline void composite_tile(const AffineGaussian* gs, const uint32_t* list,
+                                                  size_t count, int tx0, int ty0, TileState& s,
+                                                  uint64_t& pairs) {
+  using L = Lanes<W>;
+  using V = typename L::V;
+  using I = typename L::I;
   const float inf = std::numeric_limits<float>::infinity();
   std::fill_n(s.t, kTile * kTile, 1.0f);
   std::fill_n(s.r, kTile * kTile, 0.0f), std::fill_n(s.g, kTile * kTile, 0.0f);
@@ -126,34 +151,52 @@ void composite_tile(const std::vector<AffineGaussian>& gs, const uint32_t* list,
       float* __restrict depth = s.depth + row;
       int* __restrict live = s.live + row;
       int stopped = 0;
-      for (int l = la & ~3; l < lb; l += 4) {
-        const V lane = V{0, 1, 2, 3} + static_cast<float>(l);
-        const V dx = ox + lane;
+      for (int l = la & ~(W - 1); l < lb; l += W) {
+        const I lane_i = L::iota() + l;
+        const V dx = ox + __builtin_convertvector(lane_i, V);
         const V power = -0.5f * (qa * dx * dx + qb * dx * dy + qc * dy * dy);
-        const V g_exp = o * exp_lanes(power);
+        const V g_exp = o * L::exp(power);
         V alpha = power > 0 ? V{} : g_exp;
         alpha = alpha < kMaxAlpha ? alpha : V{} + kMaxAlpha;
-        const I lane_i = I{0, 1, 2, 3} + l;
-        const V tl = load(t + l), dl = load(depth + l);
-        const I alive = loadi(live + l);
+        const V tl = L::load(t + l), dl = L::load(depth + l);
+        const I alive = L::loadi(live + l);
         const I take = (lane_i >= xa) & (lane_i < xb) & (alive != 0) & (alpha >= kMinAlpha);
         const V next = tl * (1 - alpha);
         const I stop = take & (next < kMinTransmittance);
         const I add = take & ~stop;
         const V weight = add ? alpha * tl : V{};
-        store(depth + l, add & (dl == inf) ? V{} + d : dl);
-        store(r + l, load(r + l) + weight * cr);
-        store(g + l, load(g + l) + weight * cg);
-        store(b + l, load(b + l) + weight * cb);
-        store(t + l, add ? next : tl);
-        storei(live + l, stop ? I{} : alive);
-        stopped -= stop[0] + stop[1] + stop[2] + stop[3];  // a mask lane is -1
-        pairs += 4;
+        L::store(depth + l, add & (dl == inf) ? V{} + d : dl);
+        L::store(r + l, L::load(r + l) + weight * cr);
+        L::store(g + l, L::load(g + l) + weight * cg);
+        L::store(b + l, L::load(b + l) + weight * cb);
+        L::store(t + l, add ? next : tl);
+        L::storei(live + l, stop ? I{} : alive);
+        for (int k = 0; k < W; ++k) stopped -= stop[k];  // a mask lane is -1
       }
+      pairs += static_cast<uint64_t>(lb - la);
       s.alive -= stopped, s.row_alive[y - ty0] -= stopped;
     }
   }
 }
+
+using TileFn = void (*)(const AffineGaussian*, const uint32_t*, size_t, int, int, TileState&, uint64_t&);
+
+void composite_tile_portable(const AffineGaussian* gs, const uint32_t* list, size_t count, int tx0, int ty0,
+                             TileState& s, uint64_t& pairs) {
+  composite_tile<4>(gs, list, count, tx0, ty0, s, pairs);
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) void composite_tile_avx2(const AffineGaussian* gs, const uint32_t* list,
+                                                         size_t count, int tx0, int ty0, TileState& s,
+                                                         uint64_t& pairs) {
+  composite_tile<8>(gs, list, count, tx0, ty0, s, pairs);
+}
+const CpuDispatch<TileFn> composite_tile_builds(composite_tile_portable, Isa::avx2, composite_tile_avx2);
+#else
+const CpuDispatch<TileFn> composite_tile_builds(composite_tile_portable, Isa::portable,
+                                                composite_tile_portable);
+#endif
 
 }  // namespace
 
@@ -210,8 +253,8 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, i
       const int tx = t % tiles_x, ty = t / tiles_x;
       if (tx < tx_lo || tx > tx_hi) return;
       TileState s;
-      composite_tile(gaussians, tile_of.data() + start[t], start[t + 1] - start[t], tx * kTile, ty * kTile, s,
-                     pairs[t]);
+      composite_tile_builds.active()(gaussians.data(), tile_of.data() + start[t], start[t + 1] - start[t],
+                                     tx * kTile, ty * kTile, s, pairs[t]);
       for (int y = std::max(ty * kTile, win.y0); y < std::min((ty + 1) * kTile, win.y1); ++y)
         for (int x = std::max(tx * kTile, win.x0); x < std::min((tx + 1) * kTile, win.x1); ++x) {
           const int i = (y - ty * kTile) * kTile + (x - tx * kTile);
@@ -242,7 +285,7 @@ double bare_pair_rate(int threads) {
   in_arena(threads, [&] {
     tbb::parallel_for(0, kTiles, [&](int t) {
       TileState s;
-      composite_tile(gs, list.data(), list.size(), 0, 0, s, pairs[t]);
+      composite_tile_builds.active()(gs.data(), list.data(), list.size(), 0, 0, s, pairs[t]);
       sink[t] = s.r[t % (kTile * kTile)];
     });
   });

@@ -128,7 +128,8 @@ TEST_CASE("docs/filters.md's filter table is the one --filter-table prints from 
 
 TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are the same bytes") {
   // Both mappings through every dispatched loop: the gather's block sums and sinc rows
-  // (backward jsinc), the splatter's exact offsets, jsinc weights and row adds (forward).
+  // (backward jsinc), the splatter's exact offsets, jsinc weights and row adds (forward), and
+  // the Gaussian compositor's tiles.
   const std::string d = test::temp_folder("isa");
   const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/occlusion.json";
   for (const char* mapping : {"backward", "forward"}) {
@@ -142,6 +143,15 @@ TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are th
     CHECK(test::read_file(a).size() > 10000);
     CHECK(test::read_file(a) == test::read_file(b));
   }
+  // The Gaussians' affine compositor: its tile loop of 8 lanes (AVX2) and of 4 (SSE2).
+  const std::string gaussians = std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-gaussians.json";
+  const std::string args = "render " + gaussians + " --set camera.width=160 --set camera.height=120 --quiet";
+  const std::string a = d + "/gaussians-fast.exr", b = d + "/gaussians-portable.exr";
+  REQUIRE(test::run_tool(args + " -o " + a).exit_code == 0);
+  const std::string cmd = "SPLAT_ISA=portable " + std::string(SPLAT_EXE) + " " + args + " -o " + b;
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(test::read_file(a).size() > 10000);
+  CHECK(test::read_file(a) == test::read_file(b));
 }
 
 TEST_CASE("a render's file says how it was made, and --scene-from renders it again, byte for byte") {
