@@ -89,6 +89,26 @@ struct Lanes {
     __builtin_memcpy(&scale, &bits, sizeof scale);
     return x < -87.0f ? V{} : p * scale;
   }
+  // erfc(z) for z >= 0 to a relative 1.2e-7 (Numerical Recipes' erfcc, a Chebyshev fit of
+  // erfc(z) e^(z^2) in t = 1 / (1 + z / 2)), its exp by exp() above.
+  [[gnu::always_inline]] static V erfc(V z) {
+    const V t = 1.0f / (1.0f + 0.5f * z);
+    V p = V{} + 0.17087277f;
+    for (const float c : {-0.82215223f, 1.48851587f, -1.13520398f, 0.27886807f, -0.18628806f, 0.09678418f,
+                          0.37409196f, 1.00002368f, -1.26551223f})
+      p = p * t + c;
+    return t * exp(p - z * z);
+  }
+  // The integral of exp(-u^2 / (2 s^2)) over [u - 1/2, u + 1/2] (render_gaussians.cpp's
+  // box_integral), the two erf by erfc of their magnitudes so the tails do not cancel.
+  [[gnu::always_inline]] static V box_integral(V u, float s) {
+    if (!(s > 1e-12f)) return V{};
+    const float k = 1 / (s * 1.41421356f);
+    const V a = (u - 0.5f) * k, b = (u + 0.5f) * k;
+    const V ea = erfc(a < 0 ? -a : a), eb = erfc(b < 0 ? -b : b);
+    const V diff = a >= 0 ? ea - eb : (b <= 0 ? eb - ea : 2.0f - ea - eb);
+    return (s * 1.25331414f) * diff;  // s sqrt(pi / 2)
+  }
   static constexpr I iota() {
     I v{};
     for (int l = 0; l < W; ++l) v[l] = l;
@@ -106,7 +126,7 @@ struct TileState {
   int alive = kTile * kTile;
 };
 
-template <int W>
+template <int W, AffineResponse kResponse>
 [[gnu::always_inline]] inline void composite_tile(const AffineGaussian* gs, const uint32_t* list,
                                                   size_t count, int tx0, int ty0, TileState& s,
                                                   uint64_t& pairs) {
@@ -154,9 +174,15 @@ template <int W>
       for (int l = la & ~(W - 1); l < lb; l += W) {
         const I lane_i = L::iota() + l;
         const V dx = ox + __builtin_convertvector(lane_i, V);
-        const V power = -0.5f * (qa * dx * dx + qb * dx * dy + qc * dy * dy);
-        const V g_exp = o * L::exp(power);
-        V alpha = power > 0 ? V{} : g_exp;
+        V alpha;
+        if constexpr (kResponse == AffineResponse::splat) {
+          const V power = -0.5f * (qa * dx * dx + qb * dx * dy + qc * dy * dy);
+          const V g_exp = o * L::exp(power);
+          alpha = power > 0 ? V{} : g_exp;
+        } else {
+          const V u1 = q.e11 * dx + q.e21 * dy, u2 = q.e12 * dx + q.e22 * dy;
+          alpha = o * L::box_integral(u1, q.s1) * L::box_integral(u2, q.s2);
+        }
         alpha = alpha < kMaxAlpha ? alpha : V{} + kMaxAlpha;
         const V tl = L::load(t + l), dl = L::load(depth + l);
         const I alive = L::loadi(live + l);
@@ -181,27 +207,42 @@ template <int W>
 
 using TileFn = void (*)(const AffineGaussian*, const uint32_t*, size_t, int, int, TileState&, uint64_t&);
 
+template <AffineResponse kResponse>
 void composite_tile_portable(const AffineGaussian* gs, const uint32_t* list, size_t count, int tx0, int ty0,
                              TileState& s, uint64_t& pairs) {
-  composite_tile<4>(gs, list, count, tx0, ty0, s, pairs);
+  composite_tile<4, kResponse>(gs, list, count, tx0, ty0, s, pairs);
 }
 
 #if defined(__x86_64__)
+template <AffineResponse kResponse>
 __attribute__((target("avx2"))) void composite_tile_avx2(const AffineGaussian* gs, const uint32_t* list,
                                                          size_t count, int tx0, int ty0, TileState& s,
                                                          uint64_t& pairs) {
-  composite_tile<8>(gs, list, count, tx0, ty0, s, pairs);
+  composite_tile<8, kResponse>(gs, list, count, tx0, ty0, s, pairs);
 }
-const CpuDispatch<TileFn> composite_tile_builds(composite_tile_portable, Isa::avx2, composite_tile_avx2);
+const CpuDispatch<TileFn> splat_tile_builds(composite_tile_portable<AffineResponse::splat>, Isa::avx2,
+                                            composite_tile_avx2<AffineResponse::splat>);
+const CpuDispatch<TileFn> integral_tile_builds(composite_tile_portable<AffineResponse::pixel_integral>,
+                                               Isa::avx2,
+                                               composite_tile_avx2<AffineResponse::pixel_integral>);
 #else
-const CpuDispatch<TileFn> composite_tile_builds(composite_tile_portable, Isa::portable,
-                                                composite_tile_portable);
+const CpuDispatch<TileFn> splat_tile_builds(composite_tile_portable<AffineResponse::splat>, Isa::portable,
+                                            composite_tile_portable<AffineResponse::splat>);
+const CpuDispatch<TileFn> integral_tile_builds(composite_tile_portable<AffineResponse::pixel_integral>,
+                                               Isa::portable,
+                                               composite_tile_portable<AffineResponse::pixel_integral>);
 #endif
+
+TileFn tile_build(AffineResponse response) {
+  return (response == AffineResponse::splat ? splat_tile_builds : integral_tile_builds).active();
+}
 
 }  // namespace
 
-AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, int width, int height,
-                                 const PixelWindow& window, const float background[3], int threads) {
+AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, AffineResponse response,
+                                 int width, int height, const PixelWindow& window, const float background[3],
+                                 int threads) {
+  const TileFn composite_tile_in = tile_build(response);
   const PixelWindow win = window.empty() ? PixelWindow{0, 0, width, height} : window;
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   const int tx_lo = win.x0 / kTile, tx_hi = (win.x1 - 1) / kTile, ty_lo = win.y0 / kTile,
@@ -253,8 +294,8 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, i
       const int tx = t % tiles_x, ty = t / tiles_x;
       if (tx < tx_lo || tx > tx_hi) return;
       TileState s;
-      composite_tile_builds.active()(gaussians.data(), tile_of.data() + start[t], start[t + 1] - start[t],
-                                     tx * kTile, ty * kTile, s, pairs[t]);
+      composite_tile_in(gaussians.data(), tile_of.data() + start[t], start[t + 1] - start[t], tx * kTile,
+                        ty * kTile, s, pairs[t]);
       for (int y = std::max(ty * kTile, win.y0); y < std::min((ty + 1) * kTile, win.y1); ++y)
         for (int x = std::max(tx * kTile, win.x0); x < std::min((tx + 1) * kTile, win.x1); ++x) {
           const int i = (y - ty * kTile) * kTile + (x - tx * kTile);
@@ -267,6 +308,22 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, i
   });
   for (uint64_t p : pairs) out.pairs += p;
   return out;
+}
+
+void pixel_integral_bound(AffineGaussian& g) {
+  const double m = 2 * std::log(255.0 * g.opacity) * (1 + 1e-3) + 1e-3;
+  if (!(m >= 0)) {
+    g.most = -1;
+    return;
+  }
+  const double grow = std::sqrt(0.5) + 1e-3;  // the pixel's half-diagonal, and a margin
+  const double a1 = g.s1 * std::sqrt(m) + grow, a2 = g.s2 * std::sqrt(m) + grow;
+  const double w1 = 1 / (a1 * a1), w2 = 1 / (a2 * a2);
+  // d^T Q d = (e1 . d)^2 / a1^2 + (e2 . d)^2 / a2^2
+  g.qa = static_cast<float>(g.e11 * g.e11 * w1 + g.e12 * g.e12 * w2);
+  g.qb = static_cast<float>(2 * (g.e11 * g.e21 * w1 + g.e12 * g.e22 * w2));
+  g.qc = static_cast<float>(g.e21 * g.e21 * w1 + g.e22 * g.e22 * w2);
+  g.most = 1;
 }
 
 double bare_pair_rate(int threads) {
@@ -285,7 +342,7 @@ double bare_pair_rate(int threads) {
   in_arena(threads, [&] {
     tbb::parallel_for(0, kTiles, [&](int t) {
       TileState s;
-      composite_tile_builds.active()(gs.data(), list.data(), list.size(), 0, 0, s, pairs[t]);
+      splat_tile_builds.active()(gs.data(), list.data(), list.size(), 0, 0, s, pairs[t]);
       sink[t] = s.r[t % (kTile * kTile)];
     });
   });

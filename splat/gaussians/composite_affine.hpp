@@ -1,12 +1,13 @@
 #pragma once
-/// The compositor of Gaussians whose response is 3DGS's affine splat, o exp(-1/2 d^T Q d) with Q
-/// the inverse of the filtered screen covariance (the filters `dilate`, `compensated`, `mip`,
-/// `ewa` and `none`; docs/gaussians.md). Built for throughput: each Gaussian is binned to the
-/// tiles its ellipse reaches (where o G can reach 1/255), not to its square's; a tile takes its
-/// Gaussians front to back over all its pixels at once in single-precision vectors, with an exp
-/// of stated error (fast_exp), and stops when every pixel's transmittance is spent. Each pixel
-/// sees the same sequence of tests as render_gaussians.hpp states, so the image is that
-/// definition's up to single precision. Internal to render_gaussians.cpp.
+/// The compositor of Gaussians projected by 3DGS's affine model: its splat, o exp(-1/2 d^T Q d)
+/// with Q the inverse of the filtered screen covariance (the filters `dilate`, `compensated`,
+/// `mip`, `ewa` and `none`), or that splat integrated over the pixel's square in the frame of its
+/// principal axes (`analytic`; docs/gaussians.md). Built for throughput: each Gaussian is binned
+/// to the tiles its ellipse reaches (where o G can reach 1/255), not to its square's; a tile
+/// takes its Gaussians front to back over all its pixels at once in single-precision vectors,
+/// with an exp of stated error (fast_exp), and stops when every pixel's transmittance is spent.
+/// Each pixel sees the same sequence of tests as render_gaussians.hpp states, so the image is
+/// that definition's up to single precision. Internal to render_gaussians.cpp.
 
 #include <cmath>
 #include <cstdint>
@@ -17,18 +18,36 @@
 
 namespace splat {
 
+/// What a Gaussian's response is at a pixel.
+enum class AffineResponse {
+  splat,           ///< o exp(-1/2 d^T Q d)
+  pixel_integral,  ///< o times the integrals of the Gaussian over the pixel along its two axes
+};
+
 /// One Gaussian as the compositor needs it, in compositing order.
 struct AffineGaussian {
-  double mx, my;     ///< its mean, pixels (a float's step at 2000 px would move o G by 2e-4)
-  float qa, qb, qc;  ///< Q's entries: d^T Q d = qa dx^2 + qb dx dy + qc dy^2
-  float opacity;     ///< o, with the filter's compensation
-  float r, g, b;     ///< its colour
-  float depth;       ///< of its mean
+  double mx, my;  ///< its mean, pixels (a float's step at 2000 px would move o G by 2e-4)
+  /// d^T Q d = qa dx^2 + qb dx dy + qc dy^2: a splat's Q; for a pixel integral, the ellipse that
+  /// bounds where it can reach 1/255 (pixel_integral_bound), with most = 1
+  float qa, qb, qc;
+  float opacity;  ///< o, with the filter's compensation
+  float r, g, b;  ///< its colour
+  float depth;    ///< of its mean
   /// the most d^T Q d where o G can reach 1/255, 2 ln(255 o), with a margin of 1e-3 (relative and
   /// absolute) over single precision's rounding (affine_reach); negative: nowhere
   float most;
   int x0, y0, x1, y1;  ///< the pixels [x0, x1) x [y0, y1) of its square (3DGS's radius)
+  /// pixel_integral: the principal axes (unit columns (e11, e21) and (e12, e22)) and the
+  /// standard deviations along them, pixels
+  float e11 = 1, e12 = 0, e21 = 0, e22 = 1, s1 = 0, s2 = 0;
 };
+
+/// For a pixel integral: the ellipse holding every pixel centre where it may reach 1/255. Along
+/// an axis the integral over [u - 1/2, u + 1/2] is at most exp(-(|u| - 1/2)^2 / 2 s^2), so
+/// o G >= 1/255 needs sum (|u_i| - 1/2)^2 / s_i^2 <= 2 ln(255 o) = m: inside the ellipse of
+/// semi-axes s_i sqrt(m) grown by the half-diagonal sqrt(2) / 2 of the pixel's square. Sets
+/// qa, qb, qc and most (1, or -1 where o < 1/255) from the axes, the deviations and the opacity.
+void pixel_integral_bound(AffineGaussian& g);
 
 /// AffineGaussian::most for opacity o.
 inline float affine_reach(double opacity) {
@@ -69,8 +88,9 @@ struct AffineComposite {
 
 /// The image of `gaussians` over the pixels of `window` (the whole w x h image if empty) on
 /// `background`, tile-parallel on `threads`: the same bytes for any thread count.
-AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, int width, int height,
-                                 const PixelWindow& window, const float background[3], int threads);
+AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, AffineResponse response,
+                                 int width, int height, const PixelWindow& window, const float background[3],
+                                 int threads);
 
 /// The pair loop's bound: Gaussian-pixel pairs a second of a tile's loop alone, on `threads`
 /// threads, over Gaussians that each cover a whole tile and never spend its transmittance (no

@@ -287,8 +287,11 @@ Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const 
   return out;
 }
 
-// The affine filters' render of `p` at the pixels' centres (composite_affine.hpp).
+// The affine model's render of `p` at the pixels' centres (composite_affine.hpp): its splat, or
+// (analytic) its integral over the pixel.
 SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& window) {
+  const AffineResponse response =
+      p.filter.kind == GaussianFilterKind::analytic ? AffineResponse::pixel_integral : AffineResponse::splat;
   std::vector<AffineGaussian> gs(p.order.size());
   in_arena(threads, [&] {
     tbb::parallel_for(size_t{0}, p.order.size(), [&](size_t k) {
@@ -308,11 +311,19 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
                q.y0,
                q.x1,
                q.y1};
+      if (response == AffineResponse::pixel_integral) {
+        AffineGaussian& g = gs[k];
+        g.e11 = static_cast<float>(q.axes(0, 0)), g.e12 = static_cast<float>(q.axes(0, 1));
+        g.e21 = static_cast<float>(q.axes(1, 0)), g.e22 = static_cast<float>(q.axes(1, 1));
+        g.s1 = static_cast<float>(q.sigma.x()), g.s2 = static_cast<float>(q.sigma.y());
+        pixel_integral_bound(g);
+      }
     });
   });
   const float background[3] = {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
                                static_cast<float>(p.background.z())};
-  AffineComposite c = composite_affine(gs, p.camera.width(), p.camera.height(), window, background, threads);
+  AffineComposite c =
+      composite_affine(gs, response, p.camera.width(), p.camera.height(), window, background, threads);
   SceneRender r;
   r.color = std::move(c.color);
   r.depth = std::move(c.depth);
@@ -327,8 +338,9 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
 
 // The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre).
 SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window) {
-  const bool affine =
-      p.filter.kind == GaussianFilterKind::dilate || p.filter.kind == GaussianFilterKind::none;
+  const bool affine = p.filter.kind == GaussianFilterKind::dilate ||
+                      p.filter.kind == GaussianFilterKind::none ||
+                      p.filter.kind == GaussianFilterKind::analytic;
   if (affine && n == 1) return render_affine(p, threads, window);
   const int w = p.camera.width(), h = p.camera.height();
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;

@@ -143,15 +143,20 @@ TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are th
     CHECK(test::read_file(a).size() > 10000);
     CHECK(test::read_file(a) == test::read_file(b));
   }
-  // The Gaussians' affine compositor: its tile loop of 8 lanes (AVX2) and of 4 (SSE2).
+  // The Gaussians' affine compositor: its tile loop of 8 lanes (AVX2) and of 4 (SSE2), for the
+  // splat and the pixel integral.
   const std::string gaussians = std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-gaussians.json";
-  const std::string args = "render " + gaussians + " --set camera.width=160 --set camera.height=120 --quiet";
-  const std::string a = d + "/gaussians-fast.exr", b = d + "/gaussians-portable.exr";
-  REQUIRE(test::run_tool(args + " -o " + a).exit_code == 0);
-  const std::string cmd = "SPLAT_ISA=portable " + std::string(SPLAT_EXE) + " " + args + " -o " + b;
-  REQUIRE(std::system(cmd.c_str()) == 0);
-  CHECK(test::read_file(a).size() > 10000);
-  CHECK(test::read_file(a) == test::read_file(b));
+  for (const char* filter : {"dilate", "analytic"}) {
+    CAPTURE(filter);
+    const std::string args = "render " + gaussians + " --gaussian-filter " + filter +
+                             " --set camera.width=160 --set camera.height=120 --quiet";
+    const std::string a = d + "/" + filter + "-fast.exr", b = d + "/" + filter + "-portable.exr";
+    REQUIRE(test::run_tool(args + " -o " + a).exit_code == 0);
+    const std::string cmd = "SPLAT_ISA=portable " + std::string(SPLAT_EXE) + " " + args + " -o " + b;
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    CHECK(test::read_file(a).size() > 10000);
+    CHECK(test::read_file(a) == test::read_file(b));
+  }
 }
 
 TEST_CASE("a render's file says how it was made, and --scene-from renders it again, byte for byte") {
