@@ -12,6 +12,7 @@
 
 #include "core/base/cpu_dispatch.hpp"
 #include "core/base/parallel.hpp"
+#include "core/base/progress.hpp"
 
 namespace splat {
 
@@ -241,7 +242,7 @@ TileFn tile_build(AffineResponse response) {
 
 AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, AffineResponse response,
                                  int width, int height, const PixelWindow& window, const float background[3],
-                                 int threads) {
+                                 int threads, bool quiet) {
   const TileFn composite_tile_in = tile_build(response);
   const PixelWindow win = window.empty() ? PixelWindow{0, 0, width, height} : window;
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
@@ -289,6 +290,7 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, A
   out.depth.assign(static_cast<size_t>(width) * height, std::numeric_limits<float>::infinity());
   out.tile_lists = tile_of.size();
   std::vector<uint64_t> pairs(start.size() - 1, 0);
+  Progress progress("render", static_cast<size_t>(tx_hi - tx_lo + 1) * (ty_hi - ty_lo + 1), quiet);
   in_arena(threads, [&] {
     tbb::parallel_for(ty_lo * tiles_x, (ty_hi + 1) * tiles_x, [&](int t) {
       const int tx = t % tiles_x, ty = t / tiles_x;
@@ -304,6 +306,7 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, A
                                 s.b[i] + t_left * background[2], 1 - t_left};
           out.depth[static_cast<size_t>(y) * width + x] = s.depth[i];
         }
+      progress.tick();
     });
   });
   for (uint64_t p : pairs) out.pairs += p;

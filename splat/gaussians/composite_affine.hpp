@@ -87,10 +87,11 @@ struct AffineComposite {
 };
 
 /// The image of `gaussians` over the pixels of `window` (the whole w x h image if empty) on
-/// `background`, tile-parallel on `threads`: the same bytes for any thread count.
+/// `background`, tile-parallel on `threads`: the same bytes for any thread count. Unless
+/// `quiet`, a progress line on a terminal (core/base/progress.hpp), a tick a tile.
 AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, AffineResponse response,
                                  int width, int height, const PixelWindow& window, const float background[3],
-                                 int threads);
+                                 int threads, bool quiet = true);
 
 /// The pair loop's bound: Gaussian-pixel pairs a second of a tile's loop alone, on `threads`
 /// threads, over Gaussians that each cover a whole tile and never spend its transmittance (no

@@ -12,6 +12,7 @@
 
 #include "core/base/files.hpp"
 #include "core/base/parallel.hpp"
+#include "core/base/progress.hpp"
 #include "core/image/color.hpp"
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/triangle_mesh.hpp"
@@ -289,7 +290,7 @@ Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const 
 
 // The affine model's render of `p` at the pixels' centres (composite_affine.hpp): its splat, or
 // (analytic) its integral over the pixel.
-SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& window) {
+SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& window, bool quiet) {
   const AffineResponse response =
       p.filter.kind == GaussianFilterKind::analytic ? AffineResponse::pixel_integral : AffineResponse::splat;
   std::vector<AffineGaussian> gs(p.order.size());
@@ -323,7 +324,7 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
   const float background[3] = {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
                                static_cast<float>(p.background.z())};
   AffineComposite c =
-      composite_affine(gs, response, p.camera.width(), p.camera.height(), window, background, threads);
+      composite_affine(gs, response, p.camera.width(), p.camera.height(), window, background, threads, quiet);
   SceneRender r;
   r.color = std::move(c.color);
   r.depth = std::move(c.depth);
@@ -336,12 +337,13 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
   return r;
 }
 
-// The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre).
-SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window) {
+// The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre); unless `quiet`,
+// a progress line on a terminal.
+SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window, bool quiet) {
   const bool affine = p.filter.kind == GaussianFilterKind::dilate ||
                       p.filter.kind == GaussianFilterKind::none ||
                       p.filter.kind == GaussianFilterKind::analytic;
-  if (affine && n == 1) return render_affine(p, threads, window);
+  if (affine && n == 1) return render_affine(p, threads, window, quiet);
   const int w = p.camera.width(), h = p.camera.height();
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(tiles_x) * tiles_y);
@@ -358,6 +360,7 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
   const PixelWindow win = p.camera.window_or_whole(window);
   const Vec3 bg = p.background;
   std::vector<uint64_t> pairs(lists.size(), 0);
+  Progress progress("render", lists.size(), quiet);
   in_arena(threads, [&] {
     tbb::parallel_for(0, tiles_x * tiles_y, [&](int t) {
       const int tx = t % tiles_x, ty = t / tiles_x;
@@ -379,6 +382,7 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
                               static_cast<float>(color.z() * k), static_cast<float>(alpha * k)};
           r.depth[static_cast<size_t>(y) * w + x] = depth;
         }
+      progress.tick();
     });
   });
   uint64_t pair_count = 0, listed = 0;
@@ -403,7 +407,7 @@ SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
   const Prepared p = prepare(scene, filter, o.threads);
   const double prepare_seconds = preparing.seconds();
   Stopwatch compositing;
-  SceneRender r = render_prepared(p, 1, o.threads, o.window);
+  SceneRender r = render_prepared(p, 1, o.threads, o.window, o.quiet);
   const double composite_seconds = compositing.seconds();
   r.stats["filter"] = filter.spec;
   r.stats["mapping"] = "gaussians";
@@ -415,7 +419,7 @@ SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
 
 SceneRender reference_gaussians(const Scene& scene, int n, int threads, const PixelWindow& window) {
   const Prepared p = prepare(scene, parse_gaussian_filter("none", "reference"), threads);
-  return render_prepared(p, n, threads, window);
+  return render_prepared(p, n, threads, window, true);
 }
 
 }  // namespace splat
