@@ -73,23 +73,7 @@ struct Lanes {
   [[gnu::always_inline]] static void store(float* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
   [[gnu::always_inline]] static void storei(int* p, I v) { __builtin_memcpy(p, &v, sizeof v); }
   // fast_exp on the lanes: its operations in its order, so the same values.
-  [[gnu::always_inline]] static V exp(V x) {
-    const float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f, kRound = 12582912.0f;
-    const V clamped = x < -87.0f ? V{} - 87.0f : x;
-    const V n = (clamped * kLog2e + kRound) - kRound;
-    const V f = (clamped - n * kLn2Hi) - n * kLn2Lo;
-    V p = V{} + 1.0f / 720;
-    p = p * f + 1.0f / 120;
-    p = p * f + 1.0f / 24;
-    p = p * f + 1.0f / 6;
-    p = p * f + 0.5f;
-    p = p * f + 1.0f;
-    p = p * f + 1.0f;
-    const I bits = (__builtin_convertvector(n, I) + 127) << 23;
-    V scale;
-    __builtin_memcpy(&scale, &bits, sizeof scale);
-    return x < -87.0f ? V{} : p * scale;
-  }
+  [[gnu::always_inline]] static V exp(V x) { return exp_by_polynomial<V, I>(x); }
   // erfc(z) for z >= 0 to a relative 1.2e-7 (Numerical Recipes' erfcc, a Chebyshev fit of
   // erfc(z) e^(z^2) in t = 1 / (1 + z / 2)), its exp by exp() above.
   [[gnu::always_inline]] static V erfc(V z) {

@@ -57,26 +57,35 @@ inline float affine_reach(double opacity) {
 /// exp(x) for x in [-87, 0] to relative 3e-7 (2.5e-7 measured, test), from 2^n times a polynomial of
 /// degree 6 on [-ln 2 / 2, ln 2 / 2]; 0 below. Plain float operations, so the compiler
 /// vectorizes its loops and every machine gets the same values.
-inline float fast_exp(float x) {
+/// F is float or a vector of floats, I the int (vector) of its size.
+template <class F, class I>
+[[gnu::always_inline]] inline F exp_by_polynomial(F x) {
   const float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f;
-  const float clamped = x < -87.0f ? -87.0f : x;
-  // n = round(x log2 e) by the float adder's own rounding (1.5 2^23 pushes the fraction out):
-  // no floor, which SSE2 has no instruction for.
+  const F clamped = x < -87.0f ? F{} - 87.0f : x;
+  // n = round(x log2 e) by the float adder's own rounding: 1.5 2^23 pushes the fraction out and
+  // leaves n in the sum's low bits (no floor, which SSE2 has no instruction for).
   const float kRound = 12582912.0f;
-  const float n = (clamped * kLog2e + kRound) - kRound;
-  const float f = (clamped - n * kLn2Hi) - n * kLn2Lo;
+  const F shifted = clamped * kLog2e + kRound;
+  const F n = shifted - kRound;
+  const F f = (clamped - n * kLn2Hi) - n * kLn2Lo;
   // Taylor's coefficients to f^6 / 720: the remainder f^7 / 5040 < 2e-8 on |f| <= ln 2 / 2
-  float p = 1.0f / 720;
+  F p = F{} + 1.0f / 720;
   p = p * f + 1.0f / 120;
   p = p * f + 1.0f / 24;
   p = p * f + 1.0f / 6;
   p = p * f + 0.5f;
   p = p * f + 1.0f;
   p = p * f + 1.0f;
-  const int bits = (static_cast<int>(n) + 127) << 23;
-  float scale;
+  I k;
+  __builtin_memcpy(&k, &shifted, sizeof k);
+  const I bits = (k - 0x4B400000 + 127) << 23;  // 0x4B400000: the bits of 1.5 2^23; 2^n's exponent
+  F scale;
   __builtin_memcpy(&scale, &bits, sizeof scale);
-  return x < -87.0f ? 0.0f : p * scale;
+  return x < -87.0f ? F{} : p * scale;
+}
+
+inline float fast_exp(float x) {
+  return exp_by_polynomial<float, int>(x);
 }
 
 struct AffineComposite {
