@@ -15,7 +15,8 @@
 ///   mean along x and y (lambda_max of the filtered S', floored as 3DGS floors it); analytic and
 ///   jacobian reach half a pixel and a pixel further (a pixel's square, a footprint's reach).
 /// The composited values are display values, as 3DGS trains them: a PNG stores them as they are.
-/// Tiles of 16 pixels, each its own work: the same bytes for any thread count.
+/// Tiles of 16 pixels, each its own work: the same bytes for any thread count. The affine
+/// filters (all but jacobian) go through composite_affine.hpp, in single-precision vectors.
 
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_render.hpp"
@@ -23,7 +24,8 @@
 namespace splat {
 
 /// Renders a scene of Gaussian objects by `render.gaussian_filter`, or options.filter_spec when
-/// it is given. stats: "filter", "gaussians" (read, culled, drawn), "seconds" (prepare: read,
+/// it is given. stats: "filter", "gaussians" (read, culled, drawn; tile_lists: Gaussians binned to
+/// tiles, summed over the tiles; pairs: Gaussian-pixel pairs evaluated), "seconds" (prepare: read,
 /// project, sort; composite: bin and composite).
 SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& options);
 
