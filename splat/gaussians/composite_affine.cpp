@@ -73,7 +73,7 @@ struct Lanes {
   [[gnu::always_inline]] static void store(float* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
   [[gnu::always_inline]] static void storei(int* p, I v) { __builtin_memcpy(p, &v, sizeof v); }
   // fast_exp on the lanes: its operations in its order, so the same values.
-  [[gnu::always_inline]] static V exp(V x) { return exp_by_polynomial<V, I>(x); }
+  [[gnu::always_inline]] static V exp(V x) { return exp_by_polynomial<float, V, I>(x); }
   // erfc(z) for z >= 0 to a relative 1.2e-7 (Numerical Recipes' erfcc, a Chebyshev fit of
   // erfc(z) e^(z^2) in t = 1 / (1 + z / 2)), its exp by exp() above.
   [[gnu::always_inline]] static V erfc(V z) {

@@ -57,35 +57,49 @@ inline float affine_reach(double opacity) {
 /// exp(x) for x in [-87, 0] to relative 3e-7 (2.5e-7 measured, test), from 2^n times a polynomial of
 /// degree 6 on [-ln 2 / 2, ln 2 / 2]; 0 below. Plain float operations, so the compiler
 /// vectorizes its loops and every machine gets the same values.
-/// F is float or a vector of floats, I the int (vector) of its size.
-template <class F, class I>
+/// The bits that make 2^n for exp_by_polynomial: 1.5 2^m (m the mantissa's bits), its bits, the
+/// exponent's bias and place.
+template <class S>
+struct ExpBits;
+template <>
+struct ExpBits<float> {
+  static constexpr float round = 12582912.0f;
+  static constexpr int32_t round_bits = 0x4B400000, bias = 127, shift = 23;
+};
+template <>
+struct ExpBits<double> {
+  static constexpr double round = 6755399441055744.0;
+  static constexpr int64_t round_bits = 0x4338000000000000, bias = 1023, shift = 52;
+};
+
+/// exp on S (float or double), F a vector of S or S itself, I the integer (vector) of its size.
+template <class S, class F, class I>
 [[gnu::always_inline]] inline F exp_by_polynomial(F x) {
-  const float kLog2e = 1.44269504f, kLn2Hi = 0.693359375f, kLn2Lo = -2.12194440e-4f;
-  const F clamped = x < -87.0f ? F{} - 87.0f : x;
-  // n = round(x log2 e) by the float adder's own rounding: 1.5 2^23 pushes the fraction out and
-  // leaves n in the sum's low bits (no floor, which SSE2 has no instruction for).
-  const float kRound = 12582912.0f;
-  const F shifted = clamped * kLog2e + kRound;
-  const F n = shifted - kRound;
+  const S kLog2e = S(1.4426950408889634), kLn2Hi = S(0.693359375), kLn2Lo = S(-2.1219444005469058e-4);
+  const F clamped = x < S(-87) ? F{} - S(87) : x;
+  // n = round(x log2 e) by the adder's own rounding: 1.5 2^m pushes the fraction out and leaves
+  // n in the sum's low bits (no floor, which SSE2 has no instruction for).
+  const F shifted = clamped * kLog2e + ExpBits<S>::round;
+  const F n = shifted - ExpBits<S>::round;
   const F f = (clamped - n * kLn2Hi) - n * kLn2Lo;
   // Taylor's coefficients to f^6 / 720: the remainder f^7 / 5040 < 2e-8 on |f| <= ln 2 / 2
-  F p = F{} + 1.0f / 720;
-  p = p * f + 1.0f / 120;
-  p = p * f + 1.0f / 24;
-  p = p * f + 1.0f / 6;
-  p = p * f + 0.5f;
-  p = p * f + 1.0f;
-  p = p * f + 1.0f;
+  F p = F{} + S(1) / 720;
+  p = p * f + S(1) / 120;
+  p = p * f + S(1) / 24;
+  p = p * f + S(1) / 6;
+  p = p * f + S(0.5);
+  p = p * f + S(1);
+  p = p * f + S(1);
   I k;
   __builtin_memcpy(&k, &shifted, sizeof k);
-  const I bits = (k - 0x4B400000 + 127) << 23;  // 0x4B400000: the bits of 1.5 2^23; 2^n's exponent
+  const I bits = (k - ExpBits<S>::round_bits + ExpBits<S>::bias) << ExpBits<S>::shift;  // 2^n's exponent
   F scale;
   __builtin_memcpy(&scale, &bits, sizeof scale);
-  return x < -87.0f ? F{} : p * scale;
+  return x < S(-87) ? F{} : p * scale;
 }
 
 inline float fast_exp(float x) {
-  return exp_by_polynomial<float, int>(x);
+  return exp_by_polynomial<float, float, int32_t>(x);
 }
 
 struct AffineComposite {

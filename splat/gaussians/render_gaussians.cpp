@@ -17,6 +17,7 @@
 #include "mesh/gaussian_cloud.hpp"
 #include "mesh/triangle_mesh.hpp"
 #include "splat/gaussians/composite_affine.hpp"
+#include "splat/gaussians/composite_rays.hpp"
 #include "splat/gaussians/gaussian_filter.hpp"
 
 namespace splat {
@@ -44,38 +45,6 @@ struct WorldGaussian {
   Mat3 cov;
   double least_power;  ///< ln(1 / (255 o)): below it o exp(power) < 1/255
 };
-
-// What a pixel's ray gives every Gaussian's response under `jacobian`, computed once a pixel:
-// the ray r from the eye, a basis (e1, e2) of the plane across it, the products of the basis'
-// components that turn S into its marginal C = B^T S B (C_ab = sum over S's six entries), and
-// M1 = A1^-1 A1^-T with A1 the projection's Jacobian in that plane at the ray's point at unit
-// distance: at distance t the Jacobian is A1 / t (every entry of the perspective's Jacobian goes
-// as 1 / depth), so the pixel's preimage v A^-1 A^-T is v t^2 M1.
-struct PixelRay {
-  Vec3 r, e1, e2;
-  double c11[6], c12[6], c22[6];  // over (S00, S11, S22, S01, S02, S12)
-  Mat2 m1;
-};
-
-PixelRay pixel_ray(const Camera& cam, const Vec2& x) {
-  PixelRay ray;
-  const Vec3 ray_cam((x.x() - cam.cx()) / cam.focal_x(), -(x.y() - cam.cy()) / cam.focal(), -1);
-  ray.r = (cam.rotation().transpose() * ray_cam).normalized();
-  const Vec3 axis = std::abs(ray.r.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
-  ray.e1 = ray.r.cross(axis).normalized(), ray.e2 = ray.r.cross(ray.e1);
-  auto products = [](const Vec3& a, const Vec3& b, double* c) {
-    c[0] = a.x() * b.x(), c[1] = a.y() * b.y(), c[2] = a.z() * b.z();
-    c[3] = a.x() * b.y() + a.y() * b.x(), c[4] = a.x() * b.z() + a.z() * b.x(),
-    c[5] = a.y() * b.z() + a.z() * b.y();
-  };
-  products(ray.e1, ray.e1, ray.c11), products(ray.e1, ray.e2, ray.c12), products(ray.e2, ray.e2, ray.c22);
-  Eigen::Matrix<double, 3, 2> basis;
-  basis << ray.e1, ray.e2;
-  const Mat2 a1 = cam.projection_jacobian(cam.spec().eye + ray.r) * basis;
-  const Mat2 a1_inv = a1.inverse();
-  ray.m1 = a1_inv * a1_inv.transpose();
-  return ray;
-}
 
 // Real spherical harmonics of degree 0 to 3 at the unit direction `d`, as 3DGS evaluates them.
 Vec3f sh_color(const float* sh, int degree, const Vec3& d) {
@@ -252,7 +221,7 @@ double box_integral(double u, double sigma) {
 
 // G: the Gaussian's response at screen position `x` (a pixel centre or a sample), with its
 // filter; the opacity is applied by the caller.
-double response(const Prepared& p, uint32_t i, const Vec2& x, const PixelRay* ray) {
+double response(const Prepared& p, uint32_t i, const Vec2& x) {
   const Projected& g = p.gaussians[i];
   const Vec2 d = x - g.mean;
   switch (p.filter.kind) {
@@ -265,31 +234,8 @@ double response(const Prepared& p, uint32_t i, const Vec2& x, const PixelRay* ra
       const Vec2 u = g.axes.transpose() * d;
       return g.opacity * box_integral(u.x(), g.sigma.x()) * box_integral(u.y(), g.sigma.y());
     }
-    case GaussianFilterKind::jacobian: {
-      // The pixel's ray, exactly (pixel_ray); the marginal of S in the plane across it, the miss
-      // vector, and the pixel's preimage at the ray's point nearest the mean.
-      const PixelRay& r = *ray;
-      const WorldGaussian& world = p.world[i];
-      const Vec3 to_mean = world.mean - p.camera.spec().eye;
-      const double t = r.r.dot(to_mean);
-      if (t == 0) return 0;  // the Jacobian has no value there
-      const Vec2 miss(r.e1.dot(to_mean), r.e2.dot(to_mean));
-      const Mat3& v = world.cov;
-      const double s6[6] = {v(0, 0), v(1, 1), v(2, 2), v(0, 1), v(0, 2), v(1, 2)};
-      double c11 = 0, c12 = 0, c22 = 0;
-      for (int k = 0; k < 6; ++k) c11 += r.c11[k] * s6[k], c12 += r.c12[k] * s6[k], c22 += r.c22[k] * s6[k];
-      const double grow = p.filter.variance * t * t;
-      const double f11 = c11 + grow * r.m1(0, 0), f12 = c12 + grow * r.m1(0, 1),
-                   f22 = c22 + grow * r.m1(1, 1);
-      const double det = f11 * f22 - f12 * f12;
-      if (!(det > 0)) return 0;
-      const double power =
-          -0.5 * (f22 * miss.x() * miss.x() - 2 * f12 * miss.x() * miss.y() + f11 * miss.y() * miss.y()) /
-          det;
-      // o sqrt(det C / det F) <= o: below ln(1 / (255 o)) the response cannot reach 1/255.
-      if (power < world.least_power) return 0;
-      return g.opacity * std::sqrt(std::max(0.0, c11 * c22 - c12 * c12) / det) * std::exp(power);
-    }
+    case GaussianFilterKind::jacobian:  // composite_rays.cpp
+      break;
   }
   return 0;
 }
@@ -305,13 +251,11 @@ struct Composite {
 Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const Vec2& x, int px, int py,
                     uint64_t& pairs) {
   Composite out;
-  PixelRay ray;
-  if (p.filter.kind == GaussianFilterKind::jacobian) ray = pixel_ray(p.camera, x);
   for (uint32_t i : list) {
     const Projected& g = p.gaussians[i];
     if (px < g.x0 || px >= g.x1 || py < g.y0 || py >= g.y1) continue;
     ++pairs;
-    const double alpha = std::min(0.99, response(p, i, x, &ray));
+    const double alpha = std::min(0.99, response(p, i, x));
     if (alpha < 1.0 / 255) continue;
     const double next = out.transmittance * (1 - alpha);
     if (next < 1e-4) break;
@@ -371,6 +315,39 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
   return r;
 }
 
+// The jacobian filter's render of `p` (composite_rays.hpp).
+SceneRender render_rays(const Prepared& p, int threads, const PixelWindow& window, bool quiet) {
+  std::vector<RayGaussian> gs(p.order.size());
+  const Vec3 eye = p.camera.spec().eye;
+  in_arena(threads, [&] {
+    tbb::parallel_for(size_t{0}, p.order.size(), [&](size_t k) {
+      const uint32_t i = p.order[k];
+      const Projected& q = p.gaussians[i];
+      const WorldGaussian& w = p.world[i];
+      const Mat3& v = w.cov;
+      gs[k] = {w.mean - eye, {v(0, 0), v(1, 1), v(2, 2), v(0, 1), v(0, 2), v(1, 2)},
+               q.opacity,    w.least_power,
+               q.color.x(),  q.color.y(),
+               q.color.z(),  static_cast<float>(q.depth),
+               q.x0,         q.y0,
+               q.x1,         q.y1};
+    });
+  });
+  const float background[3] = {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
+                               static_cast<float>(p.background.z())};
+  RayComposite c = composite_rays(gs, p.camera, p.filter.variance, window, background, threads, quiet);
+  SceneRender r;
+  r.color = std::move(c.color);
+  r.depth = std::move(c.depth);
+  r.normal.assign(r.depth.size(), Vec3f::Zero());
+  r.stats["gaussians"] = {{"read", p.read},
+                          {"culled", p.culled},
+                          {"drawn", p.gaussians.size()},
+                          {"tile_lists", c.tile_lists},
+                          {"pairs", c.pairs}};
+  return r;
+}
+
 // The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre); unless `quiet`,
 // a progress line on a terminal.
 SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window, bool quiet) {
@@ -378,6 +355,7 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
                       p.filter.kind == GaussianFilterKind::none ||
                       p.filter.kind == GaussianFilterKind::analytic;
   if (affine && n == 1) return render_affine(p, threads, window, quiet);
+  if (p.filter.kind == GaussianFilterKind::jacobian && n == 1) return render_rays(p, threads, window, quiet);
   const int w = p.camera.width(), h = p.camera.height();
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(tiles_x) * tiles_y);

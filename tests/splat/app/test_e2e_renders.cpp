@@ -143,10 +143,10 @@ TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are th
     CHECK(test::read_file(a).size() > 10000);
     CHECK(test::read_file(a) == test::read_file(b));
   }
-  // The Gaussians' affine compositor: its tile loop of 8 lanes (AVX2) and of 4 (SSE2), for the
-  // splat and the pixel integral.
+  // The Gaussians' compositors: the affine one's tile loop of 8 lanes (AVX2) and of 4 (SSE2), for
+  // the splat and the pixel integral, and the rays' of 4 doubles and of 2.
   const std::string gaussians = std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-gaussians.json";
-  for (const char* filter : {"dilate", "analytic"}) {
+  for (const char* filter : {"dilate", "analytic", "jacobian"}) {
     CAPTURE(filter);
     const std::string args = "render " + gaussians + " --gaussian-filter " + filter +
                              " --set camera.width=160 --set camera.height=120 --quiet";

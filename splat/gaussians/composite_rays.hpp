@@ -1,0 +1,56 @@
+#pragma once
+/// The compositor of the paper's filter on Gaussians, `jacobian` (docs/gaussians.md): each pixel
+/// follows its own ray, the Gaussian's response there its ray integral's marginal across the
+/// ray, at the miss vector, with the pixel's preimage convolved in (render_gaussians.hpp). What a
+/// ray gives every Gaussian is computed once a pixel (PixelRay); a tile takes its Gaussians front
+/// to back over its pixels in double-precision vectors (2 lanes in SSE2, 4 in AVX2, the same lane
+/// operations), the exp by exp_by_polynomial in double, stopping where every pixel is done.
+/// Internal to render_gaussians.cpp.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry/pixel_window.hpp"
+#include "core/image/image.hpp"
+#include "mesh/camera.hpp"
+
+namespace splat {
+
+/// What a pixel's ray gives every Gaussian's response, computed once a pixel: the ray r from the
+/// eye, a basis (e1, e2) of the plane across it, the products of the basis' components that turn
+/// S into its marginal C = B^T S B (C_ab = a sum over S's six entries), and M1 = A1^-1 A1^-T with
+/// A1 the projection's Jacobian in that plane at the ray's point at unit distance: at distance t
+/// the Jacobian is A1 / t (every entry of the perspective's Jacobian goes as 1 / depth), so the
+/// pixel's preimage v A^-1 A^-T is v t^2 M1.
+struct PixelRay {
+  Vec3 r, e1, e2;
+  double c11[6], c12[6], c22[6];  ///< over (S00, S11, S22, S01, S02, S12)
+  Mat2 m1;
+};
+PixelRay pixel_ray(const Camera& camera, const Vec2& x);
+
+/// One Gaussian as the ray compositor needs it, in compositing order.
+struct RayGaussian {
+  Vec3 to_mean;        ///< its mean less the eye, world
+  double s6[6];        ///< its covariance S: S00, S11, S22, S01, S02, S12
+  double opacity;      ///< o
+  double least_power;  ///< ln(1 / (255 o)): below it o exp(power) < 1/255
+  float r, g, b;       ///< its colour
+  float depth;         ///< of its mean
+  int x0, y0, x1, y1;  ///< the pixels [x0, x1) x [y0, y1) of its square
+};
+
+struct RayComposite {
+  Image color;               ///< colour + T background, alpha 1 - T (display values)
+  std::vector<float> depth;  ///< the depth of the first Gaussian that contributed, else +inf
+  uint64_t pairs = 0;        ///< Gaussian-pixel pairs evaluated (those inside its square)
+  uint64_t tile_lists = 0;   ///< Gaussians binned to tiles, summed over the tiles
+};
+
+/// The image of `gaussians` under the filter of variance v (a box pixel's 1/12) over the pixels
+/// of `window` (the whole image if empty) on `background`, tile-parallel: the same bytes for any
+/// thread count. Unless `quiet`, a progress line on a terminal.
+RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Camera& camera, double variance,
+                            const PixelWindow& window, const float background[3], int threads, bool quiet);
+
+}  // namespace splat
