@@ -60,18 +60,10 @@ template <int W>
 struct Lanes {
   using V = typename LaneTypes<W>::V;
   using I = typename LaneTypes<W>::I;
-  [[gnu::always_inline]] static V load(const float* p) {
-    V v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return v;
-  }
-  [[gnu::always_inline]] static I loadi(const int* p) {
-    I v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return v;
-  }
-  [[gnu::always_inline]] static void store(float* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
-  [[gnu::always_inline]] static void storei(int* p, I v) { __builtin_memcpy(p, &v, sizeof v); }
+  [[gnu::always_inline]] static V load(const float* p) { return load_lanes<V>(p); }
+  [[gnu::always_inline]] static I loadi(const int* p) { return load_lanes<I>(p); }
+  [[gnu::always_inline]] static void store(float* p, V v) { store_lanes(p, v); }
+  [[gnu::always_inline]] static void storei(int* p, I v) { store_lanes(p, v); }
   // fast_exp on the lanes: its operations in its order, so the same values.
   [[gnu::always_inline]] static V exp(V x) { return exp_by_polynomial<float, V, I>(x); }
   // erfc(z) for z >= 0 to a relative 1.2e-7 (Numerical Recipes' erfcc, a Chebyshev fit of

@@ -57,6 +57,18 @@ inline float affine_reach(double opacity) {
 /// exp(x) for x in [-87, 0] to relative 3e-7 (2.5e-7 measured, test), from 2^n times a polynomial of
 /// degree 6 on [-ln 2 / 2, ln 2 / 2]; 0 below. Plain float operations, so the compiler
 /// vectorizes its loops and every machine gets the same values.
+/// W lanes of T as one vector value V, and back (GCC's vector extension; no alignment asked).
+template <class V, class T>
+[[gnu::always_inline]] inline V load_lanes(const T* p) {
+  V v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V, class T>
+[[gnu::always_inline]] inline void store_lanes(T* p, V v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+
 /// The bits that make 2^n for exp_by_polynomial: 1.5 2^m (m the mantissa's bits), its bits, the
 /// exponent's bias and place.
 template <class S>

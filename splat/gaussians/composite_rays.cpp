@@ -82,18 +82,6 @@ struct DoubleLanes<4> {
   using V = double __attribute__((vector_size(32)));
   using L = long long __attribute__((vector_size(32)));
 };
-template <int W>
-struct Lanes2 : DoubleLanes<W> {
-  using V = typename DoubleLanes<W>::V;
-  using L = typename DoubleLanes<W>::L;
-  [[gnu::always_inline]] static V load(const double* p) {
-    V v;
-    __builtin_memcpy(&v, p, sizeof v);
-    return v;
-  }
-  [[gnu::always_inline]] static void store(double* p, V v) { __builtin_memcpy(p, &v, sizeof v); }
-};
-
 // The tile's pixels front to back over its Gaussians, as render_gaussians.cpp's composite()
 // takes them a pixel at a time: inside its square, alpha = min(0.99, response) skipped below
 // 1/255, the pixel done before a transmittance below 1e-4.
@@ -101,9 +89,8 @@ template <int W>
 [[gnu::always_inline]] inline void composite_ray_tile(const RayGaussian* gs, const uint32_t* list,
                                                       size_t count, int tx0, int ty0, double variance,
                                                       RayTile& s, uint64_t& pairs) {
-  using D = Lanes2<W>;
-  using V = typename D::V;
-  using L = typename D::L;
+  using V = typename DoubleLanes<W>::V;
+  using L = typename DoubleLanes<W>::L;
   const float inf = std::numeric_limits<float>::infinity();
   for (size_t n = 0; n < count && s.alive > 0; ++n) {
     const RayGaussian& q = gs[list[n]];
@@ -117,24 +104,24 @@ template <int W>
       for (int l = xa & ~(W - 1); l < xb; l += W) {
         const int i = row + l;
         const double* const ray = &s.ray[0][i];  // field k at ray[k * kPixels]
-        const V t = D::load(ray + kPixels * (RayTile::rx)) * tmx +
-                    D::load(ray + kPixels * (RayTile::ry)) * tmy +
-                    D::load(ray + kPixels * (RayTile::rz)) * tmz;
-        const V m1 = D::load(ray + kPixels * (RayTile::e1x)) * tmx +
-                     D::load(ray + kPixels * (RayTile::e1y)) * tmy +
-                     D::load(ray + kPixels * (RayTile::e1z)) * tmz;
-        const V m2 = D::load(ray + kPixels * (RayTile::e2x)) * tmx +
-                     D::load(ray + kPixels * (RayTile::e2y)) * tmy +
-                     D::load(ray + kPixels * (RayTile::e2z)) * tmz;
+        const V t = load_lanes<V>(ray + kPixels * (RayTile::rx)) * tmx +
+                    load_lanes<V>(ray + kPixels * (RayTile::ry)) * tmy +
+                    load_lanes<V>(ray + kPixels * (RayTile::rz)) * tmz;
+        const V m1 = load_lanes<V>(ray + kPixels * (RayTile::e1x)) * tmx +
+                     load_lanes<V>(ray + kPixels * (RayTile::e1y)) * tmy +
+                     load_lanes<V>(ray + kPixels * (RayTile::e1z)) * tmz;
+        const V m2 = load_lanes<V>(ray + kPixels * (RayTile::e2x)) * tmx +
+                     load_lanes<V>(ray + kPixels * (RayTile::e2y)) * tmy +
+                     load_lanes<V>(ray + kPixels * (RayTile::e2z)) * tmz;
         V c11 = V{}, c12 = V{}, c22 = V{};
         for (int k = 0; k < 6; ++k)
-          c11 += D::load(ray + kPixels * (RayTile::c11 + k)) * q.s6[k],
-              c12 += D::load(ray + kPixels * (RayTile::c12 + k)) * q.s6[k],
-              c22 += D::load(ray + kPixels * (RayTile::c22 + k)) * q.s6[k];
+          c11 += load_lanes<V>(ray + kPixels * (RayTile::c11 + k)) * q.s6[k],
+              c12 += load_lanes<V>(ray + kPixels * (RayTile::c12 + k)) * q.s6[k],
+              c22 += load_lanes<V>(ray + kPixels * (RayTile::c22 + k)) * q.s6[k];
         const V grow = variance * t * t;
-        const V f11 = c11 + grow * D::load(ray + kPixels * (RayTile::m11)),
-                f12 = c12 + grow * D::load(ray + kPixels * (RayTile::m12)),
-                f22 = c22 + grow * D::load(ray + kPixels * (RayTile::m22));
+        const V f11 = c11 + grow * load_lanes<V>(ray + kPixels * (RayTile::m11)),
+                f12 = c12 + grow * load_lanes<V>(ray + kPixels * (RayTile::m12)),
+                f22 = c22 + grow * load_lanes<V>(ray + kPixels * (RayTile::m22));
         const V det = f11 * f22 - f12 * f12;
         const V power = -0.5 * (f22 * m1 * m1 - 2 * f12 * m1 * m2 + f11 * m2 * m2) / det;
         const L valid = (det > 0) & (t != 0) & (power >= q.least_power);
@@ -146,9 +133,8 @@ template <int W>
         alpha = alpha < 0.99 ? alpha : V{} + 0.99;
         L lane{};
         for (int k = 0; k < W; ++k) lane[k] = l + k;
-        const V tl = D::load(s.t + i);
-        L alive;
-        __builtin_memcpy(&alive, s.live + i, sizeof alive);
+        const V tl = load_lanes<V>(s.t + i);
+        const L alive = load_lanes<L>(s.live + i);
         const L take = (lane >= xa) & (lane < xb) & alive & (alpha >= 1.0 / 255);
         const V next = tl * (1 - alpha);
         const L stop = take & (next < 1e-4);
@@ -156,12 +142,11 @@ template <int W>
         const V weight = add ? alpha * tl : V{};
         for (int k = 0; k < W; ++k)
           if (add[k] && s.depth[i + k] == inf) s.depth[i + k] = q.depth;
-        D::store(s.r + i, D::load(s.r + i) + weight * double(q.r));
-        D::store(s.g + i, D::load(s.g + i) + weight * double(q.g));
-        D::store(s.b + i, D::load(s.b + i) + weight * double(q.b));
-        D::store(s.t + i, add ? next : tl);
-        const L still = stop ? L{} : alive;
-        __builtin_memcpy(s.live + i, &still, sizeof still);
+        store_lanes(s.r + i, load_lanes<V>(s.r + i) + weight * double(q.r));
+        store_lanes(s.g + i, load_lanes<V>(s.g + i) + weight * double(q.g));
+        store_lanes(s.b + i, load_lanes<V>(s.b + i) + weight * double(q.b));
+        store_lanes(s.t + i, add ? next : tl);
+        store_lanes(s.live + i, stop ? L{} : alive);
         for (int k = 0; k < W; ++k) stopped -= static_cast<int>(stop[k]);  // a mask lane is -1
       }
       pairs += static_cast<uint64_t>(xb - xa);

@@ -1,6 +1,7 @@
 #include "splat/gaussians/render_gaussians.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -266,6 +267,27 @@ Composite composite(const Prepared& p, const std::vector<uint32_t>& list, const 
   return out;
 }
 
+// The background as the compositors take it.
+std::array<float, 3> background_of(const Prepared& p) {
+  return {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
+          static_cast<float>(p.background.z())};
+}
+
+// A compositor's image (AffineComposite, RayComposite) as the scene's render, with the counts.
+template <class C>
+SceneRender as_scene_render(const Prepared& p, C&& c) {
+  SceneRender r;
+  r.color = std::move(c.color);
+  r.depth = std::move(c.depth);
+  r.normal.assign(r.depth.size(), Vec3f::Zero());
+  r.stats["gaussians"] = {{"read", p.read},
+                          {"culled", p.culled},
+                          {"drawn", p.gaussians.size()},
+                          {"tile_lists", c.tile_lists},
+                          {"pairs", c.pairs}};
+  return r;
+}
+
 // The affine model's render of `p` at the pixels' centres (composite_affine.hpp): its splat, or
 // (analytic) its integral over the pixel.
 SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& window, bool quiet) {
@@ -299,20 +321,9 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
       }
     });
   });
-  const float background[3] = {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
-                               static_cast<float>(p.background.z())};
-  AffineComposite c =
-      composite_affine(gs, response, p.camera.width(), p.camera.height(), window, background, threads, quiet);
-  SceneRender r;
-  r.color = std::move(c.color);
-  r.depth = std::move(c.depth);
-  r.normal.assign(r.depth.size(), Vec3f::Zero());
-  r.stats["gaussians"] = {{"read", p.read},
-                          {"culled", p.culled},
-                          {"drawn", p.gaussians.size()},
-                          {"tile_lists", c.tile_lists},
-                          {"pairs", c.pairs}};
-  return r;
+  const std::array<float, 3> background = background_of(p);
+  return as_scene_render(p, composite_affine(gs, response, p.camera.width(), p.camera.height(), window,
+                                             background.data(), threads, quiet));
 }
 
 // The jacobian filter's render of `p` (composite_rays.hpp).
@@ -333,19 +344,9 @@ SceneRender render_rays(const Prepared& p, int threads, const PixelWindow& windo
                q.x1,         q.y1};
     });
   });
-  const float background[3] = {static_cast<float>(p.background.x()), static_cast<float>(p.background.y()),
-                               static_cast<float>(p.background.z())};
-  RayComposite c = composite_rays(gs, p.camera, p.filter.variance, window, background, threads, quiet);
-  SceneRender r;
-  r.color = std::move(c.color);
-  r.depth = std::move(c.depth);
-  r.normal.assign(r.depth.size(), Vec3f::Zero());
-  r.stats["gaussians"] = {{"read", p.read},
-                          {"culled", p.culled},
-                          {"drawn", p.gaussians.size()},
-                          {"tile_lists", c.tile_lists},
-                          {"pairs", c.pairs}};
-  return r;
+  const std::array<float, 3> background = background_of(p);
+  return as_scene_render(
+      p, composite_rays(gs, p.camera, p.filter.variance, window, background.data(), threads, quiet));
 }
 
 // The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre); unless `quiet`,

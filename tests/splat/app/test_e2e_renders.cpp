@@ -128,29 +128,26 @@ TEST_CASE("docs/filters.md's filter table is the one --filter-table prints from 
 
 TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are the same bytes") {
   // Both mappings through every dispatched loop: the gather's block sums and sinc rows
-  // (backward jsinc), the splatter's exact offsets, jsinc weights and row adds (forward), and
-  // the Gaussian compositor's tiles.
+  // (backward jsinc), the splatter's exact offsets, jsinc weights and row adds (forward); and the
+  // Gaussians' compositors: the affine one's tile loop of 8 lanes (AVX2) and of 4 (SSE2), for the
+  // splat and the pixel integral, and the rays' of 4 doubles and of 2.
   const std::string d = test::temp_folder("isa");
-  const std::string scene = std::string(SPLAT_SOURCE_DIR) + "/scenes/occlusion.json";
-  for (const char* mapping : {"backward", "forward"}) {
-    CAPTURE(mapping);
-    const std::string args = "render " + scene + " --mapping " + mapping +
-                             " --set camera.width=96 --set camera.height=72 --quiet --aov depth,normal";
-    const std::string a = d + "/" + mapping + "-fast.exr", b = d + "/" + mapping + "-portable.exr";
-    REQUIRE(test::run_tool(args + " -o " + a).exit_code == 0);
-    const std::string cmd = "SPLAT_ISA=portable " + std::string(SPLAT_EXE) + " " + args + " -o " + b;
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    CHECK(test::read_file(a).size() > 10000);
-    CHECK(test::read_file(a) == test::read_file(b));
-  }
-  // The Gaussians' compositors: the affine one's tile loop of 8 lanes (AVX2) and of 4 (SSE2), for
-  // the splat and the pixel integral, and the rays' of 4 doubles and of 2.
-  const std::string gaussians = std::string(SPLAT_SOURCE_DIR) + "/scenes/bunny-gaussians.json";
-  for (const char* filter : {"dilate", "analytic", "jacobian"}) {
-    CAPTURE(filter);
-    const std::string args = "render " + gaussians + " --gaussian-filter " + filter +
-                             " --set camera.width=160 --set camera.height=120 --quiet";
-    const std::string a = d + "/" + filter + "-fast.exr", b = d + "/" + filter + "-portable.exr";
+  const std::string scenes = std::string(SPLAT_SOURCE_DIR) + "/scenes/";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"backward",
+       "occlusion.json --mapping backward --set camera.width=96 --set camera.height=72 --aov depth,normal"},
+      {"forward",
+       "occlusion.json --mapping forward --set camera.width=96 --set camera.height=72 --aov depth,normal"},
+      {"dilate",
+       "bunny-gaussians.json --gaussian-filter dilate --set camera.width=160 --set camera.height=120"},
+      {"analytic",
+       "bunny-gaussians.json --gaussian-filter analytic --set camera.width=160 --set camera.height=120"},
+      {"jacobian",
+       "bunny-gaussians.json --gaussian-filter jacobian --set camera.width=160 --set camera.height=120"}};
+  for (const auto& [name, rest] : cases) {
+    CAPTURE(name);
+    const std::string args = "render " + scenes + rest + " --quiet";
+    const std::string a = d + "/" + name + "-fast.exr", b = d + "/" + name + "-portable.exr";
     REQUIRE(test::run_tool(args + " -o " + a).exit_code == 0);
     const std::string cmd = "SPLAT_ISA=portable " + std::string(SPLAT_EXE) + " " + args + " -o " + b;
     REQUIRE(std::system(cmd.c_str()) == 0);
