@@ -13,12 +13,13 @@
 #include "core/base/cpu_dispatch.hpp"
 #include "core/base/parallel.hpp"
 #include "core/base/progress.hpp"
+#include "splat/gaussians/tile_lists.hpp"
 
 namespace splat {
 
 namespace {
 
-constexpr int kTile = 16;  // 3DGS's tile
+constexpr int kTile = kGaussianTile;
 constexpr float kMinAlpha = 1.0f / 255, kMaxAlpha = 0.99f, kMinTransmittance = 1e-4f;
 
 // The least of qa x^2 + qb x y + qc y^2 (positive definite) over x in [xa, xb], y in [ya, yb].

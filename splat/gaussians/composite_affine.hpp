@@ -54,9 +54,10 @@ inline float affine_reach(double opacity) {
   return static_cast<float>(2 * std::log(255.0 * opacity) * (1 + 1e-3) + 1e-3);
 }
 
-/// exp(x) for x in [-87, 0] to relative 3e-7 (2.5e-7 measured, test), from 2^n times a polynomial of
-/// degree 6 on [-ln 2 / 2, ln 2 / 2]; 0 below. Plain float operations, so the compiler
-/// vectorizes its loops and every machine gets the same values.
+// 8-lane vectors pass only within the AVX2 builds, which inline these.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 /// W lanes of T as one vector value V, and back (GCC's vector extension; no alignment asked).
 template <class V, class T>
 [[gnu::always_inline]] inline V load_lanes(const T* p) {
@@ -110,6 +111,11 @@ template <class S, class F, class I>
   return x < S(-87) ? F{} : p * scale;
 }
 
+#pragma GCC diagnostic pop
+
+/// exp(x) for x in [-87, 0] to relative 3e-7 (2.5e-7 measured, test), from 2^n times a polynomial of
+/// degree 6 on [-ln 2 / 2, ln 2 / 2]; 0 below. Plain float operations, so the compiler
+/// vectorizes its loops and every machine gets the same values.
 inline float fast_exp(float x) {
   return exp_by_polynomial<float, float, int32_t>(x);
 }

@@ -13,6 +13,7 @@
 #include "core/base/parallel.hpp"
 #include "core/base/progress.hpp"
 #include "splat/gaussians/composite_affine.hpp"
+#include "splat/gaussians/tile_lists.hpp"
 
 namespace splat {
 
@@ -38,7 +39,7 @@ PixelRay pixel_ray(const Camera& cam, const Vec2& x) {
 
 namespace {
 
-constexpr int kTile = 16;
+constexpr int kTile = kGaussianTile;
 constexpr int kPixels = kTile * kTile;
 
 // A tile's rays as structure of arrays (PixelRay's fields, a row of kTile a field), and its
@@ -181,14 +182,13 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
   const int width = camera.width(), height = camera.height();
   const PixelWindow win = camera.window_or_whole(window);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  // Each Gaussian to the tiles of its square, in compositing order.
-  std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(tiles_x) * tiles_y);
-  for (uint32_t i = 0; i < gaussians.size(); ++i) {
-    const RayGaussian& g = gaussians[i];
-    for (int ty = std::max(0, g.y0 / kTile); ty <= std::min(tiles_y - 1, (g.y1 - 1) / kTile); ++ty)
-      for (int tx = std::max(0, g.x0 / kTile); tx <= std::min(tiles_x - 1, (g.x1 - 1) / kTile); ++tx)
-        lists[static_cast<size_t>(ty) * tiles_x + tx].push_back(i);
-  }
+  const std::vector<std::vector<uint32_t>> lists = square_tile_lists(
+      gaussians.size(), tiles_x, tiles_y,
+      [&](size_t k, int& x0, int& y0, int& x1, int& y1) {
+        const RayGaussian& g = gaussians[k];
+        x0 = g.x0, y0 = g.y0, x1 = g.x1, y1 = g.y1;
+      },
+      [](size_t k) { return static_cast<uint32_t>(k); });
   RayComposite out;
   out.color = Image(width, height);
   out.depth.assign(static_cast<size_t>(width) * height, std::numeric_limits<float>::infinity());

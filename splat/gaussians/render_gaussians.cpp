@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -20,12 +21,13 @@
 #include "splat/gaussians/composite_affine.hpp"
 #include "splat/gaussians/composite_rays.hpp"
 #include "splat/gaussians/gaussian_filter.hpp"
+#include "splat/gaussians/tile_lists.hpp"
 
 namespace splat {
 
 namespace {
 
-constexpr int kTile = 16;
+constexpr int kTile = kGaussianTile;
 
 // One Gaussian ready to composite: its screen footprint, colour and the pixels it reaches.
 struct Projected {
@@ -213,32 +215,13 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) 
   return p;
 }
 
-// The integral of exp(-u^2 / (2 sigma^2)) over [u - 1/2, u + 1/2].
-double box_integral(double u, double sigma) {
-  if (!(sigma > 1e-12)) return 0;
-  const double s = sigma * std::sqrt(2.0);
-  return sigma * std::sqrt(M_PI / 2) * (std::erf((u + 0.5) / s) - std::erf((u - 0.5) / s));
-}
-
-// G: the Gaussian's response at screen position `x` (a pixel centre or a sample), with its
-// filter; the opacity is applied by the caller.
+// The splat's response at screen position `x` (a sample of the reference's supersampling), with
+// its opacity: o exp(-1/2 d^T Q d).
 double response(const Prepared& p, uint32_t i, const Vec2& x) {
   const Projected& g = p.gaussians[i];
   const Vec2 d = x - g.mean;
-  switch (p.filter.kind) {
-    case GaussianFilterKind::dilate:
-    case GaussianFilterKind::none: {
-      const double power = -0.5 * d.dot(g.conic * d);
-      return power > 0 ? 0 : g.opacity * std::exp(power);
-    }
-    case GaussianFilterKind::analytic: {
-      const Vec2 u = g.axes.transpose() * d;
-      return g.opacity * box_integral(u.x(), g.sigma.x()) * box_integral(u.y(), g.sigma.y());
-    }
-    case GaussianFilterKind::jacobian:  // composite_rays.cpp
-      break;
-  }
-  return 0;
+  const double power = -0.5 * d.dot(g.conic * d);
+  return power > 0 ? 0 : g.opacity * std::exp(power);
 }
 
 struct Composite {
@@ -357,15 +340,18 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
                       p.filter.kind == GaussianFilterKind::analytic;
   if (affine && n == 1) return render_affine(p, threads, window, quiet);
   if (p.filter.kind == GaussianFilterKind::jacobian && n == 1) return render_rays(p, threads, window, quiet);
+  // n x n samples a pixel: the reference's, whose Gaussians are the splats of `none`.
+  if (!(p.filter.kind == GaussianFilterKind::dilate || p.filter.kind == GaussianFilterKind::none))
+    throw std::logic_error("Gaussians supersampled under a filter other than the splat's: " + p.filter.spec);
   const int w = p.camera.width(), h = p.camera.height();
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-  std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(tiles_x) * tiles_y);
-  for (const uint32_t i : p.order) {
-    const Projected& g = p.gaussians[i];
-    for (int ty = std::max(0, g.y0 / kTile); ty <= std::min(tiles_y - 1, (g.y1 - 1) / kTile); ++ty)
-      for (int tx = std::max(0, g.x0 / kTile); tx <= std::min(tiles_x - 1, (g.x1 - 1) / kTile); ++tx)
-        lists[static_cast<size_t>(ty) * tiles_x + tx].push_back(i);
-  }
+  const std::vector<std::vector<uint32_t>> lists = square_tile_lists(
+      p.order.size(), tiles_x, tiles_y,
+      [&](size_t k, int& x0, int& y0, int& x1, int& y1) {
+        const Projected& g = p.gaussians[p.order[k]];
+        x0 = g.x0, y0 = g.y0, x1 = g.x1, y1 = g.y1;
+      },
+      [&](size_t k) { return p.order[k]; });
   SceneRender r;
   r.color = Image(w, h);
   r.depth.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());

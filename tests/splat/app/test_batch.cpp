@@ -257,7 +257,8 @@ TEST_CASE("blocked sums: every channel of every pixel has its own place, and unb
   CHECK(blocked_offset(9, 2, 4, 64) == 32 + 16 + 1);
 }
 
-TEST_CASE("PolygonBand: a convex polygon's x-extent over a band, as the edge-by-edge definition gives it") {
+TEST_CASE(
+    "PolygonBand: a convex polygon's x-extent over a row's band, as the edge-by-edge definition gives it") {
   // Random convex polygons of 3 to 8 corners (some with a level or a vertical edge) against
   // bands above, across and below them; the definition clips each edge to the band in turn.
   std::mt19937 rng(5);
@@ -278,9 +279,12 @@ TEST_CASE("PolygonBand: a convex polygon's x-extent over a band, as the edge-by-
       qs[i] = qy[i] != qy[j] ? (qx[i] - qx[j]) / (qy[i] - qy[j]) : 0.0f;
     const PolygonBand band(qx, qy, qs, n);
     for (int b = 0; b < 8; ++b) {
-      // half the bands of a polygon with a level edge hold that edge
-      const float ya = trial % 5 == 1 && b % 2 == 0 ? qy[0] - 0.05f * u(rng) : cy + (u(rng) - 0.5f) * 3 * ry;
-      const float yb = ya + 0.1f * u(rng);
+      // A row's band, (py + 1/2) +- margin; half the bands of a polygon with a level edge hold it.
+      const bool level = trial % 5 == 1 && b % 2 == 0;
+      const int py = static_cast<int>(std::floor(level ? qy[0] - 0.5f : cy + (u(rng) - 0.5f) * 3 * ry));
+      const float center = static_cast<float>(py) + 0.5f;
+      const float margin = level ? std::abs(qy[0] - center) + 0.01f : 0.6f * u(rng);
+      const float ya = center - margin, yb = center + margin;
       float xl = inf, xr = -inf;
       for (int i = 0, j = n - 1; i < n; j = i++) {
         const float ax = qx[j], ay = qy[j], bx = qx[i], by = qy[i];
@@ -291,7 +295,8 @@ TEST_CASE("PolygonBand: a convex polygon's x-extent over a band, as the edge-by-
         xl = std::min({xl, xlo, xhi}), xr = std::max({xr, xlo, xhi});
       }
       float l = 0, r = 0;
-      const bool meets = band.extent(ya, yb, l, r);
+      band.extents(py, 1, margin, &l, &r);
+      const bool meets = l <= r;
       mismatches += meets != (xl <= xr);
       if (meets) mismatches += !same(l, xl) + !same(r, xr);
       (meets ? met : missed) += 1;
