@@ -129,9 +129,11 @@ uint64_t count_covered_pixels_in(const Vec2& a, const Vec2& b, const Vec2& c, in
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,
                   int threads, const PixelWindow& window) {
   const PixelWindow win = camera.window_or_whole(window);
+  const int image_width = camera.width(), image_height = camera.height();
   GBuffer g;
-  g.width = camera.width();
-  g.height = camera.height();
+  g.frame = win;
+  g.width = win.width();
+  g.height = win.height();
   assign_touched(g.face, static_cast<size_t>(g.width) * g.height, -1, threads);
   assign_touched(g.depth, g.face.size(), std::numeric_limits<float>::infinity(), threads);
   const double near = camera.spec().near;
@@ -175,9 +177,9 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
           const Vec3 h = camera.homogeneous(poly.v[c]);
           poly.v[c] = Vec3(h.x() / h.z(), h.y() / h.z(), 0);
         }
-        poly = clip_2d(poly, 0, 1, g.width + kGuard);
+        poly = clip_2d(poly, 0, 1, image_width + kGuard);
         poly = clip_2d(poly, 0, -1, kGuard);
-        poly = clip_2d(poly, 1, 1, g.height + kGuard);
+        poly = clip_2d(poly, 1, 1, image_height + kGuard);
         poly = clip_2d(poly, 1, -1, kGuard);
         if (poly.n < 3) continue;
         su.kind = Setup::drawn;
@@ -215,7 +217,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
   // Each band gets its list of faces first (a counting sort by band): scanning every face for
   // every band read a cache line per face per band, 280 MB for the bunny at 1024^2.
   constexpr int kBand = 16;
-  const int bands = (g.height + kBand - 1) / kBand;
+  const int bands = (image_height + kBand - 1) / kBand;
   auto band_range = [&](const Setup& su) {  // the bands [b0, b1] its rows meet (b0 > b1: none)
     if (su.y1 < win.y0 || su.y0 >= win.y1) return std::pair{1, 0};
     return std::pair{std::max(su.y0, win.y0) / kBand, std::min(su.y1, win.y1 - 1) / kBand};
@@ -250,7 +252,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
             const double sum = mu.sum();
             if (!(sum > 0)) return;
             const float d = static_cast<float>(1 / sum);
-            const size_t i = static_cast<size_t>(py) * g.width + px;
+            const size_t i = g.index(px, py);
             if (d < g.depth[i]) {
               g.depth[i] = d;
               g.face[i] = static_cast<int32_t>(id);

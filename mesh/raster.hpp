@@ -24,13 +24,19 @@ struct ScreenFace {
   Mat3 screen_to_bary;  ///< M^-1
 };
 
+/// The depth pass of the pixels of `frame` (the whole image, or a window of it, in the image's
+/// coordinates): its planes hold the frame's pixels alone, row by row, so a window costs its own
+/// pixels. width and height are the frame's.
 struct GBuffer {
+  PixelWindow frame;
   int width = 0, height = 0;
   std::vector<int32_t> face;  ///< index into the faces list, -1 where nothing is seen
   std::vector<float> depth;   ///< d = -z in camera space; +inf where nothing is seen
   std::vector<ScreenFace> faces;
 
-  int32_t face_at(int x, int y) const { return face[static_cast<size_t>(y) * width + x]; }
+  /// Image pixel (x, y)'s place in the planes; (x, y) inside the frame.
+  size_t index(int x, int y) const { return static_cast<size_t>(y - frame.y0) * width + (x - frame.x0); }
+  int32_t face_at(int x, int y) const { return face[index(x, y)]; }
   /// Perspective-correct barycentrics of pixel position x on face `f`.
   Vec3 barycentrics(int32_t f, const Vec2& x) const {
     const Vec3 mu = faces[f].screen_to_bary * Vec3(x.x(), x.y(), 1);
@@ -77,9 +83,9 @@ class LatticeTriangle {
 /// Rasterizes every face of every object (in world space) in order; ties keep the first.
 /// Faces are set up in parallel, then filled band by band of rows; every pixel sees the faces
 /// in their order, so the result is identical for any thread count (0: all cores). With a
-/// `window`, only its pixels are filled (the buffer keeps the whole image's size, nothing seen
-/// elsewhere), each as the whole image's raster fills it: faces are clipped to the image, not
-/// the window, so their fixed-point edges are the same.
+/// `window`, the buffer is that window's (GBuffer::frame), each pixel as the whole image's raster
+/// fills it: faces are clipped to the image, not the window, so their fixed-point edges are the
+/// same. `stats.pixels` counts the frame's covered pixels.
 GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& objects, RasterStats& stats,
                   int threads = 0, const PixelWindow& window = {});
 

@@ -8,9 +8,10 @@
 
 namespace splat {
 
-SurfelRaster empty_surfel_raster(const Camera& camera) {
+SurfelRaster empty_surfel_raster(const Camera& camera, const PixelWindow& window) {
   SurfelRaster r;
-  r.width = camera.width(), r.height = camera.height();
+  r.frame = camera.window_or_whole(window);
+  r.width = r.frame.width(), r.height = r.frame.height();
   const size_t n = static_cast<size_t>(r.width) * r.height;
   r.depth.assign(n, std::numeric_limits<float>::infinity());
   r.object.assign(n, -1);
@@ -19,9 +20,8 @@ SurfelRaster empty_surfel_raster(const Camera& camera) {
 }
 
 void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t object, SurfelRaster& raster,
-                       int threads, const PixelWindow& window) {
-  const int w = raster.width;
-  const PixelWindow win = camera.window_or_whole(window);
+                       int threads) {
+  const PixelWindow win = raster.frame;
   const Mat3 k = camera.k(), k_inv = k.inverse();
   const double near = camera.spec().near;
   // Each disc's screen box, in camera space, computed once (in parallel), then the rows: each row
@@ -59,13 +59,13 @@ void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t ob
     keep[i] = d.x0 <= d.x1 && d.y0 <= d.y1;
   });
   // Rows in parallel: each disc's rows are visited by the tasks holding them, discs in order.
-  std::vector<std::vector<uint32_t>> by_row(raster.height);
+  std::vector<std::vector<uint32_t>> by_row(win.height());  // by row - win.y0
   for (size_t i = 0; i < cloud.size(); ++i)
     if (keep[i])
-      for (int y = discs[i].y0; y <= discs[i].y1; ++y) by_row[y].push_back(static_cast<uint32_t>(i));
+      for (int y = discs[i].y0; y <= discs[i].y1; ++y) by_row[y - win.y0].push_back(static_cast<uint32_t>(i));
   auto rows = [&] {
     tbb::parallel_for(win.y0, win.y1, [&](int y) {
-      for (uint32_t i : by_row[y]) {
+      for (uint32_t i : by_row[y - win.y0]) {
         const Disc& d = discs[i];
         for (int x = d.x0; x <= d.x1; ++x) {
           const Vec3 ray = k_inv * Vec3(x + 0.5, y + 0.5, 1);  // from the eye, camera space
@@ -74,7 +74,7 @@ void rasterize_surfels(const Camera& camera, const PointCloud& cloud, int32_t ob
           const double t = d.n.dot(d.c) / denom;
           const Vec3 q = t * ray;
           if (!(-q.z() >= near) || (q - d.c).squaredNorm() > d.r * d.r) continue;
-          const size_t p = static_cast<size_t>(y) * w + x;
+          const size_t p = raster.index(x, y);
           const float depth = static_cast<float>(-q.z());
           if (depth < raster.depth[p])
             raster.depth[p] = depth, raster.object[p] = object, raster.surfel[p] = static_cast<int32_t>(i);
@@ -95,8 +95,8 @@ SurfelRaster rasterize_clouds(const Camera& camera, const std::vector<const Poin
   SurfelRaster r;
   for (size_t o = 0; o < clouds.size(); ++o) {
     if (!clouds[o]) continue;
-    if (r.depth.empty()) r = empty_surfel_raster(camera);
-    rasterize_surfels(camera, *clouds[o], static_cast<int32_t>(o), r, threads, window);
+    if (r.depth.empty()) r = empty_surfel_raster(camera, window);
+    rasterize_surfels(camera, *clouds[o], static_cast<int32_t>(o), r, threads);
   }
   return r;
 }

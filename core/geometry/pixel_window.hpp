@@ -21,6 +21,12 @@ struct PixelWindow {
   bool operator==(const PixelWindow&) const = default;
 };
 
+/// `w` in the coordinates of a buffer holding the pixels of `frame` (w inside frame): the part of
+/// the frame's planes to crop.
+inline PixelWindow relative_to(const PixelWindow& w, const PixelWindow& frame) {
+  return {w.x0 - frame.x0, w.y0 - frame.y0, w.x1 - frame.x0, w.y1 - frame.y0};
+}
+
 /// "x0,y0,x1,y1" (integers, x1 > x0, y1 > y0); a usage error naming `where` otherwise.
 PixelWindow parse_pixel_window(std::string_view text, const std::string& where);
 

@@ -3,6 +3,8 @@
 #include "core/base/parallel.hpp"
 #include "core/base/progress.hpp"
 
+#include <algorithm>
+
 namespace splat {
 
 namespace {
@@ -19,12 +21,22 @@ BackwardResult render_backward(const Texture& texture, const ScreenMap& map, con
   return result;
 }
 
+std::vector<Tile> backward_tiles(const PixelWindow& frame) {
+  std::vector<Tile> tiles;
+  for (int y = frame.y0 / kTileSize * kTileSize; y < frame.y1; y += kTileSize)
+    for (int x = frame.x0 / kTileSize * kTileSize; x < frame.x1; x += kTileSize)
+      tiles.push_back({std::max(x, frame.x0), std::max(y, frame.y0), std::min(x + kTileSize, frame.x1),
+                       std::min(y + kTileSize, frame.y1)});
+  return tiles;
+}
+
 FilterStats render_backward_into(const Texture& texture, const ScreenMap& map, const Filter& filter,
-                                 Image& out, int threads, Progress* progress) {
-  const std::vector<Tile> tiles = make_tiles(out.width(), out.height(), kTileSize);
+                                 Image& out, int threads, Progress* progress, const PixelWindow& frame) {
+  const PixelWindow f = frame.empty() ? PixelWindow{0, 0, out.width(), out.height()} : frame;
+  const std::vector<Tile> tiles = backward_tiles(f);
   std::vector<FilterStats> tile_stats(tiles.size());
   parallel_for_tiles(tiles.size(), threads, [&](size_t i) {
-    filter.render(texture, map, tiles[i], out, tile_stats[i]);
+    filter.render(texture, map, tiles[i], TileOutput(out, f.x0, f.y0), tile_stats[i]);
     if (progress) progress->tick();
   });
   FilterStats stats;

@@ -27,8 +27,8 @@ class MeshScreenMap : public ScreenMap {
   /// The face seen at the pixel containing x (a supersampler's samples inside one pixel share
   /// its face: coverage inside a pixel is the reference renderer's business).
   bool map_point(const Vec2& x, Vec2* u) const override {
-    const int px = std::clamp(static_cast<int>(std::floor(x.x())), 0, m_g.width - 1);
-    const int py = std::clamp(static_cast<int>(std::floor(x.y())), 0, m_g.height - 1);
+    const int px = std::clamp(static_cast<int>(std::floor(x.x())), m_g.frame.x0, m_g.frame.x1 - 1);
+    const int py = std::clamp(static_cast<int>(std::floor(x.y())), m_g.frame.y0, m_g.frame.y1 - 1);
     const int32_t f = m_g.face_at(px, py);
     if (f < 0 || m_g.faces[f].object != m_object) return false;
     const Homography::Mapped m = m_maps[f].map(x);

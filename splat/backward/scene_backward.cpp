@@ -19,7 +19,6 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   require_meshes_only(scene, "backward mapping");
   Stopwatch total;
   PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads, options.window);
-  const Camera& camera = prepared.camera;
   const std::vector<SceneObject>& objects = prepared.objects;
   const std::vector<const TriangleMesh*>& meshes = prepared.meshes;
   const GBuffer& g = prepared.gbuffer;
@@ -29,7 +28,9 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   const std::vector<Homography> maps = face_homographies(g, meshes, sizes);
   const double raster_seconds = prepared.raster_seconds + maps_clock.seconds();
 
-  const int w = camera.width(), h = camera.height();
+  // The frame's pixels alone (a window's, or the whole image's), in the image's coordinates.
+  const PixelWindow frame = g.frame;
+  const int w = frame.width(), h = frame.height();
   const int threads = resolve_threads(options.threads);
   // The output's pages are faulted in first, on every thread, and timed as a stage of their own:
   // "filter" is then the lookups alone, the figure `splat bench render` sets beside OIIO's.
@@ -42,25 +43,26 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   Stopwatch filter_clock;
   FilterStats filter_stats;
   {
-    Progress progress("render", objects.size() * make_tiles(w, h, 32).size(), options.quiet);
+    Progress progress("render", objects.size() * backward_tiles(frame).size(), options.quiet);
     for (size_t o = 0; o < objects.size(); ++o) {
       // One filter per object: prepare() builds per-texture state (OIIO's texture file).
       auto filter = make_filter(prepared.filter_spec, prepared.filter_where);
       filter->prepare(objects[o].texture);
       const MeshScreenMap map(g, maps, static_cast<int>(o));
+      Image later;  // a later object's pixels, copied in below
+      if (o > 0) later = Image(w, h, Image::Uninitialized{});
+      FilterStats s =
+          render_backward_into(objects[o].texture, map, *filter, o == 0 ? albedo : later, threads, &progress, frame);
+      // The map's invalid pixels are those of other objects or of the background: not a
+      // property of the map, and not filtered.
+      s.background = s.invalid, s.invalid = 0;
       if (o == 0) {
-        filter_stats = render_backward_into(objects[o].texture, map, *filter, albedo, threads, &progress);
-        // The map's invalid pixels are those of other objects or of the background: not a
-        // property of the map, and not filtered.
-        filter_stats.background = filter_stats.invalid, filter_stats.invalid = 0;
+        filter_stats = s;
         continue;
       }
-      BackwardResult r = render_backward(objects[o].texture, map, *filter, w, h, threads, &progress);
-      r.stats.background = r.stats.invalid, r.stats.invalid = 0;
-      filter_stats.merge(r.stats);
+      filter_stats.merge(s);
       for (size_t i = 0; i < albedo.pixel_count(); ++i)
-        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o))
-          albedo.data()[i] = r.image.data()[i];
+        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o)) albedo.data()[i] = later.data()[i];
     }
   }
   const double filter_seconds = filter_clock.seconds();
@@ -76,16 +78,13 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
   out.normal.resize(static_cast<size_t>(w) * h);
   const Rgba background{static_cast<float>(scene.background.x()), static_cast<float>(scene.background.y()),
                         static_cast<float>(scene.background.z()), 0.0f};
-  // A window's render shades its own pixels: the rest of the frame is cropped away unread.
-  const PixelWindow& win = options.window;
-  const int x0 = win.empty() ? 0 : win.x0, x1 = win.empty() ? w : win.x1;
   in_arena(threads, [&] {
-    tbb::parallel_for(win.empty() ? 0 : win.y0, win.empty() ? h : win.y1, [&](int y) {
-      for (int x = x0; x < x1; ++x) {
-        const size_t i = static_cast<size_t>(y) * w + x;
+    tbb::parallel_for(frame.y0, frame.y1, [&](int y) {
+      for (int x = frame.x0; x < frame.x1; ++x) {
+        const size_t i = g.index(x, y);
         const int32_t f = g.face[i];
         if (f < 0) {
-          out.color.at(x, y) = background;
+          out.color.data()[i] = background;
           out.normal[i] = Vec3f::Zero();
           continue;
         }
@@ -93,11 +92,11 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
         const TriangleMesh& mesh = *meshes[sf.object];
         const SurfacePoint sp =
             surface_point(mesh, sf.face, g.barycentrics(f, Vec2(x + 0.5, y + 0.5)), scene.camera.eye);
-        Rgba albedo_here = out.color.at(x, y);
+        Rgba albedo_here = out.color.data()[i];
         if (mesh.has_colors()) albedo_here = vertex_colored(albedo_here, sp.color);
         Rgba c = shade(albedo_here, sp.normal, sp.to_viewer, scene.shading);
         c.a = 1.0f;
-        out.color.at(x, y) = c;
+        out.color.data()[i] = c;
         out.normal[i] = sp.normal.cast<float>();
       }
     });

@@ -68,20 +68,20 @@ SampleOptions sample_options(const Scene& scene, const Filter& filter, bool quie
 
 // Deferred shading with the splatted normals (docs/design.md section 6), identical to the
 // backward renderer's; under `alpha` the surface color is shaded, then composited again.
-void shade_splats(const Scene& scene, const Camera& camera, const Rgba& background, int threads,
-                  SceneRender& out) {
-  const int w = camera.width(), h = camera.height();
+void shade_splats(const Scene& scene, const Camera& camera, const PixelWindow& frame, const Rgba& background,
+                  int threads, SceneRender& out) {
+  const int w = frame.width();
   const Mat3 k_inv = camera.k().inverse();
   Mat3 to_world;  // camera -> world rotation, from the camera's own map
   for (int c = 0; c < 3; ++c) to_world.col(c) = camera.to_camera(scene.camera.eye + Vec3::Unit(c));
   to_world.transposeInPlace();
   in_arena(threads, [&] {
-    tbb::parallel_for(0, h, [&](int y) {
+    tbb::parallel_for(0, frame.height(), [&](int y) {
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
         if (!out.landed[i] || out.normal[i].squaredNorm() == 0) continue;
         // The ray through the pixel center: to_viewer = -direction (exactly (eye - p) / |eye - p|).
-        const Vec3 ray = to_world * (k_inv * Vec3(x + 0.5, y + 0.5, 1));  // from the eye into the scene
+        const Vec3 ray = to_world * (k_inv * Vec3(frame.x0 + x + 0.5, frame.y0 + y + 0.5, 1));  // into the scene
         const Vec3 to_viewer = -ray.normalized();
         Rgba c = out.color.at(x, y);
         const float alpha = c.a;
@@ -138,17 +138,24 @@ nlohmann::json object_sample_stats(const std::vector<SceneObject>& objects,
 
 SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& options) {
   Stopwatch total;
-  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads, options.window);
+  // The splatter's sums and the depth pass hold the screen tiles that meet the window (or the
+  // whole image), the window's pixels cut out of them after the splats.
+  const int w = scene.camera.width, h = scene.camera.height;
+  const PixelWindow win = options.window.empty() ? PixelWindow{0, 0, w, h} : options.window;
+  const PixelWindow frame = splat_frame(options.window, w, h);
+  PreparedScene prepared(scene, options.filter_spec, options.filter_where, options.threads, frame);
   const Camera& camera = prepared.camera;
   const Filter& filter = *prepared.filter;
   require_splattable(filter, prepared.filter_spec, prepared.filter_where);
   const std::vector<SceneObject>& objects = prepared.objects;
   GBuffer& g = prepared.gbuffer;  // the depth pass (clouds' discs in it): mesh-depth visibility, and coverage
+  uint64_t covered = 0;          // the window's pixels that see a face
+  for (int y = win.y0; y < win.y1; ++y)
+    for (int x = win.x0; x < win.x1; ++x) covered += g.face_at(x, y) >= 0;
   // Splatting needs only the visible depth: the faces seen go now, not after the render.
   std::vector<int32_t>().swap(g.face);
   std::vector<ScreenFace>().swap(g.faces);
 
-  const int w = camera.width(), h = camera.height();
   SplatOptions so = splat_options(scene, options.threads);
   // Normals for shading (and for `alpha`, whose compositing shade_splats redoes), else on request.
   const bool shaded = scene.shading.model != "none" || scene.render.normalization == Normalization::alpha;
@@ -167,9 +174,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   // dropped squares whose splats reached it (bunny-text at 2048^2, windows of 512).
   SampleOptions sampling = sample_options(scene, filter, options.quiet);
   sampling.window = options.window;
-  sampling.budget = sample_budget(options.window.empty() ? static_cast<uint64_t>(w) * h
-                                                         : static_cast<uint64_t>(options.window.width()) *
-                                                               options.window.height());
+  sampling.budget = sample_budget(static_cast<uint64_t>(win.width()) * win.height());
   sampling.face_reach = splat_face_reach(filter);
   SurfaceSamples samples;  // its maps are filled before each wave is splatted
   Stopwatch sums_clock;    // the splatter's per-pixel sums are the splat stage's
@@ -204,7 +209,18 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   out.count = std::move(sr.count);
   out.landed = std::move(sr.landed);
   out.guarded = std::move(sr.guarded_mask);
-  if (shaded) shade_splats(scene, camera, background, so.threads, out);  // `none` returns the color
+  // The partition of unity where it should hold: covered pixels more than 4 px from a coverage
+  // or depth edge (the boundary band of compare and the studies), and the share whose weight is
+  // within 0.05 of 1. The distance is measured over the frame, the pixels counted in the window.
+  std::vector<float> edge_distance = depth_boundary_distance(g.depth, frame.width(), frame.height());
+  std::vector<float> visible = std::move(g.depth);
+  if (win != frame) {
+    const PixelWindow in_frame = relative_to(win, frame);
+    crop_planes(out, in_frame, frame.width());
+    edge_distance = cropped(edge_distance, in_frame, frame.width());
+    visible = cropped(visible, in_frame, frame.width());
+  }
+  if (shaded) shade_splats(scene, camera, win, background, so.threads, out);  // `none` returns the color
   const double shade_seconds = shade_clock.seconds();
 
   uint64_t made = 0;
@@ -213,13 +229,9 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   uint64_t weighted = 0;
   for (size_t i = 0; i < out.weight.size(); ++i)
     if (out.landed[i]) weight_sum += out.weight[i], ++weighted;
-  // The partition of unity where it should hold: covered pixels more than 4 px from a coverage
-  // or depth edge (the boundary band of compare and the studies), and the share whose weight is
-  // within 0.05 of 1.
-  const std::vector<float> edge_distance = depth_boundary_distance(g.depth, w, h);
   uint64_t interior = 0, interior_near_one = 0;
   for (size_t i = 0; i < edge_distance.size(); ++i)
-    if (std::isfinite(g.depth[i]) && edge_distance[i] > kInteriorBand) {
+    if (std::isfinite(visible[i]) && edge_distance[i] > kInteriorBand) {
       ++interior;
       interior_near_one += std::abs(out.weight[i] - 1.0f) <= 0.05f;
     }
@@ -235,10 +247,10 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
                {"lod_footprint", sampling.lod_footprint},
                {"splats_clipped", sr.clipped},
                {"splats_cut_to_face", sr.cut_to_face},
-               {"size", {w, h}},
+               {"size", {win.width(), win.height()}},
                {"threads", so.threads},
-               {"pixels", static_cast<uint64_t>(w) * h},
-               {"pixels_covered", prepared.raster_stats.pixels},
+               {"pixels", static_cast<uint64_t>(win.width()) * win.height()},
+               {"pixels_covered", covered},
                {"pixels_with_weight", weighted},
                {"mean_weight", weighted ? weight_sum / weighted : 0.0},
                {"interior_weight",

@@ -13,6 +13,7 @@ namespace splat {
 using namespace splatting;
 
 SplatResult Splatter::Impl::finish(const Rgba& background) {
+  const int width = frame.width(), height = frame.height();  // the planes' (the frame's)
   std::vector<uint64_t> guarded(height, 0);
   assign_touched(r.guarded_mask, static_cast<size_t>(width) * height, uint8_t{0}, o.threads);
   in_arena(o.threads, [&] {

@@ -28,7 +28,8 @@ inline void add_tested(const Sums& sums, int x, int y, float w, float d, const S
 }
 
 // Row r of a splat's rows: its span [xa, xb) of row y, its weights and depths (from element k
-// on; k moves past them), and the sums' arrays of that row.
+// on; k moves past them), and the sums' arrays of that row, from its first pixel held (column
+// Sums::x0: a pixel x of the image is element x - x0 of them).
 struct SumRow {
   int xa, xb, y;
   const float *weight, *depth;
@@ -39,7 +40,7 @@ struct SumRow {
 };
 inline SumRow sum_row(const Sums& sums, const SplatRows& rows, int r, int& k) {
   const int y = rows.y0 + r, xa = rows.xa[r], xb = rows.xb[r];
-  const size_t i = sums.index(0, y);
+  const size_t i = sums.index(sums.x0, y);
   const SumRow q{xa,
                  xb,
                  y,
@@ -115,13 +116,13 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
   const __m128 r = _mm_set1_ps(s.r), g = _mm_set1_ps(s.g), b = _mm_set1_ps(s.b), a = _mm_set1_ps(s.a);
   const __m128 nx = _mm_set1_ps(s.nx), ny = _mm_set1_ps(s.ny), nz = _mm_set1_ps(s.nz);
   const __m128i iota = _mm_setr_epi32(0, 1, 2, 3);
-  const int whole = sums.width / kSumBlock * kSumBlock;
+  const int ox = sums.x0, whole = ox + sums.width / kSumBlock * kSumBlock;  // image columns
   for (int row = 0, k = 0; row < rows.rows; ++row) {
     const SumRow q = sum_row(sums, rows, row, k);
     const int xa = q.xa, xb = q.xb, y = q.y;
     const float *weight = q.weight, *depth = q.depth;
     int x = xa;
-    // SSE2 cannot move lanes by a variable count: up to a multiple of 4 one at a time.
+    // SSE2 cannot move lanes by a variable count: up to a multiple of 4 one at a time (ox is one).
     for (; x < xb && x % 4 != 0; ++x) add_tested(sums, x, y, weight[x - xa] * scale, depth[x - xa], s);
     for (; x < std::min(xb, whole); x += 4) {
       const int e = x - xa;
@@ -129,7 +130,7 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
       const __m128 w0 = _mm_mul_ps(_mm_loadu_ps(weight + e), vscale), d = _mm_loadu_ps(depth + e);
       __m128 keep = _mm_and_ps(on_span, _mm_cmpneq_ps(w0, zero));  // NaN is kept, as w == 0 keeps it
       if (s.depth_test) {
-        const __m128 v = _mm_loadu_ps(q.visible + x);
+        const __m128 v = _mm_loadu_ps(q.visible + (x - ox));
         const __m128 finite = _mm_cmplt_ps(_mm_and_ps(v, abs_mask), inf);
         const __m128 off = _mm_cmpgt_ps(_mm_and_ps(_mm_sub_ps(d, v), abs_mask), _mm_mul_ps(tol, v));
         const __m128 fails = _mm_or_ps(_mm_and_ps(finite, off), _mm_andnot_ps(finite, coverage));
@@ -138,23 +139,23 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
       const int kept = _mm_movemask_ps(keep);
       if (kept == 0) continue;
       const __m128 w = _mm_and_ps(w0, keep);
-      add4(q.w + x, w);
-      mark_landed(q.landed + x, kLanded4.v[kept]);
-      if (q.wd) add4(q.wd + x, _mm_and_ps(_mm_mul_ps(w, d), keep));
+      add4(q.w + (x - ox), w);
+      mark_landed(q.landed + (x - ox), kLanded4.v[kept]);
+      if (q.wd) add4(q.wd + (x - ox), _mm_and_ps(_mm_mul_ps(w, d), keep));
       // The product before the mask: a kept pixel of weight w and color inf adds inf, a missed one 0.
-      float* c = q.colors + blocked_offset(x, 0, 4, sums.width);
+      float* c = q.colors + blocked_offset(x - ox, 0, 4, sums.width);
       add4(c, _mm_and_ps(_mm_mul_ps(w, r), keep));
       add4(c + kSumBlock, _mm_and_ps(_mm_mul_ps(w, g), keep));
       add4(c + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, b), keep));
       add4(c + 3 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, a), keep));
       if (q.normals) {
-        float* n = q.normals + blocked_offset(x, 0, 3, sums.width);
+        float* n = q.normals + blocked_offset(x - ox, 0, 3, sums.width);
         add4(n, _mm_and_ps(_mm_mul_ps(w, nx), keep));
         add4(n + kSumBlock, _mm_and_ps(_mm_mul_ps(w, ny), keep));
         add4(n + 2 * kSumBlock, _mm_and_ps(_mm_mul_ps(w, nz), keep));
       }
       if (q.count) {
-        __m128i* count = reinterpret_cast<__m128i*>(q.count + x);
+        __m128i* count = reinterpret_cast<__m128i*>(q.count + (x - ox));
         _mm_storeu_si128(count, _mm_sub_epi32(_mm_loadu_si128(count), _mm_castps_si128(keep)));
       }
     }
@@ -188,7 +189,7 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
                a = _mm256_set1_ps(s.a);
   const __m256 nx = _mm256_set1_ps(s.nx), ny = _mm256_set1_ps(s.ny), nz = _mm256_set1_ps(s.nz);
   const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), none = _mm256_set1_epi32(-1);
-  const int whole = sums.width / kSumBlock * kSumBlock;
+  const int ox = sums.x0, whole = ox + sums.width / kSumBlock * kSumBlock;  // image columns
   for (int row = 0, k = 0; row < rows.rows; ++row) {
     const SumRow q = sum_row(sums, rows, row, k);
     const int xa = q.xa, xb = q.xb, y = q.y;
@@ -208,7 +209,7 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
           _mm256_and_si256(_mm256_cmpgt_epi32(e, none), _mm256_cmpgt_epi32(_mm256_set1_epi32(xb - xa), e)));
       __m256 keep = _mm256_and_ps(on_span, _mm256_cmp_ps(w0, zero, _CMP_NEQ_UQ));  // NaN is kept
       if (s.depth_test) {
-        const __m256 v = _mm256_loadu_ps(q.visible + x);
+        const __m256 v = _mm256_loadu_ps(q.visible + (x - ox));
         const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(v, abs_mask), inf, _CMP_LT_OQ);
         const __m256 off =
             _mm256_cmp_ps(_mm256_and_ps(_mm256_sub_ps(d, v), abs_mask), _mm256_mul_ps(tol, v), _CMP_GT_OQ);
@@ -218,22 +219,22 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
       const int kept = _mm256_movemask_ps(keep);
       if (kept == 0) continue;
       const __m256 w = _mm256_and_ps(w0, keep);
-      add8(q.w + x, w);
-      mark_landed(q.landed + x, kLanded8.v[kept]);
-      if (q.wd) add8(q.wd + x, _mm256_and_ps(_mm256_mul_ps(w, d), keep));
-      float* c = q.colors + 4 * x;  // the block's channels, 8 floats each
+      add8(q.w + (x - ox), w);
+      mark_landed(q.landed + (x - ox), kLanded8.v[kept]);
+      if (q.wd) add8(q.wd + (x - ox), _mm256_and_ps(_mm256_mul_ps(w, d), keep));
+      float* c = q.colors + 4 * (x - ox);  // the block's channels, 8 floats each
       add8(c, _mm256_and_ps(_mm256_mul_ps(w, r), keep));
       add8(c + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, g), keep));
       add8(c + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, b), keep));
       add8(c + 3 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, a), keep));
       if (q.normals) {
-        float* n = q.normals + 3 * x;
+        float* n = q.normals + 3 * (x - ox);
         add8(n, _mm256_and_ps(_mm256_mul_ps(w, nx), keep));
         add8(n + kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, ny), keep));
         add8(n + 2 * kSumBlock, _mm256_and_ps(_mm256_mul_ps(w, nz), keep));
       }
       if (q.count) {
-        __m256i* count = reinterpret_cast<__m256i*>(q.count + x);
+        __m256i* count = reinterpret_cast<__m256i*>(q.count + (x - ox));
         _mm256_storeu_si256(count, _mm256_sub_epi32(_mm256_loadu_si256(count), _mm256_castps_si256(keep)));
       }
     }

@@ -42,11 +42,18 @@ struct Sums {
   float* wd;
   float* z;  ///< fuzzy: the depth of the surface kept; else null
   const float* visible;
-  int width;
+  /// The pixels held: `width` columns from image column x0, rows from y0 (the whole image, or a
+  /// window's tiles: x0 a multiple of a tile, so a block of 8 is one in the image's grid too).
+  /// Every pixel (x, y) below is in the image's coordinates.
+  int x0, y0, width;
 
-  size_t index(int x, int y) const { return static_cast<size_t>(y) * width + x; }
-  float* color(int c, int x, int y) const { return wc + index(0, y) * 4 + blocked_offset(x, c, 4, width); }
-  float* normal(int c, int x, int y) const { return wn + index(0, y) * 3 + blocked_offset(x, c, 3, width); }
+  size_t index(int x, int y) const { return static_cast<size_t>(y - y0) * width + (x - x0); }
+  float* color(int c, int x, int y) const {
+    return wc + index(x0, y) * 4 + blocked_offset(x - x0, c, 4, width);
+  }
+  float* normal(int c, int x, int y) const {
+    return wn + index(x0, y) * 3 + blocked_offset(x - x0, c, 3, width);
+  }
 };
 
 /// What one splat adds: its color and normal, and the depth test against the mesh's depth pass

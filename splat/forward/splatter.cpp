@@ -1,5 +1,6 @@
 #include "splat/forward/splatter.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/base/error.hpp"
@@ -35,6 +36,13 @@ bool face_reaches_window(const FaceMap& m, double face_reach, const PixelWindow&
   if (w.empty() || !m.has_image) return true;
   const splatting::Box b = splatting::near_face_box(m, face_reach);
   return b.x0 < w.x1 && b.x1 > w.x0 && b.y0 < w.y1 && b.y1 > w.y0;
+}
+
+PixelWindow splat_frame(const PixelWindow& w, int width, int height) {
+  if (w.empty()) return {0, 0, width, height};
+  constexpr int k = splatting::kTile;
+  return {w.x0 / k * k, w.y0 / k * k, std::min(width, (w.x1 + k - 1) / k * k),
+          std::min(height, (w.y1 + k - 1) / k * k)};
 }
 
 Splatter::~Splatter() = default;

@@ -87,11 +87,16 @@ struct SplatOptions {
   /// pixel (12, 4 and 4) and its adds at every pixel a splat reaches, so a render keeps only
   /// those it is asked for. Without them the result's normal, depth and count are empty.
   bool sum_normal = true, sum_depth = true, count = true;
-  /// Not empty: only the screen tiles meeting this window are splatted, each whole and as in a
-  /// render of the whole image, so the window's pixels are that render's; the sums elsewhere
-  /// are left partial (a windowed render crops them away).
+  /// Not empty: only the screen tiles meeting this window are splatted (splat_frame), each whole
+  /// and as in a render of the whole image, so the window's pixels are that render's. The sums,
+  /// the result's planes and the visible depth hold that frame's pixels alone; past the window
+  /// they are partial (a windowed render crops them away).
   PixelWindow window;
 };
+
+/// The pixels a splatter of a width x height image holds for `window`: the 64-pixel screen tiles
+/// of the image that meet it (the whole image if it is empty).
+PixelWindow splat_frame(const PixelWindow& window, int width, int height);
 
 struct SplatResult {
   Image color;                  ///< per the normalization policy; alpha = coverage
@@ -111,8 +116,8 @@ struct SplatResult {
 /// streams its samples through in waves, so it never holds all of them. Each wave is prepared,
 /// binned into screen tiles and accumulated tile-parallel into one set of per-pixel sums, so the
 /// result is the same, bit for bit, for any partition into waves and any thread count.
-/// `maps` and `visible_depth` (the mesh's depth pass, +inf where nothing is seen; used by
-/// mesh-depth and coverage) are read, not copied: maps may grow entries between calls.
+/// `maps` and `visible_depth` (the mesh's depth pass over splat_frame(options.window), +inf where
+/// nothing is seen; used by mesh-depth and coverage) are read, not copied: maps may grow entries between calls.
 class Splatter {
  public:
   Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps,

@@ -36,23 +36,19 @@ struct Splatter::Impl {
         width(width),
         height(height),
         o(o),
-        tiles(make_tiles(width, height, splatting::kTile)),
-        tiles_x((width + splatting::kTile - 1) / splatting::kTile),
-        tiles_y((height + splatting::kTile - 1) / splatting::kTile),
+        frame(splat_frame(o.window, width, height)),
+        tiles(frame_tiles(frame)),
+        tiles_x((frame.width() + splatting::kTile - 1) / splatting::kTile),
+        tiles_y((frame.height() + splatting::kTile - 1) / splatting::kTile),
         counts(tiles.size()),
-        in_window(tiles.size(), 1),
-        view{0, 0, width, height} {
-    if (!o.window.empty()) {
-      for (size_t t = 0; t < tiles.size(); ++t)
-        in_window[t] = tiles[t].x0 < o.window.x1 && tiles[t].x1 > o.window.x0 && tiles[t].y0 < o.window.y1 &&
-                       tiles[t].y1 > o.window.y0;
-      view = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
-    }
+        view{frame.x0, frame.y0, frame.x1, frame.y1} {
+    if (!o.window.empty()) view = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
     // The sums start at zero; their 40 B a pixel are faulted in on every thread first.
-    const size_t n = static_cast<size_t>(width) * height;
-    r.color = Image(width, height, Image::Uninitialized{});
+    const int fw = frame.width(), fh = frame.height();
+    const size_t n = static_cast<size_t>(fw) * fh;
+    r.color = Image(fw, fh, Image::Uninitialized{});
     in_arena(o.threads, [&] {
-      tbb::parallel_for(0, height, [&](int y) { std::fill_n(r.color.row(y), width, Rgba{}); });
+      tbb::parallel_for(0, fh, [&](int y) { std::fill_n(r.color.row(y), fw, Rgba{}); });
     });
     assign_touched(r.weight, n, 0.0f, o.threads);
     assign_touched(r.landed, n, uint8_t{0}, o.threads);
@@ -61,6 +57,15 @@ struct Splatter::Impl {
     if (o.sum_depth) assign_touched(r.depth, n, 0.0f, o.threads);
     if (o.visibility == Visibility::fuzzy)
       assign_touched(z, n, std::numeric_limits<float>::infinity(), o.threads);
+  }
+
+  // The frame's screen tiles, in the image's coordinates, row by row.
+  static std::vector<Tile> frame_tiles(const PixelWindow& f) {
+    std::vector<Tile> t;
+    for (int y = f.y0; y < f.y1; y += splatting::kTile)
+      for (int x = f.x0; x < f.x1; x += splatting::kTile)
+        t.push_back({x, y, std::min(x + splatting::kTile, f.x1), std::min(y + splatting::kTile, f.y1)});
+    return t;
   }
 
   // The color image's and the normals' bytes hold the blocked sums until finish().
@@ -73,18 +78,20 @@ struct Splatter::Impl {
             o.sum_depth ? r.depth.data() : nullptr,
             z.empty() ? nullptr : z.data(),
             visible_depth.data(),
-            width};
+            frame.x0,
+            frame.y0,
+            frame.width()};
   }
 
   // Calls f(t) for every tile the pixel box meets; false if it meets none (out of view).
   template <class F>
   bool for_each_tile(const splatting::Box& b, F&& f) const {
-    const int x0 = std::max(b.x0, 0), x1 = std::min(b.x1, width), y0 = std::max(b.y0, 0),
-              y1 = std::min(b.y1, height);
+    const int x0 = std::max(b.x0, frame.x0), x1 = std::min(b.x1, frame.x1), y0 = std::max(b.y0, frame.y0),
+              y1 = std::min(b.y1, frame.y1);
     if (x1 <= x0 || y1 <= y0) return false;
-    for (int ty = y0 / splatting::kTile; ty <= (y1 - 1) / splatting::kTile && ty < tiles_y; ++ty)
-      for (int tx = x0 / splatting::kTile; tx <= (x1 - 1) / splatting::kTile && tx < tiles_x; ++tx)
-        f(ty * tiles_x + tx);
+    constexpr int k = splatting::kTile;
+    for (int ty = (y0 - frame.y0) / k; ty <= (y1 - 1 - frame.y0) / k; ++ty)
+      for (int tx = (x0 - frame.x0) / k; tx <= (x1 - 1 - frame.x0) / k; ++tx) f(ty * tiles_x + tx);
     return true;
   }
 
@@ -101,7 +108,7 @@ struct Splatter::Impl {
     b.start.assign(tiles.size() + 1, 0);
     for (const auto& p : rough) {
       r.clipped += p.clip, r.cut_to_face += p.cut;
-      if (!for_each_tile(p.box, [&](int t) { b.start[t + 1] += in_window[t]; })) ++r.out_of_view;
+      if (!for_each_tile(p.box, [&](int t) { ++b.start[t + 1]; })) ++r.out_of_view;
     }
     b.active.clear();
     for (size_t t = 0; t < tiles.size(); ++t) {
@@ -111,9 +118,7 @@ struct Splatter::Impl {
     b.index.resize(b.start.back());
     b.fill.assign(b.start.begin(), b.start.end() - 1);
     for (uint32_t i = 0; i < rough.size(); ++i)
-      for_each_tile(rough[i].box, [&](int t) {
-        if (in_window[t]) b.index[b.fill[t]++] = i;
-      });
+      for_each_tile(rough[i].box, [&](int t) { b.index[b.fill[t]++] = i; });
     // The busiest tiles first, so the batch does not end on one thread with a long tile while
     // the other waits (the order of the tiles changes no sum: each takes its splats in order).
     std::stable_sort(b.active.begin(), b.active.end(), [&](uint32_t s, uint32_t t) {
@@ -127,13 +132,13 @@ struct Splatter::Impl {
   const std::vector<float>& visible_depth;
   const int width, height;
   const SplatOptions o;
+  const PixelWindow frame;  ///< the pixels the sums hold: splat_frame(o.window)
   const std::vector<Tile> tiles;
   const int tiles_x, tiles_y;
   SplatResult r;
   std::vector<float> z;
   std::vector<splatting::TileCounts> counts;
-  std::vector<uint8_t> in_window;  ///< per tile: 1 where it meets SplatOptions::window (all, without one)
-  splatting::Box view;             ///< the pixels rendered: the window, or the image
+  splatting::Box view;  ///< the pixels rendered: the window, or the image
 };
 
 }  // namespace splat

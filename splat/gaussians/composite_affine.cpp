@@ -263,8 +263,8 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, A
   for (size_t i = 0; i < gaussians.size(); ++i)
     for (uint32_t k = first[i]; k < first[i + 1]; ++k) tile_of[fill[tiles[k]]++] = static_cast<uint32_t>(i);
   AffineComposite out;
-  out.color = Image(width, height);
-  out.depth.assign(static_cast<size_t>(width) * height, std::numeric_limits<float>::infinity());
+  out.color = Image(win.width(), win.height());
+  out.depth.assign(static_cast<size_t>(win.width()) * win.height(), std::numeric_limits<float>::infinity());
   out.tile_lists = tile_of.size();
   std::vector<uint64_t> pairs(start.size() - 1, 0);
   Progress progress("render", static_cast<size_t>(tx_hi - tx_lo + 1) * (ty_hi - ty_lo + 1), quiet);
@@ -279,9 +279,9 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, A
         for (int x = std::max(tx * kTile, win.x0); x < std::min((tx + 1) * kTile, win.x1); ++x) {
           const int i = (y - ty * kTile) * kTile + (x - tx * kTile);
           const float t_left = s.t[i];
-          out.color.at(x, y) = {s.r[i] + t_left * background[0], s.g[i] + t_left * background[1],
-                                s.b[i] + t_left * background[2], 1 - t_left};
-          out.depth[static_cast<size_t>(y) * width + x] = s.depth[i];
+          out.color.at(x - win.x0, y - win.y0) = {s.r[i] + t_left * background[0], s.g[i] + t_left * background[1],
+                                                  s.b[i] + t_left * background[2], 1 - t_left};
+          out.depth[static_cast<size_t>(y - win.y0) * win.width() + (x - win.x0)] = s.depth[i];
         }
       progress.tick();
     });

@@ -190,8 +190,8 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
       },
       [](size_t k) { return static_cast<uint32_t>(k); });
   RayComposite out;
-  out.color = Image(width, height);
-  out.depth.assign(static_cast<size_t>(width) * height, std::numeric_limits<float>::infinity());
+  out.color = Image(win.width(), win.height());
+  out.depth.assign(static_cast<size_t>(win.width()) * win.height(), std::numeric_limits<float>::infinity());
   for (const auto& l : lists) out.tile_lists += l.size();
   std::vector<uint64_t> pairs(lists.size(), 0);
   Progress progress("render", lists.size(), quiet);
@@ -226,11 +226,11 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
         for (int x = std::max(x0, win.x0); x < std::min(x0 + kTile, win.x1); ++x) {
           const int i = (y - y0) * kTile + (x - x0);
           const double left = s->t[i];
-          out.color.at(x, y) = {static_cast<float>(s->r[i] + left * background[0]),
+          out.color.at(x - win.x0, y - win.y0) = {static_cast<float>(s->r[i] + left * background[0]),
                                 static_cast<float>(s->g[i] + left * background[1]),
                                 static_cast<float>(s->b[i] + left * background[2]),
                                 static_cast<float>(1 - left)};
-          out.depth[static_cast<size_t>(y) * width + x] = s->depth[i];
+          out.depth[static_cast<size_t>(y - win.y0) * win.width() + (x - win.x0)] = s->depth[i];
         }
       progress.tick();
     });

@@ -48,7 +48,8 @@ struct RayComposite {
 };
 
 /// The image of `gaussians` under the filter of variance v (a box pixel's 1/12) over the pixels
-/// of `window` (the whole image if empty) on `background`, tile-parallel: the same bytes for any
+/// of `window` (the whole image if empty) on `background`, an image of the window's size,
+/// tile-parallel: the same bytes for any
 /// thread count. Unless `quiet`, a progress line on a terminal.
 RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Camera& camera, double variance,
                             const PixelWindow& window, const float background[3], int threads, bool quiet);

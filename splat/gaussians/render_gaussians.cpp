@@ -352,11 +352,11 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
         x0 = g.x0, y0 = g.y0, x1 = g.x1, y1 = g.y1;
       },
       [&](size_t k) { return p.order[k]; });
-  SceneRender r;
-  r.color = Image(w, h);
-  r.depth.assign(static_cast<size_t>(w) * h, std::numeric_limits<float>::infinity());
-  r.normal.assign(static_cast<size_t>(w) * h, Vec3f::Zero());
   const PixelWindow win = p.camera.window_or_whole(window);
+  SceneRender r;  // the window's pixels alone
+  r.color = Image(win.width(), win.height());
+  r.depth.assign(static_cast<size_t>(win.width()) * win.height(), std::numeric_limits<float>::infinity());
+  r.normal.assign(r.depth.size(), Vec3f::Zero());
   const Vec3 bg = p.background;
   std::vector<uint64_t> pairs(lists.size(), 0);
   Progress progress("render", lists.size(), quiet);
@@ -377,9 +377,9 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
               depth = std::min(depth, c.depth);
             }
           const double k = 1.0 / (n * n);
-          r.color.at(x, y) = {static_cast<float>(color.x() * k), static_cast<float>(color.y() * k),
-                              static_cast<float>(color.z() * k), static_cast<float>(alpha * k)};
-          r.depth[static_cast<size_t>(y) * w + x] = depth;
+          r.color.at(x - win.x0, y - win.y0) = {static_cast<float>(color.x() * k), static_cast<float>(color.y() * k),
+                                                static_cast<float>(color.z() * k), static_cast<float>(alpha * k)};
+          r.depth[static_cast<size_t>(y - win.y0) * win.width() + (x - win.x0)] = depth;
         }
       progress.tick();
     });

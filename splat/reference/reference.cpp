@@ -42,17 +42,17 @@ namespace {
 std::vector<float> undersampled_pixels(const PreparedScene& prepared,
                                        const std::vector<std::pair<int, int>>& sizes, int n) {
   const GBuffer& center = prepared.gbuffer;
-  const int w = prepared.camera.width(), h = prepared.camera.height();
-  std::vector<float> undersampled(static_cast<size_t>(w) * h, 0.0f);
+  const PixelWindow& f = center.frame;
+  std::vector<float> undersampled(static_cast<size_t>(f.width()) * f.height(), 0.0f);
   const std::vector<Homography> maps = face_homographies(center, prepared.meshes, sizes);
   for (size_t obj = 0; obj < prepared.objects.size(); ++obj) {
     const MeshScreenMap map(center, maps, static_cast<int>(obj));
-    std::vector<TexelQuery> q(w);
-    for (int y = 0; y < h; ++y) {
-      map.map_span(y, 0, w, q.data());
-      for (int x = 0; x < w; ++x)
+    std::vector<TexelQuery> q(f.width());
+    for (int y = f.y0; y < f.y1; ++y) {
+      map.map_span(y, f.x0, f.x1, q.data());
+      for (int x = 0; x < f.width(); ++x)
         if (q[x].valid && std::max(q[x].jacobian.col(0).norm(), q[x].jacobian.col(1).norm()) > n)
-          undersampled[static_cast<size_t>(y) * w + x] = 1.0f;
+          undersampled[center.index(f.x0 + x, y)] = 1.0f;
     }
   }
   return undersampled;
@@ -64,16 +64,17 @@ std::vector<float> undersampled_pixels(const PreparedScene& prepared,
 void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuffer& g, const SurfelRaster& s,
                    const Camera& camera, const std::vector<Homography>& maps,
                    const SupersampleFilter& sampler, const Rgba& background, int threads, Image& samples) {
-  const int w = samples.width(), h = samples.height();
+  const PixelWindow& frame = g.frame;  // the samples' pixels, in the image's coordinates
   const Mat3 k_inv = camera.k().inverse();
   Mat3 to_world;  // camera -> world rotation, from the camera's own map
   for (int c = 0; c < 3; ++c) to_world.col(c) = camera.to_camera(scene.camera.eye + Vec3::Unit(c));
   to_world.transposeInPlace();
   in_arena(threads, [&] {
-    tbb::parallel_for(0, h, [&](int y) {
-      for (int x = 0; x < w; ++x) {
+    tbb::parallel_for(frame.y0, frame.y1, [&](int y) {
+      for (int x = frame.x0; x < frame.x1; ++x) {
         const int32_t f = g.face_at(x, y);
-        const size_t i = static_cast<size_t>(y) * w + x;
+        const size_t i = g.index(x, y);
+        Rgba& sample = samples.data()[i];
         if (!s.depth.empty() && s.surfel[i] >= 0 && !(g.depth[i] <= s.depth[i])) {
           const PointCloud& cloud = prepared.objects[s.object[i]].cloud;
           const Vec3f& albedo = cloud.color[s.surfel[i]];
@@ -81,11 +82,11 @@ void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuf
           Rgba c = shade({albedo.x(), albedo.y(), albedo.z(), 1}, cloud.normal[s.surfel[i]], to_viewer,
                          scene.shading);
           c.a = 1.0f;
-          samples.at(x, y) = c;
+          sample = c;
           continue;
         }
         if (f < 0) {
-          samples.at(x, y) = background;
+          sample = background;
           continue;
         }
         const Vec2 p(x + 0.5, y + 0.5);  // in the shifted camera's pixels
@@ -93,7 +94,7 @@ void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuf
         const ScreenFace& sf = g.faces[f];
         const SceneObject& obj = prepared.objects[sf.object];
         if (!(m.w > 0) || !m.u.allFinite()) {
-          samples.at(x, y) = background;
+          sample = background;
           continue;
         }
         const SurfacePoint sp = surface_point(obj.mesh, sf.face, g.barycentrics(f, p), scene.camera.eye);
@@ -101,7 +102,7 @@ void shade_stratum(const Scene& scene, const PreparedScene& prepared, const GBuf
         if (obj.mesh.has_colors()) texel = vertex_colored(texel, sp.color);
         Rgba c = shade(texel, sp.normal, sp.to_viewer, scene.shading);
         c.a = 1.0f;
-        samples.at(x, y) = c;
+        sample = c;
       }
     });
   });
@@ -186,7 +187,6 @@ namespace {
 // centres, the box pixel, each sample composited through the same Gaussians without a filter.
 ReferenceRender gaussian_reference(const Scene& scene, const ReferenceOptions& o) {
   Stopwatch total;
-  const int w = scene.camera.width, h = scene.camera.height;
   SceneRender r = reference_gaussians(scene, o.spp, o.threads, o.window);
   ReferenceRender out;
   out.description =
@@ -195,20 +195,14 @@ ReferenceRender gaussian_reference(const Scene& scene, const ReferenceOptions& o
   out.depth = std::move(r.depth);
   out.covered.resize(out.depth.size());
   for (size_t i = 0; i < out.covered.size(); ++i) out.covered[i] = std::isfinite(out.depth[i]);
-  out.undersampled.assign(out.depth.size(), 0.0f);
-  if (!o.window.empty()) {
-    out.color = out.color.cropped(o.window);
-    out.covered = cropped(out.covered, o.window, w);
-    out.depth = cropped(out.depth, o.window, w);
-    out.undersampled = cropped(out.undersampled, o.window, w);
-  }
+  out.undersampled.assign(out.depth.size(), 0.0f);  // the window's, as reference_gaussians renders
   out.stats = {{"reference", out.description},           {"size", {out.color.width(), out.color.height()}},
                {"threads", resolve_threads(o.threads)},  {"spp", o.spp},
                {"gaussians", r.stats["gaussians"]},      {"undersampled_pixels", 0},
                {"seconds", {{"total", total.seconds()}}}};
   if (!o.window.empty()) {
     out.stats["window"] = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
-    out.stats["image_size"] = {w, h};
+    out.stats["image_size"] = {scene.camera.width, scene.camera.height};
   }
   return out;
 }
@@ -216,30 +210,28 @@ ReferenceRender gaussian_reference(const Scene& scene, const ReferenceOptions& o
 }  // namespace
 
 ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) {
-  if (scene.has_gaussians()) {
-    if (!o.window.empty()) require_window_inside(o.window, scene.camera.width, scene.camera.height, "window");
-    return gaussian_reference(scene, o);
-  }
-  Stopwatch total;
-  // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
-  // samples and G-buffer (24), the center pass and the outputs (about 40).
-  check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height * 144.0,
-                      scene.file + ":/camera",
-                      fmt::format("a {}x{} reference", scene.camera.width, scene.camera.height));
   if (!o.window.empty()) require_window_inside(o.window, scene.camera.width, scene.camera.height, "window");
+  if (scene.has_gaussians()) return gaussian_reference(scene, o);
+  Stopwatch total;
   const int n = o.spp, threads = resolve_threads(o.threads);
   const SupersampleFilter sampler(n, o.pixel, o.reconstruction, false);
   // A window's pixels gather the strata of their neighbours within the pixel filter's reach
   // (PixelFilterSums): those are rendered too, as in the whole image.
-  PixelWindow reached;
+  PixelWindow reached{0, 0, scene.camera.width, scene.camera.height};
   if (!o.window.empty()) {
     const int reach = static_cast<int>(std::ceil(sampler.pixel_radius() + 0.5));
     reached = {std::max(0, o.window.x0 - reach), std::max(0, o.window.y0 - reach),
                std::min(scene.camera.width, o.window.x1 + reach),
                std::min(scene.camera.height, o.window.y1 + reach)};
   }
+  // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
+  // samples and G-buffer (24), the center pass and the outputs (about 40), for the pixels rendered.
+  check_memory_budget(static_cast<double>(reached.width()) * reached.height() * 144.0, scene.file + ":/camera",
+                      fmt::format("a {}x{} reference", reached.width(), reached.height()));
   PreparedScene prepared(scene, "", "", o.threads, reached);
-  const int w = prepared.camera.width(), h = prepared.camera.height();
+  // Every plane below holds the frame's pixels (the window grown by the reach, or the image).
+  const PixelWindow& frame = prepared.frame;
+  const int w = frame.width(), h = frame.height();
   std::vector<std::pair<int, int>> sizes;
   for (const SceneObject& obj : prepared.objects)
     sizes.emplace_back(obj.texture.width(), obj.texture.height());
@@ -299,10 +291,11 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
 
   out.color = sums.resolve();
   if (!o.window.empty()) {
-    out.color = out.color.cropped(o.window);
-    out.undersampled = cropped(out.undersampled, o.window, w);
-    out.covered = cropped(out.covered, o.window, w);
-    out.depth = cropped(out.depth, o.window, w);
+    const PixelWindow in_frame = relative_to(o.window, frame);
+    out.color = out.color.cropped(in_frame);
+    out.undersampled = cropped(out.undersampled, in_frame, w);
+    out.covered = cropped(out.covered, in_frame, w);
+    out.depth = cropped(out.depth, in_frame, w);
     out.undersampled_pixels = 0;
     for (float u : out.undersampled) out.undersampled_pixels += u > 0;
   }
@@ -325,7 +318,7 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
         {"total", total.seconds()}}}};
   if (!o.window.empty()) {
     out.stats["window"] = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
-    out.stats["image_size"] = {w, h};
+    out.stats["image_size"] = {scene.camera.width, scene.camera.height};
   }
   return out;
 }

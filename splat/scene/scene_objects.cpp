@@ -196,15 +196,15 @@ namespace {
 
 // The scene's objects (shared_objects), once the frame's buffers are known to fit; the seconds
 // their making took (0 where they were kept from a render before).
-std::shared_ptr<const std::vector<SceneObject>> checked_objects(const Scene& scene, double& seconds) {
+std::shared_ptr<const std::vector<SceneObject>> checked_objects(const Scene& scene, const PixelWindow& frame,
+                                                                double& seconds) {
   // Per pixel, an upper bound: the G-buffer (8 bytes), the color (16) and one more image while
   // a later object renders (16), depth and normal AOVs (16), the output's conversion buffer
   // (4), forward mapping's weight, count and guard (9), with a wide margin for the AOVs a study
   // writes.
-  check_memory_budget(static_cast<double>(scene.camera.width) * scene.camera.height *
+  check_memory_budget(static_cast<double>(frame.width()) * frame.height() *
                           (104.0 + 16.0 * static_cast<double>(scene.objects.size())),
-                      scene.file + ":/camera",
-                      fmt::format("a {}x{} render", scene.camera.width, scene.camera.height));
+                      scene.file + ":/camera", fmt::format("a {}x{} render", frame.width(), frame.height()));
   Stopwatch setup;
   auto objects = shared_objects(scene);
   seconds = setup.seconds();
@@ -214,20 +214,20 @@ std::shared_ptr<const std::vector<SceneObject>> checked_objects(const Scene& sce
 }  // namespace
 
 PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
-                             const std::string& override_where, int threads, const PixelWindow& window)
+                             const std::string& override_where, int threads, const PixelWindow& frame_or_whole)
     : camera(scene.camera, scene.file + ":/camera"),
-      window(window),
+      frame(camera.window_or_whole(frame_or_whole)),
       filter_spec(filter_override.empty() ? scene.render.filter : filter_override),
       filter_where(filter_override.empty() ? scene.render.filter_where : override_where),
       filter(make_filter(filter_spec, filter_where)),
-      shared(checked_objects(scene, setup_seconds)),
+      shared(checked_objects(scene, frame, setup_seconds)),
       objects(*shared) {
   for (const SceneObject& o : objects) meshes.push_back(&o.mesh);
   Stopwatch raster;
-  gbuffer = rasterize(camera, meshes, raster_stats, threads, window);
+  gbuffer = rasterize(camera, meshes, raster_stats, threads, frame);
   // Point clouds' discs join the depth pass (visibility splatting, docs/points.md): the nearest
   // ray-disc hit where it is nearer than the meshes; the face stays -1 there.
-  const SurfelRaster surfels = rasterize_clouds(camera, object_clouds(objects), threads, window);
+  const SurfelRaster surfels = rasterize_clouds(camera, object_clouds(objects), threads, frame);
   for (size_t i = 0; i < surfels.depth.size(); ++i)
     gbuffer.depth[i] = std::min(gbuffer.depth[i], surfels.depth[i]);
   raster_seconds = raster.seconds();

@@ -35,14 +35,15 @@ std::vector<SceneObject> build_objects(const Scene& scene);
 
 /// What both mappings start from: the camera, the filter SPEC in force (the override if given,
 /// else the scene's render.filter), the objects, and the depth pass (the meshes' raster, with
-/// point clouds' nearest discs in its depths), with their times. With a `window`, the depth
-/// pass holds that window's pixels alone (rasterize, raster.hpp).
+/// point clouds' nearest discs in its depths), with their times. With a `frame` (a window of
+/// the image), the depth pass holds that frame's pixels alone (rasterize, raster.hpp), and the
+/// memory a render may take is counted for the frame's pixels.
 struct PreparedScene {
   PreparedScene(const Scene& scene, const std::string& filter_override, const std::string& override_where,
-                int threads = 0, const PixelWindow& window = {});
+                int threads = 0, const PixelWindow& frame = {});
 
   Camera camera;
-  PixelWindow window;  ///< empty: the whole image
+  PixelWindow frame;  ///< the pixels rendered: a window, or the whole image
   std::string filter_spec, filter_where;
   std::unique_ptr<Filter> filter;  ///< made first, so a bad SPEC fails before anything loads
   double setup_seconds = 0;        ///< making the objects (0 where a render before made them); before them

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/geometry/pixel_window.hpp"
 #include "core/image/image.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -27,7 +28,8 @@ struct SceneRenderOptions {
   bool quiet = false;
   RenderPlanes planes;
   /// Not empty: render_scene renders this window of the camera's image alone, its pixels the
-  /// same bytes as those of the whole render, and returns images of its size.
+  /// same bytes as those of the whole render, and returns images of its size. Its buffers are
+  /// the window's too (its pixels, and a renderer's margin), so a window costs its own pixels.
   PixelWindow window;
   /// Overrides a Gaussian scene's render.gaussian_filter when not empty: the Gaussian filters
   /// are a registry of their own (splat/gaussians/gaussian_filter.hpp), whose `ewa` is not the
@@ -45,5 +47,17 @@ struct SceneRender {
   std::vector<uint8_t> guarded;  ///< forward only: 1 where |sum w| was too small to divide
   nlohmann::json stats;
 };
+
+/// The render's planes, each `width` pixels wide, cut to `w` (in their coordinates): a renderer
+/// that held a margin around its window keeps the window's pixels.
+inline void crop_planes(SceneRender& r, const PixelWindow& w, int width) {
+  r.color = r.color.cropped(w);
+  r.depth = cropped(r.depth, w, width);
+  r.normal = cropped(r.normal, w, width);
+  r.weight = cropped(r.weight, w, width);
+  r.count = cropped(r.count, w, width);
+  r.landed = cropped(r.landed, w, width);
+  r.guarded = cropped(r.guarded, w, width);
+}
 
 }  // namespace splat

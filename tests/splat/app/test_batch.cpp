@@ -160,24 +160,29 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
     depth[i] = i % 6 == 1 ? 0.0f : (1 + u(rng)) * (i % 4 == 0 ? 1.5f : 1.001f);
     if (i % 10 == 7) depth[i] = std::numeric_limits<float>::infinity();  // at a zero weight
   }
+  // The sums of the whole image, and of a window's tiles (held from image pixel (128, 21)).
+  for (const auto& [x0, y0] : {std::pair{0, 0}, std::pair{128, 21}})
   for (bool planes : {true, false})
     for (bool coverage : {false, true})
       for (bool depth_test : {false, true}) {
         struct Buffers {
           bool planes;
+          int x0, y0;
           std::vector<float> wc, w, wd, wn;
           std::vector<uint32_t> count;
           std::vector<uint8_t> landed;
           Sums sums(const std::vector<float>& visible) {
             if (!planes)
-              return {wc.data(), w.data(), landed.data(),  nullptr, nullptr,
-                      nullptr,   nullptr,  visible.data(), width};
-            return {wc.data(), w.data(), landed.data(),  count.data(), wn.data(),
-                    wd.data(), nullptr,  visible.data(), width};
+              return {wc.data(), w.data(),      landed.data(), nullptr, nullptr, nullptr,
+                      nullptr,   visible.data(), x0,           y0,      width};
+            return {wc.data(), w.data(),      landed.data(), count.data(), wn.data(), wd.data(),
+                    nullptr,   visible.data(), x0,           y0,           width};
           }
         };
         auto make = [&] {
           return Buffers{planes,
+                         x0,
+                         y0,
                          std::vector<float>(4 * n, 0.0f),
                          std::vector<float>(n, 0.0f),
                          std::vector<float>(n, 0.0f),
@@ -188,7 +193,7 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
         const auto fast = test::fast_build(add_rows_builds);
         Buffers chosen = make(), portable = make(), scalar = make();
         for (int splat = 0; splat < 3000; ++splat) {
-          const int rows = 1 + splat % 4, y0 = pick(rng) % (height - rows + 1);
+          const int rows = 1 + splat % 4, first_row = pick(rng) % (height - rows + 1);
           int16_t xa[4], xb[4];
           int k = 0;
           for (int r = 0; r < rows; ++r) {
@@ -199,7 +204,9 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
           }
           const int m =
               pick(rng) % (static_cast<int>(weight.size()) - 8 - k + 1);  // where the weights come from
-          const SplatRows part{y0, rows, xa, xb, weight.data() + m, depth.data() + m};
+          for (int r = 0; r < rows; ++r)  // in the image's columns
+            xa[r] = static_cast<int16_t>(xa[r] + x0), xb[r] = static_cast<int16_t>(xb[r] + x0);
+          const SplatRows part{first_row + y0, rows, xa, xb, weight.data() + m, depth.data() + m};
           const float inf = std::numeric_limits<float>::infinity();
           const SplatAdd add{
               u(rng),   u(rng), splat % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
@@ -208,7 +215,8 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
           add_rows_builds.portable()(portable.sums(visible), part, 1.25f, add);
           add_rows_scalar(scalar.sums(visible), part, 1.25f, add);
         }
-        INFO("planes " << planes << " coverage " << coverage << " depth test " << depth_test);
+        INFO("origin " << x0 << "," << y0 << " planes " << planes << " coverage " << coverage << " depth test "
+                       << depth_test);
         auto mismatches = [](const Buffers& a, const Buffers& b) {
           int count = 0;
           auto compare = [&](const std::vector<float>& x, const std::vector<float>& y) {

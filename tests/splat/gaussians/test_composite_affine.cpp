@@ -137,12 +137,14 @@ TEST_CASE("the affine compositor is its definition up to single precision, on an
     // A flipped test moves a pixel by at most one Gaussian's 1/255 (times the transmittance).
     CHECK(off <= kW * kH / 1000);
     CHECK(worst < 1.0 / 255 + 1e-4);
-    // A window's pixels are the whole image's, bytes for bytes.
+    // A window's pixels are the whole image's, bytes for bytes, in an image of the window's size.
     const AffineComposite w = composite_affine(gs, response, kW, kH, {37, 21, 101, 90}, bg, 2);
+    REQUIRE(w.color.width() == 64);
+    REQUIRE(w.color.height() == 69);
     int same = 0;
     for (int y = 21; y < 90; ++y)
       for (int x = 37; x < 101; ++x) {
-        const Rgba a = one.color.at(x, y), b = w.color.at(x, y);
+        const Rgba a = one.color.at(x, y), b = w.color.at(x - 37, y - 21);
         same += a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a;
       }
     CHECK(same == 64 * 69);
