@@ -5,6 +5,7 @@ splat_add_library(splat_core
   geometry/footprint.cpp geometry/homography.cpp geometry/pixel_window.cpp
   image/block_sum.cpp image/color.cpp image/image.cpp image/image_io.cpp image/text.cpp
   image/io/exr_file.cpp image/io/file_pixels.cpp image/io/jpeg_file.cpp image/io/oiio_module.cpp
+  image/io/tiled_exr_file.cpp
   image/io/png_file.cpp image/io/tiff_file.cpp
   texture/procedural.cpp texture/texture.cpp
   filters/filter.cpp filters/filter_entry.cpp filters/filter_registry.cpp filters/kernel1d.cpp

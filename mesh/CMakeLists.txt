@@ -1,5 +1,5 @@
 # mesh/: OpenMesh loading, shapes, UVs, camera, rasterizer. It depends on core only.
-splat_add_library(splat_mesh triangle_mesh.cpp triangulate.cpp materials.cpp gltf.cpp load.cpp shapes.cpp uv.cpp camera.cpp raster.cpp ply_file.cpp point_cloud.cpp point_cloud_text.cpp gaussian_cloud.cpp capture_cameras.cpp surfel_raster.cpp surfel_tree.cpp
+splat_add_library(splat_mesh triangle_mesh.cpp connectivity.cpp triangulate.cpp materials.cpp gltf.cpp load.cpp shapes.cpp uv.cpp camera.cpp raster.cpp ply_file.cpp point_cloud.cpp point_cloud_text.cpp gaussian_cloud.cpp capture_cameras.cpp surfel_raster.cpp surfel_tree.cpp
   io/assimp_child.cpp io/assimp_file.cpp io/assimp_module.cpp io/model_parts.cpp)
 target_link_libraries(splat_mesh PUBLIC splat_core OpenMeshCore PRIVATE TinyGLTF::TinyGLTF nanoflann::nanoflann)
 

@@ -18,8 +18,9 @@ Camera::Camera(const CameraSpec& spec, const std::string& where) : m_spec(spec) 
   if (!(spec.fov_y_deg > 0 && spec.fov_y_deg < 180))
     input_error(where, "camera fov_y_deg must be in (0, 180)");
   if (!(spec.near > 0)) input_error(where, "camera near must be positive");
-  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384)
-    input_error(where, "camera size {}x{} is outside 1x1 .. 16384x16384", spec.width, spec.height);
+  if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSide || spec.height > kMaxImageSide)
+    input_error(where, "camera size {}x{} is outside 1x1 .. {}x{}", spec.width, spec.height, kMaxImageSide,
+                kMaxImageSide);
   const Vec3 r = right.normalized(), u = back.cross(r);
   m_rotation.row(0) = r;
   m_rotation.row(1) = u;

@@ -12,6 +12,10 @@
 
 namespace splat {
 
+/// The largest side of a camera's image: a gigapixel frame (32768^2) renders by windows, each
+/// holding its own pixels. The splatter keeps a row's columns in 16 bits (SplatRows).
+constexpr int kMaxImageSide = 32768;
+
 struct CameraSpec {
   Vec3 eye{0, 0.4, 2.2}, target{0, 0.1, 0}, up{0, 1, 0};
   double fov_y_deg = 40;

@@ -130,6 +130,7 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
                   int threads, const PixelWindow& window) {
   const PixelWindow win = camera.window_or_whole(window);
   const int image_width = camera.width(), image_height = camera.height();
+  const bool windowed = win != PixelWindow{0, 0, image_width, image_height};
   GBuffer g;
   g.frame = win;
   g.width = win.width();
@@ -167,6 +168,20 @@ GBuffer rasterize(const Camera& camera, const std::vector<const TriangleMesh*>& 
         if (!(std::abs((m / scale).determinant()) > 1e-14)) {
           su.kind = Setup::edge_on;
           continue;
+        }
+        // A window's raster: a face wholly in front of the near plane whose screen box misses the
+        // window (by a pixel's margin) covers none of its pixels, and is not set up further.
+        if (windowed) {
+          double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+          bool in_front = true;
+          for (int c = 0; c < 3 && in_front; ++c) {
+            in_front = -poly.v[c].z() >= near;
+            const Vec3& h = m.col(c);
+            x_lo = std::min(x_lo, h.x() / h.z()), x_hi = std::max(x_hi, h.x() / h.z());
+            y_lo = std::min(y_lo, h.y() / h.z()), y_hi = std::max(y_hi, h.y() / h.z());
+          }
+          if (in_front && (x_hi < win.x0 - 1 || x_lo > win.x1 + 1 || y_hi < win.y0 - 1 || y_lo > win.y1 + 1))
+            continue;
         }
         poly = clip_near(poly, near);
         if (poly.n < 3) {

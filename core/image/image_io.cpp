@@ -260,6 +260,13 @@ ExrChannels read_exr_channels(const std::string& path) {
   return read_exr_planes(path);
 }
 
+ExrChannels read_exr_channels(const std::string& path, const PixelWindow& window) {
+  if (window.empty()) return read_exr_channels(path);
+  require_readable_file(path);
+  if (format_of_content(path) != FileFormat::exr) input_error(path, "is not an OpenEXR file");
+  return read_exr_window(path, window);
+}
+
 std::string read_metadata(const std::string& path, const std::string& name) {
   std::optional<std::string> value;
   switch (format_of_content(path)) {

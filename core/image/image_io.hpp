@@ -33,6 +33,8 @@ LoadedImage read_image(const std::string& path, ColorSpace colorspace);
 /// Every channel of an EXR file by its name, in the file's (alphabetical) order: what tests and
 /// the Python module compare renders with, channel by channel. An InputError names the file.
 ExrChannels read_exr_channels(const std::string& path);
+/// The pixels of `window` alone, read from the tiles that meet it (window empty: the whole file).
+ExrChannels read_exr_channels(const std::string& path, const PixelWindow& window);
 
 /// A file's string metadata attribute `name`, "" where it has none (or cannot be opened).
 std::string read_metadata(const std::string& path, const std::string& name);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <stdexcept>
 #include <string_view>
 #include <tuple>
 
@@ -18,7 +19,6 @@
 #include "core/geometry/footprint.hpp"
 #include "core/geometry/polygon.hpp"
 #include "splat/forward/face_sampler.hpp"
-#include "splat/forward/open_edges.hpp"
 
 namespace splat {
 
@@ -76,13 +76,16 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
   size_t base = 0;
   for (size_t oi = 0; oi < objects.size(); ++oi) {
     const SceneObject& o = objects[oi];
-    const bool closed = is_closed(o.mesh);
-    const bool inside_out = closed && inward_wound(o.mesh);
+    // The mesh's connectivity is made with the objects, once for every render of them.
+    const bool closed = o.connectivity.closed, inside_out = o.connectivity.inside_out;
     plan.closed.push_back(closed);
     plan.inside_out.push_back(inside_out);
-    const std::vector<uint8_t> open =
-        options.pyramid ? open_edges(o.mesh) : std::vector<uint8_t>(o.mesh.face_count(), 7);
-    plan.open.insert(plan.open.end(), open.begin(), open.end());
+    if (o.connectivity.open.size() != o.mesh.face_count())
+      throw std::logic_error("a mesh object without its connectivity (build_objects makes it)");
+    if (options.pyramid)
+      plan.open.insert(plan.open.end(), o.connectivity.open.begin(), o.connectivity.open.end());
+    else
+      plan.open.insert(plan.open.end(), o.mesh.face_count(), uint8_t{7});
     const int top = plan.object_levels[oi];
     in_arena(threads, [&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, o.mesh.face_count(), 1024), [&](const auto& range) {

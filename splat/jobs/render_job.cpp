@@ -34,20 +34,20 @@ std::array<float, 16> row_vector_layout(const Eigen::Matrix4d& m) {
 // z = 1 / depth.
 void add_provenance(const RenderJob& job, WriteOptions& wo) {
   const Scene& scene = job.scene;
-  const SceneRender& r = job.render;
+  const nlohmann::json& stats = job.render.stats;
   nlohmann::json json = job.source.document.json;
   json["render"]["mapping"] = to_string(scene.render.mapping);
   // The filter that acted: the texture filter, or a Gaussian scene's screen-space filter.
-  json["render"][scene.has_gaussians() ? "gaussian_filter" : "filter"] = r.stats["filter"];
+  json["render"][scene.has_gaussians() ? "gaussian_filter" : "filter"] = stats["filter"];
   wo.metadata = {{"Software", fmt::format("splat {}", version())},
                  {"splat:scene", job.source.absolute},
                  {"splat:scene_json", json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)},
                  {"splat:mapping", to_string(scene.render.mapping)},
-                 {"splat:filter", r.stats["filter"].get<std::string>()},
+                 {"splat:filter", stats["filter"].get<std::string>()},
                  {"splat:normalization", to_string(scene.render.normalization)},
                  {"splat:visibility", to_string(scene.render.visibility)}};
-  if (r.stats.contains("window")) {
-    const auto& w = r.stats["window"];
+  if (stats.contains("window")) {
+    const auto& w = stats["window"];
     wo.metadata.emplace_back("splat:window", fmt::format("{},{},{},{}", w[0].get<int>(), w[1].get<int>(),
                                                          w[2].get<int>(), w[3].get<int>()));
     wo.metadata.emplace_back("splat:image_size",
@@ -76,7 +76,7 @@ void check_render_output(const std::string& output, Caller caller) {
     usage_error(caller == Caller::command_line ? "-o" : "output", "no image format for '{}'", output);
 }
 
-RenderJob run_render(const RenderRequest& q) {
+RenderJob start_render(const RenderRequest& q, SceneRenderOptions& ro) {
   RenderJob job;
   job.source = read_scene(q.scene, q.caller);
   job.scene = job.source.document.scene;
@@ -99,7 +99,6 @@ RenderJob run_render(const RenderRequest& q) {
     usage_error(gaussian_option,
                 "is for Gaussian splat scenes; this scene's objects are meshes or clouds ({})",
                 filter_option);
-  SceneRenderOptions ro;
   ro.filter_spec = q.filter;
   ro.filter_where = filter_option;
   ro.gaussian_filter_spec = q.gaussian_filter;
@@ -108,24 +107,35 @@ RenderJob run_render(const RenderRequest& q) {
   ro.quiet = q.quiet;
   ro.planes = planes_for_aovs(job.aovs);
   if (!q.window.empty()) ro.window = parse_pixel_window(q.window, option_name(q.caller, "window"));
+  return job;
+}
+
+RenderJob run_render(const RenderRequest& q) {
+  SceneRenderOptions ro;
+  RenderJob job = start_render(q, ro);
   job.render = render_scene(job.scene, ro);
   return job;
+}
+
+WriteOptions render_write_options(const RenderJob& job, bool exr) {
+  WriteOptions wo;
+  add_provenance(job, wo);
+  wo.channels = exr ? 4 : 3;
+  if (job.scene.has_gaussians()) {
+    // 3DGS composites display values, as it trains them: stored as they are and labelled sRGB
+    // (no second encoding in a PNG; an EXR holds the same values, not linear light).
+    wo.colorspace = ColorSpace::display;
+    wo.metadata.emplace_back("splat:values", "display (3DGS composites display values; not linear light)");
+  }
+  return wo;
 }
 
 void write_render(RenderJob& job, const std::string& output, const std::string& stats_json) {
   SceneRender& r = job.render;
   if (!output.empty()) {
     Stopwatch writing;
-    WriteOptions wo;
-    add_provenance(job, wo);
     const bool exr = is_float_format(output);
-    wo.channels = exr ? 4 : 3;
-    if (job.scene.has_gaussians()) {
-      // 3DGS composites display values, as it trains them: stored as they are and labelled sRGB
-      // (no second encoding in a PNG; an EXR holds the same values, not linear light).
-      wo.colorspace = ColorSpace::display;
-      wo.metadata.emplace_back("splat:values", "display (3DGS composites display values; not linear light)");
-    }
+    WriteOptions wo = render_write_options(job, exr);
     if (exr) wo.extra = aov_channels(r, job.aovs);
     write_image(output, r.color, wo);
     if (!exr) {

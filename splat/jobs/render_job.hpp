@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/image/io/file_options.hpp"
 #include "splat/jobs/caller.hpp"
 #include "splat/jobs/scene_request.hpp"
 #include "splat/scene/scene_render.hpp"
@@ -39,6 +40,15 @@ struct RenderJob {
 void check_render_output(const std::string& output, Caller caller);
 
 RenderJob run_render(const RenderRequest& request);
+
+/// run_render's first half: the scene read, the request checked, the options it renders with
+/// set; job.render is left empty.
+RenderJob start_render(const RenderRequest& request, SceneRenderOptions& options);
+
+/// What a render's file carries (docs/cli.md, "What a render's file says"): its provenance from
+/// the job's scene and stats ("filter", and "window" where one was rendered), and the colour
+/// space; 4 channels for a float format (`exr`), else 3. The AOVs are the caller's.
+WriteOptions render_write_options(const RenderJob& job, bool exr);
 
 /// Writes the render to `output` with its provenance (docs/cli.md, "What a render's file says")
 /// and its AOVs, unless `output` is empty, and its stats to `stats_json` unless that is empty.

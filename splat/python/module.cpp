@@ -19,6 +19,7 @@
 #include "splat/jobs/compare_job.hpp"
 #include "splat/jobs/reference_job.hpp"
 #include "splat/jobs/render_job.hpp"
+#include "splat/jobs/tiled_render.hpp"
 #include "splat/jobs/warp_job.hpp"
 #include "splat/render/aov_images.hpp"
 #include "splat/version.hpp"
@@ -101,6 +102,22 @@ void add_color_and_alpha(py::dict& out, const Image& color) {
   out["alpha"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), 3)].attr("copy")());
 }
 
+// Where an EXR channel of a render lives in the dict render() returns: R, G, B are "color"'s
+// components 0-2, A is "alpha", Z "depth", N.X to N.Z "normal"'s components, any other AOV
+// channel its own key (component -1: a plane of its own).
+struct DictPlace {
+  std::string key;
+  int component = -1;
+};
+DictPlace dict_place(const std::string& channel) {
+  if (channel == "R" || channel == "G" || channel == "B")
+    return {"color", channel == "R" ? 0 : channel == "G" ? 1 : 2};
+  if (channel == "A") return {"alpha"};
+  if (channel == "Z") return {"depth"};
+  if (channel.size() == 3 && channel.rfind("N.", 0) == 0) return {"normal", channel[2] - 'X'};
+  return {channel};
+}
+
 std::string stats_text(const nlohmann::json& stats) {
   return stats.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -133,18 +150,57 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
   const std::vector<NamedChannel> channels = aov_channels(r, job.aovs);
   for (size_t k = 0; k < channels.size(); ++k) {
     const NamedChannel& c = channels[k];
-    if (c.name == "N.X") {
-      out["normal"] = make_array({h, w, 3}, [&](float* p) {
+    const DictPlace at = dict_place(c.name);
+    if (at.component == 0) {  // N.X, then N.Y and N.Z
+      out[py::str(at.key)] = make_array({h, w, 3}, [&](float* p) {
         for (size_t i = 0; i < c.values.size(); ++i)
           for (int d = 0; d < 3; ++d) *p++ = channels[k + d].values[i];
       });
       k += 2;
     } else {
-      out[py::str(c.name == "Z" ? "depth" : c.name)] = plane_array(c.values, w, h);
+      out[py::str(at.key)] = plane_array(c.values, w, h);
     }
   }
   out["stats"] = stats_text(r.stats);
   return out;
+}
+
+// A whole frame's tiled EXR, written window by window (splat.distributed.render_tiled's output).
+TiledRenderFile* open_tiled_render(const std::string& scene_text, bool is_text, const std::string& base,
+                                   const std::string& mapping, const std::string& filter,
+                                   const std::string& gaussian_filter, const std::vector<std::string>& sets,
+                                   const std::vector<std::string>& aovs, const std::string& output, int tile) {
+  py::gil_scoped_release release;
+  RenderRequest q;
+  q.scene = scene_request(scene_text, is_text, base, sets);
+  q.mapping = mapping, q.filter = filter, q.gaussian_filter = gaussian_filter, q.aovs = aovs;
+  q.caller = Caller::python;
+  return new TiledRenderFile(q, output, tile);
+}
+
+// A window's render (the dict render() returns) into the file at (x0, y0): each channel taken
+// from its place in the dict, copied to a plane (the dict's arrays interleave color and normal).
+void write_tiled_window(TiledRenderFile& file, int x0, int y0, const py::dict& part) {
+  const FloatArray color = part["color"].cast<FloatArray>();
+  const int h = static_cast<int>(color.shape(0)), w = static_cast<int>(color.shape(1));
+  const size_t n = static_cast<size_t>(w) * h;
+  std::vector<std::vector<float>> planes;
+  for (const std::string& name : file.channels()) {
+    const DictPlace at = dict_place(name);
+    if (!part.contains(at.key))
+      usage_error("render_tiled", "a tile's render has no \"{}\" for the file's channel {}", at.key, name);
+    const FloatArray a = part[py::str(at.key)].cast<FloatArray>();
+    const size_t stride = at.component < 0 ? 1 : 3;
+    if (a.shape(0) != h || a.shape(1) != w || static_cast<size_t>(a.size()) != n * stride)
+      usage_error("render_tiled", "a tile's \"{}\" is not {}x{}{}", at.key, w, h, stride == 3 ? "x3" : "");
+    std::vector<float>& plane = planes.emplace_back(n);
+    const float* p = a.data() + std::max(at.component, 0);
+    for (size_t i = 0; i < n; ++i) plane[i] = p[i * stride];
+  }
+  std::vector<const float*> pointers;
+  for (const auto& p : planes) pointers.push_back(p.data());
+  py::gil_scoped_release release;
+  file.write_tile(x0, y0, w, h, pointers);
 }
 
 FloatArray warp(const FloatArray& image, const std::vector<double>& homography,
@@ -296,11 +352,12 @@ std::string textures_json() {
 }
 
 // Every channel of an EXR file by its name, H x W float32 each.
-py::dict exr_channels(const std::string& path) {
+py::dict exr_channels(const std::string& path, const std::vector<int>& window) {
   ExrChannels file;
   {
     py::gil_scoped_release release;
-    file = splat::read_exr_channels(path);
+    const PixelWindow w = window.empty() ? PixelWindow{} : PixelWindow{window[0], window[1], window[2], window[3]};
+    file = splat::read_exr_channels(path, w);
   }
   py::dict out;
   for (const NamedChannel& c : file.channels)
@@ -385,4 +442,14 @@ PYBIND11_MODULE(_splat, m) {
   m.def("read_gaussians", &gaussian_arrays);
   m.def("run", &run);
   m.def("image_size", &image_size);
+  py::class_<TiledRenderFile>(m, "TiledRenderFile")
+      .def(py::init(&open_tiled_render))
+      .def_property_readonly("size", [](const TiledRenderFile& f) { return std::pair{f.width(), f.height()}; })
+      .def_property_readonly("channels", &TiledRenderFile::channels)
+      .def_property_readonly("tiles_left", &TiledRenderFile::tiles_left)
+      .def("write", &write_tiled_window)
+      .def("finish", [](TiledRenderFile& f) {
+        py::gil_scoped_release release;
+        f.finish();
+      });
 }

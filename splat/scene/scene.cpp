@@ -257,10 +257,10 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
     cam.target = c.vec3("target", cam.target);
     cam.up = c.vec3("up", cam.up);
     cam.fov_y_deg = c.number("fov_y_deg", cam.fov_y_deg);
-    cam.width = c.integer("width", cam.width, 1, 16384);
-    cam.height = c.integer("height", cam.height, 1, 16384);
+    cam.width = c.integer("width", cam.width, 1, kMaxImageSide);
+    cam.height = c.integer("height", cam.height, 1, kMaxImageSide);
     if (aspect > 0 && !c.has("width"))
-      cam.width = std::clamp(static_cast<int>(std::lround(cam.height * aspect)), 1, 16384);
+      cam.width = std::clamp(static_cast<int>(std::lround(cam.height * aspect)), 1, kMaxImageSide);
     cam.near = c.number("near", cam.near);
     // A capture camera's focal lengths are its image's: at another size given here they scale with
     // it (the same view, more or fewer pixels), and a fov_y_deg given here replaces them.

@@ -189,6 +189,8 @@ std::vector<SceneObject> build_objects(const Scene& scene) {
     o.texture = Texture(std::move(image), d.address);
     objects.push_back(std::move(o));
   }
+  for (SceneObject& o : objects)
+    if (!o.is_points) o.connectivity = mesh_connectivity(o.mesh);
   return objects;
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/filters/filter.hpp"
 #include "mesh/camera.hpp"
+#include "mesh/connectivity.hpp"
 #include "mesh/point_cloud.hpp"
 #include "mesh/raster.hpp"
 #include "mesh/surfel_tree.hpp"
@@ -21,6 +22,7 @@ namespace splat {
 
 struct SceneObject {
   TriangleMesh mesh;  ///< empty for a cloud
+  MeshConnectivity connectivity;  ///< the mesh's, for the forward sampler
   MeshReport report;
   Texture texture;  ///< none for a cloud
   std::string where;

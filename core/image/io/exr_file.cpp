@@ -9,6 +9,7 @@
 #include <OpenEXR/ImfStdIO.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
+#include <OpenEXR/ImfTiledInputFile.h>
 #include <OpenEXR/ImfVersion.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <thread>
 
 #include "core/base/error.hpp"
+#include "core/image/io/exr_header.hpp"
 #include "core/image/io/file_options.hpp"
 #include "core/image/io/formats.hpp"
 
@@ -231,6 +233,72 @@ ExrChannels read_exr_planes(const std::string& path) {
   });
 }
 
+ExrChannels read_exr_window(const std::string& path, const PixelWindow& window) {
+  use_all_cores();
+  try {
+    const Imf::Header header = read_header(path);
+    const Imath::Box2i dw = header.dataWindow();
+    const long long fw = static_cast<long long>(dw.max.x) - dw.min.x + 1,
+                    fh = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    if (fw <= 0 || fh <= 0) input_error(path, "image has no pixels");
+    if (window.x0 < 0 || window.y0 < 0 || window.x1 > fw || window.y1 > fh)
+      input_error(path, "window {},{},{},{} reaches outside the {}x{} image", window.x0, window.y0, window.x1,
+                  window.y1, fw, fh);
+    // The window's pixels are what is held, and what the budget counts; the file's claimed size
+    // is still checked against its bytes.
+    check_pixel_budget(path, window.width(), window.height());
+    check_claimed_size(path, fw, fh, bytes_per_pixel(header.channels()), max_compression_ratio(header.compression()));
+    std::vector<std::string> names;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it) names.push_back(it.name());
+    const size_t nc = names.size();
+    // The pixels read: the window's tiles of a tiled file, its whole rows of a scanline file
+    // (OpenEXR fills a frame buffer's every pixel of the tiles or rows it reads).
+    const bool tiled = header.hasTileDescription();
+    PixelWindow region{0, window.y0, static_cast<int>(fw), window.y1};
+    if (tiled) {
+      const Imf::TileDescription t = header.tileDescription();
+      const int tw = static_cast<int>(t.xSize), th = static_cast<int>(t.ySize);
+      region = {window.x0 / tw * tw, window.y0 / th * th,
+                std::min(static_cast<int>(fw), (window.x1 + tw - 1) / tw * tw),
+                std::min(static_cast<int>(fh), (window.y1 + th - 1) / th * th)};
+    }
+    std::vector<float> values(static_cast<size_t>(region.width()) * region.height() * nc);
+    const Imath::Box2i box(Imath::V2i(dw.min.x + region.x0, dw.min.y + region.y0),
+                           Imath::V2i(dw.min.x + region.x1 - 1, dw.min.y + region.y1 - 1));
+    const size_t xs = sizeof(float) * nc, ys = xs * region.width();
+    Imf::FrameBuffer frame;
+    for (size_t c = 0; c < nc; ++c)
+      frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, values.data() + c, box, xs, ys));
+    if (tiled) {
+      Imf::TiledInputFile in(path.c_str());
+      if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
+      const Imf::TileDescription t = header.tileDescription();
+      in.setFrameBuffer(frame);
+      in.readTiles(region.x0 / static_cast<int>(t.xSize), (region.x1 - 1) / static_cast<int>(t.xSize),
+                   region.y0 / static_cast<int>(t.ySize), (region.y1 - 1) / static_cast<int>(t.ySize));
+    } else {
+      Imf::InputFile in(path.c_str());
+      if (!in.isComplete()) input_error(path, "cannot read image: OpenEXR: the file ends early (incomplete)");
+      in.setFrameBuffer(frame);
+      in.readPixels(box.min.y, box.max.y);
+    }
+    ExrChannels planes{window.width(), window.height(), {}};
+    for (size_t c = 0; c < nc; ++c) {
+      NamedChannel& p = planes.channels.emplace_back(NamedChannel{names[c], {}});
+      p.values.resize(static_cast<size_t>(window.width()) * window.height());
+      for (int y = 0; y < window.height(); ++y)
+        for (int x = 0; x < window.width(); ++x)
+          p.values[static_cast<size_t>(y) * window.width() + x] =
+              values[(static_cast<size_t>(y + window.y0 - region.y0) * region.width() + (x + window.x0 - region.x0)) * nc + c];
+    }
+    return planes;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    input_error(path, "cannot read image: OpenEXR: {}", e.what());
+  }
+}
+
 std::optional<std::string> read_exr_attribute(const std::string& path, const std::string& name) {
   try {
     const Imf::Header header = read_header(path);
@@ -241,27 +309,32 @@ std::optional<std::string> read_exr_attribute(const std::string& path, const std
   }
 }
 
-void write_exr(const std::string& path, const std::string& tmp, const FileToWrite& file) {
+Imf::Header exr_header(const FileToWrite& file) {
   use_all_cores();
+  Imf::Header header(file.width, file.height);
+  header.compression() = Imf::ZIP_COMPRESSION;
+  for (const std::string& n : file.channel_names()) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+  // OpenImageIO's names: DateTime is OpenEXR's capDate, and its own oiio: hints stay out.
+  bool dated = false;
+  for (const auto& [k, v] : file.attributes()) {
+    if (k.rfind("oiio:", 0) == 0) continue;
+    dated |= k == "DateTime";
+    header.insert(k == "DateTime" ? "capDate" : k, Imf::StringAttribute(v));
+  }
+  // A fixed time of writing keeps a render's file the same bytes on every run and thread count.
+  if (!dated) header.insert("capDate", Imf::StringAttribute("1970:01:01 00:00:00"));
+  for (const auto& [k, m] : file.options->matrices) {
+    Imath::M44f matrix;
+    for (int i = 0; i < 16; ++i) matrix[i / 4][i % 4] = m[i];
+    header.insert(k, Imf::M44fAttribute(matrix));
+  }
+  return header;
+}
+
+void write_exr(const std::string& path, const std::string& tmp, const FileToWrite& file) {
   try {
-    Imf::Header header(file.width, file.height);
-    header.compression() = Imf::ZIP_COMPRESSION;
+    const Imf::Header header = exr_header(file);
     const std::vector<std::string> names = file.channel_names();
-    for (const std::string& n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
-    // OpenImageIO's names: DateTime is OpenEXR's capDate, and its own oiio: hints stay out.
-    bool dated = false;
-    for (const auto& [k, v] : file.attributes()) {
-      if (k.rfind("oiio:", 0) == 0) continue;
-      dated |= k == "DateTime";
-      header.insert(k == "DateTime" ? "capDate" : k, Imf::StringAttribute(v));
-    }
-    // A fixed time of writing keeps a render's file the same bytes on every run and thread count.
-    if (!dated) header.insert("capDate", Imf::StringAttribute("1970:01:01 00:00:00"));
-    for (const auto& [k, m] : file.options->matrices) {
-      Imath::M44f matrix;
-      for (int i = 0; i < 16; ++i) matrix[i / 4][i % 4] = m[i];
-      header.insert(k, Imf::M44fAttribute(matrix));
-    }
     const int nc = file.channels();
     const size_t xs = sizeof(float) * nc, ys = xs * file.width;
     char* base = static_cast<char*>(const_cast<void*>(file.data));

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "core/geometry/pixel_window.hpp"
 #include "core/image/io/file_options.hpp"
 #include "core/image/io/file_pixels.hpp"
 
@@ -27,6 +28,9 @@ std::optional<FilePixels> read_tiff(const std::string& path);
 std::optional<FilePixels> read_exr(const std::string& path);
 /// Every channel of an EXR, as read_exr_channels (image_io.hpp) gives them.
 ExrChannels read_exr_planes(const std::string& path);
+/// The same over the pixels of `window` (in the data window's coordinates) alone: of a tiled
+/// file only the tiles that meet it are read, so a window of a gigapixel file costs its pixels.
+ExrChannels read_exr_window(const std::string& path, const PixelWindow& window);
 
 /// Writers write `file` to `tmp` (the caller renames it into place); an InputError names `path`.
 void write_png(const std::string& path, const std::string& tmp, const FileToWrite& file);

@@ -170,10 +170,13 @@ def kernel_profile(spec, n=129, *, jacobian=((1, 0), (0, 1))):
     return _splat.kernel_profile(spec, int(n), j)
 
 
-def read_exr_channels(path):
+def read_exr_channels(path, window=None):
     """Every channel of an EXR file, by name ("R", "G", "B", "A", "Z", "N.X", "weight", ...),
-    each H x W float32: a render's or a warp's file as the command line wrote it."""
-    return _splat.read_exr_channels(_os.fspath(path))
+    each H x W float32: a render's or a warp's file as the command line wrote it. `window`
+    (x0, y0, x1, y1) reads those pixels alone: of a tiled file (render_tiled's output) only the
+    tiles that meet it, so a window of a gigapixel frame costs its own pixels."""
+    w = [] if window is None else [int(v) for v in _window(window).split(",")]
+    return _splat.read_exr_channels(_os.fspath(path), w)
 
 
 def read_gaussians(path):

@@ -43,17 +43,27 @@ def _render_window(scene, window, kwargs):
     return window, _splat._render(*scene, window=window, **kwargs)
 
 
-def render_tiled(scene, client, tile=512, **render_kwargs):
+def render_tiled(scene, client, tile=512, output=None, **render_kwargs):
     """splat.render(scene, **render_kwargs) with the frame cut into tile x tile windows (tiles()),
     each rendered by a task on the cluster of `client` (a distributed.Client), and put back
     together: every array equals splat.render's byte for byte (a window's pixels are the whole
     render's: docs/cluster.md). "stats" holds each window's stats ("tiles", in tiles() order),
-    "size" and "tile". A task's error is raised here, as splat.render raises it."""
-    if "window" in render_kwargs:
-        raise ValueError("render_tiled: `window` is what it sets for each tile; render a window with splat.render")
+    "size" and "tile". A task's error is raised here, as splat.render raises it.
+
+    With `output` (an .exr path), the frame is not held: each tile is written into a tiled
+    OpenEXR file as its task finishes, so the client holds a tile or two whatever the frame's
+    size. The file has the channels and provenance `splat render -o` gives an EXR of the whole
+    frame, and appears under its name only when every tile is in. Returns the stats alone, with
+    "output"."""
+    for key in ("window", "output", "stats_json"):
+        if key in render_kwargs:
+            raise ValueError("render_tiled: `{}` is not a tile's; render a window with splat.render, "
+                             "or give render_tiled's own output=".format(key))
     job = _scene_for_workers(scene)
     width, height = _splat._splat.image_size(*job, _splat._sets(render_kwargs.get("set")))
     windows = tiles(width, height, tile)
+    if output is not None:
+        return _render_into_file(job, client, windows, int(tile), _os.fspath(output), render_kwargs)
     start = _time.perf_counter()
     futures = [client.submit(_render_window, job, w, render_kwargs, pure=False) for w in windows]
     parts = client.gather(futures)
@@ -68,6 +78,34 @@ def render_tiled(scene, client, tile=512, **render_kwargs):
     out["stats"] = {"size": [width, height], "tile": int(tile), "tiles": [p["stats"] for _, p in parts],
                     "seconds": _time.perf_counter() - start}
     return out
+
+
+def _render_into_file(job, client, windows, tile, output, render_kwargs):
+    """render_tiled's tiles streamed into the tiled EXR `output` as they finish."""
+    from distributed import as_completed
+    start = _time.perf_counter()
+    aovs = render_kwargs.get("aovs", ())
+    if isinstance(aovs, str):
+        aovs = [a for a in aovs.split(",") if a]
+    # Opened (and checked) before any task runs: a bad output or scene costs no render.
+    file = _splat._splat.TiledRenderFile(
+        *job, render_kwargs.get("mapping") or "", render_kwargs.get("filter") or "",
+        render_kwargs.get("gaussian_filter") or "", _splat._sets(render_kwargs.get("set")), list(aovs), output, tile)
+    try:
+        futures = [client.submit(_render_window, job, w, render_kwargs, pure=False) for w in windows]
+        order = {f.key: k for k, f in enumerate(futures)}
+        stats = [None] * len(futures)
+        for future, (window, part) in as_completed(futures, with_results=True):
+            file.write(window[0], window[1], part)
+            stats[order[future.key]] = part["stats"]
+            future.release()  # the worker drops the tile too
+            del part
+        futures = None
+        file.finish()
+    finally:
+        file = None  # unfinished: the temporary file is removed, nothing is left under `output`
+    return {"size": [windows[-1][2], windows[-1][3]], "tile": tile, "tiles": stats, "output": output,
+            "seconds": _time.perf_counter() - start}
 
 
 _folder_lock = _threading.Lock()
@@ -126,3 +164,56 @@ def map(jobs, client, *, folder=None):
     folder = _os.path.abspath(folder or _os.getcwd())
     futures = [client.submit(_run_job, k, job, folder, pure=False) for k, job in enumerate(jobs, 1)]
     return client.gather(futures)
+
+
+def _main(argv=None):
+    """python3 -m splat.distributed render SCENE -o big.exr [--scheduler tcp://HOST:8786] [--tile 512]"""
+    import argparse
+    import sys
+    parser = argparse.ArgumentParser(
+        prog="python3 -m splat.distributed",
+        description="splat on a Dask cluster: a frame rendered by tiles into a tiled OpenEXR file")
+    commands = parser.add_subparsers(dest="command", required=True)
+    r = commands.add_parser("render", help="render SCENE's frame by tiles into a tiled EXR, holding a tile or two")
+    r.add_argument("scene", help="a scene file (JSON), or a model splat render takes")
+    r.add_argument("-o", "--output", required=True, help="the tiled OpenEXR file to write (.exr)")
+    r.add_argument("--scheduler", help="a Dask scheduler's address (tcp://HOST:8786); none: a LocalCluster "
+                                       "of one single-threaded worker process per core of this machine")
+    r.add_argument("--tile", type=int, default=512, help="tile side in pixels (default 512)")
+    r.add_argument("--workers", type=int, default=0, help="the LocalCluster's workers (default: the cores)")
+    r.add_argument("--threads", type=int, default=None,
+                   help="threads of each tile's render (default: 1 on a LocalCluster, else all the host's cores)")
+    r.add_argument("--mapping", choices=("backward", "forward"))
+    r.add_argument("--filter", help="a texture filter SPEC")
+    r.add_argument("--gaussian-filter", help="a Gaussian scene's filter SPEC")
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scene key (as splat render --set)")
+    r.add_argument("--aov", action="append", default=[], help="an AOV channel to add (depth, normal, weight, ...)")
+    args = parser.parse_args(argv)
+    from distributed import Client, LocalCluster
+    cluster = None
+    try:
+        if args.scheduler:
+            client = Client(args.scheduler)
+        else:
+            workers = args.workers or (_os.cpu_count() or 1)
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = Client(cluster)
+        threads = args.threads if args.threads is not None else (0 if args.scheduler else 1)
+        with client:
+            stats = render_tiled(args.scene, client, tile=args.tile, output=args.output, mapping=args.mapping,
+                                 filter=args.filter, gaussian_filter=args.gaussian_filter, set=args.set,
+                                 aovs=args.aov, threads=threads)
+        print("{}: {}x{} in {} tiles of {} in {:.2f} s".format(args.output, stats["size"][0], stats["size"][1],
+                                                             len(stats["tiles"]), args.tile, stats["seconds"]),
+              file=sys.stderr)
+        return 0
+    except (ValueError, FileNotFoundError) as e:
+        print("splat: {}".format(e), file=sys.stderr)
+        return 1
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main())

@@ -1,10 +1,10 @@
-#include "splat/forward/open_edges.hpp"
+#include "mesh/connectivity.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <tuple>
 
-namespace splat::sampling {
+namespace splat {
 
 std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
   const size_t n = mesh.face_count();
@@ -46,4 +46,12 @@ std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
   return open;
 }
 
-}  // namespace splat::sampling
+MeshConnectivity mesh_connectivity(const TriangleMesh& mesh) {
+  MeshConnectivity c;
+  c.closed = is_closed(mesh);
+  c.inside_out = c.closed && inward_wound(mesh);
+  c.open = open_edges(mesh);
+  return c;
+}
+
+}  // namespace splat

@@ -1,0 +1,27 @@
+#pragma once
+/// What the forward sampler needs of a mesh's connectivity, made once with its objects
+/// (splat/scene/scene_objects.hpp) and kept with them: whether it is closed, whether it is wound
+/// inward, and which edges of each face bound the magnified levels' band.
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/triangle_mesh.hpp"
+
+namespace splat {
+
+// Per face, which of its edges (bit e: corners e, e + 1) bound a band of the magnified levels
+// (docs/forward.md, "Every scale"): all but an edge shared with a coplanar face that has the same
+// UVs at both its corners, across which the texel lattice and the face map run on unchanged (the
+// diagonal of a quad). By sorting the edges, as is_closed does.
+std::vector<uint8_t> open_edges(const TriangleMesh& mesh);
+
+struct MeshConnectivity {
+  bool closed = false;      ///< is_closed
+  bool inside_out = false;  ///< closed and inward_wound
+  std::vector<uint8_t> open;  ///< open_edges, one entry a face
+};
+
+MeshConnectivity mesh_connectivity(const TriangleMesh& mesh);
+
+}  // namespace splat
