@@ -782,6 +782,21 @@ class Windows(unittest.TestCase):
         cli("render", scene("bunny-text"), "--mapping", "forward", "--window", "37,11,301,200", "-o", out, "--quiet")
         self.assertTrue(np.array_equal(splat.read_exr_channels(out)["R"], wholes["forward"]["color"][11:200, 37:301, 0]))
 
+    def test_a_window_costs_its_own_pixels(self):
+        # A 512^2 window of an 8192^2 frame holds its own pixels: the whole frame's buffers are
+        # some 8 GB forward; the window's render stays under 0.5 GB at its peak (the scene's mesh,
+        # texture and pyramid included). Each render runs as a process of its own, measured by
+        # its peak resident set.
+        import resource
+        folder = temp_folder(self)
+        for mapping in ("backward", "forward"):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+            cli("render", scene("bunny-text"), "--mapping", mapping, "--set", "camera.width=8192", "--set",
+                "camera.height=8192", "--window", "3584,3584,4096,4096", "-o", os.path.join(folder, "w.exr"),
+                "--quiet")
+            peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+            self.assertLess(max(peak_kb, before), 500 * 1024, mapping)
+
     def test_reference_window(self):
         small = {"camera.width": 120, "camera.height": 90}
         whole = splat.reference(scene("bunny-text"), 2, set=small)
@@ -823,6 +838,76 @@ class Distributed(unittest.TestCase):
             for k in whole:
                 if k != "stats":
                     self.assertTrue(np.array_equal(tiled[k], whole[k]), (mapping, k))
+
+    def test_render_tiled_into_a_tiled_exr(self):
+        # The frame streams into a tiled EXR: its channels are splat.render's arrays, its metadata
+        # the provenance `splat render -o` writes, and a window read back from it (its tiles
+        # alone) is that window rendered alone.
+        import splat.distributed
+        folder = temp_folder(self)
+        size = {"camera.width": 700, "camera.height": 520}
+        out = os.path.join(folder, "big.exr")
+        stats = splat.distributed.render_tiled(scene("bunny-text"), self.client, tile=256, output=out,
+                                               mapping="forward", set=size, aovs=("depth", "normal", "weight"))
+        self.assertEqual(stats["output"], out)
+        self.assertEqual(len(stats["tiles"]), 9)
+        self.assertEqual(stats["size"], [700, 520])
+        whole = splat.render(scene("bunny-text"), mapping="forward", set=size, aovs=("depth", "normal", "weight"))
+        got = splat.read_exr_channels(out)
+        self.assertEqual(sorted(got), ["A", "B", "G", "N.X", "N.Y", "N.Z", "R", "Z", "weight"])
+        for c, name in enumerate("RGB"):
+            self.assertTrue(np.array_equal(got[name], whole["color"][..., c]), name)
+            self.assertTrue(np.array_equal(got["N." + "XYZ"[c]], whole["normal"][..., c]))
+        self.assertTrue(np.array_equal(got["A"], whole["alpha"]))
+        self.assertTrue(np.array_equal(got["Z"], whole["depth"]))
+        self.assertTrue(np.array_equal(got["weight"], whole["weight"]))
+        # The same header as the whole frame's `splat render -o` file, but for its tiles.
+        flat = os.path.join(folder, "flat.exr")
+        cli("render", scene("bunny-text"), "--mapping", "forward", "--set", "camera.width=700", "--set",
+            "camera.height=520", "--aov", "depth,normal,weight", "-o", flat, "--quiet")
+        def header(path):
+            lines = subprocess.run(["oiiotool", "--info", "-v", path], capture_output=True, text=True).stdout
+            return [l.strip() for l in lines.splitlines()[2:] if "tile size" not in l]
+        self.assertEqual(header(out), header(flat))
+        self.assertIn("tile size: 256 x 256", subprocess.run(["oiiotool", "--info", "-v", out], capture_output=True,
+                                                             text=True).stdout)
+        window = (300, 200, 555, 461)
+        part = splat.read_exr_channels(out, window=window)
+        alone = splat.render(scene("bunny-text"), mapping="forward", set=size, window=window)
+        self.assertTrue(np.array_equal(part["G"], alone["color"][..., 1]))
+        self.assertEqual(part["R"].shape, (261, 255))
+        # A window of a scanline file reads the same way.
+        self.assertTrue(np.array_equal(splat.read_exr_channels(flat, window=window)["G"], alone["color"][..., 1]))
+        with self.assertRaisesRegex(ValueError, r"big.exr: window 0,0,701,10 reaches outside the 700x520 image"):
+            splat.read_exr_channels(out, window=(0, 0, 701, 10))
+
+    def test_render_tiled_output_refusals_leave_nothing(self):
+        import splat.distributed
+        folder = temp_folder(self)
+        with self.assertRaisesRegex(ValueError, r"^output: '.*big.png': a frame rendered by tiles is written as a "
+                                                r"tiled OpenEXR file \(.exr\)$"):
+            splat.distributed.render_tiled(scene("bunny-text"), self.client, output=os.path.join(folder, "big.png"))
+        # A tile that fails (a filter the forward mapping cannot splat) stops the file: nothing stays.
+        with self.assertRaisesRegex(ValueError, "backward only"):
+            splat.distributed.render_tiled(scene("bunny-text"), self.client, tile=256,
+                                           output=os.path.join(folder, "big.exr"), mapping="forward",
+                                           filter="oiio", set={"camera.width": 300, "camera.height": 200})
+        self.assertEqual(os.listdir(folder), [])
+
+    def test_command_line_on_a_local_cluster(self):
+        folder = temp_folder(self)
+        out = os.path.join(folder, "big.exr")
+        r = subprocess.run([sys.executable, "-m", "splat.distributed", "render", scene("plane-checker"), "-o", out,
+                            "--tile", "64", "--workers", "2", "--set", "camera.width=200", "--set",
+                            "camera.height=150"], capture_output=True, text=True, cwd=folder)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("200x150 in 12 tiles of 64", r.stderr)
+        whole = splat.render(scene("plane-checker"), set={"camera.width": 200, "camera.height": 150})
+        self.assertTrue(np.array_equal(splat.read_exr_channels(out)["B"], whole["color"][..., 2]))
+        r = subprocess.run([sys.executable, "-m", "splat.distributed", "render", "missing.json", "-o", out],
+                           capture_output=True, text=True, cwd=folder)
+        self.assertEqual(r.returncode, 1)
+        self.assertRegex(r.stderr.strip().splitlines()[-1], r"^splat: /.*/missing.json: no such file$")
 
     def test_tiles(self):
         import splat.distributed

@@ -5,6 +5,7 @@
 #include "core/base/error.hpp"
 #include "core/image/color.hpp"
 #include "core/image/image_io.hpp"
+#include "core/image/io/tiled_exr.hpp"
 #include "helpers.hpp"
 
 using namespace splat;
@@ -130,6 +131,73 @@ TEST_CASE("a PNG header claiming more pixels than its file can hold is refused b
   CHECK_THROWS_WITH_AS(read_image(dir + "/big.png", ColorSpace::automatic),
                        doctest::Contains("the header claims 16384x16384 pixels, more than a file of"),
                        InputError);
+}
+
+TEST_CASE("a tiled EXR takes its tiles in any order, reads back whole and by windows, and is there only when complete") {
+  const std::string dir = test::temp_folder("tiled_exr");
+  const std::string path = dir + "/t.exr";
+  const int w = 70, h = 45, tile = 32;  // 3 x 2 tiles, the last column and row narrower
+  auto value = [](int c, int x, int y) { return static_cast<float>(c * 10000 + y * 100 + x) * 0.5f; };
+  WriteOptions wo;
+  wo.metadata = {{"splat:test", "tiled"}};
+  {
+    TiledExrWriter out(path, w, h, tile, {"Z", "weight"}, wo);
+    CHECK(out.channels() == std::vector<std::string>{"R", "G", "B", "A", "Z", "weight"});
+    CHECK(out.tiles_left() == 6);
+    // Bottom row first, right to left: as workers might finish them.
+    for (int ty = 1; ty >= 0; --ty)
+      for (int tx = 2; tx >= 0; --tx) {
+        const int x0 = tx * tile, y0 = ty * tile, tw = std::min(tile, w - x0), th = std::min(tile, h - y0);
+        std::vector<std::vector<float>> planes(6, std::vector<float>(static_cast<size_t>(tw) * th));
+        std::vector<const float*> p;
+        for (int c = 0; c < 6; ++c) {
+          for (int y = 0; y < th; ++y)
+            for (int x = 0; x < tw; ++x) planes[c][static_cast<size_t>(y) * tw + x] = value(c, x0 + x, y0 + y);
+          p.push_back(planes[c].data());
+        }
+        if (tx == 1 && ty == 0) CHECK_THROWS_WITH_AS(out.write_tile(x0 + 1, y0, tw, th, p, "t"),
+                                                  "t: tile at (33, 0) is not on the 32-pixel grid of the 70x45 image",
+                                                  UsageError);
+        if (tx == 2 && ty == 1) CHECK_THROWS_WITH_AS(out.write_tile(x0, y0, tile, th, p, "t"),
+                                                  "t: tile at (64, 32) is 32x13; the file's tile there is 6x13",
+                                                  UsageError);
+        CHECK_FALSE(std::filesystem::exists(path));  // not under its name while tiles are missing
+        out.write_tile(x0, y0, tw, th, p, "t");
+        if (tx == 0 && ty == 1)
+          CHECK_THROWS_WITH_AS(out.write_tile(x0, y0, tw, th, p, "t"), "t: tile at (0, 32) is written twice",
+                               UsageError);
+      }
+    out.finish();
+  }
+  const ExrChannels all = read_exr_channels(path);
+  REQUIRE(all.channels.size() == 6);
+  CHECK(all.width == w);
+  int wrong = 0;
+  const std::vector<std::string> order = {"A", "B", "G", "R", "Z", "weight"};  // the file's, alphabetical
+  const std::vector<int> index = {3, 2, 1, 0, 4, 5};
+  for (size_t k = 0; k < all.channels.size(); ++k) {
+    CHECK(all.channels[k].name == order[k]);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) wrong += all.channels[k].values[static_cast<size_t>(y) * w + x] != value(index[k], x, y);
+  }
+  CHECK(wrong == 0);
+  CHECK(read_metadata(path, "splat:test") == "tiled");
+  const ExrChannels part = read_exr_channels(path, PixelWindow{30, 20, 67, 45});
+  CHECK(part.width == 37);
+  CHECK(part.height == 25);
+  wrong = 0;
+  for (int y = 0; y < 25; ++y)
+    for (int x = 0; x < 37; ++x) wrong += part.channels[5].values[static_cast<size_t>(y) * 37 + x] != value(5, 30 + x, 20 + y);
+  CHECK(wrong == 0);
+  // A writer dropped with tiles missing leaves nothing behind, under its name or beside it.
+  const std::string dropped = dir + "/dropped.exr";
+  {
+    TiledExrWriter out(dropped, w, h, tile, {}, wo);
+    CHECK_THROWS_WITH_AS(out.finish(), (dropped + ": 6 of its 6 tiles are not written").c_str(), UsageError);
+  }
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "t.exr";
+  CHECK(files == 0);
 }
 
 TEST_SUITE_END();

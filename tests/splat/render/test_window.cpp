@@ -47,13 +47,20 @@ TEST_CASE("a window's pixels are the whole render's, both mappings, meshes and a
     std::string scene;
     Mapping mapping;
     std::vector<std::string> sets;
+    std::vector<PixelWindow> windows = kWindows;
   };
+  // An image whose sides are no multiple of the splatter's 64-pixel tiles: the last tiles are cut.
+  const std::vector<std::string> odd = {"camera.width=500", "camera.height=380"};
+  const std::vector<PixelWindow> odd_windows = {{437, 301, 500, 380}, {0, 0, 500, 380}, {63, 64, 129, 65}};
   const std::vector<Case> cases = {
       {"bunny-text.json", Mapping::backward, {}},
       {"bunny-text.json", Mapping::forward, {}},
       {"occlusion.json", Mapping::forward, {"render.visibility=\"fuzzy\""}},
       {"border.json", Mapping::forward, {"render.normalization=\"alpha\""}},
       {"bunny-points.json", Mapping::forward, {"render.filter=\"jsinc\""}},
+      {"bunny-text.json", Mapping::forward, odd, odd_windows},
+      {"bunny-text.json", Mapping::backward, odd, odd_windows},
+      {"bunny-gaussians.json", Mapping::forward, odd, odd_windows},
   };
   for (const Case& c : cases) {
     CAPTURE(c.scene);
@@ -62,7 +69,7 @@ TEST_CASE("a window's pixels are the whole render's, both mappings, meshes and a
     SceneRenderOptions o;
     o.quiet = true;
     const SceneRender whole = render_scene(scene, c.mapping, o);
-    for (const PixelWindow& w : kWindows) {
+    for (const PixelWindow& w : c.windows) {
       CAPTURE(w.x0);
       CAPTURE(w.y0);
       CAPTURE(w.x1);
@@ -74,7 +81,7 @@ TEST_CASE("a window's pixels are the whole render's, both mappings, meshes and a
       CHECK(differing(whole, part, w, scene.camera.width) == 0);
       CHECK(part.stats["window"] == nlohmann::json{w.x0, w.y0, w.x1, w.y1});
       // A forward window samples only the faces whose splats may reach it: fewer than the whole.
-      if (c.mapping == Mapping::forward && c.scene == "bunny-text.json") {
+      if (c.mapping == Mapping::forward && c.scene == "bunny-text.json" && w.width() < scene.camera.width) {
         CHECK(part.stats["objects"][0]["faces_outside_window"].get<uint64_t>() > 0);
         CHECK(part.stats["samples"].get<uint64_t>() < whole.stats["samples"].get<uint64_t>());
       }
