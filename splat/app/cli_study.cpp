@@ -61,7 +61,7 @@ Command add_study_command(CLI::App& app) {
 
   struct All {
     StudyOptions boundary;
-    std::string boundary_scene, boundary_out;
+    std::string boundary_scene, boundary_out, boundary_shard = "0/1";
     KernelStudyOptions kernels;
     std::string kernels_out, kernels_filters;
     bool kernels_no_forward = false;
@@ -82,6 +82,9 @@ Command add_study_command(CLI::App& app) {
       study->add_subcommand("boundary", "where forward mapping's error lives: interior vs boundary band");
   b->add_option("scene", a->boundary_scene, "scene file")->required();
   b->add_option("--filter", a->boundary.filter, "splattable filter SPEC (default: the scene's)");
+  b->add_option("--shard", a->boundary_shard,
+                "i/n: render every n-th of the reference and the variants into DIR/parts (a cluster's jobs)");
+  b->add_flag("--merge", a->boundary.merge, "score the shards' parts: the files one shard writes, byte for byte");
   add_common(b, a->boundary, a->boundary_out, a->pixel[0]);
 
   CLI::App* k =
@@ -137,6 +140,7 @@ Command add_study_command(CLI::App& app) {
     }
     if (b->parsed()) {
       take_common(a->boundary, a->pixel[0], a->boundary_out, a->boundary);
+      std::tie(a->boundary.shard, a->boundary.shards) = parse_shard(a->boundary_shard);
       study_boundary(a->boundary_scene, a->boundary);
     } else if (k->parsed()) {
       a->kernels.out_dir = a->kernels_out;

@@ -33,9 +33,15 @@ struct StudyOptions {
   double band = 4;                            ///< boundary band width (px)
   int threads = 0;
   bool quiet = false;
+  /// The boundary study's renders (the reference, then each variant) split n ways: shard i
+  /// renders those numbered i modulo n into DIR/parts/, and `merge` scores them once all have
+  /// run, writing what a run of one shard writes, byte for byte (a cluster, splat.distributed).
+  int shard = 0, shards = 1;
+  bool merge = false;
 };
 
-/// `splat study boundary SCENE -o DIR`. Returns the summary (also DIR/summary.json).
+/// `splat study boundary SCENE -o DIR`. Returns the summary (also DIR/summary.json); a shard of
+/// several returns the parts it rendered ({"parts": [...]}).
 nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions& options);
 
 struct KernelStudyOptions {
@@ -95,6 +101,8 @@ struct StudyReference {
   std::vector<float> distance;
 };
 StudyReference study_reference(const Scene& scene, int spp, PixelFilter pixel, int threads, bool quiet);
+/// The same of a reference rendered before (a shard's, read back).
+StudyReference scored_reference(ReferenceRender render);
 
 /// sRGB-encoded copy, clamped to [0, 1]: the values a PNG of the image holds.
 Image display_values(const Image& linear);

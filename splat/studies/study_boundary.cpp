@@ -14,6 +14,7 @@
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
 #include "core/filters/filter_registry.hpp"
+#include "core/image/image_io.hpp"
 #include "core/measure/boundary.hpp"
 #include "core/measure/distance.hpp"
 #include "splat/forward/splatter.hpp"
@@ -173,6 +174,86 @@ nlohmann::json variant_row(size_t k, const std::vector<Variant>& vs, const std::
       {"leaking_pixels_interior", leak_interior}};
 }
 
+// A shard's renders, kept for the merge in DIR/parts/ as float EXRs: their values, read back,
+// are the values a run of one shard scores (an EXR's floats are stored as they are).
+fs::path part_path(const StudyOptions& o, const std::string& name) {
+  return o.out_dir / "parts" / (name + ".exr");
+}
+
+std::vector<float> as_floats(const std::vector<uint8_t>& v) {
+  return std::vector<float>(v.begin(), v.end());
+}
+
+const std::vector<float>& channel(const ExrChannels& c, const std::string& name, const fs::path& path) {
+  for (const NamedChannel& n : c.channels)
+    if (n.name == name) return n.values;
+  input_error(path.string(), "a part of the boundary study without its channel {} (a part of another study?)",
+              name);
+}
+
+Image color_of(const ExrChannels& c, const fs::path& path) {
+  Image img(c.width, c.height, Image::Uninitialized{});
+  const char* names[4] = {"R", "G", "B", "A"};
+  for (int ch = 0; ch < 4; ++ch) {
+    const std::vector<float>& v = channel(c, names[ch], path);
+    for (size_t i = 0; i < img.pixel_count(); ++i) img.data()[i][ch] = v[i];
+  }
+  return img;
+}
+
+ExrChannels read_part(const fs::path& path) {
+  if (!fs::exists(path))
+    input_error(path.string(), "no such file: a shard has not run (run every --shard i/n, then --merge)");
+  return read_exr_channels(path.string());
+}
+
+void write_reference_part(const StudyOptions& o, const ReferenceRender& r) {
+  WriteOptions wo;
+  wo.colorspace = ColorSpace::linear;
+  wo.extra = {{"Z", r.depth}, {"covered", as_floats(r.covered)}, {"undersampled", r.undersampled}};
+  wo.metadata = {{"splat:reference", r.description},
+                 {"splat:undersampled_pixels", std::to_string(r.undersampled_pixels)}};
+  write_image(part_path(o, "reference").string(), r.color, wo);
+}
+
+ReferenceRender read_reference_part(const StudyOptions& o) {
+  const fs::path path = part_path(o, "reference");
+  const ExrChannels c = read_part(path);
+  ReferenceRender r;
+  r.color = color_of(c, path);
+  r.depth = channel(c, "Z", path);
+  r.undersampled = channel(c, "undersampled", path);
+  for (float v : channel(c, "covered", path)) r.covered.push_back(static_cast<uint8_t>(v));
+  r.description = read_metadata(path.string(), "splat:reference");
+  r.undersampled_pixels = std::stoull("0" + read_metadata(path.string(), "splat:undersampled_pixels"));
+  return r;
+}
+
+void write_variant_part(const StudyOptions& o, const Variant& v, const SceneRender& r) {
+  WriteOptions wo;
+  wo.colorspace = ColorSpace::linear;
+  if (v.mapping == Mapping::forward) wo.extra = {{"weight", r.weight}, {"landed", as_floats(r.landed)}};
+  write_image(part_path(o, v.name).string(), r.color, wo);
+}
+
+SceneRender read_variant_part(const StudyOptions& o, const Variant& v) {
+  const fs::path path = part_path(o, v.name);
+  const ExrChannels c = read_part(path);
+  SceneRender r;
+  r.color = color_of(c, path);
+  if (v.mapping == Mapping::forward) {
+    r.weight = channel(c, "weight", path);
+    for (float x : channel(c, "landed", path)) r.landed.push_back(static_cast<uint8_t>(x));
+  }
+  return r;
+}
+
+// The reference's own pictures: the reference and the band.
+void write_reference_pictures(const StudyOptions& o, const StudyReference& reference) {
+  write_png(o.out_dir / "reference.png", reference.render.color);
+  write_band_image(o.out_dir / "band.png", reference, o.band);
+}
+
 }  // namespace
 
 nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions& o) {
@@ -180,22 +261,41 @@ nlohmann::json study_boundary(const std::string& scene_path, const StudyOptions&
   std::string filter_note;
   const std::string filter = splattable_filter(scene, o, filter_note);
   fs::create_directories(o.out_dir);
+  const std::vector<Variant> vs = study_variants(scene);
 
-  const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+  // A shard of several: its renders (part 0 the reference, part k variant k - 1) into parts/.
+  if (o.shards > 1 && !o.merge) {
+    fs::create_directories(o.out_dir / "parts");
+    nlohmann::json parts = nlohmann::json::array();
+    for (size_t k = static_cast<size_t>(o.shard); k <= vs.size(); k += static_cast<size_t>(o.shards)) {
+      if (k == 0) {
+        const StudyReference reference = study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+        write_reference_pictures(o, reference);
+        write_reference_part(o, reference.render);
+        parts.push_back("reference");
+      } else {
+        write_variant_part(o, vs[k - 1], render_variant(scene, vs[k - 1], filter, o));
+        parts.push_back(vs[k - 1].name);
+      }
+    }
+    return {{"parts", parts}};
+  }
+
+  // One shard renders every part here; the merge reads the shards' parts back.
+  const StudyReference reference = o.merge ? scored_reference(read_reference_part(o))
+                                           : study_reference(scene, o.spp, o.pixel, o.threads, o.quiet);
+  if (!o.merge) write_reference_pictures(o, reference);
   const ReferenceRender& ref = reference.render;
   const int w = ref.color.width(), h = ref.color.height();
-  write_png(o.out_dir / "reference.png", ref.color);
   const std::vector<float>& distance = reference.distance;
-  write_band_image(o.out_dir / "band.png", reference, o.band);
   const Image& ref_display = reference.display;
 
   nlohmann::json rows = nlohmann::json::array();
   std::vector<Comparison> scores;
   std::vector<SceneRender> renders;
-  const std::vector<Variant> vs = study_variants(scene);
   const bool has_backward = vs[0].mapping == Mapping::backward;
   for (const Variant& v : vs) {
-    SceneRender r = render_variant(scene, v, filter, o);
+    SceneRender r = o.merge ? read_variant_part(o, v) : render_variant(scene, v, filter, o);
     scores.push_back(compare_images(display_values(r.color), ref_display, distance, o.band, Luma::rec709));
     renders.push_back(std::move(r));
   }

@@ -18,8 +18,12 @@ StudyReference study_reference(const Scene& scene, int spp, PixelFilter pixel, i
   ro.pixel = pixel;
   ro.threads = threads;
   ro.quiet = quiet;
+  return scored_reference(render_reference(scene, ro));
+}
+
+StudyReference scored_reference(ReferenceRender render) {
   StudyReference r;
-  r.render = render_reference(scene, ro);
+  r.render = std::move(render);
   const int w = r.render.color.width(), h = r.render.color.height();
   r.display = display_values(r.render.color);
   r.seeds = boundary_pixels(r.render.covered, r.render.depth, w, h);

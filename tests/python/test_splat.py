@@ -992,6 +992,27 @@ class RealCluster(unittest.TestCase):
         self.assertLessEqual(len(made), 2, [t["seconds"]["setup"] for t in tiles])
         self.assertGreaterEqual(len(made), 1)
 
+    def test_boundary_study_on_the_cluster_writes_the_local_runs_files(self):
+        # The study's renders as shards on the two workers, its merge here: every file a local run
+        # writes, byte for byte (the parts the shards left for the merge aside).
+        import splat.distributed
+        folder = temp_folder(self)
+        args = ["boundary", scene("occlusion"), "--spp", "4", "--quiet", "--set", "camera.width=160", "--set",
+                "camera.height=120"]
+        r = splat.distributed.study(args + ["-o", os.path.join(folder, "cluster")], self.client, shards=3)
+        self.assertEqual(r["exit"], 0, r.get("error"))
+        self.assertEqual([s["exit"] for s in r["shards"]], [0, 0, 0])
+        self.assertEqual(splat.run(["study"] + args + ["-o", os.path.join(folder, "local")]), (0, ""))
+        local = sorted(os.listdir(os.path.join(folder, "local")))
+        self.assertEqual(sorted(f for f in os.listdir(os.path.join(folder, "cluster")) if f != "parts"), local)
+        self.assertIn("summary.json", local)
+        self.assertIn("error_by_distance.csv", local)
+        for name in local:
+            with open(os.path.join(folder, "local", name), "rb") as a, open(os.path.join(folder, "cluster", name), "rb") as b:
+                self.assertEqual(a.read(), b.read(), name)
+        with self.assertRaisesRegex(ValueError, "^study: kernels has no shards"):
+            splat.distributed.study(["kernels", "-o", folder], self.client)
+
 
 # Put at the start of a copy of a study's index.html: records script errors and console.error
 # calls from the first moment, and once the page has loaded (every image settled) writes what it

@@ -20,7 +20,7 @@ import numpy as _np
 
 import splat as _splat
 
-__all__ = ["tiles", "render_tiled", "map"]
+__all__ = ["tiles", "render_tiled", "map", "study"]
 
 
 def tiles(width, height, tile=512):
@@ -166,6 +166,39 @@ def map(jobs, client, *, folder=None):
     return client.gather(futures)
 
 
+_SHARDED_STUDIES = ("boundary", "sweep")
+
+
+def study(args, client, *, shards=None, folder=None):
+    """Runs a study (the arguments after `splat study`: ["boundary", "scene.json", "-o", "out",
+    ...]) with its renders on the cluster of `client`: its shards (`--shard i/n`, `shards` of
+    them, default twice the workers) as jobs of map(), then its merge (`--merge`) here, which
+    writes the summary files a local run writes, byte for byte. boundary and sweep have shards;
+    the output folder must be on a file system the workers share. Returns {"shards": map()'s
+    results, "exit": the merge's exit code} (and "error" when it failed); a failed shard stops
+    before the merge, its error raised as ValueError."""
+    args = [a if isinstance(a, str) else _json.dumps(a) for a in args]
+    if not args or args[0] not in _SHARDED_STUDIES:
+        raise ValueError("study: {} has no shards to run on a cluster; give one of {} (or run it with "
+                         "map([[\"study\", ...]]))".format(args[0] if args else "an empty command",
+                                                            ", ".join(_SHARDED_STUDIES)))
+    if "--shard" in args or "--merge" in args:
+        raise ValueError("study: --shard and --merge are what it sets; give the study's own arguments")
+    n = int(shards) if shards is not None else max(2, 2 * len(client.scheduler_info()["workers"]))
+    if n < 1:
+        raise ValueError("study: shards must be positive, got {}".format(shards))
+    folder = _os.path.abspath(folder or _os.getcwd())
+    results = map([["study"] + args + ["--shard", "{}/{}".format(i, n)] for i in range(n)], client, folder=folder)
+    for r in results:
+        if r["exit"] != 0:
+            raise ValueError("study: shard {} of {}: {}".format(r["job"] - 1, n, r.get("error", "")))
+    merged = _run_job(0, ["study"] + args + ["--merge"], folder)
+    out = {"shards": results, "exit": merged["exit"], "seconds": merged["seconds"]}
+    if "error" in merged:
+        out["error"] = merged["error"]
+    return out
+
+
 def _main(argv=None):
     """python3 -m splat.distributed render SCENE -o big.exr [--scheduler tcp://HOST:8786] [--tile 512]"""
     import argparse
@@ -188,6 +221,11 @@ def _main(argv=None):
     r.add_argument("--gaussian-filter", help="a Gaussian scene's filter SPEC")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scene key (as splat render --set)")
     r.add_argument("--aov", action="append", default=[], help="an AOV channel to add (depth, normal, weight, ...)")
+    st = commands.add_parser("study", help="a study's renders as shards on the cluster, then its merge here")
+    st.add_argument("--scheduler", help="a Dask scheduler's address; none: a LocalCluster on this machine")
+    st.add_argument("--workers", type=int, default=0, help="the LocalCluster's workers (default: the cores)")
+    st.add_argument("--shards", type=int, default=None, help="shards (default: twice the workers)")
+    st.add_argument("study", nargs=argparse.REMAINDER, help="the arguments of `splat study` (boundary SCENE -o DIR ...)")
     args = parser.parse_args(argv)
     from distributed import Client, LocalCluster
     cluster = None
@@ -198,6 +236,12 @@ def _main(argv=None):
             workers = args.workers or (_os.cpu_count() or 1)
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
             client = Client(cluster)
+        if args.command == "study":
+            with client:
+                r = study(args.study, client, shards=args.shards)
+            if r["exit"] != 0:
+                print("splat: {}".format(r["error"]), file=sys.stderr)
+            return r["exit"]
         threads = args.threads if args.threads is not None else (0 if args.scheduler else 1)
         with client:
             stats = render_tiled(args.scene, client, tile=args.tile, output=args.output, mapping=args.mapping,
