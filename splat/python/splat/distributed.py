@@ -39,7 +39,32 @@ def _scene_for_workers(scene):
     return (text, is_text, base) if is_text else (_os.path.abspath(text), False, "")
 
 
+_heap_kept = False
+
+
+def _keep_freed_memory():
+    """Once per worker process: glibc's heap keeps what a render frees for the next one. Dask's
+    nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also pins glibc's threshold for
+    mmap at 128 KB, so every buffer of a tile's render came from the system and went back to it,
+    its pages faulted in anew each time: bunny-text's 16 forward tiles of 512 took 13.0 s on one
+    thread that way against 9.7 s with the heap kept (docs/cluster.md). A tile's buffers are its
+    window's, so what the heap keeps is bounded by one tile's render."""
+    global _heap_kept
+    if _heap_kept:
+        return
+    _heap_kept = True
+    try:
+        import ctypes
+        libc = ctypes.CDLL("libc.so.6")
+    except OSError:  # not glibc: nothing to set
+        return
+    M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+    libc.mallopt(M_TRIM_THRESHOLD, 256 << 20)
+    libc.mallopt(M_MMAP_THRESHOLD, 64 << 20)
+
+
 def _render_window(scene, window, kwargs):
+    _keep_freed_memory()
     return window, _splat._render(*scene, window=window, **kwargs)
 
 
@@ -114,6 +139,7 @@ _folder_lock = _threading.Lock()
 def _run_job(number, args, folder):
     # A job's relative paths are the client's folder's: the worker runs it there, one job at a
     # time in its process (the folder is the process's).
+    _keep_freed_memory()
     with _folder_lock:
         before = _os.getcwd()
         start = _time.perf_counter()
