@@ -51,8 +51,8 @@ CaptureCamera read_capture_camera(const std::string& path, int index, const std:
     }
   }
   const double fx = number("fx"), fy = number("fy"), width = number("width"), height = number("height");
-  if (!(fy > 0) || !(width >= 1 && width <= kMaxImageSide) || !(height >= 1 && height <= kMaxImageSide) || !eye.allFinite() ||
-      !r.allFinite() || !(std::abs(r.determinant() - 1) < 1e-3))
+  if (!(fy > 0) || !(width >= 1 && width <= kMaxImageSide) || !(height >= 1 && height <= kMaxImageSide) ||
+      !eye.allFinite() || !r.allFinite() || !(std::abs(r.determinant() - 1) < 1e-3))
     input_error(path, "camera {}: not a camera (fy {}, size {} x {}, a rotation of determinant {})", index,
                 fy, width, height, r.determinant());
   CaptureCamera out;

@@ -17,8 +17,8 @@ namespace splat {
 std::vector<uint8_t> open_edges(const TriangleMesh& mesh);
 
 struct MeshConnectivity {
-  bool closed = false;      ///< is_closed
-  bool inside_out = false;  ///< closed and inward_wound
+  bool closed = false;        ///< is_closed
+  bool inside_out = false;    ///< closed and inward_wound
   std::vector<uint8_t> open;  ///< open_edges, one entry a face
 };
 

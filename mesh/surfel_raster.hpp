@@ -16,7 +16,7 @@ namespace splat {
 /// GBuffer's do.
 struct SurfelRaster {
   PixelWindow frame;
-  int width = 0, height = 0;  ///< the frame's
+  int width = 0, height = 0;    ///< the frame's
   std::vector<float> depth;     ///< d = -z in camera space; +inf where no disc is hit
   std::vector<int32_t> object;  ///< the index given with the cloud, -1 where none
   std::vector<int32_t> surfel;  ///< the surfel's index in its cloud

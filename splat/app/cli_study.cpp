@@ -84,7 +84,8 @@ Command add_study_command(CLI::App& app) {
   b->add_option("--filter", a->boundary.filter, "splattable filter SPEC (default: the scene's)");
   b->add_option("--shard", a->boundary_shard,
                 "i/n: render every n-th of the reference and the variants into DIR/parts (a cluster's jobs)");
-  b->add_flag("--merge", a->boundary.merge, "score the shards' parts: the files one shard writes, byte for byte");
+  b->add_flag("--merge", a->boundary.merge,
+              "score the shards' parts: the files one shard writes, byte for byte");
   add_common(b, a->boundary, a->boundary_out, a->pixel[0]);
 
   CLI::App* k =

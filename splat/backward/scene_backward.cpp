@@ -51,8 +51,8 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
       const MeshScreenMap map(g, maps, static_cast<int>(o));
       Image later;  // a later object's pixels, copied in below
       if (o > 0) later = Image(w, h, Image::Uninitialized{});
-      FilterStats s =
-          render_backward_into(objects[o].texture, map, *filter, o == 0 ? albedo : later, threads, &progress, frame);
+      FilterStats s = render_backward_into(objects[o].texture, map, *filter, o == 0 ? albedo : later, threads,
+                                           &progress, frame);
       // The map's invalid pixels are those of other objects or of the background: not a
       // property of the map, and not filtered.
       s.background = s.invalid, s.invalid = 0;
@@ -62,7 +62,8 @@ SceneRender render_scene_backward(const Scene& scene, const SceneRenderOptions& 
       }
       filter_stats.merge(s);
       for (size_t i = 0; i < albedo.pixel_count(); ++i)
-        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o)) albedo.data()[i] = later.data()[i];
+        if (g.face[i] >= 0 && g.faces[g.face[i]].object == static_cast<int>(o))
+          albedo.data()[i] = later.data()[i];
     }
   }
   const double filter_seconds = filter_clock.seconds();

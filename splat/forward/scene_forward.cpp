@@ -81,7 +81,8 @@ void shade_splats(const Scene& scene, const Camera& camera, const PixelWindow& f
         const size_t i = static_cast<size_t>(y) * w + x;
         if (!out.landed[i] || out.normal[i].squaredNorm() == 0) continue;
         // The ray through the pixel center: to_viewer = -direction (exactly (eye - p) / |eye - p|).
-        const Vec3 ray = to_world * (k_inv * Vec3(frame.x0 + x + 0.5, frame.y0 + y + 0.5, 1));  // into the scene
+        const Vec3 ray =
+            to_world * (k_inv * Vec3(frame.x0 + x + 0.5, frame.y0 + y + 0.5, 1));  // into the scene
         const Vec3 to_viewer = -ray.normalized();
         Rgba c = out.color.at(x, y);
         const float alpha = c.a;
@@ -149,7 +150,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   require_splattable(filter, prepared.filter_spec, prepared.filter_where);
   const std::vector<SceneObject>& objects = prepared.objects;
   GBuffer& g = prepared.gbuffer;  // the depth pass (clouds' discs in it): mesh-depth visibility, and coverage
-  uint64_t covered = 0;          // the window's pixels that see a face
+  uint64_t covered = 0;           // the window's pixels that see a face
   for (int y = win.y0; y < win.y1; ++y)
     for (int x = win.x0; x < win.x1; ++x) covered += g.face_at(x, y) >= 0;
   // Splatting needs only the visible depth: the faces seen go now, not after the render.

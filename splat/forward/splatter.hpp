@@ -117,7 +117,8 @@ struct SplatResult {
 /// binned into screen tiles and accumulated tile-parallel into one set of per-pixel sums, so the
 /// result is the same, bit for bit, for any partition into waves and any thread count.
 /// `maps` and `visible_depth` (the mesh's depth pass over splat_frame(options.window), +inf where
-/// nothing is seen; used by mesh-depth and coverage) are read, not copied: maps may grow entries between calls.
+/// nothing is seen; used by mesh-depth and coverage) are read, not copied: maps may grow entries between
+/// calls.
 class Splatter {
  public:
   Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps,

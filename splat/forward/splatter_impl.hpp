@@ -39,7 +39,6 @@ struct Splatter::Impl {
         frame(splat_frame(o.window, width, height)),
         tiles(frame_tiles(frame)),
         tiles_x((frame.width() + splatting::kTile - 1) / splatting::kTile),
-        tiles_y((frame.height() + splatting::kTile - 1) / splatting::kTile),
         counts(tiles.size()),
         view{frame.x0, frame.y0, frame.x1, frame.y1} {
     if (!o.window.empty()) view = {o.window.x0, o.window.y0, o.window.x1, o.window.y1};
@@ -47,9 +46,8 @@ struct Splatter::Impl {
     const int fw = frame.width(), fh = frame.height();
     const size_t n = static_cast<size_t>(fw) * fh;
     r.color = Image(fw, fh, Image::Uninitialized{});
-    in_arena(o.threads, [&] {
-      tbb::parallel_for(0, fh, [&](int y) { std::fill_n(r.color.row(y), fw, Rgba{}); });
-    });
+    in_arena(o.threads,
+             [&] { tbb::parallel_for(0, fh, [&](int y) { std::fill_n(r.color.row(y), fw, Rgba{}); }); });
     assign_touched(r.weight, n, 0.0f, o.threads);
     assign_touched(r.landed, n, uint8_t{0}, o.threads);
     if (o.count) assign_touched(r.count, n, 0u, o.threads);
@@ -134,7 +132,7 @@ struct Splatter::Impl {
   const SplatOptions o;
   const PixelWindow frame;  ///< the pixels the sums hold: splat_frame(o.window)
   const std::vector<Tile> tiles;
-  const int tiles_x, tiles_y;
+  const int tiles_x;
   SplatResult r;
   std::vector<float> z;
   std::vector<splatting::TileCounts> counts;

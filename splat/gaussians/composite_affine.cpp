@@ -279,7 +279,8 @@ AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, A
         for (int x = std::max(tx * kTile, win.x0); x < std::min((tx + 1) * kTile, win.x1); ++x) {
           const int i = (y - ty * kTile) * kTile + (x - tx * kTile);
           const float t_left = s.t[i];
-          out.color.at(x - win.x0, y - win.y0) = {s.r[i] + t_left * background[0], s.g[i] + t_left * background[1],
+          out.color.at(x - win.x0, y - win.y0) = {s.r[i] + t_left * background[0],
+                                                  s.g[i] + t_left * background[1],
                                                   s.b[i] + t_left * background[2], 1 - t_left};
           out.depth[static_cast<size_t>(y - win.y0) * win.width() + (x - win.x0)] = s.depth[i];
         }

@@ -128,8 +128,8 @@ struct AffineComposite {
 };
 
 /// The image of `gaussians` over the pixels of `window` (the whole w x h image if empty) on
-/// `background`, an image of the window's size, tile-parallel on `threads`: the same bytes for any thread count. Unless
-/// `quiet`, a progress line on a terminal (core/base/progress.hpp), a tick a tile.
+/// `background`, an image of the window's size, tile-parallel on `threads`: the same bytes for any thread
+/// count. Unless `quiet`, a progress line on a terminal (core/base/progress.hpp), a tick a tile.
 AffineComposite composite_affine(const std::vector<AffineGaussian>& gaussians, AffineResponse response,
                                  int width, int height, const PixelWindow& window, const float background[3],
                                  int threads, bool quiet = true);

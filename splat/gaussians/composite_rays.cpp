@@ -227,9 +227,9 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
           const int i = (y - y0) * kTile + (x - x0);
           const double left = s->t[i];
           out.color.at(x - win.x0, y - win.y0) = {static_cast<float>(s->r[i] + left * background[0]),
-                                static_cast<float>(s->g[i] + left * background[1]),
-                                static_cast<float>(s->b[i] + left * background[2]),
-                                static_cast<float>(1 - left)};
+                                                  static_cast<float>(s->g[i] + left * background[1]),
+                                                  static_cast<float>(s->b[i] + left * background[2]),
+                                                  static_cast<float>(1 - left)};
           out.depth[static_cast<size_t>(y - win.y0) * win.width() + (x - win.x0)] = s->depth[i];
         }
       progress.tick();

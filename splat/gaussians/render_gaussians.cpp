@@ -377,8 +377,9 @@ SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWi
               depth = std::min(depth, c.depth);
             }
           const double k = 1.0 / (n * n);
-          r.color.at(x - win.x0, y - win.y0) = {static_cast<float>(color.x() * k), static_cast<float>(color.y() * k),
-                                                static_cast<float>(color.z() * k), static_cast<float>(alpha * k)};
+          r.color.at(x - win.x0, y - win.y0) = {
+              static_cast<float>(color.x() * k), static_cast<float>(color.y() * k),
+              static_cast<float>(color.z() * k), static_cast<float>(alpha * k)};
           r.depth[static_cast<size_t>(y - win.y0) * win.width() + (x - win.x0)] = depth;
         }
       progress.tick();

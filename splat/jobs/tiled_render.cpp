@@ -28,7 +28,8 @@ namespace {
 RenderJob header_job(const RenderRequest& q, const std::string& output) {
   if (!q.window.empty()) usage_error("window", "a tiled file holds the whole frame: give no window");
   if (!is_float_format(output) || lower_extension(output) != ".exr")
-    usage_error("output", "'{}': a frame rendered by tiles is written as a tiled OpenEXR file (.exr)", output);
+    usage_error("output", "'{}': a frame rendered by tiles is written as a tiled OpenEXR file (.exr)",
+                output);
   SceneRenderOptions ro;
   RenderJob job = start_render(q, ro);
   job.render.stats["filter"] = acting_filter(job, ro);

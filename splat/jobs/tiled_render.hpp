@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/image/io/tiled_exr.hpp"
-#include "splat/scene/scene_render.hpp"
 #include "splat/jobs/render_job.hpp"
+#include "splat/scene/scene_render.hpp"
 
 namespace splat {
 

@@ -169,7 +169,8 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
 TiledRenderFile* open_tiled_render(const std::string& scene_text, bool is_text, const std::string& base,
                                    const std::string& mapping, const std::string& filter,
                                    const std::string& gaussian_filter, const std::vector<std::string>& sets,
-                                   const std::vector<std::string>& aovs, const std::string& output, int tile) {
+                                   const std::vector<std::string>& aovs, const std::string& output,
+                                   int tile) {
   py::gil_scoped_release release;
   RenderRequest q;
   q.scene = scene_request(scene_text, is_text, base, sets);
@@ -356,7 +357,8 @@ py::dict exr_channels(const std::string& path, const std::vector<int>& window) {
   ExrChannels file;
   {
     py::gil_scoped_release release;
-    const PixelWindow w = window.empty() ? PixelWindow{} : PixelWindow{window[0], window[1], window[2], window[3]};
+    const PixelWindow w =
+        window.empty() ? PixelWindow{} : PixelWindow{window[0], window[1], window[2], window[3]};
     file = splat::read_exr_channels(path, w);
   }
   py::dict out;
@@ -444,7 +446,10 @@ PYBIND11_MODULE(_splat, m) {
   m.def("image_size", &image_size);
   py::class_<TiledRenderFile>(m, "TiledRenderFile")
       .def(py::init(&open_tiled_render))
-      .def_property_readonly("size", [](const TiledRenderFile& f) { return std::pair{f.width(), f.height()}; })
+      .def_property_readonly("size",
+                             [](const TiledRenderFile& f) {
+                               return std::pair{f.width(), f.height()};
+                             })
       .def_property_readonly("channels", &TiledRenderFile::channels)
       .def_property_readonly("tiles_left", &TiledRenderFile::tiles_left)
       .def("write", &write_tiled_window)

@@ -226,7 +226,8 @@ ReferenceRender render_reference(const Scene& scene, const ReferenceOptions& o) 
   }
   // Accumulators in double (sum w c, sum w, and the row pass's copies: 80 bytes), one pass's
   // samples and G-buffer (24), the center pass and the outputs (about 40), for the pixels rendered.
-  check_memory_budget(static_cast<double>(reached.width()) * reached.height() * 144.0, scene.file + ":/camera",
+  check_memory_budget(static_cast<double>(reached.width()) * reached.height() * 144.0,
+                      scene.file + ":/camera",
                       fmt::format("a {}x{} reference", reached.width(), reached.height()));
   PreparedScene prepared(scene, "", "", o.threads, reached);
   // Every plane below holds the frame's pixels (the window grown by the reach, or the image).

@@ -216,7 +216,8 @@ std::shared_ptr<const std::vector<SceneObject>> checked_objects(const Scene& sce
 }  // namespace
 
 PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_override,
-                             const std::string& override_where, int threads, const PixelWindow& frame_or_whole)
+                             const std::string& override_where, int threads,
+                             const PixelWindow& frame_or_whole)
     : camera(scene.camera, scene.file + ":/camera"),
       frame(camera.window_or_whole(frame_or_whole)),
       filter_spec(filter_override.empty() ? scene.render.filter : filter_override),

@@ -247,7 +247,8 @@ ExrChannels read_exr_window(const std::string& path, const PixelWindow& window) 
     // The window's pixels are what is held, and what the budget counts; the file's claimed size
     // is still checked against its bytes.
     check_pixel_budget(path, window.width(), window.height());
-    check_claimed_size(path, fw, fh, bytes_per_pixel(header.channels()), max_compression_ratio(header.compression()));
+    check_claimed_size(path, fw, fh, bytes_per_pixel(header.channels()),
+                       max_compression_ratio(header.compression()));
     std::vector<std::string> names;
     for (auto it = header.channels().begin(); it != header.channels().end(); ++it) names.push_back(it.name());
     const size_t nc = names.size();
@@ -286,10 +287,14 @@ ExrChannels read_exr_window(const std::string& path, const PixelWindow& window) 
     for (size_t c = 0; c < nc; ++c) {
       NamedChannel& p = planes.channels.emplace_back(NamedChannel{names[c], {}});
       p.values.resize(static_cast<size_t>(window.width()) * window.height());
-      for (int y = 0; y < window.height(); ++y)
+      for (int y = 0; y < window.height(); ++y) {
+        // Row y of the window: from its first pixel in the region read.
+        const float* from =
+            values.data() +
+            (static_cast<size_t>(y + window.y0 - region.y0) * region.width() + (window.x0 - region.x0)) * nc;
         for (int x = 0; x < window.width(); ++x)
-          p.values[static_cast<size_t>(y) * window.width() + x] =
-              values[(static_cast<size_t>(y + window.y0 - region.y0) * region.width() + (x + window.x0 - region.x0)) * nc + c];
+          p.values[static_cast<size_t>(y) * window.width() + x] = from[static_cast<size_t>(x) * nc + c];
+      }
     }
     return planes;
   } catch (const InputError&) {

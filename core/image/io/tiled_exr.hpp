@@ -30,7 +30,8 @@ class TiledExrWriter {
   /// values of its w x h pixels row by row, w and h the tile's (narrower at the right and
   /// bottom edges). A usage error (naming `where`) for a tile off the grid, of the wrong size,
   /// or written twice.
-  void write_tile(int x0, int y0, int w, int h, const std::vector<const float*>& planes, const std::string& where);
+  void write_tile(int x0, int y0, int w, int h, const std::vector<const float*>& planes,
+                  const std::string& where);
   /// Tiles not yet written.
   size_t tiles_left() const;
   /// Every tile written: the file closed and moved to its name. A usage error otherwise.

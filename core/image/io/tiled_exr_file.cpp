@@ -92,7 +92,8 @@ void TiledExrWriter::write_tile(int x0, int y0, int w, int h, const std::vector<
     const Imath::Box2i box(Imath::V2i(x0, y0), Imath::V2i(x0 + w - 1, y0 + h - 1));
     Imf::FrameBuffer frame;
     for (size_t c = 0; c < planes.size(); ++c)
-      frame.insert(m->channels[c], Imf::Slice::Make(Imf::FLOAT, planes[c], box, sizeof(float), sizeof(float) * w));
+      frame.insert(m->channels[c],
+                   Imf::Slice::Make(Imf::FLOAT, planes[c], box, sizeof(float), sizeof(float) * w));
     m->file->setFrameBuffer(frame);
     m->file->writeTile(tx, ty);
   } catch (const std::exception& e) {

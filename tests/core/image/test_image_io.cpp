@@ -133,7 +133,9 @@ TEST_CASE("a PNG header claiming more pixels than its file can hold is refused b
                        InputError);
 }
 
-TEST_CASE("a tiled EXR takes its tiles in any order, reads back whole and by windows, and is there only when complete") {
+TEST_CASE(
+    "a tiled EXR takes its tiles in any order, reads back whole and by windows, and is there only when "
+    "complete") {
   const std::string dir = test::temp_folder("tiled_exr");
   const std::string path = dir + "/t.exr";
   const int w = 70, h = 45, tile = 32;  // 3 x 2 tiles, the last column and row narrower
@@ -152,15 +154,17 @@ TEST_CASE("a tiled EXR takes its tiles in any order, reads back whole and by win
         std::vector<const float*> p;
         for (int c = 0; c < 6; ++c) {
           for (int y = 0; y < th; ++y)
-            for (int x = 0; x < tw; ++x) planes[c][static_cast<size_t>(y) * tw + x] = value(c, x0 + x, y0 + y);
+            for (int x = 0; x < tw; ++x)
+              planes[c][static_cast<size_t>(y) * tw + x] = value(c, x0 + x, y0 + y);
           p.push_back(planes[c].data());
         }
-        if (tx == 1 && ty == 0) CHECK_THROWS_WITH_AS(out.write_tile(x0 + 1, y0, tw, th, p, "t"),
-                                                  "t: tile at (33, 0) is not on the 32-pixel grid of the 70x45 image",
-                                                  UsageError);
-        if (tx == 2 && ty == 1) CHECK_THROWS_WITH_AS(out.write_tile(x0, y0, tile, th, p, "t"),
-                                                  "t: tile at (64, 32) is 32x13; the file's tile there is 6x13",
-                                                  UsageError);
+        if (tx == 1 && ty == 0)
+          CHECK_THROWS_WITH_AS(out.write_tile(x0 + 1, y0, tw, th, p, "t"),
+                               "t: tile at (33, 0) is not on the 32-pixel grid of the 70x45 image",
+                               UsageError);
+        if (tx == 2 && ty == 1)
+          CHECK_THROWS_WITH_AS(out.write_tile(x0, y0, tile, th, p, "t"),
+                               "t: tile at (64, 32) is 32x13; the file's tile there is 6x13", UsageError);
         CHECK_FALSE(std::filesystem::exists(path));  // not under its name while tiles are missing
         out.write_tile(x0, y0, tw, th, p, "t");
         if (tx == 0 && ty == 1)
@@ -178,7 +182,8 @@ TEST_CASE("a tiled EXR takes its tiles in any order, reads back whole and by win
   for (size_t k = 0; k < all.channels.size(); ++k) {
     CHECK(all.channels[k].name == order[k]);
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) wrong += all.channels[k].values[static_cast<size_t>(y) * w + x] != value(index[k], x, y);
+      for (int x = 0; x < w; ++x)
+        wrong += all.channels[k].values[static_cast<size_t>(y) * w + x] != value(index[k], x, y);
   }
   CHECK(wrong == 0);
   CHECK(read_metadata(path, "splat:test") == "tiled");
@@ -187,7 +192,8 @@ TEST_CASE("a tiled EXR takes its tiles in any order, reads back whole and by win
   CHECK(part.height == 25);
   wrong = 0;
   for (int y = 0; y < 25; ++y)
-    for (int x = 0; x < 37; ++x) wrong += part.channels[5].values[static_cast<size_t>(y) * 37 + x] != value(5, 30 + x, 20 + y);
+    for (int x = 0; x < 37; ++x)
+      wrong += part.channels[5].values[static_cast<size_t>(y) * 37 + x] != value(5, 30 + x, 20 + y);
   CHECK(wrong == 0);
   // A writer dropped with tiles missing leaves nothing behind, under its name or beside it.
   const std::string dropped = dir + "/dropped.exr";

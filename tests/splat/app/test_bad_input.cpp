@@ -157,7 +157,8 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
       // a gigapixel frame renders by windows; the whole of it is past the budget, a side past 32768 refused
       {"", "", "render {d}/good.json -o {d}/o.png --set camera.width=32768 --set camera.height=32768", 1,
        "memory budget"},
-      {"", "", "render {d}/good.json -o {d}/o.png --set camera.width=32769", 1, "32769 is outside [1, 32768]"},
+      {"", "", "render {d}/good.json -o {d}/o.png --set camera.width=32769", 1,
+       "32769 is outside [1, 32768]"},
       {"", "", "reference {d}/good.json -o {d}/o.png --set camera.width=16384 --set camera.height=16384", 1,
        "memory budget"},
       // homographies

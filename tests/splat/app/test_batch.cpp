@@ -162,86 +162,88 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
   }
   // The sums of the whole image, and of a window's tiles (held from image pixel (128, 21)).
   for (const auto& [x0, y0] : {std::pair{0, 0}, std::pair{128, 21}})
-  for (bool planes : {true, false})
-    for (bool coverage : {false, true})
-      for (bool depth_test : {false, true}) {
-        struct Buffers {
-          bool planes;
-          int x0, y0;
-          std::vector<float> wc, w, wd, wn;
-          std::vector<uint32_t> count;
-          std::vector<uint8_t> landed;
-          Sums sums(const std::vector<float>& visible) {
-            if (!planes)
-              return {wc.data(), w.data(),      landed.data(), nullptr, nullptr, nullptr,
-                      nullptr,   visible.data(), x0,           y0,      width};
-            return {wc.data(), w.data(),      landed.data(), count.data(), wn.data(), wd.data(),
-                    nullptr,   visible.data(), x0,           y0,           width};
-          }
-        };
-        auto make = [&] {
-          return Buffers{planes,
-                         x0,
-                         y0,
-                         std::vector<float>(4 * n, 0.0f),
-                         std::vector<float>(n, 0.0f),
-                         std::vector<float>(n, 0.0f),
-                         std::vector<float>(3 * n, 0.0f),
-                         std::vector<uint32_t>(n, 0),
-                         std::vector<uint8_t>(n, 0)};
-        };
-        const auto fast = test::fast_build(add_rows_builds);
-        Buffers chosen = make(), portable = make(), scalar = make();
-        for (int splat = 0; splat < 3000; ++splat) {
-          const int rows = 1 + splat % 4, first_row = pick(rng) % (height - rows + 1);
-          int16_t xa[4], xb[4];
-          int k = 0;
-          for (int r = 0; r < rows; ++r) {
-            const int len = pick(rng) % 20;
-            xa[r] = static_cast<int16_t>(pick(rng) % (width - len + 1)),
-            xb[r] = static_cast<int16_t>(xa[r] + len);
-            k += len;
-          }
-          const int m =
-              pick(rng) % (static_cast<int>(weight.size()) - 8 - k + 1);  // where the weights come from
-          for (int r = 0; r < rows; ++r)  // in the image's columns
-            xa[r] = static_cast<int16_t>(xa[r] + x0), xb[r] = static_cast<int16_t>(xb[r] + x0);
-          const SplatRows part{first_row + y0, rows, xa, xb, weight.data() + m, depth.data() + m};
-          const float inf = std::numeric_limits<float>::infinity();
-          const SplatAdd add{
-              u(rng),   u(rng), splat % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
-              coverage, 0.02f};
-          fast(chosen.sums(visible), part, 1.25f, add);
-          add_rows_builds.portable()(portable.sums(visible), part, 1.25f, add);
-          add_rows_scalar(scalar.sums(visible), part, 1.25f, add);
-        }
-        INFO("origin " << x0 << "," << y0 << " planes " << planes << " coverage " << coverage << " depth test "
-                       << depth_test);
-        auto mismatches = [](const Buffers& a, const Buffers& b) {
-          int count = 0;
-          auto compare = [&](const std::vector<float>& x, const std::vector<float>& y) {
-            for (size_t i = 0; i < x.size(); ++i)
-              count += std::bit_cast<uint32_t>(x[i]) != std::bit_cast<uint32_t>(y[i]);
+    for (bool planes : {true, false})
+      for (bool coverage : {false, true})
+        for (bool depth_test : {false, true}) {
+          struct Buffers {
+            bool planes;
+            int x0, y0;
+            std::vector<float> wc, w, wd, wn;
+            std::vector<uint32_t> count;
+            std::vector<uint8_t> landed;
+            Sums sums(const std::vector<float>& visible) {
+              if (!planes)
+                return {wc.data(), w.data(), landed.data(), nullptr,
+                        nullptr,   nullptr,  nullptr,       visible.data(),
+                        x0,        y0,       width};
+              return {wc.data(), w.data(),  landed.data(), count.data(),
+                      wn.data(), wd.data(), nullptr,       visible.data(),
+                      x0,        y0,        width};
+            }
           };
-          compare(a.wc, b.wc), compare(a.w, b.w), compare(a.wd, b.wd), compare(a.wn, b.wn);
-          for (size_t i = 0; i < a.count.size(); ++i)
-            count += a.count[i] != b.count[i] || a.landed[i] != b.landed[i];
-          return count;
-        };
-        CHECK(mismatches(chosen, scalar) == 0);
-        CHECK(mismatches(portable, scalar) == 0);
-        int counted = 0, colored = 0, past_blocks = 0;
-        int landed_not_counted = 0;
-        for (int i = 0; i < n; ++i) {
-          counted += scalar.landed[i], past_blocks += i % width >= 56 && scalar.w[i] != 0;
-          landed_not_counted += planes && (scalar.landed[i] != 0) != (scalar.count[i] > 0);
+          auto make = [&] {
+            return Buffers{planes,
+                           x0,
+                           y0,
+                           std::vector<float>(4 * n, 0.0f),
+                           std::vector<float>(n, 0.0f),
+                           std::vector<float>(n, 0.0f),
+                           std::vector<float>(3 * n, 0.0f),
+                           std::vector<uint32_t>(n, 0),
+                           std::vector<uint8_t>(n, 0)};
+          };
+          const auto fast = test::fast_build(add_rows_builds);
+          Buffers chosen = make(), portable = make(), scalar = make();
+          for (int splat = 0; splat < 3000; ++splat) {
+            const int rows = 1 + splat % 4, first_row = pick(rng) % (height - rows + 1);
+            int16_t xa[4], xb[4];
+            int k = 0;
+            for (int r = 0; r < rows; ++r) {
+              const int len = pick(rng) % 20;
+              xa[r] = static_cast<int16_t>(pick(rng) % (width - len + 1)),
+              xb[r] = static_cast<int16_t>(xa[r] + len);
+              k += len;
+            }
+            const int m =
+                pick(rng) % (static_cast<int>(weight.size()) - 8 - k + 1);  // where the weights come from
+            for (int r = 0; r < rows; ++r)                                  // in the image's columns
+              xa[r] = static_cast<int16_t>(xa[r] + x0), xb[r] = static_cast<int16_t>(xb[r] + x0);
+            const SplatRows part{first_row + y0, rows, xa, xb, weight.data() + m, depth.data() + m};
+            const float inf = std::numeric_limits<float>::infinity();
+            const SplatAdd add{
+                u(rng),   u(rng), splat % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
+                coverage, 0.02f};
+            fast(chosen.sums(visible), part, 1.25f, add);
+            add_rows_builds.portable()(portable.sums(visible), part, 1.25f, add);
+            add_rows_scalar(scalar.sums(visible), part, 1.25f, add);
+          }
+          INFO("origin " << x0 << "," << y0 << " planes " << planes << " coverage " << coverage
+                         << " depth test " << depth_test);
+          auto mismatches = [](const Buffers& a, const Buffers& b) {
+            int count = 0;
+            auto compare = [&](const std::vector<float>& x, const std::vector<float>& y) {
+              for (size_t i = 0; i < x.size(); ++i)
+                count += std::bit_cast<uint32_t>(x[i]) != std::bit_cast<uint32_t>(y[i]);
+            };
+            compare(a.wc, b.wc), compare(a.w, b.w), compare(a.wd, b.wd), compare(a.wn, b.wn);
+            for (size_t i = 0; i < a.count.size(); ++i)
+              count += a.count[i] != b.count[i] || a.landed[i] != b.landed[i];
+            return count;
+          };
+          CHECK(mismatches(chosen, scalar) == 0);
+          CHECK(mismatches(portable, scalar) == 0);
+          int counted = 0, colored = 0, past_blocks = 0;
+          int landed_not_counted = 0;
+          for (int i = 0; i < n; ++i) {
+            counted += scalar.landed[i], past_blocks += i % width >= 56 && scalar.w[i] != 0;
+            landed_not_counted += planes && (scalar.landed[i] != 0) != (scalar.count[i] > 0);
+          }
+          for (float c : scalar.wc) colored += c != 0;
+          CHECK(landed_not_counted == 0);  // landed is count > 0
+          CHECK(counted > n * 3 / 4);      // the rows did add (no test passes on empty sums) ...
+          CHECK(colored > 3 * n);          // ... to the color channels ...
+          CHECK(past_blocks > 12);         // ... and past the last whole block
         }
-        for (float c : scalar.wc) colored += c != 0;
-        CHECK(landed_not_counted == 0);  // landed is count > 0
-        CHECK(counted > n * 3 / 4);      // the rows did add (no test passes on empty sums) ...
-        CHECK(colored > 3 * n);          // ... to the color channels ...
-        CHECK(past_blocks > 12);         // ... and past the last whole block
-      }
 }
 
 TEST_CASE("blocked sums: every channel of every pixel has its own place, and unblock_row finds it") {
