@@ -31,16 +31,6 @@ struct CompareOptions {
   bool json = false;
 };
 
-// A file's values as `space` chooses them.
-CompareSide load_side(const std::string& path, const std::string& space, bool other_float) {
-  const bool is_float = is_float_format(path);
-  const bool decode = space == "linear" && !is_float;
-  LoadedImage loaded = read_image(path, decode ? ColorSpace::srgb : ColorSpace::linear);
-  const bool encode = is_float && (space == "srgb" || (space == "stored" && !other_float));
-  if (encode) loaded.image = display_values(loaded.image);
-  return {std::move(loaded.image), loaded.channels, path};
-}
-
 std::string bins_csv(const Comparison& c) {
   std::string s = "distance_lo,distance_hi,pixels,mse,psnr_db,mean_abs_error\n";
   for (const DistanceBin& b : c.bins)
@@ -51,14 +41,12 @@ std::string bins_csv(const Comparison& c) {
 }
 
 int run_compare(const CompareOptions& o) {
-  if (o.space != "stored" && o.space != "srgb" && o.space != "linear")
-    usage_error("--space", "unknown space '{}' (valid: stored, srgb, linear)", o.space);
-  if (o.mask != "all" && o.mask != "interior" && o.mask != "boundary")
-    usage_error("--mask", "unknown mask '{}' (valid: all, interior, boundary)", o.mask);
+  const CompareSpace space = parse_compare_space(o.space, "--space");
+  check_compare_mask(o.mask, "--mask");
   const Luma luma = parse_luma(o.luma, "--luma");
   CompareRequest q;
-  q.a = load_side(o.a, o.space, is_float_format(o.b));
-  q.b = load_side(o.b, o.space, is_float_format(o.a));
+  q.a = read_compare_side(o.a, space, is_float_format(o.b));
+  q.b = read_compare_side(o.b, space, is_float_format(o.a));
   if (!o.scene.empty()) q.scene = SceneRequest{.path = o.scene, .sets = o.sets};
   q.band = o.band;
   q.luma = luma;

@@ -2,7 +2,6 @@
 /// from the command line; or, of an image (`splat reference IN.png --homography ...`), the warp
 /// job with the supersample filter.
 
-#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -12,11 +11,8 @@
 #include "splat/app/commands.hpp"
 #include "splat/app/warp_command.hpp"
 #include "splat/jobs/reference_job.hpp"
-#include "splat/scene/model_scene.hpp"
 
 namespace splat {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -30,9 +26,8 @@ int run_reference_command(ReferenceCliOptions o) {
   ReferenceRequest& q = o.request;
   if (!can_write_image(o.output)) usage_error("-o", "no image format for '{}'", o.output);
   // Checked before either job, as a scene's reference checks them.
-  (void)parse_pixel_filter(q.pixel, "--pixel");
-  (void)parse_reconstruction(q.recon, "--recon");
-  if (fs::path(o.input).extension() != ".json" && !is_model_file(o.input)) {
+  const std::string warp_filter = reference_warp_filter(q);
+  if (!is_scene_input(o.input)) {
     // A warp: the same job as `splat warp` with the reference as its filter.
     if (!q.scene.sets.empty())
       usage_error("--set", "--set applies to scene files, not to warps of '{}'", o.input);
@@ -41,7 +36,7 @@ int run_reference_command(ReferenceCliOptions o) {
     o.warp.input = o.input;
     o.warp.output = o.output;
     o.warp.stats_json = o.stats_json;
-    o.warp.request.filter = fmt::format("supersample:n={},pixel={},recon={}", q.spp, q.pixel, q.recon);
+    o.warp.request.filter = warp_filter;
     o.warp.request.threads = q.threads;
     return run_warp_command(o.warp);
   }

@@ -4,4 +4,4 @@
 # their own options (splat/studies/study.hpp).
 splat_add_library(splat_jobs caller.cpp scene_request.cpp stats_file.cpp render_job.cpp warp_job.cpp
   reference_job.cpp compare_job.cpp tiled_render.cpp)
-target_link_libraries(splat_jobs PUBLIC splat_render splat_reference)
+target_link_libraries(splat_jobs PUBLIC splat_render splat_reference splat_studies)

@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 
 #include "core/base/error.hpp"
+#include "core/image/image_io.hpp"
 #include "splat/scene/scene_boundary.hpp"
+#include "splat/studies/study.hpp"
 
 namespace splat {
 
@@ -43,6 +45,28 @@ CompareJob run_compare(const CompareRequest& q) {
                     {"mean_abs_error", d.mean_abs}});
   job.json["bins"] = bins;
   return job;
+}
+
+CompareSpace parse_compare_space(const std::string& name, const std::string& where) {
+  if (name == "stored") return CompareSpace::stored;
+  if (name == "srgb") return CompareSpace::srgb;
+  if (name == "linear") return CompareSpace::linear;
+  usage_error(where, "unknown space '{}' (valid: stored, srgb, linear)", name);
+}
+
+void check_compare_mask(const std::string& mask, const std::string& where) {
+  if (mask != "all" && mask != "interior" && mask != "boundary")
+    usage_error(where, "unknown mask '{}' (valid: all, interior, boundary)", mask);
+}
+
+CompareSide read_compare_side(const std::string& path, CompareSpace space, bool other_float) {
+  const bool is_float = is_float_format(path);
+  const bool decode = space == CompareSpace::linear && !is_float;
+  LoadedImage loaded = read_image(path, decode ? ColorSpace::srgb : ColorSpace::linear);
+  const bool encode =
+      is_float && (space == CompareSpace::srgb || (space == CompareSpace::stored && !other_float));
+  if (encode) loaded.image = display_values(loaded.image);
+  return {std::move(loaded.image), loaded.channels, path};
 }
 
 }  // namespace splat

@@ -39,4 +39,17 @@ struct CompareJob {
 
 CompareJob run_compare(const CompareRequest& request);
 
+/// The values a file is compared on (`splat compare --space`): `stored` what the files hold (PNG
+/// against PNG on 8-bit codes / 255, EXR against EXR linear; a float file sRGB-encoded when the
+/// other is not), `srgb` every float file encoded, `linear` every 8-bit file decoded.
+enum class CompareSpace { stored, srgb, linear };
+CompareSpace parse_compare_space(const std::string& name, const std::string& where);
+
+/// The file at `path` as one side of a comparison, its values as `space` chooses them;
+/// `other_float` says whether the other side's file holds floats.
+CompareSide read_compare_side(const std::string& path, CompareSpace space, bool other_float);
+
+/// The regions a comparison reports alone (`splat compare --mask`): all, interior, boundary.
+void check_compare_mask(const std::string& mask, const std::string& where);
+
 }  // namespace splat

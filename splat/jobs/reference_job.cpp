@@ -7,6 +7,7 @@
 #include "core/geometry/pixel_window.hpp"
 #include "core/image/image_io.hpp"
 #include "splat/jobs/stats_file.hpp"
+#include "splat/scene/model_scene.hpp"
 
 namespace splat {
 
@@ -26,6 +27,16 @@ ReferenceJob run_reference(const ReferenceRequest& q) {
   if (!q.window.empty()) ro.window = parse_pixel_window(q.window, name("window"));
   job.render = render_reference(job.source.document.scene, ro);
   return job;
+}
+
+bool is_scene_input(const std::string& input) {
+  return fs::path(input).extension() == ".json" || is_model_file(input);
+}
+
+std::string reference_warp_filter(const ReferenceRequest& q) {
+  (void)parse_pixel_filter(q.pixel, option_name(q.caller, "pixel"));
+  (void)parse_reconstruction(q.recon, option_name(q.caller, "recon"));
+  return fmt::format("supersample:n={},pixel={},recon={}", q.spp, q.pixel, q.recon);
 }
 
 void write_reference(ReferenceJob& job, const std::string& output, const std::string& stats_json) {

@@ -33,6 +33,15 @@ struct ReferenceJob {
 
 ReferenceJob run_reference(const ReferenceRequest& request);
 
+/// True if `input` is a scene (a .json file, or a model file splat renders as a scene), whose
+/// reference run_reference renders; else it is an image whose warp's reference is asked for.
+bool is_scene_input(const std::string& input);
+
+/// The filter SPEC of a warp's reference, the request's strata and filters: the warp job with
+/// it is the reference of an image's warp. The pixel filter and the reconstruction are checked
+/// (a UsageError naming the request's option) as run_reference checks them.
+std::string reference_warp_filter(const ReferenceRequest& request);
+
 /// Writes the reference to `output` (EXR: R, G, B, A, Z, undersampled; else the colour and
 /// OUT.undersampled.png) unless `output` is empty, and its stats to `stats_json` unless that is
 /// empty.

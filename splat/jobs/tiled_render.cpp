@@ -36,10 +36,11 @@ RenderJob header_job(const RenderRequest& q, const std::string& output) {
   return job;
 }
 
-// The AOVs' channel names, as aov_channels gives them.
+// The AOVs' channel names, in aov_channels' order.
 std::vector<std::string> aov_names(const std::vector<std::string>& aovs) {
   std::vector<std::string> names;
-  for (const NamedChannel& c : aov_channels(SceneRender{}, aovs)) names.push_back(c.name);
+  for (const std::string& a : aovs)
+    for (const std::string& n : aov_channel_names(a)) names.push_back(n);
   return names;
 }
 

@@ -102,22 +102,6 @@ void add_color_and_alpha(py::dict& out, const Image& color) {
   out["alpha"] = FloatArray(rgba[py::make_tuple(py::ellipsis(), 3)].attr("copy")());
 }
 
-// Where an EXR channel of a render lives in the dict render() returns: R, G, B are "color"'s
-// components 0-2, A is "alpha", Z "depth", N.X to N.Z "normal"'s components, any other AOV
-// channel its own key (component -1: a plane of its own).
-struct DictPlace {
-  std::string key;
-  int component = -1;
-};
-DictPlace dict_place(const std::string& channel) {
-  if (channel == "R" || channel == "G" || channel == "B")
-    return {"color", channel == "R" ? 0 : channel == "G" ? 1 : 2};
-  if (channel == "A") return {"alpha"};
-  if (channel == "Z") return {"depth"};
-  if (channel.size() == 3 && channel.rfind("N.", 0) == 0) return {"normal", channel[2] - 'X'};
-  return {channel};
-}
-
 std::string stats_text(const nlohmann::json& stats) {
   return stats.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
@@ -150,15 +134,15 @@ py::dict render(const std::string& scene_text, bool is_text, const std::string& 
   const std::vector<NamedChannel> channels = aov_channels(r, job.aovs);
   for (size_t k = 0; k < channels.size(); ++k) {
     const NamedChannel& c = channels[k];
-    const DictPlace at = dict_place(c.name);
+    const AovPlace at = aov_place(c.name);
     if (at.component == 0) {  // N.X, then N.Y and N.Z
-      out[py::str(at.key)] = make_array({h, w, 3}, [&](float* p) {
+      out[py::str(at.array)] = make_array({h, w, 3}, [&](float* p) {
         for (size_t i = 0; i < c.values.size(); ++i)
           for (int d = 0; d < 3; ++d) *p++ = channels[k + d].values[i];
       });
       k += 2;
     } else {
-      out[py::str(at.key)] = plane_array(c.values, w, h);
+      out[py::str(at.array)] = plane_array(c.values, w, h);
     }
   }
   out["stats"] = stats_text(r.stats);
@@ -187,13 +171,13 @@ void write_tiled_window(TiledRenderFile& file, int x0, int y0, const py::dict& p
   const size_t n = static_cast<size_t>(w) * h;
   std::vector<std::vector<float>> planes;
   for (const std::string& name : file.channels()) {
-    const DictPlace at = dict_place(name);
-    if (!part.contains(at.key))
-      usage_error("render_tiled", "a tile's render has no \"{}\" for the file's channel {}", at.key, name);
-    const FloatArray a = part[py::str(at.key)].cast<FloatArray>();
+    const AovPlace at = aov_place(name);
+    if (!part.contains(at.array))
+      usage_error("render_tiled", "a tile's render has no \"{}\" for the file's channel {}", at.array, name);
+    const FloatArray a = part[py::str(at.array)].cast<FloatArray>();
     const size_t stride = at.component < 0 ? 1 : 3;
     if (a.shape(0) != h || a.shape(1) != w || static_cast<size_t>(a.size()) != n * stride)
-      usage_error("render_tiled", "a tile's \"{}\" is not {}x{}{}", at.key, w, h, stride == 3 ? "x3" : "");
+      usage_error("render_tiled", "a tile's \"{}\" is not {}x{}{}", at.array, w, h, stride == 3 ? "x3" : "");
     std::vector<float>& plane = planes.emplace_back(n);
     const float* p = a.data() + std::max(at.component, 0);
     for (size_t i = 0; i < n; ++i) plane[i] = p[i * stride];

@@ -34,26 +34,46 @@ RenderPlanes planes_for_aovs(const std::vector<std::string>& aovs) {
   return {asks("depth"), asks("normal"), asks("count")};
 }
 
+std::vector<std::string> aov_channel_names(const std::string& aov) {
+  if (aov == "depth") return {"Z"};
+  if (aov == "normal") return {"N.X", "N.Y", "N.Z"};
+  if (aov == "alpha") return {};
+  return {aov};
+}
+
 std::vector<NamedChannel> aov_channels(const SceneRender& r, const std::vector<std::string>& aovs) {
   std::vector<NamedChannel> out;
   for (const std::string& a : aovs) {
-    if (a == "depth") out.push_back({"Z", r.depth});
-    if (a == "weight") out.push_back({"weight", r.weight});
+    const std::vector<std::string> names = aov_channel_names(a);
+    if (a == "depth") out.push_back({names[0], r.depth});
+    if (a == "weight") out.push_back({names[0], r.weight});
     if (a == "leakage") {
       std::vector<float> leak(r.weight.size());
       for (size_t i = 0; i < leak.size(); ++i) leak[i] = 1.0f - r.weight[i];
-      out.push_back({"leakage", std::move(leak)});
+      out.push_back({names[0], std::move(leak)});
     }
-    if (a == "count") out.push_back({"count", std::vector<float>(r.count.begin(), r.count.end())});
-    if (a == "guarded") out.push_back({"guarded", std::vector<float>(r.guarded.begin(), r.guarded.end())});
+    if (a == "count") out.push_back({names[0], std::vector<float>(r.count.begin(), r.count.end())});
+    if (a == "guarded") out.push_back({names[0], std::vector<float>(r.guarded.begin(), r.guarded.end())});
     if (a == "normal")
       for (int c = 0; c < 3; ++c) {
         std::vector<float> v(r.normal.size());
         for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(r.normal[i][c]);
-        out.push_back({std::string("N.") + "XYZ"[c], std::move(v)});
+        out.push_back({names[c], std::move(v)});
       }
   }
   return out;
+}
+
+AovPlace aov_place(const std::string& channel) {
+  if (channel == "R" || channel == "G" || channel == "B")
+    return {"color", channel == "R" ? 0 : channel == "G" ? 1 : 2};
+  if (channel == "A") return {"alpha"};
+  for (const char* aov : {"depth", "normal", "weight", "leakage", "count", "guarded"}) {
+    const std::vector<std::string> names = aov_channel_names(aov);
+    for (size_t c = 0; c < names.size(); ++c)
+      if (names[c] == channel) return {aov, names.size() > 1 ? static_cast<int>(c) : -1};
+  }
+  return {channel};
 }
 
 namespace {
