@@ -73,7 +73,7 @@ Command add_study_command(CLI::App& app) {
     StudyOptions figure2_common;
     std::string figure2_out;
     ZoomStudyOptions zoom;
-    std::string zoom_scene, zoom_out, zoom_filters, zoom_scales;
+    std::string zoom_scene, zoom_out, zoom_filters, zoom_scales, zoom_shard = "0/1";
     std::string pixel[3] = {"gaussian", "gaussian", "gaussian"};
   };
   auto a = std::make_shared<All>();
@@ -122,6 +122,8 @@ Command add_study_command(CLI::App& app) {
   z->add_option("--spp", a->zoom.spp, "reference: N x N samples per pixel")->check(CLI::Range(1, 64));
   z->add_option("--threads", a->zoom.threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
   z->add_flag("--quiet", a->zoom.quiet, "no summary on stdout");
+  z->add_option("--shard", a->zoom_shard, "i/n: render every n-th scale into DIR/parts (a cluster's jobs)");
+  z->add_flag("--merge", a->zoom.merge, "score the shards' parts: the files one shard writes, byte for byte");
 
   return [a, b, k, s, f, z] {
     if (z->parsed()) {
@@ -136,6 +138,7 @@ Command add_study_command(CLI::App& app) {
           a->zoom.scales.push_back(v);
         }
       }
+      std::tie(a->zoom.shard, a->zoom.shards) = parse_shard(a->zoom_shard);
       study_zoom(a->zoom_scene, a->zoom);
       return 0;
     }

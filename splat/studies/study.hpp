@@ -18,6 +18,7 @@
 #include "core/base/mapping.hpp"
 #include "core/filters/supersample.hpp"
 #include "core/image/image.hpp"
+#include "core/image/io/file_options.hpp"
 #include "core/measure/comparison.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/scene/scene.hpp"
@@ -86,6 +87,10 @@ struct ZoomStudyOptions {
   int spp = 4;  ///< the reference's samples a pixel along each axis
   int threads = 0;
   bool quiet = false;
+  /// The scales split n ways, as the boundary study's renders (StudyOptions::shards): shard i
+  /// renders every n-th scale's reference and filters into DIR/parts/, `merge` scores them.
+  int shard = 0, shards = 1;
+  bool merge = false;
 };
 /// `splat study zoom SCENE -o DIR`: a Gaussian scene's filters against its reference by scale.
 nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions& options);
@@ -103,6 +108,19 @@ struct StudyReference {
 StudyReference study_reference(const Scene& scene, int spp, PixelFilter pixel, int threads, bool quiet);
 /// The same of a reference rendered before (a shard's, read back).
 StudyReference scored_reference(ReferenceRender render);
+
+/// A shard's render kept for its study's merge (DIR/parts/): a float EXR of the colour (R, G, B,
+/// A) and `extra` channels, whose values read back are the values a run of one shard scores.
+void write_part_image(const std::filesystem::path& path, const Image& color,
+                      std::vector<NamedChannel> extra = {},
+                      std::vector<std::pair<std::string, std::string>> metadata = {});
+/// A part read back: an InputError naming it if a shard has not written it.
+ExrChannels read_study_part(const std::filesystem::path& path);
+/// Its R, G, B, A; its channel `name` (an InputError naming the file where it lacks one).
+Image part_color(const ExrChannels& part, const std::filesystem::path& path);
+const std::vector<float>& part_channel(const ExrChannels& part, const std::string& name,
+                                       const std::filesystem::path& path);
+std::vector<float> as_floats(const std::vector<uint8_t>& v);
 
 /// sRGB-encoded copy, clamped to [0, 1]: the values a PNG of the image holds.
 Image display_values(const Image& linear);

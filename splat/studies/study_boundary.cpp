@@ -180,70 +180,40 @@ fs::path part_path(const StudyOptions& o, const std::string& name) {
   return o.out_dir / "parts" / (name + ".exr");
 }
 
-std::vector<float> as_floats(const std::vector<uint8_t>& v) {
-  return std::vector<float>(v.begin(), v.end());
-}
-
-const std::vector<float>& channel(const ExrChannels& c, const std::string& name, const fs::path& path) {
-  for (const NamedChannel& n : c.channels)
-    if (n.name == name) return n.values;
-  input_error(path.string(), "a part of the boundary study without its channel {} (a part of another study?)",
-              name);
-}
-
-Image color_of(const ExrChannels& c, const fs::path& path) {
-  Image img(c.width, c.height, Image::Uninitialized{});
-  const char* names[4] = {"R", "G", "B", "A"};
-  for (int ch = 0; ch < 4; ++ch) {
-    const std::vector<float>& v = channel(c, names[ch], path);
-    for (size_t i = 0; i < img.pixel_count(); ++i) img.data()[i][ch] = v[i];
-  }
-  return img;
-}
-
-ExrChannels read_part(const fs::path& path) {
-  if (!fs::exists(path))
-    input_error(path.string(), "no such file: a shard has not run (run every --shard i/n, then --merge)");
-  return read_exr_channels(path.string());
-}
-
 void write_reference_part(const StudyOptions& o, const ReferenceRender& r) {
-  WriteOptions wo;
-  wo.colorspace = ColorSpace::linear;
-  wo.extra = {{"Z", r.depth}, {"covered", as_floats(r.covered)}, {"undersampled", r.undersampled}};
-  wo.metadata = {{"splat:reference", r.description},
-                 {"splat:undersampled_pixels", std::to_string(r.undersampled_pixels)}};
-  write_image(part_path(o, "reference").string(), r.color, wo);
+  write_part_image(part_path(o, "reference"), r.color,
+                   {{"Z", r.depth}, {"covered", as_floats(r.covered)}, {"undersampled", r.undersampled}},
+                   {{"splat:reference", r.description},
+                    {"splat:undersampled_pixels", std::to_string(r.undersampled_pixels)}});
 }
 
 ReferenceRender read_reference_part(const StudyOptions& o) {
   const fs::path path = part_path(o, "reference");
-  const ExrChannels c = read_part(path);
+  const ExrChannels c = read_study_part(path);
   ReferenceRender r;
-  r.color = color_of(c, path);
-  r.depth = channel(c, "Z", path);
-  r.undersampled = channel(c, "undersampled", path);
-  for (float v : channel(c, "covered", path)) r.covered.push_back(static_cast<uint8_t>(v));
+  r.color = part_color(c, path);
+  r.depth = part_channel(c, "Z", path);
+  r.undersampled = part_channel(c, "undersampled", path);
+  for (float v : part_channel(c, "covered", path)) r.covered.push_back(static_cast<uint8_t>(v));
   r.description = read_metadata(path.string(), "splat:reference");
   r.undersampled_pixels = std::stoull("0" + read_metadata(path.string(), "splat:undersampled_pixels"));
   return r;
 }
 
 void write_variant_part(const StudyOptions& o, const Variant& v, const SceneRender& r) {
-  WriteOptions wo;
-  wo.colorspace = ColorSpace::linear;
-  if (v.mapping == Mapping::forward) wo.extra = {{"weight", r.weight}, {"landed", as_floats(r.landed)}};
-  write_image(part_path(o, v.name).string(), r.color, wo);
+  std::vector<NamedChannel> extra;
+  if (v.mapping == Mapping::forward) extra = {{"weight", r.weight}, {"landed", as_floats(r.landed)}};
+  write_part_image(part_path(o, v.name), r.color, std::move(extra));
 }
 
 SceneRender read_variant_part(const StudyOptions& o, const Variant& v) {
   const fs::path path = part_path(o, v.name);
-  const ExrChannels c = read_part(path);
+  const ExrChannels c = read_study_part(path);
   SceneRender r;
-  r.color = color_of(c, path);
+  r.color = part_color(c, path);
   if (v.mapping == Mapping::forward) {
-    r.weight = channel(c, "weight", path);
-    for (float x : channel(c, "landed", path)) r.landed.push_back(static_cast<uint8_t>(x));
+    r.weight = part_channel(c, "weight", path);
+    for (float x : part_channel(c, "landed", path)) r.landed.push_back(static_cast<uint8_t>(x));
   }
   return r;
 }

@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <fmt/format.h>
 
+#include "core/base/error.hpp"
 #include "core/image/color.hpp"
 #include "core/image/false_color.hpp"
 #include "core/image/image_io.hpp"
@@ -29,6 +31,42 @@ StudyReference scored_reference(ReferenceRender render) {
   r.seeds = boundary_pixels(r.render.covered, r.render.depth, w, h);
   r.distance = distance_transform(r.seeds, w, h);
   return r;
+}
+
+std::vector<float> as_floats(const std::vector<uint8_t>& v) {
+  return std::vector<float>(v.begin(), v.end());
+}
+
+ExrChannels read_study_part(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path))
+    input_error(path.string(), "no such file: a shard has not run (run every --shard i/n, then --merge)");
+  return read_exr_channels(path.string());
+}
+
+const std::vector<float>& part_channel(const ExrChannels& c, const std::string& name,
+                                       const std::filesystem::path& path) {
+  for (const NamedChannel& n : c.channels)
+    if (n.name == name) return n.values;
+  input_error(path.string(), "a study's part without its channel {} (a part of another study?)", name);
+}
+
+Image part_color(const ExrChannels& c, const std::filesystem::path& path) {
+  Image img(c.width, c.height, Image::Uninitialized{});
+  const char* names[4] = {"R", "G", "B", "A"};
+  for (int ch = 0; ch < 4; ++ch) {
+    const std::vector<float>& v = part_channel(c, names[ch], path);
+    for (size_t i = 0; i < img.pixel_count(); ++i) img.data()[i][ch] = v[i];
+  }
+  return img;
+}
+
+void write_part_image(const std::filesystem::path& path, const Image& color, std::vector<NamedChannel> extra,
+                      std::vector<std::pair<std::string, std::string>> metadata) {
+  WriteOptions wo;
+  wo.colorspace = ColorSpace::linear;
+  wo.extra = std::move(extra);
+  wo.metadata = std::move(metadata);
+  write_image(path.string(), color, wo);
 }
 
 Image display_values(const Image& linear) {

@@ -52,6 +52,65 @@ std::string scale_name(double s) {
   return s < 1 ? fmt::format("1/{}", static_cast<int>(std::lround(1 / s))) : fmt::format("{}", s);
 }
 
+// The scene at `scale` times the camera's resolution, its field of view kept.
+Scene scaled_scene(const Scene& base, double s) {
+  Scene scene = base;
+  scene.camera.width = std::max(1, static_cast<int>(std::lround(base.camera.width * s)));
+  scene.camera.height = std::max(1, static_cast<int>(std::lround(base.camera.height * s)));
+  return scene;
+}
+
+// One scale's images: the reference, then each filter's render.
+struct ScaleImages {
+  Image reference;
+  std::vector<Image> filtered;
+};
+
+fs::path part_path(const ZoomStudyOptions& o, double s, const std::string& name) {
+  return o.out_dir / "parts" / fmt::format("{}-x{}.exr", name, s);
+}
+
+// Renders scale s: the reference and each filter, with their PNGs in renders/; a shard keeps
+// them in parts/ for the merge.
+ScaleImages render_scale(const Scene& base, double s, const std::vector<std::string>& filters,
+                         const ZoomStudyOptions& o, bool keep_parts) {
+  const Scene scene = scaled_scene(base, s);
+  // The reference resolves the Gaussians at the camera's own sampling whatever the scale: n /
+  // scale samples a pixel when zoomed out (a pixel at 1/8 covers 8 x 8 of the camera's).
+  ReferenceOptions ro;
+  ro.spp = std::min(64, static_cast<int>(std::lround(o.spp / std::min(1.0, s))));
+  ro.threads = o.threads, ro.quiet = true;
+  ScaleImages out;
+  out.reference = render_reference(scene, ro).color;
+  write_png(o.out_dir / "renders" / fmt::format("reference-x{}.png", s), display_to_linear(out.reference));
+  if (keep_parts) write_part_image(part_path(o, s, "reference"), out.reference);
+  for (size_t f = 0; f < filters.size(); ++f) {
+    SceneRenderOptions so;
+    so.gaussian_filter_spec = filters[f];
+    so.filter_where = "--filters";
+    so.threads = o.threads;
+    so.quiet = true;
+    out.filtered.push_back(render_scene(scene, so).color);
+    write_png(
+        o.out_dir / "renders" / fmt::format("{}-x{}.png", filters[f].substr(0, filters[f].find(':')), s),
+        display_to_linear(out.filtered.back()));
+    if (keep_parts) write_part_image(part_path(o, s, std::to_string(f)), out.filtered.back());
+  }
+  return out;
+}
+
+// Scale s's images as a shard rendered them.
+ScaleImages read_scale(double s, const std::vector<std::string>& filters, const ZoomStudyOptions& o) {
+  ScaleImages out;
+  const fs::path ref = part_path(o, s, "reference");
+  out.reference = part_color(read_study_part(ref), ref);
+  for (size_t f = 0; f < filters.size(); ++f) {
+    const fs::path p = part_path(o, s, std::to_string(f));
+    out.filtered.push_back(part_color(read_study_part(p), p));
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions& o) {
@@ -65,6 +124,17 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
       if (e.name != "none") filters.push_back(e.name);
   for (const std::string& f : filters) (void)parse_gaussian_filter(f, "--filters");
   fs::create_directories(o.out_dir / "renders");
+
+  // A shard of several: its scales' images into parts/ (the scales numbered in their order).
+  if (o.shards > 1 && !o.merge) {
+    fs::create_directories(o.out_dir / "parts");
+    nlohmann::json parts = nlohmann::json::array();
+    for (size_t k = static_cast<size_t>(o.shard); k < o.scales.size(); k += static_cast<size_t>(o.shards)) {
+      render_scale(base, o.scales[k], filters, o, true);
+      parts.push_back(o.scales[k]);
+    }
+    return {{"parts", parts}};
+  }
 
   std::string csv = "scale,width,height,filter,psnr_db,ssim\n";
   nlohmann::json rows = nlohmann::json::array(), winners = nlohmann::json::object();
@@ -81,42 +151,27 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
   for (size_t f = 0; f < filters.size(); ++f) table_rows[f] = fmt::format("| `{}` |", filters[f]);
   std::string winner_row = "| **best PSNR** |";
   for (double s : o.scales) {
-    Scene scene = base;
-    scene.camera.width = std::max(1, static_cast<int>(std::lround(base.camera.width * s)));
-    scene.camera.height = std::max(1, static_cast<int>(std::lround(base.camera.height * s)));
-    // The reference resolves the Gaussians at the camera's own sampling whatever the scale: n /
-    // scale samples a pixel when zoomed out (a pixel at 1/8 covers 8 x 8 of the camera's).
-    ReferenceOptions ro;
-    ro.spp = std::min(64, static_cast<int>(std::lround(o.spp / std::min(1.0, s))));
-    ro.threads = o.threads, ro.quiet = true;
-    const ReferenceRender ref = render_reference(scene, ro);
+    const Scene scene = scaled_scene(base, s);
+    const ScaleImages images = o.merge ? read_scale(s, filters, o) : render_scale(base, s, filters, o, false);
+    const Image& ref = images.reference;
     const std::string tag = scale_name(s);
-    write_png(o.out_dir / "renders" / fmt::format("reference-x{}.png", s), display_to_linear(ref.color));
     const bool smallest = s == o.scales.front();
     const int factor = std::max(1, static_cast<int>(std::lround(1 / s)));
-    if (smallest) panels.push_back({magnified(display_to_linear(ref.color), factor), "reference", tag});
+    if (smallest) panels.push_back({magnified(display_to_linear(ref), factor), "reference", tag});
     double best = -1;
     std::string best_filter;
     for (size_t f = 0; f < filters.size(); ++f) {
-      SceneRenderOptions so;
-      so.gaussian_filter_spec = filters[f];
-      so.filter_where = "--filters";
-      so.threads = o.threads;
-      so.quiet = true;
-      const SceneRender r = render_scene(scene, so);
-      const Comparison c = compare_images(r.color, ref.color, {}, 0, Luma::rec709);
+      const Image& r = images.filtered[f];
+      const Comparison c = compare_images(r, ref, {}, 0, Luma::rec709);
       const double psnr = c.all.psnr, ssim = c.all.ssim;
       csv += fmt::format("{},{},{},{},{:.4f},{:.5f}\n", s, scene.camera.width, scene.camera.height,
                          filters[f], psnr, ssim);
       rows.push_back({{"scale", s}, {"filter", filters[f]}, {"psnr_db", psnr}, {"ssim", ssim}});
       table_rows[f] += fmt::format(" {:.2f} / {:.4f} |", psnr, ssim);
       if (psnr > best) best = psnr, best_filter = filters[f];
-      write_png(
-          o.out_dir / "renders" / fmt::format("{}-x{}.png", filters[f].substr(0, filters[f].find(':')), s),
-          display_to_linear(r.color));
       if (smallest)
-        panels.push_back({magnified(display_to_linear(r.color), factor), filters[f],
-                          fmt::format("{}: {:.2f} dB", tag, psnr)});
+        panels.push_back(
+            {magnified(display_to_linear(r), factor), filters[f], fmt::format("{}: {:.2f} dB", tag, psnr)});
     }
     winners[tag] = best_filter;
     winner_row += fmt::format(" `{}` |", best_filter);
@@ -140,11 +195,13 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
   std::vector<std::string> notes;
   if (std::string note = write_plot(o.out_dir, plot); !note.empty()) notes.push_back(note);
   write_png(o.out_dir / "montage.png", make_montage(panels, 4));
-  nlohmann::json summary = {{"scene", scene_path}, {"spp", o.spp},       {"filters", filters},
-                            {"rows", rows},        {"winners", winners}, {"seconds", total.seconds()}};
+  // No time in the file: a merge of shards writes what a run of one shard writes, byte for byte.
+  nlohmann::json summary = {
+      {"scene", scene_path}, {"spp", o.spp}, {"filters", filters}, {"rows", rows}, {"winners", winners}};
   write_file_atomic((o.out_dir / "summary.json").string(), summary.dump(2) + "\n");
   write_summary_page(o.out_dir, "splat study zoom", md, notes);
   if (!o.quiet) std::cout << md;
+  summary["seconds"] = total.seconds();
   return summary;
 }
 

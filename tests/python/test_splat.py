@@ -909,6 +909,24 @@ class Distributed(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertRegex(r.stderr.strip().splitlines()[-1], r"^splat: /.*/missing.json: no such file$")
 
+    def test_zoom_study_on_the_cluster_writes_the_local_runs_files(self):
+        import splat.distributed
+        folder = temp_folder(self)
+        args = ["zoom", scene("gaussian-grating"), "--scales", "0.25;0.5;1", "--spp", "2", "--filters", "dilate;mip",
+                "--quiet"]
+        r = splat.distributed.study(args + ["-o", os.path.join(folder, "cluster")], self.client)
+        self.assertEqual(r["exit"], 0, r.get("error"))
+        self.assertEqual(len(r["shards"]), 4)  # twice the 2 workers: one shard of 3 scales has none
+        self.assertEqual(splat.run(["study"] + args + ["-o", os.path.join(folder, "local")]), (0, ""))
+        local = []
+        for root, _, files in os.walk(os.path.join(folder, "local")):
+            local += [os.path.relpath(os.path.join(root, f), os.path.join(folder, "local")) for f in files]
+        self.assertIn("zoom.csv", local)
+        self.assertIn(os.path.join("renders", "mip-x0.25.png"), local)
+        for name in local:
+            with open(os.path.join(folder, "local", name), "rb") as a, open(os.path.join(folder, "cluster", name), "rb") as b:
+                self.assertEqual(a.read(), b.read(), name)
+
     def test_tiles(self):
         import splat.distributed
         self.assertEqual(splat.distributed.tiles(5, 3, 2),

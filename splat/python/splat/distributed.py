@@ -192,15 +192,15 @@ def map(jobs, client, *, folder=None):
     return client.gather(futures)
 
 
-_SHARDED_STUDIES = ("boundary", "sweep")
+_SHARDED_STUDIES = ("boundary", "sweep", "zoom")
 
 
 def study(args, client, *, shards=None, folder=None):
     """Runs a study (the arguments after `splat study`: ["boundary", "scene.json", "-o", "out",
     ...]) with its renders on the cluster of `client`: its shards (`--shard i/n`, `shards` of
     them, default twice the workers) as jobs of map(), then its merge (`--merge`) here, which
-    writes the summary files a local run writes, byte for byte. boundary and sweep have shards;
-    the output folder must be on a file system the workers share. Returns {"shards": map()'s
+    writes the summary files a local run writes, byte for byte. boundary, sweep and zoom have
+    shards; the output folder must be on a file system the workers share. Returns {"shards": map()'s
     results, "exit": the merge's exit code} (and "error" when it failed); a failed shard stops
     before the merge, its error raised as ValueError."""
     args = [a if isinstance(a, str) else _json.dumps(a) for a in args]
