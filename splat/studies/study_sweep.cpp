@@ -2,7 +2,7 @@
 /// rendered and scored against its scene's supersampled reference. A SPEC may hold one brace
 /// list, expanded into one SPEC per entry: `jsinc:radius={2,3,4}`. Cells are numbered in a fixed
 /// order; `--shard i/n` runs the cells whose number is i modulo n and writes its rows to
-/// DIR/shard-i-of-n.csv, so a grid runs as a Slurm job array or under GNU parallel. With one
+/// DIR/parts/shard-i-of-n.csv, so a grid runs as a Slurm job array or under GNU parallel. With one
 /// shard (the default), or with `--merge` once all shards are done, the rows are gathered into
 /// DIR/sweep.csv and sweep.md, and the cells' images into a labeled montage.
 
@@ -91,7 +91,8 @@ std::vector<std::vector<std::string>> read_rows(const fs::path& file) {
 
 nlohmann::json merge(const SweepOptions& o, const std::vector<Cell>& cells) {
   std::map<size_t, std::vector<std::string>> rows;
-  for (const auto& entry : fs::directory_iterator(o.out_dir)) {
+  const fs::path parts = o.out_dir / "parts";
+  for (const auto& entry : fs::exists(parts) ? fs::directory_iterator(parts) : fs::directory_iterator()) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("shard-", 0) == 0 && entry.path().extension() == ".csv")
       for (auto& row : read_rows(entry.path())) {
@@ -194,7 +195,11 @@ nlohmann::json study_sweep(const SweepOptions& o) {
       std::cerr << fmt::format("sweep: cell {} of {}: {} {} {}: {:.2f} dB\n", c.index + 1, cells.size(),
                                c.scene, c.filter, to_string(c.mapping), k.all.psnr);
   }
-  write_file_atomic((o.out_dir / fmt::format("shard-{}-of-{}.csv", o.shard, o.shards)).string(), csv);
+  // In parts/, as the other studies' shards keep theirs: the summary page lists the folder's own
+  // files, so a merge's page is a run of one shard's.
+  fs::create_directories(o.out_dir / "parts");
+  write_file_atomic((o.out_dir / "parts" / fmt::format("shard-{}-of-{}.csv", o.shard, o.shards)).string(),
+                    csv);
   if (o.shards == 1) return merge(o, cells);
   return {{"shard", o.shard}, {"shards", o.shards}};
 }

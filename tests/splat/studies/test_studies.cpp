@@ -177,6 +177,30 @@ TEST_CASE("study sweep: shards gather into one table and montage, and a missing 
   CHECK(fs::exists(dir + "/montage.png"));
   CHECK(fs::exists(dir + "/sweep.md"));
   CHECK(test::run_tool(grid + " --shard 2/2").exit_code == 2);
+  // The merge writes a run of one shard's files: the page, the tables and the montage byte for
+  // byte; sweep.csv but for its seconds column, each cell's render time, which no two runs share.
+  const std::string local = test::temp_folder("study-sweep-local");
+  REQUIRE(test::run_tool(fmt::format("study sweep --scenes \"{}plane-zoneplate.json\" --filters "
+                                     "\"jsinc:radius={{2,3}};trilinear\" --set camera.width=64 --set "
+                                     "camera.height=64 --spp 2 -o {} --quiet",
+                                     kScenes, local))
+              .exit_code == 0);
+  for (const char* f : {"index.html", "sweep.md", "summary.md", "montage.png"})
+    CHECK_MESSAGE(test::read_file(local + "/" + f) == test::read_file(dir + "/" + f), f);
+  auto without_seconds = [](const std::string& csv) {
+    std::string out, line;
+    std::istringstream in(csv);
+    while (std::getline(in, line)) {
+      // the 13th of 14 fields (the scene and filter, quoted, hold no comma here)
+      size_t at = 0;
+      for (int k = 0; k < 12; ++k) at = line.find(',', at) + 1;
+      out += line.substr(0, at) + line.substr(line.find(',', at)) + "\n";
+    }
+    return out;
+  };
+  CHECK(without_seconds(test::read_file(local + "/sweep.csv")) ==
+        without_seconds(test::read_file(dir + "/sweep.csv")));
+  CHECK(test::read_file(dir + "/index.html").find("shard-") == std::string::npos);
 }
 
 TEST_CASE("study figure2: one labeled montage and the scores of every panel") {
