@@ -21,7 +21,7 @@
 namespace splat {
 
 struct SceneObject {
-  TriangleMesh mesh;  ///< empty for a cloud
+  TriangleMesh mesh;              ///< empty for a cloud
   MeshConnectivity connectivity;  ///< the mesh's, for the forward sampler
   MeshReport report;
   Texture texture;  ///< none for a cloud
