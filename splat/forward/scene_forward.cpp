@@ -150,9 +150,14 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   require_splattable(filter, prepared.filter_spec, prepared.filter_where);
   const std::vector<SceneObject>& objects = prepared.objects;
   GBuffer& g = prepared.gbuffer;  // the depth pass (clouds' discs in it): mesh-depth visibility, and coverage
-  uint64_t covered = 0;           // the window's pixels that see a face
-  for (int y = win.y0; y < win.y1; ++y)
-    for (int x = win.x0; x < win.x1; ++x) covered += g.face_at(x, y) >= 0;
+  // The window's pixels that see a face: the depth pass counted its frame's, which past a
+  // window holds the margin to the splatter's tiles too.
+  uint64_t covered = prepared.raster_stats.pixels;
+  if (win != frame) {
+    covered = 0;
+    for (int y = win.y0; y < win.y1; ++y)
+      for (int x = win.x0; x < win.x1; ++x) covered += g.face_at(x, y) >= 0;
+  }
   // Splatting needs only the visible depth: the faces seen go now, not after the render.
   std::vector<int32_t>().swap(g.face);
   std::vector<ScreenFace>().swap(g.faces);
