@@ -46,11 +46,82 @@ std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
   return open;
 }
 
+std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh) {
+  const size_t n = mesh.face_count();
+  std::vector<uint8_t> flipped(n, 0);
+  const std::vector<int> id = welded_vertices(mesh);
+  struct Edge {
+    int a, b;  // welded vertex ids, a < b
+    uint32_t face;
+    bool forward;  // the face runs a -> b
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * n);
+  for (size_t f = 0; f < n; ++f)
+    for (int e = 0; e < 3; ++e) {
+      const int a = id[mesh.faces[f][e]], b = id[mesh.faces[f][(e + 1) % 3]];
+      if (a != b) edges.push_back({std::min(a, b), std::max(a, b), static_cast<uint32_t>(f), a < b});
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
+  });
+  // The faces across each edge two faces share, as lists (CSR): a neighbour wound alike runs the
+  // edge the other way, so one running it the same way has the other winding.
+  struct Across {
+    uint32_t face;
+    bool opposed;  // wound against this face
+  };
+  std::vector<uint32_t> start(n + 1, 0);
+  std::vector<std::pair<uint32_t, Across>> pairs;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    if (j - i == 2 && edges[i].face != edges[i + 1].face) {
+      const bool opposed = edges[i].forward == edges[i + 1].forward;
+      pairs.push_back({edges[i].face, {edges[i + 1].face, opposed}});
+      pairs.push_back({edges[i + 1].face, {edges[i].face, opposed}});
+    }
+    i = j;
+  }
+  for (const auto& p : pairs) ++start[p.first + 1];
+  for (size_t f = 0; f < n; ++f) start[f + 1] += start[f];
+  std::vector<Across> across(pairs.size());
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (const auto& p : pairs) across[fill[p.first]++] = p.second;
+  // Each sheet from its first face, breadth first; then turned whole if most of its area was
+  // flipped, so a sheet takes the winding of most of it, and a consistently wound mesh keeps its
+  // own. Where a sheet cannot be oriented (a Moebius strip) the first winding reached stays.
+  std::vector<uint8_t> seen(n, 0);
+  std::vector<uint32_t> sheet;
+  for (size_t f0 = 0; f0 < n; ++f0) {
+    if (seen[f0]) continue;
+    sheet.assign(1, static_cast<uint32_t>(f0));
+    seen[f0] = 1;
+    double area[2] = {0, 0};
+    for (size_t k = 0; k < sheet.size(); ++k) {
+      const uint32_t f = sheet[k];
+      area[flipped[f]] +=
+          (mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0)).norm();
+      for (uint32_t i = start[f]; i < start[f + 1]; ++i) {
+        const Across& g = across[i];
+        if (seen[g.face]) continue;
+        seen[g.face] = 1;
+        flipped[g.face] = flipped[f] ^ static_cast<uint8_t>(g.opposed);
+        sheet.push_back(g.face);
+      }
+    }
+    if (area[1] > area[0])
+      for (const uint32_t f : sheet) flipped[f] ^= 1;
+  }
+  return flipped;
+}
+
 MeshConnectivity mesh_connectivity(const TriangleMesh& mesh) {
   MeshConnectivity c;
   c.closed = is_closed(mesh);
   c.inside_out = c.closed && inward_wound(mesh);
   c.open = open_edges(mesh);
+  c.flipped = sheet_flips(mesh);
   return c;
 }
 

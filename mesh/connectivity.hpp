@@ -16,10 +16,18 @@ namespace splat {
 // diagonal of a quad). By sorting the edges, as is_closed does.
 std::vector<uint8_t> open_edges(const TriangleMesh& mesh);
 
+// Per face, 1 where its winding runs against its sheet's. A sheet is the faces joined across
+// edges that exactly two of them share (matched by position, as is_closed matches them), each
+// sheet oriented as most of its area is wound. With it a face's side towards the eye is the
+// sheet's side, not an accident of one face's winding (a face flipped by an exporter): the
+// forward depth test keeps a sheet's back from showing through its front (sees_back).
+std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh);
+
 struct MeshConnectivity {
   bool closed = false;        ///< is_closed
   bool inside_out = false;    ///< closed and inward_wound
   std::vector<uint8_t> open;  ///< open_edges, one entry a face
+  std::vector<uint8_t> flipped;  ///< sheet_flips, one entry a face
 };
 
 MeshConnectivity mesh_connectivity(const TriangleMesh& mesh);

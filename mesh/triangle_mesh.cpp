@@ -144,11 +144,10 @@ bool has_uv_area(const TriangleMesh& mesh) {
   return false;
 }
 
-bool is_closed(const TriangleMesh& mesh) {
-  // Positions to ids, so split seam vertices are one (quantized to 1e-9 of the mesh's size:
-  // a seam's two copies come from sin and cos of 0 and 2 pi, equal only to rounding); then count
-  // every undirected edge. By sorting, not maps: a map's node per vertex and edge is a
-  // serial cost at the start of every forward render.
+std::vector<int> welded_vertices(const TriangleMesh& mesh) {
+  // Quantized to 1e-9 of the mesh's size: a seam's two copies come from sin and cos of 0 and
+  // 2 pi, equal only to rounding. By sorting, not maps: a map's node per vertex is a serial cost
+  // at the start of every forward render.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double quantum = std::max(1e-300, 1e-9 * (hi - lo).norm());
@@ -164,6 +163,12 @@ bool is_closed(const TriangleMesh& mesh) {
     if (i > 0 && keys[i].first != keys[i - 1].first) ++n;
     id[keys[i].second] = static_cast<int>(n);
   }
+  return id;
+}
+
+bool is_closed(const TriangleMesh& mesh) {
+  // Every undirected edge between welded vertices, counted by sorting.
+  const std::vector<int> id = welded_vertices(mesh);
   std::vector<std::pair<int, int>> edges;
   edges.reserve(3 * mesh.faces.size());
   for (const auto& f : mesh.faces)

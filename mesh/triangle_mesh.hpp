@@ -46,6 +46,10 @@ struct MeshReport {
 /// Drops degenerate, non-finite and duplicate faces; returns the counts.
 MeshReport validate(TriangleMesh& mesh);
 
+/// Each vertex's position as an id: vertices at one position (to 1e-9 of the mesh's size), the
+/// copies a UV seam or a normal crease splits, share one.
+std::vector<int> welded_vertices(const TriangleMesh& mesh);
+
 /// True if every edge, matched by its corners' positions (so UV seams, where vertices are split,
 /// do not open it), is shared by exactly two faces: a closed surface, whose back faces are never
 /// seen from outside it.

@@ -2,10 +2,12 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "core/base/error.hpp"
 #include "helpers.hpp"
+#include "mesh/connectivity.hpp"
 #include "mesh/load.hpp"
 #include "mesh/point_cloud.hpp"
 #include "mesh/shapes.hpp"
@@ -245,6 +247,24 @@ TEST_CASE("closed meshes are told from open ones, across UV seams") {
   TriangleMesh t = shape("sphere");
   t.faces.pop_back();  // a hole
   CHECK_FALSE(is_closed(t));
+}
+
+TEST_CASE("sheet_flips orients each sheet as most of its area is wound, across seams") {
+  // Consistently wound shapes keep their winding; the sphere's seam splits vertices.
+  for (const char* name : {"sphere", "cylinder", "plane:segments=[4,4]", "cube"}) {
+    const std::vector<uint8_t> f = sheet_flips(shape(name));
+    CHECK(std::count(f.begin(), f.end(), 1) == 0);
+  }
+  // Every third face of a cylinder turned: exactly those are flipped, the rest keep theirs.
+  TriangleMesh c = shape("cylinder:segments=[32,2]");
+  for (size_t i = 1; i < c.face_count(); i += 3) std::swap(c.faces[i][1], c.faces[i][2]);
+  const std::vector<uint8_t> f = sheet_flips(c);
+  for (size_t i = 0; i < c.face_count(); ++i) CHECK(f[i] == (i % 3 == 1));
+  // A sphere wound wholly inwards keeps its winding: a sheet takes that of most of its area.
+  TriangleMesh both = shape("sphere");
+  for (auto& t : both.faces) std::swap(t[1], t[2]);
+  const std::vector<uint8_t> g = sheet_flips(both);
+  CHECK(std::count(g.begin(), g.end(), 1) == 0);
 }
 
 TEST_SUITE_END();
