@@ -19,6 +19,15 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3], bool inside_out) {
   return true;
 }
 
+bool sees_back(const Camera& camera, const Vec3 (&p)[3], bool flipped) {
+  // Within about 3 degrees of edge-on a face counts as a front: a silhouette's pixel may see such
+  // a face from behind, whose own splats are too few to cover it, where the front's reach it.
+  constexpr double kEdgeOn = 0.05;  // the cosine of the angle to the line of sight
+  const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]) * (flipped ? -1.0 : 1.0);
+  const Vec3 e = camera.spec().eye - (p[0] + p[1] + p[2]) / 3;
+  return n.dot(e) < -kEdgeOn * n.norm() * e.norm();
+}
+
 bool own_chart(const Texture& texture) {
   return texture.is_uniform() && !texture.address().any(Address::border);
 }

@@ -18,6 +18,14 @@ namespace splat::sampling {
 // A mesh wound inside out (inward_wound) has its faces' fronts on the other side.
 bool turned_away(const Camera& camera, const Vec3 (&p)[3], bool inside_out);
 
+// Whether the eye sees the back of a face's sheet: the normal of its winding p, turned where the
+// sheet's orientation runs against it (`flipped`, sheet_flips), points away from the eye. The
+// forward depth test counts a splat only where the depth pass sees the same side of a sheet: a
+// thin part's back lies within the relative depth tolerance of its front. Taken at the face's
+// centroid, one value for the face's samples and for the pixels that see it; a face within
+// about 3 degrees of edge-on is a front.
+bool sees_back(const Camera& camera, const Vec3 (&p)[3], bool flipped);
+
 // Whether a texture's faces take a chart of their own: a uniform texture under clamp or wrap
 // has its one value at every point, so where its UVs put a face does not matter, and any
 // affine chart of the face samples it alike. Neither UVs spanning thousands of repeats nor

@@ -15,6 +15,7 @@
 #include "core/filters/kernels.hpp"
 #include "core/geometry/footprint.hpp"
 #include "mesh/raster.hpp"
+#include "splat/forward/face_chart.hpp"
 #include "splat/forward/scene_forward.hpp"
 #include "splat/forward/splatter.hpp"
 #include "splat/forward/surface_samples.hpp"
@@ -40,6 +41,23 @@ SplatOptions splat_options(const Scene& scene, int threads) {
   so.support = scene.render.splat_support;
   so.threads = resolve_threads(threads);
   return so;
+}
+
+// Negates the visible depth where the pixel sees the back of its face's sheet (sees_back), as the
+// splatter's depth test reads it (SplatAdd): a splat then counts only on its own side of a sheet.
+void negate_backs(const Camera& camera, const std::vector<SceneObject>& objects, GBuffer& g, int threads) {
+  std::vector<uint8_t> back(g.faces.size());
+  in_arena(threads, [&] {
+    tbb::parallel_for(size_t{0}, g.faces.size(), [&](size_t i) {
+      const ScreenFace& sf = g.faces[i];
+      const SceneObject& o = objects[sf.object];
+      const Vec3 p[3] = {o.mesh.corner(sf.face, 0), o.mesh.corner(sf.face, 1), o.mesh.corner(sf.face, 2)};
+      back[i] = sampling::sees_back(camera, p, o.connectivity.flipped[sf.face] != 0);
+    });
+    tbb::parallel_for(size_t{0}, g.depth.size(), [&](size_t i) {
+      if (g.face[i] >= 0 && back[g.face[i]]) g.depth[i] = -g.depth[i];
+    });
+  });
 }
 
 // The level of detail (the pyramid, blended between levels) unless the scene asks for level 0,
@@ -158,6 +176,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
     for (int y = win.y0; y < win.y1; ++y)
       for (int x = win.x0; x < win.x1; ++x) covered += g.face_at(x, y) >= 0;
   }
+  negate_backs(camera, objects, g, options.threads);
   // Splatting needs only the visible depth: the faces seen go now, not after the render.
   std::vector<int32_t>().swap(g.face);
   std::vector<ScreenFace>().swap(g.faces);
@@ -203,6 +222,7 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   stream_surfels(objects, camera, sampling, options.threads, samples.maps, samples.counts, to_splatter);
   Stopwatch finish_clock;
   SplatResult sr = splatter.finish(background);
+  for (float& d : g.depth) d = std::abs(d);  // negate_backs undone
   splat_seconds += finish_clock.seconds();
   const double sample_seconds = sample_clock.seconds() - splat_seconds;
 

@@ -18,6 +18,7 @@ namespace {
 // surface v, or where nothing is seen and splats are clipped to coverage.
 inline bool passes(const SplatAdd& s, float d, float v) {
   if (!(d > 0) || !s.depth_test) return true;
+  if (s.back) v = -v;
   return !(std::isfinite(v) ? std::abs(d - v) > s.tol * v : s.coverage);
 }
 
@@ -113,6 +114,7 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
   const __m128 inf = _mm_set1_ps(INFINITY);
   const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
   const __m128 coverage = _mm_castsi128_ps(_mm_set1_epi32(s.coverage ? -1 : 0));
+  const __m128 side = _mm_set1_ps(s.back ? -0.0f : 0.0f);  // the sign bit flipped for a back's splat
   const __m128 r = _mm_set1_ps(s.r), g = _mm_set1_ps(s.g), b = _mm_set1_ps(s.b), a = _mm_set1_ps(s.a);
   const __m128 nx = _mm_set1_ps(s.nx), ny = _mm_set1_ps(s.ny), nz = _mm_set1_ps(s.nz);
   const __m128i iota = _mm_setr_epi32(0, 1, 2, 3);
@@ -130,7 +132,7 @@ void add_rows_portable(const Sums& sums, const SplatRows& rows, float scale, con
       const __m128 w0 = _mm_mul_ps(_mm_loadu_ps(weight + e), vscale), d = _mm_loadu_ps(depth + e);
       __m128 keep = _mm_and_ps(on_span, _mm_cmpneq_ps(w0, zero));  // NaN is kept, as w == 0 keeps it
       if (s.depth_test) {
-        const __m128 v = _mm_loadu_ps(q.visible + (x - ox));
+        const __m128 v = _mm_xor_ps(_mm_loadu_ps(q.visible + (x - ox)), side);
         const __m128 finite = _mm_cmplt_ps(_mm_and_ps(v, abs_mask), inf);
         const __m128 off = _mm_cmpgt_ps(_mm_and_ps(_mm_sub_ps(d, v), abs_mask), _mm_mul_ps(tol, v));
         const __m128 fails = _mm_or_ps(_mm_and_ps(finite, off), _mm_andnot_ps(finite, coverage));
@@ -185,6 +187,7 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
   const __m256 inf = _mm256_set1_ps(INFINITY);
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
   const __m256 coverage = _mm256_castsi256_ps(_mm256_set1_epi32(s.coverage ? -1 : 0));
+  const __m256 side = _mm256_set1_ps(s.back ? -0.0f : 0.0f);
   const __m256 r = _mm256_set1_ps(s.r), g = _mm256_set1_ps(s.g), b = _mm256_set1_ps(s.b),
                a = _mm256_set1_ps(s.a);
   const __m256 nx = _mm256_set1_ps(s.nx), ny = _mm256_set1_ps(s.ny), nz = _mm256_set1_ps(s.nz);
@@ -209,7 +212,7 @@ __attribute__((target("avx2"))) void add_rows_avx2(const Sums& sums, const Splat
           _mm256_and_si256(_mm256_cmpgt_epi32(e, none), _mm256_cmpgt_epi32(_mm256_set1_epi32(xb - xa), e)));
       __m256 keep = _mm256_and_ps(on_span, _mm256_cmp_ps(w0, zero, _CMP_NEQ_UQ));  // NaN is kept
       if (s.depth_test) {
-        const __m256 v = _mm256_loadu_ps(q.visible + (x - ox));
+        const __m256 v = _mm256_xor_ps(_mm256_loadu_ps(q.visible + (x - ox)), side);
         const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(v, abs_mask), inf, _CMP_LT_OQ);
         const __m256 off =
             _mm256_cmp_ps(_mm256_and_ps(_mm256_sub_ps(d, v), abs_mask), _mm256_mul_ps(tol, v), _CMP_GT_OQ);

@@ -58,12 +58,15 @@ struct Sums {
 
 /// What one splat adds: its color and normal, and the depth test against the mesh's depth pass
 /// (`visible`): a pixel with a depth d > 0 counts only if |d - v| <= tol v, or, where nothing
-/// is seen (v not finite), unless `coverage`.
+/// is seen (v not finite), unless `coverage`. v is the visible depth negated for a splat of a
+/// sheet's `back` (FaceMap::back): the visible depth is negative where a back is seen, so a splat
+/// counts only where the pixel sees its side of a sheet, and v < 0 fails the test.
 struct SplatAdd {
   float r, g, b, a;
   float nx, ny, nz;
   bool depth_test = false, coverage = false;
   float tol = 0;
+  bool back = false;
 };
 
 /// Adds pixel (x, y)'s w c, w, w n, w d and count: the definition, without the depth test (the

@@ -60,6 +60,9 @@ struct FaceMap {
   /// from the face to the image's border.
   bool has_image = false;
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< with has_image: the bounding box
+  /// The eye sees the back of the face's sheet (sees_back): its splats count only where the
+  /// depth pass sees a sheet's back too (its visible depth negative there).
+  bool back = false;
   double edge[3][3] = {};  ///< with has_image: its edges a x + b y + c >= 0 inside, |(a, b)| = 1
 };
 
@@ -117,8 +120,8 @@ struct SplatResult {
 /// binned into screen tiles and accumulated tile-parallel into one set of per-pixel sums, so the
 /// result is the same, bit for bit, for any partition into waves and any thread count.
 /// `maps` and `visible_depth` (the mesh's depth pass over splat_frame(options.window), +inf where
-/// nothing is seen; used by mesh-depth and coverage) are read, not copied: maps may grow entries between
-/// calls.
+/// nothing is seen, negated where the pixel sees a sheet's back, FaceMap::back; used by mesh-depth
+/// and coverage) are read, not copied: maps may grow entries between calls.
 class Splatter {
  public:
   Splatter(const Filter& kernel_filter, const std::vector<FaceMap>& maps,

@@ -233,6 +233,7 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
         continue;
       }
       s.plane = static_cast<int32_t>(map_index);
+      map.back = sees_back(camera, s.p, object.connectivity.flipped[f] != 0);
       if (job.first_band) maps[map_index] = map;
     }
     if (!plan.turned[map_index])

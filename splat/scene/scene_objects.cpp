@@ -229,10 +229,10 @@ PreparedScene::PreparedScene(const Scene& scene, const std::string& filter_overr
   Stopwatch raster;
   gbuffer = rasterize(camera, meshes, raster_stats, threads, frame);
   // Point clouds' discs join the depth pass (visibility splatting, docs/points.md): the nearest
-  // ray-disc hit where it is nearer than the meshes; the face stays -1 there.
+  // ray-disc hit where it is nearer than the meshes; no face is seen there.
   const SurfelRaster surfels = rasterize_clouds(camera, object_clouds(objects), threads, frame);
   for (size_t i = 0; i < surfels.depth.size(); ++i)
-    gbuffer.depth[i] = std::min(gbuffer.depth[i], surfels.depth[i]);
+    if (surfels.depth[i] < gbuffer.depth[i]) gbuffer.depth[i] = surfels.depth[i], gbuffer.face[i] = -1;
   raster_seconds = raster.seconds();
 }
 

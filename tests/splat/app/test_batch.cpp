@@ -153,7 +153,9 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   std::uniform_int_distribution<int> pick(0, 1 << 20);
   std::vector<float> visible(n), weight(4 * 20 + 8), depth(4 * 20 + 8);
-  for (int i = 0; i < n; ++i) visible[i] = i % 7 == 3 ? std::numeric_limits<float>::infinity() : 1 + u(rng);
+  // nothing seen, a sheet's back seen (negated), or its front
+  for (int i = 0; i < n; ++i)
+    visible[i] = i % 7 == 3 ? std::numeric_limits<float>::infinity() : (i % 5 == 1 ? -1 : 1) * (1 + u(rng));
   for (size_t i = 0; i < weight.size(); ++i) {
     weight[i] = i % 5 == 2 ? 0.0f : u(rng) - 0.2f;
     // on the surface, off it by more than the tolerance, or no depth
@@ -210,9 +212,10 @@ TEST_CASE("add_rows adds a splat's rows to the sums as the scalar definition doe
               xa[r] = static_cast<int16_t>(xa[r] + x0), xb[r] = static_cast<int16_t>(xb[r] + x0);
             const SplatRows part{first_row + y0, rows, xa, xb, weight.data() + m, depth.data() + m};
             const float inf = std::numeric_limits<float>::infinity();
-            const SplatAdd add{
-                u(rng),   u(rng), splat % 9 == 0 ? inf : u(rng), 1, u(rng) - 0.5f, 0.25f, -0.75f, depth_test,
-                coverage, 0.02f};
+            const SplatAdd add{u(rng), u(rng),        splat % 9 == 0 ? inf : u(rng),
+                               1,      u(rng) - 0.5f, 0.25f,
+                               -0.75f, depth_test,    coverage,
+                               0.02f,  splat % 3 == 1};
             fast(chosen.sums(visible), part, 1.25f, add);
             add_rows_builds.portable()(portable.sums(visible), part, 1.25f, add);
             add_rows_scalar(scalar.sums(visible), part, 1.25f, add);

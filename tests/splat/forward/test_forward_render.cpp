@@ -11,6 +11,7 @@
 #include "core/measure/metrics.hpp"
 #include "helpers.hpp"
 #include "splat/forward/surface_samples.hpp"
+#include "splat/render/interior_agreement.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 
@@ -438,6 +439,45 @@ TEST_CASE("forward mapping shows the inside of an open surface: the border cylin
     }
   CHECK(covered > 3000);
   CHECK(holes < covered / 100);
+}
+
+TEST_CASE("a thin open part's back does not show through its front, however its faces are wound") {
+  // A flattened tube open at both ends, 0.02 thick at 3 units: its back lies within the depth
+  // test's relative tolerance of its front (0.7% < 2%), and an open mesh's faces turned away are
+  // not culled. A splat counts only where the depth pass sees its side of the sheet (sees_back);
+  // before, the back's checker was summed into the front (weight 2, 11 dB inside). Every third
+  // face wound the other way (an exporter's accident) changes nothing: the sheet is oriented.
+  const std::string d = test::temp_folder("thin-tube");
+  for (const bool mixed : {false, true}) {
+    const std::string obj = d + (mixed ? "/mixed.obj" : "/tube.obj");
+    {
+      std::ofstream f(obj);
+      const int n = 64;
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i <= n; ++i) {
+          const double a = 2 * M_PI * i / n;
+          f << fmt::format("v {} {} {}\nvt {} {}\n", 0.5 * std::cos(a), 1.6 * j - 0.8, 0.01 * std::sin(a),
+                           double(i) / n, j);
+        }
+      for (int i = 0; i < n; ++i) {
+        const int a = i + 1, b = i + 2, c = i + n + 3, e = i + n + 2;
+        f << (mixed && i % 3 == 1 ? fmt::format("f {3}/{3} {2}/{2} {1}/{1} {0}/{0}\n", a, b, c, e)
+                                  : fmt::format("f {0}/{0} {1}/{1} {2}/{2} {3}/{3}\n", a, b, c, e));
+      }
+    }
+    const Scene s = scene_from(fmt::format(R"({{
+      "camera": {{"eye": [0.3, 0.4, 3], "target": [0, 0, 0], "fov_y_deg": 40, "width": 256, "height": 256}},
+      "shading": {{"model": "none"}},
+      "objects": [{{"mesh": {{"file": "{}"}},
+                   "texture": {{"procedural": "checker", "checks": 8, "size": [256, 256]}}}}]}})",
+                                           obj));
+    const SceneRender f = render(s, "", true), b = render(s, "", false);
+    const InteriorAgreement a = interior_agreement(f, b);
+    INFO("mixed winding " << mixed << ": " << a.psnr << " dB, " << a.weight_near_one);
+    CHECK(a.pixels > 10000);
+    CHECK(a.weight_near_one >= 0.99);  // 1.0 measured
+    CHECK(a.psnr >= 50);               // 56.4 dB measured
+  }
 }
 
 TEST_SUITE_END();
