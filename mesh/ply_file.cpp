@@ -50,12 +50,6 @@ int type_size(PlyType t) {
   return 0;
 }
 
-struct PlyElement {
-  std::string name;
-  long long count = 0;
-  std::vector<PlyProperty> properties;
-};
-
 enum class PlyFormat { ascii, little, big };
 
 struct PlyHeader {
@@ -64,7 +58,7 @@ struct PlyHeader {
   int body_line = 0;  ///< the first line after end_header (ASCII)
 };
 
-PlyHeader read_ply_header(const std::string& path, std::istream& in) {
+PlyHeader parse_ply_header(const std::string& path, std::istream& in) {
   PlyHeader h;
   std::string line;
   bool format = false;
@@ -208,19 +202,58 @@ class PlyBody {
   std::istringstream m_words;
 };
 
+std::string format_name(PlyFormat f) {
+  return f == PlyFormat::ascii    ? "ply ascii"
+         : f == PlyFormat::little ? "ply binary_little_endian"
+                                  : "ply binary_big_endian";
+}
+
+PlyFile declared(const PlyHeader& h) {
+  return {format_name(h.format), h.elements};
+}
+
 }  // namespace
 
-void read_ply_vertices(const std::string& path, const std::string& what,
-                       const std::function<void(const PlyVertices&)>& on_header,
-                       const std::function<void(const std::vector<double>&, const std::string&)>& on_vertex) {
+const PlyElement* PlyFile::find(const std::string& name) const {
+  for (const PlyElement& e : elements)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+int PlyElement::column(const std::string& property) const {
+  for (size_t i = 0; i < properties.size(); ++i)
+    if (properties[i].name == property) return static_cast<int>(i);
+  return -1;
+}
+
+PlyFile read_ply_header(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) input_error(path, "cannot read the {}", what);
-  const PlyHeader h = read_ply_header(path, in);
+  return declared(parse_ply_header(path, in));
+}
+
+void read_ply_elements(
+    const std::string& path, const std::string& what,
+    const std::function<std::vector<bool>(const PlyFile&)>& on_header,
+    const std::function<void(size_t, const std::vector<double>&, const std::string&)>& on_item) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) input_error(path, "cannot read the {}", what);
+  const PlyHeader h = parse_ply_header(path, in);
+  const PlyFile file = declared(h);
+  // Each count is checked against the bytes left before anything is reserved.
+  const auto bytes = static_cast<long long>(std::filesystem::file_size(path));
+  for (const PlyElement& e : h.elements)
+    if (e.count > bytes && !e.properties.empty())
+      input_error(path, "the header's {} items of element '{}' cannot fit in a file of {} bytes", e.count,
+                  e.name, bytes);
+  const std::vector<bool> wanted = on_header(file);
+  size_t last = 0;
+  for (size_t i = 0; i < wanted.size() && i < h.elements.size(); ++i)
+    if (wanted[i]) last = i + 1;
   PlyBody body(path, in, h);
-  bool seen_vertex = false;
-  for (const PlyElement& e : h.elements) {
-    if (e.name != "vertex") {
-      if (seen_vertex) break;              // later elements (faces of a mesh) are not the vertices'
+  for (size_t ei = 0; ei < last; ++ei) {
+    const PlyElement& e = h.elements[ei];
+    if (!wanted[ei]) {
       if (e.properties.empty()) continue;  // items of no bytes: nothing to skip
       for (long long item = 0; item < e.count; ++item)
         for (const PlyProperty& p : e.properties) {
@@ -234,29 +267,33 @@ void read_ply_vertices(const std::string& path, const std::string& what,
         }
       continue;
     }
-    seen_vertex = true;
-    PlyVertices vertices;
-    vertices.format = h.format == PlyFormat::ascii    ? "ply ascii"
-                      : h.format == PlyFormat::little ? "ply binary_little_endian"
-                                                      : "ply binary_big_endian";
-    vertices.count = e.count;
-    vertices.properties = e.properties;
-    // Each count is checked against the bytes left before anything is reserved.
-    const auto bytes = static_cast<long long>(std::filesystem::file_size(path));
-    if (e.count > bytes)
-      input_error(path, "the header's {} vertices cannot fit in a file of {} bytes", e.count, bytes);
     for (const PlyProperty& p : e.properties)
-      if (p.list) input_error(path, "the vertex element's property '{}' is a list", p.name);
-    on_header(vertices);
+      if (p.list) input_error(path, "the {} element's property '{}' is a list", e.name, p.name);
     std::vector<double> v(e.properties.size());
     for (long long i = 0; i < e.count; ++i) {
       for (size_t k = 0; k < v.size(); ++k)
         if (!body.next(e.properties[k].type, v[k]))
-          input_error(body.where(), "the PLY body ends at vertex {} of the {} its header counts", i, e.count);
-      on_vertex(v, fmt::format("{}: vertex {}", body.where(), i));
+          input_error(body.where(), "the PLY body ends at {} {} of the {} its header counts", e.name, i,
+                      e.count);
+      on_item(ei, v, fmt::format("{}: {} {}", body.where(), e.name, i));
     }
   }
-  if (!seen_vertex) input_error(path, "the PLY file has no vertex element");
+}
+
+void read_ply_vertices(const std::string& path, const std::string& what,
+                       const std::function<void(const PlyVertices&)>& on_header,
+                       const std::function<void(const std::vector<double>&, const std::string&)>& on_vertex) {
+  read_ply_elements(
+      path, what,
+      [&](const PlyFile& file) {
+        const PlyElement* e = file.find("vertex");
+        if (!e) input_error(path, "the PLY file has no vertex element");
+        on_header({file.format, e->count, e->properties});
+        std::vector<bool> wanted(file.elements.size(), false);
+        wanted[e - file.elements.data()] = true;
+        return wanted;
+      },
+      [&](size_t, const std::vector<double>& v, const std::string& where) { on_vertex(v, where); });
 }
 
 }  // namespace splat

@@ -21,6 +21,37 @@ struct PlyProperty {
   PlyType count_type = PlyType::uint8;
 };
 
+/// One element as the header declares it.
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+  int column(const std::string& property) const;  ///< its index, -1 if there is none
+};
+
+/// What a header declares: the format ("ply ascii", "ply binary_little_endian" or
+/// "ply binary_big_endian") and the elements in the file's order.
+struct PlyFile {
+  std::string format;
+  std::vector<PlyElement> elements;
+  const PlyElement* find(const std::string& name) const;  ///< null if there is none
+};
+
+/// The header alone; an InputError names the file and line of a bad one, and `what` the file's
+/// kind when it cannot be opened.
+PlyFile read_ply_header(const std::string& path, const std::string& what);
+
+/// Reads the elements on_header asks for (a flag an element, in the file's order): on_item for
+/// each of their items, in order, with the element's index, its properties' values widened to
+/// double, and its place for messages ("file:line: NAME i" in ASCII, "file: NAME i" in binary).
+/// Elements not asked for are skipped, those past the last asked for never read. A list
+/// property of an element asked for is refused; a count that cannot fit in the file is refused
+/// before on_header.
+void read_ply_elements(
+    const std::string& path, const std::string& what,
+    const std::function<std::vector<bool>(const PlyFile&)>& on_header,
+    const std::function<void(size_t, const std::vector<double>&, const std::string&)>& on_item);
+
 /// The vertex element as the header declares it.
 struct PlyVertices {
   std::string format;  ///< "ply ascii", "ply binary_little_endian" or "ply binary_big_endian"
@@ -28,7 +59,7 @@ struct PlyVertices {
   std::vector<PlyProperty> properties;
 };
 
-/// Reads `path`'s vertex element: `on_header` once with what the header declares (where a
+/// Reads `path`'s vertex element (read_ply_elements): `on_header` once with what the header declares (where a
 /// reader checks the properties it needs), then `on_vertex` for each vertex with its properties'
 /// values widened to double, in the header's order, and the vertex's place for messages
 /// ("file:line: vertex i" in ASCII, "file: vertex i" in binary). Elements before the vertex are

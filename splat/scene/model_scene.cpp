@@ -18,6 +18,7 @@
 #include "mesh/io/model_parts.hpp"
 #include "mesh/load.hpp"
 #include "mesh/materials.hpp"
+#include "mesh/ply_file.hpp"
 #include "mesh/point_cloud.hpp"
 
 namespace splat {
@@ -30,21 +31,18 @@ struct PlyKind {
   bool faces = false, gaussians = false;
 };
 PlyKind ply_kind(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
+  const PlyFile file = read_ply_header(path, "model");
   PlyKind k;
-  int gaussian_properties = 0;
-  for (int n = 0; std::getline(in, line) && n < 100000; ++n) {
-    if (line.rfind("end_header", 0) == 0) break;
-    std::istringstream words(line);
-    std::string key, name, third;
-    if (!(words >> key >> name)) continue;
-    long long count = 0;
-    if (key == "element" && name == "face" && words >> count && count > 0) k.faces = true;
-    if (key == "property" && words >> third)
-      for (const char* p : {"f_dc_0", "opacity", "scale_0", "rot_0"}) gaussian_properties += third == p;
+  const PlyElement* face = file.find("face");
+  k.faces = face && face->count > 0;
+  const PlyElement* v = file.find("vertex");
+  // 3DGS's own properties, or SuperSplat's compressed ones (read_gaussians).
+  bool gaussian = v && v->column("packed_position") >= 0;
+  if (v && !gaussian) {
+    gaussian = true;
+    for (const char* p : {"f_dc_0", "opacity", "scale_0", "rot_0"}) gaussian &= v->column(p) >= 0;
   }
-  k.gaussians = !k.faces && gaussian_properties == 4;
+  k.gaussians = !k.faces && gaussian;
   return k;
 }
 
@@ -125,7 +123,9 @@ nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
   }
   scene["camera"] = framing_camera(opacity_bounds(g), path);
   scene["camera"]["width"] = 512, scene["camera"]["height"] = 512;
-  note("no cameras.json beside it or two folders up: framed from the bounds of 98% of its opacity, y up");
+  note(
+      "no cameras.json beside it or two folders up: framed from the bounds of 98% of its opacity, y up (a "
+      "COLMAP capture's world is often y down: --set 'camera.up=[0,-1,0]')");
   return scene;
 }
 
