@@ -7,6 +7,9 @@
 ///     green's, then blue's), K = (degree + 1)^2, so their count (0, 9, 24, 45) gives the degree
 ///     0 to 3; opacity as a logit; scale_0..2 as natural logs; rot_0..3 a quaternion, w first,
 ///     normalized on load; nx ny nz and other properties are ignored;
+///   Mip-Splatting's PLY, the same with `filter_3D`;
+///   SuperSplat's compressed PLY (PlayCanvas): chunks of 256 Gaussians quantized in their
+///     chunk's bounds, four packed uints a Gaussian (docs/gaussians.md, "Files");
 ///   the 32-byte `.splat` layout (antimatter15's viewer): x y z and three linear scales as
 ///     float32, then R G B A as uint8 (the colour 0.5 + C0 f_dc and the opacity, times 255) and
 ///     the quaternion w x y z as uint8 (q 128 + 128); degree 0.
@@ -51,7 +54,7 @@ struct GaussianReport {
 GaussianCloud read_gaussians(const std::string& path, GaussianReport* report = nullptr);
 
 /// True for the extensions read_gaussians takes when a scene names no kind (.splat; a .ply is a
-/// Gaussian file when it has f_dc_0).
+/// Gaussian file when it has f_dc_0, or packed_position).
 bool is_splat_file(const std::string& path);
 
 /// Flat Gaussians from surfels (`splat points --gaussians`): one a surfel, its mean the surfel's
