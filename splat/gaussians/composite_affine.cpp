@@ -22,16 +22,6 @@ namespace {
 constexpr int kTile = kGaussianTile;
 constexpr float kMinAlpha = 1.0f / 255, kMaxAlpha = 0.99f, kMinTransmittance = 1e-4f;
 
-// The least of qa x^2 + qb x y + qc y^2 (positive definite) over x in [xa, xb], y in [ya, yb].
-double least_over(double qa, double qb, double qc, double xa, double xb, double ya, double yb) {
-  if (xa <= 0 && 0 <= xb && ya <= 0 && 0 <= yb) return 0;
-  auto e = [&](double x, double y) { return qa * x * x + qb * x * y + qc * y * y; };
-  double least = std::numeric_limits<double>::infinity();
-  for (const double x : {xa, xb}) least = std::min(least, e(x, std::clamp(-qb * x / (2 * qc), ya, yb)));
-  for (const double y : {ya, yb}) least = std::min(least, e(std::clamp(-qb * y / (2 * qa), xa, xb), y));
-  return least;
-}
-
 // Whether the Gaussian's o G may reach 1/255 at a pixel centre of [x0, x1) x [y0, y1): o
 // exp(-e / 2) >= 1/255 needs e <= 2 ln(255 o). A margin of 1e-3 keeps every tile the exact test
 // could take.

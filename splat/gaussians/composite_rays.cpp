@@ -37,9 +37,52 @@ PixelRay pixel_ray(const Camera& cam, const Vec2& x) {
   return ray;
 }
 
+RayReach ray_reach(const RayGaussian& g, const Camera& camera, double variance) {
+  RayReach r;
+  const double k2 = -2 * g.least_power;
+  if (!(k2 > 0)) return r;
+  const double f = std::min(camera.focal_x(), camera.focal());
+  const double s = variance * g.to_mean.squaredNorm() / (f * f);
+  Mat3 grown;
+  grown << g.s6[0] + s, g.s6[3], g.s6[4], g.s6[3], g.s6[1] + s, g.s6[5], g.s6[4], g.s6[5], g.s6[2] + s;
+  grown *= k2 * (1 + 1e-6);  // a margin over rounding: a tile of the exact reach is never dropped
+  const Mat3 kr = camera.k() * camera.rotation();
+  const Vec3 h = kr * g.to_mean;
+  const Mat3 d = h * h.transpose() - kr * grown * kr.transpose();
+  // d_33 = depth^2 - the ellipsoid's variance along the view axis: positive with a margin where
+  // it lies wholly in front of the eye's plane, so that its image is bounded.
+  if (!(h.z() > 0 && d(2, 2) > 1e-6 * h.z() * h.z())) return r;
+  r.cx = d(0, 2) / d(2, 2), r.cy = d(1, 2) / d(2, 2);
+  Mat2 shape;  // the ellipse (x - c)^T shape^-1 (x - c) <= 1
+  shape << -d(0, 0) / d(2, 2) + r.cx * r.cx, -d(0, 1) / d(2, 2) + r.cx * r.cy,
+      -d(1, 0) / d(2, 2) + r.cy * r.cx, -d(1, 1) / d(2, 2) + r.cy * r.cy;
+  const double det = shape.determinant();
+  if (!(shape(0, 0) > 0 && det > 0) || !std::isfinite(det)) return r;
+  r.qa = shape(1, 1) / det, r.qb = -2 * shape(0, 1) / det, r.qc = shape(0, 0) / det;
+  r.ellipse = std::isfinite(r.cx) && std::isfinite(r.cy) && r.qa > 0 && r.qc > 0;
+  return r;
+}
+
 namespace {
 
 constexpr int kTile = kGaussianTile;
+
+// The pixels [xa, xb) of row y whose centres the reach's ellipse holds (all of [xa, xb) where it
+// is none), with a margin over rounding.
+inline void reach_span(const RayReach& r, int y, int& xa, int& xb) {
+  if (!r.ellipse) return;
+  const double dy = y + 0.5 - r.cy, most = 1 + 1e-6;
+  const double disc = r.qb * r.qb * dy * dy - 4 * r.qa * (r.qc * dy * dy - most);
+  if (!(disc >= 0)) {
+    xb = xa;
+    return;
+  }
+  const double root = std::sqrt(disc), lo = (-r.qb * dy - root) / (2 * r.qa),
+               hi = (-r.qb * dy + root) / (2 * r.qa);
+  // centres x + 0.5 in [cx + lo, cx + hi], a thousandth of a pixel to spare
+  xa = std::max(xa, static_cast<int>(std::ceil(r.cx + lo - 0.5 - 1e-3)));
+  xb = std::min(xb, static_cast<int>(std::floor(r.cx + hi - 0.5 + 1e-3)) + 1);
+}
 constexpr int kPixels = kTile * kTile;
 
 // A tile's rays as structure of arrays (PixelRay's fields, a row of kTile a field), and its
@@ -87,19 +130,24 @@ struct DoubleLanes<4> {
 // takes them a pixel at a time: inside its square, alpha = min(0.99, response) skipped below
 // 1/255, the pixel done before a transmittance below 1e-4.
 template <int W>
-[[gnu::always_inline]] inline void composite_ray_tile(const RayGaussian* gs, const uint32_t* list,
-                                                      size_t count, int tx0, int ty0, double variance,
-                                                      RayTile& s, uint64_t& pairs) {
+[[gnu::always_inline]] inline void composite_ray_tile(const RayGaussian* gs, const RayReach* reach,
+                                                      const uint32_t* list, size_t count, int tx0, int ty0,
+                                                      double variance, RayTile& s, uint64_t& pairs) {
   using V = typename DoubleLanes<W>::V;
   using L = typename DoubleLanes<W>::L;
   const float inf = std::numeric_limits<float>::infinity();
   for (size_t n = 0; n < count && s.alive > 0; ++n) {
     const RayGaussian& q = gs[list[n]];
+    const RayReach& reach_of = reach[list[n]];
     const int ya = std::max(q.y0, ty0), yb = std::min(q.y1, ty0 + kTile);
-    const int xa = std::max(q.x0, tx0) - tx0, xb = std::min(q.x1, tx0 + kTile) - tx0;
+    const int square_a = std::max(q.x0, tx0), square_b = std::min(q.x1, tx0 + kTile);
     const double tmx = q.to_mean.x(), tmy = q.to_mean.y(), tmz = q.to_mean.z();
     for (int y = ya; y < yb; ++y) {
       if (s.row_alive[y - ty0] == 0) continue;
+      int row_a = square_a, row_b = square_b;
+      reach_span(reach_of, y, row_a, row_b);
+      if (row_b <= row_a) continue;
+      const int xa = row_a - tx0, xb = row_b - tx0;
       const int row = (y - ty0) * kTile;
       int stopped = 0;
       for (int l = xa & ~(W - 1); l < xb; l += W) {
@@ -156,19 +204,19 @@ template <int W>
   }
 }
 
-using RayTileFn = void (*)(const RayGaussian*, const uint32_t*, size_t, int, int, double, RayTile&,
-                           uint64_t&);
+using RayTileFn = void (*)(const RayGaussian*, const RayReach*, const uint32_t*, size_t, int, int, double,
+                           RayTile&, uint64_t&);
 
-void ray_tile_portable(const RayGaussian* gs, const uint32_t* list, size_t count, int tx0, int ty0,
-                       double variance, RayTile& s, uint64_t& pairs) {
-  composite_ray_tile<2>(gs, list, count, tx0, ty0, variance, s, pairs);
+void ray_tile_portable(const RayGaussian* gs, const RayReach* reach, const uint32_t* list, size_t count,
+                       int tx0, int ty0, double variance, RayTile& s, uint64_t& pairs) {
+  composite_ray_tile<2>(gs, reach, list, count, tx0, ty0, variance, s, pairs);
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) void ray_tile_avx2(const RayGaussian* gs, const uint32_t* list, size_t count,
-                                                   int tx0, int ty0, double variance, RayTile& s,
-                                                   uint64_t& pairs) {
-  composite_ray_tile<4>(gs, list, count, tx0, ty0, variance, s, pairs);
+__attribute__((target("avx2"))) void ray_tile_avx2(const RayGaussian* gs, const RayReach* reach,
+                                                   const uint32_t* list, size_t count, int tx0, int ty0,
+                                                   double variance, RayTile& s, uint64_t& pairs) {
+  composite_ray_tile<4>(gs, reach, list, count, tx0, ty0, variance, s, pairs);
 }
 const CpuDispatch<RayTileFn> ray_tile_builds(ray_tile_portable, Isa::avx2, ray_tile_avx2);
 #else
@@ -182,13 +230,24 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
   const int width = camera.width(), height = camera.height();
   const PixelWindow win = camera.window_or_whole(window);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  // Binned by the image of each Gaussian's reach (ray_reach), within its square.
+  std::vector<RayReach> reach(gaussians.size());
+  in_arena(threads, [&] {
+    tbb::parallel_for(size_t{0}, gaussians.size(),
+                      [&](size_t k) { reach[k] = ray_reach(gaussians[k], camera, variance); });
+  });
   const std::vector<std::vector<uint32_t>> lists = square_tile_lists(
       gaussians.size(), tiles_x, tiles_y,
       [&](size_t k, int& x0, int& y0, int& x1, int& y1) {
         const RayGaussian& g = gaussians[k];
         x0 = g.x0, y0 = g.y0, x1 = g.x1, y1 = g.y1;
       },
-      [](size_t k) { return static_cast<uint32_t>(k); });
+      [](size_t k) { return static_cast<uint32_t>(k); },
+      [&](size_t k, int x0, int x1, int y0, int y1) {
+        const RayReach& r = reach[k];
+        return !r.ellipse || least_over(r.qa, r.qb, r.qc, x0 + 0.5 - r.cx, x1 - 0.5 - r.cx, y0 + 0.5 - r.cy,
+                                        y1 - 0.5 - r.cy) <= 1 + 1e-6;
+      });
   RayComposite out;
   out.color = Image(win.width(), win.height());
   out.depth.assign(static_cast<size_t>(win.width()) * win.height(), std::numeric_limits<float>::infinity());
@@ -221,7 +280,7 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
       std::fill_n(s->row_alive, kTile, kTile);
       s->alive = kPixels;
       const std::vector<uint32_t>& list = lists[t];
-      tile_fn(gaussians.data(), list.data(), list.size(), x0, y0, variance, *s, pairs[t]);
+      tile_fn(gaussians.data(), reach.data(), list.data(), list.size(), x0, y0, variance, *s, pairs[t]);
       for (int y = std::max(y0, win.y0); y < std::min(y0 + kTile, win.y1); ++y)
         for (int x = std::max(x0, win.x0); x < std::min(x0 + kTile, win.x1); ++x) {
           const int i = (y - y0) * kTile + (x - x0);

@@ -40,6 +40,23 @@ struct RayGaussian {
   int x0, y0, x1, y1;  ///< the pixels [x0, x1) x [y0, y1) of its square
 };
 
+/// Where a Gaussian's response under the jacobian filter can reach 1/255, the pixels whose rays
+/// may take a part of it: o sqrt(det C / det F) exp(-m^T F^-1 m / 2) >= 1/255 needs m^T F^-1 m
+/// <= k^2 = 2 ln(255 o), with F = C + v t^2 M1 the ray's marginal grown by the pixel's preimage.
+/// M1's largest eigenvalue is at most 1 / min(fx, fy)^2 (the pinhole's Jacobian at unit distance
+/// stretches the plane across a ray at least f times) and t at most |mean - eye|, so F <= C + s I
+/// with s = v |mean - eye|^2 / min(fx, fy)^2, the marginal of S + s I; and m^T (C + s I)^-1 m is
+/// the least Mahalanobis distance along the ray under S + s I. So the pixels are those whose rays
+/// meet the ellipsoid of S + s I at radius k: its image, the ellipse whose dual conic is
+/// K R (m m^T - k^2 (S + s I)) R^T K^T (m = mean - eye), exact where the ellipsoid lies wholly in
+/// front of the eye's plane; else none is known and the square alone bounds it.
+struct RayReach {
+  bool ellipse = false;
+  double cx = 0, cy = 0;          ///< its centre, pixels
+  double qa = 0, qb = 0, qc = 0;  ///< qa dx^2 + qb dx dy + qc dy^2 <= 1 inside, (dx, dy) from the centre
+};
+RayReach ray_reach(const RayGaussian& g, const Camera& camera, double variance);
+
 struct RayComposite {
   Image color;               ///< colour + T background, alpha 1 - T (display values)
   std::vector<float> depth;  ///< the depth of the first Gaussian that contributed, else +inf
