@@ -40,6 +40,8 @@ struct BenchRenderOptions {
   std::string baseline;  ///< another build's splat, for the splatter's figures before and after
   int runs = 3;
   bool quick = false;
+  std::string capture;    ///< a Gaussian capture whose table is measured too, from its own camera
+  int capture_index = 0;  ///< which of its cameras.json
 };
 
 struct Run {
@@ -648,36 +650,63 @@ int run_bench_render(const BenchRenderOptions& o) {
   // Gaussians and megapixels a second of the whole render, Gaussians a second prepared (read,
   // projected, sorted), Gaussian-pixel pairs a second composited, and the pair loop's bare bound
   // (the affine compositor's tile loop alone: bare_pair_rate).
+  // And with --capture, a capture's table at 1920 x 1080 from its own camera (camera N of its
+  // cameras.json, else its framing).
   {
     const double bare = bare_pair_rate(2);
-    std::cout << fmt::format(
-        "\n| gaussians, bunny-gaussians {}^2, 2 threads | whole (s) | Gaussians / s | megapixels / s | "
-        "prepared / s | pairs | pairs / s composited | bare bound / rate |\n"
-        "|---|---:|---:|---:|---:|---:|---:|---:|\n",
-        big);
-    nlohmann::json table = nlohmann::json::object();
-    for (const char* filter :
-         {"dilate:variance=0.3", "compensated", "mip", "ewa", "analytic", "jacobian", "none"}) {
-      std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
-      *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";  // the Gaussians' own registry
-      const Run r = median_run(args, "total", runs, dir, log);
-      const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
-      const double pairs = r.stats["gaussians"]["pairs"].get<double>();
-      const double megapixels = static_cast<double>(big) * big / 1e6;
-      const double prepared = drawn / seconds(r, "prepare"), composited = pairs / seconds(r, "composite");
-      std::cout << fmt::format("| `{}` | {:.3f} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.2f}x |\n",
-                               filter, total_seconds, drawn / total_seconds, megapixels / total_seconds,
-                               prepared, pairs, composited, bare / composited);
-      const std::string key = std::string(filter).substr(0, std::string(filter).find(':'));
-      out["gaussians_" + key + "_per_second"] = drawn / total_seconds;
-      out["gaussians_" + key + "_megapixels_per_second"] = megapixels / total_seconds;
-      table[key] = {{"seconds", total_seconds},
-                    {"prepared_per_second", prepared},
-                    {"pairs", pairs},
-                    {"pairs_per_second", composited}};
+    auto gaussian_table = [&](const std::string& title, double megapixels,
+                              const std::function<std::vector<std::string>(const char*)>& args_of) {
+      std::cout << fmt::format(
+          "\n| gaussians, {}, 2 threads | whole (s) | Gaussians / s | megapixels / s | "
+          "prepared / s | pairs | pairs / s composited | bare bound / rate |\n"
+          "|---|---:|---:|---:|---:|---:|---:|---:|\n",
+          title);
+      nlohmann::json table = nlohmann::json::object();
+      for (const char* filter :
+           {"dilate:variance=0.3", "compensated", "mip", "ewa", "analytic", "jacobian", "none"}) {
+        const Run r = median_run(args_of(filter), "total", runs, dir, log);
+        const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
+        const double pairs = r.stats["gaussians"]["pairs"].get<double>();
+        const double prepared = drawn / seconds(r, "prepare"), composited = pairs / seconds(r, "composite");
+        std::cout << fmt::format("| `{}` | {:.3f} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.2f}x |\n",
+                                 filter, total_seconds, drawn / total_seconds, megapixels / total_seconds,
+                                 prepared, pairs, composited, bare / composited);
+        const std::string key = std::string(filter).substr(0, std::string(filter).find(':'));
+        table[key] = {{"seconds", total_seconds},
+                      {"gaussians_per_second", drawn / total_seconds},
+                      {"megapixels_per_second", megapixels / total_seconds},
+                      {"prepared_per_second", prepared},
+                      {"pairs", pairs},
+                      {"pairs_per_second", composited}};
+      }
+      return table;
+    };
+    const nlohmann::json table =
+        gaussian_table(fmt::format("bunny-gaussians {}^2", big), static_cast<double>(big) * big / 1e6,
+                       [&](const char* filter) {
+                         std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
+                         // the Gaussians' own registry
+                         *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";
+                         return args;
+                       });
+    for (const auto& [key, row] : table.items()) {
+      out["gaussians_" + key + "_per_second"] = row["gaussians_per_second"];
+      out["gaussians_" + key + "_megapixels_per_second"] = row["megapixels_per_second"];
+    }
+    out["gaussians"] = table;
+    if (!o.capture.empty()) {
+      const int w = o.quick ? 480 : 1920, h = o.quick ? 270 : 1080;
+      out["capture"] = gaussian_table(
+          fmt::format("{} {}x{}, camera {}", o.capture, w, h, o.capture_index), static_cast<double>(w) * h / 1e6,
+          [&](const char* filter) {
+            std::vector<std::string> args = {"render", o.capture, "-o", dir + "/out.png", "--gaussian-filter",
+                                             filter, "--threads", "2", "--set", fmt::format("camera.width={}", w),
+                                             "--set", fmt::format("camera.height={}", h)};
+            if (o.capture_index > 0) args.insert(args.end(), {"--camera-index", std::to_string(o.capture_index)});
+            return args;
+          });
     }
     std::cout << fmt::format("bare pair loop: {:.3g} pairs / s on 2 threads\n", bare);
-    out["gaussians"] = table;
     out["gaussians_bare_pairs_per_second"] = bare;
   }
 
@@ -720,6 +749,12 @@ std::function<int()> add_bench_render(CLI::App* bench) {
   sub->add_option("--baseline", o->baseline,
                   "another build's splat: the splatter's cases run by both, taking turns (before and after)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--capture", o->capture,
+                  "a Gaussian capture (3DGS or compressed PLY, .splat, or a scene): every filter at 1920 x 1080 "
+                  "from its camera (camera 0 of a cameras.json beside it, else its framing)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--capture-index", o->capture_index, "the capture's camera N of its cameras.json")
+      ->check(CLI::Range(0, 1048576));
   return [o, sub] { return sub->parsed() ? run_bench_render(*o) : -1; };
 }
 
