@@ -78,6 +78,24 @@ TEST_CASE("a 3DGS PLY is read by its conventions, every degree") {
   }
 }
 
+TEST_CASE("a degree-0 PLY without normals or f_rest (as some exporters write it) reads the same Gaussian") {
+  const std::string dir = test::temp_folder("gaussians-sh0");
+  std::string lean = ascii_ply(0);
+  for (const char* p : {"property float nx\n", "property float ny\n", "property float nz\n"})
+    lean.replace(lean.find(p), std::string(p).size(), "");
+  // the row without the three normal columns (3, 4, 5): the other values keep their numbers
+  lean = lean.substr(0, lean.find("end_header\n") + 11) + "0 0.01 0.02 0.06 0.07 0.08 0.09 0.1 0.11 0.12 0.13 0.14 0.15 0.16\n";
+  const GaussianCloud a = read_gaussians(write_text(dir + "/full.ply", ascii_ply(0)));
+  const GaussianCloud b = read_gaussians(write_text(dir + "/lean.ply", lean));
+  REQUIRE(b.size() == 1);
+  CHECK(b.sh_degree == 0);
+  CHECK(b.position[0] == a.position[0]);
+  CHECK(b.scale[0] == a.scale[0]);
+  CHECK(b.rotation[0] == a.rotation[0]);
+  CHECK(b.opacity[0] == a.opacity[0]);
+  CHECK(b.sh == a.sh);
+}
+
 TEST_CASE("a written 3DGS PLY reads back, and a .splat file decodes as its viewer encodes it") {
   const std::string dir = test::temp_folder("gaussians");
   GaussianCloud c;
