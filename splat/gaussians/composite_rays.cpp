@@ -67,11 +67,11 @@ namespace {
 
 constexpr int kTile = kGaussianTile;
 
-// The pixels [xa, xb) of row y whose centres the reach's ellipse holds (all of [xa, xb) where it
-// is none), with a margin over rounding.
-inline void reach_span(const RayReach& r, int y, int& xa, int& xb) {
+// The pixels [xa, xb) of row y whose rays' points (their centres moved by `offset`) the reach's
+// ellipse holds (all of [xa, xb) where it is none), with a margin over rounding.
+inline void reach_span(const RayReach& r, const Vec2& offset, int y, int& xa, int& xb) {
   if (!r.ellipse) return;
-  const double dy = y + 0.5 - r.cy, most = 1 + 1e-6;
+  const double dy = y + 0.5 + offset.y() - r.cy, most = 1 + 1e-6;
   const double disc = r.qb * r.qb * dy * dy - 4 * r.qa * (r.qc * dy * dy - most);
   if (!(disc >= 0)) {
     xb = xa;
@@ -80,8 +80,8 @@ inline void reach_span(const RayReach& r, int y, int& xa, int& xb) {
   const double root = std::sqrt(disc), lo = (-r.qb * dy - root) / (2 * r.qa),
                hi = (-r.qb * dy + root) / (2 * r.qa);
   // centres x + 0.5 in [cx + lo, cx + hi], a thousandth of a pixel to spare
-  xa = std::max(xa, static_cast<int>(std::ceil(r.cx + lo - 0.5 - 1e-3)));
-  xb = std::min(xb, static_cast<int>(std::floor(r.cx + hi - 0.5 + 1e-3)) + 1);
+  xa = std::max(xa, static_cast<int>(std::ceil(r.cx + lo - 0.5 - offset.x() - 1e-3)));
+  xb = std::min(xb, static_cast<int>(std::floor(r.cx + hi - 0.5 - offset.x() + 1e-3)) + 1);
 }
 constexpr int kPixels = kTile * kTile;
 
@@ -132,7 +132,8 @@ struct DoubleLanes<4> {
 template <int W>
 [[gnu::always_inline]] inline void composite_ray_tile(const RayGaussian* gs, const RayReach* reach,
                                                       const uint32_t* list, size_t count, int tx0, int ty0,
-                                                      double variance, RayTile& s, uint64_t& pairs) {
+                                                      const RayOptions& o, RayTile& s, uint64_t& pairs) {
+  const double variance = o.variance;
   using V = typename DoubleLanes<W>::V;
   using L = typename DoubleLanes<W>::L;
   const float inf = std::numeric_limits<float>::infinity();
@@ -145,7 +146,7 @@ template <int W>
     for (int y = ya; y < yb; ++y) {
       if (s.row_alive[y - ty0] == 0) continue;
       int row_a = square_a, row_b = square_b;
-      reach_span(reach_of, y, row_a, row_b);
+      reach_span(reach_of, o.offset, y, row_a, row_b);
       if (row_b <= row_a) continue;
       const int xa = row_a - tx0, xb = row_b - tx0;
       const int row = (y - ty0) * kTile;
@@ -176,7 +177,7 @@ template <int W>
         const L valid = (det > 0) & (t != 0) & (power >= q.least_power);
         const V c_det = c11 * c22 - c12 * c12;
         V ratio = valid ? (c_det > 0 ? c_det : V{}) / det : V{};
-        for (int k = 0; k < W; ++k) ratio[k] = __builtin_sqrt(ratio[k]);
+        for (int k = 0; k < W; ++k) ratio[k] = o.compensate ? __builtin_sqrt(ratio[k]) : 1.0;
         const V response = q.opacity * ratio * exp_by_polynomial<double, V, L>(valid ? power : V{});
         V alpha = valid ? response : V{};
         alpha = alpha < 0.99 ? alpha : V{} + 0.99;
@@ -204,19 +205,19 @@ template <int W>
   }
 }
 
-using RayTileFn = void (*)(const RayGaussian*, const RayReach*, const uint32_t*, size_t, int, int, double,
-                           RayTile&, uint64_t&);
+using RayTileFn = void (*)(const RayGaussian*, const RayReach*, const uint32_t*, size_t, int, int,
+                           const RayOptions&, RayTile&, uint64_t&);
 
 void ray_tile_portable(const RayGaussian* gs, const RayReach* reach, const uint32_t* list, size_t count,
-                       int tx0, int ty0, double variance, RayTile& s, uint64_t& pairs) {
-  composite_ray_tile<2>(gs, reach, list, count, tx0, ty0, variance, s, pairs);
+                       int tx0, int ty0, const RayOptions& o, RayTile& s, uint64_t& pairs) {
+  composite_ray_tile<2>(gs, reach, list, count, tx0, ty0, o, s, pairs);
 }
 
 #if defined(__x86_64__)
 __attribute__((target("avx2"))) void ray_tile_avx2(const RayGaussian* gs, const RayReach* reach,
                                                    const uint32_t* list, size_t count, int tx0, int ty0,
-                                                   double variance, RayTile& s, uint64_t& pairs) {
-  composite_ray_tile<4>(gs, reach, list, count, tx0, ty0, variance, s, pairs);
+                                                   const RayOptions& o, RayTile& s, uint64_t& pairs) {
+  composite_ray_tile<4>(gs, reach, list, count, tx0, ty0, o, s, pairs);
 }
 const CpuDispatch<RayTileFn> ray_tile_builds(ray_tile_portable, Isa::avx2, ray_tile_avx2);
 #else
@@ -225,8 +226,11 @@ const CpuDispatch<RayTileFn> ray_tile_builds(ray_tile_portable, Isa::portable, r
 
 }  // namespace
 
-RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Camera& camera, double variance,
-                            const PixelWindow& window, const float background[3], int threads, bool quiet) {
+RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Camera& camera,
+                            const RayOptions& options, const PixelWindow& window, const float background[3],
+                            int threads, bool quiet) {
+  const double variance = options.variance;
+  const Vec2 offset = options.offset;
   const int width = camera.width(), height = camera.height();
   const PixelWindow win = camera.window_or_whole(window);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
@@ -245,8 +249,9 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
       [](size_t k) { return static_cast<uint32_t>(k); },
       [&](size_t k, int x0, int x1, int y0, int y1) {
         const RayReach& r = reach[k];
-        return !r.ellipse || least_over(r.qa, r.qb, r.qc, x0 + 0.5 - r.cx, x1 - 0.5 - r.cx, y0 + 0.5 - r.cy,
-                                        y1 - 0.5 - r.cy) <= 1 + 1e-6;
+        return !r.ellipse ||
+               least_over(r.qa, r.qb, r.qc, x0 + 0.5 + offset.x() - r.cx, x1 - 0.5 + offset.x() - r.cx,
+                          y0 + 0.5 + offset.y() - r.cy, y1 - 0.5 + offset.y() - r.cy) <= 1 + 1e-6;
       });
   RayComposite out;
   out.color = Image(win.width(), win.height());
@@ -267,7 +272,7 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
       for (int y = 0; y < kTile; ++y)
         for (int x = 0; x < kTile; ++x) {
           const int i = y * kTile + x;
-          const PixelRay r = pixel_ray(camera, Vec2(x0 + x + 0.5, y0 + y + 0.5));
+          const PixelRay r = pixel_ray(camera, Vec2(x0 + x + 0.5, y0 + y + 0.5) + offset);
           const double fields[RayTile::kFields] = {
               r.r.x(),  r.r.y(),    r.r.z(),    r.e1.x(),   r.e1.y(), r.e1.z(), r.e2.x(), r.e2.y(),
               r.e2.z(), r.m1(0, 0), r.m1(0, 1), r.m1(1, 1), r.c11[0], r.c11[1], r.c11[2], r.c11[3],
@@ -280,7 +285,7 @@ RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Cam
       std::fill_n(s->row_alive, kTile, kTile);
       s->alive = kPixels;
       const std::vector<uint32_t>& list = lists[t];
-      tile_fn(gaussians.data(), reach.data(), list.data(), list.size(), x0, y0, variance, *s, pairs[t]);
+      tile_fn(gaussians.data(), reach.data(), list.data(), list.size(), x0, y0, options, *s, pairs[t]);
       for (int y = std::max(y0, win.y0); y < std::min(y0 + kTile, win.y1); ++y)
         for (int x = std::max(x0, win.x0); x < std::min(x0 + kTile, win.x1); ++x) {
           const int i = (y - y0) * kTile + (x - x0);

@@ -64,11 +64,22 @@ struct RayComposite {
   uint64_t tile_lists = 0;   ///< Gaussians binned to tiles, summed over the tiles
 };
 
-/// The image of `gaussians` under the filter of variance v (a box pixel's 1/12) over the pixels
+/// How the rays take the Gaussians: the pixel's preimage's variance v (px^2; 0: none), whether
+/// the opacity keeps the mass (times sqrt(det C / det F), jacobian and the compensated filters)
+/// or is left alone (dilate), and where in its pixel each ray passes, from the centre (a
+/// reference's stratum: the offset, in pixels).
+struct RayOptions {
+  double variance = 1.0 / 12;
+  bool compensate = true;
+  Vec2 offset = Vec2::Zero();
+};
+
+/// The image of `gaussians` under the options (a box pixel's 1/12, compensated) over the pixels
 /// of `window` (the whole image if empty) on `background`, an image of the window's size,
 /// tile-parallel: the same bytes for any
 /// thread count. Unless `quiet`, a progress line on a terminal.
-RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Camera& camera, double variance,
-                            const PixelWindow& window, const float background[3], int threads, bool quiet);
+RayComposite composite_rays(const std::vector<RayGaussian>& gaussians, const Camera& camera,
+                            const RayOptions& options, const PixelWindow& window, const float background[3],
+                            int threads, bool quiet);
 
 }  // namespace splat

@@ -99,6 +99,7 @@ double radius_of(const Mat2& c) {
 struct Prepared {
   Camera camera;
   GaussianFilter filter;
+  GaussianModel model = GaussianModel::affine;
   std::vector<Projected> gaussians;
   std::vector<WorldGaussian> world;  ///< jacobian: each Gaussian's, as `gaussians`; else empty
   std::vector<uint32_t> order;       ///< the compositing order: by depth, ties by index
@@ -112,8 +113,15 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) 
   const Vec3 background(linear_to_srgb(static_cast<float>(scene.background.x())),
                         linear_to_srgb(static_cast<float>(scene.background.y())),
                         linear_to_srgb(static_cast<float>(scene.background.z())));
-  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, {}, {}, {}, background};
+  const GaussianModel model = scene.render.gaussian_model;
+  if (model == GaussianModel::ray && filter.kind == GaussianFilterKind::analytic)
+    usage_error(
+        scene.file + ":/render/gaussian_model",
+        "analytic integrates the affine model's splat over the pixel, which the ray model has in no "
+        "closed form: render it on the affine model, or take jacobian (the pixel's variance, on either)");
+  Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, model, {}, {}, {}, background};
   const Camera& cam = p.camera;
+  const bool rays = model == GaussianModel::ray;
   // fx, fy and the principal point (x = cx + fx X / d, y = cy - fy Y / d); the clamp of J is 3DGS's,
   // 1.3 times the tangent of the half field of view along each axis.
   const double fx = cam.focal_x(), fy = cam.focal(), cx = cam.cx(), cy = cam.cy();
@@ -126,7 +134,7 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) 
     const int k = g.coefficients();
     // Each Gaussian projected into its own slot, in parallel; the culled ones dropped after, in order.
     const size_t base = p.gaussians.size();
-    const bool world = filter.kind == GaussianFilterKind::jacobian;
+    const bool world = rays;
     p.gaussians.resize(base + g.size());
     if (world) p.world.resize(base + g.size());
     Projected* const slots = p.gaussians.data() + base;
@@ -173,9 +181,11 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) 
           return false;
         }
         q.conic = filtered.inverse();
-        if (filter.kind == GaussianFilterKind::dilate && filter.compensate)
-          q.opacity *= std::sqrt(std::max(0.0, q.cov.determinant()) / det);
-        reach = radius_of(filtered) + (filter.kind == GaussianFilterKind::jacobian ? 1 : 0);
+        // The affine model's compensation (jacobian's too: on it the pixel's preimage carried
+        // back through the one Jacobian at the mean is v I again, docs/gaussians.md); the ray
+        // compositor compensates per ray.
+        if (filter.compensate && !rays) q.opacity *= std::sqrt(std::max(0.0, q.cov.determinant()) / det);
+        reach = radius_of(filtered) + (rays ? 1 : 0);
       }
       q.x0 = static_cast<int>(std::ceil(q.mean.x() - reach - 0.5));
       q.x1 = static_cast<int>(std::floor(q.mean.x() + reach - 0.5)) + 1;
@@ -309,8 +319,8 @@ SceneRender render_affine(const Prepared& p, int threads, const PixelWindow& win
                                              background.data(), threads, quiet));
 }
 
-// The jacobian filter's render of `p` (composite_rays.hpp).
-SceneRender render_rays(const Prepared& p, int threads, const PixelWindow& window, bool quiet) {
+// The Gaussians of `p` in compositing order as the ray compositor takes them.
+std::vector<RayGaussian> ray_gaussians(const Prepared& p, int threads) {
   std::vector<RayGaussian> gs(p.order.size());
   const Vec3 eye = p.camera.spec().eye;
   in_arena(threads, [&] {
@@ -327,19 +337,57 @@ SceneRender render_rays(const Prepared& p, int threads, const PixelWindow& windo
                q.x1,         q.y1};
     });
   });
+  return gs;
+}
+
+// The ray model's render of `p` (composite_rays.hpp), under its filter's variance and compensation.
+SceneRender render_rays(const Prepared& p, int threads, const PixelWindow& window, bool quiet) {
+  const std::vector<RayGaussian> gs = ray_gaussians(p, threads);
   const std::array<float, 3> background = background_of(p);
-  return as_scene_render(
-      p, composite_rays(gs, p.camera, p.filter.variance, window, background.data(), threads, quiet));
+  const double variance = p.filter.kind == GaussianFilterKind::none ? 0 : p.filter.variance;
+  return as_scene_render(p, composite_rays(gs, p.camera, {variance, p.filter.compensate}, window,
+                                           background.data(), threads, quiet));
+}
+
+// The ray model's reference: the mean of n x n renders of the Gaussians as they are, each
+// pixel's ray through one of its strata's centres.
+SceneRender reference_rays(const Prepared& p, int n, int threads, const PixelWindow& window) {
+  std::vector<RayGaussian> gs = ray_gaussians(p, threads);
+  const std::array<float, 3> background = background_of(p);
+  RayComposite sum;
+  for (int b = 0; b < n; ++b)
+    for (int a = 0; a < n; ++a) {
+      const RayOptions o{0, false, Vec2((a + 0.5) / n - 0.5, (b + 0.5) / n - 0.5)};
+      RayComposite c = composite_rays(gs, p.camera, o, window, background.data(), threads, true);
+      if (a == 0 && b == 0) {
+        sum = std::move(c);
+        continue;
+      }
+      for (int y = 0; y < sum.color.height(); ++y)
+        for (int x = 0; x < sum.color.width(); ++x) {
+          Rgba& s = sum.color.at(x, y);
+          const Rgba& d = c.color.at(x, y);
+          s.r += d.r, s.g += d.g, s.b += d.b, s.a += d.a;
+        }
+      for (size_t i = 0; i < sum.depth.size(); ++i) sum.depth[i] = std::min(sum.depth[i], c.depth[i]);
+      sum.pairs += c.pairs, sum.tile_lists += c.tile_lists;
+    }
+  const float k = 1.0f / static_cast<float>(n * n);
+  for (int y = 0; y < sum.color.height(); ++y)
+    for (int x = 0; x < sum.color.width(); ++x) {
+      Rgba& s = sum.color.at(x, y);
+      s.r *= k, s.g *= k, s.b *= k, s.a *= k;
+    }
+  return as_scene_render(p, std::move(sum));
 }
 
 // The render of `p` with `n` x `n` samples a pixel (n = 1: the pixel's centre); unless `quiet`,
 // a progress line on a terminal.
 SceneRender render_prepared(const Prepared& p, int n, int threads, const PixelWindow& window, bool quiet) {
-  const bool affine = p.filter.kind == GaussianFilterKind::dilate ||
-                      p.filter.kind == GaussianFilterKind::none ||
-                      p.filter.kind == GaussianFilterKind::analytic;
-  if (affine && n == 1) return render_affine(p, threads, window, quiet);
-  if (p.filter.kind == GaussianFilterKind::jacobian && n == 1) return render_rays(p, threads, window, quiet);
+  if (n == 1)
+    return p.model == GaussianModel::ray ? render_rays(p, threads, window, quiet)
+                                         : render_affine(p, threads, window, quiet);
+  if (p.model == GaussianModel::ray) return reference_rays(p, n, threads, window);
   // n x n samples a pixel: the reference's, whose Gaussians are the splats of `none`.
   if (!(p.filter.kind == GaussianFilterKind::dilate || p.filter.kind == GaussianFilterKind::none))
     throw std::logic_error("Gaussians supersampled under a filter other than the splat's: " + p.filter.spec);
@@ -410,6 +458,7 @@ SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
   SceneRender r = render_prepared(p, 1, o.threads, o.window, o.quiet);
   const double composite_seconds = compositing.seconds();
   r.stats["filter"] = filter.spec;
+  r.stats["gaussian_model"] = to_string(p.model);
   r.stats["mapping"] = "gaussians";
   r.stats["threads"] = resolve_threads(o.threads);
   r.stats["seconds"] = {

@@ -19,6 +19,10 @@ enum class SplatSupport { footprint, kernel };
 /// The forward's samples: the level of detail (`pyramid`), one a level-0 texel (`level0`), or the
 /// pyramid unless the fuzzy z-buffer is on (`automatic`, named "auto").
 enum class ForwardLevels { automatic, level0, pyramid };
+/// A Gaussian's image (docs/gaussians.md, "Two image models"): 3DGS's affine splat, the 2D
+/// Gaussian of the projection's Jacobian at its mean (`affine`), or its integral along each
+/// pixel's ray (`ray`).
+enum class GaussianModel { affine, ray };
 
 namespace policies {
 template <class E>
@@ -42,6 +46,12 @@ template <>
 struct Names<ForwardLevels> {
   static constexpr const char* what = "forward levels";
   static constexpr std::array<const char*, 3> names = {"auto", "level0", "pyramid"};
+};
+
+template <>
+struct Names<GaussianModel> {
+  static constexpr const char* what = "Gaussian model";
+  static constexpr std::array<const char*, 2> names = {"affine", "ray"};
 };
 
 /// A UsageError naming `where`: "unknown WHAT 'TEXT' (valid: a, b, c)".

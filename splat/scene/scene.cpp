@@ -308,6 +308,7 @@ Scene parse_scene(const nlohmann::json& json, const std::string& file) {
                   "must be in [0, 1e6] (0: the filter's max_footprint / 2), got {}", s.render.lod_footprint);
     s.render.gaussian_filter = re.text("gaussian_filter", s.render.gaussian_filter);
     s.render.gaussian_filter_where = re.where("gaussian_filter");
+    s.render.gaussian_model = policy(re, "gaussian_model", s.render.gaussian_model);
     re.finish();
   }
   if (s.render.filter_where.empty()) s.render.filter_where = file + ":/render/filter";

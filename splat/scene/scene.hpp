@@ -85,6 +85,7 @@ struct RenderDesc {
   /// The screen-space filter of Gaussian splats (splat/gaussians/gaussian_filter.hpp): a SPEC.
   std::string gaussian_filter = "dilate:variance=0.3";
   std::string gaussian_filter_where;
+  GaussianModel gaussian_model = GaussianModel::affine;  ///< every Gaussian filter's, and the reference's
 };
 
 struct Scene {

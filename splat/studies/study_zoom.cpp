@@ -118,10 +118,13 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
   const Scene base = load_scene(scene_path, o.sets);
   if (!base.has_gaussians())
     input_error(scene_path, "the zoom study is of Gaussian splat scenes: its objects are not Gaussians");
+  // Every filter is scored against the reference of the model it renders (render.gaussian_model:
+  // `--set render.gaussian_model=ray` studies the ray model); analytic is the affine model's.
+  const bool rays = base.render.gaussian_model == GaussianModel::ray;
   std::vector<std::string> filters = o.filters;
   if (filters.empty())
     for (const auto& e : gaussian_filter_registry().entries())
-      if (e.name != "none") filters.push_back(e.name);
+      if (e.name != "none" && !(rays && e.name == "analytic")) filters.push_back(e.name);
   for (const std::string& f : filters) (void)parse_gaussian_filter(f, "--filters");
   fs::create_directories(o.out_dir / "renders");
 
@@ -140,11 +143,12 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
   nlohmann::json rows = nlohmann::json::array(), winners = nlohmann::json::object();
   std::vector<Panel> panels;
   std::string md = fmt::format(
-      "# Zoom study: {}\n\nEach filter's render against the reference at its scale (the same Gaussians "
+      "# Zoom study: {}\n\nThe {} model (render.gaussian_model). Each filter's render against the reference "
+      "at its scale (the same Gaussians "
       "without a filter, {} x {} samples a pixel, divided by the scale below 1), PSNR (dB) / SSIM on the "
       "display values. Scales below 1 "
       "zoom out (the camera's resolution times the scale, the field of view kept), above 1 zoom in.\n\n",
-      scene_path, o.spp, o.spp);
+      scene_path, to_string(base.render.gaussian_model), o.spp, o.spp);
   std::string header = "| filter |", rule = "|---|";
   for (double s : o.scales) header += fmt::format(" {} |", scale_name(s)), rule += "---|";
   std::vector<std::string> table_rows(filters.size());
@@ -196,8 +200,9 @@ nlohmann::json study_zoom(const std::string& scene_path, const ZoomStudyOptions&
   if (std::string note = write_plot(o.out_dir, plot); !note.empty()) notes.push_back(note);
   write_png(o.out_dir / "montage.png", make_montage(panels, 4));
   // No time in the file: a merge of shards writes what a run of one shard writes, byte for byte.
-  nlohmann::json summary = {
-      {"scene", scene_path}, {"spp", o.spp}, {"filters", filters}, {"rows", rows}, {"winners", winners}};
+  nlohmann::json summary = {{"scene", scene_path}, {"gaussian_model", to_string(base.render.gaussian_model)},
+                            {"spp", o.spp},        {"filters", filters},
+                            {"rows", rows},        {"winners", winners}};
   write_file_atomic((o.out_dir / "summary.json").string(), summary.dump(2) + "\n");
   write_summary_page(o.out_dir, "splat study zoom", md, notes);
   if (!o.quiet) std::cout << md;

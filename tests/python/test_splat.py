@@ -513,9 +513,10 @@ def gaussian_scene(folder, n=40, degree=3, seed=3):
     return scene, {name: v[:, i].astype(np.float64) for i, name in enumerate(names)}, degree
 
 
-def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, colmap=None):
+def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, colmap=None, model="affine"):
     """The image formation of render_gaussians.hpp, written again from its equations: the test's
-    independent implementation (float64, per pixel). With `colmap` (a cameras.json camera of 3DGS:
+    independent implementation (float64, per pixel), on the affine model (3DGS's splat) or the ray
+    model (each ray's integral, the filter's variance as the pixel's preimage along it). With `colmap` (a cameras.json camera of 3DGS:
     camera-to-world `rotation` rows and `position` in COLMAP's frame, x right, y down, z forward,
     `fx`, `fy`, `width`, `height`) the projection is 3DGS's own from that camera instead of the
     scene's: t = R^T (p - position), pixel = (fx tx / tz, fy ty / tz) + (W, H) / 2 (3DGS's pixel i
@@ -523,7 +524,7 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, c
     tz^2]] R^T as computeCov2D has it, Gaussians nearer than 0.2 culled."""
     cam = scene["camera"]
     if colmap is not None:
-        assert kind != "jacobian"
+        assert model == "affine"
         cam = {"eye": colmap["position"], "target": [0, 0, 0], "fov_y_deg": 40, "width": colmap["width"],
                "height": colmap["height"]}
     w, h = cam["width"], cam["height"]
@@ -592,9 +593,9 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, c
             if not np.linalg.det(filt) > 0:
                 continue
             conic = np.linalg.inv(filt)
-            if kind == "dilate" and compensate:
+            if compensate and model == "affine":  # jacobian's too: on the affine model it is v I
                 o *= np.sqrt(max(0, np.linalg.det(cov2)) / np.linalg.det(filt))
-            reach = radius(filt) + (1 if kind == "jacobian" else 0)
+            reach = radius(filt) + (1 if model == "ray" else 0)
         x0, x1 = int(np.ceil(m2[0] - reach - 0.5)), int(np.floor(m2[0] + reach - 0.5)) + 1
         y0, y1 = int(np.ceil(m2[1] - reach - 0.5)), int(np.floor(m2[1] + reach - 0.5)) + 1
         if x1 <= 0 or y1 <= 0 or x0 >= w or y0 >= h:
@@ -624,7 +625,7 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, c
 
     def response(g, x):
         dv = x - g["mean"]
-        if kind in ("dilate", "none"):
+        if kind != "analytic" and model == "affine":
             power = -0.5 * dv @ g["conic"] @ dv
             return 0 if power > 0 else g["o"] * np.exp(power)
         if kind == "analytic":
@@ -643,9 +644,9 @@ def numpy_gaussians(scene, col, degree, kind, variance, compensate, samples=1, c
         miss = E.T @ to_mean
         A = proj_jacobian(eye + ray * (ray @ to_mean)) @ E
         Ai = np.linalg.inv(A)
-        filt = c + variance * Ai @ Ai.T
-        return g["o"] * np.sqrt(max(0, np.linalg.det(c)) / np.linalg.det(filt)) * np.exp(
-            -0.5 * miss @ np.linalg.inv(filt) @ miss)
+        filt = c + (0 if kind == "none" else variance) * Ai @ Ai.T
+        mass = np.sqrt(max(0, np.linalg.det(c)) / np.linalg.det(filt)) if compensate else 1.0
+        return g["o"] * mass * np.exp(-0.5 * miss @ np.linalg.inv(filt) @ miss)
 
     lin = np.array(scene["background"], float)  # linear, encoded into display values
     bg = np.where(lin <= 0.0031308, 12.92 * lin, 1.055 * lin ** (1 / 2.4) - 0.055)
@@ -692,14 +693,39 @@ class GaussianImages(unittest.TestCase):
                "dilate:variance=0.5": ("dilate", 0.5, False)}
 
     def test_each_filter_matches_an_independent_implementation(self):
-        for spec, (kind, variance, compensate) in self.FILTERS.items():
-            with self.subTest(filter=spec):
-                r = splat.render(self.scene, gaussian_filter=spec)
-                mine = numpy_gaussians(self.scene, self.col, self.degree, kind, variance, compensate)
-                theirs = np.concatenate([r["color"], r["alpha"][..., None]], axis=-1)
-                self.assertLessEqual(float(np.abs(theirs - mine).max()), 1e-4)
-                self.assertEqual(r["stats"]["filter"].split(":")[0], spec.split(":")[0])
-                self.assertGreater(float(r["alpha"].max()), 0.5)  # the test sees Gaussians
+        for model in ("affine", "ray"):
+            for spec, (kind, variance, compensate) in self.FILTERS.items():
+                if model == "ray" and kind == "analytic":
+                    continue  # refused (test_analytic_is_the_affine_models)
+                with self.subTest(filter=spec, model=model):
+                    r = splat.render(self.scene, gaussian_filter=spec, set=["render.gaussian_model=" + model])
+                    mine = numpy_gaussians(self.scene, self.col, self.degree, kind, variance, compensate,
+                                           model=model)
+                    theirs = np.concatenate([r["color"], r["alpha"][..., None]], axis=-1)
+                    self.assertLessEqual(float(np.abs(theirs - mine).max()), 1e-4)
+                    self.assertEqual(r["stats"]["filter"].split(":")[0], spec.split(":")[0])
+                    self.assertEqual(r["stats"]["gaussian_model"], model)
+                    self.assertGreater(float(r["alpha"].max()), 0.5)  # the test sees Gaussians
+
+    def test_jacobian_is_the_pixels_variance_on_either_model(self):
+        # On the affine model the pixel's preimage carried back through the one Jacobian at the
+        # mean is v I: jacobian is compensated:variance=1/12; on the ray model too, per ray.
+        for model in ("affine", "ray"):
+            sets = ["render.gaussian_model=" + model]
+            j = splat.render(self.scene, gaussian_filter="jacobian", set=sets)["color"]
+            c = splat.render(self.scene, gaussian_filter="compensated:variance=" + repr(1 / 12), set=sets)["color"]
+            self.assertTrue(np.array_equal(j, c), model)
+        a = splat.render(self.scene, gaussian_filter="jacobian")["color"]
+        r = splat.render(self.scene, gaussian_filter="jacobian", set=["render.gaussian_model=ray"])["color"]
+        self.assertGreater(float(np.abs(a - r).max()), 1e-3)  # the models differ here
+
+    def test_analytic_is_the_affine_models(self):
+        with self.assertRaises(ValueError) as e:
+            splat.render(self.scene, gaussian_filter="analytic", set=["render.gaussian_model=ray"])
+        self.assertIn("render/gaussian_model: analytic integrates the affine model's splat", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            splat.render(self.scene, set=["render.gaussian_model=exact"])
+        self.assertIn('render.gaussian_model=exact: unknown value "exact" (affine, ray)', str(e.exception))
 
     def test_a_capture_camera_is_3dgs_projection(self):
         # Two training cameras in 3DGS's cameras.json; the second, of unequal fx and fy, looks at
@@ -739,11 +765,14 @@ class GaussianImages(unittest.TestCase):
             self.assertTrue(np.array_equal(images[f], splat.render(self.scene, gaussian_filter=f, threads=2)["color"]), f)
 
     def test_reference_is_the_mean_of_unfiltered_samples(self):
-        ref = splat.reference(self.scene, spp=2)
-        mine = numpy_gaussians(self.scene, self.col, self.degree, "none", 0, False, samples=2)
-        self.assertLessEqual(float(np.abs(ref["color"] - mine[..., :3]).max()), 1e-4)
-        one = splat.reference(self.scene, spp=1)
-        self.assertTrue(np.array_equal(one["color"], splat.render(self.scene, gaussian_filter="none")["color"]))
+        for model in ("affine", "ray"):
+            sets = ["render.gaussian_model=" + model]
+            ref = splat.reference(self.scene, spp=2, set=sets)
+            mine = numpy_gaussians(self.scene, self.col, self.degree, "none", 0, False, samples=2, model=model)
+            self.assertLessEqual(float(np.abs(ref["color"] - mine[..., :3]).max()), 1e-4, model)
+            one = splat.reference(self.scene, spp=1, set=sets)
+            self.assertTrue(np.array_equal(one["color"], splat.render(self.scene, gaussian_filter="none",
+                                                                      set=sets)["color"]), model)
 
     def test_a_png_holds_the_display_values_as_they_are(self):
         out = os.path.join(self.dir, "g.png")

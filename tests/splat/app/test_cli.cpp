@@ -128,12 +128,12 @@ TEST_CASE("a forward render longer than a second shows its progress on a termina
 }
 
 TEST_CASE("a Gaussian render longer than a second shows its progress on a terminal, and none with --quiet") {
-  // The paper's filter follows a ray a pixel: bunny-gaussians at 4096^2 takes some 4 s on 2 cores.
+  // The ray model follows a ray a pixel: bunny-gaussians at 4096^2 takes some 3 s on 2 cores.
   const std::string d = test::temp_folder("gaussian-progress");
   auto run = [&](int size, const std::string& extra) {
     const std::string cmd = fmt::format(
         "cd " SPLAT_SOURCE_DIR " && script -qec '" SPLAT_EXE
-        " render scenes/bunny-gaussians.json --gaussian-filter jacobian"
+        " render scenes/bunny-gaussians.json --gaussian-filter jacobian --set render.gaussian_model=ray"
         " --set camera.width={0} --set camera.height={0} -o {1}/out.png {2}' /dev/null > {1}/tty.txt 2>&1",
         size, d, extra);
     REQUIRE(std::system(cmd.c_str()) == 0);

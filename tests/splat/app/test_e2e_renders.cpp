@@ -143,7 +143,9 @@ TEST_CASE("SPLAT_ISA=portable forces the portable builds, and the renders are th
       {"analytic",
        "bunny-gaussians.json --gaussian-filter analytic --set camera.width=160 --set camera.height=120"},
       {"jacobian",
-       "bunny-gaussians.json --gaussian-filter jacobian --set camera.width=160 --set camera.height=120"}};
+       "bunny-gaussians.json --gaussian-filter jacobian --set render.gaussian_model=ray --set "
+       "camera.width=160 "
+       "--set camera.height=120"}};
   for (const auto& [name, rest] : cases) {
     CAPTURE(name);
     const std::string args = "render " + scenes + rest + " --quiet";
