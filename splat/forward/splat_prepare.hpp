@@ -9,13 +9,14 @@
 
 namespace splat::splatting {
 
-// Cut to the face's image grown by the kernel's reach: p's box to the grown bounding box, its
+// Its sheet's side (FaceMap::back), and the cut to the face's image grown by the kernel's reach: p's box to the grown bounding box, its
 // rows to the grown triangle (cut_span) where a corner of the box lies outside it. A cut splat
 // that is also clipped has its mass measured over what it keeps, as any clip's: over the whole
 // support it would evaluate a sliver's hundreds of pixels for the weight of a few.
 template <class K>
 void cut_to_face(const std::vector<FaceMap>& maps, const Splat& s, double face_reach, Prepared<K>& p) {
   p.cut = false;
+  p.back = s.face >= 0 && maps[s.face].back;  // its side of the sheet, read with its map's image
   if (s.face < 0 || !maps[s.face].has_image) return;
   const FaceMap& m = maps[s.face];
   const Box near_face = near_face_box(m, face_reach);

@@ -45,6 +45,7 @@ struct Prepared {
   float scale = 1;            ///< 1 / the clipped support's mass; 0: measured where splatted
   double det = 1;             ///< |det J|
   bool cut = false;           ///< cut to the face's image grown by the reach (FaceMap::edge)
+  bool back = false;          ///< of a face whose sheet's back the eye sees (FaceMap::back)
   float edge[3][3];           ///< with `cut`: the grown edges a x + b y + c >= 0 (pixels)
   int n = 0;                  ///< corners of the support's screen polygon; 0: none, use the box
   float qx[8], qy[8];         ///< the polygon, convex (a projective map keeps lines straight)

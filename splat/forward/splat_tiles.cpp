@@ -21,8 +21,8 @@ namespace {
 
 // Adds the prepared splat's part in the tile to the sums.
 template <class K>
-void splat_one(const K& kernel, const Prepared<K>& p, const std::vector<FaceMap>& maps, const Sums& sums,
-               const Tile& tile, const SplatOptions& o, TileCounts& counts) {
+void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Tile& tile, const SplatOptions& o,
+               TileCounts& counts) {
   const float tol = static_cast<float>(o.depth_tolerance);
   const bool depth_test = o.visibility == Visibility::mesh_depth || o.visibility == Visibility::coverage;
   const Splat& s = *p.splat;
@@ -52,7 +52,7 @@ void splat_one(const K& kernel, const Prepared<K>& p, const std::vector<FaceMap>
   float* __restrict zbuf = sums.z;
   SplatAdd add{s.color.r, s.color.g, s.color.b, s.color.a, s.nx, s.ny, s.nz};
   add.depth_test = depth_test, add.coverage = o.visibility == Visibility::coverage, add.tol = tol;
-  add.back = s.face >= 0 && maps[s.face].back;
+  add.back = p.back;
   if (!zbuf) return add_rows(sums, {y0, bh, row_a, row_b, weight, depth}, scale, add);
   k = 0;
   for (int py = y0; py < y1; ++py) {
@@ -89,7 +89,7 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
   Prepared<K> local[batch::kWidth];
   for (const uint32_t* it = first; it != last;) {
     if (!rough[*it].deferred) {
-      splat_one(kernel, prepared[*it++], maps, sums, tile, o, counts);
+      splat_one(kernel, prepared[*it++], sums, tile, o, counts);
       continue;
     }
     // A run of deferred splats, prepared batch::kWidth at a time and splatted in their order.
@@ -107,7 +107,7 @@ void splat_tile(const K& kernel, const Rough<K>* rough, const Prepared<K>* prepa
       const Box& b = local[i].box;
       if (std::min(b.x1, width) <= std::max(b.x0, 0) || std::min(b.y1, height) <= std::max(b.y0, 0))
         ++counts.out_of_view;
-      splat_one(kernel, local[i], maps, sums, tile, o, counts);
+      splat_one(kernel, local[i], sums, tile, o, counts);
     }
   }
   tile_counts = counts;

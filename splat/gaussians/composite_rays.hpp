@@ -1,5 +1,5 @@
 #pragma once
-/// The compositor of the paper's filter on Gaussians, `jacobian` (docs/gaussians.md): each pixel
+/// The compositor of the ray model (render.gaussian_model `ray`, docs/gaussians.md): each pixel
 /// follows its own ray, the Gaussian's response there its ray integral's marginal across the
 /// ray, at the miss vector, with the pixel's preimage convolved in (render_gaussians.hpp). What a
 /// ray gives every Gaussian is computed once a pixel (PixelRay); a tile takes its Gaussians front
@@ -40,7 +40,7 @@ struct RayGaussian {
   int x0, y0, x1, y1;  ///< the pixels [x0, x1) x [y0, y1) of its square
 };
 
-/// Where a Gaussian's response under the jacobian filter can reach 1/255, the pixels whose rays
+/// Where a Gaussian's response on the ray model can reach 1/255, the pixels whose rays
 /// may take a part of it: o sqrt(det C / det F) exp(-m^T F^-1 m / 2) >= 1/255 needs m^T F^-1 m
 /// <= k^2 = 2 ln(255 o), with F = C + v t^2 M1 the ray's marginal grown by the pixel's preimage.
 /// M1's largest eigenvalue is at most 1 / min(fx, fy)^2 (the pinhole's Jacobian at unit distance

@@ -42,7 +42,7 @@ struct Projected {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixels [x0, x1) x [y0, y1) it reaches
 };
 
-// The Gaussian in the world, for the jacobian filter's rays alone.
+// The Gaussian in the world, for the ray model's rays alone.
 struct WorldGaussian {
   Vec3 mean;
   Mat3 cov;
@@ -101,7 +101,7 @@ struct Prepared {
   GaussianFilter filter;
   GaussianModel model = GaussianModel::affine;
   std::vector<Projected> gaussians;
-  std::vector<WorldGaussian> world;  ///< jacobian: each Gaussian's, as `gaussians`; else empty
+  std::vector<WorldGaussian> world;  ///< the ray model: each Gaussian's, as `gaussians`; else empty
   std::vector<uint32_t> order;       ///< the compositing order: by depth, ties by index
   Vec3 background;
   size_t read = 0, culled = 0;

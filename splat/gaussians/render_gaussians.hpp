@@ -13,10 +13,12 @@
 ///   linear as every colour of a scene file, sRGB-encoded into display values), alpha 1 - T;
 ///   a Gaussian reaches the pixels whose centres lie within r = ceil(3 sqrt(lambda_max)) of its
 ///   mean along x and y (lambda_max of the filtered S', floored as 3DGS floors it); analytic and
-///   jacobian reach half a pixel and a pixel further (a pixel's square, a footprint's reach).
+///   the ray model reach half a pixel and a pixel further (a pixel's square, a footprint's reach).
+/// render.gaussian_model picks the image: the affine model's splat above (composite_affine.hpp,
+/// in single-precision vectors; jacobian is compensated:variance=v on it), or the ray model's
+/// integral along each pixel's ray (composite_rays.hpp), for every filter but analytic.
 /// The composited values are display values, as 3DGS trains them: a PNG stores them as they are.
-/// Tiles of 16 pixels, each its own work: the same bytes for any thread count. The affine
-/// filters (all but jacobian) go through composite_affine.hpp, in single-precision vectors.
+/// Tiles of 16 pixels, each its own work: the same bytes for any thread count.
 
 #include "splat/scene/scene.hpp"
 #include "splat/scene/scene_render.hpp"
@@ -24,7 +26,7 @@
 namespace splat {
 
 /// Renders a scene of Gaussian objects by `render.gaussian_filter`, or options.filter_spec when
-/// it is given. stats: "filter", "gaussians" (read, culled, drawn; tile_lists: Gaussians binned to
+/// it is given. stats: "filter", "gaussian_model", "gaussians" (read, culled, drawn; tile_lists: Gaussians binned to
 /// tiles, summed over the tiles; pairs: Gaussian-pixel pairs evaluated), "seconds" (prepare: read,
 /// project, sort; composite: bin and composite).
 SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& options);
