@@ -681,14 +681,14 @@ int run_bench_render(const BenchRenderOptions& o) {
       }
       return table;
     };
-    const nlohmann::json table =
-        gaussian_table(fmt::format("bunny-gaussians {}^2", big), static_cast<double>(big) * big / 1e6,
-                       [&](const char* filter) {
-                         std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
-                         // the Gaussians' own registry
-                         *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";
-                         return args;
-                       });
+    const nlohmann::json table = gaussian_table(
+        fmt::format("bunny-gaussians {}^2", big), static_cast<double>(big) * big / 1e6,
+        [&](const char* filter) {
+          std::vector<std::string> args = render("bunny-gaussians", big, "backward", filter, 2);
+          // the Gaussians' own registry
+          *std::find(args.begin(), args.end(), "--filter") = "--gaussian-filter";
+          return args;
+        });
     for (const auto& [key, row] : table.items()) {
       out["gaussians_" + key + "_per_second"] = row["gaussians_per_second"];
       out["gaussians_" + key + "_megapixels_per_second"] = row["megapixels_per_second"];
@@ -696,15 +696,25 @@ int run_bench_render(const BenchRenderOptions& o) {
     out["gaussians"] = table;
     if (!o.capture.empty()) {
       const int w = o.quick ? 480 : 1920, h = o.quick ? 270 : 1080;
-      out["capture"] = gaussian_table(
-          fmt::format("{} {}x{}, camera {}", o.capture, w, h, o.capture_index), static_cast<double>(w) * h / 1e6,
-          [&](const char* filter) {
-            std::vector<std::string> args = {"render", o.capture, "-o", dir + "/out.png", "--gaussian-filter",
-                                             filter, "--threads", "2", "--set", fmt::format("camera.width={}", w),
-                                             "--set", fmt::format("camera.height={}", h)};
-            if (o.capture_index > 0) args.insert(args.end(), {"--camera-index", std::to_string(o.capture_index)});
-            return args;
-          });
+      out["capture"] =
+          gaussian_table(fmt::format("{} {}x{}, camera {}", o.capture, w, h, o.capture_index),
+                         static_cast<double>(w) * h / 1e6, [&](const char* filter) {
+                           std::vector<std::string> args = {"render",
+                                                            o.capture,
+                                                            "-o",
+                                                            dir + "/out.png",
+                                                            "--gaussian-filter",
+                                                            filter,
+                                                            "--threads",
+                                                            "2",
+                                                            "--set",
+                                                            fmt::format("camera.width={}", w),
+                                                            "--set",
+                                                            fmt::format("camera.height={}", h)};
+                           if (o.capture_index > 0)
+                             args.insert(args.end(), {"--camera-index", std::to_string(o.capture_index)});
+                           return args;
+                         });
     }
     std::cout << fmt::format("bare pair loop: {:.3g} pairs / s on 2 threads\n", bare);
     out["gaussians_bare_pairs_per_second"] = bare;
@@ -749,9 +759,10 @@ std::function<int()> add_bench_render(CLI::App* bench) {
   sub->add_option("--baseline", o->baseline,
                   "another build's splat: the splatter's cases run by both, taking turns (before and after)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--capture", o->capture,
-                  "a Gaussian capture (3DGS or compressed PLY, .splat, or a scene): every filter at 1920 x 1080 "
-                  "from its camera (camera 0 of a cameras.json beside it, else its framing)")
+  sub->add_option(
+         "--capture", o->capture,
+         "a Gaussian capture (3DGS or compressed PLY, .splat, or a scene): every filter at 1920 x 1080 "
+         "from its camera (camera 0 of a cameras.json beside it, else its framing)")
       ->check(CLI::ExistingFile);
   sub->add_option("--capture-index", o->capture_index, "the capture's camera N of its cameras.json")
       ->check(CLI::Range(0, 1048576));

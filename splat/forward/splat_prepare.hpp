@@ -9,10 +9,10 @@
 
 namespace splat::splatting {
 
-// Its sheet's side (FaceMap::back), and the cut to the face's image grown by the kernel's reach: p's box to the grown bounding box, its
-// rows to the grown triangle (cut_span) where a corner of the box lies outside it. A cut splat
-// that is also clipped has its mass measured over what it keeps, as any clip's: over the whole
-// support it would evaluate a sliver's hundreds of pixels for the weight of a few.
+// Its sheet's side (FaceMap::back), and the cut to the face's image grown by the kernel's reach: p's box to
+// the grown bounding box, its rows to the grown triangle (cut_span) where a corner of the box lies outside
+// it. A cut splat that is also clipped has its mass measured over what it keeps, as any clip's: over the
+// whole support it would evaluate a sliver's hundreds of pixels for the weight of a few.
 template <class K>
 void cut_to_face(const std::vector<FaceMap>& maps, const Splat& s, double face_reach, Prepared<K>& p) {
   p.cut = false;

@@ -21,8 +21,8 @@ namespace {
 
 // Adds the prepared splat's part in the tile to the sums.
 template <class K>
-void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Tile& tile, const SplatOptions& o,
-               TileCounts& counts) {
+void splat_one(const K& kernel, const Prepared<K>& p, const Sums& sums, const Tile& tile,
+               const SplatOptions& o, TileCounts& counts) {
   const float tol = static_cast<float>(o.depth_tolerance);
   const bool depth_test = o.visibility == Visibility::mesh_depth || o.visibility == Visibility::coverage;
   const Splat& s = *p.splat;

@@ -26,8 +26,8 @@
 namespace splat {
 
 /// Renders a scene of Gaussian objects by `render.gaussian_filter`, or options.filter_spec when
-/// it is given. stats: "filter", "gaussian_model", "gaussians" (read, culled, drawn; tile_lists: Gaussians binned to
-/// tiles, summed over the tiles; pairs: Gaussian-pixel pairs evaluated), "seconds" (prepare: read,
+/// it is given. stats: "filter", "gaussian_model", "gaussians" (read, culled, drawn; tile_lists: Gaussians
+/// binned to tiles, summed over the tiles; pairs: Gaussian-pixel pairs evaluated), "seconds" (prepare: read,
 /// project, sort; composite: bin and composite).
 SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& options);
 

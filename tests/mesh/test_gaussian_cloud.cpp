@@ -84,7 +84,8 @@ TEST_CASE("a degree-0 PLY without normals or f_rest (as some exporters write it)
   for (const char* p : {"property float nx\n", "property float ny\n", "property float nz\n"})
     lean.replace(lean.find(p), std::string(p).size(), "");
   // the row without the three normal columns (3, 4, 5): the other values keep their numbers
-  lean = lean.substr(0, lean.find("end_header\n") + 11) + "0 0.01 0.02 0.06 0.07 0.08 0.09 0.1 0.11 0.12 0.13 0.14 0.15 0.16\n";
+  lean = lean.substr(0, lean.find("end_header\n") + 11) +
+         "0 0.01 0.02 0.06 0.07 0.08 0.09 0.1 0.11 0.12 0.13 0.14 0.15 0.16\n";
   const GaussianCloud a = read_gaussians(write_text(dir + "/full.ply", ascii_ply(0)));
   const GaussianCloud b = read_gaussians(write_text(dir + "/lean.ply", lean));
   REQUIRE(b.size() == 1);

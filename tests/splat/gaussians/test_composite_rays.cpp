@@ -37,7 +37,9 @@ bool inside(const RayReach& r, double x, double y) {
 
 }  // namespace
 
-TEST_CASE("ray_reach: every pixel a Gaussian's ray reaches lies in its ellipse, which is tight without a prefilter") {
+TEST_CASE(
+    "ray_reach: every pixel a Gaussian's ray reaches lies in its ellipse, which is tight without a "
+    "prefilter") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   for (const auto& [fov, fx] : {std::pair{40.0, 0.0}, std::pair{110.0, 0.0}, std::pair{60.0, 120.0}}) {
@@ -50,9 +52,12 @@ TEST_CASE("ray_reach: every pixel a Gaussian's ray reaches lies in its ellipse, 
     double exact_inside = 0, exact_reached = 0;
     for (int k = 0; k < 300; ++k) {
       // Means in and beside the view, at 0.5 to 5 units; rotated anisotropic covariances.
-      const Vec3 mean = spec.eye + forward * (0.5 + 4.5 * (u(rng) + 1) / 2) + Vec3(u(rng), u(rng), u(rng)) * 1.2;
-      const Vec3 sd(0.02 + 0.2 * std::abs(u(rng)), 0.01 + 0.1 * std::abs(u(rng)), 0.002 + 0.05 * std::abs(u(rng)));
-      const Mat3 rot = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+      const Vec3 mean =
+          spec.eye + forward * (0.5 + 4.5 * (u(rng) + 1) / 2) + Vec3(u(rng), u(rng), u(rng)) * 1.2;
+      const Vec3 sd(0.02 + 0.2 * std::abs(u(rng)), 0.01 + 0.1 * std::abs(u(rng)),
+                    0.002 + 0.05 * std::abs(u(rng)));
+      const Mat3 rot =
+          Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
       const Mat3 cov = rot * sd.cwiseAbs2().asDiagonal() * rot.transpose();
       RayGaussian g{};
       g.to_mean = mean - spec.eye;
@@ -80,8 +85,8 @@ TEST_CASE("ray_reach: every pixel a Gaussian's ray reaches lies in its ellipse, 
                    << bounded << " of 600; without a prefilter " << exact_reached << " of " << exact_inside
                    << " inside reach");
     CHECK(outside == 0);
-    CHECK(reached > 10000);        // the test looks at many reached pixels ...
-    CHECK(bounded > 400);          // ... of mostly bounded images
+    CHECK(reached > 10000);                        // the test looks at many reached pixels ...
+    CHECK(bounded > 400);                          // ... of mostly bounded images
     CHECK(exact_reached >= 0.999 * exact_inside);  // the image of the ellipsoid, exactly
   }
 }
