@@ -121,13 +121,8 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in) {
   input_error(path, "PLY header without end_header");
 }
 
-// One value of type t from a binary body, widened to double.
-double read_binary(std::istream& in, PlyType t, bool big_endian) {
-  unsigned char b[8];
-  const int n = type_size(t);
-  in.read(reinterpret_cast<char*>(b), n);
-  if (!in) return std::nan("");
-  if (big_endian != (std::endian::native == std::endian::big)) std::reverse(b, b + n);
+// One value of type t from its bytes b (already in the machine's order), widened to double.
+double decode_binary(const unsigned char* b, PlyType t) {
   switch (t) {
     case PlyType::int8:
       return static_cast<int8_t>(b[0]);
@@ -165,6 +160,47 @@ double read_binary(std::istream& in, PlyType t, bool big_endian) {
     }
   }
   return std::nan("");
+}
+
+// One value of type t from a binary body, widened to double.
+double read_binary(std::istream& in, PlyType t, bool big_endian) {
+  unsigned char b[8];
+  const int n = type_size(t);
+  in.read(reinterpret_cast<char*>(b), n);
+  if (!in) return std::nan("");
+  if (big_endian != (std::endian::native == std::endian::big)) std::reverse(b, b + n);
+  return decode_binary(b, t);
+}
+
+// A binary element of scalar properties, its items read in blocks of rows (a value at a time,
+// through the stream, was most of a capture's reading): each item's values into v, then item(i).
+template <class Item>
+void read_binary_items(const std::string& path, std::istream& in, bool big_endian, const PlyElement& e,
+                       Item&& item, std::vector<double>& v) {
+  std::vector<int> offset, size;
+  int row = 0;
+  for (const PlyProperty& p : e.properties)
+    offset.push_back(row), size.push_back(type_size(p.type)), row += size.back();
+  const bool swap = big_endian != (std::endian::native == std::endian::big);
+  constexpr long long kRows = 4096;
+  std::vector<unsigned char> block(static_cast<size_t>(std::min(e.count, kRows)) * row);
+  for (long long first = 0; first < e.count; first += kRows) {
+    const long long rows = std::min(kRows, e.count - first);
+    in.read(reinterpret_cast<char*>(block.data()), static_cast<std::streamsize>(rows * row));
+    const long long whole = in.gcount() / row;
+    for (long long r = 0; r < rows; ++r) {
+      if (r >= whole)
+        input_error(path, "the PLY body ends at {} {} of the {} its header counts", e.name, first + r,
+                    e.count);
+      unsigned char* at = block.data() + r * row;
+      for (size_t k = 0; k < v.size(); ++k) {
+        unsigned char* b = at + offset[k];
+        if (swap) std::reverse(b, b + size[k]);
+        v[k] = decode_binary(b, e.properties[k].type);
+      }
+      item(first + r);
+    }
+  }
 }
 
 // The body's values one at a time, ASCII or binary, with the place of the last one read for
@@ -270,6 +306,12 @@ void read_ply_elements(
     for (const PlyProperty& p : e.properties)
       if (p.list) input_error(path, "the {} element's property '{}' is a list", e.name, p.name);
     std::vector<double> v(e.properties.size());
+    if (h.format != PlyFormat::ascii) {
+      read_binary_items(
+          path, in, h.format == PlyFormat::big, e,
+          [&](long long i) { on_item(ei, v, fmt::format("{}: {} {}", path, e.name, i)); }, v);
+      continue;
+    }
     for (long long i = 0; i < e.count; ++i) {
       for (size_t k = 0; k < v.size(); ++k)
         if (!body.next(e.properties[k].type, v[k]))

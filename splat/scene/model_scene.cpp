@@ -106,7 +106,6 @@ Bounds opacity_bounds(const GaussianCloud& g) {
 // framing of the bounds holding the most of its opacity.
 nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
                               const std::function<void(const std::string&)>& note) {
-  const GaussianCloud g = read_gaussians(path);
   nlohmann::json scene;
   scene["objects"] = nlohmann::json::array({{{"gaussians", {{"file", name}}}}});
   const std::string cameras = find_cameras_json(path);
@@ -121,7 +120,8 @@ nlohmann::json gaussian_scene(const std::string& path, const std::string& name,
                      c.name.empty() ? "" : ", " + c.name));
     return scene;
   }
-  scene["camera"] = framing_camera(opacity_bounds(g), path);
+  // Only a framing reads the Gaussians here (the render reads them again).
+  scene["camera"] = framing_camera(opacity_bounds(read_gaussians(path)), path);
   scene["camera"]["width"] = 512, scene["camera"]["height"] = 512;
   note(
       "no cameras.json beside it or two folders up: framed from the bounds of 98% of its opacity, y up (a "
