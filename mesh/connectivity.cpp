@@ -46,7 +46,7 @@ std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
   return open;
 }
 
-std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh) {
+std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, bool* closed) {
   const size_t n = mesh.face_count();
   std::vector<uint8_t> flipped(n, 0);
   const std::vector<int> id = welded_vertices(mesh);
@@ -62,6 +62,8 @@ std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh) {
       const int a = id[mesh.faces[f][e]], b = id[mesh.faces[f][(e + 1) % 3]];
       if (a != b) edges.push_back({std::min(a, b), std::max(a, b), static_cast<uint32_t>(f), a < b});
     }
+  // Closed: every edge shared by exactly two faces, and no face with two corners at one place.
+  bool every_twice = !edges.empty() && edges.size() == 3 * n;
   std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
     return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
   });
@@ -76,6 +78,7 @@ std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh) {
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    every_twice &= j - i == 2;
     if (j - i == 2 && edges[i].face != edges[i + 1].face) {
       const bool opposed = edges[i].forward == edges[i + 1].forward;
       pairs.push_back({edges[i].face, {edges[i + 1].face, opposed}});
@@ -113,15 +116,21 @@ std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh) {
     if (area[1] > area[0])
       for (const uint32_t f : sheet) flipped[f] ^= 1;
   }
+  if (closed) *closed = every_twice;
   return flipped;
+}
+
+bool is_closed(const TriangleMesh& mesh) {
+  bool closed = false;
+  sheet_flips(mesh, &closed);
+  return closed;
 }
 
 MeshConnectivity mesh_connectivity(const TriangleMesh& mesh) {
   MeshConnectivity c;
-  c.closed = is_closed(mesh);
+  c.flipped = sheet_flips(mesh, &c.closed);  // one sort of the welded edges for both
   c.inside_out = c.closed && inward_wound(mesh);
   c.open = open_edges(mesh);
-  c.flipped = sheet_flips(mesh);
   return c;
 }
 

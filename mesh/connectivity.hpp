@@ -21,12 +21,18 @@ std::vector<uint8_t> open_edges(const TriangleMesh& mesh);
 // sheet oriented as most of its area is wound. With it a face's side towards the eye is the
 // sheet's side, not an accident of one face's winding (a face flipped by an exporter): the
 // forward depth test keeps a sheet's back from showing through its front (sees_back).
-std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh);
+// With `closed`, also whether the mesh is closed (is_closed), from the same edges.
+std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, bool* closed = nullptr);
+
+/// True if every edge, matched by its corners' positions (so UV seams, where vertices are split,
+/// do not open it), is shared by exactly two faces: a closed surface, whose back faces are never
+/// seen from outside it.
+bool is_closed(const TriangleMesh& mesh);
 
 struct MeshConnectivity {
-  bool closed = false;        ///< is_closed
-  bool inside_out = false;    ///< closed and inward_wound
-  std::vector<uint8_t> open;  ///< open_edges, one entry a face
+  bool closed = false;           ///< is_closed
+  bool inside_out = false;       ///< closed and inward_wound
+  std::vector<uint8_t> open;     ///< open_edges, one entry a face
   std::vector<uint8_t> flipped;  ///< sheet_flips, one entry a face
 };
 

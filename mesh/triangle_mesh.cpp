@@ -166,25 +166,4 @@ std::vector<int> welded_vertices(const TriangleMesh& mesh) {
   return id;
 }
 
-bool is_closed(const TriangleMesh& mesh) {
-  // Every undirected edge between welded vertices, counted by sorting.
-  const std::vector<int> id = welded_vertices(mesh);
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(3 * mesh.faces.size());
-  for (const auto& f : mesh.faces)
-    for (int k = 0; k < 3; ++k) {
-      const int a = id[f[k]], b = id[f[(k + 1) % 3]];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  if (edges.empty()) return false;
-  std::sort(edges.begin(), edges.end());
-  for (size_t i = 0; i < edges.size();) {  // every edge exactly twice
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2) return false;
-    i = j;
-  }
-  return true;
-}
-
 }  // namespace splat

@@ -50,11 +50,6 @@ MeshReport validate(TriangleMesh& mesh);
 /// copies a UV seam or a normal crease splits, share one.
 std::vector<int> welded_vertices(const TriangleMesh& mesh);
 
-/// True if every edge, matched by its corners' positions (so UV seams, where vertices are split,
-/// do not open it), is shared by exactly two faces: a closed surface, whose back faces are never
-/// seen from outside it.
-bool is_closed(const TriangleMesh& mesh);
-
 /// True if a closed mesh's faces are wound inwards (clockwise seen from outside): its signed
 /// volume, sum p0 . (p1 x p2) / 6 over the faces, is negative. Such files are common (a mirrored
 /// export); the forward's culling of faces turned away then keeps the inside instead.
