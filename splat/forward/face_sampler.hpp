@@ -21,8 +21,8 @@
 namespace splat::sampling {
 
 // Where a job's samples go: its share of the wave's one buffer, sized to the job's expected
-// samples, and past that a vector of its own (the pyramid's jobs, whose samples are not
-// known ahead, use only the vector).
+// samples (for the pyramid's jobs, whose samples are not known ahead, an estimate), and past
+// that a vector of its own.
 struct JobSamples {
   Splat* share = nullptr;
   size_t capacity = 0, size = 0;
@@ -44,6 +44,7 @@ struct Job {
   double samples = 0;                  ///< level-0 texel area of its faces sampled at level 0
   double rows = 0;                     ///< level-0 texel rows of those faces: the edges' slack
   bool lod = false;                    ///< has faces sampled from coarser levels too (start > 0)
+  double lod_samples = 0;              ///< those faces' texels at their finest levels, and a row more
 };
 
 // One face of one object: its corners in world space and in level-0 texels, the affine map

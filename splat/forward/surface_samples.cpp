@@ -125,7 +125,7 @@ void plan_jobs(const std::vector<SceneObject>& objects, const Camera& camera, Sa
     const double top = std::ldexp(1.0, band_level);
     const size_t n = mesh.face_count();
     size_t run_start = 0;
-    double run_texels = 0, run_samples = 0, run_rows = 0;
+    double run_texels = 0, run_samples = 0, run_rows = 0, run_lod_samples = 0;
     bool run_lod = false;
     for (size_t f = 0; f <= n; ++f) {
       int r0 = 0, r1 = 0, face_band = band;
@@ -149,22 +149,31 @@ void plan_jobs(const std::vector<SceneObject>& objects, const Camera& camera, Sa
       const bool lod = sampled &&
                        (plan.start[plan.face_total + f] != 0 || plan.finest[plan.face_total + f] != 0),
                  level0 = sampled && !lod;
+      // A face on coarser levels takes about its texels at its finest level (where the walk
+      // ends) and a row of them more for its edges: an estimate, not a bound, for the waves.
+      auto finest_samples = [&](double area, double rows) {
+        const double scale = std::ldexp(1.0, -plan.finest[plan.face_total + f]);
+        return area * scale * scale + (rows + 1) * scale;
+      };
       if (f == n || large || f - run_start == kFacesPerJob || run_texels + texels > kTexelsPerJob) {
         if (f > run_start)
-          jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, true, run_samples, run_rows, run_lod});
-        run_start = f, run_texels = 0, run_samples = 0, run_rows = 0, run_lod = false;
+          jobs.push_back({o, run_start, f, INT_MIN, INT_MAX, true, true, run_samples, run_rows, run_lod,
+                          run_lod_samples});
+        run_start = f, run_texels = 0, run_samples = 0, run_rows = 0, run_lod = false, run_lod_samples = 0;
       }
       if (large) {
         for (int r = r0; r < r1; r += face_band) {
           const int rb = std::min(r1, r + face_band);
-          jobs.push_back({o, f, f + 1, r, rb, r == r0, rb == r1,
-                          level0 ? strip_area(t, r * top, rb * top) : 0, level0 ? (rb - r) * top : 0, lod});
+          const double area = strip_area(t, r * top, rb * top);
+          jobs.push_back({o, f, f + 1, r, rb, r == r0, rb == r1, level0 ? area : 0,
+                          level0 ? (rb - r) * top : 0, lod, lod ? finest_samples(area, (rb - r) * top) : 0});
         }
         run_start = f + 1;
       } else {
         run_texels += texels;
         if (level0) run_samples += texels, run_rows += (r1 - r0) * top;
         run_lod |= lod;
+        if (lod) run_lod_samples += finest_samples(texels, hi - lo + 1);
       }
     }
     plan.face_total += n;
@@ -186,9 +195,11 @@ void plan_waves(SamplingPlan& plan) {
   for (size_t ji = 0; ji < jobs.size(); ++ji) {
     // The samples of a job's faces on coarser levels are not known ahead, and their level-0
     // texels overstate them many times (ground-horizon: 16.8M texels, 0.86M samples): each such
-    // job counts as a quarter of a wave: with two waves in flight, each holds its samples
-    // (docs/benchmarks.md has the measurement).
-    const double job_samples = jobs[ji].samples + (jobs[ji].lod ? kWaveSamples / 4 : 0);
+    // job counts as its faces' texels at their finest levels, at most a quarter of a wave: with
+    // two waves in flight, each holds its samples (docs/benchmarks.md has the measurement).
+    // (A quarter wave for each would make bunny-text's waves 4 runs of minified faces of about
+    // 250 samples each: too few jobs for two threads to share.)
+    const double job_samples = jobs[ji].samples + std::min(jobs[ji].lod_samples, kWaveSamples / 4);
     if (ji > plan.wave_start.back() &&
         (samples + job_samples > kWaveSamples || ji - plan.wave_start.back() == kWaveJobs))
       plan.wave_start.push_back(ji), samples = 0;
@@ -199,8 +210,11 @@ void plan_waves(SamplingPlan& plan) {
   for (size_t wave = 0; wave + 1 < plan.wave_start.size(); ++wave) {
     size_t total = 0;
     for (size_t ji = plan.wave_start[wave]; ji < plan.wave_start[wave + 1]; ++ji) {
-      if (jobs[ji].samples > 0)
-        plan.expected[ji] = static_cast<size_t>(jobs[ji].samples * 1.02 + jobs[ji].rows) + 64;
+      // A job on coarser levels has its estimate's room too: grown a sample at a time, its own
+      // vector was copied at each growth.
+      const double lod = std::min(jobs[ji].lod_samples, kWaveSamples / 4);
+      if (jobs[ji].samples > 0 || lod > 0)
+        plan.expected[ji] = static_cast<size_t>(jobs[ji].samples * 1.02 + jobs[ji].rows + lod) + 64;
       total += plan.expected[ji];
     }
     plan.most = std::max(plan.most, total);
