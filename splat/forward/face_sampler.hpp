@@ -357,9 +357,11 @@ struct FaceSampler {
   }
 
   // Whether the square of size `texel` about `center` lies wholly where the magnified band has
-  // run back to level 0 (raw_level), with a texel to spare.
+  // run back to level 0 (raw_level), with a texel to spare. A uniform texture has no band: its
+  // level is the footprint's everywhere, below 0 inside a face whose own chart (scaled at one
+  // point) is magnified elsewhere by its perspective.
   bool past_band(const Vec2& center, double texel) const {
-    return edge_distance(center) >= 2 * options.reconstruction_reach + texel;
+    return !texture.is_uniform() && edge_distance(center) >= 2 * options.reconstruction_reach + texel;
   }
 
   void emit(int level, int i, int j, const Vec2& center, double texel, double share = 1,

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <fmt/format.h>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -478,6 +479,27 @@ TEST_CASE("a thin open part's back does not show through its front, however its 
     CHECK(a.weight_near_one >= 0.99);  // 1.0 measured
     CHECK(a.psnr >= 50);               // 56.4 dB measured
   }
+}
+
+TEST_CASE("a uniform face magnified by its own perspective is sampled throughout") {
+  // A constant material's face is sampled on its own chart, scaled to the screen at the mean of
+  // its corners: on a floor from 0.3 to 12 units ahead its near part is magnified several times,
+  // a level below 0 well inside the face. The walk took the interior's level-0 texels for
+  // leaves there, as on a textured face past its edges' band, and their share was 0: holes
+  // (8.9 dB inside against backward, 22% of the interior's weight within 0.05 of 1).
+  const Scene s = scene_from(R"({
+    "camera": {"eye": [0, 0.4, 0], "target": [0, 0, -3], "fov_y_deg": 60, "width": 160, "height": 120},
+    "shading": {"model": "none"},
+    "objects": [{"mesh": {"shape": "plane", "size": [6, 12]}, "transform": {"translate": [0, 0, -6.3]},
+                 "texture": {"procedural": "constant", "color": [0.8, 0.5, 0.2]}}]})");
+  const SceneRender f = render(s, "", true), b = render(s, "", false);
+  const InteriorAgreement a = interior_agreement(f, b);
+  INFO(a.psnr << " dB, " << a.weight_near_one << ", " << f.stats["pixels_with_weight"] << " of "
+              << f.stats["pixels_covered"]);
+  CHECK(a.pixels > 5000);
+  CHECK(f.stats["pixels_with_weight"].get<uint64_t>() >= f.stats["pixels_covered"].get<uint64_t>());
+  CHECK(a.weight_near_one >= 0.99);  // 0.9998 measured
+  CHECK(a.psnr >= 60);               // 131 dB measured: one colour
 }
 
 TEST_SUITE_END();
