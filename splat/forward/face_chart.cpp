@@ -14,8 +14,7 @@ bool turned_away(const Camera& camera, const Vec3 (&p)[3], bool inside_out) {
   for (const Vec3& c : p) reach = std::max(reach, c.norm());
   const double margin = 1e-9 * n.norm() * reach;
   for (const Vec3& c : p)
-    if (!(n.dot(eye - c) < -margin) || !(-camera.to_camera(c).z() > camera.spec().near * (1 + 1e-9)))
-      return false;
+    if (!(n.dot(eye - c) < -margin)) return false;
   return true;
 }
 

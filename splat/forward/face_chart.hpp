@@ -10,11 +10,11 @@
 
 namespace splat::sampling {
 
-// True if a face with world corners p is turned away from the eye and wholly in front of the
-// near plane, with a margin: on a closed mesh every sample emit() would make of it is then culled
-// as back-facing. n . (eye - x) is the same at every point x of the face's plane (n is normal to
-// it), so the corners' values differ from a sample's only by rounding; the margin is far above
-// that, and a face within it (near edge-on, or at the near plane) is left to the per-sample tests.
+// True if a face with world corners p is turned away from the eye, with a margin: on a closed
+// mesh every sample emit() would make of it is then culled, as back-facing (or as behind the
+// near plane, where it crosses that). n . (eye - x) is the same at every point x of the face's
+// plane (n is normal to it), so the corners' values differ from a sample's only by rounding; the
+// margin is far above that, and a face within it (near edge-on) is left to the per-sample tests.
 // A mesh wound inside out (inward_wound) has its faces' fronts on the other side.
 bool turned_away(const Camera& camera, const Vec3 (&p)[3], bool inside_out);
 

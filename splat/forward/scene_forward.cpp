@@ -60,6 +60,21 @@ void negate_backs(const Camera& camera, const std::vector<SceneObject>& objects,
   });
 }
 
+// Per face of every object, in order: whether the depth pass shows its back at some pixel
+// (negate_backs). A face nearly edge-on counts as a front there, so one that a silhouette's
+// pixel shows by a tie of depths stays culled: sampled, such faces took a pixel of
+// bunny-text's silhouette below the minimum weight.
+std::vector<uint8_t> backs_seen(const std::vector<SceneObject>& objects, const GBuffer& g) {
+  std::vector<size_t> base(objects.size() + 1, 0);
+  for (size_t o = 0; o < objects.size(); ++o) base[o + 1] = base[o] + objects[o].mesh.face_count();
+  std::vector<uint8_t> shown(g.faces.size(), 0), seen(base.back(), 0);
+  for (size_t i = 0; i < g.face.size(); ++i)
+    if (g.face[i] >= 0 && g.depth[i] < 0) shown[g.face[i]] = 1;
+  for (size_t i = 0; i < g.faces.size(); ++i)
+    if (shown[i]) seen[base[g.faces[i].object] + g.faces[i].face] = 1;
+  return seen;
+}
+
 // The level of detail (the pyramid, blended between levels) unless the scene asks for level 0,
 // one sample per texel; `auto` keeps level 0 under the fuzzy z-buffer, which keeps the nearest
 // surface at each pixel and clears what lies behind it: two levels' splats of one surface, each
@@ -177,6 +192,8 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
       for (int x = win.x0; x < win.x1; ++x) covered += g.face_at(x, y) >= 0;
   }
   negate_backs(camera, objects, g, options.threads);
+  SampleOptions sampling = sample_options(scene, filter, options.quiet);
+  sampling.backs_seen = backs_seen(objects, g);
   // Splatting needs only the visible depth: the faces seen go now, not after the render.
   std::vector<int32_t>().swap(g.face);
   std::vector<ScreenFace>().swap(g.faces);
@@ -197,7 +214,6 @@ SceneRender render_scene_forward(const Scene& scene, const SceneRenderOptions& o
   // A window's render samples the faces whose splats may reach it (face_reaches_window). The
   // off-screen tests of texel squares stay the whole image's: narrowed to the window's tiles they
   // dropped squares whose splats reached it (bunny-text at 2048^2, windows of 512).
-  SampleOptions sampling = sample_options(scene, filter, options.quiet);
   sampling.window = options.window;
   sampling.budget = sample_budget(static_cast<uint64_t>(win.width()) * win.height());
   sampling.face_reach = splat_face_reach(filter);

@@ -91,7 +91,8 @@ void survey_faces(const std::vector<SceneObject>& objects, const Camera& camera,
       tbb::parallel_for(tbb::blocked_range<size_t>(0, o.mesh.face_count(), 1024), [&](const auto& range) {
         for (size_t f = range.begin(); f != range.end(); ++f) {
           const Vec3 p[3] = {o.mesh.corner(f, 0), o.mesh.corner(f, 1), o.mesh.corner(f, 2)};
-          plan.turned[base + f] = closed && turned_away(camera, p, inside_out);
+          plan.turned[base + f] = closed && turned_away(camera, p, inside_out) &&
+                                  !(base + f < options.backs_seen.size() && options.backs_seen[base + f]);
           if (plan.turned[base + f]) continue;
           const LevelRange r = face_levels(camera, o, f, options, top);
           plan.start[base + f] = static_cast<int8_t>(r.start),
@@ -238,6 +239,8 @@ void sample_job(const Job& job, const SceneObject& object, const Camera& camera,
     const size_t map_index = plan.map_base[job.object] + f;
     if (!s.start_face(f, levels, plan.start[map_index], plan.finest[map_index], plan.open[map_index]))
       continue;
+    s.cull_back_faces =
+        plan.closed[job.object] && !(map_index < options.backs_seen.size() && options.backs_seen[map_index]);
     FaceMap map;
     if (face_map(camera, s.p, s.u, map)) {
       // A window's render: a face none of whose splats can reach it is not sampled (exact: the

@@ -71,6 +71,10 @@ struct SampleOptions {
   double face_reach = 0;
   /// false: a progress line on a terminal ("render: 42%, ..."), counted in waves splatted
   bool quiet = true;
+  /// Per face of every object, in order (empty: none): the depth pass shows its back at a pixel
+  /// (sees_back). A closed mesh's faces turned away are culled unless so seen: the camera is
+  /// inside the mesh.
+  std::vector<uint8_t> backs_seen;
 };
 
 struct SurfaceSamples {

@@ -481,6 +481,45 @@ TEST_CASE("a thin open part's back does not show through its front, however its 
   }
 }
 
+TEST_CASE("a closed mesh the camera is inside shows its inside, as the same mesh opened does") {
+  // A closed box, wound outwards, seen from within: every face the camera sees is turned away.
+  // Those the depth pass shows are sampled (SampleOptions::backs_seen); the rest are culled whole, as
+  // on a closed mesh seen from outside. Before, all were culled: no weight anywhere. Opened (its
+  // side behind the camera left out), nothing is culled: the image must be the same.
+  const std::string d = test::temp_folder("inside-box");
+  for (const bool closed : {true, false}) {
+    std::ofstream f(d + (closed ? "/closed.obj" : "/open.obj"));
+    for (int c = 0; c < 8; ++c)
+      f << fmt::format("v {} {} {}\n", c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
+    f << "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+    // Each side's corners counter-clockwise seen from outside; the third is x = -1.
+    const std::array<int, 4> sides[6] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 5, 7, 3},
+                                         {2, 4, 8, 6}, {1, 2, 6, 5}, {3, 7, 8, 4}};
+    for (int i = 0; i < 6; ++i)
+      if (closed || i != 2)
+        f << fmt::format("f {0}/1 {1}/2 {2}/3\nf {0}/1 {2}/3 {3}/4\n", sides[i][0], sides[i][1], sides[i][2],
+                         sides[i][3]);
+  }
+  auto box = [&](const char* name) {
+    return scene_from(fmt::format(R"({{
+      "camera": {{"eye": [0.2, -0.1, 0.3], "target": [1, 0.8, -1], "fov_y_deg": 60, "width": 192, "height": 128}},
+      "shading": {{"model": "none"}},
+      "objects": [{{"mesh": {{"file": "{}/{}.obj"}},
+                   "texture": {{"procedural": "checker", "checks": 4, "size": [128, 128]}}}}]}})",
+                                  d, name));
+  };
+  const SceneRender f = render(box("closed"), "", true), open = render(box("open"), "", true);
+  CHECK(f.stats["pixels_with_weight"].get<uint64_t>() == 192u * 128u);  // 0 before
+  CHECK(std::memcmp(f.color.data(), open.color.data(), 192u * 128u * sizeof(Rgba)) == 0);
+  // Against backward: the edges where two walls meet differ (backward's filter wraps across the
+  // texture's edge there), the walls agree.
+  const InteriorAgreement a = interior_agreement(f, render(box("closed"), "", false));
+  INFO(a.psnr << " dB, " << a.weight_near_one);
+  CHECK(a.pixels > 20000);
+  CHECK(a.weight_near_one >= 0.99);  // 0.992 measured
+  CHECK(a.psnr >= 30);               // 33.8 dB measured
+}
+
 TEST_CASE("a uniform face magnified by its own perspective is sampled throughout") {
   // A constant material's face is sampled on its own chart, scaled to the screen at the mean of
   // its corners: on a floor from 0.3 to 12 units ahead its near part is magnified several times,
