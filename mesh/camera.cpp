@@ -39,14 +39,6 @@ Camera::Camera(const CameraSpec& spec, const std::string& where) : m_spec(spec) 
   m_k << m_focal_x, 0, -cx, 0, -m_focal, -cy, 0, 0, -1;
 }
 
-Eigen::Matrix<double, 2, 3> Camera::projection_jacobian_at(const Vec3& p) const {
-  const double d = -p.z();
-  // x = cx + f X / d, y = cy - f Y / d, d = -Z: derivatives in camera space, then by rotation.
-  Eigen::Matrix<double, 2, 3> j;
-  j << m_focal_x / d, 0, m_focal_x * p.x() / (d * d), 0, -m_focal / d, -m_focal * p.y() / (d * d);
-  return j * m_rotation;
-}
-
 Camera Camera::shifted(const Vec2& offset) const {
   Camera c = *this;
   // x = cx + f X / d: the principal point moves by -offset (K holds -cx, -cy).

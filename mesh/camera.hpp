@@ -53,7 +53,15 @@ class Camera {
     return projection_jacobian_at(to_camera(world));
   }
   /// The same at a point given in camera space (to_camera(world)), for a caller that has it.
-  Eigen::Matrix<double, 2, 3> projection_jacobian_at(const Vec3& camera_point) const;
+  /// Inline: the forward's sampling takes it for every sample.
+  Eigen::Matrix<double, 2, 3> projection_jacobian_at(const Vec3& camera_point) const {
+    const double d = -camera_point.z();
+    // x = cx + f X / d, y = cy - f Y / d, d = -Z: derivatives in camera space, then by rotation.
+    Eigen::Matrix<double, 2, 3> j;
+    j << m_focal_x / d, 0, m_focal_x * camera_point.x() / (d * d), 0, -m_focal / d,
+        -m_focal * camera_point.y() / (d * d);
+    return j * m_rotation;
+  }
   const Mat3& k() const { return m_k; }
   /// World to camera space's rotation (rows: right, up, back).
   const Mat3& rotation() const { return m_rotation; }

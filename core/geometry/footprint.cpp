@@ -47,25 +47,8 @@ PrincipalFootprint principal_footprint(const Mat2& j) {
   return f;
 }
 
-FootprintScales inverse_scales(const Mat2& a) {
-  const double p = (a(0, 0) + a(1, 1)) * (a(0, 0) + a(1, 1)) + (a(1, 0) - a(0, 1)) * (a(1, 0) - a(0, 1));
-  const double q = (a(0, 0) - a(1, 1)) * (a(0, 0) - a(1, 1)) + (a(1, 0) + a(0, 1)) * (a(1, 0) + a(0, 1));
-  const double major = 0.5 * (std::sqrt(p) + std::sqrt(q));  // A's larger singular value
-  const double det = std::abs(a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0));
-  // A's smaller one is det / major (not the difference of the roots, which cancels)
-  FootprintScales f;
-  f.s1 = major / det, f.s2 = 1 / major;
-  return f;
-}
-
-Mat2 clamp_footprint(const Mat2& j, double max_extent, bool* clamped) {
-  // s1 from the invariants of J J^T first: most footprints fit, and need no angle.
-  const double a = j.row(0).squaredNorm(), b = j.row(0).dot(j.row(1)), c = j.row(1).squaredNorm();
-  const double s1_squared = 0.5 * (a + c) + std::sqrt(std::max(0.0, 0.25 * (a - c) * (a - c) + b * b));
-  if (!(s1_squared > max_extent * max_extent)) {
-    if (clamped) *clamped = false;
-    return j;
-  }
+// The part of clamp_footprint past its test of s1: J's axes, and its scales clamped.
+Mat2 clamp_footprint_past(const Mat2& j, double max_extent, bool* clamped) {
   const PrincipalFootprint p = principal_footprint(j);
   if (clamped) *clamped = p.s1 > max_extent;
   if (!(p.s1 > max_extent)) return j;

@@ -2,6 +2,8 @@
 /// Footprints of one pixel in texture space, from the Jacobian J = du/dx (texels per pixel,
 /// paper Eq. 2).
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/geometry/linalg.hpp"
@@ -34,13 +36,33 @@ PrincipalFootprint principal_footprint(const Mat2& jacobian);
 /// The scales of J = A^-1 from A (pixels per texel) without inverting it or finding the axes:
 /// A's singular values are (sqrt(p) + sqrt(q)) / 2 and |det A| over that, with
 /// p = (a11 + a22)^2 + (a21 - a12)^2 and q = (a11 - a22)^2 + (a21 + a12)^2, and J's are their
-/// reciprocals (the level of detail needs only these, for every sample).
-FootprintScales inverse_scales(const Mat2& a);
+/// reciprocals (the level of detail needs only these, for every sample: inline).
+inline FootprintScales inverse_scales(const Mat2& a) {
+  const double p = (a(0, 0) + a(1, 1)) * (a(0, 0) + a(1, 1)) + (a(1, 0) - a(0, 1)) * (a(1, 0) - a(0, 1));
+  const double q = (a(0, 0) - a(1, 1)) * (a(0, 0) - a(1, 1)) + (a(1, 0) + a(0, 1)) * (a(1, 0) + a(0, 1));
+  const double major = 0.5 * (std::sqrt(p) + std::sqrt(q));  // A's larger singular value
+  const double det = std::abs(a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0));
+  // A's smaller one is det / major (not the difference of the roots, which cancels)
+  FootprintScales f;
+  f.s1 = major / det, f.s2 = 1 / major;
+  return f;
+}
 
 /// J with its singular values clamped to `max_extent` texels per pixel (J = U S V^T ->
 /// U min(S, max) V^T): the forward renderer's footprint budget, the counterpart of the backward
-/// pyramid level. Returns J unchanged when it fits.
-Mat2 clamp_footprint(const Mat2& jacobian, double max_extent, bool* clamped = nullptr);
+/// pyramid level. Returns J unchanged when it fits (inline: most footprints do, and the forward's
+/// sampling asks for every sample).
+Mat2 clamp_footprint_past(const Mat2& jacobian, double max_extent, bool* clamped);
+inline Mat2 clamp_footprint(const Mat2& j, double max_extent, bool* clamped = nullptr) {
+  // s1 from the invariants of J J^T first: most footprints fit, and need no angle.
+  const double a = j.row(0).squaredNorm(), b = j.row(0).dot(j.row(1)), c = j.row(1).squaredNorm();
+  const double s1_squared = 0.5 * (a + c) + std::sqrt(std::max(0.0, 0.25 * (a - c) * (a - c) + b * b));
+  if (!(s1_squared > max_extent * max_extent)) {
+    if (clamped) *clamped = false;
+    return j;
+  }
+  return clamp_footprint_past(j, max_extent, clamped);
+}
 
 /// EWA resampling filter's covariance in texture space: a Gaussian of std 1/2 pixel mapped by J
 /// plus one of std 1/2 texel, V = (J J^T + I) / 4 (Zwicker et al. 2001, Heckbert 1989).

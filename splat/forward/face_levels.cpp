@@ -11,23 +11,11 @@ namespace splat {
 
 namespace sampling {
 
-FootprintScales minification(const Camera& camera, const Vec3& pw,
-                             const Eigen::Matrix<double, 3, 2>& tangent) {
-  return footprint_of(camera.projection_jacobian(pw) * tangent);
-}
-
 double mean_level(const Texture& texture) {
   const int top = quadtree_levels(texture);
   const TextureLevel& l = texture.level(top);
   return repeats(texture) && l.width == 1 && l.height == 1 ? std::min(top, texture.first_constant_level())
                                                            : 1e9;
-}
-
-double sample_level(const FootprintScales& f, double lod_footprint, bool uniform, double mean) {
-  if (uniform) return uniform_level(f, lod_footprint);
-  const double level = texel_level(f, lod_footprint);
-  if (!(level > mean)) return level;
-  return std::max(mean, std::min(uniform_level(f, lod_footprint), mean + 4 * (level - mean)));
 }
 
 LevelRange face_levels(const Camera& camera, const SceneObject& object, size_t f,

@@ -7,13 +7,16 @@
 
 #include "core/geometry/footprint.hpp"
 #include "mesh/camera.hpp"
+#include "splat/forward/level_of_detail.hpp"
 #include "splat/forward/surface_samples.hpp"
 
 namespace splat::sampling {
 
 // The level-0 footprint at world point pw of a face with tangent frame T.
-FootprintScales minification(const Camera& camera, const Vec3& pw,
-                             const Eigen::Matrix<double, 3, 2>& tangent);
+inline FootprintScales minification(const Camera& camera, const Vec3& pw,
+                                    const Eigen::Matrix<double, 3, 2>& tangent) {
+  return footprint_of(camera.projection_jacobian(pw) * tangent);
+}
 
 // The level from which every texel of a texture's levels has one value, its mean, under wrap or
 // mirror: the finest level of the quadtree whose texels are all equal (a one-texel top always
@@ -26,8 +29,13 @@ double mean_level(const Texture& texture);
 // The continuous level at a point of a face whose texture is `uniform` or not. Past the mean's
 // level a texture is as good as uniform, and takes the uniform rule, reached by a steep ramp so
 // the level has no jump: a wrapped texture minified past one repeat a pixel makes a few samples
-// a pixel, not the pyramid's dozens.
-double sample_level(const FootprintScales& f, double lod_footprint, bool uniform, double mean);
+// a pixel, not the pyramid's dozens. Inline: the samplers call it per sample.
+inline double sample_level(const FootprintScales& f, double lod_footprint, bool uniform, double mean) {
+  if (uniform) return uniform_level(f, lod_footprint);
+  const double level = texel_level(f, lod_footprint);
+  if (!(level > mean)) return level;
+  return std::max(mean, std::min(uniform_level(f, lod_footprint), mean + 4 * (level - mean)));
+}
 
 // The levels face f's walk runs over: from the coarsest with a share anywhere on the face down
 // to the finest, from the level at its corners and centroid with half a level to spare (the

@@ -319,8 +319,9 @@ void stream_surface_samples(const std::vector<SceneObject>& objects, const Camer
         // arrays, neighbouring jobs on two threads would write the same cache lines at every
         // sample (the counters, the vectors' ends): false sharing.
         SampleCounts counts;
-        // The job's share of the wave's buffer holds its level-0 faces' samples; those of
-        // faces on coarser levels, not known ahead, grow in the job's own vector.
+        // The job's share of the wave's buffer holds its samples as planned (plan_waves); the
+        // rest, of faces on coarser levels whose samples are not known ahead, grow in the
+        // job's own vector.
         SplatList& overflow = wv.job_splats[slot];
         overflow.clear();
         if (!plan.jobs[ji].lod) SplatList().swap(overflow);
