@@ -27,6 +27,7 @@
 #include "core/base/files.hpp"
 #include "core/image/color.hpp"
 #include "mesh/materials.hpp"
+#include "mesh/ply_file.hpp"
 #include "mesh/triangulate.hpp"
 
 namespace splat {
@@ -44,24 +45,23 @@ struct Traits : OpenMesh::DefaultTraits {
 using OpenPolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 
 // OpenMesh 9's PLY reader walks off its element list on some malformed headers (a `property`
-// before any `element`, found by fuzzing: a crash). So a PLY header is checked here first,
-// line by line, and refused with its line number: the magic line, a format line, elements with
-// counts, properties of known types under an element, comments, end_header.
+// before any `element`, found by fuzzing: a crash). So a PLY header is checked first, by
+// ply_file's parser under its `words` rule, and refused with its line number (check_ply_header).
 // OpenMesh reads an ASCII PLY body word by word, a list's count into an unsigned int: "-1"
 // became 4 billion vertex numbers to read (found by fuzzing: a hang). So the body is read here
 // the same way first: every value a number, every list count 0 .. 1000 (a face's at least 3),
 // every vertex number of a face within the vertices.
-template <class Elements>
-void check_ply_ascii_body(const std::string& path, std::istream& in, const Elements& elements) {
+void check_ply_ascii_body(const std::string& path, std::istream& in,
+                          const std::vector<PlyElement>& elements) {
   long long vertices = 0;
   for (const auto& e : elements)
     if (e.name == "vertex") vertices = e.count;
   std::string word;
   for (const auto& e : elements)
     for (long long item = 0; item < e.count; ++item)
-      for (const auto& property : e.properties) {
-        const bool list = property.first;
-        const std::string& name = property.second;
+      for (const PlyProperty& property : e.properties) {
+        const bool list = property.list;
+        const std::string& name = property.name;
         auto where = [&] { return fmt::format("{}: {} {}, property '{}'", path, e.name, item, name); };
         char* end = nullptr;
         if (!list) {
@@ -85,91 +85,16 @@ void check_ply_ascii_body(const std::string& path, std::istream& in, const Eleme
       }
 }
 
-void check_ply_header(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  static const std::set<std::string> types = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
-                                              "float", "double", "int8",    "uint8",  "int16", "uint16",
-                                              "int32", "uint32", "float32", "float64"};
-  std::string line;
-  bool format = false, element = false, ascii = false;
-  struct Element {
-    std::string name;
-    long long count;
-    std::vector<std::pair<bool, std::string>> properties;  ///< (is a list, name)
-  };
-  std::vector<Element> elements;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string where = fmt::format("{}:{}", path, n);
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (n == 1) {
-      if (line != "ply") input_error(where, "not a PLY file (its first line is not 'ply')");
-      continue;
-    }
-    // OpenMesh reads the header word by word, not by lines (a comment excepted), so each line
-    // must hold exactly its words, or its reading drifts (found by fuzzing: "element  1 0 0
-    // property ..." read the body as keywords and looped at the end of the file). obj_info is
-    // read as words too: none of them may be a keyword.
-    std::string rest;
-    if (key == "comment") continue;
-    if (key == "obj_info") {
-      for (std::string w; words >> w;)
-        if (w == "element" || w == "property" || w == "comment" || w == "end_header" || w == "format")
-          input_error(where, "malformed PLY header: obj_info holds the keyword '{}'", w);
-      continue;
-    }
-    if (key == "end_header") {
-      if (!format || !element)
-        input_error(where, "malformed PLY header: no format or no element before end_header");
-      if (ascii) check_ply_ascii_body(path, in, elements);
-      return;
-    }
-    if (key == "format") {
-      if (format) input_error(where, "malformed PLY header: a second format line");
-      std::string kind, version;
-      words >> kind >> version;
-      if (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian")
-        input_error(where, "malformed PLY header: unknown format '{}'", kind);
-      // Another version made OpenMesh's reader loop without end (found by fuzzing).
-      if (version != "1.0")
-        input_error(where, "malformed PLY header: version '{}' (only 1.0 exists)", version);
-      if (words >> rest)
-        input_error(where, "malformed PLY header: '{}' after the format line's version", rest);
-      format = true;
-      ascii = kind == "ascii";
-    } else if (key == "element") {
-      std::string name;
-      long long count = -1;
-      if (!format || !(words >> name >> count) || count < 0 ||
-          count > static_cast<long long>(std::filesystem::file_size(path)))  // each takes a byte at least
-        input_error(where, "malformed PLY header: expected 'element NAME COUNT' after the format line");
-      if (words >> rest) input_error(where, "malformed PLY header: '{}' after the element's count", rest);
-      for (const Element& seen : elements)
-        if (seen.name == name) input_error(where, "malformed PLY header: a second '{}' element", name);
-      element = true;
-      elements.push_back({name, count, {}});
-    } else if (key == "property") {
-      std::string type, a, b, name;
-      words >> type;
-      const bool list = type == "list";
-      if (list) words >> a >> b;
-      if (!element || !(list ? types.count(a) && types.count(b) : types.count(type) > 0))
-        input_error(where, "malformed PLY header: a property of an unknown type, or before any element");
-      // A property without a name made OpenMesh's reader loop without end (found by fuzzing).
-      if (!(words >> name) || words >> rest)
-        input_error(where, "malformed PLY header: expected 'property TYPE NAME'");
-      elements.back().properties.emplace_back(list, name);
-    } else if (!key.empty()) {
-      // A line of no PLY keyword ("Created by ..." from some exporters): other readers skip it,
-      // and so does this one, reading it as a comment (ply_for_openmesh).
-      if (!(key[0] >= 'A' && key[0] <= 'Z') && !(key[0] >= 'a' && key[0] <= 'z'))
-        input_error(where, "malformed PLY header: unknown keyword '{}'", key);
-    }
-    if (n > 100000) break;
+// The header by ply_file's parser under its `words` rule (PlyHeaderRule), then an ASCII body
+// as OpenMesh will read it (check_ply_ascii_body).
+PlyFile check_ply_header(const std::string& path) {
+  const PlyFile file = read_ply_header(path, "mesh", PlyHeaderRule::words);
+  if (file.format == "ply ascii") {
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(file.body);
+    check_ply_ascii_body(path, in, file.elements);
   }
-  input_error(path, "malformed PLY header: no end_header");
+  return file;
 }
 
 // An OBJ's faces as its f lines write them: each corner's vertex and texture coordinate. The
@@ -356,21 +281,18 @@ void check_off_header(const std::string& path) {
 // OpenMesh's PLY reader takes a vertex's UV from properties named u, v (or s, t); MeshLab writes
 // texture_u, texture_v, which it ignores: the mesh would have no UVs. And it reads a header word by
 // word, so a line of no keyword (check_ply_header lets one pass) derails it. Such a file is read
-// from a copy whose header names the UVs u, v and makes those lines comments, its lines ended
-// by "\n" alone, its format line second (OpenMesh reads the two words after "ply" as the format:
-// a comment first made it refuse the file, or loop without end where the comment's third word is
-// not a number, found by fuzzing), the body byte for byte the same. Returns the path to read
-// and, for a copy, sets `copy` to remove it after.
-std::string ply_for_openmesh(const std::string& path, std::string& copy) {
+// from a copy whose header (`file`'s lines) names the UVs u, v and makes those lines comments,
+// its lines ended by "\n" alone, its format line second (OpenMesh reads the two words after "ply" as the
+// format: a comment first made it refuse the file, or loop without end where the comment's third word is not
+// a number, found by fuzzing), the body byte for byte the same. Returns the path to read and, for a copy,
+// sets `copy` to remove it after.
+std::string ply_for_openmesh(const std::string& path, const PlyFile& file, std::string& copy) {
   static const std::set<std::string> keywords = {"ply",     "format",   "element",   "property",
                                                  "comment", "obj_info", "end_header"};
-  std::ifstream in(path, std::ios::binary);
-  std::string header, format, line;
-  bool renamed = false;
-  for (int n = 1; std::getline(in, line); ++n) {
-    // Header lines ended "\r\n" (Windows writers): OpenMesh takes the '\r' after end_header for
-    // the binary body's first byte, and reads every value a byte off.
-    if (!line.empty() && line.back() == '\r') line.pop_back(), renamed = true;
+  std::string header, format;
+  bool renamed = file.crlf;  // OpenMesh takes a '\r' after end_header for the body's first byte
+  for (const PlyHeaderLine& l : file.lines) {
+    std::string line = l.text;
     std::istringstream words(line);
     std::string key, type, name;
     words >> key >> type >> name;
@@ -383,16 +305,16 @@ std::string ply_for_openmesh(const std::string& path, std::string& copy) {
     }
     if (key == "format") {
       format = line + "\n";
-      renamed |= n != 2;
+      renamed |= l.number != 2;
       continue;
     }
     header += line + "\n";
-    if (key == "end_header") break;
   }
   if (!renamed) return path;
-  const size_t after_ply = header.find('\n') + 1;  // check_ply_header: the first line is "ply"
-  header.insert(after_ply, format);
+  header.insert(header.find('\n') + 1, format);  // after "ply" (check_ply_header)
   static std::atomic<int> copies{0};
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(file.body);
   const std::string body((std::istreambuf_iterator<char>(in)), {});
   copy = (std::filesystem::temp_directory_path() /
           fmt::format("splat-{}-{}-{}", static_cast<long>(::getpid()), copies++,
@@ -404,22 +326,20 @@ std::string ply_for_openmesh(const std::string& path, std::string& copy) {
 
 // MeshLab names a PLY's texture in its header: "comment TextureFile name.png", against the
 // PLY's folder.
-void ply_texture_file(const std::string& path, std::string& file, std::string& where) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  for (int n = 1; std::getline(in, line) && line.rfind("end_header", 0) != 0; ++n) {
-    std::istringstream words(line);
+void ply_texture_file(const std::string& path, const PlyFile& ply, std::string& file, std::string& where) {
+  for (const PlyHeaderLine& l : ply.lines) {
+    std::istringstream words(l.text);
     std::string key, name;
     words >> key >> name;
     if (key != "comment" || name != "TextureFile") continue;
     std::string rest;
     std::getline(words, rest);
     rest.erase(0, rest.find_first_not_of(" \t"));
-    rest.erase(rest.find_last_not_of(" \t\r") + 1);
+    rest.erase(rest.find_last_not_of(" \t") + 1);
     std::replace(rest.begin(), rest.end(), '\\', '/');
     if (rest.empty()) continue;
     file = (std::filesystem::path(path).parent_path() / rest).lexically_normal().string();
-    where = fmt::format("{}:{}", path, n);
+    where = fmt::format("{}:{}", path, l.number);
     return;
   }
 }
@@ -451,7 +371,8 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
   if (extension == ".obj" || extension == ".off" || extension == ".ply") refuse_utf16(path);
-  if (extension == ".ply") check_ply_header(path);
+  PlyFile ply;  // the header of a PLY, read once for the checks, the copy and the texture's name
+  if (extension == ".ply") ply = check_ply_header(path);
   const bool obj = extension == ".obj";
   ObjFaces obj_faces;
   if (obj) obj_faces = check_obj_indices(path);
@@ -465,9 +386,9 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
                                   OpenMesh::IO::Options::VertexTexCoord |
                                   OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexColor;
   std::string texture_file, texture_where;
-  if (extension == ".ply") ply_texture_file(path, texture_file, texture_where);
+  if (extension == ".ply") ply_texture_file(path, ply, texture_file, texture_where);
   std::string copy;
-  const std::string read_path = extension == ".ply" ? ply_for_openmesh(path, copy) : path;
+  const std::string read_path = extension == ".ply" ? ply_for_openmesh(path, ply, copy) : path;
   const bool read = OpenMesh::IO::read_mesh(m, read_path, options);
   if (!copy.empty()) std::filesystem::remove(copy);
   if (!read) input_error(path, "cannot read mesh (not a valid OBJ, PLY, OFF or STL file)");

@@ -56,30 +56,53 @@ struct PlyHeader {
   PlyFormat format = PlyFormat::ascii;
   std::vector<PlyElement> elements;
   int body_line = 0;  ///< the first line after end_header (ASCII)
+  std::vector<PlyHeaderLine> lines;
+  bool crlf = false;
+  long long body = 0;  ///< the body's first byte
 };
 
-PlyHeader parse_ply_header(const std::string& path, std::istream& in) {
+bool is_keyword(const std::string& w) {
+  return w == "ply" || w == "format" || w == "element" || w == "property" || w == "comment" ||
+         w == "obj_info" || w == "end_header";
+}
+
+// The header, line by line, each error naming its line. Under PlyHeaderRule::words each line
+// also holds exactly its kind's words and an element's count fits in the file (PlyHeaderRule).
+PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderRule rule) {
+  const bool words_rule = rule == PlyHeaderRule::words;
   PlyHeader h;
   std::string line;
   bool format = false;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  auto bad = [&](const std::string& where, const std::string& what) {
+    input_error(where, "malformed PLY header: {}", what);
+  };
+  for (int n = 1; n <= 100000 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back(), h.crlf = true;
+    h.lines.push_back({n, line});
     const std::string where = fmt::format("{}:{}", path, n);
     std::istringstream words(line);
-    std::string key;
+    std::string key, rest;
     words >> key;
     if (n == 1) {
-      if (key != "ply") input_error(where, "not a PLY file (its first line is not 'ply')");
+      if (words_rule ? line != "ply" : key != "ply")
+        input_error(where, "not a PLY file (its first line is not 'ply')");
       continue;
     }
-    if (key.empty() || key == "comment" || key == "obj_info") continue;
+    if (key.empty() || key == "comment") continue;
+    if (key == "obj_info") {
+      if (words_rule)
+        for (std::string w; words >> w;)
+          if (is_keyword(w)) bad(where, fmt::format("obj_info holds the keyword '{}'", w));
+      continue;
+    }
     if (key == "end_header") {
-      if (!format || h.elements.empty()) input_error(where, "PLY header without a format or an element");
+      if (!format || h.elements.empty()) bad(where, "no format or no element before end_header");
       h.body_line = n + 1;
+      h.body = static_cast<long long>(in.tellg());
       return h;
     }
     if (key == "format") {
-      if (format) input_error(where, "a second format line");
+      if (format) bad(where, "a second format line");
       std::string kind, version;
       words >> kind >> version;
       if (kind == "ascii")
@@ -89,18 +112,21 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in) {
       else if (kind == "binary_big_endian")
         h.format = PlyFormat::big;
       else
-        input_error(where, "unknown PLY format '{}'", kind);
-      if (version != "1.0") input_error(where, "PLY version '{}' (only 1.0 exists)", version);
+        bad(where, fmt::format("unknown format '{}'", kind));
+      if (version != "1.0") bad(where, fmt::format("version '{}' (only 1.0 exists)", version));
+      if (words_rule && words >> rest) bad(where, fmt::format("'{}' after the format line's version", rest));
       format = true;
     } else if (key == "element") {
       PlyElement e;
-      if (!(words >> e.name >> e.count) || e.count < 0)
-        input_error(where, "expected 'element NAME COUNT' with a count of 0 or more");
+      if (!format || !(words >> e.name >> e.count) || e.count < 0 ||
+          (words_rule && e.count > static_cast<long long>(std::filesystem::file_size(path))))
+        bad(where, "expected 'element NAME COUNT' after the format line, a count of 0 or more");
+      if (words_rule && words >> rest) bad(where, fmt::format("'{}' after the element's count", rest));
       for (const PlyElement& seen : h.elements)
-        if (seen.name == e.name) input_error(where, "a second '{}' element", e.name);
+        if (seen.name == e.name) bad(where, fmt::format("a second '{}' element", e.name));
       h.elements.push_back(e);
     } else if (key == "property") {
-      if (h.elements.empty()) input_error(where, "a property before any element");
+      if (h.elements.empty()) bad(where, "a property before any element");
       PlyProperty p;
       std::string type;
       words >> type;
@@ -108,17 +134,17 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in) {
         std::string count_type;
         words >> count_type >> type;
         p.list = true;
-        if (!parse_type(count_type, p.count_type)) input_error(where, "unknown PLY type '{}'", count_type);
+        if (!parse_type(count_type, p.count_type)) bad(where, fmt::format("unknown type '{}'", count_type));
       }
-      if (!parse_type(type, p.type)) input_error(where, "unknown PLY type '{}'", type);
-      if (!(words >> p.name)) input_error(where, "expected 'property TYPE NAME'");
+      if (!parse_type(type, p.type)) bad(where, fmt::format("unknown type '{}'", type));
+      if (!(words >> p.name) || (words_rule && words >> rest)) bad(where, "expected 'property TYPE NAME'");
       h.elements.back().properties.push_back(p);
     } else if (!std::isalpha(static_cast<unsigned char>(key[0]))) {
-      input_error(where, "unknown PLY header keyword '{}'", key);
+      bad(where, fmt::format("unknown keyword '{}'", key));
     }
     // else a line of no keyword ("Created by ..." from some exporters), skipped as other readers do
   }
-  input_error(path, "PLY header without end_header");
+  input_error(path, "malformed PLY header: no end_header");
 }
 
 // One value of type t from its bytes b (already in the machine's order), widened to double.
@@ -245,7 +271,7 @@ std::string format_name(PlyFormat f) {
 }
 
 PlyFile declared(const PlyHeader& h) {
-  return {format_name(h.format), h.elements};
+  return {format_name(h.format), h.elements, h.lines, h.crlf, h.body};
 }
 
 }  // namespace
@@ -262,10 +288,10 @@ int PlyElement::column(const std::string& property) const {
   return -1;
 }
 
-PlyFile read_ply_header(const std::string& path, const std::string& what) {
+PlyFile read_ply_header(const std::string& path, const std::string& what, PlyHeaderRule rule) {
   std::ifstream in(path, std::ios::binary);
   if (!in) input_error(path, "cannot read the {}", what);
-  return declared(parse_ply_header(path, in));
+  return declared(parse_ply_header(path, in, rule));
 }
 
 void read_ply_elements(
@@ -274,7 +300,7 @@ void read_ply_elements(
     const std::function<void(size_t, const std::vector<double>&, const std::string&)>& on_item) {
   std::ifstream in(path, std::ios::binary);
   if (!in) input_error(path, "cannot read the {}", what);
-  const PlyHeader h = parse_ply_header(path, in);
+  const PlyHeader h = parse_ply_header(path, in, PlyHeaderRule::lines);
   const PlyFile file = declared(h);
   // Each count is checked against the bytes left before anything is reserved.
   const auto bytes = static_cast<long long>(std::filesystem::file_size(path));

@@ -29,17 +29,35 @@ struct PlyElement {
   int column(const std::string& property) const;  ///< its index, -1 if there is none
 };
 
+/// A line of the header as written, without its "\r".
+struct PlyHeaderLine {
+  int number = 0;
+  std::string text;
+};
+
 /// What a header declares: the format ("ply ascii", "ply binary_little_endian" or
-/// "ply binary_big_endian") and the elements in the file's order.
+/// "ply binary_big_endian") and the elements in the file's order; and its lines, "ply" to
+/// end_header (comments such as MeshLab's "TextureFile" are read from them).
 struct PlyFile {
   std::string format;
   std::vector<PlyElement> elements;
+  std::vector<PlyHeaderLine> lines;
+  bool crlf = false;                                      ///< a line ended "\r\n"
+  long long body = 0;                                     ///< the body's first byte
   const PlyElement* find(const std::string& name) const;  ///< null if there is none
 };
 
-/// The header alone; an InputError names the file and line of a bad one, and `what` the file's
-/// kind when it cannot be opened.
-PlyFile read_ply_header(const std::string& path, const std::string& what);
+/// How strictly a header is read. `lines`: a line of no keyword ("Created by ...") is skipped
+/// and a line may hold more words than its kind needs, as other readers allow. `words`, for
+/// OpenMesh's reader, which takes a header word by word and is derailed by a line of more or
+/// fewer (mesh/load.cpp): each line holds exactly its words, obj_info none of the keywords, the
+/// first line is "ply" alone, and an element's count fits in the file.
+enum class PlyHeaderRule { lines, words };
+
+/// The header alone; an InputError names the file and line of a bad one ("malformed PLY
+/// header: ..."), and `what` the file's kind when it cannot be opened.
+PlyFile read_ply_header(const std::string& path, const std::string& what,
+                        PlyHeaderRule rule = PlyHeaderRule::lines);
 
 /// Reads the elements on_header asks for (a flag an element, in the file's order): on_item for
 /// each of their items, in order, with the element's index, its properties' values widened to

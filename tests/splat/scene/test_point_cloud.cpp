@@ -440,9 +440,9 @@ TEST_CASE("what cannot be a cloud is refused in one line that names the file and
       {"two-vertex.ply",
        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
        "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 1 1\n",
-       ":7: a second 'vertex' element"},
+       ":7: malformed PLY header: a second 'vertex' element"},
       {"two-format.ply", "ply\nformat ascii 1.0\nformat ascii 1.0\nelement vertex 0\nend_header\n",
-       ":3: a second format line"},
+       ":3: malformed PLY header: a second format line"},
       {"two.xyz", "0 0 0\n1 0 0\n", "2 point(s): too few to estimate normals from neighbours"},
       {"four.xyz", "0 0 0\n1 0 0 5\n", ":2: expected x y z or x y z nx ny nz, got 4 numbers"},
       {"cloud.txt", "0 0 0\n", "not a point cloud file (valid: .ply, .xyz, .obj)"},
