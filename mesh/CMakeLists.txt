@@ -1,6 +1,15 @@
-# mesh/: OpenMesh loading, shapes, UVs, camera, rasterizer. It depends on core only.
-splat_add_library(splat_mesh triangle_mesh.cpp connectivity.cpp triangulate.cpp materials.cpp gltf.cpp load.cpp shapes.cpp uv.cpp camera.cpp raster.cpp ply_file.cpp point_cloud.cpp point_cloud_text.cpp gaussian_cloud.cpp capture_cameras.cpp surfel_raster.cpp surfel_tree.cpp
-  io/assimp_child.cpp io/assimp_file.cpp io/assimp_module.cpp io/model_parts.cpp)
+# mesh/: the data types (data/), the file readers (io/: OpenMesh's formats, glTF, PLY clouds and
+# Gaussians, Assimp's), the procedural shapes, UVs and triangulation (shape/), the camera (camera/),
+# the rasterizers (raster/) and the surfels' level of detail (lod/). It depends on core only.
+splat_add_library(splat_mesh
+  data/triangle_mesh.cpp data/connectivity.cpp
+  io/load.cpp io/materials.cpp io/gltf.cpp io/ply_file.cpp io/point_cloud.cpp io/point_cloud_text.cpp
+  io/gaussian_cloud.cpp io/capture_cameras.cpp io/assimp_child.cpp io/assimp_file.cpp io/assimp_module.cpp
+  io/model_parts.cpp
+  shape/shapes.cpp shape/uv.cpp shape/triangulate.cpp
+  camera/camera.cpp
+  raster/raster.cpp raster/surfel_raster.cpp
+  lod/surfel_tree.cpp)
 target_link_libraries(splat_mesh PUBLIC splat_core OpenMeshCore PRIVATE TinyGLTF::TinyGLTF nanoflann::nanoflann)
 
 # Assimp as a module opened on demand (mesh/io/assimp_module.hpp): build/lib/splat/splat_assimp.so,

@@ -11,7 +11,7 @@
 #include "core/filters/homography_map.hpp"
 #include "core/geometry/homography.hpp"
 #include "core/texture/texture.hpp"
-#include "mesh/triangle_mesh.hpp"
+#include "mesh/data/triangle_mesh.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/forward/surface_samples.hpp"
 #include "splat/scene/scene.hpp"

@@ -17,7 +17,7 @@
 #include "core/image/image_io.hpp"
 #include "mesh/io/assimp_child.hpp"
 #include "mesh/io/assimp_module.hpp"
-#include "mesh/materials.hpp"
+#include "mesh/io/materials.hpp"
 
 namespace splat {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mesh/model_part.hpp"
+#include "mesh/data/model_part.hpp"
 
 namespace splat {
 

@@ -2,8 +2,8 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
-#include "mesh/gltf.hpp"
 #include "mesh/io/assimp_file.hpp"
+#include "mesh/io/gltf.hpp"
 
 namespace splat {
 

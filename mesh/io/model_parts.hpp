@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mesh/model_part.hpp"
+#include "mesh/data/model_part.hpp"
 
 namespace splat {
 

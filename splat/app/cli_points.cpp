@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/base/error.hpp"
-#include "mesh/gaussian_cloud.hpp"
+#include "mesh/io/gaussian_cloud.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/scene/scene_points.hpp"
 

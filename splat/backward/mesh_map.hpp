@@ -8,7 +8,7 @@
 
 #include "core/filters/filter.hpp"
 #include "core/geometry/homography.hpp"
-#include "mesh/raster.hpp"
+#include "mesh/raster/raster.hpp"
 
 namespace splat {
 

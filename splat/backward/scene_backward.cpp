@@ -6,7 +6,7 @@
 #include "core/base/parallel.hpp"
 #include "core/base/progress.hpp"
 #include "core/filters/filter_registry.hpp"
-#include "mesh/raster.hpp"
+#include "mesh/raster/raster.hpp"
 #include "splat/backward/backward.hpp"
 #include "splat/backward/mesh_map.hpp"
 #include "splat/scene/scene_objects.hpp"

@@ -21,7 +21,7 @@
 #include "core/filters/filter_registry.hpp"
 #include "core/filters/kernels.hpp"
 #include "core/texture/procedural.hpp"
-#include "mesh/point_cloud.hpp"
+#include "mesh/io/point_cloud.hpp"
 #include "splat/gaussians/composite_affine.hpp"
 #include "splat/render/interior_agreement.hpp"
 #include "splat/render/render_scene.hpp"

@@ -5,7 +5,7 @@
 
 #include <cstddef>
 
-#include "mesh/camera.hpp"
+#include "mesh/camera/camera.hpp"
 #include "splat/scene/scene_objects.hpp"
 
 namespace splat::sampling {

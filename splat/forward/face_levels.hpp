@@ -6,7 +6,7 @@
 #include <cstddef>
 
 #include "core/geometry/footprint.hpp"
-#include "mesh/camera.hpp"
+#include "mesh/camera/camera.hpp"
 #include "splat/forward/level_of_detail.hpp"
 #include "splat/forward/surface_samples.hpp"
 

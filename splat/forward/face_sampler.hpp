@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/geometry/footprint.hpp"
-#include "mesh/raster.hpp"
+#include "mesh/raster/raster.hpp"
 #include "splat/forward/face_chart.hpp"
 #include "splat/forward/face_levels.hpp"
 #include "splat/forward/level_of_detail.hpp"

@@ -14,7 +14,7 @@
 #include "core/filters/filter_registry.hpp"
 #include "core/filters/kernels.hpp"
 #include "core/geometry/footprint.hpp"
-#include "mesh/raster.hpp"
+#include "mesh/raster/raster.hpp"
 #include "splat/forward/face_chart.hpp"
 #include "splat/forward/scene_forward.hpp"
 #include "splat/forward/splatter.hpp"

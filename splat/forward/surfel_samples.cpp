@@ -7,7 +7,7 @@
 
 #include "core/base/parallel.hpp"
 #include "core/geometry/footprint.hpp"
-#include "mesh/surfel_tree.hpp"
+#include "mesh/lod/surfel_tree.hpp"
 #include "splat/forward/level_of_detail.hpp"
 
 namespace splat {

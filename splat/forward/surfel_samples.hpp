@@ -8,7 +8,7 @@
 /// normalization and the shading are the texels' own.
 ///
 /// Visibility splatting (Pfister et al. 2000; Botsch et al. 2004's first pass): each front-facing
-/// disc writes its exact depth (the ray-disc hit, mesh/surfel_raster.hpp) into the depth pass
+/// disc writes its exact depth (the ray-disc hit, mesh/raster/surfel_raster.hpp) into the depth pass
 /// (PreparedScene), the nearest at each pixel beside the meshes' own, and the splats then count
 /// within render.depth_tolerance of it: the z-buffer's epsilon is the tolerance, relative to depth.
 

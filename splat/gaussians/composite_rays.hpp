@@ -12,7 +12,7 @@
 
 #include "core/geometry/pixel_window.hpp"
 #include "core/image/image.hpp"
-#include "mesh/camera.hpp"
+#include "mesh/camera/camera.hpp"
 
 namespace splat {
 

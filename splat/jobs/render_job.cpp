@@ -8,7 +8,7 @@
 #include "core/base/files.hpp"
 #include "core/geometry/pixel_window.hpp"
 #include "core/image/image_io.hpp"
-#include "mesh/camera.hpp"
+#include "mesh/camera/camera.hpp"
 #include "splat/jobs/stats_file.hpp"
 #include "splat/render/aov_images.hpp"
 #include "splat/render/render_scene.hpp"

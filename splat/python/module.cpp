@@ -14,7 +14,7 @@
 #include "core/filters/kernels.hpp"
 #include "core/measure/comparison.hpp"
 #include "core/texture/procedural.hpp"
-#include "mesh/gaussian_cloud.hpp"
+#include "mesh/io/gaussian_cloud.hpp"
 #include "splat/app/commands.hpp"
 #include "splat/jobs/compare_job.hpp"
 #include "splat/jobs/reference_job.hpp"
@@ -351,7 +351,7 @@ py::dict exr_channels(const std::string& path, const std::vector<int>& window) {
   return out;
 }
 
-// A Gaussian splat file's arrays (mesh/gaussian_cloud.hpp): as the file means its values.
+// A Gaussian splat file's arrays (mesh/io/gaussian_cloud.hpp): as the file means its values.
 py::dict gaussian_arrays(const std::string& path) {
   GaussianCloud c;
   GaussianReport report;

@@ -13,13 +13,13 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
-#include "mesh/capture_cameras.hpp"
-#include "mesh/gaussian_cloud.hpp"
+#include "mesh/io/capture_cameras.hpp"
+#include "mesh/io/gaussian_cloud.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/io/materials.hpp"
 #include "mesh/io/model_parts.hpp"
-#include "mesh/load.hpp"
-#include "mesh/materials.hpp"
-#include "mesh/ply_file.hpp"
-#include "mesh/point_cloud.hpp"
+#include "mesh/io/ply_file.hpp"
+#include "mesh/io/point_cloud.hpp"
 
 namespace splat {
 

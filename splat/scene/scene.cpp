@@ -10,9 +10,9 @@
 
 #include "core/base/error.hpp"
 #include "core/base/files.hpp"
-#include "mesh/capture_cameras.hpp"
-#include "mesh/gltf.hpp"
 #include "mesh/io/assimp_file.hpp"
+#include "mesh/io/capture_cameras.hpp"
+#include "mesh/io/gltf.hpp"
 #include "mesh/io/model_parts.hpp"
 #include "splat/scene/json_reader.hpp"
 #include "splat/scene/model_scene.hpp"

@@ -11,8 +11,8 @@
 #include "core/base/params.hpp"
 #include "core/image/image_io.hpp"
 #include "core/texture/texture.hpp"
-#include "mesh/camera.hpp"
-#include "mesh/uv.hpp"
+#include "mesh/camera/camera.hpp"
+#include "mesh/shape/uv.hpp"
 #include "splat/scene/render_policies.hpp"
 
 namespace splat {

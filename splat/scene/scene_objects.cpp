@@ -11,11 +11,11 @@
 #include "core/base/warnings.hpp"
 #include "core/filters/filter_registry.hpp"
 #include "core/texture/procedural.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/io/materials.hpp"
 #include "mesh/io/model_parts.hpp"
-#include "mesh/load.hpp"
-#include "mesh/materials.hpp"
-#include "mesh/shapes.hpp"
-#include "mesh/surfel_raster.hpp"
+#include "mesh/raster/surfel_raster.hpp"
+#include "mesh/shape/shapes.hpp"
 
 namespace splat {
 

@@ -10,12 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/filters/filter.hpp"
-#include "mesh/camera.hpp"
-#include "mesh/connectivity.hpp"
-#include "mesh/point_cloud.hpp"
-#include "mesh/raster.hpp"
-#include "mesh/surfel_tree.hpp"
-#include "mesh/triangle_mesh.hpp"
+#include "mesh/camera/camera.hpp"
+#include "mesh/data/connectivity.hpp"
+#include "mesh/data/triangle_mesh.hpp"
+#include "mesh/io/point_cloud.hpp"
+#include "mesh/lod/surfel_tree.hpp"
+#include "mesh/raster/raster.hpp"
 #include "splat/scene/scene.hpp"
 
 namespace splat {

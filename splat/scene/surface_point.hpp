@@ -5,7 +5,7 @@
 /// is multiplied by (glTF's COLOR_0 rule; vertex_colored).
 
 #include "core/geometry/linalg.hpp"
-#include "mesh/triangle_mesh.hpp"
+#include "mesh/data/triangle_mesh.hpp"
 
 namespace splat {
 

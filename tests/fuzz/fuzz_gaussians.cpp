@@ -12,7 +12,7 @@
 #include <string>
 
 #include "core/base/error.hpp"
-#include "mesh/gaussian_cloud.hpp"
+#include "mesh/io/gaussian_cloud.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/base/error.hpp"
-#include "mesh/gltf.hpp"
+#include "mesh/io/gltf.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;

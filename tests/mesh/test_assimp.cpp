@@ -21,8 +21,8 @@
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
 #include "mesh/io/assimp_file.hpp"
+#include "mesh/io/load.hpp"
 #include "mesh/io/model_parts.hpp"
-#include "mesh/load.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
 

@@ -1,4 +1,4 @@
-// Gaussian splat files (mesh/gaussian_cloud.hpp): the 3DGS PLY's conventions (channel-major
+// Gaussian splat files (mesh/io/gaussian_cloud.hpp): the 3DGS PLY's conventions (channel-major
 // f_rest, opacity logits, log scales, w-first quaternions), the .splat layout, and one-line
 // refusals naming the property or the Gaussian.
 
@@ -13,8 +13,8 @@
 
 #include "core/base/error.hpp"
 #include "helpers.hpp"
-#include "mesh/gaussian_cloud.hpp"
-#include "mesh/ply_file.hpp"
+#include "mesh/io/gaussian_cloud.hpp"
+#include "mesh/io/ply_file.hpp"
 #include "splat/scene/model_scene.hpp"
 
 namespace splat {

@@ -14,7 +14,7 @@
 #include "core/base/error.hpp"
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
-#include "mesh/gltf.hpp"
+#include "mesh/io/gltf.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/model_scene.hpp"
 

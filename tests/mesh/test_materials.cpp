@@ -12,8 +12,8 @@
 #include "core/base/error.hpp"
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
-#include "mesh/load.hpp"
-#include "mesh/materials.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/io/materials.hpp"
 #include "splat/render/render_scene.hpp"
 
 using namespace splat;

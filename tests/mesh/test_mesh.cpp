@@ -7,11 +7,11 @@
 
 #include "core/base/error.hpp"
 #include "helpers.hpp"
-#include "mesh/connectivity.hpp"
-#include "mesh/load.hpp"
-#include "mesh/point_cloud.hpp"
-#include "mesh/shapes.hpp"
-#include "mesh/uv.hpp"
+#include "mesh/data/connectivity.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/io/point_cloud.hpp"
+#include "mesh/shape/shapes.hpp"
+#include "mesh/shape/uv.hpp"
 
 using namespace splat;
 

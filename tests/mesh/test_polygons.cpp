@@ -10,8 +10,8 @@
 
 #include "core/base/error.hpp"
 #include "helpers.hpp"
-#include "mesh/load.hpp"
-#include "mesh/triangulate.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/shape/triangulate.hpp"
 #include "splat/render/render_scene.hpp"
 
 using namespace splat;

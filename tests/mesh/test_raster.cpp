@@ -8,8 +8,8 @@
 
 #include "core/texture/procedural.hpp"
 #include "helpers.hpp"
-#include "mesh/raster.hpp"
-#include "mesh/shapes.hpp"
+#include "mesh/raster/raster.hpp"
+#include "mesh/shape/shapes.hpp"
 #include "splat/backward/mesh_map.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"

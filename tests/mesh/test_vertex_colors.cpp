@@ -12,8 +12,8 @@
 
 #include "core/image/color.hpp"
 #include "helpers.hpp"
-#include "mesh/gltf.hpp"
-#include "mesh/load.hpp"
+#include "mesh/io/gltf.hpp"
+#include "mesh/io/load.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/model_scene.hpp"

@@ -11,9 +11,9 @@
 
 #include "core/image/image_io.hpp"
 #include "helpers.hpp"
-#include "mesh/gaussian_cloud.hpp"
-#include "mesh/load.hpp"
-#include "mesh/point_cloud.hpp"
+#include "mesh/io/gaussian_cloud.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/io/point_cloud.hpp"
 #include "splat/scene/scene.hpp"
 
 using namespace splat;

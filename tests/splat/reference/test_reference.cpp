@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/measure/metrics.hpp"
-#include "mesh/camera.hpp"
+#include "mesh/camera/camera.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/scene/scene.hpp"
 

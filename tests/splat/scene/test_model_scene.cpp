@@ -11,8 +11,8 @@
 
 #include "core/base/error.hpp"
 #include "helpers.hpp"
-#include "mesh/load.hpp"
-#include "mesh/shapes.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/shape/shapes.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/model_scene.hpp"
 #include "splat/scene/scene.hpp"

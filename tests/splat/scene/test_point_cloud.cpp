@@ -1,4 +1,4 @@
-/// Surfel clouds read from PLY, XYZ and OBJ files (mesh/point_cloud.hpp): the properties each format
+/// Surfel clouds read from PLY, XYZ and OBJ files (mesh/io/point_cloud.hpp): the properties each format
 /// holds, the estimates of what it lacks, and the one-line refusal of what cannot be a cloud.
 
 #include <doctest/doctest.h>
@@ -11,9 +11,9 @@
 #include "core/base/error.hpp"
 #include "core/image/color.hpp"
 #include "helpers.hpp"
-#include "mesh/load.hpp"
-#include "mesh/point_cloud.hpp"
-#include "mesh/surfel_tree.hpp"
+#include "mesh/io/load.hpp"
+#include "mesh/io/point_cloud.hpp"
+#include "mesh/lod/surfel_tree.hpp"
 #include "splat/reference/reference.hpp"
 #include "splat/render/render_scene.hpp"
 #include "splat/scene/scene.hpp"
