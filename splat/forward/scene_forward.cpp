@@ -62,8 +62,8 @@ void negate_backs(const Camera& camera, const std::vector<SceneObject>& objects,
 
 // Per face of every object, in order: whether the depth pass shows its back at some pixel
 // (negate_backs). A face nearly edge-on counts as a front there, so one that a silhouette's
-// pixel shows by a tie of depths stays culled: sampled, such faces took a pixel of
-// bunny-text's silhouette below the minimum weight.
+// pixel shows by a tie of depths stays culled: sampled, such faces cost a pixel of bunny-text's
+// silhouette its coverage (alpha 1 to 0).
 std::vector<uint8_t> backs_seen(const std::vector<SceneObject>& objects, const GBuffer& g) {
   std::vector<size_t> base(objects.size() + 1, 0);
   for (size_t o = 0; o < objects.size(); ++o) base[o + 1] = base[o] + objects[o].mesh.face_count();
