@@ -61,11 +61,6 @@ struct PlyHeader {
   long long body = 0;  ///< the body's first byte
 };
 
-bool is_keyword(const std::string& w) {
-  return w == "ply" || w == "format" || w == "element" || w == "property" || w == "comment" ||
-         w == "obj_info" || w == "end_header";
-}
-
 // The header, line by line, each error naming its line. Under PlyHeaderRule::words each line
 // also holds exactly its kind's words and an element's count fits in the file (PlyHeaderRule).
 PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderRule rule) {
@@ -92,7 +87,7 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderR
     if (key == "obj_info") {
       if (words_rule)
         for (std::string w; words >> w;)
-          if (is_keyword(w)) bad(where, fmt::format("obj_info holds the keyword '{}'", w));
+          if (is_ply_keyword(w)) bad(where, fmt::format("obj_info holds the keyword '{}'", w));
       continue;
     }
     if (key == "end_header") {
@@ -275,6 +270,11 @@ PlyFile declared(const PlyHeader& h) {
 }
 
 }  // namespace
+
+bool is_ply_keyword(const std::string& w) {
+  return w == "ply" || w == "format" || w == "element" || w == "property" || w == "comment" ||
+         w == "obj_info" || w == "end_header";
+}
 
 const PlyElement* PlyFile::find(const std::string& name) const {
   for (const PlyElement& e : elements)

@@ -47,6 +47,10 @@ struct PlyFile {
   const PlyElement* find(const std::string& name) const;  ///< null if there is none
 };
 
+/// Whether `word` is one of the header's keywords (ply, format, element, property, comment,
+/// obj_info, end_header).
+bool is_ply_keyword(const std::string& word);
+
 /// How strictly a header is read. `lines`: a line of no keyword ("Created by ...") is skipped
 /// and a line may hold more words than its kind needs, as other readers allow. `words`, for
 /// OpenMesh's reader, which takes a header word by word and is derailed by a line of more or

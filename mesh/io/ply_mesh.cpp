@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -75,8 +74,6 @@ PlyFile check_ply_header(const std::string& path) {
 }
 
 std::string ply_for_openmesh(const std::string& path, const PlyFile& file, std::string& copy) {
-  static const std::set<std::string> keywords = {"ply",     "format",   "element",   "property",
-                                                 "comment", "obj_info", "end_header"};
   std::string header, format;
   bool renamed = file.crlf;  // OpenMesh takes a '\r' after end_header for the body's first byte
   for (const PlyHeaderLine& l : file.lines) {
@@ -87,7 +84,7 @@ std::string ply_for_openmesh(const std::string& path, const PlyFile& file, std::
     if (key == "property" && (name == "texture_u" || name == "texture_v")) {
       line = "property " + type + " " + name.substr(8);
       renamed = true;
-    } else if (!key.empty() && !keywords.count(key)) {
+    } else if (!key.empty() && !is_ply_keyword(key)) {
       line = "comment " + line;
       renamed = true;
     }
