@@ -137,49 +137,70 @@ struct FaceSampler {
     return {true, h.x() / h.z(), h.y() / h.z(), pc};
   }
 
-  // Whether the part in front of the near plane of a square across it may reach the view: its
-  // corners in front and its edges' crossings of the near plane, projected (a convex polygon in
-  // front of the camera projects to the hull of its corners'), grown by `margin` pixels.
-  bool front_part_in_view(const Corner (&c)[4], double margin) const {
+  // A box on screen, in pixels.
+  struct ScreenBox {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    void add(double x, double y) {
+      x0 = std::min(x0, x), x1 = std::max(x1, x);
+      y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    double extent() const { return std::max({x1 - x0, y1 - y0, 1.0}); }
+  };
+
+  // Whether a box grown by `margin` pixels meets the view.
+  bool reaches_view(const ScreenBox& b, double margin) const {
+    return !(b.x1 < -margin || b.y1 < -margin || b.x0 > camera.width() + margin ||
+             b.y0 > camera.height() + margin);
+  }
+
+  // The reach of the splats of a square (and of every square inside it) whose points land in
+  // box b: a splat spans about the square's own extent on screen times the kernel's reach.
+  double splat_reach(const ScreenBox& b) const { return options.kernel_reach * b.extent() + 2; }
+
+  // The screen box of the part in front of the near plane of a square across it: its corners in
+  // front and its edges' crossings of the near plane, projected (a convex polygon in front of
+  // the camera projects to the hull of its corners').
+  ScreenBox front_part(const Corner (&c)[4]) const {
+    ScreenBox b;
     auto add = [&](const Vec3& pc) {
       const Vec3 h = k * pc;
-      x0 = std::min(x0, h.x() / h.z()), x1 = std::max(x1, h.x() / h.z());
-      y0 = std::min(y0, h.y() / h.z()), y1 = std::max(y1, h.y() / h.z());
+      b.add(h.x() / h.z(), h.y() / h.z());
     };
     const double near = camera.spec().near;
     constexpr int kRing[4] = {0, 1, 3, 2};  // the corners (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)
     for (int e = 0; e < 4; ++e) {
-      const Corner &a = c[kRing[e]], &b = c[kRing[(e + 1) % 4]];
+      const Corner &a = c[kRing[e]], &b2 = c[kRing[(e + 1) % 4]];
       if (a.in_front) add(a.pc);
-      if (a.in_front != b.in_front) {
-        const double t = (-near - a.pc.z()) / (b.pc.z() - a.pc.z());
-        add(a.pc + t * (b.pc - a.pc));
+      if (a.in_front != b2.in_front) {
+        const double t = (-near - a.pc.z()) / (b2.pc.z() - a.pc.z());
+        add(a.pc + t * (b2.pc - a.pc));
       }
     }
-    return !(x1 < -margin || y1 < -margin || x0 > camera.width() + margin || y0 > camera.height() + margin);
+    return b;
   }
 
   // Where a texel square lies, from its corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1):
-  // wholly behind the near plane, wholly off screen by more than any splat of it could reach,
-  // across the near plane, or possibly in view.
+  // wholly behind the near plane, wholly off screen by more than any splat of it could reach
+  // (of its part in front, for a square across the near plane), across the near plane, or
+  // possibly in view.
   Place place(const Corner (&c)[4]) const {
     int behind = 0;
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    ScreenBox b;
     for (const Corner& q : c) {
       if (!q.in_front) {
         ++behind;
         continue;
       }
-      x0 = std::min(x0, q.x), x1 = std::max(x1, q.x);
-      y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+      b.add(q.x, q.y);
     }
     if (behind == 4) return Place::behind;
-    if (behind > 0) return Place::straddles_near;
-    const double reach = options.kernel_reach * std::max({x1 - x0, y1 - y0, 1.0}) + 2;
-    if (x1 < -reach || y1 < -reach || x0 > camera.width() + reach || y0 > camera.height() + reach)
-      return Place::off_screen;
-    return Place::in_view;
+    if (behind > 0) {
+      // Every part of the square in front of the plane, and so every square inside it that
+      // place() would call in view, lands in its front part's box.
+      const ScreenBox front = front_part(c);
+      return reaches_view(front, splat_reach(front)) ? Place::straddles_near : Place::off_screen;
+    }
+    return reaches_view(b, splat_reach(b)) ? Place::in_view : Place::off_screen;
   }
 
   // The level-0 footprint J = (D pi T)^-1 at texture point uc (in front of the camera).
@@ -287,11 +308,12 @@ struct FaceSampler {
     if (t > 0 && lattice[level - finest].covers(i, j)) emit(level, i, j, center, texel, t);
     if (!descend || level == finest) return;
     // Across the near plane the square's level says nothing of its parts: refined down to
-    // level 0 always, and past it (the magnified levels, where a line across a face has 4096
-    // squares a texel at the finest) only where its part in front may reach the view and its
-    // center's level asks for it.
+    // level 0 always (place() has culled it where its part in front cannot reach the view), and
+    // past it (the magnified levels, where a line across a face has 4096 squares a texel at the
+    // finest) only where that part is within a kernel of the view and its center's level asks
+    // for it.
     const bool refine = where == Place::straddles_near
-                            ? level > 0 || (front_part_in_view(c, options.kernel_reach + 2) &&
+                            ? level > 0 || (reaches_view(front_part(c), options.kernel_reach + 2) &&
                                             !(lambda >= level + kDescendMargin))
                             : !(lambda >= level + kDescendMargin);
     if (!refine) return;
