@@ -13,7 +13,7 @@ set(SPLAT_UNIT_TESTS
   mesh/test_materials.cpp mesh/test_gltf.cpp mesh/test_assimp.cpp mesh/test_vertex_colors.cpp mesh/test_gaussian_cloud.cpp splat/scene/test_scene.cpp
   splat/scene/test_model_scene.cpp splat/scene/test_point_cloud.cpp splat/scene/test_object_cache.cpp splat/forward/test_forward.cpp
   splat/forward/test_forward_render.cpp splat/forward/test_level_of_detail.cpp
-  splat/forward/test_every_scale.cpp splat/forward/test_splat_prepare.cpp splat/reference/test_reference.cpp splat/render/test_window.cpp
+  splat/forward/test_every_scale.cpp splat/forward/test_splat_prepare.cpp splat/forward/test_face_sampler.cpp splat/reference/test_reference.cpp splat/render/test_window.cpp
   splat/gaussians/test_gaussians.cpp splat/gaussians/test_composite_affine.cpp
   splat/gaussians/test_composite_rays.cpp
   splat/app/test_batch.cpp splat/jobs/test_jobs.cpp test_library.cpp)

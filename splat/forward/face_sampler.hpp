@@ -83,6 +83,7 @@ struct FaceSampler {
       edge_normal[e] = Vec2(-d.y(), d.x()) * (orientation > 0 ? 1 : -1) / std::max(d.norm(), 1e-300);
     }
     face_normal = (p[1] - p[0]).cross(p[2] - p[0]) * (inside_out ? -1.0 : 1.0);
+    bounds_frame();
     u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
     u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
     front_part_box();
@@ -177,6 +178,69 @@ struct FaceSampler {
       }
     }
     return b;
+  }
+
+  // Bounds of the level share() takes (raw_level, bounded to the levels walked) over the part
+  // in front of the near plane of the square with corners c. At a point p at depth d, distance
+  // r = |p - eye|, of a plane at distance h from the eye, pi's derivative stretches a direction
+  // across the ray by f / d to f r / d^2 and one along it not at all, and a unit direction of
+  // the plane keeps h / r to 1 of its length across the ray, with one across the ray in the
+  // plane. So A = D pi T has sigma_min(A) in [f_lo sigma_min(T) h / (d r), f_hi sigma_max(T) h / d^2]
+  // and sigma_max(A) in [f_lo sigma_min(T) / d, f_hi sigma_max(T) r / d^2], the footprint's
+  // scales are their reciprocals, and the level rises with both (level_of_detail.hpp). Depth
+  // and distance take their extremes at a vertex of the part: its corners in front and its
+  // edges' crossings of the near plane.
+  struct LevelBounds {
+    double lo, hi;
+  };
+  LevelBounds level_bounds(const Corner (&c)[4]) const {
+    auto walked = [&](double level) { return std::clamp(level, double(finest), double(start_level)); };
+    if (level0_only) return {walked(0), walked(0)};
+    double d_lo = 1e300, d_hi = 0, r_hi = 0;
+    auto add = [&](const Vec3& pc) {
+      d_lo = std::min(d_lo, -pc.z()), d_hi = std::max(d_hi, -pc.z()), r_hi = std::max(r_hi, pc.norm());
+    };
+    const double near = camera.spec().near;
+    constexpr int kRing[4] = {0, 1, 3, 2};
+    for (int e = 0; e < 4; ++e) {
+      const Corner &a = c[kRing[e]], &b = c[kRing[(e + 1) % 4]];
+      if (a.in_front) add(a.pc);
+      if (a.in_front != b.in_front) add(a.pc + (-near - a.pc.z()) / (b.pc.z() - a.pc.z()) * (b.pc - a.pc));
+    }
+    const LevelBounds none{double(finest), double(start_level)};
+    if (!(d_lo > 0) || !(r_hi < 1e300) || !(frame.f_lo > 0) || !(frame.t_lo > 0)) return none;
+    const FootprintScales hi{d_hi * r_hi / (frame.f_lo * frame.t_lo * frame.h),
+                             d_hi / (frame.f_lo * frame.t_lo)};
+    const double s2 = d_lo * d_lo / (r_hi * frame.f_hi * frame.t_hi);
+    const FootprintScales lo{std::max(s2, d_lo * d_lo / (frame.f_hi * frame.t_hi * frame.h)), s2};
+    // footprint_of() takes a |det A| of at most 1e-12 for singular, and gives such a point the
+    // face's start level: where the least |det A| = sigma_min sigma_max may be that small (tiny
+    // texels far away), the level is bounded by the start level only.
+    const double det_lo =
+        frame.f_lo * frame.t_lo * frame.h / (d_hi * r_hi) * (frame.f_lo * frame.t_lo / d_hi);
+    const bool uniform = texture.is_uniform();
+    const double l_lo = sample_level(lo, options.lod_footprint, uniform, mean),
+                 l_hi = sample_level({std::max(hi.s1, hi.s2), hi.s2}, options.lod_footprint, uniform, mean);
+    // raw_level lies between sample_level and 0 where the texture is magnified.
+    return {std::isfinite(l_lo) ? walked(l_lo) : none.lo,
+            std::isnan(l_hi) || !(det_lo > 2e-12) ? none.hi : walked(std::max(l_hi, 0.0))};
+  }
+
+  // The scales level_bounds() takes from the face and camera: the focal lengths' range, the
+  // tangent frame's singular values, the eye's distance to the face's plane.
+  struct BoundsFrame {
+    double f_lo = 0, f_hi = 0, t_lo = 0, t_hi = 0, h = 0;
+  } frame;
+  void bounds_frame() {
+    frame.f_lo = std::min(std::abs(camera.focal()), std::abs(camera.focal_x()));
+    frame.f_hi = std::max(std::abs(camera.focal()), std::abs(camera.focal_x()));
+    // T^T T's eigenvalues; the smaller as det / the larger, without cancellation.
+    const Mat2 g = tangent.transpose() * tangent;
+    const double half = g.trace() / 2,
+                 larger = half + std::sqrt(std::max(0.0, half * half - g.determinant()));
+    frame.t_hi = std::sqrt(larger);
+    frame.t_lo = larger > 0 ? std::sqrt(std::max(0.0, g.determinant() / larger)) : 0;
+    frame.h = std::abs(face_normal.normalized().dot(camera.spec().eye - p[0]));
   }
 
   // Where a texel square lies, from its corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1):
@@ -551,7 +615,8 @@ struct FaceSampler {
     const Range r{i0, j0, i1, j1};
     kept.clear();
     for (int bj = floor_div(j0, n); bj <= floor_div(j1, n); ++bj)
-      for (int bi = floor_div(i0, n); bi <= floor_div(i1, n); ++bi) cull_blocks(size, bi * n, bj * n, n, r);
+      for (int bi = floor_div(i0, n); bi <= floor_div(i1, n); ++bi)
+        cull_blocks(level, bi * n, bj * n, n, r, descend);
     std::sort(kept.begin(), kept.end(), [](const Eigen::Vector2i& x, const Eigen::Vector2i& y) {
       return x.y() != y.y() ? x.y() < y.y() : x.x() < y.x();
     });
@@ -579,8 +644,10 @@ struct FaceSampler {
   // The block of squares [a, a + n) x [b, b + n) (n a power of 2, a and b multiples of n) culled
   // whole, or cut in four, down to blocks of kBlock kept: one wholly behind the near plane or off
   // screen by more than its own reach (place(): a square's reach is at most its block's) has no
-  // square that visit() would not skip.
-  void cull_blocks(double size, int a, int b, int n, const Range& r) {
+  // square that visit() would not skip, nor has one where the level has no share and (for a
+  // level walked down) all points are coarser (level_bounds).
+  void cull_blocks(int level, int a, int b, int n, const Range& r, bool descend) {
+    const double size = std::ldexp(1.0, level);
     if (a > r.i1 || b > r.j1 || a + n - 1 < r.i0 || b + n - 1 < r.j0) return;
     if (!may_overlap(floor_div(a, n), floor_div(b, n), size * n)) return;
     const Corner c[4] = {corner(a, b, size), corner(a + n, b, size), corner(a, b + n, size),
@@ -590,13 +657,21 @@ struct FaceSampler {
       ++(where == Place::behind ? counts.skipped_behind : counts.skipped_off_screen);
       return;
     }
+    // A level has nothing to sample where it has no share, and nothing to refine where its
+    // level is coarser by a whole level: a face's levels are each looked at over the whole face
+    // (the walked level down to its squares), and each shares only a band of depths.
+    const LevelBounds lb = level_bounds(c);
+    if (lb.lo >= level + 1 || (!descend && lb.hi <= level - 1)) {
+      ++counts.skipped_no_share;
+      return;
+    }
     if (n == kBlock) {
       kept.emplace_back(a, b);
       return;
     }
     const int h = n / 2;
     for (int dj = 0; dj < 2; ++dj)
-      for (int di = 0; di < 2; ++di) cull_blocks(size, a + di * h, b + dj * h, h, r);
+      for (int di = 0; di < 2; ++di) cull_blocks(level, a + di * h, b + dj * h, h, r, descend);
   }
 
   static constexpr int kBlock = 16;

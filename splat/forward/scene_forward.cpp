@@ -151,7 +151,8 @@ nlohmann::json object_sample_stats(const std::vector<SceneObject>& objects,
     stats["footprint_caps"] = c.footprint_caps;
     stats["pyramid_skipped"] = {{"behind_near_plane", c.skipped_behind},
                                 {"off_screen", c.skipped_off_screen},
-                                {"back_facing_faces", c.skipped_back_facing}};
+                                {"back_facing_faces", c.skipped_back_facing},
+                                {"level_without_share", c.skipped_no_share}};
     stats["faces_outside_window"] = c.skipped_outside_window;
     // Levels past the pyramid's top (a uniform or wrapped texture's) and magnified levels, as
     // far as any holds a sample.

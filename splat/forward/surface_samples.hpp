@@ -34,6 +34,8 @@ struct SampleCounts {
   uint64_t made = 0, behind = 0, back_facing = 0, degenerate = 0, outside_texture = 0, footprint_caps = 0;
   uint64_t skipped_behind = 0, skipped_off_screen = 0;  ///< texel squares never sampled (any level)
   uint64_t skipped_back_facing = 0;                     ///< the pyramid's: faces turned away, never sampled
+  uint64_t skipped_no_share =
+      0;  ///< blocks of squares of a level without a share there, nor finer levels' (level_bounds)
   uint64_t skipped_outside_window = 0;  ///< a window's render: faces whose splats cannot reach it
   std::vector<uint64_t> by_level;       ///< samples made at each pyramid level
   std::vector<uint64_t> below_level0;   ///< samples of the magnified levels -1, -2, ... (texel 2^L)
@@ -43,6 +45,7 @@ struct SampleCounts {
     degenerate += o.degenerate, outside_texture += o.outside_texture, footprint_caps += o.footprint_caps;
     skipped_behind += o.skipped_behind, skipped_off_screen += o.skipped_off_screen;
     skipped_back_facing += o.skipped_back_facing, skipped_outside_window += o.skipped_outside_window;
+    skipped_no_share += o.skipped_no_share;
     if (by_level.size() < o.by_level.size()) by_level.resize(o.by_level.size(), 0);
     for (size_t l = 0; l < o.by_level.size(); ++l) by_level[l] += o.by_level[l];
     if (below_level0.size() < o.below_level0.size()) below_level0.resize(o.below_level0.size(), 0);
