@@ -15,7 +15,7 @@ set(SPLAT_UNIT_TESTS
   splat/forward/test_forward_render.cpp splat/forward/test_level_of_detail.cpp
   splat/forward/test_every_scale.cpp splat/forward/test_splat_prepare.cpp splat/forward/test_face_sampler.cpp splat/reference/test_reference.cpp splat/render/test_window.cpp
   splat/gaussians/test_gaussians.cpp splat/gaussians/test_composite_affine.cpp
-  splat/gaussians/test_composite_rays.cpp
+  splat/gaussians/test_composite_rays.cpp splat/gaussians/test_project_gaussians.cpp
   splat/app/test_batch.cpp splat/jobs/test_jobs.cpp test_library.cpp)
 set(SPLAT_E2E_TESTS
   core/image/test_oiio_module.cpp splat/app/test_cli.cpp splat/app/test_bad_input.cpp

@@ -658,8 +658,8 @@ int run_bench_render(const BenchRenderOptions& o) {
                               const std::function<std::vector<std::string>(const char*)>& args_of) {
       std::cout << fmt::format(
           "\n| gaussians, {}, 2 threads | whole (s) | Gaussians / s | megapixels / s | "
-          "prepared / s | pairs | pairs / s composited | bare bound / rate |\n"
-          "|---|---:|---:|---:|---:|---:|---:|---:|\n",
+          "prepared / s | projected / s | pairs | pairs / s composited | bare bound / rate |\n"
+          "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
           title);
       nlohmann::json table = nlohmann::json::object();
       for (const char* filter :
@@ -668,14 +668,19 @@ int run_bench_render(const BenchRenderOptions& o) {
         const double drawn = r.stats["gaussians"]["drawn"].get<double>(), total_seconds = seconds(r, "total");
         const double pairs = r.stats["gaussians"]["pairs"].get<double>();
         const double prepared = drawn / seconds(r, "prepare"), composited = pairs / seconds(r, "composite");
-        std::cout << fmt::format("| `{}` | {:.3f} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.2f}x |\n",
-                                 filter, total_seconds, drawn / total_seconds, megapixels / total_seconds,
-                                 prepared, pairs, composited, bare / composited);
+        // The projection and harmonics alone, of every Gaussian read (the rest of the preparation
+        // is the file's reading and the sort by depth).
+        const double projected = r.stats["gaussians"]["read"].get<double>() / seconds(r, "project");
+        std::cout << fmt::format(
+            "| `{}` | {:.3f} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.3g} | {:.2f}x |\n", filter,
+            total_seconds, drawn / total_seconds, megapixels / total_seconds, prepared, projected, pairs,
+            composited, bare / composited);
         const std::string key = std::string(filter).substr(0, std::string(filter).find(':'));
         table[key] = {{"seconds", total_seconds},
                       {"gaussians_per_second", drawn / total_seconds},
                       {"megapixels_per_second", megapixels / total_seconds},
                       {"prepared_per_second", prepared},
+                      {"projected_per_second", projected},
                       {"pairs", pairs},
                       {"pairs_per_second", composited}};
       }

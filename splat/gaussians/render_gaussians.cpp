@@ -21,6 +21,7 @@
 #include "splat/gaussians/composite_affine.hpp"
 #include "splat/gaussians/composite_rays.hpp"
 #include "splat/gaussians/gaussian_filter.hpp"
+#include "splat/gaussians/project_gaussians.hpp"
 #include "splat/gaussians/tile_lists.hpp"
 
 namespace splat {
@@ -28,73 +29,6 @@ namespace splat {
 namespace {
 
 constexpr int kTile = kGaussianTile;
-
-// One Gaussian ready to composite: its screen footprint, colour and the pixels it reaches.
-struct Projected {
-  Vec2 mean;
-  double depth = 0;
-  Mat2 cov;    ///< S' before the filter
-  Mat2 conic;  ///< the inverse of the filtered S' (dilate, none)
-  Mat2 axes;   ///< analytic: S''s eigenvectors (columns), and the standard deviations along them
-  Vec2 sigma = Vec2::Zero();
-  double opacity = 0;  ///< with the filter's compensation (dilate)
-  Vec3f color;
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixels [x0, x1) x [y0, y1) it reaches
-};
-
-// The Gaussian in the world, for the ray model's rays alone.
-struct WorldGaussian {
-  Vec3 mean;
-  Mat3 cov;
-  double least_power;  ///< ln(1 / (255 o)): below it o exp(power) < 1/255
-};
-
-// Real spherical harmonics of degree 0 to 3 at the unit direction `d`, as 3DGS evaluates them.
-Vec3f sh_color(const float* sh, int degree, const Vec3& d) {
-  constexpr double C1 = 0.4886025119029199;
-  constexpr double C2[5] = {1.0925484305920792, -1.0925484305920792, 0.31539156525252005, -1.0925484305920792,
-                            0.5462742152960396};
-  constexpr double C3[7] = {-0.5900435899266435, 2.890611442640554, -0.4570457994644658, 0.3731763325901154,
-                            -0.4570457994644658, 1.445305721320277, -0.5900435899266435};
-  const double x = d.x(), y = d.y(), z = d.z();
-  double basis[16] = {kShC0};
-  if (degree > 0) basis[1] = -C1 * y, basis[2] = C1 * z, basis[3] = -C1 * x;
-  if (degree > 1) {
-    const double xx = x * x, yy = y * y, zz = z * z;
-    basis[4] = C2[0] * x * y, basis[5] = C2[1] * y * z, basis[6] = C2[2] * (2 * zz - xx - yy);
-    basis[7] = C2[3] * x * z, basis[8] = C2[4] * (xx - yy);
-    if (degree > 2) {
-      basis[9] = C3[0] * y * (3 * xx - yy), basis[10] = C3[1] * x * y * z;
-      basis[11] = C3[2] * y * (4 * zz - xx - yy), basis[12] = C3[3] * z * (2 * zz - 3 * xx - 3 * yy);
-      basis[13] = C3[4] * x * (4 * zz - xx - yy), basis[14] = C3[5] * z * (xx - yy);
-      basis[15] = C3[6] * x * (xx - 3 * yy);
-    }
-  }
-  const int k = (degree + 1) * (degree + 1);
-  Vec3f c;
-  for (int ch = 0; ch < 3; ++ch) {
-    double v = 0;
-    for (int j = 0; j < k; ++j) v += basis[j] * sh[j * 3 + ch];
-    c[ch] = static_cast<float>(std::max(v + 0.5, 0.0));
-  }
-  return c;
-}
-
-Mat3 quaternion_matrix(const Eigen::Vector4f& q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  Mat3 r;
-  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return r;
-}
-
-// 3DGS's radius: 3 standard deviations along the major axis, the eigenvalue floored at
-// mid + sqrt(0.1).
-double radius_of(const Mat2& c) {
-  const double mid = 0.5 * (c(0, 0) + c(1, 1)), det = c.determinant();
-  return std::ceil(3 * std::sqrt(mid + std::sqrt(std::max(0.1, mid * mid - det))));
-}
 
 struct Prepared {
   Camera camera;
@@ -105,6 +39,7 @@ struct Prepared {
   std::vector<uint32_t> order;       ///< the compositing order: by depth, ties by index
   Vec3 background;
   size_t read = 0, culled = 0;
+  double project_seconds = 0;  ///< of the preparation: the projection and harmonics alone
 };
 
 Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) {
@@ -122,89 +57,31 @@ Prepared prepare(const Scene& scene, const GaussianFilter& filter, int threads) 
   Prepared p{Camera(scene.camera, scene.file + ":/camera"), filter, model, {}, {}, {}, background};
   const Camera& cam = p.camera;
   const bool rays = model == GaussianModel::ray;
-  // fx, fy and the principal point (x = cx + fx X / d, y = cy - fy Y / d); the clamp of J is 3DGS's,
-  // 1.3 times the tangent of the half field of view along each axis.
-  const double fx = cam.focal_x(), fy = cam.focal(), cx = cam.cx(), cy = cam.cy();
-  const double lim_x = 1.3 * 0.5 * cam.width() / fx, lim_y = 1.3 * 0.5 * cam.height() / fy;
   for (const ObjectDesc& o : scene.objects) {
     const GaussianCloud g = read_gaussians(o.gaussians.file);
     p.read += g.size();
-    const Mat3 rt = rotation_from_degrees(o.rotate_deg);
-    const double sign = o.scale < 0 ? -1 : 1;
-    const int k = g.coefficients();
+    ProjectionFrame frame;
+    frame.object_rotation = rotation_from_degrees(o.rotate_deg);
+    frame.object_scale = o.scale, frame.translate = o.translate;
+    frame.camera_rotation = cam.rotation(), frame.eye = scene.camera.eye;
+    frame.fx = cam.focal_x(), frame.fy = cam.focal(), frame.cx = cam.cx(), frame.cy = cam.cy();
+    frame.near = cam.spec().near, frame.width = cam.width(), frame.height = cam.height();
+    frame.filter = filter, frame.rays = rays;
     // Each Gaussian projected into its own slot, in parallel; the culled ones dropped after, in order.
     const size_t base = p.gaussians.size();
     const bool world = rays;
     p.gaussians.resize(base + g.size());
     if (world) p.world.resize(base + g.size());
     Projected* const slots = p.gaussians.data() + base;
+    WorldGaussian* const world_slots = world ? p.world.data() + base : nullptr;
     std::vector<uint8_t> kept(g.size(), 0);
-    auto project = [&](size_t i, Projected& q) -> bool {
-      const Vec3 mean = rt * (g.position[i].cast<double>() * o.scale) + o.translate;
-      const Vec3 t = cam.to_camera(mean);
-      const double d = -t.z();
-      if (!(d > cam.spec().near)) {
-        return false;
-      }
-      const Mat3 r = rt * quaternion_matrix(g.rotation[i]);
-      Vec3 s2 = (g.scale[i].cast<double>() * std::abs(o.scale)).cwiseAbs2();
-      double opacity = g.opacity[i];
-      if (filter.filter_3d && !g.filter_3d.empty()) {
-        // Mip-Splatting's 3D filter (its get_scaling_with_3D_filter, get_opacity_with_3D_filter):
-        // the variances grown by the filter's, the opacity by sqrt(det S / det S+) to keep the mass.
-        const double f3d = g.filter_3d[i] * std::abs(o.scale);
-        const Vec3 grown = s2.array() + f3d * f3d;
-        opacity *= std::sqrt(s2.prod() / grown.prod());
-        s2 = grown;
-      }
-      const Mat3 cov3 = r * s2.asDiagonal() * r.transpose();
-      const double tx = std::clamp(t.x() / d, -lim_x, lim_x) * d,
-                   ty = std::clamp(t.y() / d, -lim_y, lim_y) * d;
-      Eigen::Matrix<double, 2, 3> j;
-      j << fx / d, 0, fx * tx / (d * d), 0, -fy / d, -fy * ty / (d * d);
-      const Eigen::Matrix<double, 2, 3> jw = j * cam.rotation();
-      q.mean = Vec2(cx + fx * t.x() / d, cy - fy * t.y() / d);
-      q.depth = d;
-      q.cov = jw * cov3 * jw.transpose();
-      q.opacity = opacity;
-      double reach = 0;
-      if (filter.kind == GaussianFilterKind::analytic) {
-        const Eigen::SelfAdjointEigenSolver<Mat2> e(q.cov);
-        q.axes = e.eigenvectors();
-        q.sigma = e.eigenvalues().cwiseMax(0).cwiseSqrt();
-        reach = radius_of(q.cov) + 0.5;
-      } else {
-        const double v = filter.kind == GaussianFilterKind::none ? 0 : filter.variance;
-        const Mat2 filtered = q.cov + v * Mat2::Identity();
-        const double det = filtered.determinant();
-        if (!(det > 0)) {
-          return false;
-        }
-        q.conic = filtered.inverse();
-        // The affine model's compensation (jacobian's too: on it the pixel's preimage carried
-        // back through the one Jacobian at the mean is v I again, docs/gaussians.md); the ray
-        // compositor compensates per ray.
-        if (filter.compensate && !rays) q.opacity *= std::sqrt(std::max(0.0, q.cov.determinant()) / det);
-        reach = radius_of(filtered) + (rays ? 1 : 0);
-      }
-      q.x0 = static_cast<int>(std::ceil(q.mean.x() - reach - 0.5));
-      q.x1 = static_cast<int>(std::floor(q.mean.x() + reach - 0.5)) + 1;
-      q.y0 = static_cast<int>(std::ceil(q.mean.y() - reach - 0.5));
-      q.y1 = static_cast<int>(std::floor(q.mean.y() + reach - 0.5)) + 1;
-      if (q.x1 <= 0 || q.y1 <= 0 || q.x0 >= cam.width() || q.y0 >= cam.height()) {
-        return false;
-      }
-      // The direction from the eye to the mean, in the object's frame (a negative scale mirrors it).
-      const Vec3 dir = sign * rt.transpose() * (mean - scene.camera.eye).normalized();
-      q.color = sh_color(&g.sh[i * k * 3], g.sh_degree, dir);
-      if (world) p.world[base + i] = {mean, cov3, -std::log(255 * q.opacity) - 1e-9};
-      return true;
-    };
+    const Stopwatch projecting;
     in_arena(threads, [&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1024), [&](const auto& range) {
-        for (size_t i = range.begin(); i != range.end(); ++i) kept[i] = project(i, slots[i]);
+        project_gaussians(g, frame, range.begin(), range.end(), slots, world_slots, kept.data());
       });
     });
+    p.project_seconds += projecting.seconds();
     size_t end = base;
     for (size_t i = 0; i < g.size(); ++i)
       if (kept[i]) {
@@ -461,8 +338,10 @@ SceneRender render_gaussians(const Scene& scene, const SceneRenderOptions& o) {
   r.stats["gaussian_model"] = to_string(p.model);
   r.stats["mapping"] = "gaussians";
   r.stats["threads"] = resolve_threads(o.threads);
-  r.stats["seconds"] = {
-      {"prepare", prepare_seconds}, {"composite", composite_seconds}, {"total", total.seconds()}};
+  r.stats["seconds"] = {{"prepare", prepare_seconds},
+                        {"project", p.project_seconds},
+                        {"composite", composite_seconds},
+                        {"total", total.seconds()}};
   return r;
 }
 
