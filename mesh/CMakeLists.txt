@@ -2,7 +2,7 @@
 # Gaussians, Assimp's), the procedural shapes, UVs and triangulation (shape/), the camera (camera/),
 # the rasterizers (raster/) and the surfels' level of detail (lod/). It depends on core only.
 splat_add_library(splat_mesh
-  data/triangle_mesh.cpp data/connectivity.cpp
+  data/triangle_mesh.cpp data/connectivity.cpp data/point_cloud.cpp data/gaussian_cloud.cpp
   io/load.cpp io/obj.cpp io/off.cpp io/ply_mesh.cpp io/materials.cpp io/gltf.cpp io/ply_file.cpp io/point_cloud.cpp io/point_cloud_text.cpp
   io/gaussian_cloud.cpp io/capture_cameras.cpp io/assimp_child.cpp io/assimp_file.cpp io/assimp_module.cpp
   io/model_parts.cpp

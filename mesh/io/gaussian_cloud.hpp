@@ -13,35 +13,14 @@
 ///   the 32-byte `.splat` layout (antimatter15's viewer): x y z and three linear scales as
 ///     float32, then R G B A as uint8 (the colour 0.5 + C0 f_dc and the opacity, times 255) and
 ///     the quaternion w x y z as uint8 (q 128 + 128); degree 0.
-/// What a file holds is kept as the file means it: the opacity through the sigmoid, scales
-/// through exp, the quaternion unit; colours stay coefficients (evaluated per view).
+/// What a file holds is kept as the file means it (mesh/data/gaussian_cloud.hpp).
 
 #include <string>
 #include <vector>
 
-#include "core/geometry/linalg.hpp"
-#include "mesh/io/point_cloud.hpp"
+#include "mesh/data/gaussian_cloud.hpp"
 
 namespace splat {
-
-/// The degree-0 spherical harmonic, 1 / (2 sqrt(pi)): a colour is C0 f_dc + 0.5 at degree 0.
-constexpr double kShC0 = 0.28209479177387814;
-
-struct GaussianCloud {
-  std::vector<Vec3f> position;
-  std::vector<Vec3f> scale;               ///< standard deviations along the local axes (> 0)
-  std::vector<Eigen::Vector4f> rotation;  ///< unit quaternion (w, x, y, z)
-  std::vector<float> opacity;             ///< in [0, 1]
-  int sh_degree = 0;                      ///< 0 to 3
-  /// (degree + 1)^2 coefficients a channel, Gaussian by Gaussian, coefficient by coefficient,
-  /// then R, G, B: sh[(i K + k) 3 + c]; k = 0 is f_dc.
-  std::vector<float> sh;
-  /// Mip-Splatting's 3D filter, a standard deviation a Gaussian (its PLY's `filter_3D`); empty
-  /// where the file has none. Applied by the `mip` filter (splat/gaussians/gaussian_filter.hpp).
-  std::vector<float> filter_3d;
-  size_t size() const { return position.size(); }
-  int coefficients() const { return (sh_degree + 1) * (sh_degree + 1); }
-};
 
 struct GaussianReport {
   std::string format;  ///< "ply binary_little_endian", "ply ascii", ..., or "splat"
@@ -56,13 +35,6 @@ GaussianCloud read_gaussians(const std::string& path, GaussianReport* report = n
 /// True for the extensions read_gaussians takes when a scene names no kind (.splat; a .ply is a
 /// Gaussian file when it has f_dc_0, or packed_position).
 bool is_splat_file(const std::string& path);
-
-/// Flat Gaussians from surfels (`splat points --gaussians`): one a surfel, its mean the surfel's
-/// centre, its axes the surfel's tangent frame and normal (surfel_frame), standard deviations
-/// radius / 3 across (about two thirds of the spacing: neighbours overlap so that coverage is whole)
-/// and 1/100 of that along the normal, opacity 0.99, degree 0, its colour the surfel's
-/// sRGB-encoded (3DGS composites display values).
-GaussianCloud gaussians_from_surfels(const PointCloud& surfels);
 
 /// A binary little-endian 3DGS PLY of the cloud (the properties as 3DGS writes them: x y z, nx ny
 /// nz (zero), f_dc, f_rest channel-major, opacity as a logit, log scales, rotation). Written whole

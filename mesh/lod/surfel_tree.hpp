@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "mesh/io/point_cloud.hpp"
+#include "mesh/data/point_cloud.hpp"
 
 namespace splat {
 

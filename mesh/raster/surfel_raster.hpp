@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "mesh/camera/camera.hpp"
-#include "mesh/io/point_cloud.hpp"
+#include "mesh/data/point_cloud.hpp"
 
 namespace splat {
 

@@ -9,7 +9,7 @@
 
 #include "core/base/cpu_dispatch.hpp"
 #include "core/geometry/linalg.hpp"
-#include "mesh/io/gaussian_cloud.hpp"
+#include "mesh/data/gaussian_cloud.hpp"
 #include "splat/gaussians/gaussian_filter.hpp"
 
 namespace splat {

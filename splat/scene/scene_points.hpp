@@ -6,7 +6,7 @@
 /// in texels, so a cloud of a finely textured mesh carries the texture's mean over each disc, not one texel's
 /// aliased value.
 
-#include "mesh/io/point_cloud.hpp"
+#include "mesh/data/point_cloud.hpp"
 #include "splat/scene/scene_objects.hpp"
 
 namespace splat {
