@@ -8,6 +8,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/geometry/footprint.hpp"
@@ -65,12 +66,12 @@ struct FaceSampler {
         mean(mean_level(object.texture)) {}
 
   // Sets the sampler to face f of an object sampled at levels up to `levels`, walked from
-  // level `start` down to `finest` (face_levels), with a lattice for each of those; false if
-  // the face covers no texels (a degenerate chart triangle). plane is left -1 (no face map yet).
+  // level `start` down to `finest` (face_levels), with a lattice for each of those (made when
+  // first looked at: a band of a large face looks at few of them); false if the face covers no
+  // texels (a degenerate chart triangle). plane is left -1 (no face map yet).
   bool start_face(size_t f, int levels, int start, int finest_level, uint8_t open_edges = 7) {
     open = open_edges;
     face = f, plane = -1, top = levels, finest = finest_level, start_level = std::max(start, finest_level);
-    lattice.clear();
     level0_only = face_chart(object, camera, f, u, &tangent).single;
     for (int c = 0; c < 3; ++c) p[c] = mesh.corner(f, c);
     Mat2 du;
@@ -87,11 +88,18 @@ struct FaceSampler {
     u_min = u[0].cwiseMin(u[1]).cwiseMin(u[2]);
     u_max = u[0].cwiseMax(u[1]).cwiseMax(u[2]);
     front_part_box();
-    for (int l = finest; l <= std::max(start, finest); ++l) {
-      const double scale = std::ldexp(1.0, -l);
-      lattice.emplace_back(u[0] * scale, u[1] * scale, u[2] * scale);
-    }
+    lattice.assign(std::max(start, finest) - finest + 1, std::nullopt);
     return true;
+  }
+
+  // The face's triangle on the lattice of `level`.
+  const LatticeTriangle& lattice_at(int level) {
+    std::optional<LatticeTriangle>& l = lattice[level - finest];
+    if (!l) {
+      const double scale = std::ldexp(1.0, -level);
+      l.emplace(u[0] * scale, u[1] * scale, u[2] * scale);
+    }
+    return *l;
   }
 
   const Camera& camera;
@@ -113,7 +121,7 @@ struct FaceSampler {
   uint8_t open = 7;        ///< the edges that bound the magnified band (open_edges)
   double orientation = 0;  ///< det [u1 - u0, u2 - u0]: which side of each edge is inside
   Eigen::Matrix<double, 3, 2> tangent;
-  std::vector<LatticeTriangle> lattice;  ///< per level from `finest` up
+  std::vector<std::optional<LatticeTriangle>> lattice;  ///< per level from `finest` up (lattice_at)
   Mat3 k;
   JobSamples& out;
   SampleCounts& counts;
@@ -369,7 +377,7 @@ struct FaceSampler {
     const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
     const double lambda = raw_level(minification_at(center), center);
     const double t = share(level, lambda);
-    if (t > 0 && lattice[level - finest].covers(i, j)) emit(level, i, j, center, texel, t);
+    if (t > 0 && lattice_at(level).covers(i, j)) emit(level, i, j, center, texel, t);
     if (!descend || level == finest) return;
     // Across the near plane the square's level says nothing of its parts: refined down to
     // level 0 always (place() has culled it where its part in front cannot reach the view), and
@@ -427,7 +435,7 @@ struct FaceSampler {
   // at (its corners are not projected, as place() would), one behind the near plane is skipped,
   // and its share comes from the A its sample needs anyway.
   void leaf(int level, int i, int j) {
-    if (!lattice[level - finest].covers(i, j)) return;
+    if (!lattice_at(level).covers(i, j)) return;
     const double texel = std::ldexp(1.0, level);
     const Vec2 center((i + 0.5) * texel, (j + 0.5) * texel);
     SamplePoint x = sample_point(center);
