@@ -28,10 +28,10 @@ struct DoubleLanes<4> {
 
 // What the lanes give each Gaussian: the rest (the filter, the reach, the cull) is per Gaussian.
 struct LaneResult {
-  double depth, x, y;          // depth d = -Z, screen position
-  double s11, s12, s22;        // S' = J W S W^T J^T
-  double opacity;              // with Mip-Splatting's 3D filter's mass kept
-  double mean[3], cov3[6];     // world mean, S in the world (xx, xy, xz, yy, yz, zz)
+  double depth, x, y;       // depth d = -Z, screen position
+  double s11, s12, s22;     // S' = J W S W^T J^T
+  double opacity;           // with Mip-Splatting's 3D filter's mass kept
+  double mean[3], cov3[6];  // world mean, S in the world (xx, xy, xz, yy, yz, zz)
   float color[3];
 };
 
@@ -75,7 +75,8 @@ template <int W>
   // The world mean R (s x) + t, and x - eye.
   V mean[3], e[3];
   for (int a = 0; a < 3; ++a) {
-    mean[a] = rt(a, 0) * (p[0] * scale) + rt(a, 1) * (p[1] * scale) + rt(a, 2) * (p[2] * scale) + f.translate[a];
+    mean[a] =
+        rt(a, 0) * (p[0] * scale) + rt(a, 1) * (p[1] * scale) + rt(a, 2) * (p[2] * scale) + f.translate[a];
     e[a] = mean[a] - f.eye[a];
   }
   // Camera space, d = -Z.
@@ -116,7 +117,8 @@ template <int W>
   const V tx = ux * d, ty = uy * d;
   const V j00 = f.fx / d, j02 = f.fx * tx / (d * d), j11 = -f.fy / d, j12 = -f.fy * ty / (d * d);
   V jw0[3], jw1[3];
-  for (int c = 0; c < 3; ++c) jw0[c] = j00 * rc(0, c) + j02 * rc(2, c), jw1[c] = j11 * rc(1, c) + j12 * rc(2, c);
+  for (int c = 0; c < 3; ++c)
+    jw0[c] = j00 * rc(0, c) + j02 * rc(2, c), jw1[c] = j11 * rc(1, c) + j12 * rc(2, c);
   // S' = (J W) S (J W)^T: S times each row, then the rows' products.
   V c0[3], c1[3];
   times_symmetric<V>(cov3, jw0, c0), times_symmetric<V>(cov3, jw1, c1);
@@ -147,7 +149,8 @@ template <int W>
       basis[9] = -0.5900435899266435 * dy * (3.0 * xx - yy), basis[10] = 2.890611442640554 * dx * dy * dz;
       basis[11] = -0.4570457994644658 * dy * (4.0 * zz - xx - yy);
       basis[12] = 0.3731763325901154 * dz * (2.0 * zz - 3.0 * xx - 3.0 * yy);
-      basis[13] = -0.4570457994644658 * dx * (4.0 * zz - xx - yy), basis[14] = 1.445305721320277 * dz * (xx - yy);
+      basis[13] = -0.4570457994644658 * dx * (4.0 * zz - xx - yy),
+      basis[14] = 1.445305721320277 * dz * (xx - yy);
       basis[15] = -0.5900435899266435 * dx * (xx - 3.0 * yy);
     }
   }
@@ -171,7 +174,8 @@ template <int W>
 }
 
 // The rest of one Gaussian, after its lanes: the near plane, the filter, the pixels it reaches.
-[[gnu::noinline]] bool finish(const LaneResult& o, const ProjectionFrame& f, Projected& q, WorldGaussian* world) {
+[[gnu::noinline]] bool finish(const LaneResult& o, const ProjectionFrame& f, Projected& q,
+                              WorldGaussian* world) {
   if (!(o.depth > f.near)) return false;
   const GaussianFilter& filter = f.filter;
   q.mean = Vec2(o.x, o.y);
@@ -211,9 +215,9 @@ template <int W>
 }
 
 template <int W>
-[[gnu::always_inline]] inline void project_range(const GaussianCloud& g, const ProjectionFrame& f, size_t begin,
-                                                 size_t end, Projected* slots, WorldGaussian* world,
-                                                 uint8_t* kept) {
+[[gnu::always_inline]] inline void project_range(const GaussianCloud& g, const ProjectionFrame& f,
+                                                 size_t begin, size_t end, Projected* slots,
+                                                 WorldGaussian* world, uint8_t* kept) {
   LaneResult out[W];
   for (size_t i0 = begin; i0 < end; i0 += W) {
     // A last batch short of W repeats its last Gaussian in the lanes past the end.
@@ -226,15 +230,15 @@ template <int W>
   }
 }
 
-void project_portable(const GaussianCloud& g, const ProjectionFrame& f, size_t begin, size_t end, Projected* slots,
-                      WorldGaussian* world, uint8_t* kept) {
+void project_portable(const GaussianCloud& g, const ProjectionFrame& f, size_t begin, size_t end,
+                      Projected* slots, WorldGaussian* world, uint8_t* kept) {
   project_range<2>(g, f, begin, end, slots, world, kept);
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) void project_avx2(const GaussianCloud& g, const ProjectionFrame& f, size_t begin,
-                                                  size_t end, Projected* slots, WorldGaussian* world,
-                                                  uint8_t* kept) {
+__attribute__((target("avx2"))) void project_avx2(const GaussianCloud& g, const ProjectionFrame& f,
+                                                  size_t begin, size_t end, Projected* slots,
+                                                  WorldGaussian* world, uint8_t* kept) {
   project_range<4>(g, f, begin, end, slots, world, kept);
 }
 #endif
@@ -244,7 +248,8 @@ __attribute__((target("avx2"))) void project_avx2(const GaussianCloud& g, const 
 #if defined(__x86_64__)
 const CpuDispatch<ProjectGaussiansFn> project_gaussians_builds(project_portable, Isa::avx2, project_avx2);
 #else
-const CpuDispatch<ProjectGaussiansFn> project_gaussians_builds(project_portable, Isa::portable, project_portable);
+const CpuDispatch<ProjectGaussiansFn> project_gaussians_builds(project_portable, Isa::portable,
+                                                               project_portable);
 #endif
 
 double radius_of(const Mat2& c) {

@@ -62,12 +62,15 @@ TEST_CASE("the bounds of a square's level hold at every point of its part in fro
           const Vec2 at = s.u[0] + a * (s.u[1] - s.u[0]) + b * (s.u[2] - s.u[0]);
           const double own = s.raw_level(s.minification_at(at), at);
           if (!std::isfinite(own)) continue;
-          const int level = std::clamp(static_cast<int>(std::floor(own)) + static_cast<int>(unit(rng) * 3) - 1,
-                                       s.finest, s.start_level);
+          const int level =
+              std::clamp(static_cast<int>(std::floor(own)) + static_cast<int>(unit(rng) * 3) - 1, s.finest,
+                         s.start_level);
           const double texel = std::ldexp(1.0, level);
-          const int i = static_cast<int>(std::floor(at.x() / texel)), j = static_cast<int>(std::floor(at.y() / texel));
+          const int i = static_cast<int>(std::floor(at.x() / texel)),
+                    j = static_cast<int>(std::floor(at.y() / texel));
           const sampling::FaceSampler::Corner c[4] = {s.corner(i, j, texel), s.corner(i + 1, j, texel),
-                                                      s.corner(i, j + 1, texel), s.corner(i + 1, j + 1, texel)};
+                                                      s.corner(i, j + 1, texel),
+                                                      s.corner(i + 1, j + 1, texel)};
           if (s.place(c) == sampling::FaceSampler::Place::behind) continue;
           const sampling::FaceSampler::LevelBounds bounds = s.level_bounds(c);
           double lo = 1e300, hi = -1e300;
@@ -76,13 +79,13 @@ TEST_CASE("the bounds of a square's level hold at every point of its part in fro
                                   : Vec2((i + unit(rng)) * texel, (j + unit(rng)) * texel);
             const Vec3 pc = prepared.camera.to_camera(s.p[0] + s.tangent * (uc - s.u[0]));
             if (!(-pc.z() >= prepared.camera.spec().near)) continue;
-            const double lambda = std::clamp(s.raw_level(s.minification_at(uc), uc), double(s.finest),
-                                             double(s.start_level));
+            const double lambda =
+                std::clamp(s.raw_level(s.minification_at(uc), uc), double(s.finest), double(s.start_level));
             lo = std::min(lo, lambda), hi = std::max(hi, lambda);
           }
           if (lo > hi) continue;
-          INFO(fmt::format("height {} repeats {} level {}: level {}..{} at points, bounds {}..{}", height, repeats,
-                           level, lo, hi, bounds.lo, bounds.hi));
+          INFO(fmt::format("height {} repeats {} level {}: level {}..{} at points, bounds {}..{}", height,
+                           repeats, level, lo, hi, bounds.lo, bounds.hi));
           REQUIRE(bounds.lo <= lo + 1e-9);
           REQUIRE(bounds.hi >= hi - 1e-9);
           ++checked;
@@ -95,8 +98,9 @@ TEST_CASE("the bounds of a square's level hold at every point of its part in fro
         }
       }
     }
-  MESSAGE(fmt::format("{} squares checked; of {} in view and minified, {} with bounds within 2 levels of their points' range",
-                      checked, minified, tight));
+  MESSAGE(fmt::format(
+      "{} squares checked; of {} in view and minified, {} with bounds within 2 levels of their points' range",
+      checked, minified, tight));
   CHECK(checked > 2000);
   // Bounds that hold only by being loose would skip nothing: most are within two levels.
   CHECK(minified > 800);

@@ -81,14 +81,16 @@ bool oracle(const GaussianCloud& g, size_t i, const ProjectionFrame& f, const Ca
   const Mat2 filtered = q.cov + v * Mat2::Identity();
   if (!(filtered.determinant() > 0)) return false;
   q.conic = filtered.inverse();
-  if (f.filter.compensate) q.opacity *= std::sqrt(std::max(0.0, q.cov.determinant()) / filtered.determinant());
+  if (f.filter.compensate)
+    q.opacity *= std::sqrt(std::max(0.0, q.cov.determinant()) / filtered.determinant());
   const double reach = radius_of(filtered);
   q.x0 = static_cast<int>(std::ceil(q.mean.x() - reach - 0.5));
   q.x1 = static_cast<int>(std::floor(q.mean.x() + reach - 0.5)) + 1;
   q.y0 = static_cast<int>(std::ceil(q.mean.y() - reach - 0.5));
   q.y1 = static_cast<int>(std::floor(q.mean.y() + reach - 0.5)) + 1;
   if (q.x1 <= 0 || q.y1 <= 0 || q.x0 >= f.width || q.y0 >= f.height) return false;
-  const Vec3 dir = (f.object_scale < 0 ? -1.0 : 1.0) * f.object_rotation.transpose() * (mean - cam.spec().eye).normalized();
+  const Vec3 dir = (f.object_scale < 0 ? -1.0 : 1.0) * f.object_rotation.transpose() *
+                   (mean - cam.spec().eye).normalized();
   q.color = oracle_color(&g.sh[i * g.coefficients() * 3], g.sh_degree, dir);
   return true;
 }
@@ -102,7 +104,8 @@ GaussianCloud cloud(size_t n, int degree, uint32_t seed) {
   g.sh_degree = degree;
   for (size_t i = 0; i < n; ++i) {
     g.position.emplace_back(3 * normal(rng), 3 * normal(rng), 3 * normal(rng));
-    g.scale.emplace_back(0.3f * std::exp(normal(rng)), 0.1f * std::exp(normal(rng)), 0.02f * std::exp(normal(rng)));
+    g.scale.emplace_back(0.3f * std::exp(normal(rng)), 0.1f * std::exp(normal(rng)),
+                         0.02f * std::exp(normal(rng)));
     Eigen::Vector4f q(normal(rng), normal(rng), normal(rng), normal(rng));
     g.rotation.push_back(q.normalized());
     g.opacity.push_back(unit(rng));
