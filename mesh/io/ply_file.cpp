@@ -142,43 +142,33 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderR
   input_error(path, "malformed PLY header: no end_header");
 }
 
+// A value of type T from its bytes b, widened to double.
+template <class T>
+double widened(const unsigned char* b) {
+  T v;
+  std::memcpy(&v, b, sizeof v);
+  return static_cast<double>(v);
+}
+
 // One value of type t from its bytes b (already in the machine's order), widened to double.
 double decode_binary(const unsigned char* b, PlyType t) {
   switch (t) {
     case PlyType::int8:
-      return static_cast<int8_t>(b[0]);
+      return widened<int8_t>(b);
     case PlyType::uint8:
-      return b[0];
-    case PlyType::int16: {
-      int16_t v;
-      std::memcpy(&v, b, 2);
-      return v;
-    }
-    case PlyType::uint16: {
-      uint16_t v;
-      std::memcpy(&v, b, 2);
-      return v;
-    }
-    case PlyType::int32: {
-      int32_t v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    case PlyType::uint32: {
-      uint32_t v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    case PlyType::float32: {
-      float v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    case PlyType::float64: {
-      double v;
-      std::memcpy(&v, b, 8);
-      return v;
-    }
+      return widened<uint8_t>(b);
+    case PlyType::int16:
+      return widened<int16_t>(b);
+    case PlyType::uint16:
+      return widened<uint16_t>(b);
+    case PlyType::int32:
+      return widened<int32_t>(b);
+    case PlyType::uint32:
+      return widened<uint32_t>(b);
+    case PlyType::float32:
+      return widened<float>(b);
+    case PlyType::float64:
+      return widened<double>(b);
   }
   return std::nan("");
 }
