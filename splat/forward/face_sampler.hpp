@@ -166,25 +166,30 @@ struct FaceSampler {
   // box b: a splat spans about the square's own extent on screen times the kernel's reach.
   double splat_reach(const ScreenBox& b) const { return options.kernel_reach * b.extent() + 2; }
 
-  // The screen box of the part in front of the near plane of a square across it: its corners in
-  // front and its edges' crossings of the near plane, projected (a convex polygon in front of
-  // the camera projects to the hull of its corners').
-  ScreenBox front_part(const Corner (&c)[4]) const {
-    ScreenBox b;
-    auto add = [&](const Vec3& pc) {
-      const Vec3 h = k * pc;
-      b.add(h.x() / h.z(), h.y() / h.z());
-    };
+  // The vertices of the part in front of the near plane of the square with corners c, in
+  // camera space: its corners in front and its edges' crossings of the near plane, in order.
+  template <class Fn>
+  void for_each_front_vertex(const Corner (&c)[4], Fn&& add) const {
     const double near = camera.spec().near;
     constexpr int kRing[4] = {0, 1, 3, 2};  // the corners (i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)
     for (int e = 0; e < 4; ++e) {
-      const Corner &a = c[kRing[e]], &b2 = c[kRing[(e + 1) % 4]];
+      const Corner &a = c[kRing[e]], &b = c[kRing[(e + 1) % 4]];
       if (a.in_front) add(a.pc);
-      if (a.in_front != b2.in_front) {
-        const double t = (-near - a.pc.z()) / (b2.pc.z() - a.pc.z());
-        add(a.pc + t * (b2.pc - a.pc));
+      if (a.in_front != b.in_front) {
+        const double t = (-near - a.pc.z()) / (b.pc.z() - a.pc.z());
+        add(a.pc + t * (b.pc - a.pc));
       }
     }
+  }
+
+  // The screen box of the part in front of the near plane of a square across it (a convex
+  // polygon in front of the camera projects to the hull of its vertices').
+  ScreenBox front_part(const Corner (&c)[4]) const {
+    ScreenBox b;
+    for_each_front_vertex(c, [&](const Vec3& pc) {
+      const Vec3 h = k * pc;
+      b.add(h.x() / h.z(), h.y() / h.z());
+    });
     return b;
   }
 
@@ -205,16 +210,9 @@ struct FaceSampler {
     auto walked = [&](double level) { return std::clamp(level, double(finest), double(start_level)); };
     if (level0_only) return {walked(0), walked(0)};
     double d_lo = 1e300, d_hi = 0, r_hi = 0;
-    auto add = [&](const Vec3& pc) {
+    for_each_front_vertex(c, [&](const Vec3& pc) {
       d_lo = std::min(d_lo, -pc.z()), d_hi = std::max(d_hi, -pc.z()), r_hi = std::max(r_hi, pc.norm());
-    };
-    const double near = camera.spec().near;
-    constexpr int kRing[4] = {0, 1, 3, 2};
-    for (int e = 0; e < 4; ++e) {
-      const Corner &a = c[kRing[e]], &b = c[kRing[(e + 1) % 4]];
-      if (a.in_front) add(a.pc);
-      if (a.in_front != b.in_front) add(a.pc + (-near - a.pc.z()) / (b.pc.z() - a.pc.z()) * (b.pc - a.pc));
-    }
+    });
     const LevelBounds none{double(finest), double(start_level)};
     if (!(d_lo > 0) || !(r_hi < 1e300) || !(frame.f_lo > 0) || !(frame.t_lo > 0)) return none;
     const FootprintScales hi{d_hi * r_hi / (frame.f_lo * frame.t_lo * frame.h),
