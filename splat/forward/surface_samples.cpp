@@ -191,6 +191,8 @@ constexpr size_t kWaveJobs = 64;
 void plan_waves(SamplingPlan& plan) {
   constexpr double kWaveSamples = 1 << 15;
   const std::vector<Job>& jobs = plan.jobs;
+  // A job on coarser levels counts, and has room, as its estimate, at most a quarter wave.
+  auto lod_room = [](const Job& job) { return std::min(job.lod_samples, kWaveSamples / 4); };
   plan.wave_start = {0};
   double samples = 0;
   for (size_t ji = 0; ji < jobs.size(); ++ji) {
@@ -200,7 +202,7 @@ void plan_waves(SamplingPlan& plan) {
     // two waves in flight, each holds its samples (docs/benchmarks.md has the measurement).
     // (A quarter wave for each would make bunny-text's waves 4 runs of minified faces of about
     // 250 samples each: too few jobs for two threads to share.)
-    const double job_samples = jobs[ji].samples + std::min(jobs[ji].lod_samples, kWaveSamples / 4);
+    const double job_samples = jobs[ji].samples + lod_room(jobs[ji]);
     if (ji > plan.wave_start.back() &&
         (samples + job_samples > kWaveSamples || ji - plan.wave_start.back() == kWaveJobs))
       plan.wave_start.push_back(ji), samples = 0;
@@ -213,7 +215,7 @@ void plan_waves(SamplingPlan& plan) {
     for (size_t ji = plan.wave_start[wave]; ji < plan.wave_start[wave + 1]; ++ji) {
       // A job on coarser levels has its estimate's room too: grown a sample at a time, its own
       // vector was copied at each growth.
-      const double lod = std::min(jobs[ji].lod_samples, kWaveSamples / 4);
+      const double lod = lod_room(jobs[ji]);
       if (jobs[ji].samples > 0 || lod > 0)
         plan.expected[ji] = static_cast<size_t>(jobs[ji].samples * 1.02 + jobs[ji].rows + lod) + 64;
       total += plan.expected[ji];
