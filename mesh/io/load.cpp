@@ -157,10 +157,9 @@ TriangleMesh load_mesh(const std::string& path, MeshReport* report) {
   std::vector<Vec3> n, p;
   auto add_polygon = [&](const std::string& where, int material) {
     if (idx.size() < 3) return;
-    std::vector<std::array<int, 3>> triangles = triangulate_polygon(p);
-    if (triangles.empty())
-      input_error(where, "a polygon of {} corners that crosses itself: it cannot be triangulated",
-                  idx.size());
+    PolygonFault fault;
+    std::vector<std::array<int, 3>> triangles = triangulate_polygon(p, &fault);
+    if (triangles.empty()) input_error(where, "{}", polygon_fault_text(fault, idx.size()));
     for (const auto& t : triangles) {
       mesh.faces.push_back({idx[t[0]], idx[t[1]], idx[t[2]]});
       if (face_uv || vertex_uv) mesh.uvs.push_back({uv[t[0]], uv[t[1]], uv[t[2]]});

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace splat {
 
 namespace {
@@ -35,9 +37,14 @@ bool crosses_itself(const std::vector<Vec2>& p) {
 
 }  // namespace
 
-std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corners) {
+std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corners, PolygonFault* fault) {
   const int n = static_cast<int>(corners.size());
   std::vector<std::array<int, 3>> out;
+  auto refuse = [&](PolygonFault why) {
+    if (fault) *fault = why;
+    return std::vector<std::array<int, 3>>{};
+  };
+  if (fault) *fault = PolygonFault::none;
   if (n < 3) return out;
   if (n == 3) return {{0, 1, 2}};
   // Newell's normal: the polygon's plane, and by its sign the winding.
@@ -57,7 +64,8 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
     // No area: all on one line (its fan is degenerate, for validation to count), or wound both
     // ways round, which crosses itself.
     for (int i = 2; i < n; ++i)
-      if ((corners[i - 1] - corners[0]).cross(corners[i] - corners[0]).norm() > 0) return {};
+      if ((corners[i - 1] - corners[0]).cross(corners[i] - corners[0]).norm() > 0)
+        return refuse(PolygonFault::crosses_itself);
     return fan();
   }
   // Project along the normal's largest axis, keeping the winding counter-clockwise.
@@ -67,11 +75,20 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
   const double flip = normal[axis] < 0 ? -1 : 1;
   std::vector<Vec2> p(n);
   for (int i = 0; i < n; ++i) p[i] = Vec2(corners[i][u], flip * corners[i][v]);
-  if (crosses_itself(p)) return {};
-  // Convex (every turn left): the fan from corner 0, as a polygon's triangles usually are.
+  // Convex (every turn left, and once round: a pentagram turns left at every corner but twice
+  // round): the fan from corner 0, as a polygon's triangles usually are. A polygon that turns one
+  // way only and once round cannot cross itself, so this needs no test of its edges.
   bool convex = true;
-  for (int i = 0; i < n && convex; ++i) convex = cross2(p[i], p[(i + 1) % n], p[(i + 2) % n]) >= 0;
-  if (convex) return fan();
+  double turned = 0;
+  for (int i = 0; i < n && convex; ++i) {
+    const Vec2 &a = p[i], &b = p[(i + 1) % n], &c = p[(i + 2) % n];
+    const double turn = cross2(a, b, c);
+    convex = turn >= 0;
+    turned += std::atan2(turn, (b - a).dot(c - b));
+  }
+  if (convex && turned < 3 * M_PI) return fan();
+  if (n > kMaxConcaveCorners) return refuse(PolygonFault::too_many_corners);
+  if (crosses_itself(p)) return refuse(PolygonFault::crosses_itself);
   // Ear clipping: a corner whose triangle with its neighbours turns left and holds no other
   // remaining corner is cut off, until three remain (a simple polygon always has an ear).
   std::vector<int> left(n);
@@ -97,10 +114,23 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
         left.erase(left.begin() + k);
         cut = true;
       }
-    if (!cut) return {};  // not a simple polygon (self-intersecting): refused by the caller
+    if (!cut) return refuse(PolygonFault::crosses_itself);  // not a simple polygon
   }
   out.push_back({left[0], left[1], left[2]});
   return out;
+}
+
+std::string polygon_fault_text(PolygonFault fault, size_t corners) {
+  switch (fault) {
+    case PolygonFault::crosses_itself:
+      return fmt::format("a polygon of {} corners that crosses itself: it cannot be triangulated", corners);
+    case PolygonFault::too_many_corners:
+      return fmt::format("a concave polygon of {} corners: more than splat triangulates ({})", corners,
+                         kMaxConcaveCorners);
+    case PolygonFault::none:
+      break;
+  }
+  return fmt::format("a polygon of {} corners", corners);
 }
 
 }  // namespace splat

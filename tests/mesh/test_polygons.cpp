@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -62,6 +64,43 @@ SceneRender render_obj(const std::string& obj, Mapping mapping) {
 
 }  // namespace
 
+TEST_CASE(
+    "triangulate_polygon: a convex polygon of any size is fanned, a concave one of too many corners "
+    "refused") {
+  // A circle of 2^17 corners, more than ear clipping takes: fanned, of the circle's area.
+  const int n = 1 << 17;
+  std::vector<Vec3> circle;
+  for (int i = 0; i < n; ++i) circle.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0);
+  PolygonFault fault = PolygonFault::crosses_itself;
+  double smallest = 0;
+  const auto fan = triangulate_polygon(circle, &fault);
+  CHECK(fault == PolygonFault::none);
+  REQUIRE(fan.size() == static_cast<size_t>(n - 2));
+  CHECK(triangles_area(circle, fan, &smallest) ==
+        doctest::Approx(n / 2.0 * std::sin(2 * M_PI / n)).epsilon(1e-9));
+  // A comb of teeth one past the bound: refused by name; one at the bound is cut, of its area.
+  auto comb = [](int teeth) {
+    std::vector<Vec3> c;
+    for (int i = 0; i < teeth; ++i)
+      for (const Vec3& d : {Vec3(0, 1, 0), Vec3(0, 3, 0), Vec3(1, 3, 0), Vec3(1, 1, 0)})
+        c.push_back(Vec3(2 * i, 0, 0) + d);
+    c.emplace_back(2 * teeth - 1, 0, 0), c.emplace_back(0, 0, 0);
+    std::reverse(c.begin(), c.end());  // counter-clockwise, as triangles_area's signs take it
+    return c;
+  };
+  const std::vector<Vec3> over = comb(kMaxConcaveCorners / 4);  // 2 corners past
+  CHECK(triangulate_polygon(over, &fault).empty());
+  CHECK(fault == PolygonFault::too_many_corners);
+  CHECK(polygon_fault_text(fault, over.size()) ==
+        "a concave polygon of 16386 corners: more than splat triangulates (16384)");
+  const std::vector<Vec3> small = comb(16);  // a base 31 x 1 and 16 teeth 1 x 2
+  const auto ears = triangulate_polygon(small, &fault);
+  CHECK(fault == PolygonFault::none);
+  CHECK(ears.size() == small.size() - 2);
+  CHECK(triangles_area(small, ears, &smallest) == doctest::Approx(31 + 16 * 2).epsilon(1e-12));
+  CHECK(smallest > 0);
+}
+
 TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area and the winding") {
   double smallest = 0;
   // A convex hexagon: the fan from corner 0.
@@ -83,11 +122,17 @@ TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area
   for (auto it = l.rbegin(); it != l.rend(); ++it) l3.emplace_back(it->x(), 0.3 * it->y(), it->y());
   CHECK(triangulate_polygon(l3).size() == 4);
   // A bowtie crosses itself: refused.
-  CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}).empty());
+  PolygonFault fault = PolygonFault::none;
+  CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, &fault).empty());
+  CHECK(fault == PolygonFault::crosses_itself);
   // A pentagram turns left at every corner, yet crosses itself: refused too.
   std::vector<Vec3> star;
   for (int i = 0; i < 5; ++i) star.emplace_back(std::cos(i * 4 * M_PI / 5), std::sin(i * 4 * M_PI / 5), 0);
-  CHECK(triangulate_polygon(star).empty());
+  fault = PolygonFault::none;
+  CHECK(triangulate_polygon(star, &fault).empty());
+  CHECK(fault == PolygonFault::crosses_itself);
+  CHECK(polygon_fault_text(fault, 5) ==
+        "a polygon of 5 corners that crosses itself: it cannot be triangulated");
   // Collinear corners have no area: fanned into degenerate triangles, which validation drops.
   CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}).size() == 2);
   // A keyhole: a 4 x 4 square bridged to its 2 x 2 hole, (0, 0) and (1, 1) visited twice. A
