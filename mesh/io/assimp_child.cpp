@@ -76,7 +76,8 @@ void fields(IO& io, S& s) {
   io.put_or_get(s.format);
   io.count(s.meshes, [&](auto& m) {
     io.put_or_get(m.where), io.put_or_get(m.positions), io.put_or_get(m.normals), io.put_or_get(m.uvs);
-    io.put_or_get(m.colors), io.put_or_get(m.triangles), io.put_or_get(m.material);
+    io.put_or_get(m.colors), io.put_or_get(m.triangles), io.put_or_get(m.polygon_sizes);
+    io.put_or_get(m.polygon_corners), io.put_or_get(m.material);
   });
   io.count(s.materials, [&](auto& m) {
     io.put_or_get(m.name), io.put_or_get(m.diffuse), io.put_or_get(m.texture);

@@ -18,6 +18,7 @@
 #include "mesh/io/assimp_child.hpp"
 #include "mesh/io/assimp_module.hpp"
 #include "mesh/io/materials.hpp"
+#include "mesh/shape/triangulate.hpp"
 
 namespace splat {
 
@@ -90,11 +91,20 @@ void check_reply(const assimp::ImportedScene& s, const std::string& path) {
     const bool sizes = m.positions.size() % 3 == 0 && (m.uvs.empty() || m.uvs.size() == 2 * n) &&
                        (m.normals.empty() || m.normals.size() == 3 * n) &&
                        (m.colors.empty() || m.colors.size() == 4 * n) && m.triangles.size() % 3 == 0;
-    const bool corners =
-        std::all_of(m.triangles.begin(), m.triangles.end(), [&](uint32_t v) { return v < n; });
-    if (!sizes || !corners)
+    uint64_t polygon_corners = 0;
+    for (const uint32_t k : m.polygon_sizes) polygon_corners += k;
+    const bool polygons =
+        polygon_corners == m.polygon_corners.size() &&
+        std::all_of(m.polygon_sizes.begin(), m.polygon_sizes.end(), [](uint32_t k) { return k > 3; });
+    auto among_vertices = [&](const std::vector<uint32_t>& c) {
+      return std::all_of(c.begin(), c.end(), [&](uint32_t v) { return v < n; });
+    };
+    const bool corners = among_vertices(m.triangles) && among_vertices(m.polygon_corners);
+    if (!sizes || !polygons || !corners)
       input_error(path, "{}: Assimp's scene does not add up ({})", m.where,
-                  sizes ? "a face's corner past its vertices" : "arrays of other sizes than its vertices'");
+                  !sizes      ? "arrays of other sizes than its vertices'"
+                  : !polygons ? "polygons of other sizes than their corners'"
+                              : "a face's corner past its vertices");
   }
   for (const assimp::ImportedTexture& t : s.textures)
     if (!(t.width > 0 && t.height > 0 && t.rgba.size() == static_cast<size_t>(t.width) * t.height * 4))
@@ -102,12 +112,37 @@ void check_reply(const assimp::ImportedScene& s, const std::string& path) {
                   t.width, t.height, t.rgba.size());
 }
 
+// A mesh's triangles: the file's, then its polygons' as splat's OBJ reader cuts them
+// (triangulate_polygon), so the two readers agree on a concave polygon, which Assimp 5.2's
+// aiProcess_Triangulate cuts into triangles that reach out of it and overlap.
+std::vector<uint32_t> triangles_of(const assimp::ImportedMesh& m, const std::string& path) {
+  std::vector<uint32_t> out = m.triangles;
+  std::vector<Vec3> corners;
+  size_t at = 0;
+  for (size_t k = 0; k < m.polygon_sizes.size(); ++k) {
+    const uint32_t* c = m.polygon_corners.data() + at;
+    corners.clear();
+    for (uint32_t i = 0; i < m.polygon_sizes[k]; ++i) corners.push_back(vec3(&m.positions[3 * c[i]]));
+    PolygonFault fault;
+    const std::vector<std::array<int, 3>> triangles = triangulate_polygon(corners, &fault);
+    if (triangles.empty())
+      input_error(path, "{}, polygon {}: {}", m.where, k, polygon_fault_text(fault, m.polygon_sizes[k]));
+    for (const auto& t : triangles) out.insert(out.end(), {c[t[0]], c[t[1]], c[t[2]]});
+    at += m.polygon_sizes[k];
+  }
+  return out;
+}
+
 AssimpModel convert(const assimp::ImportedScene& s, const std::string& path) {
   check_reply(s, path);
   AssimpModel model;
   model.format = s.format;
+  std::vector<std::vector<uint32_t>> triangles;
   size_t faces = 0;
-  for (const auto& m : s.meshes) faces += m.triangles.size() / 3;
+  for (const auto& m : s.meshes) {
+    triangles.push_back(triangles_of(m, path));
+    faces += triangles.back().size() / 3;
+  }
   check_memory_budget(faces * kBytesPerFace, path, fmt::format("its {} faces", faces));
   // Per material in use, one part: the meshes' triangles appended in node order.
   const int materials = std::max<int>(1, static_cast<int>(s.materials.size()));
@@ -115,24 +150,27 @@ AssimpModel convert(const assimp::ImportedScene& s, const std::string& path) {
     ModelPart part;
     TriangleMesh& mesh = part.mesh;
     bool uvs = true, normals = true, colors = false;
-    std::vector<const assimp::ImportedMesh*> meshes;
-    for (const auto& m : s.meshes)
-      if (std::clamp(m.material, 0, materials - 1) == id && !m.triangles.empty()) {
-        meshes.push_back(&m);
+    std::vector<size_t> meshes;  // of s.meshes, those of this material
+    for (size_t i = 0; i < s.meshes.size(); ++i)
+      if (const auto& m = s.meshes[i];
+          std::clamp(m.material, 0, materials - 1) == id && !triangles[i].empty()) {
+        meshes.push_back(i);
         uvs = uvs && !m.uvs.empty(), normals = normals && !m.normals.empty(),
         colors = colors || !m.colors.empty();
       }
     if (meshes.empty()) continue;
-    for (const assimp::ImportedMesh* m : meshes) {
+    for (const size_t i : meshes) {
+      const assimp::ImportedMesh* m = &s.meshes[i];
+      const std::vector<uint32_t>& corners = triangles[i];
       const int base = static_cast<int>(mesh.positions.size());
       const size_t n = m->positions.size() / 3;
       for (size_t v = 0; v < n; ++v) mesh.positions.push_back(vec3(&m->positions[3 * v]));
-      for (size_t t = 0; t + 2 < m->triangles.size(); t += 3) {
+      for (size_t t = 0; t + 2 < corners.size(); t += 3) {
         std::array<int, 3> f;
         std::array<Vec2, 3> uv;
         std::array<Vec3, 3> nv, cv;
         for (int k = 0; k < 3; ++k) {
-          const uint32_t v = m->triangles[t + k];
+          const uint32_t v = corners[t + k];
           f[k] = base + static_cast<int>(v);
           if (uvs) uv[k] = {m->uvs[2 * v], m->uvs[2 * v + 1]};
           if (normals) nv[k] = vec3(&m->normals[3 * v]).normalized();
@@ -145,8 +183,9 @@ AssimpModel convert(const assimp::ImportedScene& s, const std::string& path) {
         if (colors) mesh.colors.push_back(cv);
       }
     }
-    part.where = fmt::format("{}: {}", path,
-                             meshes.size() == 1 ? meshes[0]->where : fmt::format("{} meshes", meshes.size()));
+    part.where =
+        fmt::format("{}: {}", path,
+                    meshes.size() == 1 ? s.meshes[meshes[0]].where : fmt::format("{} meshes", meshes.size()));
     if (id < static_cast<int>(s.materials.size())) {
       const assimp::ImportedMaterial& m = s.materials[id];
       const std::string where = fmt::format("{}: material {} '{}'", path, id, m.name);

@@ -10,15 +10,19 @@
 
 namespace splat::assimp {
 
-/// One triangle mesh of the file, in world space (its nodes' transforms applied), once for every
-/// node that instances it.
+/// One mesh of the file, in world space (its nodes' transforms applied), once for every node that
+/// instances it: its triangles, and its polygons of more corners as the file has them, for splat's
+/// own triangulation (mesh/shape/triangulate.hpp): Assimp 5.2's cuts a concave polygon into
+/// triangles that reach out of it.
 struct ImportedMesh {
-  std::string where;                ///< "node 'Body', mesh 2 'Body-mesh'"
-  std::vector<float> positions;     ///< x y z per vertex
-  std::vector<float> normals;       ///< x y z per vertex; empty where the file has none
-  std::vector<float> uvs;           ///< u v per vertex (v up), the material's texture's channel
-  std::vector<float> colors;        ///< r g b a per vertex, colour set 0; empty where none
-  std::vector<uint32_t> triangles;  ///< three vertex indices a face
+  std::string where;                      ///< "node 'Body', mesh 2 'Body-mesh'"
+  std::vector<float> positions;           ///< x y z per vertex
+  std::vector<float> normals;             ///< x y z per vertex; empty where the file has none
+  std::vector<float> uvs;                 ///< u v per vertex (v up), the material's texture's channel
+  std::vector<float> colors;              ///< r g b a per vertex, colour set 0; empty where none
+  std::vector<uint32_t> triangles;        ///< three vertex indices a face
+  std::vector<uint32_t> polygon_sizes;    ///< the corners of each face of four or more
+  std::vector<uint32_t> polygon_corners;  ///< their vertex indices, polygon after polygon
   int material = 0;
 };
 
@@ -58,8 +62,9 @@ struct ImportedScene {
 class Module {
  public:
   virtual ~Module() = default;
-  /// Reads the file, triangulated and with identical vertices joined by Assimp's own steps;
-  /// false with Assimp's reason (one line) if it cannot. Stops at `max_faces` faces.
+  /// Reads the file, with identical vertices joined by Assimp's own step; false with Assimp's
+  /// reason (one line) if it cannot. Stops at `max_faces` faces (a polygon of n corners counts as
+  /// its n - 2 triangles).
   virtual bool read(const std::string& path, long max_faces, ImportedScene& out, std::string& error) = 0;
   /// Whether some importer of Assimp's takes this extension (".dae", lower case).
   virtual bool reads_extension(const std::string& extension) = 0;

@@ -6,6 +6,7 @@
 /// formats both read.
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -294,6 +295,44 @@ TEST_CASE("COLLADA, FBX, 3DS and DirectX files through Assimp: the quad, its nod
                        doctest::Contains("no camera 0: it has 0 perspective cameras"), InputError);
 }
 
+// AC3D, a format only Assimp reads: one surface of the given corners, textured by tex.png (Assimp
+// reads an AC3D object's UVs only with a texture), with UVs x / 2, y / 2.
+std::string ac3d(const std::vector<Vec2>& corners) {
+  std::string s =
+      "AC3Db\nMATERIAL \"m\" rgb 1 1 1  amb 0.2 0.2 0.2  emis 0 0 0  spec 0 0 0  shi 10  trans 0\n"
+      "OBJECT world\nkids 1\nOBJECT poly\nname \"L\"\ntexture \"tex.png\"\nnumvert " +
+      std::to_string(corners.size()) + "\n";
+  for (const Vec2& c : corners) s += fmt::format("{} {} 0\n", c.x(), c.y());
+  s += fmt::format("numsurf 1\nSURF 0x10\nmat 0\nrefs {}\n", corners.size());
+  for (size_t i = 0; i < corners.size(); ++i)
+    s += fmt::format("{} {} {}\n", i, corners[i].x() / 2, corners[i].y() / 2);
+  return s + "kids 0\n";
+}
+
+TEST_CASE(
+    "a concave polygon through Assimp is cut as splat's OBJ reader cuts it, and one that crosses itself is "
+    "refused") {
+  const std::string d = test::temp_folder("assimp-polygon");
+  write_texture(d + "/tex.png");
+  // An L of area 3. Assimp 5.2's own triangulation cuts it into triangles that reach out of it
+  // and overlap, of area 4.
+  const std::string l = write(d + "/l.ac", ac3d({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}));
+  const std::vector<ModelPart> parts = load_model_parts(l);
+  REQUIRE(parts.size() == 1);
+  const TriangleMesh& m = parts[0].mesh;
+  CHECK(m.face_count() == 4);
+  const test::Moments mm = test::moments({&m});
+  CHECK(mm.area == doctest::Approx(3).epsilon(1e-12));
+  // The L's centroid: its 2 x 1 foot at (1, 0.5), its 1 x 1 leg at (0.5, 1.5).
+  CHECK((mm.centroid - Vec3(5.0 / 6, 5.0 / 6, 0)).norm() < 1e-6);
+  // Each corner's own UV (AC3D's v runs up, as splat's): the centroid's, halved.
+  CHECK((mm.uv - Vec2(5.0 / 12, 5.0 / 12)).norm() < 1e-6);
+  const std::string bow = write(d + "/bow.ac", ac3d({{0, 0}, {2, 2}, {2, 0}, {0, 2}}));
+  CHECK_THROWS_WITH_AS(load_model_parts(bow),
+                       doctest::Contains("polygon 0: a polygon of 4 corners that crosses itself"),
+                       InputError);
+}
+
 TEST_CASE("a Blender file through Assimp: a plane and its packed texture") {
   const std::string f =
       std::string(SPLAT_SOURCE_DIR) + "/tests/mesh/data/TexturedPlane_ImageUvPacked_248.blend";
@@ -390,12 +429,13 @@ TEST_CASE("a texture that is not there: the material colour, said once") {
 TEST_CASE(
     "the kept readers and Assimp agree on the files they both read: OBJ (a keyhole too), PLY, STL, OFF") {
   const std::string d = test::temp_folder("assimp-agree");
-  // A convex pentagon with its UVs and a triangle, in the plane z = 0.5. (Not a concave polygon:
-  // Assimp 5.2's triangulation fills an L-shaped hexagon as its hull, 4.5 for 3.5: docs/models.md.)
+  // An L-shaped hexagon with its UVs and a triangle, in the plane z = 0.5. Assimp 5.2's
+  // aiProcess_Triangulate cuts the L into triangles that reach out of it (4 for 3); both readers cut
+  // it as splat does.
   write(d + "/l.obj",
-        "v 0 0 0.5\nv 2 0 0.5\nv 2 1 0.5\nv 1 2 0.5\nv 0 2 0.5\nv 3 0 0.5\nv 4 0 0.5\nv 3 1 0.5\n"
-        "vt 0 0\nvt 1 0\nvt 1 0.5\nvt 0.5 1\nvt 0 1\nvt 0.2 0.2\nvt 0.4 0.2\nvt 0.2 0.4\n"
-        "f 1/1 2/2 3/3 4/4 5/5\nf 6/6 7/7 8/8\n");
+        "v 0 0 0.5\nv 2 0 0.5\nv 2 1 0.5\nv 1 1 0.5\nv 1 2 0.5\nv 0 2 0.5\nv 3 0 0.5\nv 4 0 0.5\nv 3 1 0.5\n"
+        "vt 0 0\nvt 1 0\nvt 1 0.5\nvt 0.5 0.5\nvt 0.5 1\nvt 0 1\nvt 0.2 0.2\nvt 0.4 0.2\nvt 0.2 0.4\n"
+        "f 1/1 2/2 3/3 4/4 5/5 6/6\nf 7/7 8/8 9/9\n");
   write(d + "/q.ply",
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
         "property float u\nproperty float v\nelement face 1\nproperty list uchar int "
@@ -421,7 +461,7 @@ TEST_CASE(
     test::check_assimp_agrees({&own}, f);
   }
   const TriangleMesh l = load_mesh(d + "/l.obj");
-  CHECK(test::moments({&l}).area == doctest::Approx(3.5 + 0.5));  // the pentagon's 3.5 and the triangle's 1/2
+  CHECK(test::moments({&l}).area == doctest::Approx(3 + 0.5));  // the L's 3 and the triangle's 1/2
   const TriangleMesh k = load_mesh(d + "/k.obj");
   const test::Moments km = test::moments({&k});
   CHECK(k.face_count() == 8);

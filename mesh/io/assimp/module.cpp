@@ -64,8 +64,12 @@ void add_mesh(const aiScene& scene, const aiMesh& mesh, unsigned index, const ai
   }
   for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
     const aiFace& face = mesh.mFaces[f];
-    if (face.mNumIndices != 3) continue;  // a point or line left in a mixed mesh
-    m.triangles.insert(m.triangles.end(), {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+    if (face.mNumIndices == 3) {
+      m.triangles.insert(m.triangles.end(), {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+    } else if (face.mNumIndices > 3) {
+      m.polygon_sizes.push_back(face.mNumIndices);
+      m.polygon_corners.insert(m.polygon_corners.end(), face.mIndices, face.mIndices + face.mNumIndices);
+    }  // else a point or line left in a mixed mesh
   }
   out.bones += static_cast<int>(mesh.mNumBones);
   out.morph_targets += static_cast<int>(mesh.mNumAnimMeshes);
@@ -152,9 +156,9 @@ class AssimpModule : public Module {
     Assimp::Importer importer;
     // Points and lines are dropped: a surface renderer has nothing to map a texture onto.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const unsigned steps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                           aiProcess_GenUVCoords | aiProcess_TransformUVCoords |
-                           aiProcess_ValidateDataStructure;
+    // No aiProcess_Triangulate: polygons come back whole, for splat's triangulation (the host's).
+    const unsigned steps = aiProcess_JoinIdenticalVertices | aiProcess_SortByPType | aiProcess_GenUVCoords |
+                           aiProcess_TransformUVCoords | aiProcess_ValidateDataStructure;
     const aiScene* scene = importer.ReadFile(path, steps);
     if (!scene) {
       error = first_line(importer.GetErrorString());
@@ -182,11 +186,14 @@ class AssimpModule : public Module {
             const unsigned index = node.mMeshes[i];
             if (index >= scene->mNumMeshes) continue;
             const aiMesh& mesh = *scene->mMeshes[index];
-            if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
+            if (!(mesh.mPrimitiveTypes & (aiPrimitiveType_TRIANGLE | aiPrimitiveType_POLYGON))) {
               ++out.skipped_primitives;
               continue;
             }
-            faces += mesh.mNumFaces;
+            for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+              const unsigned corners = mesh.mFaces[f].mNumIndices;
+              faces += corners >= 3 ? corners - 2 : 0;  // the triangles it makes
+            }
             if (faces > max_faces) {
               over = true;
               return;
