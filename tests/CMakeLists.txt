@@ -40,9 +40,11 @@ endforeach()
 target_link_libraries(splat_oiio_tests PRIVATE OpenImageIO::OpenImageIO)
 
 # ctest takes a test's name as a CMake list, so a ';' in a doctest name splits it into tests whose
-# filters match nothing and pass without running anything: refused here.
+# filters match nothing and pass without running anything: refused here, on every edit of a test
+# file (each is a configure dependency), not only on a fresh configure.
 
 foreach(_source IN LISTS SPLAT_UNIT_TESTS SPLAT_E2E_TESTS SPLAT_OIIO_TESTS)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_source})
   file(READ ${_source} _text)
   string(REGEX MATCH "TEST_CASE[A-Z_]*\\([ \n]*\"[^\"]*;[^\"]*\"" _bad "${_text}")
   if(_bad)
