@@ -6,67 +6,84 @@
 
 namespace splat {
 
-std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
+namespace {
+
+// One edge of a face, between welded vertices (welded_vertices: matched by position, so a UV
+// seam, where a file splits its vertices, does not part the faces across it).
+struct Edge {
+  int a, b;  // welded vertex ids, a < b
+  uint32_t face;
+  uint8_t e;     // the face's edge: its corners e, e + 1
+  bool forward;  // the face runs a -> b
+};
+
+// Every face's edges, sorted so the faces that share an edge are neighbours: the one edge list
+// the mesh's connectivity is read from. (Not OpenMesh's half-edges: they cannot hold a face wound
+// against its neighbour, which sheet_flips exists to find, nor an edge of three faces;
+// docs/forward.md.) An edge of one place (a face with two corners at one point) is left out.
+struct Edges {
+  std::vector<int> id;  // welded_vertices
+  std::vector<Edge> sorted;
+};
+
+Edges sorted_edges(const TriangleMesh& mesh) {
+  Edges out;
+  out.id = welded_vertices(mesh);
+  const size_t n = mesh.face_count();
+  out.sorted.reserve(3 * n);
+  for (size_t f = 0; f < n; ++f)
+    for (uint8_t e = 0; e < 3; ++e) {
+      const int a = out.id[mesh.faces[f][e]], b = out.id[mesh.faces[f][(e + 1) % 3]];
+      if (a != b) out.sorted.push_back({std::min(a, b), std::max(a, b), static_cast<uint32_t>(f), e, a < b});
+    }
+  std::sort(out.sorted.begin(), out.sorted.end(), [](const Edge& x, const Edge& y) {
+    return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
+  });
+  return out;
+}
+
+// Calls pair(x, y) for every edge that exactly two faces share; returns whether every edge is
+// shared by exactly two (and, since an edge of one place is left out, no face has two corners at
+// one place): a closed surface.
+template <class Pair>
+bool for_each_shared_edge(const Edges& edges, size_t faces, Pair&& pair) {
+  const std::vector<Edge>& s = edges.sorted;
+  bool every_twice = !s.empty() && s.size() == 3 * faces;
+  for (size_t i = 0; i < s.size();) {
+    size_t j = i;
+    while (j < s.size() && s[j].a == s[i].a && s[j].b == s[i].b) ++j;
+    every_twice &= j - i == 2;
+    if (j - i == 2 && s[i].face != s[i + 1].face) pair(s[i], s[i + 1]);
+    i = j;
+  }
+  return every_twice;
+}
+
+std::vector<uint8_t> open_edges(const TriangleMesh& mesh, const Edges& edges) {
   const size_t n = mesh.face_count();
   std::vector<uint8_t> open(n, 7);
   if (!mesh.has_uvs()) return open;
-  struct Edge {
-    int a, b;  // vertex indices, a < b
-    uint32_t face;
-    uint8_t e;
-  };
-  std::vector<Edge> edges;
-  edges.reserve(3 * n);
-  for (size_t f = 0; f < n; ++f)
-    for (uint8_t e = 0; e < 3; ++e) {
-      const int a = mesh.faces[f][e], b = mesh.faces[f][(e + 1) % 3];
-      edges.push_back({std::min(a, b), std::max(a, b), static_cast<uint32_t>(f), e});
-    }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
-  });
   auto normal = [&](size_t f) {
     return Vec3((mesh.corner(f, 1) - mesh.corner(f, 0)).cross(mesh.corner(f, 2) - mesh.corner(f, 0)));
   };
   auto uv_at = [&](size_t f, int vertex) {
     for (int c = 0; c < 3; ++c)
-      if (mesh.faces[f][c] == vertex) return mesh.uvs[f][c];
+      if (edges.id[mesh.faces[f][c]] == vertex) return mesh.uvs[f][c];
     return Vec2(Vec2::Constant(std::nan("")));
   };
-  for (size_t i = 0; i + 1 < edges.size(); ++i) {
-    const Edge &x = edges[i], &y = edges[i + 1];
-    if (x.a != y.a || x.b != y.b || (i + 2 < edges.size() && edges[i + 2].a == x.a && edges[i + 2].b == x.b))
-      continue;  // not shared, or by more than two faces
+  for_each_shared_edge(edges, n, [&](const Edge& x, const Edge& y) {
     const Vec3 nx = normal(x.face), ny = normal(y.face);
     const bool coplanar = nx.dot(ny) >= (1 - 1e-9) * nx.norm() * ny.norm();
     const bool same_uvs =
         uv_at(x.face, x.a) == uv_at(y.face, x.a) && uv_at(x.face, x.b) == uv_at(y.face, x.b);
     if (coplanar && same_uvs) open[x.face] &= ~(1 << x.e), open[y.face] &= ~(1 << y.e);
-  }
+  });
   return open;
 }
 
-std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, bool* closed) {
+std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, const Edges& edges, bool* closed) {
   const size_t n = mesh.face_count();
   std::vector<uint8_t> flipped(n, 0);
-  const std::vector<int> id = welded_vertices(mesh);
-  struct Edge {
-    int a, b;  // welded vertex ids, a < b
-    uint32_t face;
-    bool forward;  // the face runs a -> b
-  };
-  std::vector<Edge> edges;
-  edges.reserve(3 * n);
-  for (size_t f = 0; f < n; ++f)
-    for (int e = 0; e < 3; ++e) {
-      const int a = id[mesh.faces[f][e]], b = id[mesh.faces[f][(e + 1) % 3]];
-      if (a != b) edges.push_back({std::min(a, b), std::max(a, b), static_cast<uint32_t>(f), a < b});
-    }
-  // Closed: every edge shared by exactly two faces, and no face with two corners at one place.
-  bool every_twice = !edges.empty() && edges.size() == 3 * n;
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
-  });
   // The faces across each edge two faces share, as lists (CSR): a neighbour wound alike runs the
   // edge the other way, so one running it the same way has the other winding.
   struct Across {
@@ -75,17 +92,11 @@ std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, bool* closed) {
   };
   std::vector<uint32_t> start(n + 1, 0);
   std::vector<std::pair<uint32_t, Across>> pairs;
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
-    every_twice &= j - i == 2;
-    if (j - i == 2 && edges[i].face != edges[i + 1].face) {
-      const bool opposed = edges[i].forward == edges[i + 1].forward;
-      pairs.push_back({edges[i].face, {edges[i + 1].face, opposed}});
-      pairs.push_back({edges[i + 1].face, {edges[i].face, opposed}});
-    }
-    i = j;
-  }
+  const bool every_twice = for_each_shared_edge(edges, n, [&](const Edge& x, const Edge& y) {
+    const bool opposed = x.forward == y.forward;
+    pairs.push_back({x.face, {y.face, opposed}});
+    pairs.push_back({y.face, {x.face, opposed}});
+  });
   for (const auto& p : pairs) ++start[p.first + 1];
   for (size_t f = 0; f < n; ++f) start[f + 1] += start[f];
   std::vector<Across> across(pairs.size());
@@ -120,6 +131,16 @@ std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, bool* closed) {
   return flipped;
 }
 
+}  // namespace
+
+std::vector<uint8_t> open_edges(const TriangleMesh& mesh) {
+  return open_edges(mesh, sorted_edges(mesh));
+}
+
+std::vector<uint8_t> sheet_flips(const TriangleMesh& mesh, bool* closed) {
+  return sheet_flips(mesh, sorted_edges(mesh), closed);
+}
+
 bool is_closed(const TriangleMesh& mesh) {
   bool closed = false;
   sheet_flips(mesh, &closed);
@@ -128,9 +149,10 @@ bool is_closed(const TriangleMesh& mesh) {
 
 MeshConnectivity mesh_connectivity(const TriangleMesh& mesh) {
   MeshConnectivity c;
-  c.flipped = sheet_flips(mesh, &c.closed);  // one sort of the welded edges for both
+  const Edges edges = sorted_edges(mesh);  // one sort of the welded edges for all three
+  c.flipped = sheet_flips(mesh, edges, &c.closed);
   c.inside_out = c.closed && inward_wound(mesh);
-  c.open = open_edges(mesh);
+  c.open = open_edges(mesh, edges);
   return c;
 }
 

@@ -13,7 +13,7 @@ namespace splat {
 // Per face, which of its edges (bit e: corners e, e + 1) bound a band of the magnified levels
 // (docs/forward.md, "Every scale"): all but an edge shared with a coplanar face that has the same
 // UVs at both its corners, across which the texel lattice and the face map run on unchanged (the
-// diagonal of a quad). By sorting the edges, as is_closed does.
+// diagonal of a quad). Edges are matched by their corners' positions, as is_closed matches them.
 std::vector<uint8_t> open_edges(const TriangleMesh& mesh);
 
 // Per face, 1 where its winding runs against its sheet's. A sheet is the faces joined across
@@ -36,6 +36,7 @@ struct MeshConnectivity {
   std::vector<uint8_t> flipped;  ///< sheet_flips, one entry a face
 };
 
+/// All of the above from one sort of the mesh's edges.
 MeshConnectivity mesh_connectivity(const TriangleMesh& mesh);
 
 }  // namespace splat

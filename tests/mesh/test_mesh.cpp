@@ -267,4 +267,31 @@ TEST_CASE("sheet_flips orients each sheet as most of its area is wound, across s
   CHECK(std::count(g.begin(), g.end(), 1) == 0);
 }
 
+TEST_CASE(
+    "open_edges: a quad's diagonal runs on, on shared or copied vertices, and a crease or a UV seam bounds") {
+  // Two triangles (0 1 2) and (0 2 3) of the unit square: their edge 2 and edge 0 are the diagonal.
+  TriangleMesh q;
+  q.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  q.faces = {{0, 1, 2}, {0, 2, 3}};
+  q.uvs = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 1)}, {Vec2(0, 0), Vec2(1, 1), Vec2(0, 1)}};
+  CHECK(open_edges(q) == std::vector<uint8_t>{7 & ~4, 7 & ~1});
+  // The second triangle on copies of its corners (as STL and unjoined exports write them): the
+  // same edge by its corners' places.
+  TriangleMesh copied = q;
+  copied.positions.insert(copied.positions.end(), {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
+  copied.faces[1] = {4, 5, 6};
+  CHECK(open_edges(copied) == std::vector<uint8_t>{7 & ~4, 7 & ~1});
+  // Folded along the diagonal, or with the second triangle's UVs moved (a seam): the diagonal bounds.
+  TriangleMesh folded = copied;
+  folded.positions[6] = Vec3(0, 1, 0.5);
+  CHECK(open_edges(folded) == std::vector<uint8_t>{7, 7});
+  TriangleMesh seam = copied;
+  seam.uvs[1] = {Vec2(0, 0.5), Vec2(1, 1.5), Vec2(0, 1.5)};
+  CHECK(open_edges(seam) == std::vector<uint8_t>{7, 7});
+  // A mesh without UVs has no lattice to run on: every edge bounds.
+  TriangleMesh bare = q;
+  bare.uvs.clear();
+  CHECK(open_edges(bare) == std::vector<uint8_t>{7, 7});
+}
+
 TEST_SUITE_END();
