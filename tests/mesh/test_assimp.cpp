@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "blend_file.hpp"
 #include "core/base/error.hpp"
 #include "core/image/color.hpp"
 #include "core/image/image_io.hpp"
@@ -247,7 +248,7 @@ std::string write(const std::string& path, const std::string& bytes) {
 
 // The part's one mesh: two faces over [x0, x0 + 1] x [0, 1] at z = 0 (3DS: [0, 1] x 0 x [-1, 0],
 // Assimp turning its z up to y up), the UV of every corner the corner's place on the quad.
-void check_quad(const ModelPart& part, double x0, bool z_up) {
+void check_quad(const ModelPart& part, double x0, bool z_up, bool textured = true) {
   const TriangleMesh& m = part.mesh;
   REQUIRE(m.face_count() == 2);
   REQUIRE(m.has_uvs());
@@ -261,6 +262,7 @@ void check_quad(const ModelPart& part, double x0, bool z_up) {
       CHECK(m.uvs[f][k].x() == doctest::Approx(a).epsilon(1e-6));
       CHECK(m.uvs[f][k].y() == doctest::Approx(b).epsilon(1e-6));
     }
+  if (!textured) return;
   // tex.png, linear: red at the top left, the row below at sRGB 128.
   REQUIRE(part.base_color.width() == 4);
   REQUIRE(part.base_color.height() == 2);
@@ -269,7 +271,100 @@ void check_quad(const ModelPart& part, double x0, bool z_up) {
   CHECK(part.base_color.at(1, 1)[1] == doctest::Approx(srgb_to_linear(128 / 255.0f)).epsilon(1e-3));
 }
 
+// The quad as Blender 2.48 writes it (blend_file.hpp): one MFace of four corners, its UVs a
+// MTFace, its object moved 2 along x by its matrix (obmat, columns: the translation is its fourth
+// row), and one material of diffuse colour (0.8, 0.4, 0.2). Only the structs and fields Assimp's
+// importer reads are in its catalogue.
+std::string blend_quad() {
+  test::BlendFile b;
+  b.define("ID", {{"char", "name[66]"}, {"short", "flag"}});
+  b.define("ListBase", {{"void", "*first"}, {"void", "*last"}});
+  b.define("MVert", {{"float", "co[3]"}, {"short", "no[3]"}, {"char", "flag"}, {"char", "bweight"}});
+  b.define("MFace", {{"int", "v1"},
+                     {"int", "v2"},
+                     {"int", "v3"},
+                     {"int", "v4"},
+                     {"short", "mat_nr"},
+                     {"char", "edcode"},
+                     {"char", "flag"}});
+  b.define("MTFace", {{"float", "uv[4][2]"}});
+  b.define("Material", {{"ID", "id"}, {"float", "r"}, {"float", "g"}, {"float", "b"}});
+  b.define("Mesh", {{"ID", "id"},
+                    {"int", "totface"},
+                    {"int", "totedge"},
+                    {"int", "totvert"},
+                    {"int", "pad"},
+                    {"MFace", "*mface"},
+                    {"MTFace", "*mtface"},
+                    {"MVert", "*mvert"},
+                    {"Material", "**mat"}});
+  b.define("Object", {{"ID", "id"},
+                      {"short", "type"},
+                      {"short", "pad"},
+                      {"float", "obmat[4][4]"},
+                      {"Object", "*parent"},
+                      {"void", "*data"}});
+  b.define("Base", {{"Base", "*next"}, {"Base", "*prev"}, {"Object", "*object"}});
+  b.define("Scene", {{"ID", "id"}, {"Base", "*basact"}, {"ListBase", "base"}});
+  auto id = [](const std::string& name) { return test::BlendRecord().chars(name, 66).put(int16_t{0}); };
+  test::BlendRecord verts, face, uvs;
+  const float corners[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (const auto& c : corners) {
+    verts.put(c[0]).put(c[1]).put(0.f).put(int16_t{0}).put(int16_t{0}).put(int16_t{32767});
+    verts.put(char{0}).put(char{0});
+    uvs.put(c[0]).put(c[1]);  // each corner's UV its place in the quad
+  }
+  face.put(0).put(1).put(2).put(3).put(int16_t{0}).put(char{0}).put(char{0});  // v4 0 would be a triangle
+  const uint64_t mvert = b.block("DATA", "MVert", verts.bytes, 4),
+                 mface = b.block("DATA", "MFace", face.bytes, 1),
+                 mtface = b.block("DATA", "MTFace", uvs.bytes, 1);
+  const uint64_t material = b.block("MA", "Material", id("MAclay").put(0.8f).put(0.4f).put(0.2f).bytes, 1);
+  const uint64_t materials = b.block("DATA", "Material", test::BlendRecord().pointer(material).bytes, 1);
+  const uint64_t mesh = b.block("ME", "Mesh",
+                                id("MEQuad")
+                                    .put(1)
+                                    .put(0)
+                                    .put(4)
+                                    .put(0)
+                                    .pointer(mface)
+                                    .pointer(mtface)
+                                    .pointer(mvert)
+                                    .pointer(materials)
+                                    .bytes,
+                                1);
+  test::BlendRecord object = id("OBQuad").put(int16_t{1}).put(int16_t{0});  // type 1: a mesh
+  for (int column = 0; column < 4; ++column)
+    for (int row = 0; row < 4; ++row) object.put(column == 3 && row == 0 ? 2.f : column == row ? 1.f : 0.f);
+  const uint64_t ob = b.block("OB", "Object", object.pointer(0).pointer(mesh).bytes, 1);
+  const uint64_t base =
+      b.block("DATA", "Base", test::BlendRecord().pointer(0).pointer(0).pointer(ob).bytes, 1);
+  b.block("SC", "Scene", id("SCScene").pointer(base).pointer(base).pointer(base).bytes, 1);
+  return b.bytes();
+}
+
 }  // namespace
+
+TEST_CASE(
+    "a Blender file of our own making through Assimp: the quad as one face of four, its object's move, UVs, "
+    "colour") {
+  const std::string d = test::temp_folder("assimp-blend");
+  const std::string f = write(d + "/quad.blend", blend_quad());
+  const std::vector<ModelPart> parts = load_model_parts(f);
+  REQUIRE(parts.size() == 1);
+  check_quad(parts[0], 2, false, false);
+  // Its material's diffuse colour, as a constant texture.
+  REQUIRE(parts[0].base_color.width() == 64);
+  const Rgba c = parts[0].base_color.at(10, 20);
+  CHECK(c[0] == doctest::Approx(0.8).epsilon(1e-6));
+  CHECK(c[1] == doctest::Approx(0.4).epsilon(1e-6));
+  CHECK(c[2] == doctest::Approx(0.2).epsilon(1e-6));
+  // And it renders, framed, in both mappings.
+  for (const char* mapping : {"backward", "forward"}) {
+    const test::RunResult r =
+        test::run_tool(fmt::format("render {} -o {}/{}.png --mapping {} --quiet", f, d, mapping, mapping));
+    CHECK(r.exit_code == 0);
+  }
+}
 
 TEST_CASE("COLLADA, FBX, 3DS and DirectX files through Assimp: the quad, its node's move, UVs, texture") {
   const std::string d = test::temp_folder("assimp-formats");
