@@ -52,13 +52,17 @@ int type_size(PlyType t) {
 
 enum class PlyFormat { ascii, little, big };
 
+std::string format_name(PlyFormat f) {
+  return f == PlyFormat::ascii    ? "ply ascii"
+         : f == PlyFormat::little ? "ply binary_little_endian"
+                                  : "ply binary_big_endian";
+}
+
+// What the header declares (the public PlyFile) and what reading its body needs besides.
 struct PlyHeader {
+  PlyFile file;
   PlyFormat format = PlyFormat::ascii;
-  std::vector<PlyElement> elements;
   int body_line = 0;  ///< the first line after end_header (ASCII)
-  std::vector<PlyHeaderLine> lines;
-  bool crlf = false;
-  long long body = 0;  ///< the body's first byte
 };
 
 // The header, line by line, each error naming its line. Under PlyHeaderRule::words each line
@@ -72,8 +76,8 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderR
     input_error(where, "malformed PLY header: {}", what);
   };
   for (int n = 1; n <= 100000 && std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back(), h.crlf = true;
-    h.lines.push_back({n, line});
+    if (!line.empty() && line.back() == '\r') line.pop_back(), h.file.crlf = true;
+    h.file.lines.push_back({n, line});
     const std::string where = fmt::format("{}:{}", path, n);
     std::istringstream words(line);
     std::string key, rest;
@@ -91,9 +95,10 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderR
       continue;
     }
     if (key == "end_header") {
-      if (!format || h.elements.empty()) bad(where, "no format or no element before end_header");
+      if (!format || h.file.elements.empty()) bad(where, "no format or no element before end_header");
       h.body_line = n + 1;
-      h.body = static_cast<long long>(in.tellg());
+      h.file.body = static_cast<long long>(in.tellg());
+      h.file.format = format_name(h.format);
       return h;
     }
     if (key == "format") {
@@ -117,11 +122,11 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderR
           (words_rule && e.count > static_cast<long long>(std::filesystem::file_size(path))))
         bad(where, "expected 'element NAME COUNT' after the format line, a count of 0 or more");
       if (words_rule && words >> rest) bad(where, fmt::format("'{}' after the element's count", rest));
-      for (const PlyElement& seen : h.elements)
+      for (const PlyElement& seen : h.file.elements)
         if (seen.name == e.name) bad(where, fmt::format("a second '{}' element", e.name));
-      h.elements.push_back(e);
+      h.file.elements.push_back(e);
     } else if (key == "property") {
-      if (h.elements.empty()) bad(where, "a property before any element");
+      if (h.file.elements.empty()) bad(where, "a property before any element");
       PlyProperty p;
       std::string type;
       words >> type;
@@ -133,7 +138,7 @@ PlyHeader parse_ply_header(const std::string& path, std::istream& in, PlyHeaderR
       }
       if (!parse_type(type, p.type)) bad(where, fmt::format("unknown type '{}'", type));
       if (!(words >> p.name) || (words_rule && words >> rest)) bad(where, "expected 'property TYPE NAME'");
-      h.elements.back().properties.push_back(p);
+      h.file.elements.back().properties.push_back(p);
     } else if (!std::isalpha(static_cast<unsigned char>(key[0]))) {
       bad(where, fmt::format("unknown keyword '{}'", key));
     }
@@ -249,16 +254,6 @@ class PlyBody {
   std::istringstream m_words;
 };
 
-std::string format_name(PlyFormat f) {
-  return f == PlyFormat::ascii    ? "ply ascii"
-         : f == PlyFormat::little ? "ply binary_little_endian"
-                                  : "ply binary_big_endian";
-}
-
-PlyFile declared(const PlyHeader& h) {
-  return {format_name(h.format), h.elements, h.lines, h.crlf, h.body};
-}
-
 }  // namespace
 
 bool is_ply_keyword(const std::string& w) {
@@ -281,7 +276,7 @@ int PlyElement::column(const std::string& property) const {
 PlyFile read_ply_header(const std::string& path, const std::string& what, PlyHeaderRule rule) {
   std::ifstream in(path, std::ios::binary);
   if (!in) input_error(path, "cannot read the {}", what);
-  return declared(parse_ply_header(path, in, rule));
+  return parse_ply_header(path, in, rule).file;
 }
 
 void read_ply_elements(
@@ -291,20 +286,20 @@ void read_ply_elements(
   std::ifstream in(path, std::ios::binary);
   if (!in) input_error(path, "cannot read the {}", what);
   const PlyHeader h = parse_ply_header(path, in, PlyHeaderRule::lines);
-  const PlyFile file = declared(h);
+  const PlyFile& file = h.file;
   // Each count is checked against the bytes left before anything is reserved.
   const auto bytes = static_cast<long long>(std::filesystem::file_size(path));
-  for (const PlyElement& e : h.elements)
+  for (const PlyElement& e : file.elements)
     if (e.count > bytes && !e.properties.empty())
       input_error(path, "the header's {} items of element '{}' cannot fit in a file of {} bytes", e.count,
                   e.name, bytes);
   const std::vector<bool> wanted = on_header(file);
   size_t last = 0;
-  for (size_t i = 0; i < wanted.size() && i < h.elements.size(); ++i)
+  for (size_t i = 0; i < wanted.size() && i < file.elements.size(); ++i)
     if (wanted[i]) last = i + 1;
   PlyBody body(path, in, h);
   for (size_t ei = 0; ei < last; ++ei) {
-    const PlyElement& e = h.elements[ei];
+    const PlyElement& e = file.elements[ei];
     if (!wanted[ei]) {
       if (e.properties.empty()) continue;  // items of no bytes: nothing to skip
       for (long long item = 0; item < e.count; ++item)
