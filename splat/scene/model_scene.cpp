@@ -178,12 +178,16 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     // Read here, before any note, so that a library the render would refuse (a map_Kd not
     // there) is refused in its one line.
     if (library) read_mtl(mesh.material_library);
-    if (!mesh.materials.empty() && !library)
-      note(mesh.material_library.empty()
-               ? "its faces name materials (usemtl) but it names no library (mtllib)"
-               : fmt::format("its material library {} is not there", mesh.material_library));
+    // Why its named materials cannot be read, said in the one line of what it renders with.
+    const std::string unread =
+        mesh.materials.empty() || library ? ""
+        : mesh.material_library.empty()
+            ? "its faces name materials (usemtl) but it names no library (mtllib)"
+            : fmt::format("its material library {} is not there", mesh.material_library);
     const bool materials = library || !mesh.texture_file.empty();
+    if (materials && !unread.empty()) note(unread);
     if (!materials && mesh.has_colors()) {  // its vertex colours alone (build_objects)
+      if (!unread.empty()) note(unread + ": its vertex colours");
       scene["camera"] = framing_camera(bounds, path);
       scene["objects"] = nlohmann::json::array({object});
       return scene;
@@ -198,11 +202,13 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     const std::string none =
         mesh.has_uvs() ? "UVs without area (every face's at one point or on a line)" : "no UVs";
     if (!uvs && !materials)
-      note(none + " and no materials: a checker on spherical UVs");
+      note(unread.empty()
+               ? none + " and no materials: a checker on spherical UVs"
+               : unread + ", and " + none + ": a checker on spherical UVs");
     else if (!uvs)
       note(none + ": its materials on spherical UVs");
     else if (!materials)
-      note("no materials: a checker on its UVs");
+      note(unread.empty() ? "no materials: a checker on its UVs" : unread + ": a checker on its UVs");
   }
   if (is_part_model(path) && model_camera_count(path) > 0) {
     scene["camera"] = {{"from", name}, {"index", 0}};  // the file's own first camera

@@ -360,6 +360,17 @@ TEST_CASE("a model file alone on the command line: render, scene, reference and 
   CHECK(test::run_tool("reference " + d + "/t.obj --spp 1 -o " + d + "/r.exr" + small).exit_code == 0);
   CHECK(test::run_tool("study boundary " + d + "/t.obj -o " + d + "/study" + small).exit_code == 0);
   CHECK(fs::exists(d + "/study/summary.json"));
+  // Faces that name materials with no library to find them in, and no UVs (Assimp's box.obj):
+  // the checker, and one line that says both, where two lines had said "no materials" after
+  // "its faces name materials".
+  std::ofstream(d + "/box.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nusemtl red\nf 1 3 2\nf 1 2 4\n"
+                                   "usemtl blue\nf 1 4 3\nf 2 3 4\n";
+  const test::RunResult box = test::run_tool("render " + d + "/box.obj -o " + d + "/box.png" + small);
+  CHECK(box.exit_code == 0);
+  CHECK(count_lines(box.err) == 1);
+  CHECK(box.err.find("box.obj: its faces name materials (usemtl) but it names no library (mtllib), and no "
+                     "UVs: a checker on spherical UVs") != std::string::npos);
+  CHECK(fs::exists(d + "/box.png"));
   // Not a model: a scene subcommand's refusal.
   CHECK(test::run_tool("scene " + d + "/a.png -o " + d + "/x.json").exit_code == 2);
   // Neither a scene nor a model: the formats splat reads, not "malformed JSON".
