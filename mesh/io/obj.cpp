@@ -89,6 +89,12 @@ ObjFaces check_obj_indices(const std::string& path) {
     if (corners < (key == "f" ? 3 : 1))
       input_error(fmt::format("{}:{}", path, n), "'{}' with {} corners", key, corners);
     if (key != "f") continue;
+    // OpenMesh's reader adds a face in time quadratic in its corners (its add_face and
+    // remove_duplicated_vertices): 1 s at 64,000, 9 s at 200,000.
+    constexpr int kMaxFaceCorners = 1 << 16;
+    if (corners > kMaxFaceCorners)
+      input_error(fmt::format("{}:{}", path, n), "'f' with {} corners: more than splat reads ({})", corners,
+                  kMaxFaceCorners);
     // OpenMesh adds no face for an f line of fewer than three vertices (f 1 2 1), and neither
     // does this (validation would drop it as degenerate).
     const long long f_line = faces.f_lines++;

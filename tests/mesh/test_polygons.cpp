@@ -146,6 +146,34 @@ TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area
   CHECK(smallest > 0);
 }
 
+TEST_CASE(
+    "an OBJ f line of more corners than splat reads is refused by its line, a concave one past the bound "
+    "too") {
+  const std::string d = test::temp_folder("obj-long-face");
+  // A circle of 2^16 + 1 corners on one f line: OpenMesh's reader is quadratic in them.
+  const int n = (1 << 16) + 1;
+  std::string obj;
+  for (int i = 0; i < n; ++i)
+    obj += fmt::format("v {} {} 0\n", std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n));
+  std::string face = "f";
+  for (int i = 1; i <= n; ++i) face += " " + std::to_string(i);
+  std::ofstream(d + "/circle.obj") << obj << face << "\n";
+  const std::string circle_error =
+      fmt::format("circle.obj:{}: 'f' with 65537 corners: more than splat reads (65536)", n + 1);
+  CHECK_THROWS_WITH_AS(load_mesh(d + "/circle.obj"), doctest::Contains(circle_error.c_str()), InputError);
+  // A comb of 16,386 corners is read, and refused at its triangulation, naming its line.
+  std::string comb;
+  const int teeth = kMaxConcaveCorners / 4;
+  for (int i = 0; i < teeth; ++i)
+    comb += fmt::format("v {0} 1 0\nv {0} 3 0\nv {1} 3 0\nv {1} 1 0\n", 2 * i, 2 * i + 1);
+  comb += fmt::format("v {} 0 0\nv 0 0 0\nf", 2 * teeth - 1);
+  for (int i = 4 * teeth + 2; i >= 1; --i) comb += " " + std::to_string(i);
+  std::ofstream(d + "/comb.obj") << comb << "\n";
+  const std::string comb_error = fmt::format(
+      "comb.obj:{}: a concave polygon of 16386 corners: more than splat triangulates (16384)", 4 * teeth + 3);
+  CHECK_THROWS_WITH_AS(load_mesh(d + "/comb.obj"), doctest::Contains(comb_error.c_str()), InputError);
+}
+
 TEST_CASE("an OBJ face wound against its neighbour keeps its own vertices and UVs") {
   // The two triangles of a quad share the edge 1-3 in the same direction (a complex edge).
   // OpenMesh adds the second on copies of its vertices, where its UVs landed on other corners
