@@ -245,6 +245,16 @@ class PlyBody {
   std::string where() const {
     return m_format == PlyFormat::ascii ? fmt::format("{}:{}", m_path, m_line) : m_path;
   }
+  bool binary() const { return m_format != PlyFormat::ascii; }
+  /// Past `count` items of `size` bytes of a binary body; false when it ends before them.
+  bool skip(long long count, long long size) {
+    const auto at = m_in.tellg();
+    m_in.seekg(0, std::ios::end);
+    const long long left = static_cast<long long>(m_in.tellg() - at);
+    const bool fits = count <= left / std::max(size, 1LL);  // no product: it may overflow
+    m_in.seekg(at + static_cast<std::streamoff>(fits ? count * size : left));
+    return fits;
+  }
 
  private:
   const std::string& m_path;
@@ -253,6 +263,31 @@ class PlyBody {
   int m_line;
   std::istringstream m_words;
 };
+
+// Reads past element e's items, returning the most entries one item's list holds (0 where it
+// has none); a list count past the body or over 10^6 is refused.
+long long skip_element(PlyBody& body, const PlyElement& e) {
+  long long longest = 0;
+  if (e.properties.empty()) return 0;  // items of no bytes: nothing to skip
+  if (body.binary() &&
+      std::none_of(e.properties.begin(), e.properties.end(), [](const PlyProperty& p) { return p.list; })) {
+    long long row = 0;  // items of one size: skipped whole
+    for (const PlyProperty& p : e.properties) row += type_size(p.type);
+    if (!body.skip(e.count, row)) input_error(body.where(), "the PLY body ends inside element '{}'", e.name);
+    return 0;
+  }
+  for (long long item = 0; item < e.count; ++item)
+    for (const PlyProperty& p : e.properties) {
+      double count = 1, v = 0;
+      if (p.list && (!body.next(p.count_type, count) || !(count >= 0 && count <= 1e6)))
+        input_error(body.where(), "element '{}' {}: a list count past the body or out of range", e.name,
+                    item);
+      if (p.list) longest = std::max(longest, static_cast<long long>(count));
+      for (long long c = 0; c < static_cast<long long>(count); ++c)
+        if (!body.next(p.type, v)) input_error(body.where(), "the PLY body ends inside element '{}'", e.name);
+    }
+  return longest;
+}
 
 }  // namespace
 
@@ -301,17 +336,7 @@ void read_ply_elements(
   for (size_t ei = 0; ei < last; ++ei) {
     const PlyElement& e = file.elements[ei];
     if (!wanted[ei]) {
-      if (e.properties.empty()) continue;  // items of no bytes: nothing to skip
-      for (long long item = 0; item < e.count; ++item)
-        for (const PlyProperty& p : e.properties) {
-          double count = 1, v = 0;
-          if (p.list && (!body.next(p.count_type, count) || !(count >= 0 && count <= 1e6)))
-            input_error(body.where(), "element '{}' {}: a list count past the body or out of range", e.name,
-                        item);
-          for (long long c = 0; c < static_cast<long long>(count); ++c)
-            if (!body.next(p.type, v))
-              input_error(body.where(), "the PLY body ends inside element '{}'", e.name);
-        }
+      skip_element(body, e);
       continue;
     }
     for (const PlyProperty& p : e.properties)
@@ -347,6 +372,18 @@ void read_ply_vertices(const std::string& path, const std::string& what,
         return wanted;
       },
       [&](size_t, const std::vector<double>& v, const std::string& where) { on_vertex(v, where); });
+}
+
+long long ply_longest_list(const std::string& path, const std::string& name) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) input_error(path, "cannot read the PLY file");
+  const PlyHeader h = parse_ply_header(path, in, PlyHeaderRule::lines);
+  PlyBody body(path, in, h);
+  for (const PlyElement& e : h.file.elements) {
+    const long long longest = skip_element(body, e);
+    if (e.name == name) return longest;
+  }
+  return 0;
 }
 
 }  // namespace splat

@@ -74,6 +74,12 @@ void read_ply_elements(
     const std::function<std::vector<bool>(const PlyFile&)>& on_header,
     const std::function<void(size_t, const std::vector<double>&, const std::string&)>& on_item);
 
+/// The most entries that one item's list of element `name` holds (0 where it has no lists or
+/// the file no such element), the body read through to it: what a check needs of a binary file
+/// before another reader takes it (a face of a million corners). A list count past the body or
+/// over 10^6 is refused, as read_ply_elements refuses it.
+long long ply_longest_list(const std::string& path, const std::string& name);
+
 /// The vertex element as the header declares it.
 struct PlyVertices {
   std::string format;  ///< "ply ascii", "ply binary_little_endian" or "ply binary_big_endian"

@@ -20,6 +20,10 @@ namespace splat {
 
 namespace {
 
+// A list's entries at most (a face's corners), ASCII or binary: OpenMesh's reader is quadratic in
+// a face's corners.
+constexpr long long kMaxPlyListCount = 1000;
+
 // OpenMesh 9's PLY reader walks off its element list on some malformed headers (a `property`
 // before any `element`, found by fuzzing: a crash). So a PLY header is checked first, by
 // ply_file's parser under its `words` rule, and refused with its line number (check_ply_header).
@@ -49,7 +53,7 @@ void check_ply_ascii_body(const std::string& path, std::istream& in,
         if (!(in >> word)) input_error(where(), "the PLY body ends early");
         const long long count = std::strtoll(word.c_str(), &end, 10);
         const bool indices = e.name == "face" && (name == "vertex_indices" || name == "vertex_index");
-        if (*end != '\0' || count < (indices ? 3 : 0) || count > 1000)
+        if (*end != '\0' || count < (indices ? 3 : 0) || count > kMaxPlyListCount)
           input_error(where(), "a list count of '{}'", word);
         for (long long k = 0; k < count; ++k) {
           if (!(in >> word)) input_error(where(), "the PLY body ends early");
@@ -69,6 +73,14 @@ PlyFile check_ply_header(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     in.seekg(file.body);
     check_ply_ascii_body(path, in, file.elements);
+  } else if (const PlyElement* face = file.find("face");
+             face && std::any_of(face->properties.begin(), face->properties.end(),
+                                 [](const PlyProperty& p) { return p.list; })) {
+    // A binary face's corners as the ASCII check bounds them: OpenMesh's reader adds a face in
+    // time quadratic in its corners (a face of 200,000 took 5 s).
+    const long long corners = ply_longest_list(path, "face");
+    if (corners > kMaxPlyListCount)
+      input_error(path, "a face of {} corners: more than splat reads ({})", corners, kMaxPlyListCount);
   }
   return file;
 }

@@ -47,6 +47,19 @@ struct Case {
   std::string says;
 };
 
+// A binary PLY of a triangle's three vertices and one face of `corners` corners (a 32-bit
+// count): OpenMesh's reader is quadratic in a face's corners.
+std::string ply_long_face(int corners) {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
+  auto put = [&](auto v) { s.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (const float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) put(v);
+  put(int32_t{corners});
+  for (int i = 0; i < corners; ++i) put(int32_t{i % 3});
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing written") {
@@ -103,6 +116,9 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n-1 0 1\n",
        "render {d}/sP.json -o {d}/o.png", 1,
        "mP.ply: face 0, property 'vertex_indices': a list count of '-1'"},
+      // a binary face of more corners than the ASCII check allows (a face of 200,000 took 5 s)
+      {"mR.ply", ply_long_face(1001), "render {d}/sR.json -o {d}/o.png", 1,
+       "mR.ply: a face of 1001 corners: more than splat reads (1000)"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex, and on a
       // vertex of stray bytes (dropped, but counted by negative indices)
       {"mA.obj", "vt 1 1\nf 1/1 2/1 3/1\n", "render {d}/sA.json -o {d}/o.png", 1, "mA.obj:2: face corner"},
