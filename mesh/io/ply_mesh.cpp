@@ -77,7 +77,7 @@ PlyFile check_ply_header(const std::string& path) {
              face && std::any_of(face->properties.begin(), face->properties.end(),
                                  [](const PlyProperty& p) { return p.list; })) {
     // A binary face's corners as the ASCII check bounds them: OpenMesh's reader adds a face in
-    // time quadratic in its corners (a face of 200,000 took 5 s).
+    // time quadratic in its corners (seconds for a face of 200,000).
     const long long corners = ply_longest_list(path, "face");
     if (corners > kMaxPlyListCount)
       input_error(path, "a face of {} corners: more than splat reads ({})", corners, kMaxPlyListCount);

@@ -116,7 +116,7 @@ TEST_CASE("the bad-input matrix: exit 1 or 2, one line naming the place, nothing
        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n-1 0 1\n",
        "render {d}/sP.json -o {d}/o.png", 1,
        "mP.ply: face 0, property 'vertex_indices': a list count of '-1'"},
-      // a binary face of more corners than the ASCII check allows (a face of 200,000 took 5 s)
+      // a binary face of more corners than the ASCII check allows (OpenMesh is quadratic in them)
       {"mR.ply", ply_long_face(1001), "render {d}/sR.json -o {d}/o.png", 1,
        "mR.ply: a face of 1001 corners: more than splat reads (1000)"},
       // found by fuzzing: OpenMesh's OBJ reader crashed on a face before any vertex, and on a

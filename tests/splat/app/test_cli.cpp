@@ -361,8 +361,8 @@ TEST_CASE("a model file alone on the command line: render, scene, reference and 
   CHECK(test::run_tool("study boundary " + d + "/t.obj -o " + d + "/study" + small).exit_code == 0);
   CHECK(fs::exists(d + "/study/summary.json"));
   // Faces that name materials with no library to find them in, and no UVs (Assimp's box.obj):
-  // the checker, and one line that says both, where two lines had said "no materials" after
-  // "its faces name materials".
+  // the checker, and one line that says both (not a second line of "no materials" after "its
+  // faces name materials").
   std::ofstream(d + "/box.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nusemtl red\nf 1 3 2\nf 1 2 4\n"
                                    "usemtl blue\nf 1 4 3\nf 2 3 4\n";
   const test::RunResult box = test::run_tool("render " + d + "/box.obj -o " + d + "/box.png" + small);
