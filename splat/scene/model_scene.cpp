@@ -202,9 +202,8 @@ nlohmann::json model_scene_json(const std::string& path, bool say) {
     const std::string none =
         mesh.has_uvs() ? "UVs without area (every face's at one point or on a line)" : "no UVs";
     if (!uvs && !materials)
-      note(unread.empty()
-               ? none + " and no materials: a checker on spherical UVs"
-               : unread + ", and " + none + ": a checker on spherical UVs");
+      note(unread.empty() ? none + " and no materials: a checker on spherical UVs"
+                          : unread + ", and " + none + ": a checker on spherical UVs");
     else if (!uvs)
       note(none + ": its materials on spherical UVs");
     else if (!materials)
