@@ -77,16 +77,18 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
   for (int i = 0; i < n; ++i) p[i] = Vec2(corners[i][u], flip * corners[i][v]);
   // Convex (every turn left, and once round: a pentagram turns left at every corner but twice
   // round): the fan from corner 0, as a polygon's triangles usually are. A polygon that turns one
-  // way only and once round cannot cross itself, so this needs no test of its edges.
+  // way only and once round cannot cross itself, so this needs no test of its edges. Turning left
+  // throughout, its edges' direction sweeps counter-clockwise and passes the +x direction once a
+  // round: counted where an edge pointing below the x axis is followed by one on or above it (a
+  // zero-length edge may count one too many, which only sends the polygon the long way).
   bool convex = true;
-  double turned = 0;
+  int rounds = 0;
   for (int i = 0; i < n && convex; ++i) {
     const Vec2 &a = p[i], &b = p[(i + 1) % n], &c = p[(i + 2) % n];
-    const double turn = cross2(a, b, c);
-    convex = turn >= 0;
-    turned += std::atan2(turn, (b - a).dot(c - b));
+    convex = cross2(a, b, c) >= 0;
+    rounds += (b - a).y() < 0 && (c - b).y() >= 0;
   }
-  if (convex && turned < 3 * M_PI) return fan();
+  if (convex && rounds == 1) return fan();
   if (n > kMaxConcaveCorners) return refuse(PolygonFault::too_many_corners);
   if (crosses_itself(p)) return refuse(PolygonFault::crosses_itself);
   // Ear clipping: a corner whose triangle with its neighbours turns left and holds no other
