@@ -80,7 +80,7 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
   // way only and once round cannot cross itself, so this needs no test of its edges. Turning left
   // throughout, its edges' direction sweeps counter-clockwise and passes the +x direction once a
   // round: counted where an edge pointing below the x axis is followed by one on or above it (a
-  // zero-length edge may count one too many, which only sends the polygon the long way).
+  // zero-length edge may count one too many: such a polygon is fanned after the edge test).
   bool convex = true;
   int rounds = 0;
   for (int i = 0; i < n && convex; ++i) {
@@ -91,6 +91,7 @@ std::vector<std::array<int, 3>> triangulate_polygon(std::span<const Vec3> corner
   if (convex && rounds == 1) return fan();
   if (n > kMaxConcaveCorners) return refuse(PolygonFault::too_many_corners);
   if (crosses_itself(p)) return refuse(PolygonFault::crosses_itself);
+  if (convex) return fan();
   // Ear clipping: a corner whose triangle with its neighbours turns left and holds no other
   // remaining corner is cut off, until three remain (a simple polygon always has an ear).
   std::vector<int> left(n);

@@ -133,6 +133,14 @@ TEST_CASE("triangulate_polygon: convex fans, concave ear clipping keeps the area
   CHECK(fault == PolygonFault::crosses_itself);
   CHECK(polygon_fault_text(fault, 5) ==
         "a polygon of 5 corners that crosses itself: it cannot be triangulated");
+  // A square with a corner written twice (a zero-length edge, as Assimp's box_longline.obj has
+  // hundreds of): still convex, fanned, of area 1.
+  const std::vector<Vec3> twice = {{0, 1, 0}, {0, 0.5, 0}, {0, 0.5, 0}, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+  const auto twice_fan = triangulate_polygon(twice, &fault);
+  CHECK(fault == PolygonFault::none);
+  REQUIRE(twice_fan.size() == 4);
+  CHECK(twice_fan[0] == std::array<int, 3>{0, 1, 2});
+  CHECK(triangles_area(twice, twice_fan, &smallest) == doctest::Approx(1.0).epsilon(1e-12));
   // Collinear corners have no area: fanned into degenerate triangles, which validation drops.
   CHECK(triangulate_polygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}).size() == 2);
   // A keyhole: a 4 x 4 square bridged to its 2 x 2 hole, (0, 0) and (1, 1) visited twice. A
