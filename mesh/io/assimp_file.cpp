@@ -114,22 +114,32 @@ void check_reply(const assimp::ImportedScene& s, const std::string& path) {
 
 // A mesh's triangles: the file's, then its polygons' as splat's OBJ reader cuts them
 // (triangulate_polygon), so the two readers agree on a concave polygon, which Assimp 5.2's
-// aiProcess_Triangulate cuts into triangles that reach out of it and overlap.
+// aiProcess_Triangulate cuts into triangles that reach out of it and overlap. A polygon that
+// crosses itself (a quad folded across its diagonal, as one of Khronos's duck.dae has) is fanned
+// from its first corner, as Assimp's step and viewers draw it, and counted in one warning.
 std::vector<uint32_t> triangles_of(const assimp::ImportedMesh& m, const std::string& path) {
   std::vector<uint32_t> out = m.triangles;
   std::vector<Vec3> corners;
-  size_t at = 0;
+  size_t at = 0, fanned = 0;
   for (size_t k = 0; k < m.polygon_sizes.size(); ++k) {
     const uint32_t* c = m.polygon_corners.data() + at;
+    const uint32_t n = m.polygon_sizes[k];
     corners.clear();
-    for (uint32_t i = 0; i < m.polygon_sizes[k]; ++i) corners.push_back(vec3(&m.positions[3 * c[i]]));
+    for (uint32_t i = 0; i < n; ++i) corners.push_back(vec3(&m.positions[3 * c[i]]));
     PolygonFault fault;
     const std::vector<std::array<int, 3>> triangles = triangulate_polygon(corners, &fault);
-    if (triangles.empty())
-      input_error(path, "{}, polygon {}: {}", m.where, k, polygon_fault_text(fault, m.polygon_sizes[k]));
+    if (triangles.empty() && fault != PolygonFault::crosses_itself)
+      input_error(path, "{}, polygon {}: {}", m.where, k, polygon_fault_text(fault, n));
+    if (triangles.empty()) {
+      ++fanned;
+      for (uint32_t i = 1; i + 1 < n; ++i) out.insert(out.end(), {c[0], c[i], c[i + 1]});
+    }
     for (const auto& t : triangles) out.insert(out.end(), {c[t[0]], c[t[1]], c[t[2]]});
-    at += m.polygon_sizes[k];
+    at += n;
   }
+  if (fanned)
+    warn(fmt::format("{}: {}", path, m.where),
+         fmt::format("{} polygons cross themselves: fanned from their first corners", fanned));
   return out;
 }
 

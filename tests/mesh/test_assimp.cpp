@@ -406,7 +406,7 @@ std::string ac3d(const std::vector<Vec2>& corners) {
 
 TEST_CASE(
     "a concave polygon through Assimp is cut as splat's OBJ reader cuts it, and one that crosses itself is "
-    "refused") {
+    "fanned") {
   const std::string d = test::temp_folder("assimp-polygon");
   write_texture(d + "/tex.png");
   // An L of area 3. Assimp 5.2's own triangulation cuts it into triangles that reach out of it
@@ -422,10 +422,21 @@ TEST_CASE(
   CHECK((mm.centroid - Vec3(5.0 / 6, 5.0 / 6, 0)).norm() < 1e-6);
   // Each corner's own UV (AC3D's v runs up, as splat's): the centroid's, halved.
   CHECK((mm.uv - Vec2(5.0 / 12, 5.0 / 12)).norm() < 1e-6);
+  // A bow-tie crosses itself: fanned from its first corner, as Assimp's own step and viewers
+  // draw it (Khronos's duck.dae has such a folded quad), and said once.
   const std::string bow = write(d + "/bow.ac", ac3d({{0, 0}, {2, 2}, {2, 0}, {0, 2}}));
-  CHECK_THROWS_WITH_AS(load_model_parts(bow),
-                       doctest::Contains("polygon 0: a polygon of 4 corners that crosses itself"),
-                       InputError);
+  const std::vector<ModelPart> bow_parts = load_model_parts(bow);
+  REQUIRE(bow_parts.size() == 1);
+  const TriangleMesh& b = bow_parts[0].mesh;
+  REQUIRE(b.face_count() == 2);
+  CHECK(b.corner(0, 0) == Vec3(0, 0, 0));
+  CHECK(b.corner(1, 0) == Vec3(0, 0, 0));
+  CHECK(b.corner(1, 2) == Vec3(0, 2, 0));
+  const test::RunResult r = test::run_tool("render " + bow + " -o " + d + "/bow.png --quiet");
+  CHECK(r.exit_code == 0);
+  CHECK(
+      r.err.find("bow.ac: node 'L', mesh 0: 1 polygons cross themselves: fanned from their first corners") !=
+      std::string::npos);
 }
 
 TEST_CASE("a Blender file through Assimp: a plane and its packed texture") {
